@@ -59,10 +59,26 @@ ArgParser& ArgParser::positionals(int min, int max) {
   return *this;
 }
 
+ArgParser& ArgParser::alias(std::string short_form, std::string name) {
+  aliases_[std::move(short_form)] = "--" + std::move(name);
+  return *this;
+}
+
+const ArgParser::Spec* ArgParser::find(std::string_view name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string ArgParser::expand(const std::string& token) const {
+  auto it = aliases_.find(token);
+  return it == aliases_.end() ? token : it->second;
+}
+
 Result<ParsedArgs> ArgParser::parse(std::span<const std::string> args) const {
   ParsedArgs out;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+    const std::string a = expand(args[i]);
     if (a.size() < 3 || a.rfind("--", 0) != 0) {
       out.positional.push_back(a);
       continue;
@@ -73,9 +89,7 @@ Result<ParsedArgs> ArgParser::parse(std::span<const std::string> args) const {
       inline_value = name.substr(eq + 1);
       name.resize(eq);
     }
-    const Spec* spec = nullptr;
-    for (const auto& s : specs_)
-      if (s.name == name) spec = &s;
+    const Spec* spec = find(name);
     if (!spec) return fail(ErrorCode::invalid_argument, "unknown option --" + name + " (see --help)");
     if (!spec->takes_value) {
       if (inline_value) return fail(ErrorCode::invalid_argument, "--" + name + " takes no value");
@@ -106,8 +120,37 @@ std::string ArgParser::help() const {
   return out;
 }
 
+bool ArgParser::asks_help(std::span<const std::string> args) const {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string a = expand(args[i]);
+    if (a == "--help" || a == "-h") return true;
+    if (a.size() < 3 || a.rfind("--", 0) != 0 || a.find('=') != std::string::npos) continue;
+    if (const Spec* spec = find(std::string_view(a).substr(2)); spec && spec->takes_value) ++i;  // skip its value
+  }
+  return false;
+}
+
+ParsedOrExit ArgParser::parse_or_help(std::span<const std::string> args, std::string_view command) const {
+  return parse_or_help(args, command, std::cout, std::cerr);
+}
+
+ParsedOrExit ArgParser::parse_or_help(std::span<const std::string> args, std::string_view command,
+                                      std::ostream& out, std::ostream& err) const {
+  if (asks_help(args)) {
+    out << help();
+    return std::unexpected(0);
+  }
+  auto parsed = parse(args);
+  if (!parsed) return std::unexpected(report_error(command, parsed.error(), err));
+  return std::move(*parsed);
+}
+
 int report_error(std::string_view command, const Error& error) {
-  std::cerr << "basso " << command << ": error: " << error.to_string() << "\n";
+  return report_error(command, error, std::cerr);
+}
+
+int report_error(std::string_view command, const Error& error, std::ostream& err) {
+  err << "basso " << command << ": error: " << error.to_string() << "\n";
   return exit_status(error.code);
 }
 

@@ -22,9 +22,8 @@ int fetch_and_print(const std::string& command, server::HttpClient& client, cons
 int run_job(std::span<const std::string> args) {
   ArgParser parser("basso job ID [--server URL]", "Shows one job of bassod: state, progress, timings, errors.");
   parser.positionals(1, 1).option("server", "URL", "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
-  if (!args.empty() && args[0] == "--help") return std::cout << parser.help(), 0;
-  auto a = parser.parse(args);
-  if (!a) return report_error("job", a.error());
+  auto a = parser.parse_or_help(args, "job");
+  if (!a) return a.error();
   auto client = server::api_client(a->get("server"));
   if (!client) return report_error("job", client.error());
   return fetch_and_print("job", *client, "/api/jobs/" + a->positional[0], "GET");
@@ -35,9 +34,8 @@ int run_job_action(const std::string& action, std::span<const std::string> args)
   ArgParser parser("basso " + action + " ID [--server URL]",
                    "Asks bassod to " + action + " a job (POST /api/jobs/ID/" + action + ").");
   parser.positionals(1, 1).option("server", "URL", "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
-  if (!args.empty() && args[0] == "--help") return std::cout << parser.help(), 0;
-  auto a = parser.parse(args);
-  if (!a) return report_error(action, a.error());
+  auto a = parser.parse_or_help(args, action);
+  if (!a) return a.error();
   auto client = server::api_client(a->get("server"));
   if (!client) return report_error(action, client.error());
   return fetch_and_print(action, *client, "/api/jobs/" + a->positional[0] + "/" + action, "POST");

@@ -16,9 +16,8 @@ int run_jobs(std::span<const std::string> args) {
       .option("machine", "NAME", "only jobs for this machine")
       .option("limit", "N", "at most N jobs (1..1000, default 50)")
       .option("server", "URL", "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
-  if (!args.empty() && args[0] == "--help") return std::cout << parser.help(), 0;
-  auto a = parser.parse(args);
-  if (!a) return report_error("jobs", a.error());
+  auto a = parser.parse_or_help(args, "jobs");
+  if (!a) return a.error();
   auto client = server::api_client(a->get("server"));
   if (!client) return report_error("jobs", client.error());
   std::string query;

@@ -32,6 +32,7 @@ ArgParser relief_parser() {
               "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
               "Heights: 0 = stock top, the relief spans [-depth, 0] mm.");
   p.positionals(1, 1)
+      .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
       .option("mode", "MODE", "gradient (default), linear (gray level to depth) or depth (depth map)")
       .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
@@ -215,17 +216,8 @@ int run_job(const ReliefJob& job) {
 }  // namespace
 
 int run_relief(std::span<const std::string> args) {
-  const ArgParser parser = relief_parser();
-  std::vector<std::string> normalised;
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::cout << parser.help();
-      return 0;
-    }
-    normalised.push_back(a == "-o" ? "--output" : a);
-  }
-  auto parsed = parser.parse(normalised);
-  if (!parsed) return report_error(kName, parsed.error());
+  auto parsed = relief_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
   auto job = job_from_args(*parsed);
   if (!job) return report_error(kName, job.error());
   return run_job(*job);

@@ -103,13 +103,8 @@ std::string speed_text(double speed) {
 }
 
 int run_sim_grbl(std::span<const std::string> args) {
-  auto parser = sim_grbl_parser();
-  if (!args.empty() && args[0] == "--help") {
-    std::cout << parser.help();
-    return 0;
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error("sim grbl", parsed.error());
+  auto parsed = sim_grbl_parser().parse_or_help(args, "sim grbl");
+  if (!parsed) return parsed.error();
   auto options = sim_options(*parsed);
   if (!options) return report_error("sim grbl", options.error());
   sim::GrblSimulator simulator(*options);

@@ -120,15 +120,8 @@ Result<sim::ModbusSimulatorOptions> options_from(const ParsedArgs& a) {
 }  // namespace
 
 int run_sim_modbus(std::span<const std::string> args) {
-  const ArgParser parser = sim_modbus_parser();
-  for (const auto& a : args) {
-    if (a == "--help") {
-      std::cout << parser.help();
-      return 0;
-    }
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error(kName, parsed.error());
+  auto parsed = sim_modbus_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
   auto options = options_from(*parsed);
   if (!options) return report_error(kName, options.error());
   sim::ModbusSimulator simulator(*options);

@@ -209,12 +209,8 @@ int run_stream(std::span<const std::string> args) {
     if (a == "--modbus-tcp" || a == "--modbus-rtu" || a.starts_with("--modbus-tcp=") ||
         a.starts_with("--modbus-rtu="))
       return run_stream_modbus(args);
-  if (!args.empty() && args[0] == "--help") {
-    std::cout << parser.help();
-    return 0;
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error("stream", parsed.error());
+  auto parsed = parser.parse_or_help(args, "stream");
+  if (!parsed) return parsed.error();
   auto options = streamer_options(*parsed);
   if (!options) return report_error("stream", options.error());
   if (parsed->has("port") == parsed->has("tcp"))

@@ -113,15 +113,8 @@ void print_report(const mb::ModbusStreamReport& r, const std::string& where) {
 }  // namespace
 
 int run_stream_modbus(std::span<const std::string> args) {
-  const ArgParser parser = stream_modbus_parser();
-  for (const auto& a : args) {
-    if (a == "--help") {
-      std::cout << parser.help();
-      return 0;
-    }
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error(kName, parsed.error());
+  auto parsed = stream_modbus_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
   auto options = options_from(*parsed);
   if (!options) return report_error(kName, options.error());
   auto program = protocol::load_program_file(parsed->positional[0], mb::kSlotPayloadChars + 1);

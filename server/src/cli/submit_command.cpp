@@ -106,9 +106,8 @@ int run_submit(std::span<const std::string> args) {
       .flag("heightmap", "the picture is a depth map (bright = near)")
       .flag("start", "start streaming as soon as the job waits for the operator (stock loaded!)")
       .flag("follow", "show progress until the job ends");
-  if (!args.empty() && args[0] == "--help") return std::cout << parser.help(), 0;
-  auto a = parser.parse(args);
-  if (!a) return report_error(kName, a.error());
+  auto a = parser.parse_or_help(args, kName);
+  if (!a) return a.error();
   const std::string input = a->positional[0];
   auto bytes = read_input(input);
   if (!bytes) return report_error(kName, bytes.error());

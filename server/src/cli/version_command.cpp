@@ -7,12 +7,8 @@ namespace basso::cli {
 int run_version(std::span<const std::string> args) {
   ArgParser parser("basso version", "Prints the version of basso.");
   parser.positionals(0, 0);
-  if (!args.empty() && args[0] == "--help") {
-    std::cout << parser.help();
-    return 0;
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error("version", parsed.error());
+  auto parsed = parser.parse_or_help(args, "version");
+  if (!parsed) return parsed.error();
   std::cout << "basso 0.1.0\n";
   return 0;
 }
