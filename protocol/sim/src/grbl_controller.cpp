@@ -6,11 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "basso/protocol/grbl_realtime.h"
 #include "grbl_controller_impl.h"
 
 namespace basso::sim {
-namespace rt = protocol::grbl::realtime;
 
 GrblController::Impl::Impl(GrblControllerOptions o, GrblFaults f)
     : options(o), faults(f),
@@ -24,7 +22,12 @@ GrblController::Impl::Impl(GrblControllerOptions o, GrblFaults f)
     settings[120 + axis] = text;
     settings[130 + axis] = "200.000";
   }
-  new_planner();
+  profile.max_rate_mm_per_min = {options.max_rate_mm_per_min, options.max_rate_mm_per_min,
+                                 options.max_rate_mm_per_min};
+  profile.accel_mm_per_s2 = {options.accel_mm_per_s2, options.accel_mm_per_s2, options.accel_mm_per_s2};
+  profile.planner_blocks = std::max(1, options.planner_blocks - 1);
+  profile.rx_buffer_bytes = options.rx_buffer_bytes;
+  new_planner({});
 }
 
 void GrblController::Impl::power_on(double now_s) {
@@ -39,13 +42,15 @@ void GrblController::Impl::power_on(double now_s) {
 }
 
 void GrblController::Impl::soft_reset(double now_s, bool from_realtime) {
-  // grbl: a reset while moving loses position (ALARM:3 "abort during cycle").
-  bool was_moving = from_realtime && !hold && motion_busy() && options.speed > 0;
-  position = current_position();
+  // grbl mc_reset: a reset while moving or decelerating into a hold loses position (ALARM:3
+  // "abort during cycle"); a complete hold (Hold:0) keeps it.
+  bool was_moving = from_realtime && options.speed > 0 && motion->moving() &&
+                    motion->hold() != HoldPhase::complete;
   rx.clear();
-  new_planner();
+  override_feed = override_rapid = override_spindle = 100;  // grbl main.c: defaults at every reset
+  report_count = 0;
+  new_planner(current_position());
   interpreter.reset(true);
-  hold = false;
   check_mode = false;
   dwell_pending = false;
   next_parse_wall_s = now_s;
@@ -61,61 +66,10 @@ void GrblController::Impl::soft_reset(double now_s, bool from_realtime) {
 
 void GrblController::Impl::enter_alarm(int code) {
   alarm = true;
-  position = current_position();
   rx.clear();  // grbl's reset flushes the serial buffer; lines in it get no answer
-  new_planner();
+  new_planner(current_position());
   dwell_pending = false;
   send("ALARM:" + std::to_string(code));
-}
-
-std::string GrblController::Impl::state_name() const {
-  if (alarm) return "Alarm";
-  if (check_mode) return "Check";
-  if (hold) return "Hold:0";
-  return motion_busy() ? "Run" : "Idle";
-}
-
-std::string GrblController::Impl::status_report() {
-  auto p = current_position();
-  char text[200];
-  int free_blocks = std::max(0, options.planner_blocks - blocks_buffered());
-  int free_rx = options.rx_buffer_bytes - static_cast<int>(rx.size());
-  std::snprintf(text, sizeof text, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%d,%d|FS:%.0f,0", state_name().c_str(),
-                p.x, p.y, p.z, free_blocks, free_rx, current_feed_mm_per_min());
-  std::string report = text;
-  if (report_count++ % 10 == 0) {
-    std::snprintf(text, sizeof text, "|WCO:0.000,0.000,0.000|Ov:%d,%d,%d", override_feed,
-                  override_rapid, override_spindle);
-    report += text;
-  }
-  return report + ">";
-}
-
-void GrblController::Impl::realtime(char byte, double now_s) {
-  switch (byte) {
-    case rt::status_query:
-      send(status_report());
-      return;
-    case rt::feed_hold:
-      if (!alarm && motion_busy()) hold = true;
-      return;
-    case rt::cycle_resume:
-      hold = false;
-      return;
-    case rt::soft_reset:
-      soft_reset(now_s, true);
-      return;
-    default:
-      break;
-  }
-  auto u = static_cast<unsigned char>(byte);
-  if (u == 0x90) override_feed = 100;
-  if (u == 0x91) override_feed = std::min(200, override_feed + 10);
-  if (u == 0x92) override_feed = std::max(10, override_feed - 10);
-  if (u == 0x95) override_rapid = 100;
-  if (u == 0x96) override_rapid = 50;
-  if (u == 0x97) override_rapid = 25;
-  if (u == 0x99) override_spindle = 100;
 }
 
 bool GrblController::Impl::take_line(std::string& line) {
@@ -131,7 +85,9 @@ bool GrblController::Impl::take_line(std::string& line) {
 
 void GrblController::Impl::parse_lines(double now_s) {
   std::string line;
-  while (!silent && !dwell_pending) {
+  // A feed hold suspends grbl's main loop (protocol_exec_rt_suspend): no line is parsed until the
+  // hold is resumed or reset; bytes keep arriving in the RX buffer.
+  while (!silent && !dwell_pending && !held()) {
     if (blocks_buffered() >= options.planner_blocks) return;  // planner full: wait for a block
     if (now_s < next_parse_wall_s) return;
     auto end = std::find_if(rx.begin(), rx.end(), [](char c) { return c == '\n' || c == '\r'; });

@@ -1,20 +1,21 @@
 #pragma once
-// Private: the state of the simulated GRBL controller (grbl_controller.cpp: bytes, lines and
-// system commands; grbl_motion.cpp: planner and time line).
+// Private: the state of the simulated GRBL controller (grbl_controller.cpp: bytes and lines;
+// grbl_realtime.cpp: real-time commands, overrides and status reports; grbl_system.cpp: `$`
+// commands; grbl_motion.h: planner and velocity profiles in machine time).
 
 #include <deque>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/machine_profile.h"
 #include "basso/sim/grbl_controller.h"
+#include "grbl_motion.h"
 
 namespace basso::sim {
-
-enum class SimState { idle, run, hold, alarm, check };
 
 struct GrblController::Impl {
   GrblControllerOptions options;
@@ -26,21 +27,18 @@ struct GrblController::Impl {
   std::string out;
   bool alarm = false;
   bool check_mode = false;
-  bool hold = false;
   bool silent = false;
   bool disconnect_request = false;
   bool alarm_at_s_fired = false;
   int override_feed = 100, override_rapid = 100, override_spindle = 100;
-  int report_count = 0;
+  int report_count = 0;          // status reports since the last Ov: field
   int lines_since_power_on = 0;  // what fault line numbers count
   std::map<int, std::string> settings;
 
-  // Motion: machine time advances at `speed` × wall time while not held or alarmed.
+  // Motion: machine time advances at `speed` × wall time; GrblMotion holds and overrides it.
   cam::GcodeInterpreter interpreter{cam::ReaderOptions{.dialect = cam::GcodeDialect::grbl}};
-  std::unique_ptr<cam::MotionPlanner> planner;
-  std::deque<cam::PlannedBlock> running;  // final blocks not yet finished, oldest first
-  cam::Point3 position{};                 // where the last finished block ended
-  double machine_s = 0;
+  cam::MachineProfile profile;
+  std::unique_ptr<GrblMotion> motion;
   double last_wall_s = 0;
   double powered_at_s = 0;
   double next_parse_wall_s = 0;           // slow-consumption fault gate
@@ -50,6 +48,7 @@ struct GrblController::Impl {
   void power_on(double now_s);
   void soft_reset(double now_s, bool from_realtime);
   void realtime(char byte, double now_s);
+  void override_command(unsigned char byte);
   void parse_lines(double now_s);
   bool take_line(std::string& line);
   void execute_line(const std::string& line, double now_s);
@@ -60,15 +59,18 @@ struct GrblController::Impl {
   std::string status_report();
   std::string state_name() const;
 
-  // grbl_motion.cpp
-  void new_planner();
+  double spindle_rpm_reported() const;
+
+  // grbl_realtime.cpp: motion glue
+  void new_planner(cam::Point3 at);  // empty buffer at `at`, current overrides
   void advance_motion(double now_s);
-  int blocks_buffered() const;
+  int blocks_buffered() const { return motion->blocks(); }
   bool motion_busy() const { return blocks_buffered() > 0; }
+  bool held() const { return motion->hold() != HoldPhase::none; }
   void push_moves(const std::vector<cam::Move>& moves);
   double next_block_end_wall_s(double now_s) const;
-  cam::Point3 current_position() const;
-  double current_feed_mm_per_min() const;
+  cam::Point3 current_position() const { return motion->position(); }
+  double current_feed_mm_per_min() const { return motion->speed_mm_per_s() * 60.0; }
 };
 
 }  // namespace basso::sim

@@ -1,87 +1,217 @@
-// The simulated controller's motion: cam's MotionPlanner gives each block its time on the
-// machine's time line; the controller's clock runs at `speed` × wall time while moving.
+// The simulated GRBL controller's motion: GRBL's planner and the stepper's velocity profiles in
+// machine time. See grbl_motion.h for the model.
+#include "grbl_motion.h"
+
 #include <algorithm>
 #include <cmath>
 
-#include "grbl_controller_impl.h"
-
 namespace basso::sim {
+namespace {
 
-void GrblController::Impl::new_planner() {
-  cam::MachineProfile profile;
-  profile.max_rate_mm_per_min = {options.max_rate_mm_per_min, options.max_rate_mm_per_min,
-                                 options.max_rate_mm_per_min};
-  profile.accel_mm_per_s2 = {options.accel_mm_per_s2, options.accel_mm_per_s2,
-                             options.accel_mm_per_s2};
-  // One block of the buffer is the one running (final); the rest is the look-ahead window.
-  profile.planner_blocks = std::max(1, options.planner_blocks - 1);
-  profile.rx_buffer_bytes = options.rx_buffer_bytes;
-  planner = std::make_unique<cam::MotionPlanner>(profile, position);
-  running.clear();
-  machine_s = 0;
+// GRBL limit_value_by_axis_maximum: the largest value along `unit` no axis limit exceeds.
+double limit_by_axes(const std::array<double, 3>& limits, const std::array<double, 3>& unit) {
+  double value = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 3; ++i)
+    if (unit[i] != 0.0) value = std::min(value, std::abs(limits[i] / unit[i]));
+  return value;
 }
 
-int GrblController::Impl::blocks_buffered() const {
-  return static_cast<int>(running.size() + planner->pending_blocks() + planner->final_blocks().size());
-}
+bool is_rapid(cam::MoveKind kind) { return kind == cam::MoveKind::rapid || kind == cam::MoveKind::home; }
 
-void GrblController::Impl::push_moves(const std::vector<cam::Move>& moves) {
-  for (const auto& move : moves) {
-    // The machine ran dry: the next block starts now, not back when the last one ended.
-    if (planner->pending_blocks() == 0 && running.empty() && machine_s > planner->final_end_s())
-      planner->wait_until(machine_s);
-    planner->push(move);
-  }
-  for (auto& b : planner->take_final()) running.push_back(b);
-  if (options.speed <= 0) {  // instant machine: everything planned is done
-    planner->flush();
-    for (auto& b : planner->take_final()) running.push_back(b);
-    if (!running.empty()) position = running.back().end;
-    running.clear();
-  }
-}
+}  // namespace
 
-void GrblController::Impl::advance_motion(double now_s) {
-  double dt = std::max(0.0, now_s - last_wall_s);
-  last_wall_s = now_s;
-  if (hold || alarm) return;
-  if (!motion_busy()) return;
-  machine_s += dt * options.speed;
-  while (true) {
-    // The machine reached blocks still in the look-ahead window: plan them to a stop (grbl's
-    // planner always lets the last buffered block stop).
-    if (running.empty() && planner->pending_blocks() > 0 && machine_s >= planner->final_end_s()) {
-      planner->flush();
-      for (auto& b : planner->take_final()) running.push_back(b);
+GrblMotion::GrblMotion(const cam::MachineProfile& profile, cam::Point3 position)
+    : profile_(profile), splitter_(profile, position), position_(position) {}
+
+void GrblMotion::push(const cam::Move& move) {
+  splitter_.push(move);
+  splitter_.flush();
+  const std::array<double, 3> max_rate{profile_.max_rate_mm_per_min[0] / 60.0,
+                                       profile_.max_rate_mm_per_min[1] / 60.0,
+                                       profile_.max_rate_mm_per_min[2] / 60.0};
+  for (const cam::PlannedBlock& pb : splitter_.take_final()) {
+    MotionBlock b;
+    b.source_line = pb.source_line;
+    b.start = pb.start;
+    b.end = pb.end;
+    if (pb.kind == cam::MoveKind::dwell || pb.kind == cam::MoveKind::pause) {
+      b.timed = true;
+      b.dwell_s = pb.duration_s;
+    } else {
+      b.length_mm = pb.length_mm;
+      const std::array<double, 3> unit{(pb.end.x - pb.start.x) / pb.length_mm,
+                                       (pb.end.y - pb.start.y) / pb.length_mm,
+                                       (pb.end.z - pb.start.z) / pb.length_mm};
+      b.rapid = is_rapid(pb.kind);
+      b.accel_mm_per_s2 = pb.accel_mm_per_s2;
+      b.rapid_mm_per_s = limit_by_axes(max_rate, unit);
+      b.programmed_mm_per_s = b.rapid ? b.rapid_mm_per_s : move.feed_mm_per_min / 60.0;
+      // Junction speed (planner.c plan_buffer_line); a block entering an empty buffer (or after
+      // a dwell) starts from rest.
+      if (!blocks_.empty() && !blocks_.back().timed) {
+        double cos_theta = 0.0;
+        std::array<double, 3> junction{};
+        for (std::size_t i = 0; i < 3; ++i) {
+          cos_theta -= prev_unit_[i] * unit[i];
+          junction[i] = unit[i] - prev_unit_[i];
+        }
+        const double min_js = profile_.minimum_junction_speed_mm_per_min / 60.0;
+        if (cos_theta > 0.999999) {
+          b.max_junction_sq = min_js * min_js;
+        } else if (cos_theta < -0.999999) {
+          b.max_junction_sq = std::numeric_limits<double>::infinity();
+        } else {
+          const double jl = std::hypot(junction[0], junction[1], junction[2]);
+          for (auto& j : junction) j /= jl;
+          const double sin_half = std::sqrt(0.5 * (1.0 - cos_theta));
+          b.max_junction_sq =
+              std::max(min_js * min_js, limit_by_axes(profile_.accel_mm_per_s2, junction) *
+                                            profile_.junction_deviation_mm * sin_half / (1.0 - sin_half));
+        }
+      }
+      prev_unit_ = unit;
     }
-    if (running.empty() || running.front().end_s() > machine_s) break;
-    position = running.front().end;
-    running.pop_front();
+    if (blocks_.empty()) {
+      remaining_ = b.timed ? b.dwell_s : b.length_mm;
+      speed_ = 0.0;
+    }
+    blocks_.push_back(b);
+  }
+  plan();
+}
+
+double GrblMotion::nominal_of(const MotionBlock& b) const {
+  double v = b.rapid ? b.rapid_mm_per_s * rapid_percent_ / 100.0
+                     : std::min(b.programmed_mm_per_s * feed_percent_ / 100.0, b.rapid_mm_per_s);
+  return std::max(v, profile_.minimum_feed_mm_per_min / 60.0);
+}
+
+// planner_recalculate over the whole buffer (without GRBL's "planned pointer", which only skips
+// blocks whose result cannot change), with the running block's entry fixed at the actual speed.
+void GrblMotion::plan() {
+  const std::size_t n = blocks_.size();
+  for (auto& b : blocks_)
+    if (!b.timed) b.nominal_mm_per_s = nominal_of(b);
+  double exit_sq = 0.0;  // the last block must be able to stop
+  for (std::size_t k = n; k-- > 1;) {
+    MotionBlock& b = blocks_[k];
+    const MotionBlock& prev = blocks_[k - 1];
+    if (b.timed || prev.timed) {
+      b.entry_sq = 0.0;
+    } else {
+      const double max_entry = std::min({b.max_junction_sq, b.nominal_mm_per_s * b.nominal_mm_per_s,
+                                         prev.nominal_mm_per_s * prev.nominal_mm_per_s});
+      b.entry_sq = std::min(max_entry, exit_sq + 2.0 * b.accel_mm_per_s2 * b.length_mm);
+    }
+    exit_sq = b.entry_sq;
+  }
+  if (n == 0) return;
+  const MotionBlock& front = blocks_.front();
+  double reach_sq = front.timed ? 0.0 : speed_ * speed_ + 2.0 * front.accel_mm_per_s2 * remaining_;
+  for (std::size_t k = 1; k < n; ++k) {
+    MotionBlock& b = blocks_[k];
+    b.entry_sq = std::min(b.entry_sq, reach_sq);
+    reach_sq = b.timed ? 0.0 : b.entry_sq + 2.0 * b.accel_mm_per_s2 * b.length_mm;
   }
 }
 
-double GrblController::Impl::next_block_end_wall_s(double now_s) const {
-  if (hold || alarm || options.speed <= 0) return std::numeric_limits<double>::infinity();
-  double end_machine_s;
-  if (!running.empty()) {
-    end_machine_s = running.front().end_s();
-  } else if (planner->pending_blocks() > 0) {
-    end_machine_s = planner->final_end_s();
-  } else {
-    return std::numeric_limits<double>::infinity();
+void GrblMotion::set_overrides(int feed_percent, int rapid_percent) {
+  feed_percent_ = feed_percent;
+  rapid_percent_ = rapid_percent;
+  plan();
+}
+
+void GrblMotion::feed_hold() {
+  if (hold_ != HoldPhase::none) return;
+  hold_ = moving() && speed_ > 0.0 ? HoldPhase::decelerating : HoldPhase::complete;
+}
+
+bool GrblMotion::resume() {
+  if (hold_ != HoldPhase::complete) return false;
+  hold_ = HoldPhase::none;
+  plan();  // plan_cycle_reinitialize: from rest
+  return true;
+}
+
+bool GrblMotion::moving() const { return !blocks_.empty() && !blocks_.front().timed; }
+
+Ramp GrblMotion::front_ramp() const {
+  const MotionBlock& b = blocks_.front();
+  double exit = 0.0;
+  if (blocks_.size() > 1 && !blocks_[1].timed) exit = std::sqrt(blocks_[1].entry_sq);
+  return plan_ramp(speed_, remaining_, b.nominal_mm_per_s, exit, b.accel_mm_per_s2,
+                   hold_ == HoldPhase::decelerating);
+}
+
+void GrblMotion::finish_front() {
+  position_ = blocks_.front().end;
+  blocks_.pop_front();
+  if (blocks_.empty() || blocks_.front().timed) speed_ = 0.0;
+  if (!blocks_.empty()) remaining_ = blocks_.front().timed ? blocks_.front().dwell_s : blocks_.front().length_mm;
+  plan();
+}
+
+void GrblMotion::advance(double dt_s) {
+  // Zero-length events (a G4 P0, a hold begun at rest) happen even when no time passes.
+  while (!blocks_.empty() && hold_ != HoldPhase::complete && (dt_s > 0.0 || time_to_event_s() <= 0.0)) {
+    if (blocks_.front().timed) {
+      if (hold_ == HoldPhase::decelerating) {  // at rest already: the hold is complete
+        hold_ = HoldPhase::complete;
+        break;
+      }
+      const double step = std::min(dt_s, remaining_);
+      remaining_ -= step;
+      dt_s -= step;
+      run_s_ += step;
+      if (remaining_ <= 0.0) finish_front();
+      continue;
+    }
+    const Ramp ramp = front_ramp();
+    const double duration = ramp.duration_s();
+    if (duration <= dt_s) {
+      dt_s -= duration;
+      run_s_ += duration;
+      if (ramp.stops_inside) {
+        remaining_ = std::max(0.0, remaining_ - ramp.distance_mm());
+        speed_ = 0.0;
+        hold_ = HoldPhase::complete;
+        if (remaining_ <= 0.0) finish_front();
+        break;
+      }
+      speed_ = ramp.exit_mm_per_s;
+      finish_front();
+      if (hold_ == HoldPhase::decelerating && speed_ <= 0.0) hold_ = HoldPhase::complete;
+    } else {
+      double distance = 0.0, speed = 0.0;
+      ramp.at(dt_s, distance, speed);
+      remaining_ = std::max(0.0, remaining_ - distance);
+      speed_ = speed;
+      run_s_ += dt_s;
+      dt_s = 0.0;
+    }
   }
-  return now_s + std::max(0.0, end_machine_s - machine_s) / options.speed;
+  if (hold_ == HoldPhase::decelerating && blocks_.empty()) hold_ = HoldPhase::complete;
 }
 
-cam::Point3 GrblController::Impl::current_position() const {
-  if (!running.empty() && running.front().start_s <= machine_s)
-    return cam::position_at(running.front(), machine_s - running.front().start_s);
-  return position;
+void GrblMotion::complete_all() {
+  if (!blocks_.empty()) position_ = blocks_.back().end;
+  blocks_.clear();
+  speed_ = 0.0;
+  remaining_ = 0.0;
 }
 
-double GrblController::Impl::current_feed_mm_per_min() const {
-  if (running.empty() || hold) return 0;
-  return running.front().nominal_mm_per_s * 60.0;
+double GrblMotion::time_to_event_s() const {
+  if (blocks_.empty() || hold_ == HoldPhase::complete) return std::numeric_limits<double>::infinity();
+  if (blocks_.front().timed) return hold_ == HoldPhase::decelerating ? 0.0 : remaining_;
+  return front_ramp().duration_s();
+}
+
+cam::Point3 GrblMotion::position() const {
+  if (!moving()) return position_;
+  const MotionBlock& b = blocks_.front();
+  const double s = b.length_mm > 0.0 ? 1.0 - remaining_ / b.length_mm : 1.0;
+  return {b.start.x + s * (b.end.x - b.start.x), b.start.y + s * (b.end.y - b.start.y),
+          b.start.z + s * (b.end.z - b.start.z)};
 }
 
 }  // namespace basso::sim

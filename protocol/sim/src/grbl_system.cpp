@@ -54,9 +54,8 @@ void GrblController::Impl::execute_system(const std::string& line, double now_s)
       return;
     }
     alarm = false;
-    position = {};
     interpreter.reset(false);
-    new_planner();
+    new_planner({});
   } else if (line.starts_with("$J=")) {
     if (alarm) {
       send("error:9");
