@@ -136,6 +136,11 @@ std::vector<std::string> GrblStreamSession::take_messages() {
   return std::exchange(messages_, {});
 }
 
+std::optional<grbl::StatusReport> GrblStreamSession::last_status() const {
+  std::lock_guard lock(mutex_);
+  return streamer_.last_status();
+}
+
 std::vector<grbl::ManualReply> GrblStreamSession::take_manual_replies() {
   std::lock_guard lock(mutex_);
   return streamer_.take_manual_replies();

@@ -112,6 +112,9 @@ json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& st
       transport["port"] = m.transport.port;
       break;
   }
+  if (m.transport.kind == TransportKind::modbus_tcp || m.transport.kind == TransportKind::modbus_rtu)
+    transport["unit_id"] = m.transport.unit_id;
+  if (!m.transport.sim_faults.empty()) transport["faults"] = m.transport.sim_faults;
   json out{{"name", m.name},
            {"transport", transport},
            {"dialect", m.dialect},
@@ -124,6 +127,15 @@ json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& st
     out["link"] = status->link;
     out["controller_state"] = status->controller_state.empty() ? json(nullptr) : json(status->controller_state);
     out["position_mm"] = {{"x", status->x_mm}, {"y", status->y_mm}, {"z", status->z_mm}};
+    auto xyz = [](const std::optional<std::array<double, 3>>& p) {
+      return p ? json{{"x", (*p)[0]}, {"y", (*p)[1]}, {"z", (*p)[2]}} : json(nullptr);
+    };
+    out["machine_position_mm"] = xyz(status->machine_position_mm);
+    out["work_position_mm"] = xyz(status->work_position_mm);
+    out["feed_mm_per_min"] = status->feed_mm_per_min ? json(*status->feed_mm_per_min) : json(nullptr);
+    out["spindle_rpm"] = status->spindle_rpm ? json(*status->spindle_rpm) : json(nullptr);
+    const auto& ov = status->overrides_percent;
+    out["overrides_percent"] = ov ? json{{"feed", (*ov)[0]}, {"rapid", (*ov)[1]}, {"spindle", (*ov)[2]}} : json(nullptr);
     if (!status->last_error.empty()) out["last_error"] = status->last_error;
   }
   return out;

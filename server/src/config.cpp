@@ -8,6 +8,8 @@
 #include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
+#include "basso/sim/grbl_faults.h"
+
 namespace basso::server {
 namespace {
 
@@ -53,6 +55,18 @@ class FieldReader {
       return nullptr;
     }
     return &*it;
+  }
+  // An array of strings (every element checked); absent leaves `out` alone.
+  void read_strings(const char* key, std::vector<std::string>& out) {
+    seen_.push_back(key);
+    auto it = object_.find(key);
+    if (it == object_.end()) return;
+    if (!it->is_array()) return wrong(key, "an array of strings");
+    out.clear();
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      if (!(*it)[i].is_string()) return error(std::string(key) + "[" + std::to_string(i) + "]", "must be a string");
+      out.push_back((*it)[i].get<std::string>());
+    }
   }
   // Unknown keys are errors: a typo must not silently fall back to a default.
   void reject_unknown() {
@@ -122,6 +136,8 @@ void read_transport(const json& j, const std::string& file, std::vector<Error>& 
   r.read("host", t.host);
   r.read("port", t.port);
   r.read("sim_speedup", t.sim_speedup);
+  r.read("unit_id", t.unit_id);
+  r.read_strings("faults", t.sim_faults);
   r.reject_unknown();
   auto k = transport_from(kind);
   if (!k) return r.error("kind", "'" + kind + "' is not one of sim, serial, tcp, modbus-tcp, modbus-rtu");
@@ -133,6 +149,14 @@ void read_transport(const json& j, const std::string& file, std::vector<Error>& 
   if (needs_host && t.host.empty()) r.error("host", "required for transport " + kind);
   if (needs_host && (t.port < 1 || t.port > 65535)) r.error("port", "must be in 1..65535");
   if (!(t.sim_speedup > 0 && t.sim_speedup <= 1e6)) r.error("sim_speedup", "must be in (0, 1e6]");
+  const bool modbus = t.kind == TransportKind::modbus_tcp || t.kind == TransportKind::modbus_rtu;
+  if (modbus && (t.unit_id < 1 || t.unit_id > 247)) r.error("unit_id", "must be in 1..247");
+  if (!t.sim_faults.empty() && t.kind != TransportKind::sim)
+    r.error("faults", "fault injection is only for transport sim");
+  sim::GrblFaults faults;
+  for (std::size_t i = 0; i < t.sim_faults.size(); ++i)
+    if (auto ok = sim::apply_fault_spec(t.sim_faults[i], faults); !ok)
+      r.error("faults[" + std::to_string(i) + "]", ok.error().message);
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "basso/protocol/byte_stream.h"
+#include "basso/protocol/grbl_reply.h"
 #include "basso/protocol/grbl_streamer.h"
 #include "basso/server/machine_link.h"
 
@@ -21,14 +23,20 @@ class GrblLink : public MachineLink {
   MachineStatus status() const override;
 
  private:
+  // Folds one status report into status_ (keeps the last WCO and overrides across reports).
+  void note_status(const protocol::grbl::StatusReport& report);
+
   std::string name_;
   Opener opener_;
   protocol::grbl::StreamerOptions options_;
   mutable std::mutex mutex_;
   MachineStatus status_;
+  std::optional<std::array<double, 3>> last_wco_mm_;  // GRBL WCO, sent every 10-30 reports
 };
 
 LinkProgress to_link_progress(const protocol::StreamProgress& p);
+// How a final streamer state ends the job (done, aborted, interrupted; anything else failed).
+StreamEnd stream_end_of(protocol::StreamState state);
 
 // transport "sim": the in-process simulated GRBL controller at the machine's sim_speedup.
 Result<std::unique_ptr<MachineLink>> make_sim_link(const MachineConfig& machine);

@@ -152,8 +152,16 @@ void JobManager::stream_job(Runner& runner, const Job& job) {
                                       [&](Job& j) {
                                         to_job(j, p);
                                         j.warnings.push_back("paused on a controller error: " + why);
+                                        j.error = p.fault;  // controller_error; line of program.nc:
+                                        if (j.error->line > preamble)
+                                          j.error->line = static_cast<int>(from_line + (j.error->line - preamble - 1));
                                       });
       if (t) publish_job(*t, "controller error");
+    }
+    if (!p.paused_by_error && error_pause_reported) {  // resumed past the line: no longer in error
+      (void)store_.update(id, [](Job& j) {
+        if (j.state == JobState::streaming && j.error && j.error->code == ErrorCode::controller_error) j.error.reset();
+      });
     }
     if (!p.paused_by_error) error_pause_reported = false;
     const auto now = std::chrono::steady_clock::now();
@@ -168,6 +176,7 @@ void JobManager::stream_job(Runner& runner, const Job& job) {
       LinkProgress shown = p;
       shown.remaining_seconds = remaining;
       events_.publish("progress", progress_event_json(j, shown));
+      publish_machine(runner);  // live position and controller state (throttled with progress)
     }
   };
   StreamOutcome outcome = runner.link->stream(plan->text, *commands, on_progress);

@@ -6,6 +6,7 @@
 #include "basso/protocol/stream_session.h"
 #include "basso/protocol/tcp_stream.h"
 #include "grbl_link.h"
+#include "modbus_link.h"
 
 namespace basso::server {
 
@@ -26,8 +27,43 @@ LinkProgress to_link_progress(const protocol::StreamProgress& p) {
   return out;
 }
 
+StreamEnd stream_end_of(protocol::StreamState state) {
+  switch (state) {
+    case protocol::StreamState::done: return StreamEnd::done;
+    case protocol::StreamState::aborted: return StreamEnd::aborted;
+    case protocol::StreamState::interrupted: return StreamEnd::interrupted;
+    default: return StreamEnd::failed;
+  }
+}
+
 GrblLink::GrblLink(std::string name, Opener opener, protocol::grbl::StreamerOptions options)
     : name_(std::move(name)), opener_(std::move(opener)), options_(options) {}
+
+void GrblLink::note_status(const protocol::grbl::StatusReport& r) {
+  std::lock_guard lock(mutex_);
+  if (r.wco) last_wco_mm_ = r.wco;
+  auto shifted = [](const std::array<double, 3>& a, const std::array<double, 3>& b, double sign) {
+    return std::array<double, 3>{a[0] + sign * b[0], a[1] + sign * b[1], a[2] + sign * b[2]};
+  };
+  if (r.mpos) {
+    status_.machine_position_mm = r.mpos;
+    status_.work_position_mm.reset();
+    if (last_wco_mm_) status_.work_position_mm = shifted(*r.mpos, *last_wco_mm_, -1);
+  } else if (r.wpos) {
+    status_.work_position_mm = r.wpos;
+    status_.machine_position_mm.reset();
+    if (last_wco_mm_) status_.machine_position_mm = shifted(*r.wpos, *last_wco_mm_, +1);
+  }
+  const auto& shown = status_.work_position_mm ? status_.work_position_mm : status_.machine_position_mm;
+  if (shown) {
+    status_.x_mm = (*shown)[0];
+    status_.y_mm = (*shown)[1];
+    status_.z_mm = (*shown)[2];
+  }
+  if (r.feed_mm_per_min) status_.feed_mm_per_min = r.feed_mm_per_min;
+  if (r.spindle_rpm) status_.spindle_rpm = r.spindle_rpm;
+  if (r.overrides_percent) status_.overrides_percent = r.overrides_percent;
+}
 
 MachineStatus GrblLink::status() const {
   std::lock_guard lock(mutex_);
@@ -65,6 +101,7 @@ StreamOutcome GrblLink::stream(const std::string& program_text, StreamCommands& 
       (void)r;  // a hold on a finishing stream is a no-op conflict
     }
     p = session.wait(50ms);
+    if (auto report = session.last_status()) note_status(*report);
     {
       std::lock_guard lock(mutex_);
       status_.controller_state = p.machine_state;
@@ -73,13 +110,9 @@ StreamOutcome GrblLink::stream(const std::string& program_text, StreamCommands& 
     if (protocol::is_terminal(p.state)) break;
   }
   out.progress = to_link_progress(p);
-  switch (p.state) {
-    case protocol::StreamState::done: out.end = StreamEnd::done; break;
-    case protocol::StreamState::aborted: out.end = StreamEnd::aborted; break;
-    case protocol::StreamState::interrupted: out.end = StreamEnd::interrupted; break;
-    default: out.end = StreamEnd::failed; break;
-  }
+  out.end = stream_end_of(p.state);
   if (p.fault) out.error = p.fault->error;
+  if (auto report = session.last_status()) note_status(*report);  // the last known, kept after
   std::lock_guard lock(mutex_);
   status_.link = out.end == StreamEnd::done || out.end == StreamEnd::aborted ? "idle" : "error";
   if (out.error) status_.last_error = out.error->to_string();
@@ -102,8 +135,7 @@ Result<std::unique_ptr<MachineLink>> make_machine_link(const MachineConfig& m) {
     }
     case TransportKind::sim: return make_sim_link(m);
     case TransportKind::modbus_tcp:
-    case TransportKind::modbus_rtu:
-      return fail(ErrorCode::unsupported, "machine '" + m.name + "': Modbus transports are not wired into bassod yet");
+    case TransportKind::modbus_rtu: return make_modbus_link(m);
   }
   return fail(ErrorCode::internal, "unknown transport");
 }

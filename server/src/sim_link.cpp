@@ -1,6 +1,7 @@
 // transport "sim": a GrblLink over loopback TCP to an in-process simulated GRBL controller
 // (protocol/sim), which runs cam's motion planner at sim_speedup times real time and records the
-// lines it executed.
+// lines it executed. transport.faults (config) are the simulator's fault specs (grbl_faults.h),
+// applied to every connection: line K of each streamed job.
 #include "basso/cam/machine_profile.h"
 #include "basso/protocol/tcp_stream.h"
 #include "basso/sim/grbl_simulator.h"
@@ -36,6 +37,9 @@ Result<std::unique_ptr<MachineLink>> make_sim_link(const MachineConfig& machine)
   options.tcp_port = 0;
   options.baud = static_cast<unsigned>(machine.transport.baud);
   options.controller.speed = machine.transport.sim_speedup;
+  for (const auto& spec : machine.transport.sim_faults)  // validated by the config already
+    if (auto r = sim::apply_fault_spec(spec, options.faults); !r)
+      return fail(ErrorCode::invalid_spec, "machine '" + machine.name + "': " + r.error().message);
   if (!machine.time_profile_file.empty()) {
     auto profile = cam::load_machine_profile(machine.time_profile_file);
     if (!profile) return std::unexpected(profile.error());

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -57,6 +58,10 @@ class GrblStreamSession final : public StreamJob {
   StreamProgress wait(std::chrono::milliseconds timeout) override;
   std::vector<std::string> take_messages() override;
   std::vector<grbl::ManualReply> take_manual_replies();
+  // The controller's latest `<...>` status report as parsed (grbl_reply.h), nullopt before the
+  // first. GRBL sends WCO and Ov only every 10-30 reports, so a caller that wants them keeps the
+  // last ones it saw. Thread-safe; observes only.
+  std::optional<grbl::StatusReport> last_status() const;
   std::string link_description() const { return description_; }
 
   static const Clock& default_clock();

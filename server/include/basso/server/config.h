@@ -27,6 +27,10 @@ struct TransportConfig {
   std::string host;          // tcp / modbus-tcp
   int port = 0;              // tcp / modbus-tcp: 1..65535
   double sim_speedup = 20.0; // sim: simulated seconds per wall second (> 0); 20 = 20x real time
+  int unit_id = 1;           // modbus-tcp / modbus-rtu: Modbus unit (slave) id, 1..247
+  // sim only: faults the simulated controller commits, as `basso sim grbl --fault` specs
+  // (basso/sim/grbl_faults.h: "error@K:N", "alarm@K:N", "disconnect@K", ...). Default none.
+  std::vector<std::string> sim_faults;
 };
 
 // Travel limits of the machine, mm, in work coordinates (stock top at z = 0).

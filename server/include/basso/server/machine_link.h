@@ -2,8 +2,9 @@
 // The machine seam: one MachineLink per configured machine streams one program at a time and
 // reports progress. The real links (machine_link.cpp) drive the protocol library's streamers
 // over a ByteStream — the in-process simulated GRBL controller for transport "sim", serial or
-// TCP otherwise.
+// TCP for GRBL — or the Modbus master for modbus-tcp / modbus-rtu (modbus_link.h).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -63,6 +64,16 @@ struct MachineStatus {
   std::string controller_state;  // last status report state, "" unknown
   double x_mm = 0, y_mm = 0, z_mm = 0;  // last reported work position
   std::string last_error;
+  // The last status report in full (GRBL `<..|MPos|WPos|WCO|FS|Ov>`, or the Modbus status
+  // block). Unknown fields stay nullopt. GRBL sends one of MPos/WPos (mask $10) and WCO only every
+  // 10-30 reports: the other position is derived with the last WCO seen (WPos = MPos - WCO).
+  // x/y/z_mm above is the work position, or the machine position while no WCO is known (a
+  // Modbus controller reports only its machine position).
+  std::optional<std::array<double, 3>> machine_position_mm;
+  std::optional<std::array<double, 3>> work_position_mm;
+  std::optional<double> feed_mm_per_min;                // current feed, mm/min
+  std::optional<double> spindle_rpm;                    // current spindle speed, rpm
+  std::optional<std::array<int, 3>> overrides_percent;  // feed, rapid, spindle override, %
 };
 
 class MachineLink {
@@ -80,7 +91,7 @@ class MachineLink {
 using LinkFactory = std::function<Result<std::unique_ptr<MachineLink>>(const MachineConfig&)>;
 
 // The real factory: sim → the in-process simulated GRBL; serial/tcp → GRBL over that transport;
-// modbus-* → unsupported until the Modbus streamer is wired.
+// modbus-tcp/modbus-rtu → the protocol library's Modbus master (docs/modbus.md).
 Result<std::unique_ptr<MachineLink>> make_machine_link(const MachineConfig& machine);
 
 }  // namespace basso::server
