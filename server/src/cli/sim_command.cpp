@@ -2,20 +2,16 @@
 // simulated GRBL 1.1 controller until Ctrl-C / SIGTERM. The first line on stdout is where it
 // listens (the pty path, or HOST:PORT) so scripts can read it. `basso sim modbus ...` is the
 // Modbus simulator (sim_modbus.cpp).
-#include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <thread>
 
 #include "basso/sim/grbl_simulator.h"
 #include "cli/args.h"
+#include "cli/interrupt.h"
 #include "cli/modbus_cli.h"
 
 namespace basso::cli {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_stop(int) { g_stop = 1; }
 
 ArgParser sim_grbl_parser() {
   ArgParser p("basso sim grbl [--pty | --tcp HOST:PORT] [options]",
@@ -115,9 +111,8 @@ int run_sim_grbl(std::span<const std::string> args) {
                simulator.endpoint().c_str(),
                options->baud ? std::to_string(options->baud).c_str() : "no",
                options->controller.speed > 0 ? speed_text(options->controller.speed).c_str() : "instant");
-  std::signal(SIGINT, on_stop);
-  std::signal(SIGTERM, on_stop);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  OperatorSignals signals(/*hold_and_resume=*/false);  // kept until the simulator stopped
+  signals.wait_for_stop();
   auto stats = simulator.stats();
   simulator.stop();
   std::printf("lines executed %llu, errors %llu, RX overflow bytes %llu, bytes in %llu, out %llu, "

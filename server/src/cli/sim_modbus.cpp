@@ -1,24 +1,20 @@
 // `basso sim modbus`: the simulated Modbus controller (basso/sim/modbus_simulator.h) on the
 // command line, with its fault injection as flags. Runs until SIGINT or SIGTERM.
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
-#include <thread>
 
 #include "basso/protocol/modbus_master.h"
 #include "basso/sim/modbus_simulator.h"
 #include "cli/args.h"
+#include "cli/interrupt.h"
 #include "cli/modbus_cli.h"
 
 namespace basso::cli {
 namespace {
 
 constexpr const char* kName = "sim modbus";
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_stop_signal(int) { g_stop = 1; }
 
 ArgParser sim_modbus_parser() {
   ArgParser p("basso sim modbus --tcp HOST:PORT | --rtu [options]",
@@ -127,9 +123,8 @@ int run_sim_modbus(std::span<const std::string> args) {
   sim::ModbusSimulator simulator(*options);
   if (auto started = simulator.start(); !started) return report_error(kName, started.error());
   std::cout << (options->rtu ? simulator.pty_path() : simulator.describe()) << std::endl;
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  OperatorSignals signals(/*hold_and_resume=*/false);  // kept until the simulator stopped
+  signals.wait_for_stop();
   simulator.stop();
   const auto stats = simulator.stats();
   std::cerr << "basso sim modbus: " << simulator.executed_lines().size() << " lines executed, "

@@ -5,8 +5,6 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -19,8 +17,10 @@
 #include "basso/protocol/stream_session.h"
 #include "basso/protocol/tcp_stream.h"
 #include "cli/args.h"
+#include "cli/interrupt.h"
 #include "cli/line_time_estimate.h"
 #include "cli/modbus_cli.h"
+#include "cli/progress_bar.h"
 
 namespace basso::cli {
 namespace {
@@ -82,12 +82,7 @@ Result<std::unique_ptr<pr::ByteStream>> open_link(const ParsedArgs& a) {
   return pr::open_serial_port(*a.get("port"), {.baud = static_cast<unsigned>(*baud)});
 }
 
-// ---- the terminal side: signals, keys, progress bar -------------------------------------------
-
-volatile std::sig_atomic_t g_hold = 0, g_resume = 0, g_abort = 0;
-extern "C" void on_hold(int) { g_hold = 1; }
-extern "C" void on_resume(int) { g_resume = 1; }
-extern "C" void on_abort(int) { g_abort = 1; }
+// ---- the terminal side: keys (signals: cli/interrupt.h, bar: cli/progress_bar.h) ----------------
 
 // Raw keys from a terminal on stdin while it lives; restores the terminal after.
 class KeyReader {
@@ -126,31 +121,16 @@ std::string clock_text(double seconds) {
   return text;
 }
 
-void draw_bar(const pr::StreamProgress& p) {
-  constexpr int width = 30;
-  int filled = static_cast<int>(p.percent / 100.0 * width + 0.5);
-  std::string bar(static_cast<std::size_t>(std::clamp(filled, 0, width)), '#');
-  bar.resize(width, '.');
-  std::fprintf(stderr, "\r[%s] %5.1f%%  %zu/%zu lines  left %s  %s %s   ", bar.c_str(), p.percent,
-               p.lines_acked, p.lines_total,
-               p.remaining_seconds ? clock_text(*p.remaining_seconds).c_str() : "--:--:--",
-               std::string(to_string(p.state)).c_str(), p.machine_state.c_str());
-  std::fflush(stderr);
-}
-
-void handle_operator(pr::StreamJob& job, KeyReader& keys, pr::StreamState state) {
+void handle_operator(pr::StreamJob& job, KeyReader& keys, OperatorSignals& signals, pr::StreamState state) {
   int key = keys.key();
   auto report = [](const Result<void>& r) {
     if (!r) std::fprintf(stderr, "\n%s\n", r.error().message.c_str());
   };
-  if (g_abort || key == 'a' || key == 'q') {
-    g_abort = 0;
+  if (signals.take_stop() || key == 'a' || key == 'q') {
     if (state != pr::StreamState::aborting) report(job.abort());
-  } else if (g_hold || key == 'h' || key == ' ') {
-    g_hold = 0;
+  } else if (signals.take_hold() || key == 'h' || key == ' ') {
     report(job.hold());
-  } else if (g_resume || key == 'r' || key == 'c') {
-    g_resume = 0;
+  } else if (signals.take_resume() || key == 'r' || key == 'c') {
     report(job.resume());
   } else if (key == '+' || key == '-' || key == '=') {  // feed override +10 %, -10 %, 100 %
     report(job.send_realtime(key == '+' ? '\x91' : key == '-' ? '\x92' : '\x90'));
@@ -169,28 +149,29 @@ void print_report(const pr::StreamProgress& p, const std::string& link, unsigned
   if (p.fault) std::printf("%s\n", p.fault->error.to_string().c_str());
 }
 
-int drive(pr::GrblStreamSession& job, bool show_bar, unsigned baud) {
-  std::signal(SIGINT, on_abort);
-  std::signal(SIGTERM, on_abort);
-  std::signal(SIGUSR1, on_hold);
-  std::signal(SIGUSR2, on_resume);
+// Streams to the end, the operator's keys and signals steering; the final progress.
+pr::StreamProgress stream_to_end(pr::GrblStreamSession& job, ProgressBar& bar) {
+  OperatorSignals signals;
   KeyReader keys;
   pr::StreamProgress p = job.progress();
   pr::StreamState shown = p.state;
   while (!is_terminal(p.state)) {
     p = job.wait(100ms);
-    const char* lead = show_bar ? "\n" : "";
-    for (const auto& m : job.take_messages()) std::fprintf(stderr, "%s%s\n", lead, m.c_str());
+    for (const auto& m : job.take_messages()) bar.note(m);
     if (p.state == pr::StreamState::paused_error && shown != p.state && p.fault)
-      std::fprintf(stderr, "%s%s\npaused: r or SIGUSR2 = continue with the next line, a or Ctrl-C = abort\n",
-                   lead, p.fault->error.to_string().c_str());
+      bar.note(p.fault->error.to_string() +
+               "\npaused: r or SIGUSR2 = continue with the next line, a or Ctrl-C = abort");
     shown = p.state;
-    if (show_bar) draw_bar(p);
-    handle_operator(job, keys, p.state);
+    bar.draw(p);
+    handle_operator(job, keys, signals, p.state);
   }
-  if (show_bar) std::fprintf(stderr, "\n");
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  bar.finish();
+  return p;
+}
+
+int drive(pr::GrblStreamSession& job, bool show_bar, unsigned baud) {
+  ProgressBar bar(show_bar, 0ms);  // job.wait() already paces the loop
+  const pr::StreamProgress p = stream_to_end(job, bar);
   print_report(p, job.link_description(), baud);
   if (p.state == pr::StreamState::done && !p.controller_errors.empty()) {
     // Only check mode ends done with errors: the program has lines GRBL rejects.
@@ -228,7 +209,7 @@ int run_stream(std::span<const std::string> args) {
   auto link = open_link(*parsed);
   if (!link) return report_error("stream", link.error());
   unsigned baud = parsed->has("port") ? static_cast<unsigned>(*parsed->integer("baud", 115200)) : 0;
-  bool show_bar = !parsed->flags.count("quiet") && ::isatty(STDERR_FILENO) == 1;
+  const bool show_bar = progress_bar_wanted(*parsed);
   pr::GrblStreamSession session(std::move(*link), pr::grbl::Streamer(std::move(*program), *options));
   return drive(session, show_bar, baud);
 }

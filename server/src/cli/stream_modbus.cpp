@@ -1,11 +1,7 @@
 // `basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV`: the Modbus branch of
-// `basso stream` — ModbusMaster (basso/protocol/modbus_master.h) with a progress bar on a terminal,
-// signals for hold/resume/abort, and a final report.
-#include <unistd.h>
-
-#include <atomic>
+// `basso stream` — ModbusMaster (basso/protocol/modbus_master.h) with a progress bar on a terminal
+// (cli/progress_bar.h), signals for hold/resume/abort (cli/interrupt.h), and a final report.
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -17,18 +13,16 @@
 #include "basso/protocol/modbus_master.h"
 #include "basso/protocol/stream_program.h"
 #include "cli/args.h"
+#include "cli/interrupt.h"
 #include "cli/line_time_estimate.h"
 #include "cli/modbus_cli.h"
+#include "cli/progress_bar.h"
 
 namespace basso::cli {
 namespace {
 
 namespace mb = protocol::modbus;
 constexpr const char* kName = "stream";
-volatile std::sig_atomic_t g_hold = 0, g_resume = 0, g_abort = 0;
-extern "C" void on_hold_signal(int) { g_hold = 1; }
-extern "C" void on_resume_signal(int) { g_resume = 1; }
-extern "C" void on_abort_signal(int) { g_abort = 1; }
 
 ArgParser stream_modbus_parser() {
   ArgParser p("basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV [options]",
@@ -87,17 +81,6 @@ Result<mb::ModbusMasterOptions> options_from(const ParsedArgs& a) {
   return o;
 }
 
-void draw_progress(const protocol::StreamProgress& p) {
-  const int width = 30;
-  const int filled = static_cast<int>(p.percent / 100.0 * width);
-  std::string remaining;
-  if (p.remaining_seconds)
-    remaining = std::to_string(static_cast<int>(*p.remaining_seconds)) + " s left";
-  std::fprintf(stderr, "\r[%s%s] %5.1f%% %zu/%zu lines %s %s   ", std::string(filled, '#').c_str(),
-               std::string(width - filled, ' ').c_str(), p.percent, p.lines_acked, p.lines_total,
-               remaining.c_str(), p.machine_state.c_str());
-}
-
 void print_report(const mb::ModbusStreamReport& r, const std::string& where) {
   const auto& p = r.progress;
   std::cout << "stream " << to_string(p.state) << ": " << where << "\n"
@@ -126,36 +109,19 @@ int run_stream_modbus(std::span<const std::string> args) {
     profile = *loaded;
   }
   estimate_line_times(*program, profile);
-  std::signal(SIGUSR1, on_hold_signal);
-  std::signal(SIGUSR2, on_resume_signal);
-  std::signal(SIGINT, on_abort_signal);
-  std::signal(SIGTERM, on_abort_signal);
-  const bool terminal = !parsed->flags.count("quiet") && ::isatty(STDERR_FILENO) == 1;
+  OperatorSignals signals;
+  ProgressBar bar(progress_bar_wanted(*parsed));
   mb::ModbusMaster master(*options);
-  auto last_draw = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   auto report = master.stream(*program, [&](const protocol::StreamProgress& p) {
-    if (g_hold) {
-      g_hold = 0;
-      master.hold();
-    }
-    if (g_resume) {
-      g_resume = 0;
-      master.resume();
-    }
-    if (g_abort) {
-      g_abort = 0;
-      master.abort();
-    }
+    if (signals.take_hold()) master.hold();
+    if (signals.take_resume()) master.resume();
+    if (signals.take_stop()) master.abort();
     if (p.state == protocol::StreamState::paused_error && !options->return_on_error) {
       master.continue_after_error();
     }
-    const auto now = std::chrono::steady_clock::now();
-    if (terminal && now - last_draw > std::chrono::milliseconds(100)) {
-      last_draw = now;
-      draw_progress(p);
-    }
+    bar.draw(p);
   });
-  if (terminal) std::fprintf(stderr, "\n");
+  bar.finish();
   if (!report) return report_error(kName, report.error());
   if (report->progress.state == protocol::StreamState::paused_error) {
     (void)master.send_command(mb::CommandCode::reset);  // --on-error abort: stop the machine

@@ -12,6 +12,7 @@
 
 #include "basso/server/api_client.h"
 #include "cli/args.h"
+#include "cli/progress_bar.h"
 
 namespace basso::cli {
 namespace {
@@ -47,17 +48,17 @@ int exit_for(const json& job) {
 
 // Follows job `id` over GET /api/events until it ends; --start starts it once it waits.
 int follow(server::HttpClient& client, std::int64_t id, bool dry_run, bool start) {
-  const bool tty = ::isatty(2);
+  ProgressBar bar(::isatty(STDERR_FILENO) == 1, std::chrono::milliseconds(0));
   json last;
   std::string shown_state;
   bool started = false;
   auto show = [&](const json& j) {
     const std::string state = j.value("state", "");
     const double eta = j["eta_seconds"].is_number() ? j["eta_seconds"].get<double>() : -1.0;
-    const std::string bar = server::progress_bar(j.value("progress_percent", 0.0), j.value("lines_acked", 0LL),
-                                                 j.value("lines_total", 0LL), eta, state);
-    if (tty) std::cerr << "\r" << bar << "   " << std::flush;
-    else if (state != shown_state) std::cerr << bar << "\n";
+    const std::string line = server::progress_bar(j.value("progress_percent", 0.0), j.value("lines_acked", 0LL),
+                                                  j.value("lines_total", 0LL), eta, state);
+    if (bar.on()) bar.draw(line);
+    else if (state != shown_state) std::cerr << line << "\n";
     shown_state = state;
   };
   auto refresh = [&]() -> bool {  // false = stop following
@@ -86,7 +87,7 @@ int follow(server::HttpClient& client, std::int64_t id, bool dry_run, bool start
         return refresh();
       },
       std::chrono::hours(24 * 7), refresh);
-  if (tty) std::cerr << "\n";
+  bar.finish();
   if (!r) return report_error(kName, r.error());
   return exit_for(last);
 }
