@@ -95,7 +95,10 @@ StreamOutcome ModbusMachineLink::stream(const std::string& program_text, StreamC
   StreamOutcome out;
   out.progress = to_link_progress(report->progress);
   out.end = stream_end_of(report->progress.state);
-  if (report->progress.fault) out.error = report->progress.fault->error;
+  // The Modbus streamer keeps the fault of a line the operator continued past; a job that then
+  // ran to the end is not in error (the GRBL streamer clears it on resume).
+  if (report->progress.fault && out.end != StreamEnd::done) out.error = report->progress.fault->error;
+  if (out.end == StreamEnd::done) out.progress.fault.reset();
   std::lock_guard lock(mutex_);
   status_.link = out.end == StreamEnd::done || out.end == StreamEnd::aborted ? "idle" : "error";
   if (out.error) status_.last_error = out.error->to_string();
