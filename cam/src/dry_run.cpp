@@ -8,12 +8,15 @@
 #include <thread>
 
 #include "basso/cam/arc_geometry.h"
+#include "dry_run_setup.h"
 #include "swept_cutter.h"
 
 namespace basso::cam {
 namespace {
 
+using detail::check_options;
 using detail::CutterShape;
+using detail::cutters_of;
 using detail::kNoCut;
 using detail::SegmentSweep;
 
@@ -24,6 +27,7 @@ constexpr double kContactEpsilon = 1e-4;  // mm
 struct Segment {
   Point3 p0, p1;
   std::uint32_t move = 0;  // index into the move list
+  std::uint32_t shape = 0; // index into the cutter shapes (the move's operation's tool)
   bool rapid = false;
   bool plunge = false;     // feed going down steeper than 45 degrees
 };
@@ -39,35 +43,19 @@ struct BandResult {
   std::vector<Hit> plunge_hits;  // plunges: depth below the surface at their end point
 };
 
+// Segments between two polls of the cancel token in a band (a few hundred microseconds of work).
+constexpr std::size_t kCancelPollSegments = 4096;
+
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, f, a, b, c);
   return buf;
 }
 
-Result<void> check_options(const Tool& tool, const DryRunOptions& o) {
-  auto bad = [](const char* field, const char* what) -> Result<void> {
-    Error e{ErrorCode::invalid_argument, what};
-    e.field = field;
-    return std::unexpected(e);
-  };
-  if (auto t = validate(tool); !t) return std::unexpected(t.error());
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(o.stock.size_x_mm)) return bad("stock.size_x_mm", "must be a number > 0");
-  if (!positive(o.stock.size_y_mm)) return bad("stock.size_y_mm", "must be a number > 0");
-  if (!positive(o.stock.thickness_mm)) return bad("stock.thickness_mm", "must be a number > 0");
-  if (!positive(o.stock.pitch_mm)) return bad("stock.pitch_mm", "must be a number > 0");
-  if (!std::isfinite(o.stock.origin_x_mm) || !std::isfinite(o.stock.origin_y_mm) || !std::isfinite(o.stock.top_z_mm))
-    return bad("stock.origin_x_mm", "stock origin and top must be finite");
-  if (!positive(o.chord_tolerance_mm)) return bad("chord_tolerance_mm", "must be a number > 0");
-  if (!(o.tolerance_mm >= 0)) return bad("tolerance_mm", "must be a number >= 0");
-  if (!positive(o.plunge_limit_mm)) return bad("plunge_limit_mm", "must be a number > 0");
-  if (!(o.rapid_clearance_mm >= 0)) return bad("rapid_clearance_mm", "must be a number >= 0");
-  return {};
-}
-
-// Moves -> straight segments (arcs as chords), relative to the stock top.
-std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const DryRunOptions& o) {
+// Moves -> straight segments (arcs as chords), relative to the stock top; move_shape[i] is the
+// cutter shape of moves[i].
+std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const std::vector<std::uint32_t>& move_shape,
+                                 const DryRunOptions& o) {
   std::vector<Segment> out;
   out.reserve(moves.size());
   Point3 pos = o.start;
@@ -77,7 +65,8 @@ std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const Dr
     m.end.z -= o.stock.top_z_mm;
     m.center.z -= o.stock.top_z_mm;
     auto add = [&](const Point3& a, const Point3& b) {
-      Segment s{a, b, static_cast<std::uint32_t>(i), m.kind == MoveKind::rapid || m.kind == MoveKind::home, false};
+      Segment s{a, b, static_cast<std::uint32_t>(i), move_shape[i],
+                m.kind == MoveKind::rapid || m.kind == MoveKind::home, false};
       const double xy = std::hypot(b.x - a.x, b.y - a.y);
       s.plunge = !s.rapid && b.z < a.z && (a.z - b.z) > xy;
       out.push_back(s);
@@ -139,15 +128,19 @@ void carve_ball_row(float* row, int c0, int c1, double x_first, double pitch, do
   }
 }
 
-// Carves rows [row_begin, row_end) with every segment in order.
-BandResult carve_band(Heightfield& stock, const CutterShape& shape, const std::vector<Segment>& segments,
-                      int row_begin, int row_end, double floor_z, double clearance) {
+// Carves rows [row_begin, row_end) with every segment in order, each with its own cutter shape.
+// Stops early (a partial band) once `cancel` is cancelled; the caller then reports cancelled.
+BandResult carve_band(Heightfield& stock, const std::vector<CutterShape>& shapes, const std::vector<Segment>& segments,
+                      int row_begin, int row_end, double floor_z, double clearance, const CancelToken& cancel) {
   BandResult result;
-  const double R = shape.radius, pitch = stock.pitch_mm;
+  const double pitch = stock.pitch_mm;
   const double ox = stock.origin_x_mm, oy = stock.origin_y_mm;
-  const double band_y0 = stock.y_mm(row_begin) - R, band_y1 = stock.y_mm(row_end - 1) + R;
   for (std::size_t si = 0; si < segments.size(); ++si) {
+    if (si % kCancelPollSegments == 0 && cancel.cancelled()) return result;
     const Segment& s = segments[si];
+    const CutterShape& shape = shapes[s.shape];
+    const double R = shape.radius;
+    const double band_y0 = stock.y_mm(row_begin) - R, band_y1 = stock.y_mm(row_end - 1) + R;
     const double ymin = std::min(s.p0.y, s.p1.y), ymax = std::max(s.p0.y, s.p1.y);
     if (ymax < band_y0 || ymin > band_y1) continue;
     // The stock never rises above its top (0): a segment whose tip stays above cannot cut.
@@ -244,9 +237,14 @@ std::string_view to_string(WarningKind kind) {
   return "rapid_into_material";
 }
 
-Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const DryRunOptions& options,
-                             const Heightfield* target) {
-  if (auto ok = check_options(tool, options); !ok) return std::unexpected(ok.error());
+namespace {
+
+// The dry run with each operation's tool, or `override` for every operation.
+Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* override, const DryRunOptions& options,
+                                   const Heightfield* target) {
+  if (auto ok = check_options(options); !ok) return std::unexpected(ok.error());
+  auto cutters = cutters_of(toolpath, override);
+  if (!cutters) return std::unexpected(cutters.error());
   DryRunReport report;
   // The stock grid.
   Heightfield& stock = report.stock;
@@ -266,9 +264,14 @@ Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const D
   }
 
   std::vector<const Move*> moves;
-  for (const Operation& op : toolpath.operations)
-    for (const Move& m : op.moves) moves.push_back(&m);
-  const std::vector<Segment> segments = segments_of(moves, options);
+  std::vector<std::uint32_t> move_shape;
+  for (std::size_t i = 0; i < toolpath.operations.size(); ++i) {
+    const Operation& op = toolpath.operations[i];
+    const std::uint32_t shape = cutters->op_shape[i];
+    report.operations.push_back({op.name, op.tool_number, cutters->tools[shape]->name, op.moves.size()});
+    for (const Move& m : op.moves) moves.push_back(&m), move_shape.push_back(shape);
+  }
+  const std::vector<Segment> segments = segments_of(moves, move_shape, options);
   report.moves = moves.size();
   report.segments = segments.size();
   for (const Move* m : moves) {
@@ -301,7 +304,6 @@ Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const D
   }
 
   // Carve, in row bands.
-  const CutterShape shape(tool);
   const int hw = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   const int bands = std::clamp(hw * 4, 1, std::max(1, stock.rows));
   std::vector<BandResult> results(static_cast<std::size_t>(bands));
@@ -311,13 +313,17 @@ Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const D
     for (int b; (b = next_band.fetch_add(1)) < bands;) {
       const int r0 = static_cast<int>(static_cast<long long>(stock.rows) * b / bands);
       const int r1 = static_cast<int>(static_cast<long long>(stock.rows) * (b + 1) / bands);
-      if (r1 > r0) results[static_cast<std::size_t>(b)] = carve_band(stock, shape, segments, r0, r1, floor_z, options.rapid_clearance_mm);
+      if (r1 > r0) results[static_cast<std::size_t>(b)] =
+          carve_band(stock, cutters->shapes, segments, r0, r1, floor_z, options.rapid_clearance_mm, options.cancel);
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::min(hw, bands); ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  // Every band polls the token (a cancelled one stops each band at its next poll): no partial
+  // report.
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "dry run cancelled");
 
   std::vector<std::vector<Hit>> rapid_bands, plunge_bands;
   for (auto& r : results) {
@@ -361,6 +367,17 @@ Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const D
     report.target = *cmp;
   }
   return report;
+}
+
+}  // namespace
+
+Result<DryRunReport> dry_run(const Toolpath& toolpath, const DryRunOptions& options, const Heightfield* target) {
+  return carve_program(toolpath, nullptr, options, target);
+}
+
+Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const DryRunOptions& options,
+                             const Heightfield* target) {
+  return carve_program(toolpath, &tool, options, target);
 }
 
 }  // namespace basso::cam

@@ -21,6 +21,10 @@ std::string dry_run_report_json(const DryRunReport& r) {
                 {"pitch_mm", r.stock.pitch_mm},
                 {"origin_x_mm", r.stock.origin_x_mm},
                 {"origin_y_mm", r.stock.origin_y_mm}};
+  json operations = json::array();
+  for (const DryRunOperation& op : r.operations)
+    operations.push_back({{"name", op.name}, {"tool_number", op.tool_number}, {"tool", op.tool}, {"moves", op.moves}});
+  j["operations"] = std::move(operations);
   j["removed_volume_mm3"] = r.removed_volume_mm3;
   j["moves"] = {{"total", r.moves}, {"rapid", r.rapid_moves}, {"feed", r.feed_moves},
                 {"arc", r.arc_moves}, {"segments", r.segments}};

@@ -61,10 +61,8 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   o.stock.origin_y_mm = shift_y;
   o.stock.top_z_mm = job.z_origin == cam::ZOrigin::table ? o.stock.thickness_mm : 0.0;
   o.use_target_grid = true;
-  // One tool for the whole carve (cam's dry run): the finishing (last) operation's, which shapes
-  // the final surface.
-  const cam::Tool& tool = planned.toolpath.operations.back().tool;
-  auto result = cam::dry_run(planned.toolpath, tool, o, &target);
+  // Each operation carves with its own tool (a rough flat, then a finishing ball, ...).
+  auto result = cam::dry_run(planned.toolpath, o, &target);
   if (!result) return std::unexpected(result.error());
   const auto dir = request.out_dir;
   if (auto ok = cam::write_carved_preview(result->stock, (dir / "carved.png").string()); !ok)
@@ -73,7 +71,9 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   if (!map) return std::unexpected(map.error());
   if (auto ok = cam::write_png(*map, (dir / "error-map.png").string()); !ok) return std::unexpected(ok.error());
   report["dry_run"] = json::parse(cam::dry_run_report_json(*result), nullptr, false);
-  report["dry_run_tool"] = tool.name;
+  json tools = json::array();
+  for (const auto& op : result->operations) tools.push_back(op.tool);
+  report["dry_run_tools"] = std::move(tools);  // per operation, in program order
   if (result->rapid_into_material_count > 0)
     warnings.push_back(std::to_string(result->rapid_into_material_count) + " rapid moves touch material");
   if (result->deep_plunge_count > 0)

@@ -153,6 +153,80 @@ TEST(GcodeReader, ToolChangesAndSpindleMakeOperations) {
   EXPECT_FALSE(tp->operations[1].spindle_clockwise);
 }
 
+// basso's GRBL programs change tools with a comment and M0 (gcode_writer.cpp): the moves after
+// the M0 are the commented tool's; a plain M0, or a comment whose M0 never comes before the next
+// move, changes nothing.
+TEST(GcodeReader, GrblToolChangeCommentAndM0MakeOperations) {
+  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::rs274}) {
+    ReaderOptions options;
+    options.dialect = dialect;
+    auto tp = read_gcode(
+        "G21 G90\nM3 S18000\nG0 Z5\nG1 Z-1 F300\nG1 X5\nM5\n(tool change: T2 ball3)\nM0\n"
+        "M3 S20000\nG0 Z5\nG1 X7 Z-1 F300\nM0\nG1 X8\n( Tool Change : t4 )\nG0 Z6\nM0\nG1 X9\n"
+        "M0 (tool change: T3 vbit60)\nG1 X10\nM5\nM30\n",
+        options);
+    ASSERT_TRUE(tp) << tp.error().to_string();
+    std::vector<int> numbers;
+    std::vector<std::size_t> sizes;
+    for (const auto& op : tp->operations) numbers.push_back(op.tool_number), sizes.push_back(op.moves.size());
+    // T1 (M5 starts a spindle-off operation that keeps the change's M0); T2 through the plain M0
+    // and the comment that a move cancelled; T3 from the M0 with the comment on its line.
+    ASSERT_EQ(numbers, (std::vector<int>{1, 1, 2, 3})) << "dialect " << int(dialect);
+    EXPECT_EQ(sizes, (std::vector<std::size_t>{3, 1, 8, 1}));
+    EXPECT_EQ(tp->operations[1].moves.back().kind, MoveKind::pause);
+    EXPECT_EQ(tp->operations[2].name, "T2");
+    EXPECT_EQ(tp->operations[2].tool.name, "T2");
+    EXPECT_DOUBLE_EQ(tp->operations[2].spindle_rpm, 20000);
+    expect_point(tp->operations[3].moves[0].end, 10, 0, 6);
+  }
+  // An M6 after a manual change takes over again.
+  auto tp = read_gcode("(tool change: T2)\nM0\nG0 X1\nT5 M6\nG0 X2\n");
+  ASSERT_TRUE(tp) << tp.error().to_string();
+  ASSERT_EQ(tp->operations.size(), 3u);
+  EXPECT_EQ(tp->operations[1].tool_number, 2);
+  EXPECT_EQ(tp->operations[2].tool_number, 5);
+}
+
+TEST(GcodeReader, WrittenMultiToolProgramsSplitAtTheirToolChanges) {
+  Toolpath ir;
+  for (int n : {1, 2}) {
+    Operation op;
+    op.name = n == 1 ? "rough" : "finish";
+    op.tool.name = n == 1 ? "flat6" : "ball3";
+    op.tool.kind = n == 1 ? ToolKind::flat : ToolKind::ball;
+    op.tool_number = n;
+    op.spindle_rpm = 18000;
+    op.moves = {Move{MoveKind::rapid, {1.0 * n, 1, 5}}, Move{MoveKind::feed, {1.0 * n, 1, -1}, {}, Plane::xy, 1, 300},
+                Move{MoveKind::feed, {4.0 * n, 2, -1}, {}, Plane::xy, 1, 900}, Move{MoveKind::rapid, {4.0 * n, 2, 5}}};
+    ir.operations.push_back(op);
+  }
+  for (Dialect dialect : {Dialect::grbl, Dialect::linuxcnc})
+    for (bool comments : {false, true}) {
+      GcodeOptions g;
+      g.dialect = dialect;
+      g.comments = comments;
+      auto text = write_gcode(ir, g);
+      ASSERT_TRUE(text) << text.error().to_string();
+      auto back = read_gcode(*text);
+      ASSERT_TRUE(back) << back.error().to_string();
+      std::vector<std::vector<Move>> motion_by_tool(3);
+      for (const auto& op : back->operations)
+        for (const Move& m : op.moves)
+          if (m.kind == MoveKind::rapid || m.kind == MoveKind::feed) {
+            ASSERT_TRUE(op.tool_number == 1 || op.tool_number == 2) << *text;
+            motion_by_tool[static_cast<std::size_t>(op.tool_number)].push_back(m);
+          }
+      for (int n : {1, 2}) {
+        const auto& got = motion_by_tool[static_cast<std::size_t>(n)];
+        const auto& want = ir.operations[static_cast<std::size_t>(n - 1)].moves;
+        ASSERT_GE(got.size(), want.size()) << *text;
+        // The moves of the tool's operation, in order (the writer may add a Z-only rapid first).
+        for (std::size_t i = 0; i < want.size(); ++i)
+          expect_point(got[got.size() - want.size() + i].end, want[i].end.x, want[i].end.y, want[i].end.z);
+      }
+    }
+}
+
 TEST(GcodeReader, InterpreterStateAndFailedLinesChangeNothing) {
   GcodeInterpreter in;
   ASSERT_TRUE(in.execute_line("G20 G91 G1 X1 F10", 1));

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -65,6 +67,68 @@ TEST(SimulateCli, DryRunOfAFinishMatchesItsRelief) {
   EXPECT_GT(target["within_tolerance_share"].get<double>(), 0.5);
   EXPECT_EQ(report["warning_counts"]["rapid_into_material"].get<int>(), 0);
   EXPECT_TRUE(report["warnings"].is_array());
+}
+
+// A rough (flat6, T1) + finish (ball3, T2) job as GRBL and as LinuxCNC G-code: each operation
+// carves with the tool named for its T number, both dialects agree, and the result differs from
+// carving everything with the rough's bit. One bare --tool is refused for a program that changes
+// tools. (The last operation's bit alone carves nearly the same as this rough + finish: the finish
+// reaches everything the rough did; tests/cam/dry_run_tools_test.cpp shows the difference.)
+TEST(SimulateCli, MultiToolProgramCarvesEachOperationWithItsTool) {
+  test::TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(make_program(dir));
+  test::write_file(dir.file("two.json"), R"({
+    "stock": {"width_mm": 30, "height_mm": 30, "thickness_mm": 10},
+    "operations": [{"name": "rough", "strategy": "rough", "tool": "flat6", "stepdown_mm": 1.5},
+                   {"name": "finish", "strategy": "raster-x", "tool": "ball3", "stepover_mm": 0.6}]
+  })");
+  for (const char* dialect : {"grbl", "linuxcnc"}) {
+    CliResult r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--spec", dir.file("two.json"),
+                             "--dialect", dialect, "--quiet", "-o", dir.file(std::string(dialect) + ".nc")});
+    ASSERT_EQ(r.exit_status, 0) << r.output;
+  }
+  auto simulate = [&](const std::string& program, std::vector<std::string> tools, const std::string& report) {
+    std::vector<std::string> args = {"simulate", dir.file(program), "--stock-mm", "30x30x10", "--tools", kTools,
+                                     "--target", dir.file("relief.png"), "--report", dir.file(report)};
+    args.insert(args.end(), tools.begin(), tools.end());
+    return run_basso(args);
+  };
+  auto report_of = [&](const std::string& name) {
+    return nlohmann::json::parse(test::read_file(dir.file(name)), nullptr, false);
+  };
+  CliResult r = simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "T2=ball3"}, "grbl.json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("tools T1=flat6, T2=ball3"), std::string::npos) << r.output;
+  r = simulate("linuxcnc.nc", {"--tool", "T1=flat6,T2=ball3"}, "linuxcnc.json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  r = simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "T2=flat6"}, "flat.json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("tool flat6,"), std::string::npos) << r.output;
+
+  const auto grbl = report_of("grbl.json"), lcnc = report_of("linuxcnc.json"), flat = report_of("flat.json");
+  ASSERT_FALSE(grbl.is_discarded() || lcnc.is_discarded() || flat.is_discarded());
+  std::map<std::string, std::set<int>> numbers_by_tool;
+  for (const auto& op : grbl["operations"])
+    if (op["moves"].get<int>() > 0) numbers_by_tool[op["tool"].get<std::string>()].insert(op["tool_number"].get<int>());
+  EXPECT_EQ(numbers_by_tool, (std::map<std::string, std::set<int>>{{"flat6", {1}}, {"ball3", {2}}}));
+  const double volume = grbl["removed_volume_mm3"].get<double>();
+  EXPECT_NEAR(lcnc["removed_volume_mm3"].get<double>(), volume, 1e-3 * volume) << "GRBL and LinuxCNC agree";
+  // The ball finish after the flat rough does not gouge the relief; the finish's path carved
+  // with the flat (the rough's bit) would, and would remove more.
+  EXPECT_LT(grbl["target"]["max_gouge_mm"].get<double>(), 0.02);
+  EXPECT_GT(flat["target"]["max_gouge_mm"].get<double>(), 0.3);
+  EXPECT_GT(flat["removed_volume_mm3"].get<double>(), volume * 1.02);
+
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "ball3"}, "x.json"), 2,
+                     "--tool: the program changes tools (T1, T2): name each one");
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "T1=flat6"}, "x.json"), 2, "no tool for T2");
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "T2=nosuch"}, "x.json"), 2,
+                     "unknown tool 'nosuch'");
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "2=ball3"}, "x.json"), 2, "expected T<number>=NAME");
+  // A bare tool fills in the T numbers not named.
+  r = simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "ball3"}, "fill.json");
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(report_of("fill.json")["removed_volume_mm3"].get<double>(), volume);
 }
 
 TEST(SimulateCli, MachineProfileAndGrblCheck) {

@@ -1,7 +1,7 @@
 // End to end: the built `basso toolpath` program on a relief that `basso relief` made from a
 // bundled example, in a temporary folder — G-code for GRBL and LinuxCNC (the latter read back by
-// LinuxCNC's own `rs274` interpreter), a multi-operation job spec, and bad input that ends with
-// exit status 2 and a message naming the problem.
+// LinuxCNC's own `rs274` interpreter), a multi-operation job spec, the daemon's job document as
+// a spec, and bad input that ends with exit status 2 and a message naming the problem.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -121,6 +121,62 @@ TEST(ToolpathCli, JobSpecWithTwoOperations) {
   expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("job.json"), "--tool",
                                 "ball3", "-o", out}),
                      2, "is for jobs without --spec");
+}
+
+// The daemon's job document (examples/emblem-job.json: machine, name, bas_relief around the
+// toolpath spec) works with --spec: the same G-code as its toolpath part alone, with a note on
+// stderr naming the keys set aside; wrong types of those keys are still errors.
+TEST(ToolpathCli, SpecMayBeTheDaemonsJobDocument) {
+  test::TempDir dir;
+  const std::string relief = make_relief(dir);
+  const std::string doc = BASSO_SOURCE_DIR "/examples/emblem-job.json";
+  CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", doc, "-o", dir.file("doc.nc")});
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("note: " + doc + " is a bassod job document; using its toolpath spec and setting aside "
+                          "machine, name, bas_relief"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("1. finish (T1 ball3.175)"), std::string::npos) << r.output;
+  // The toolpath part of the same document, by hand.
+  test::write_file(dir.file("plain.json"), R"({
+    "stock": {"width_mm": 70, "height_mm": 70, "thickness_mm": 12},
+    "relief": {"x_mm": 5, "y_mm": 5},
+    "operations": [{"name": "finish", "strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 0.8}]
+  })");
+  r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("plain.json"), "-o", dir.file("plain.nc")});
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(r.output.find("note:"), std::string::npos) << "a plain spec gets no note: " << r.output;
+  const std::string gcode = test::read_file(dir.file("doc.nc"));
+  EXPECT_GT(gcode.size(), 1000u);
+  EXPECT_EQ(gcode, test::read_file(dir.file("plain.nc")));
+  // --quiet is quiet about it too.
+  r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", doc, "--quiet", "-o", dir.file("q.nc")});
+  EXPECT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_TRUE(r.output.empty()) << r.output;
+
+  // The daemon keys are checked as bassod checks them.
+  const std::string ops = R"("operations": [{"strategy": "raster-x", "tool": "ball3"}])";
+  const std::pair<std::string, std::string> bad[] = {
+      {R"("machine": 7)", "machine: must be a string"},
+      {R"("name": ["x"])", "name: must be a string"},
+      {R"("dry_run": "yes")", "dry_run: must be true or false"},
+      {R"("input_kind": "photo")", "input_kind: must be image, heightmap or gcode"},
+      {R"("input_kind": "gcode")", "input_kind: is gcode: that job streams a ready program"},
+      {R"("bas_relief": {"gamma": "high"})", "bas_relief.gamma: must be a number"},
+      {R"("bas_relief": {"colour": 1})", "bas_relief.colour: unknown relief option"},
+  };
+  for (const auto& [key, words] : bad) {
+    test::write_file(dir.file("bad.json"), "{" + key + ", " + ops + "}");
+    expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("bad.json"), "-o",
+                                  dir.file("bad.nc")}),
+                       2, dir.file("bad.json") + ": " + words);
+  }
+  // And the toolpath part is still the cam spec, with its own errors.
+  test::write_file(dir.file("typo.json"), R"({"machine": "router1", "stok": {}, )" + ops + "}");
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("typo.json"), "-o",
+                                dir.file("bad.nc")}),
+                     2, "stok is not a known field");
+  EXPECT_FALSE(fs::exists(dir.file("bad.nc")));
 }
 
 TEST(ToolpathCliErrors, BadOptionsNameTheProblem) {

@@ -2,6 +2,9 @@
 //  [--machine config/machines/x.json] [--preview carved.png] [--error-map err.png]
 //  [--report report.json]`: reads the G-code (line-accurate errors, exit 2), carves the stock in a
 // dry run, estimates the run time and prints a summary with warnings and their line numbers.
+// Multi-tool programs name a library tool per T number: `--tool T1=flat6 --tool T2=ball3` (or
+// `--tool T1=flat6,T2=ball3`); each operation the reader splits off at a tool change (T<n> M6, or
+// basso's GRBL "(tool change: T<n> ...)" + M0) carves with its own tool (docs/simulation.md).
 // --grbl-check lists every line GRBL 1.1 would reject (exit 2 when there is one).
 
 #include <cmath>
@@ -10,6 +13,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -37,7 +42,8 @@ ArgParser simulate_parser() {
       .option("stock-mm", "WxHxT", "stock width x depth x thickness in mm (default 100x100x20)")
       .option("stock-origin-mm", "X,Y", "program X,Y of the stock's lower-left corner (default 0,0)")
       .option("pitch-mm", "P", "Z-map sample spacing (default 0.1, or the target's)")
-      .option("tool", "NAME", "tool from the library (e.g. ball3)")
+      .option("tool", "NAME|Tn=NAME", "tool from the library (e.g. ball3); for a multi-tool program one per\n"
+              "                              T number, repeated or comma-separated: T1=flat6,T2=ball3")
       .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
       .option("tool-kind", "K", "inline tool: flat, ball, bull, vbit or tapered_ball")
       .option("tool-diameter-mm", "D", "inline tool: diameter")
@@ -76,28 +82,126 @@ Result<std::vector<double>> numbers(const ParsedArgs& a, const std::string& name
   return out;
 }
 
-Result<cam::Tool> pick_tool(const ParsedArgs& a) {
-  if (a.has("tool-kind") || a.has("tool-diameter-mm")) {
-    cam::Tool t;
-    auto kind = cam::tool_kind_from_string(a.get("tool-kind").value_or("ball"));
-    if (!kind) return bad_option("tool-kind", kind.error().message);
-    t.kind = *kind;
-    auto d = a.number("tool-diameter-mm", 3.0);
-    if (!d) return std::unexpected(d.error());
-    t.diameter_mm = *d;
-    char name[48];
-    std::snprintf(name, sizeof name, "%s%g", std::string(cam::to_string(t.kind)).c_str(), *d);
-    t.name = name;
-    if (t.kind == cam::ToolKind::bull) t.corner_radius_mm = t.diameter_mm / 4;
-    if (t.kind == cam::ToolKind::tapered_ball) t.tip_diameter_mm = t.diameter_mm / 3, t.taper_half_angle_deg = 10;
-    return cam::validate(t);
+// Every value of a repeated --tool (ArgParser keeps the last): `--tool V` and `--tool=V`. Every
+// other simulate option but the flags takes a value, which is skipped.
+std::vector<std::string> tool_values(std::span<const std::string> args) {
+  static const std::set<std::string> kFlags = {"--grbl-check", "--quiet", "--help"};
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& t = args[i];
+    if (t == "--tool" && i + 1 < args.size()) out.push_back(args[++i]);
+    else if (t.rfind("--tool=", 0) == 0) out.push_back(t.substr(7));
+    else if (t.rfind("--", 0) == 0 && t.find('=') == std::string::npos && !kFlags.count(t)) ++i;
   }
-  if (!a.has("tool")) return bad_option("tool", "give --tool NAME (or --tool-kind and --tool-diameter-mm)");
+  return out;
+}
+
+// The tools a run names: one for every operation not named by number (`--tool NAME`, or the
+// inline --tool-kind/--tool-diameter-mm), and one per T number (`--tool T2=ball3`).
+struct ToolTable {
+  std::optional<cam::Tool> every;
+  std::map<int, cam::Tool> by_number;
+};
+
+Result<cam::Tool> inline_tool(const ParsedArgs& a) {
+  cam::Tool t;
+  auto kind = cam::tool_kind_from_string(a.get("tool-kind").value_or("ball"));
+  if (!kind) return bad_option("tool-kind", kind.error().message);
+  t.kind = *kind;
+  auto d = a.number("tool-diameter-mm", 3.0);
+  if (!d) return std::unexpected(d.error());
+  t.diameter_mm = *d;
+  char name[48];
+  std::snprintf(name, sizeof name, "%s%g", std::string(cam::to_string(t.kind)).c_str(), *d);
+  t.name = name;
+  if (t.kind == cam::ToolKind::bull) t.corner_radius_mm = t.diameter_mm / 4;
+  if (t.kind == cam::ToolKind::tapered_ball) t.tip_diameter_mm = t.diameter_mm / 3, t.taper_half_angle_deg = 10;
+  return cam::validate(t);
+}
+
+// "T2" or "t2" -> 2 (1..99, the job spec's range); nullopt for anything else.
+std::optional<int> tool_number(std::string_view s) {
+  if (s.size() < 2 || s.size() > 3 || (s[0] != 'T' && s[0] != 't')) return std::nullopt;
+  int n = 0;
+  for (char c : s.substr(1)) {
+    if (c < '0' || c > '9') return std::nullopt;
+    n = n * 10 + (c - '0');
+  }
+  return n >= 1 ? std::optional<int>(n) : std::nullopt;
+}
+
+Result<ToolTable> tool_table(const ParsedArgs& a, const std::vector<std::string>& values) {
+  ToolTable table;
+  if (a.has("tool-kind") || a.has("tool-diameter-mm")) {
+    auto t = inline_tool(a);
+    if (!t) return std::unexpected(t.error());
+    table.every = *t;
+  }
+  if (values.empty()) {
+    if (!table.every) return bad_option("tool", "give --tool NAME (or --tool-kind and --tool-diameter-mm)");
+    return table;
+  }
   auto library = cam::load_tool_library(a.get("tools").value_or(cam::default_tool_library_path()));
   if (!library) return std::unexpected(library.error());
-  const cam::Tool* t = library->find(*a.get("tool"));
-  if (!t) return bad_option("tool", "unknown tool '" + *a.get("tool") + "' (library has " + library->names() + ")");
-  return *t;
+  for (const std::string& value : values) {
+    std::stringstream list(value);
+    for (std::string entry; std::getline(list, entry, ',');) {
+      const auto eq = entry.find('=');
+      const std::string name = eq == std::string::npos ? entry : entry.substr(eq + 1);
+      const cam::Tool* t = library->find(name);
+      if (!t) return bad_option("tool", "unknown tool '" + name + "' (library has " + library->names() + ")");
+      if (eq == std::string::npos) {
+        if (table.every) return bad_option("tool", "one tool for the whole program at most ('" + name + "' is a second)");
+        table.every = *t;
+        continue;
+      }
+      const auto n = tool_number(std::string_view(entry).substr(0, eq));
+      if (!n) return bad_option("tool", "'" + entry + "': expected T<number>=NAME, e.g. T2=ball3");
+      if (!table.by_number.emplace(*n, *t).second) return bad_option("tool", "T" + std::to_string(*n) + " is named twice");
+    }
+  }
+  return table;
+}
+
+// Gives every operation its tool from the table. A program that changes tools must name them
+// by number: one bare --tool for several T numbers is an error (it would carve every operation
+// with one bit), unless some are named and the bare one fills in the rest.
+Result<void> assign_tools(cam::Toolpath& toolpath, const ToolTable& table) {
+  std::set<int> used;
+  for (const auto& op : toolpath.operations)
+    if (!op.moves.empty()) used.insert(op.tool_number);
+  std::string list;
+  for (int n : used) list += (list.empty() ? "T" : ", T") + std::to_string(n);
+  if (table.by_number.empty() && used.size() > 1)
+    return bad_option("tool", "the program changes tools (" + list + "): name each one, e.g. --tool T" +
+                                  std::to_string(*used.begin()) + "=flat6 --tool T" + std::to_string(*used.rbegin()) +
+                                  "=ball3");
+  for (auto& op : toolpath.operations) {
+    auto it = table.by_number.find(op.tool_number);
+    if (it != table.by_number.end()) op.tool = it->second;
+    else if (table.every) op.tool = *table.every;
+    else if (!op.moves.empty())
+      return bad_option("tool", "no tool for T" + std::to_string(op.tool_number) + " (the program uses " + list +
+                                    "): add --tool T" + std::to_string(op.tool_number) + "=NAME");
+  }
+  for (const auto& [n, tool] : table.by_number)
+    if (!used.count(n))
+      std::fprintf(stderr, "basso simulate: note: T%d (%s) is not used by the program (it uses %s)\n", n,
+                   tool.name.c_str(), list.empty() ? "no tool" : list.c_str());
+  return {};
+}
+
+// "ball3" for one tool, "T1=flat6, T2=ball3" for several.
+std::string tools_used(const cam::DryRunReport& r) {
+  std::map<int, std::string> by_number;
+  for (const auto& op : r.operations)
+    if (op.moves > 0) by_number.emplace(op.tool_number, op.tool);
+  std::set<std::string> names;
+  for (const auto& [n, name] : by_number) names.insert(name);
+  if (names.size() <= 1) return "tool " + (names.empty() ? std::string("none") : *names.begin());
+  std::string out = "tools ";
+  for (const auto& [n, name] : by_number) out += (out.size() > 6 ? ", T" : "T") + std::to_string(n) + "=" + name;
+  return out;
 }
 
 Result<Heightfield> load_target(const ParsedArgs& a) {
@@ -212,8 +316,9 @@ int run_simulate(std::span<const std::string> args) {
   }
   auto toolpath = cam::read_gcode_file(program_path, reader);
   if (!toolpath) return report_error(kName, toolpath.error());
-  auto tool = pick_tool(a);
-  if (!tool) return report_error(kName, tool.error());
+  auto tools = tool_table(a, tool_values(args));
+  if (!tools) return report_error(kName, tools.error());
+  if (auto ok = assign_tools(*toolpath, *tools); !ok) return report_error(kName, ok.error());
   std::optional<Heightfield> target;
   if (a.has("target")) {
     auto t = load_target(a);
@@ -223,7 +328,7 @@ int run_simulate(std::span<const std::string> args) {
   if (a.has("error-map") && !target) return report_error(kName, bad_option("error-map", "needs --target").error());
   auto options = dry_run_options(a, target.has_value());
   if (!options) return report_error(kName, options.error());
-  auto report = cam::dry_run(*toolpath, *tool, *options, target ? &*target : nullptr);
+  auto report = cam::dry_run(*toolpath, *options, target ? &*target : nullptr);
   if (!report) return report_error(kName, report.error());
 
   if (auto p = a.get("preview"))
@@ -239,7 +344,8 @@ int run_simulate(std::span<const std::string> args) {
     if (!out) return report_error(kName, Error{ErrorCode::io_error, "cannot write the report", *p});
   }
   if (!a.flags.count("quiet")) {
-    std::printf("%s: tool %s, machine %s\n", program_path.c_str(), tool->name.c_str(), options->machine.name.c_str());
+    std::printf("%s: %s, machine %s\n", program_path.c_str(), tools_used(*report).c_str(),
+                options->machine.name.c_str());
     print_summary(*report);
   }
   return 0;

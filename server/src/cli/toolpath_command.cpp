@@ -3,6 +3,8 @@
 // either way it goes through the same validation as the daemon's (cam/job_spec.h). Prints a
 // summary: operations, moves, cutting length, feed-only time, G-code bytes and lines. Exit 0 on
 // success, 2 for bad input or an impossible job, 3 when the output cannot be written.
+// --spec also takes the daemon's job document (docs/job-spec.md, "The daemon's document"): its
+// daemon-only keys are type-checked as bassod checks them, then set aside with a note on stderr.
 #include <unistd.h>
 
 #include <chrono>
@@ -22,6 +24,7 @@
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
 #include "cli/args.h"
+#include "pipeline_stages.h"
 
 namespace basso::cli {
 namespace {
@@ -128,6 +131,49 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
   return spec.dump();
 }
 
+// The daemon's job document wraps the toolpath spec: the same top-level keys plus its own
+// (machine, name, dry_run, input_kind, bas_relief). When `text` is such a document, checks the
+// daemon keys' types as bassod does (bas_relief in full, by the daemon's own parser), returns the
+// toolpath part and says so on stderr; any other text (a plain spec, or not JSON: parse_job_spec
+// reports that) comes back unchanged.
+Result<std::string> toolpath_part(std::string text, const std::string& path, bool quiet) {
+  const auto doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return text;
+  std::vector<std::string> keys;
+  for (const char* key : {"machine", "name", "dry_run", "input_kind", "bas_relief"})
+    if (doc.contains(key)) keys.push_back(key);
+  if (keys.empty()) return text;
+  auto bad = [&](const std::string& key, const std::string& what) {
+    Error e{ErrorCode::invalid_spec, what + " (a key of the daemon's job document, docs/api.md)"};
+    e.file = path;
+    e.field = key;
+    return std::unexpected(e);
+  };
+  for (const char* key : {"machine", "name"})
+    if (doc.contains(key) && !doc[key].is_string()) return bad(key, "must be a string");
+  if (doc.contains("dry_run") && !doc["dry_run"].is_boolean()) return bad("dry_run", "must be true or false");
+  if (doc.contains("input_kind")) {
+    const std::string kind = doc["input_kind"].is_string() ? doc["input_kind"].get<std::string>() : "";
+    if (kind != "image" && kind != "heightmap" && kind != "gcode")
+      return bad("input_kind", "must be image, heightmap or gcode");
+    if (kind == "gcode") return bad("input_kind", "is gcode: that job streams a ready program; there is no toolpath to plan");
+  }
+  if (auto relief = server::parse_relief_spec(doc); !relief) {
+    Error e = relief.error();
+    e.file = path;
+    return std::unexpected(std::move(e));
+  }
+  if (!quiet) {
+    std::string list;
+    for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+    std::fprintf(stderr,
+                 "basso toolpath: note: %s is a bassod job document; using its toolpath spec and setting aside %s "
+                 "(docs/job-spec.md)\n",
+                 path.c_str(), list.c_str());
+  }
+  return server::cam_spec_text(doc);
+}
+
 std::string clock_text(double seconds) {
   const long s = std::lround(seconds);
   char buf[32];
@@ -176,7 +222,9 @@ Result<void> run(const ParsedArgs& a) {
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
     auto text = read_text(*spec_path);
     if (!text) return std::unexpected(text.error());
-    spec_text = std::move(*text), spec_source = *spec_path;
+    auto cam_text = toolpath_part(std::move(*text), *spec_path, quiet);
+    if (!cam_text) return std::unexpected(cam_text.error());
+    spec_text = std::move(*cam_text), spec_source = *spec_path;
   } else {
     auto text = spec_from_flags(a);
     if (!text) return std::unexpected(text.error());

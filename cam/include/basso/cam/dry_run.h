@@ -18,6 +18,11 @@
 //
 // Samples are processed in row bands on several threads; each band applies the moves in program
 // order, so rapids-into-material and plunge checks see the stock as it is at that move.
+//
+// Tools: each operation's moves are swept with that operation's Tool (a rough with a 6 mm flat
+// then a finish with a 3 mm ball carve as the two bits would), unless the caller names one tool
+// for the whole program. A segment belongs to the operation of its move; the move from the last
+// point of one operation to the first of the next uses the next operation's tool.
 
 #include <optional>
 #include <string>
@@ -27,6 +32,7 @@
 #include "basso/cam/run_time_planner.h"
 #include "basso/cam/tool.h"
 #include "basso/cam/toolpath.h"
+#include "basso/core/cancel.h"
 #include "basso/core/error.h"
 #include "basso/core/heightfield.h"
 
@@ -58,6 +64,9 @@ struct DryRunOptions {
   Point3 start{};                     // tool position before the first move (program coordinates)
   int threads = 0;                    // 0 = all hardware threads
   std::size_t max_warnings = 200;     // warnings listed per kind (all are counted)
+  // Polled every few thousand segments in every band; once cancelled the dry run returns
+  // ErrorCode::cancelled (never a partial report). Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 enum class WarningKind {
@@ -86,7 +95,16 @@ struct TargetComparison {
   std::size_t samples = 0;
 };
 
+// One operation as the dry run carved it.
+struct DryRunOperation {
+  std::string name;        // Operation::name
+  int tool_number = 1;     // Operation::tool_number
+  std::string tool;        // name of the tool that carved it
+  std::size_t moves = 0;   // its moves
+};
+
 struct DryRunReport {
+  std::vector<DryRunOperation> operations;  // in program order, with the tool each one used
   Heightfield stock;                // the carved Z-map (0 = stock top, heights relative to top_z)
   double removed_volume_mm3 = 0.0;  // sum over samples of depth removed * pitch^2
   std::size_t moves = 0, rapid_moves = 0, feed_moves = 0, arc_moves = 0, segments = 0;
@@ -97,8 +115,14 @@ struct DryRunReport {
   std::optional<TargetComparison> target;
 };
 
-// Simulates the whole toolpath with one tool (every operation uses `tool`). Errors:
-// invalid_argument for bad options or tool (field named), too_large for a stock over 400 M samples.
+// Simulates the whole toolpath, each operation with its own Operation::tool. Errors:
+// invalid_argument for bad options or a bad tool (field named, "operations[1].tool.diameter_mm"),
+// too_large for a stock over 400 M samples, cancelled when options.cancel was cancelled.
+Result<DryRunReport> dry_run(const Toolpath& toolpath, const DryRunOptions& options = {},
+                             const Heightfield* target = nullptr);
+
+// As above with one tool for every operation (Operation::tool is ignored): for a program whose
+// tools are not known, or to ask "what would this bit alone do". Same errors.
 Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const DryRunOptions& options = {},
                              const Heightfield* target = nullptr);
 

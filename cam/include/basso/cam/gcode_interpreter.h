@@ -6,7 +6,8 @@
 //    it) and get back the moves that line produces, in absolute machine mm, each tagged with its
 //    source line. The simulated GRBL controller uses this with ReaderOptions::dialect = grbl.
 //  - read_gcode / read_gcode_file: a whole program -> Toolpath, built on the interpreter. A new
-//    Operation starts at every tool change (M6) and at every spindle change.
+//    Operation starts at every tool change (M6, or a GRBL "(tool change: T<n>)" comment + M0) and at
+//    every spindle change.
 //
 // Supported subset (docs/simulation.md lists it): G0 G1 G2 G3 (I/J/K and R, helical, full circles,
 // P turns), G4 P, G17 G18 G19, G20 G21, G90 G91, G90.1 G91.1, G93 G94, G40 G49 G80 (accepted),
@@ -121,6 +122,11 @@ class GcodeInterpreter {
 
 // A whole program -> Toolpath. Operations: one per tool / spindle setting, named "T<n>" or
 // "program"; Operation::tool is a default Tool named "T<n>" (G-code carries no geometry).
+// Tool changes: M6 (the T word's tool), and basso's manual change for GRBL, which has no M6 — a
+// comment "(tool change: T<n> NAME)" (gcode_writer.cpp; case and spaces free, on the M0's line
+// or before it) followed by M0: the M0 ends the operation and the moves after it are tool n's.
+// A plain M0, or one after a motion move that followed the comment, changes nothing. Moves
+// before any change are tool 1's.
 // Toolpath::safe_z_mm is the highest rapid Z seen (5 mm when there is none).
 Result<Toolpath> read_gcode(std::string_view text, const ReaderOptions& options = {});
 // Reads the file; errors carry the path. Files over 512 MiB are refused (too_large).
