@@ -3,6 +3,8 @@
 // modbus-tcp / modbus-rtu machine, real HTTP. The simulator's executed-line record equals the
 // program; pause/resume (hold/resume commands), cancel (hold + reset), a rejected line (paused,
 // continue = clear_error), an unreachable controller.
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "basso/protocol/modbus_register_map.h"
@@ -216,6 +218,27 @@ TEST_F(ModbusMachine, UnreachableControllerInterruptsTheJobAndTheDaemonKeepsServ
   EXPECT_EQ(m["link"], "error");
   EXPECT_FALSE(m["last_error"].get<std::string>().empty());
   EXPECT_EQ(call("GET", "/api/health").status, 200);
+}
+
+}  // namespace
+}  // namespace basso::server
+
+namespace basso::server {
+namespace {
+
+TEST(ModbusMachineConfig, TheExampleMachineFileIsValid) {
+  std::ifstream in(BASSO_SOURCE_DIR "/examples/bassod-machines/modbus-router.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<Error> errors;
+  auto m = parse_machine(text.str(), "modbus-router.json", errors);
+  ASSERT_TRUE(errors.empty()) << errors.front().to_string();
+  EXPECT_EQ(m.transport.kind, TransportKind::modbus_tcp);
+  EXPECT_EQ(m.transport.port, 1502);
+  EXPECT_EQ(m.transport.unit_id, 1);
+  auto link = make_machine_link(m);  // wired: a link, not "unsupported"
+  ASSERT_TRUE(link) << link.error().to_string();
+  EXPECT_EQ((*link)->status().link, "idle");
 }
 
 }  // namespace
