@@ -316,6 +316,8 @@ components:
             host: {type: string}
             port: {type: integer}
             sim_speedup: {type: number}
+            unit_id: {type: integer, description: "modbus-tcp / modbus-rtu unit id"}
+            faults: {type: array, items: {type: string}, description: "sim fault specs (error@K:N, ...)"}
         dialect: {type: string, enum: [grbl, linuxcnc]}
         time_profile: {type: string, nullable: true}
         travel_mm: {type: object}
@@ -324,5 +326,26 @@ components:
         current_job: {type: integer, nullable: true}
         link: {type: string, enum: [idle, connected, streaming, error]}
         controller_state: {type: string, nullable: true}
-        position_mm: {type: object}
+        position_mm: {$ref: "#/components/schemas/Xyz"}
+        machine_position_mm:
+          allOf: [{$ref: "#/components/schemas/Xyz"}]
+          nullable: true
+        work_position_mm:
+          allOf: [{$ref: "#/components/schemas/Xyz"}]
+          nullable: true
+        feed_mm_per_min: {type: number, nullable: true}
+        spindle_rpm: {type: number, nullable: true}
+        overrides_percent:
+          type: object
+          nullable: true
+          properties:
+            feed: {type: integer}
+            rapid: {type: integer}
+            spindle: {type: integer}
         last_error: {type: string}
+    Xyz:
+      type: object
+      properties:
+        x: {type: number}
+        y: {type: number}
+        z: {type: number}
