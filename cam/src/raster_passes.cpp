@@ -81,6 +81,13 @@ double least_lift(const Gouge& gouge, double t_max) {
 void append_repaired(const GougeChecker& check, const Point3& prev, const Point3& next,
                      std::vector<Point3>& out) {
   if (check.gouge_between_clear_ends_mm(prev, next) <= kGougeTolMm) return out.push_back(next);
+  const bool ascent = next.z >= prev.z;
+  if (check.tool().kind == ToolKind::flat) {
+    // A flat end mill's CL between samples is a staircase whose step can lie anywhere between
+    // them: the least lift is the full one, verified by the lattice argument below.
+    out.push_back(ascent ? Point3{prev.x, prev.y, next.z} : Point3{next.x, next.y, prev.z});
+    return out.push_back(next);
+  }
   const double top = std::max(prev.z, next.z), chord = 0.5 * (prev.z + next.z);
   const auto mid_at = [&](double t) {
     return Point3{0.5 * (prev.x + next.x), 0.5 * (prev.y + next.y), chord + t};
@@ -93,7 +100,6 @@ void append_repaired(const GougeChecker& check, const Point3& prev, const Point3
     out.push_back(mid_at(least_lift(split_gouge, top - chord)));
     return out.push_back(next);
   }
-  const bool ascent = next.z >= prev.z;
   const auto lifted = [&](double t) {
     return ascent ? check.gouge_between_clear_ends_mm({prev.x, prev.y, prev.z + t}, next)
                   : check.gouge_between_clear_ends_mm(prev, {next.x, next.y, next.z + t});
@@ -103,6 +109,20 @@ void append_repaired(const GougeChecker& check, const Point3& prev, const Point3
   out.push_back(next);
 }
 
+// Rise of the CL above its chord between two samples on a smooth surface touched by the tool's
+// rounded tip of radius rc: pitch^2 / 8 rc (the sagitta), with a 25 % margin; at most half the
+// tolerance. Pointed and flat tips (rc = 0: V-bits, flat end mills) touch edges and spikes, where
+// no such bound holds; they get a tenth of the tolerance. Only the byte count depends on it: a
+// segment that still gouges is repaired.
+double band_lift_mm(const Tool& tool, double pitch_mm, double tolerance_mm) {
+  double rc = 0.0;
+  if (tool.kind == ToolKind::ball) rc = tool.radius_mm();
+  if (tool.kind == ToolKind::tapered_ball) rc = 0.5 * tool.tip_diameter_mm;
+  if (tool.kind == ToolKind::bull) rc = tool.corner_radius_mm;
+  const double sagitta = rc > 0 ? 1.25 * pitch_mm * pitch_mm / (8.0 * rc) : 0.1 * tolerance_mm;
+  return std::min(0.5 * tolerance_mm, sagitta);
+}
+
 // Section for one line of the working field (a row of `work`); coordinates in the real field.
 // Each simplified segment is tested with the exact swept criterion; one that gouges (a steep
 // wall between samples) is replaced by the CL polyline it bridged, each step repaired.
@@ -110,8 +130,8 @@ Section make_pass(const std::vector<float>& cl_line, int line, const Heightfield
                   const GougeChecker& check, const PassGroupOptions& o) {
   const int n = static_cast<int>(cl_line.size());
   // The band is [CL + lift, CL + tolerance]: the lift covers the CL's rise above the chord between
-  // samples on smooth surfaces (about pitch^2 / 8R for a ball), so few segments need repair.
-  const double lift = 0.25 * o.tolerance_mm;
+  // samples on smooth surfaces, so few segments need repair (the repair keeps it exact anyway).
+  const double lift = band_lift_mm(check.tool(), work.pitch_mm, o.tolerance_mm);
   std::vector<double> s(n), z(n);
   for (int k = 0; k < n; ++k) s[k] = k * work.pitch_mm, z[k] = cl_line[k] + lift;
   const auto kept = simplify_in_band(s, z, o.tolerance_mm - lift);

@@ -120,5 +120,17 @@ TEST(SimplifyAboveFloor, TinyInputs) {
   EXPECT_EQ(simplify_above_floor(one, z, 0.01), (std::vector<int>{0}));
 }
 
+// On a hill z = -a (s - s0)^2 a line stays within the band [z, z + t] over at most 2 sqrt(t / a)
+// of travel, so 100 mm with a = 0.01 /mm, t = 0.01 mm needs at least 50 segments; the greedy
+// with free vertex heights (at samples only) uses at most one more.
+TEST(SimplifyInBand, NearlyTheLeastSegmentsOnAParabola) {
+  std::vector<double> s, z;
+  for (int k = 0; k <= 1000; ++k) s.push_back(0.1 * k), z.push_back(-0.01 * (0.1 * k - 50) * (0.1 * k - 50));
+  const auto v = simplify_in_band(s, z, 0.01);
+  EXPECT_GE(v.size() - 1, 50u);
+  EXPECT_LE(v.size() - 1, 51u);
+  expect_in_band(s, z, 0.01);
+}
+
 }  // namespace
 }  // namespace basso::cam

@@ -47,6 +47,8 @@ class GougeChecker {
   // for a ball (h'(r) >= r / R) also beyond the upper end by more than slope * R.
   double gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const;
 
+  const Tool& tool() const { return tool_; }
+
  private:
   const Heightfield* field_;
   Tool tool_;

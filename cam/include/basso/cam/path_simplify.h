@@ -24,9 +24,14 @@ std::vector<int> simplify_above_floor(std::span<const double> s, std::span<const
 // Simplification within the band [z_k, z_k + tolerance]: like simplify_above_floor, but the kept
 // vertices may themselves sit anywhere in their sample's band (not only on the CL), so convex
 // stretches (hills, where every chord between CL samples dips below the CL) are bridged by
-// lifted chords too. Greedy: from each vertex the segment runs to the farthest sample for which
-// one slope keeps every sample crossed inside its band; its slope is the middle of the window of
-// such slopes. The first vertex is at z_0; every vertex's height lies in its band.
+// lifted chords too. Greedy with the whole feasible set: a segment from vertex a is described by
+// its height u at a and its slope m; the samples it crosses cut the (u, m) plane down to a convex
+// polygon (two half-planes per sample), and the segment runs to the farthest sample for which that
+// polygon is not empty. Its end may then lie anywhere in the polygon's range of heights there,
+// which is where the next segment starts. The heights are chosen last, from the end back, each
+// line in the middle of the slopes its polygon allows. On a parabola this is within one segment
+// of the least number for lines in the band (tests/cam/simplify_test.cpp). Every vertex's height
+// lies in its band; O(n * polygon size).
 struct BandVertex {
   int index = 0;   // sample index
   double z = 0.0;  // height of the polyline there, in [z[index], z[index] + tolerance]
