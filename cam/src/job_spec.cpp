@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_fields.h"
 #include "spec_problems.h"
 #include "tool_json.h"
 
@@ -34,26 +35,15 @@ Result<Strategy> strategy_from_string(std::string_view name) {
 namespace {
 
 using nlohmann::json;
+using detail::field_path;
 using detail::Problems;
-
-void unknown_keys(const json& j, const std::string& path, std::initializer_list<std::string_view> keys,
-                  Problems& p) {
-  for (const auto& [key, value] : j.items()) {
-    bool known = false;
-    for (auto k : keys) known = known || key == k;
-    if (!known) p.add(path.empty() ? key : path + "." + key, "is not a known field");
-  }
-}
+using detail::unknown_keys;
 
 // Number field with a range check; `ok` says whether the value is acceptable.
 void number(const json& j, const char* key, const std::string& path, double& out, Problems& p,
             bool (*ok)(double), const char* rule) {
-  auto it = j.find(key);
-  if (it == j.end()) return;
-  const std::string field = path.empty() ? key : path + "." + key;
-  if (!it->is_number()) return p.add(field, "must be a number");
-  out = it->get<double>();
-  if (!std::isfinite(out) || !ok(out)) p.add(field, std::string("must be ") + rule);
+  if (!detail::read_number(j, key, path, out, p)) return;
+  if (!std::isfinite(out) || !ok(out)) p.add(field_path(path, key), std::string("must be ") + rule);
 }
 
 bool positive(double v) { return v > 0; }
@@ -65,7 +55,7 @@ void choice(const json& j, const char* key, const std::string& path, T& out, Pro
             const std::map<std::string, T, std::less<>>& names) {
   auto it = j.find(key);
   if (it == j.end()) return;
-  const std::string field = path.empty() ? key : path + "." + key;
+  const std::string field = field_path(path, key);
   std::string expected;
   for (const auto& [n, v] : names) expected += (expected.empty() ? "" : ", ") + n;
   if (!it->is_string()) return p.add(field, "must be one of " + expected);
@@ -116,10 +106,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   number(op, "feed_mm_per_min", path, s.tool.feed_mm_per_min, p, positive, "> 0");
   number(op, "plunge_mm_per_min", path, s.tool.plunge_mm_per_min, p, positive, "> 0");
   number(op, "spindle_rpm", path, s.tool.spindle_rpm, p, positive, "> 0");
-  if (auto it = op.find("name"); it != op.end()) {
-    if (it->is_string()) s.name = it->get<std::string>();
-    else p.add(path + ".name", "must be a string");
-  }
+  detail::read_string(op, "name", path, s.name, p);
   if (s.name.empty()) s.name = std::string(to_string(s.strategy)) + " " + s.tool.name;
   if (auto it = op.find("tool_number"); it != op.end()) {
     if (!it->is_number_integer() || it->get<long long>() < 1 || it->get<long long>() > 99)
@@ -142,10 +129,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   choice<CutDirection>(op, "cut", path, s.cut, p,
                        {{"zigzag", CutDirection::zigzag}, {"climb", CutDirection::climb},
                         {"conventional", CutDirection::conventional}});
-  if (auto it = op.find("clear"); it != op.end()) {
-    if (it->is_boolean()) s.clear_levels = it->get<bool>();
-    else p.add(path + ".clear", "must be true or false");
-  }
+  detail::read_bool(op, "clear", path, s.clear_levels, p);
   choice<bool>(op, "pattern", path, s.offset_loops, p, {{"raster", false}, {"offset", true}});
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
@@ -196,10 +180,7 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
   number(doc, "safe_z_mm", "", job.safe_z_mm, p, positive, "> 0");
   number(doc, "tolerance_mm", "", job.tolerance_mm, p, positive, "> 0");
   number(doc, "spindle_dwell_s", "", job.spindle_dwell_s, p, non_negative, ">= 0");
-  if (auto it = doc.find("comments"); it != doc.end()) {
-    if (it->is_boolean()) job.comments = it->get<bool>();
-    else p.add("comments", "must be true or false");
-  }
+  detail::read_bool(doc, "comments", "", job.comments, p);
   if (job.z_origin == ZOrigin::table && !(job.stock_thickness_mm > 0))
     p.add("origin.z", "'table' needs stock.thickness_mm");
 }

@@ -6,25 +6,25 @@
 #include <sstream>
 #include <vector>
 
+#include "json_fields.h"
+
 namespace basso::cam {
 namespace {
 
 using nlohmann::json;
+using detail::Problems;
 
-struct Problems {
-  std::vector<std::pair<std::string, std::string>> list;  // field, message
-  void add(std::string field, std::string message) { list.emplace_back(std::move(field), std::move(message)); }
-  std::unexpected<Error> error(std::string_view file) const {
-    std::string message;
-    for (const auto& [field, what] : list) {
-      if (!message.empty()) message += "; ";
-      message += field + " " + what;
-    }
-    Error e{ErrorCode::invalid_spec, "machine profile: " + message, std::string(file)};
-    e.field = list.front().first;
-    return std::unexpected(std::move(e));
+// One invalid_spec Error: "machine profile: <field> <message>; ..." naming the first field.
+std::unexpected<Error> profile_error(const Problems& p, std::string_view file) {
+  std::string message;
+  for (const auto& problem : p.list) {
+    if (!message.empty()) message += "; ";
+    message += problem.field + " " + problem.message;
   }
-};
+  Error e{ErrorCode::invalid_spec, "machine profile: " + message, std::string(file)};
+  e.field = p.list.front().field;
+  return std::unexpected(std::move(e));
+}
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -48,37 +48,12 @@ void validate_into(Problems& p, const MachineProfile& m) {
     p.add("minimum_junction_speed_mm_per_min", "must be a number >= 0");
 }
 
-void read_number(Problems& p, const json& j, const char* field, double& out) {
-  if (!j.contains(field)) return;
-  if (!j[field].is_number()) return p.add(field, "must be a number");
-  out = j[field].get<double>();
-}
-
-void read_axes(Problems& p, const json& j, const char* field, std::array<double, 3>& out) {
-  if (!j.contains(field)) return;
-  const json& v = j[field];
-  if (!v.is_array() || v.size() != 3) return p.add(field, "must be an array of 3 numbers [x, y, z]");
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!v[i].is_number()) {
-      p.add(std::string(field) + "[" + std::to_string(i) + "]", "must be a number");
-      continue;
-    }
-    out[i] = v[i].get<double>();
-  }
-}
-
-void read_int(Problems& p, const json& j, const char* field, int& out) {
-  if (!j.contains(field)) return;
-  if (!j[field].is_number_integer()) return p.add(field, "must be a whole number");
-  out = j[field].get<int>();
-}
-
 }  // namespace
 
 Result<MachineProfile> validate(MachineProfile profile) {
   Problems p;
   validate_into(p, profile);
-  if (!p.list.empty()) return p.error({});
+  if (!p.list.empty()) return profile_error(p, {});
   return profile;
 }
 
@@ -91,31 +66,25 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
                 std::string(file));
   }
   if (!j.is_object()) return fail(ErrorCode::invalid_spec, "machine profile must be a JSON object", std::string(file));
-  static const char* known[] = {"name", "max_rate_mm_per_min", "accel_mm_per_s2", "junction_deviation_mm",
-                                "arc_tolerance_mm", "planner_blocks", "travel_mm", "rx_buffer_bytes",
-                                "minimum_feed_mm_per_min", "minimum_junction_speed_mm_per_min", "description"};
   Problems p;
-  for (const auto& [key, value] : j.items()) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) p.add(key, "is not a machine profile field");
-  }
+  detail::unknown_keys(j, "",
+                       {"name", "max_rate_mm_per_min", "accel_mm_per_s2", "junction_deviation_mm",
+                        "arc_tolerance_mm", "planner_blocks", "travel_mm", "rx_buffer_bytes",
+                        "minimum_feed_mm_per_min", "minimum_junction_speed_mm_per_min", "description"},
+                       p, "is not a machine profile field");
   MachineProfile m;
-  if (j.contains("name")) {
-    if (j["name"].is_string()) m.name = j["name"].get<std::string>();
-    else p.add("name", "must be a string");
-  }
-  read_axes(p, j, "max_rate_mm_per_min", m.max_rate_mm_per_min);
-  read_axes(p, j, "accel_mm_per_s2", m.accel_mm_per_s2);
-  read_axes(p, j, "travel_mm", m.travel_mm);
-  read_number(p, j, "junction_deviation_mm", m.junction_deviation_mm);
-  read_number(p, j, "arc_tolerance_mm", m.arc_tolerance_mm);
-  read_int(p, j, "planner_blocks", m.planner_blocks);
-  read_int(p, j, "rx_buffer_bytes", m.rx_buffer_bytes);
-  read_number(p, j, "minimum_feed_mm_per_min", m.minimum_feed_mm_per_min);
-  read_number(p, j, "minimum_junction_speed_mm_per_min", m.minimum_junction_speed_mm_per_min);
+  detail::read_string(j, "name", "", m.name, p);
+  detail::read_axes(j, "max_rate_mm_per_min", "", m.max_rate_mm_per_min, p);
+  detail::read_axes(j, "accel_mm_per_s2", "", m.accel_mm_per_s2, p);
+  detail::read_axes(j, "travel_mm", "", m.travel_mm, p);
+  detail::read_number(j, "junction_deviation_mm", "", m.junction_deviation_mm, p);
+  detail::read_number(j, "arc_tolerance_mm", "", m.arc_tolerance_mm, p);
+  detail::read_int(j, "planner_blocks", "", m.planner_blocks, p);
+  detail::read_int(j, "rx_buffer_bytes", "", m.rx_buffer_bytes, p);
+  detail::read_number(j, "minimum_feed_mm_per_min", "", m.minimum_feed_mm_per_min, p);
+  detail::read_number(j, "minimum_junction_speed_mm_per_min", "", m.minimum_junction_speed_mm_per_min, p);
   validate_into(p, m);
-  if (!p.list.empty()) return p.error(file);
+  if (!p.list.empty()) return profile_error(p, file);
   return m;
 }
 

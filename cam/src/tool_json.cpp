@@ -1,29 +1,9 @@
 #include "tool_json.h"
 
-#include <array>
 #include <cmath>
 #include <string_view>
 
 namespace basso::cam::detail {
-namespace {
-
-constexpr std::array<std::string_view, 12> kToolKeys = {
-    "name",           "kind",          "diameter_mm",       "corner_radius_mm",
-    "included_angle_deg", "tip_diameter_mm", "taper_half_angle_deg", "flute_length_mm",
-    "feed_mm_per_min", "plunge_mm_per_min", "spindle_rpm",   "stepover_mm"};
-
-}  // namespace
-
-void read_number(const nlohmann::json& j, const char* key, const std::string& path, double& out,
-                 Problems& problems) {
-  auto it = j.find(key);
-  if (it == j.end()) return;
-  if (!it->is_number()) {
-    problems.add(path + "." + key, "must be a number");
-    return;
-  }
-  out = it->get<double>();
-}
 
 Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool& defaults,
                     Problems& problems) {
@@ -32,15 +12,12 @@ Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool
     problems.add(path, "must be an object (a tool) or a library tool name");
     return tool;
   }
-  for (const auto& [key, value] : j.items()) {
-    bool known = false;
-    for (auto k : kToolKeys) known = known || key == k;
-    if (!known) problems.add(path + "." + key, "is not a tool field");
-  }
-  if (auto it = j.find("name"); it != j.end()) {
-    if (it->is_string()) tool.name = it->get<std::string>();
-    else problems.add(path + ".name", "must be a string");
-  }
+  unknown_keys(j, path,
+               {"name", "kind", "diameter_mm", "corner_radius_mm", "included_angle_deg", "tip_diameter_mm",
+                "taper_half_angle_deg", "flute_length_mm", "feed_mm_per_min", "plunge_mm_per_min",
+                "spindle_rpm", "stepover_mm"},
+               problems, "is not a tool field");
+  read_string(j, "name", path, tool.name, problems);
   if (auto it = j.find("kind"); it != j.end()) {
     if (!it->is_string()) {
       problems.add(path + ".kind", "must be a string");

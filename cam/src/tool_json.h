@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basso/cam/tool.h"
+#include "json_fields.h"
 #include "spec_problems.h"
 
 namespace basso::cam::detail {
@@ -15,9 +16,5 @@ namespace basso::cam::detail {
 // problems were found; check `problems`.
 Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool& defaults,
                     Problems& problems);
-
-// Reads an optional number field into `out`; a wrong type is a problem.
-void read_number(const nlohmann::json& j, const char* key, const std::string& path, double& out,
-                 Problems& problems);
 
 }  // namespace basso::cam::detail
