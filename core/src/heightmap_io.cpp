@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "basso/core/text_position.h"
 #include "image_decode.h"
 
 namespace basso {
@@ -99,15 +100,6 @@ struct Sidecar {
   bool mask = false;
 };
 
-std::pair<int, int> line_column(const std::string& text, std::size_t byte) {
-  int line = 1, column = 1;
-  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') ++line, column = 1;
-    else ++column;
-  }
-  return {line, column};
-}
-
 Result<Sidecar> parse_sidecar(const std::string& path) {
   auto text = read_file_bytes(path, 1 << 20);
   if (!text) {
@@ -121,8 +113,8 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
   try {
     j = nlohmann::json::parse(*text);
   } catch (const nlohmann::json::parse_error& e) {
-    auto [line, column] = line_column(*text, e.byte);
-    return fail(ErrorCode::parse_error, "not valid JSON", path, line, column);
+    const TextPosition at = text_position(*text, e.byte);
+    return fail(ErrorCode::parse_error, "not valid JSON", path, at.line, at.column);
   }
   if (!j.is_object()) return fail(ErrorCode::invalid_spec, "expected a JSON object", path);
   auto number = [&](const char* key, double& out) -> Result<void> {
@@ -184,7 +176,10 @@ Result<void> save_heightmap(const Heightfield& field, const std::string& png_pat
   const cv::Mat pixels = encode_png_pixels(field, *scale);
   std::vector<std::uint8_t> png;
   try {
-    if (!cv::imencode(".png", pixels, png, {cv::IMWRITE_PNG_COMPRESSION, 3}))
+    // zlib level 1 with run-length matching (OpenCV's PNG default): lossless like any level,
+    // ~1.7x faster than level 3 on a 1 MP relief for ~35 % more bytes (docs/performance.md).
+    if (!cv::imencode(".png", pixels, png,
+                      {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE}))
       return fail(ErrorCode::internal, "PNG encoding failed", png_path);
   } catch (const cv::Exception& e) {
     return fail(ErrorCode::internal, "PNG encoding failed: " + e.msg, png_path);

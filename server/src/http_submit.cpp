@@ -7,6 +7,7 @@
 
 #include "api_json.h"
 #include "basso/core/image_io.h"
+#include "basso/core/text_position.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
 
@@ -140,15 +141,10 @@ Result<json> parse_spec_text(std::string_view text, const std::string& where) {
     if (!j.is_object()) return std::unexpected(field_error(ErrorCode::invalid_spec, where, "must be a JSON object"));
     return j;
   } catch (const json::parse_error& e) {
-    // Line/column from nlohmann's byte offset.
-    int line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
-    }
+    const TextPosition at = text_position(text, e.byte);  // from nlohmann's byte offset
     Error err{ErrorCode::parse_error, "malformed JSON in " + where + ": " + e.what()};
-    err.line = line;
-    err.column = col;
+    err.line = at.line;
+    err.column = at.column;
     err.field = where;
     return std::unexpected(err);
   }
