@@ -65,6 +65,7 @@ float border_value(const ClMapOptions& options) {
 
 Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& tool,
                                         const ClMapOptions& options) {
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "CL map cancelled");
   auto kernel = checked_kernel(field, tool, options);
   if (!kernel) return std::unexpected(kernel.error());
   const detail::ClKernel& k = **kernel;
@@ -79,13 +80,16 @@ Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& to
   Heightfield out = field;
   // The kernel is h_s - s, so the evaluator's maximum already is CL_s (cl_map.h).
   detail::parallel_chunks(field.rows, 8, threads, [&](int r0, int r1) {
+    if (options.cancel.cancelled()) return;  // the map is thrown away below
     detail::cl_eval_rows(padded, k, r0, r1, out.heights.data() + out.index(r0, 0), options.simd);
   });
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "CL map cancelled");
   return out;
 }
 
 Result<std::vector<float>> cutter_location_row(const Heightfield& field, const Tool& tool, int row,
                                                const ClMapOptions& options) {
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "CL row cancelled");
   auto kernel = checked_kernel(field, tool, options);
   if (!kernel) return std::unexpected(kernel.error());
   if (row < 0 || row >= field.rows)

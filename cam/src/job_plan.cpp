@@ -83,6 +83,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
   int next_number = 1;
   const std::size_t n = job.operations.size();
   for (std::size_t i = 0; i < n; ++i) {
+    if (job.cancel.cancelled()) return fail(ErrorCode::cancelled, "toolpath planning cancelled");
     const OperationSpec& s = job.operations[i];
     const auto report = [&](double f) {
       if (progress) progress((static_cast<double>(i) + std::clamp(f, 0.0, 1.0)) / n, i);
@@ -104,6 +105,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         o.border = border;
         o.safe_z_mm = job.safe_z_mm;
         o.progress = report;
+        o.cancel = job.cancel;
         op = raster_finish(relief, s.tool, o);
         break;
       }
@@ -119,6 +121,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         o.border = border;
         o.safe_z_mm = job.safe_z_mm;
         o.progress = report;
+        o.cancel = job.cancel;
         op = rough_z_level(relief, s.tool, o);
         break;
       }
@@ -137,6 +140,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         break;
       }
     }
+    if (!op && op.error().code == ErrorCode::cancelled) return std::unexpected(op.error());
     if (!op) {
       Error e = op.error();
       e.field = "operations[" + std::to_string(i) + "]";
@@ -152,6 +156,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
     tp.operations.push_back(std::move(*op));
     report(1.0);
   }
+  if (job.cancel.cancelled()) return fail(ErrorCode::cancelled, "toolpath planning cancelled");
   // Work coordinates.
   const Stock stock = stock_of(job, relief);
   const double dx = job.xy_origin == XyOrigin::center ? -stock.width / 2 : 0.0;

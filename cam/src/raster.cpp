@@ -71,6 +71,7 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
   ClMapOptions cl;
   cl.border = options.border;
   cl.stock_to_leave_mm = options.stock_to_leave_mm;
+  cl.cancel = options.cancel;
   detail::PassGroupOptions pass{.step_samples = step,
                                 .tolerance_mm = options.tolerance_mm,
                                 .cut = options.cut,

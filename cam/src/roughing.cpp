@@ -114,7 +114,8 @@ void add_ramp(Section& s, double z_above, double angle_deg) {
 Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, const RoughingOptions& o) {
   if (auto ok = check(o); !ok) return std::unexpected(ok.error());
   if (auto valid = validate(tool); !valid) return std::unexpected(valid.error());
-  ClMapOptions clo{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm, .threads = o.threads};
+  ClMapOptions clo{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm, .threads = o.threads,
+                   .cancel = o.cancel};
   auto cl = cutter_location_map(field, tool, clo);
   if (!cl) return std::unexpected(cl.error());
   const double stepover = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
@@ -136,6 +137,7 @@ Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, cons
   Point3 at{field.origin_x_mm, field.origin_y_mm, o.safe_z_mm};
   double above = 0.0;
   for (std::size_t i = 0; i < levels.size(); ++i) {
+    if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "roughing cancelled");
     std::vector<Section> sections;
     if (o.offset_loops) {
       sections = loop_sections(map, levels[i], above, step * field.pitch_mm, o.cut);
@@ -159,6 +161,7 @@ Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, cons
   op.name = "rough";
   op.tool = tool;
   op.spindle_rpm = tool.spindle_rpm;
+  if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "roughing cancelled");
   op.moves = link_sections(all, link, clear);
   return op;
 }

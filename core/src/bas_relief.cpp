@@ -191,6 +191,8 @@ Result<BasReliefOptions> validate(BasReliefOptions options) {
 Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptions& options) {
   if (auto error = check(options)) return *error;
   if (auto error = check(image)) return *error;
+  auto stopped = [] { return fail(ErrorCode::cancelled, "bas relief cancelled"); };
+  if (options.cancel.cancelled()) return stopped();
   const int rows = image.rows, cols = image.cols;
   const std::size_t samples = image.values.size();
   const int workers = detail::worker_count(options.threads, rows, samples);
@@ -201,6 +203,7 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
   if (options.bilateral) {
     smoothed = pre_smoothed(image, options);
     values = smoothed.data();
+    if (options.cancel.cancelled()) return stopped();
   }
 
   Heightfield field;
@@ -219,7 +222,8 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
     return field;
   }
   detail::Scratch relief(samples);
-  detail::gradient_domain_relief(values, mask, rows, cols, options, workers, relief.data());
+  if (!detail::gradient_domain_relief(values, mask, rows, cols, options, workers, relief.data()))
+    return stopped();
   normalise_to_depth(relief.data(), mask, rows, cols, options.depth_mm, options.gamma, workers,
                      field.heights.data());
   return field;

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <memory>
 
+#include "basso/core/cancel.h"
+
 namespace basso::detail {
 
 // An uninitialised float buffer taken from the calling thread's small pool and given back to it
@@ -33,6 +35,8 @@ class Scratch {
 
 // data (rows × cols) holds the divergence on entry and the zero-mean solution u of L u = div
 // (Neumann Laplacian, see basso/core/poisson.h) on return. threads: workers (>= 1). Thread-safe.
-void solve_poisson_in_place(float* data, int rows, int cols, int threads);
+// Returns false, `data` left half-transformed, when `cancel` was cancelled (polled between the
+// four DCT passes).
+bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel = {});
 
 }  // namespace basso::detail

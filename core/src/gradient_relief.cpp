@@ -88,14 +88,15 @@ float magnitude_sum_row(const float* gx, const float* gy, int cols) {
 }
 
 // Pass 1: mean |G| over the part's samples (the base of α, eq. 3.3).
-double mean_gradient_magnitude(const Grid& g, int workers) {
+// Rows stop early once `cancel` is cancelled (the caller then discards the result).
+double mean_gradient_magnitude(const Grid& g, int workers, const CancelToken& cancel) {
   std::vector<double> sums(static_cast<size_t>(workers), 0.0);
   std::vector<long long> counts(static_cast<size_t>(workers), 0);
   parallel_rows(g.rows, workers, [&](int r0, int r1, int w) {
     std::vector<float> gx(static_cast<size_t>(g.cols)), gy(static_cast<size_t>(g.cols));
     double sum = 0.0;
     long long count = 0;
-    for (int r = r0; r < r1; ++r) {
+    for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       row_gradients(g, r, gx.data(), gy.data());
       sum += magnitude_sum_row(gx.data(), gy.data(), g.cols);
       if (g.mask == nullptr) {
@@ -132,13 +133,13 @@ void attenuate_row(float* gx, float* gy, int cols, float log2_alpha_sq, float ha
   }
 }
 
-// Pass 2: attenuated gradients G' of the whole field.
-void attenuated_gradients(const Grid& g, double alpha, double beta, int workers, float* out_x,
-                          float* out_y) {
+// Pass 2: attenuated gradients G' of the whole field (rows stop early once cancelled).
+void attenuated_gradients(const Grid& g, double alpha, double beta, int workers, const CancelToken& cancel,
+                          float* out_x, float* out_y) {
   const float log2_alpha_sq = static_cast<float>(2.0 * std::log2(alpha));
   const float half_exponent = static_cast<float>((beta - 1.0) / 2.0);
   parallel_rows(g.rows, workers, [&](int r0, int r1, int) {
-    for (int r = r0; r < r1; ++r) {
+    for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       float* gx = out_x + static_cast<size_t>(r) * g.cols;
       float* gy = out_y + static_cast<size_t>(r) * g.cols;
       row_gradients(g, r, gx, gy);
@@ -242,9 +243,10 @@ void sharp_gradients_row(const Grid& g, const float* gx, const float* gy, int r,
   if (g.mask != nullptr) zero_masked_edges(g, r, out_x, out_y);
 }
 
-// Pass 3: div G'' into `out`, one row at a time (each band first redoes the row above it).
+// Pass 3: div G'' into `out`, one row at a time (each band first redoes the row above it; rows
+// stop early once cancelled).
 void sharpened_divergence(const Grid& g, const float* gx, const float* gy, double sigma_px,
-                          double lambda, int workers, float* out) {
+                          double lambda, int workers, const CancelToken& cancel, float* out) {
   const std::vector<float> weights = gaussian_kernel(sigma_px);
   const int radius = static_cast<int>(weights.size() / 2);
   const float lam = static_cast<float>(lambda);
@@ -252,7 +254,7 @@ void sharpened_divergence(const Grid& g, const float* gx, const float* gy, doubl
     RowScratch s(g.cols, radius);
     if (r0 > 0)
       sharp_gradients_row(g, gx, gy, r0 - 1, weights, lam, s, s.sharp_x.data(), s.previous_y.data());
-    for (int r = r0; r < r1; ++r) {
+    for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       sharp_gradients_row(g, gx, gy, r, weights, lam, s, s.sharp_x.data(), s.sharp_y.data());
       divergence_row(s.sharp_x.data(), s.sharp_y.data(), s.previous_y.data(), g.cols,
                      out + static_cast<size_t>(r) * g.cols);
@@ -263,8 +265,9 @@ void sharpened_divergence(const Grid& g, const float* gx, const float* gy, doubl
 
 }  // namespace
 
-void gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
+bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
                             const BasReliefOptions& o, int workers, float* out) {
+  const CancelToken& cancel = o.cancel;
   const Grid grid{values,
                   mask,
                   rows,
@@ -274,16 +277,19 @@ void gradient_domain_relief(const float* values, const std::uint8_t* mask, int r
                                               : std::numeric_limits<float>::infinity(),
                   // floored at a normal float, as fast_log2 needs
                   std::max(static_cast<float>(o.noise_threshold * o.noise_threshold), 1e-36f)};
-  const double alpha = o.alpha_ratio * mean_gradient_magnitude(grid, workers);  // eq. 3.3
+  const double alpha = o.alpha_ratio * mean_gradient_magnitude(grid, workers, cancel);  // eq. 3.3
+  if (cancel.cancelled()) return false;
   if (!(alpha > 0.0)) {  // no gradient left anywhere: the relief is flat
     std::fill(out, out + static_cast<size_t>(rows) * static_cast<size_t>(cols), 0.0f);
-    return;
+    return true;
   }
   const size_t samples = static_cast<size_t>(rows) * static_cast<size_t>(cols);
   Scratch gx(samples), gy(samples);
-  attenuated_gradients(grid, alpha, o.beta, workers, gx.data(), gy.data());
-  sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, out);
-  solve_poisson_in_place(out, rows, cols, workers);  // eq. 3.7
+  attenuated_gradients(grid, alpha, o.beta, workers, cancel, gx.data(), gy.data());
+  if (cancel.cancelled()) return false;
+  sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, cancel, out);
+  if (cancel.cancelled()) return false;
+  return solve_poisson_in_place(out, rows, cols, workers, cancel);  // eq. 3.7
 }
 
 }  // namespace basso::detail

@@ -12,8 +12,9 @@ namespace basso::detail {
 
 // The unnormalised relief Ir (∇²Ir = div G'', Neumann boundaries, zero mean) of the height field
 // `values` (rows × cols, row-major, the input after pre-smoothing). `mask` is null or rows × cols
-// (0 = background). `out` (rows × cols floats) receives Ir. Options must be valid.
-void gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
+// (0 = background). `out` (rows × cols floats) receives Ir. Options must be valid. Returns false
+// (out unusable) when options.cancel was cancelled: polled between passes and once per row.
+bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
                             const BasReliefOptions& options, int workers, float* out);
 
 }  // namespace basso::detail

@@ -35,21 +35,26 @@ std::vector<float> laplacian_eigenvalues(int n) {
 
 }  // namespace
 
-void solve_poisson_in_place(float* data, int rows, int cols, int threads) {
+bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel) {
   const std::vector<float> eigen_row = laplacian_eigenvalues(rows);
   const std::vector<float> eigen_col = laplacian_eigenvalues(cols);
   Scratch transposed(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
   float* a = data;  // rows × cols
   float* t = transposed.data();  // cols × rows
   const int workers = std::max(1, threads);
+  if (cancel.cancelled()) return false;
   dct2_rows(a, t, rows, cols, /*transpose=*/true, workers);   // along x, into t[l][r]
+  if (cancel.cancelled()) return false;
   dct2_rows(t, t, cols, rows, /*transpose=*/false, workers);  // along y: t[l][k] = DCT(div)
+  if (cancel.cancelled()) return false;
   // ÷ eigenvalue (the constant mode (0,0) → 0, so the mean of u is 0), inverse along y into
   // a[r][l], then inverse along x. dct3∘dct2 = n per dimension, hence the 1/(rows·cols).
   const float scale = 1.0f / (static_cast<float>(rows) * static_cast<float>(cols));
   dct3_rows(t, a, cols, rows, /*transpose=*/true, workers, eigen_row.data(), eigen_col.data(),
             scale);
+  if (cancel.cancelled()) return false;
   dct3_rows(a, a, rows, cols, /*transpose=*/false, workers);
+  return true;
 }
 
 }  // namespace detail
@@ -120,7 +125,8 @@ Result<std::vector<float>> solve_poisson_neumann(int rows, int cols,
     return size_error("non-finite divergence values", rows, cols);
   std::vector<float> u(divergence.begin(), divergence.end());
   const int threads = detail::worker_count(options.threads, rows, divergence.size());
-  detail::solve_poisson_in_place(u.data(), rows, cols, threads);
+  if (!detail::solve_poisson_in_place(u.data(), rows, cols, threads, options.cancel))
+    return fail(ErrorCode::cancelled, "Poisson solve cancelled");
   return u;
 }
 

@@ -32,31 +32,34 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   return n;
 }
 
-// Buffers whole triangles and writes them in large blocks; remembers the first failure.
+// Buffers whole triangles (a fixed block of kTriangles records, filled in place) and writes them
+// in large blocks; remembers the first failure.
 class TriangleWriter {
  public:
-  explicit TriangleWriter(std::FILE* file) : file_(file) { buffer_.reserve(kBytes); }
+  explicit TriangleWriter(std::FILE* file) : file_(file), buffer_(kTriangles * kRecord) {}
   void triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 n = unit_normal(a, b, c);
     const std::array<float, 12> v{n.x, n.y, n.z, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
-    const std::size_t at = buffer_.size();
-    buffer_.resize(at + 50);
-    std::memcpy(buffer_.data() + at, v.data(), 48);
-    buffer_[at + 48] = buffer_[at + 49] = 0;
+    char* at = buffer_.data() + used_ * kRecord;
+    std::memcpy(at, v.data(), 48);
+    at[48] = at[49] = 0;
     ++count_;
-    if (buffer_.size() + 50 > kBytes) flush();
+    if (++used_ == kTriangles) flush();
   }
   void flush() {
-    if (ok_ && !buffer_.empty()) ok_ = std::fwrite(buffer_.data(), 1, buffer_.size(), file_) == buffer_.size();
-    buffer_.clear();
+    const std::size_t bytes = used_ * kRecord;
+    if (ok_ && bytes > 0) ok_ = std::fwrite(buffer_.data(), 1, bytes, file_) == bytes;
+    used_ = 0;
   }
   bool ok() const { return ok_; }
   std::uint64_t count() const { return count_; }
 
  private:
-  static constexpr std::size_t kBytes = 1 << 20;
+  static constexpr std::size_t kRecord = 50;                  // bytes per triangle
+  static constexpr std::size_t kTriangles = (1 << 20) / kRecord;  // ~1 MiB blocks
   std::FILE* file_;
   std::vector<char> buffer_;
+  std::size_t used_ = 0;  // triangles in buffer_
   std::uint64_t count_ = 0;
   bool ok_ = true;
 };

@@ -52,7 +52,7 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
       std::shared_ptr<StreamCommands> commands;
       {
         std::lock_guard lock(mutex_);
-        if (auto it = cancel_flags_.find(id); it != cancel_flags_.end()) it->second->store(true);
+        if (auto it = cancel_flags_.find(id); it != cancel_flags_.end()) it->second.cancel();
         for (auto& [name, runner] : runners_)
           if (runner->current_job == id) commands = runner->commands;
       }

@@ -47,7 +47,7 @@ void JobManager::shutdown() {
     std::lock_guard lock(mutex_);
     if (!started_ || stopping_) return;
     stopping_ = true;
-    for (auto& [id, flag] : cancel_flags_) flag->store(true);
+    for (auto& [id, token] : cancel_flags_) token.cancel();
     for (auto& [name, r] : runners_)
       if (r->commands && r->current_job) {
         // Commit first, then act: the job is interrupted where it stands; the machine holds.

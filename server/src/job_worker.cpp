@@ -20,18 +20,28 @@ void JobManager::worker_loop() {
 }
 
 void JobManager::generate(std::int64_t id) {
-  auto flag = std::make_shared<std::atomic<bool>>(false);
+  // The token is registered before the job is seen as generating, so a cancel that sees the
+  // state also reaches the work.
+  CancelToken cancel;
+  const auto forget_token = [&] {
+    std::lock_guard lock(mutex_);
+    // A retry may already run a newer generation of this job with its own token: keep that one.
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
+  };
+  {
+    std::lock_guard lock(mutex_);
+    cancel_flags_[id] = cancel;
+    if (stopping_) cancel.cancel();
+  }
   auto job = store_.transition_from(id, {JobState::queued}, JobState::generating, "worker picked it up",
                                     [](Job& j) {
                                       j.error.reset();
                                       j.warnings.clear();
                                       j.stage_timings.clear();
                                     });
-  if (!job) return;  // cancelled or deleted meanwhile
-  {
-    std::lock_guard lock(mutex_);
-    cancel_flags_[id] = flag;
-    if (stopping_) flag->store(true);
+  if (!job) {  // cancelled or deleted meanwhile
+    forget_token();
+    return;
   }
   publish_job(*job, "generating");
   const auto t0 = std::chrono::steady_clock::now();
@@ -41,7 +51,7 @@ void JobManager::generate(std::int64_t id) {
                             config_.limits,
                             machine(job->machine),
                             config_.tools_file,
-                            flag.get()};
+                            cancel};
   Result<GenerationResult> result = fail(ErrorCode::internal, "generation did not run");
   try {
     std::error_code ec;
@@ -51,11 +61,8 @@ void JobManager::generate(std::int64_t id) {
     result = fail(ErrorCode::internal, std::string("generation crashed: ") + e.what());
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  {
-    std::lock_guard lock(mutex_);
-    cancel_flags_.erase(id);
-  }
-  if (flag->load()) {
+  forget_token();
+  if (cancel.cancelled()) {
     bool stopping;
     {
       std::lock_guard lock(mutex_);

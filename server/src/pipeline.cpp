@@ -1,5 +1,6 @@
 #include <chrono>
 #include <fstream>
+#include <future>
 #include <sstream>
 
 #include "basso/core/heightmap_io.h"
@@ -11,7 +12,7 @@ using nlohmann::json;
 
 namespace {
 
-bool cancelled(const GenerationRequest& r) { return r.cancel && r.cancel->load(); }
+bool cancelled(const GenerationRequest& r) { return r.cancel.cancelled(); }
 
 Result<std::string> read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -56,6 +57,31 @@ Result<void> validate_job_spec(const std::string& spec_json, InputKind kind,
   return {};
 }
 
+namespace {
+
+// The relief files written on a thread of their own while the toolpath and the dry run run; the
+// destructor waits, so no path out of generate() leaves it writing.
+class BackgroundFiles {
+ public:
+  BackgroundFiles(const Heightfield& relief, const std::filesystem::path& dir, const CancelToken& cancel)
+      : done_(std::async(std::launch::async, [&relief, dir, cancel] {
+          const auto t0 = std::chrono::steady_clock::now();
+          auto written = write_relief_files(relief, dir, cancel);
+          return std::pair{std::move(written), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+        })) {}
+  // Waits; the files' result, its time appended to `timings` as "relief_files".
+  Result<void> wait(std::vector<StageTiming>& timings) {
+    auto [written, seconds] = done_.get();
+    timings.push_back({"relief_files", seconds});
+    return written;
+  }
+
+ private:
+  std::future<std::pair<Result<void>, double>> done_;
+};
+
+}  // namespace
+
 Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& request) {
   using clock = std::chrono::steady_clock;
   GenerationResult out;
@@ -70,17 +96,18 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
   } else {
     auto relief_spec = parse_relief_spec(spec);
     if (!relief_spec) return std::unexpected(relief_spec.error());
-    auto t0 = clock::now();
-    auto relief = relief_stage(request, *relief_spec, report);
+    auto relief = relief_stage(request, *relief_spec, report, out.timings);
     if (!relief) return std::unexpected(relief.error());
-    out.timings.push_back({"relief", std::chrono::duration<double>(clock::now() - t0).count()});
     if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled after the relief stage");
+    BackgroundFiles files(*relief, request.out_dir, request.cancel);
     auto planned = toolpath_stage(request, *relief, spec, out.timings);
     if (!planned) return std::unexpected(planned.error());
-    program = planned->gcode;
+    program = std::move(planned->gcode);
+    if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the dry run");
     auto t2 = clock::now();
     if (auto d = dry_run_stage(request, *planned, *relief, report, out.warnings); !d) return std::unexpected(d.error());
     out.timings.push_back({"dry_run", std::chrono::duration<double>(clock::now() - t2).count()});
+    if (auto written = files.wait(out.timings); !written) return std::unexpected(written.error());
   }
   if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the program was written");
   if (auto w = write_all(request.out_dir / "program.nc", program); !w) return std::unexpected(w.error());

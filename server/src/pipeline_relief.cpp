@@ -78,7 +78,9 @@ Result<ReliefSpec> parse_relief_spec(const json& spec) {
   return out;
 }
 
-Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec, json& report) {
+Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec, json& report,
+                                 std::vector<StageTiming>& timings) {
+  StageClock clock(timings);
   ImageLoadOptions load{.max_megapixels = request.limits.max_megapixels};
   auto picture = load_gray_image(request.input.string(), load);
   if (!picture) return std::unexpected(picture.error());
@@ -91,13 +93,11 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
   if (request.job.input_kind == InputKind::heightmap) options.mode = ReliefMode::depth;
   auto samples = resample(*picture, grid->rows, grid->cols);
   if (!samples) return std::unexpected(samples.error());
+  clock.lap("decode");
+  options.cancel = request.cancel;
   auto relief = make_bas_relief(*samples, options);
   if (!relief) return std::unexpected(relief.error());
-  const auto dir = request.out_dir;
-  if (auto ok = save_heightmap(*relief, (dir / "relief.png").string()); !ok) return std::unexpected(ok.error());
-  if (auto ok = write_stl(*relief, (dir / "relief.stl").string()); !ok) return std::unexpected(ok.error());
-  if (auto ok = write_shaded_preview(*relief, (dir / "preview.png").string()); !ok)
-    return std::unexpected(ok.error());
+  clock.lap("relief");
   const HeightRange range = height_range(*relief);
   report["relief"] = {{"rows", relief->rows},          {"cols", relief->cols},
                       {"pitch_mm", relief->pitch_mm},  {"width_mm", relief->width_mm()},
@@ -105,6 +105,18 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
                       {"z_max_mm", range.max},
                       {"picture", {{"rows", picture->rows}, {"cols", picture->cols}}}};
   return relief;
+}
+
+Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
+                                const CancelToken& cancel) {
+  auto stopped = [&] { return fail(ErrorCode::cancelled, "cancelled while writing the relief files"); };
+  if (auto ok = save_heightmap(relief, (dir / "relief.png").string()); !ok) return std::unexpected(ok.error());
+  if (cancel.cancelled()) return stopped();
+  if (auto ok = write_stl(relief, (dir / "relief.stl").string()); !ok) return std::unexpected(ok.error());
+  if (cancel.cancelled()) return stopped();
+  if (auto ok = write_shaded_preview(relief, (dir / "preview.png").string()); !ok)
+    return std::unexpected(ok.error());
+  return {};
 }
 
 }  // namespace basso::server

@@ -1,8 +1,10 @@
 #pragma once
 // The stages LibraryPipeline runs, each a function of its inputs writing its artifacts. Private.
 
+#include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,10 +26,29 @@ struct ReliefSpec {
 // Reads spec["bas_relief"] (absent = defaults); invalid_spec with the field "bas_relief.<name>".
 Result<ReliefSpec> parse_relief_spec(const nlohmann::json& spec);
 
-// Picture or depth map → relief; writes relief.png (+ relief.json scale sidecar), relief.stl,
-// preview.png.
+// Appends {stage, seconds since the previous lap} to a job's stage timings.
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTiming>& timings) : timings_(timings) {}
+  void lap(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    timings_.push_back({stage, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTiming>& timings_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Picture or depth map → relief (polls request.cancel). Timings: decode (read, decode,
+// resample), relief.
 Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec,
-                                 nlohmann::json& report);
+                                 nlohmann::json& report, std::vector<StageTiming>& timings);
+// relief.png (+ relief.json scale sidecar), relief.stl, preview.png; cancelled between files.
+// LibraryPipeline runs it on its own thread while the toolpath and the dry run are computed.
+Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
+                                const CancelToken& cancel);
 
 // The cam part of a request: everything but the daemon's keys and "bas_relief".
 std::string cam_spec_text(const nlohmann::json& spec);

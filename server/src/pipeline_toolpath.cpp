@@ -27,12 +27,13 @@ Result<PlannedProgram> toolpath_stage(const GenerationRequest& request, const He
   if (!library) return std::unexpected(library.error());
   auto job = cam::parse_job_spec(cam_spec_text(spec), *library, "spec");
   if (!job) return std::unexpected(job.error());
+  job->cancel = request.cancel;
   auto t0 = clock::now();
   auto toolpath = cam::plan_job(relief, *job);
   if (!toolpath) return std::unexpected(toolpath.error());
   auto t1 = clock::now();
   timings.push_back({"toolpath", std::chrono::duration<double>(t1 - t0).count()});
-  if (request.cancel && request.cancel->load()) return fail(ErrorCode::cancelled, "cancelled after planning");
+  if (request.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after planning");
   auto gcode = cam::write_gcode(*toolpath, cam::gcode_options(*job));
   if (!gcode) return std::unexpected(gcode.error());
   timings.push_back({"gcode", std::chrono::duration<double>(clock::now() - t1).count()});
@@ -61,6 +62,7 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   o.stock.origin_y_mm = shift_y;
   o.stock.top_z_mm = job.z_origin == cam::ZOrigin::table ? o.stock.thickness_mm : 0.0;
   o.use_target_grid = true;
+  o.cancel = request.cancel;  // the dry run polls it every few thousand segments per band
   // Each operation carves with its own tool (a rough flat, then a finishing ball, ...).
   auto result = cam::dry_run(planned.toolpath, o, &target);
   if (!result) return std::unexpected(result.error());

@@ -1,5 +1,6 @@
 // bassod speed: time from POST /api/jobs of a 1-megapixel picture to the program being ready
-// (relief → toolpath → G-code → dry run), over real HTTP on loopback, in-process daemon.
+// (relief → toolpath → G-code → dry run → checks), over real HTTP on loopback, in-process daemon,
+// with the per-stage timings the job reports (GET /api/jobs/{id} stage_timings) as counters.
 // Goal (issue 6): <= 1 s. Also GET /api/jobs/{id} round trips on one keep-alive connection.
 #include <benchmark/benchmark.h>
 
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -14,6 +16,8 @@
 #include "basso/cam/dry_run_output.h"
 #include "basso/server/daemon.h"
 #include "basso/server/http_client.h"
+
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -68,34 +72,63 @@ std::string state_of(const std::string& body) {
   return p == std::string::npos ? "" : body.substr(p + 9, body.find('"', p + 9) - p - 9);
 }
 
+// examples/emblem-job.json scaled to a 1000 x 1000 picture: the relief 100 mm wide at 0.1 mm
+// (1 M samples), the same 5 mm margin on a 110 x 110 x 12 mm stock, the same raster-x finishing
+// with the 3.175 mm ball at 0.8 mm stepover, and the daemon's dry run (dry_run: stop at ready).
+constexpr const char* kEmblem1MpSpec = R"({"name": "emblem-1mp", "dry_run": true,
+  "bas_relief": {"width_mm": 100, "pitch_mm": 0.1, "depth_mm": 3},
+  "stock": {"width_mm": 110, "height_mm": 110, "thickness_mm": 12},
+  "relief": {"x_mm": 5, "y_mm": 5},
+  "operations": [{"name": "finish", "strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 0.8}]})";
+
+// One shared daemon for every repetition: the first job pays the one-time costs (FFTW plans,
+// tool library), later ones are the steady state the median reports.
+Bench& shared_bench() {
+  static Bench bench;
+  return bench;
+}
+
+// Submits, polls GET /api/jobs/{id} every 2 ms until ready; the job's stage_timings (seconds)
+// become counters in ms.
 void BM_UploadToProgramReady_1MP(benchmark::State& state) {
-  Bench bench;
+  Bench& bench = shared_bench();
   HttpClient client(ServerUrl{"127.0.0.1", bench.daemon->port()});
-  const std::string png = picture_png(bench.dir, 1000);
-  const std::string spec = R"({"dry_run": true, "bas_relief": {"width_mm": 99.9, "pitch_mm": 0.1, "depth_mm": 3},
-    "operations": [{"strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 1.0}]})";
-  auto [body, type] = multipart_form({{"spec", spec, "", "application/json"}, {"file", png, "p.png", "image/png"}});
+  static const std::string png = picture_png(bench.dir, 1000);
+  auto [body, type] =
+      multipart_form({{"spec", kEmblem1MpSpec, "", "application/json"}, {"file", png, "p.png", "image/png"}});
+  std::map<std::string, double> stage_ms;
   for (auto _ : state) {
     auto r = client.request("POST", "/api/jobs", body, type);
     if (!r || r->status != 201) {
       state.SkipWithError("submit failed");
       return;
     }
-    const auto at = r->body.find("\"id\":") + 5;
-    const std::string id = r->body.substr(at, r->body.find(',', at) - at);
-    std::string s;
+    const auto id = nlohmann::json::parse(r->body).at("id").get<std::int64_t>();
+    std::string s, last;
     do {
-      auto g = client.request("GET", "/api/jobs/" + id);
+      auto g = client.request("GET", "/api/jobs/" + std::to_string(id));
       s = g && g->status == 200 ? state_of(g->body) : "failed";
+      if (g) last = g->body;
       if (s != "ready" && s != "failed") std::this_thread::sleep_for(std::chrono::milliseconds(2));
     } while (s != "ready" && s != "failed");
     if (s != "ready") {
-      state.SkipWithError("generation failed");
+      state.SkipWithError(("generation failed: " + last).c_str());
       return;
     }
+    state.PauseTiming();
+    const auto job = nlohmann::json::parse(last);
+    for (auto it = job["stage_timings"].begin(); it != job["stage_timings"].end(); ++it)
+      stage_ms[it.key()] += it->get<double>() * 1e3;
+    state.ResumeTiming();
   }
+  for (const auto& [stage, ms] : stage_ms)
+    state.counters[stage + "_ms"] = benchmark::Counter(ms / static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_UploadToProgramReady_1MP)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_UploadToProgramReady_1MP)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(7);
 
 void BM_GetJob_KeepAlive(benchmark::State& state) {
   Bench bench;

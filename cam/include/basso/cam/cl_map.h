@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "basso/cam/tool.h"
+#include "basso/core/cancel.h"
 #include "basso/core/error.h"
 #include "basso/core/heightfield.h"
 
@@ -53,12 +54,16 @@ struct ClMapOptions {
   double stock_to_leave_mm = 0.0;            // offset surface: the cutter is enlarged by this (>= 0)
   int threads = 0;                           // worker threads; 0 = all hardware threads (>= 0)
   bool simd = true;  // AVX-512 where the CPU has it; false = the portable path (same results)
+  // Polled per chunk of 8 rows of a full map and before each single row: once cancelled, the
+  // functions below return ErrorCode::cancelled. Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // The full CL map: same grid (rows, cols, pitch, origin, mask) as `field`, CL at every sample.
 // Errors (invalid_argument): invalid tool (see validate(Tool)), empty field, heights.size() !=
 // rows * cols, pitch not > 0, non-finite heights, stock_to_leave_mm < 0 or NaN, threads < 0.
-// too_large: the tool (plus stock to leave) spans more than 1024 samples of radius.
+// too_large: the tool (plus stock to leave) spans more than 1024 samples of radius. cancelled:
+// options.cancel was cancelled.
 Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& tool,
                                         const ClMapOptions& options = {});
 

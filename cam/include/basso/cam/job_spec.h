@@ -20,6 +20,7 @@
 #include "basso/cam/roughing.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath.h"
+#include "basso/core/cancel.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
@@ -66,6 +67,9 @@ struct JobSpec {
   double spindle_dwell_s = 2.0;       // G4 after spindle start, s (>= 0)
   bool comments = false;              // G-code comments
   std::vector<OperationSpec> operations;  // at least one, run in order
+  // Not part of the JSON: plan_job polls it between operations and hands it to the strategies;
+  // once cancelled plan_job returns ErrorCode::cancelled. Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // Parses and validates a job spec. Library tool names are resolved against `library`.
@@ -81,8 +85,8 @@ std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield
 using PlanProgress = std::function<void(double fraction, std::size_t operation)>;
 
 // The Toolpath for the job on `relief` (whose origin is ignored: the spec places it), in work
-// coordinates (origin options applied). Errors: impossible_job (all problems listed), or the
-// strategies' errors.
+// coordinates (origin options applied). Errors: impossible_job (all problems listed), the
+// strategies' errors, cancelled when job.cancel was cancelled.
 Result<Toolpath> plan_job(const Heightfield& relief, const JobSpec& job,
                           const PlanProgress& progress = {});
 

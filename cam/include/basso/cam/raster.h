@@ -31,6 +31,9 @@ struct RasterOptions {
   double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = 2 x stepover
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
   std::function<void(double)> progress;  // called with the fraction done (0..1), may be empty
+  // Polled before each pass's CL row: once cancelled, raster_finish returns ErrorCode::cancelled.
+  // Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // Stepover (mm) that leaves scallops of height h_mm between passes on a flat floor:
@@ -41,7 +44,8 @@ double stepover_for_scallop_mm(const Tool& tool, double h_mm);
 // The stepover the options resolve to for `tool` (mm).
 double resolved_stepover_mm(const Tool& tool, const RasterOptions& options);
 
-// One finishing operation. Errors: invalid_argument for bad options or field (from the CL map).
+// One finishing operation. Errors: invalid_argument for bad options or field (from the CL map),
+// cancelled when options.cancel was cancelled.
 Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                                 const RasterOptions& options = {});
 

@@ -36,12 +36,16 @@ struct RoughingOptions {
   double max_stay_down_mm = 0.0;     // longest link at depth, mm; 0 = 2 x stepover
   int threads = 0;                   // CL worker threads (0 = all)
   std::function<void(double)> progress;  // fraction done (0..1), may be empty
+  // Polled by the CL map and once per level: once cancelled, rough_z_level returns
+  // ErrorCode::cancelled. Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // The level heights, top down: -stepdown, -2 stepdown, ... and finally the deepest CL (with the
 // stock to leave) itself. Empty when nothing lies below the stock top.
 std::vector<double> roughing_levels(double deepest_cl_mm, double stepdown_mm);
 
+// Errors: invalid_argument for bad options or tool; the CL map's errors; cancelled.
 Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool,
                                 const RoughingOptions& options = {});
 

@@ -16,6 +16,7 @@
 // relief's highest point, −depth_mm its deepest point. Masked-out (background) samples sit exactly
 // at the base level −depth_mm: the relief stands up from a flat ground cut to the full depth.
 
+#include "basso/core/cancel.h"
 #include "basso/core/error.h"
 #include "basso/core/gray_image.h"
 #include "basso/core/heightfield.h"
@@ -87,6 +88,11 @@ struct BasReliefOptions {
   // Worker threads for the pipeline and the DCTs. 0 = one per hardware thread. Range [0, 256].
   int threads = 0;
 
+  // Polled between the pipeline's steps and once per row inside them: once cancelled,
+  // make_bas_relief returns ErrorCode::cancelled. Default: a token nobody cancels. (Equality
+  // compares whether two option sets share one token.)
+  CancelToken cancel;
+
   friend bool operator==(const BasReliefOptions&, const BasReliefOptions&) = default;
 };
 
@@ -100,7 +106,8 @@ Result<BasReliefOptions> validate(BasReliefOptions options);
 // [−depth_mm, 0]: the part's highest sample exactly at 0 and its lowest at −depth_mm, background
 // samples exactly at −depth_mm. A flat part (constant image, or no gradient left) comes out flat
 // at 0 — never NaN. Errors: invalid_argument for bad options (see validate) or an image whose
-// size does not match rows × cols, is empty, or holds non-finite values.
+// size does not match rows × cols, is empty, or holds non-finite values; cancelled when
+// options.cancel was cancelled before or during the work.
 // Thread-safe: may be called from several threads at once.
 Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptions& options);
 

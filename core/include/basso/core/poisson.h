@@ -16,6 +16,7 @@
 #include <span>
 #include <vector>
 
+#include "basso/core/cancel.h"
 #include "basso/core/error.h"
 
 namespace basso {
@@ -38,6 +39,9 @@ Result<std::vector<float>> divergence(const GradientField& gradient);
 struct PoissonOptions {
   // Threads for the DCTs. 0 = one per hardware thread. Range [0, 256].
   int threads = 0;
+  // Polled between the four DCT passes: once cancelled, solve_poisson_neumann returns
+  // ErrorCode::cancelled. Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // How FFTW plans a transform length the first time it is needed (process-wide; plans are cached
@@ -54,7 +58,8 @@ FftPlanning fft_planning();
 // `divergence` along the constant vector (which no u can produce) is dropped, and the returned
 // u has zero mean. Any size ≥ 1 × 1 (odd, prime, 1 × N, N × 1). FFTW plans are made once per
 // size and thread count and cached (thread-safe; at most a few sizes are kept).
-// Errors: invalid_argument for rows or cols < 1, a size mismatch, or non-finite input.
+// Errors: invalid_argument for rows or cols < 1, a size mismatch, or non-finite input;
+// cancelled when options.cancel was cancelled.
 Result<std::vector<float>> solve_poisson_neumann(int rows, int cols,
                                                  std::span<const float> divergence,
                                                  const PoissonOptions& options = {});

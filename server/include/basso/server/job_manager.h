@@ -116,7 +116,7 @@ class JobManager {
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable work_cv_, runner_cv_;
   std::deque<std::int64_t> generation_queue_;
-  std::map<std::int64_t, std::shared_ptr<std::atomic<bool>>> cancel_flags_;
+  std::map<std::int64_t, CancelToken> cancel_flags_;  // jobs generating now
   std::map<std::int64_t, LiveStatus> live_;
   std::map<std::string, std::unique_ptr<Runner>> runners_;
   std::vector<std::thread> workers_;

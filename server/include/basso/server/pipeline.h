@@ -4,11 +4,11 @@
 // dry run — and writes the artifacts; tests may substitute a pipeline that blocks or fails on
 // purpose to exercise the job manager (never one that pretends to generate).
 
-#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "basso/core/cancel.h"
 #include "basso/core/error.h"
 #include "basso/server/config.h"
 #include "basso/server/job.h"
@@ -34,7 +34,9 @@ struct GenerationRequest {
   const Limits& limits;
   const MachineConfig* machine = nullptr;  // nullptr for dry runs without machine
   std::filesystem::path tools_file;        // "" = none configured
-  const std::atomic<bool>* cancel = nullptr;  // set when the operator cancels: stop promptly
+  // Cancelled when the operator cancels (or the daemon stops): the pipeline and the libraries it
+  // calls poll it and return ErrorCode::cancelled promptly. Default: nobody cancels.
+  CancelToken cancel;
 };
 
 struct GenerationResult {
