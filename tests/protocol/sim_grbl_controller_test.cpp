@@ -109,6 +109,21 @@ TEST(SimGrblController, FeedHoldFreezesAndResumeContinues) {
   EXPECT_EQ(fw.c.stats().state, "Idle");
 }
 
+TEST(SimGrblController, DwellPausesDuringAHoldAndCheckModeIgnoresHolds) {
+  Fw fw;
+  fw.send("G4P1\n");
+  EXPECT_EQ(count(fw.run_for(0.5), "ok"), 0);
+  fw.send("!");
+  EXPECT_EQ(fw.c.stats().state, "Hold:0");  // grbl dwells at rest: the hold is complete at once
+  EXPECT_EQ(count(fw.run_for(5), "ok"), 0);
+  fw.send("~");
+  EXPECT_EQ(count(fw.run_for(0.49), "ok"), 0);
+  EXPECT_EQ(count(fw.run_for(0.02), "ok"), 1);
+  fw.send("$C\n");
+  fw.send("!");
+  EXPECT_EQ(fw.c.stats().state, "Check");
+}
+
 TEST(SimGrblController, DwellAnswersOnlyAfterMotionEnds) {
   Fw fw;
   std::string out = fw.send("G1X10F600\nG4P0.01\n");

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "basso/cam/gcode_interpreter.h"
+#include "basso/cam/run_time_planner.h"
 #include "basso/protocol/grbl_reply.h"
 #include "basso/sim/grbl_controller.h"
 
@@ -232,6 +234,24 @@ double run_time(GrblControllerOptions o, const std::vector<std::string>& program
   double t = h.run_to_end();
   EXPECT_EQ(h.controller().executed_lines(), program);
   return t;
+}
+
+// Cross-check: with no hold and no override the simulated machine takes the time cam's run-time
+// planner (the same GRBL model, planned offline) estimates for the program.
+TEST(SimGrblOverride, PlainRunTimeAgreesWithCamsPlanner) {
+  for (char code : {'0', '1'}) {
+    std::string text;
+    for (const auto& line : zigzag(code, 1)) text += line + "\n";
+    auto toolpath = cam::read_gcode(text, cam::ReaderOptions{.dialect = cam::GcodeDialect::grbl});
+    ASSERT_TRUE(toolpath);
+    cam::MachineProfile profile;
+    profile.max_rate_mm_per_min = {5000, 5000, 5000};
+    profile.accel_mm_per_s2 = {50, 50, 50};
+    profile.planner_blocks = 14;
+    auto estimate = cam::estimate_run_time(*toolpath, profile);
+    ASSERT_TRUE(estimate);
+    EXPECT_NEAR(run_time(machine(50), zigzag(code, 1)), estimate->planned_s, 1e-6 * estimate->planned_s);
+  }
 }
 
 TEST(SimGrblOverride, HalfFeedDoublesAFeedOnlyProgram) {
