@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "basso/cam/waterline.h"
+#include "waterline_repair.h"
 
 namespace basso::cam {
 namespace {
@@ -26,7 +27,8 @@ struct Ringed {
 std::int64_t h_edge(int i, int j, int w) { return 2 * (static_cast<std::int64_t>(i) * w + j); }
 std::int64_t v_edge(int i, int j, int w) { return h_edge(i, j, w) + 1; }
 
-Point3 edge_point(const Ringed& g, std::int64_t id, double z) {
+// The point where the contour crosses edge `id`, and the edge's end on the low side (<= z).
+detail::ContourVertex edge_point(const Ringed& g, std::int64_t id, double z) {
   const int w = g.cols();
   const std::int64_t cell = id / 2;
   const int i = static_cast<int>(cell / w), j = static_cast<int>(cell % w);
@@ -35,12 +37,17 @@ Point3 edge_point(const Ringed& g, std::int64_t id, double z) {
   const double v0 = g.value(i, j), v1 = g.value(i1, j1);
   // Kept strictly inside the edge so loops touching at a sample exactly at z stay apart.
   const double t = std::clamp((z - v0) / (v1 - v0), 1e-7, 1.0 - 1e-7);
-  return {g.x(j) + t * (g.x(j1) - g.x(j)), g.y(i) + t * (g.y(i1) - g.y(i)), z};
+  const bool first_low = v0 <= z;
+  return {{g.x(j) + t * (g.x(j1) - g.x(j)), g.y(i) + t * (g.y(i1) - g.y(i)), z},
+          first_low ? g.x(j) : g.x(j1),
+          first_low ? g.y(i) : g.y(i1)};
 }
 
 }  // namespace
 
-std::vector<ContourLoop> iso_contours(const Heightfield& cl, double z, double outside_mm) {
+namespace detail {
+
+std::vector<VertexLoop> iso_contour_vertices(const Heightfield& cl, double z, double outside_mm) {
   const Ringed g{cl, outside_mm};
   const int w = g.cols();
   std::unordered_map<std::int64_t, std::int64_t> next;  // segment from-edge → to-edge
@@ -68,18 +75,18 @@ std::vector<ContourLoop> iso_contours(const Heightfield& cl, double z, double ou
       }
     }
   }
-  std::vector<ContourLoop> loops;
+  std::vector<VertexLoop> loops;
   for (std::int64_t s : starts) {
     auto it = next.find(s);
     if (it == next.end()) continue;  // already part of a loop
-    ContourLoop loop;
+    VertexLoop loop;
     std::int64_t e = s;
     while (true) {
       auto cur = next.find(e);
       if (cur == next.end()) break;
-      const Point3 p = edge_point(g, e, z);
-      if (loop.empty() || std::hypot(p.x - loop.back().x, p.y - loop.back().y) > 1e-12)
-        loop.push_back(p);
+      const detail::ContourVertex v = edge_point(g, e, z);
+      if (loop.empty() || std::hypot(v.p.x - loop.back().p.x, v.p.y - loop.back().p.y) > 1e-12)
+        loop.push_back(v);
       const std::int64_t to = cur->second;
       next.erase(cur);
       e = to;
@@ -89,6 +96,18 @@ std::vector<ContourLoop> iso_contours(const Heightfield& cl, double z, double ou
       loop.push_back(loop.front());
       loops.push_back(std::move(loop));
     }
+  }
+  return loops;
+}
+
+}  // namespace detail
+
+std::vector<ContourLoop> iso_contours(const Heightfield& cl, double z, double outside_mm) {
+  std::vector<ContourLoop> loops;
+  for (const auto& vertices : detail::iso_contour_vertices(cl, z, outside_mm)) {
+    ContourLoop& loop = loops.emplace_back();
+    loop.reserve(vertices.size());
+    for (const auto& v : vertices) loop.push_back(v.p);
   }
   return loops;
 }

@@ -1,10 +1,15 @@
 #include "basso/cam/waterline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <memory>
+#include <mutex>
+#include <thread>
 
+#include "basso/cam/gouge_check.h"
 #include "basso/cam/linking.h"
-#include "cl_grid_check.h"
+#include "waterline_repair.h"
 
 namespace basso::cam {
 namespace {
@@ -18,38 +23,6 @@ Result<void> check(const WaterlineOptions& o) {
     return bad("max_stay_down_mm must be >= 0");
   if (!std::isfinite(o.stepover_mm) || o.stepover_mm < 0) return bad("stepover_mm must be >= 0");
   return {};
-}
-
-double distance_to_chord(const Point3& p, const Point3& a, const Point3& b) {
-  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-  double u = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0.0;
-  u = std::clamp(u, 0.0, 1.0);
-  return std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy));
-}
-
-// Greedy chord simplification of a closed loop: a vertex is dropped when the chord that skips it
-// stays within the tolerance of every skipped vertex and clear of the CL at every grid line it
-// crosses (so the simplified loop still never cuts below the CL).
-ContourLoop simplify_loop(const ContourLoop& loop, const Heightfield& cl, double tol) {
-  constexpr std::size_t kWindow = 64;
-  if (loop.size() < 5 || tol <= 0) return loop;
-  ContourLoop out{loop.front()};
-  std::size_t a = 0;
-  while (a + 1 < loop.size()) {
-    std::size_t best = a + 1;
-    for (std::size_t k = a + 2; k < loop.size() && k <= a + kWindow; ++k) {
-      bool ok = true;
-      for (std::size_t m = a + 1; m < k && ok; ++m)
-        ok = distance_to_chord(loop[m], loop[a], loop[k]) <= tol;
-      if (!ok) break;
-      if (!detail::segment_clear_of_cl(cl, loop[a], loop[k], 1e-9)) break;
-      best = k;
-    }
-    out.push_back(loop[best]);
-    a = best;
-  }
-  if (out.size() < 4) return loop;
-  return out;
 }
 
 }  // namespace
@@ -66,9 +39,10 @@ Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
   e.origin_y_mm = field.origin_y_mm - reach * field.pitch_mm;
   float low = 0.0f;
   for (float h : field.heights) low = std::min(low, h);
-  const float pad = options.border == BorderMode::stock_top
-                        ? 0.0f
-                        : low - static_cast<float>(10.0 * reach_mm + 10.0);  // "no material"
+  // "No material": far below everything, so that marching squares puts a contour that crosses
+  // from the relief's reach into the padding at the last reached sample, where the exact repair
+  // finds the cliff (the CL drops to nothing where the cutter's rim leaves the relief).
+  const float pad = options.border == BorderMode::stock_top ? 0.0f : low - 1e6f;
   std::fill(e.heights.begin(), e.heights.end(), pad);
   for (int r = 0; r < field.rows; ++r)
     std::copy_n(field.heights.begin() + static_cast<std::ptrdiff_t>(field.index(r, 0)), field.cols,
@@ -82,8 +56,20 @@ Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
   return cl;
 }
 
-Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
-                                   const WaterlineOptions& o) {
+namespace {
+
+// The deepest CL over the field's own samples (the padding ring is `pad` samples wide).
+double deepest_over_field(const Heightfield& map, int pad, int rows, int cols) {
+  double deepest = 0.0;
+  for (int r = pad; r < pad + rows; ++r)
+    for (int c = pad; c < pad + cols; ++c) deepest = std::min(deepest, static_cast<double>(map.at(r, c)));
+  return deepest;
+}
+
+}  // namespace
+
+Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, const Tool& tool,
+                                                     const WaterlineOptions& o) {
   if (auto ok = check(o); !ok) return std::unexpected(ok.error());
   if (auto valid = validate(tool); !valid) return std::unexpected(valid.error());
   auto cl = padded_cl_map(field, tool,
@@ -91,27 +77,78 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
                            .threads = o.threads});
   if (!cl) return std::unexpected(cl.error());
   const Heightfield& map = *cl;
-  const double deepest = *std::min_element(map.heights.begin(), map.heights.end());
+  const int pad = (map.cols - field.cols) / 2;  // padded_cl_map pads evenly
   // Beyond the padded map: nothing (open air) or more uncut stock (stock top, z = 0 > every level).
-  const double outside = o.border == BorderMode::stock_top ? 1.0 : deepest - 1.0;
+  const double map_low = *std::min_element(map.heights.begin(), map.heights.end());
+  const double outside = o.border == BorderMode::stock_top ? 1.0 : map_low - 1.0;
+  // Below the field's deepest CL a level cuts nothing: in open air its loops would only ride
+  // round the relief in empty space (and, at a cliff, graze its edge).
+  const double deepest = deepest_over_field(map, pad, field.rows, field.cols);
   std::vector<double> levels;
   for (int k = 1; -k * o.stepdown_mm > deepest + 1e-9; ++k) levels.push_back(-k * o.stepdown_mm);
 
+  const GougeChecker gouge(field, tool,
+                           {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
+  const double clear_step = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
+  // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
+  const double margin = std::min(1e-3, 0.004 * field.pitch_mm);
+  // A repair's midpoint may rise a quarter of the chord tolerance (as the raster's band).
+  const detail::RepairOptions contour{.tolerance_mm = o.tolerance_mm, .free_on_right = true,
+                                      .cliff_margin_mm = margin,
+                                      .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
+  detail::RepairOptions offset = contour;
+  offset.free_on_right = false;  // offset loops keep the blocked side on their right
+  std::vector<WaterlineLevel> out(levels.size());
+  const auto one_level = [&](std::size_t i) {
+    WaterlineLevel& level = out[i];
+    level.z_mm = levels[i];
+    const auto keep = [&](std::vector<Point3> loop) {
+      if (loop.size() < 3) return;
+      // iso_contours keeps CL > z on the left; climb milling wants the material on the right.
+      if (o.cut != CutDirection::conventional) std::reverse(loop.begin(), loop.end());
+      level.loops.push_back(std::move(loop));
+    };
+    for (const auto& loop : detail::iso_contour_vertices(map, levels[i], outside))
+      keep(detail::repair_contour(loop, gouge, contour));
+    if (o.clear_levels)
+      for (const auto& loop : detail::offset_loop_candidates(map, pad, pad, field.rows, field.cols,
+                                                             levels[i], clear_step))
+        keep(detail::repair_loop(loop, gouge, offset));
+  };
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < levels.size();) {
+      one_level(i);
+      const std::size_t d = done.fetch_add(1) + 1;
+      if (o.progress) {
+        std::lock_guard lock(progress_mutex);
+        o.progress(static_cast<double>(d) / levels.size());
+      }
+    }
+  };
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads =
+      std::max(1, std::min<int>(o.threads > 0 ? o.threads : hardware, static_cast<int>(levels.size())));
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }
+  return out;
+}
+
+Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
+                                   const WaterlineOptions& o) {
+  auto levels = waterline_levels(field, tool, o);
+  if (!levels) return std::unexpected(levels.error());
   std::vector<Section> all;
   Point3 at{field.origin_x_mm, field.origin_y_mm, o.safe_z_mm};
-  const int pad = (map.cols - field.cols) / 2;  // padded_cl_map pads evenly
-  const double clear_step = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
-  for (std::size_t i = 0; i < levels.size(); ++i) {
+  for (auto& level : *levels) {
     std::vector<Section> sections;
-    auto loops = iso_contours(map, levels[i], outside);
-    if (o.clear_levels)
-      for (auto& loop : clearing_loops(map, pad, pad, field.rows, field.cols, levels[i], clear_step))
-        loops.push_back(std::move(loop));
-    for (auto& loop : loops) {
+    for (auto& loop : level.loops) {
       Section s;
-      s.points = simplify_loop(loop, map, o.tolerance_mm);
-      // iso_contours keeps CL > z on the left; climb milling wants the material on the right.
-      if (o.cut != CutDirection::conventional) std::reverse(s.points.begin(), s.points.end());
+      s.points = std::move(loop);
       s.closed = true;
       s.reversible = false;
       sections.push_back(std::move(s));
@@ -119,14 +156,16 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
     order_sections(sections, at);
     if (!sections.empty()) at = sections.back().points.back();
     for (auto& s : sections) all.push_back(std::move(s));
-    if (o.progress) o.progress(static_cast<double>(i + 1) / levels.size());
   }
   LinkOptions link{.safe_z_mm = o.safe_z_mm,
                    .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : tool.diameter_mm,
                    .feed_mm_per_min = tool.feed_mm_per_min,
                    .plunge_mm_per_min = tool.plunge_mm_per_min};
-  const LinkCheck clear = [&map](const Point3& a, const Point3& b) {
-    return detail::segment_clear_of_cl(map, a, b, 1e-9);
+  // Links join two loop points (gouge-free positions), so the clear-ends test is exact.
+  auto gouge = std::make_shared<const GougeChecker>(
+      field, tool, GougeCheckOptions{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
+  const LinkCheck clear = [gouge](const Point3& a, const Point3& b) {
+    return gouge->gouge_between_clear_ends_mm(a, b) <= detail::kWaterlineGougeTolMm;
   };
   Operation op;
   op.name = "waterline";

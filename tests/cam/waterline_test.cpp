@@ -1,9 +1,10 @@
 // Waterline contours: closed, non-self-intersecting loops on CL = z (within 1 % of the pitch),
-// oriented as asked; the finishing operation never gouges.
+// oriented as asked. The exact no-gouge properties of the operation: waterline_gouge_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "basso/cam/gouge_check.h"
 #include "basso/cam/waterline.h"
 #include "toolpath_checks.h"
 
@@ -107,25 +108,6 @@ TEST(IsoContours, SaddlesResolveWithoutCrossing) {
   for (const auto& l : loops) EXPECT_EQ(l.front(), l.back());
 }
 
-TEST(Waterline, FinishingNeverGougesAndRunsClimbByDefault) {
-  for (BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
-    const Heightfield f = test::random_relief(36, 44, 0.25, 5);
-    const Tool t = ball(2.0);
-    WaterlineOptions o{.stepdown_mm = 0.6, .border = border};
-    auto op = waterline_finish(f, t, o);
-    ASSERT_TRUE(op) << op.error().to_string();
-    ASSERT_GT(op->moves.size(), 20u);
-    const auto brute = test::brute_map(f, t, border, 8);
-    EXPECT_GE(test::lowest_clearance(brute.cl, *op), -1e-5);  // float CL vs double brute force
-    // Cutting moves are at the levels.
-    for (const auto& m : op->moves) {
-      if (m.kind != MoveKind::feed || m.feed_mm_per_min != t.feed_mm_per_min) continue;
-      const double k = -m.end.z / 0.6;
-      EXPECT_NEAR(k, std::round(k), 1e-9) << m.end.z;
-    }
-  }
-}
-
 TEST(Waterline, ConventionalReversesTheLoops) {
   Heightfield f(30, 30, 0.25, -2.0f);
   for (int r = 10; r < 20; ++r)
@@ -152,8 +134,10 @@ TEST(Waterline, ClearingLoopsNeverGougeAndFillTheLevel) {
   auto cleared = waterline_finish(f, t, {.stepdown_mm = 0.8, .clear_levels = true, .stepover_mm = 0.6});
   ASSERT_TRUE(plain && cleared) << (plain ? cleared.error().to_string() : plain.error().to_string());
   EXPECT_GT(cleared->moves.size(), plain->moves.size() + 50);
-  const auto brute = test::brute_map(f, t, BorderMode::open_air, 8);
-  EXPECT_GE(test::lowest_clearance(brute.cl, *cleared), -1e-5);
+  // Every move, by the exact swept criterion (the dry run's kernel), up to float rounding.
+  const GougeChecker check(f, t);
+  for (std::size_t i = 1; i < cleared->moves.size(); ++i)
+    ASSERT_LE(check.gouge_mm(cleared->moves[i - 1].end, cleared->moves[i].end), 3e-7) << "move " << i;
   // Every relief sample where the tool fits at a level lies within stepover (plus a pitch for the
   // contour interpolation) of a cutting move at that level.
   auto cl = cutter_location_map(f, t);

@@ -5,7 +5,17 @@
 // finishes steep walls that rasters leave ragged.
 //
 // The CL map is computed on the field padded by the cutter's reach (open air: nothing there;
-// stock top: uncut stock at z = 0), so every contour closes.
+// stock top: uncut stock at z = 0), so every contour closes. Levels run from the stock top down to
+// the deepest CL over the field itself (not the padding: in open air that is empty space).
+//
+// No gouge, exactly: linear interpolation along a grid edge is not the CL between samples (next to
+// a wall, the field's edge in open air, or the stock edge in stock-top mode the CL jumps by
+// millimetres within one pitch), and a chord between two contour points can cut a convex wall.
+// So every vertex the tool would cut at slides along its grid edge to the exact contour, every
+// segment is verified by the exact swept test of gouge_check.h (GougeChecker::gouge_mm, the dry
+// run's kernel) and one that fails is split at a midpoint moved to the free side or, failing that,
+// bridged (lifted by exactly its gouge). Every feed move of the operation — loops, stay-down links,
+// plunges — is gouge-free to within float rounding (3e-7 mm).
 
 #include <functional>
 #include <vector>
@@ -44,7 +54,8 @@ struct WaterlineOptions {
 
 // The clearing loops of one level (see WaterlineOptions::clear_levels) on a CL map whose samples
 // [r0, r0 + rows) x [c0, c0 + cols) are the relief: closed loops at height z, each checked
-// against the CL at every grid line it crosses (loops that would not pass are left out).
+// against the CL at every grid line it crosses (loops that would not pass are left out). This is
+// the CL-map model (roughing uses it); waterline_finish checks its offset loops exactly instead.
 std::vector<ContourLoop> clearing_loops(const Heightfield& cl, int r0, int c0, int rows, int cols,
                                         double z, double stepover_mm);
 
@@ -53,6 +64,19 @@ std::vector<ContourLoop> clearing_loops(const Heightfield& cl, int r0, int c0, i
 Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
                                   const ClMapOptions& options);
 
+// The loops of one level, in cutting direction (climb or conventional), closed; each loop point is
+// at z except where a repair lifted it.
+struct WaterlineLevel {
+  double z_mm = 0.0;
+  std::vector<ContourLoop> loops;
+};
+
+// The gouge-free loops of every level, from the top (the contours, then the clearing loops).
+// Errors as waterline_finish.
+Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, const Tool& tool,
+                                                     const WaterlineOptions& options = {});
+
+// Ordered and linked waterline_levels (stay-down links only where the exact swept test passes).
 Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
                                    const WaterlineOptions& options = {});
 

@@ -1,0 +1,247 @@
+// The waterline's gouge repair (waterline_repair.h): vertices slid to the exact contour, chords
+// verified by the exact swept test, gouging segments split or bridged.
+#include "waterline_repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace basso::cam::detail {
+namespace {
+
+constexpr double kTol = kWaterlineGougeTolMm;
+
+// Gouge of the tool standing at p (a zero-length move: the exact CL at p minus p.z, if positive).
+double point_gouge(const GougeChecker& check, const Point3& p) { return check.gouge_mm(p, p); }
+
+Point3 lerp(const Point3& a, const Point3& b, double t) {
+  return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
+}
+
+// Moves the clear point `clear` (gouge-free) a further `margin` along the unit direction (ux, uy)
+// away from the material when the material rises steeply just behind it (a cliff: the CL climbs
+// more than 10 times the margin within the margin), keeping it only if it stays gouge-free and
+// within `room` of travel.
+Point3 off_cliff(const GougeChecker& check, const Point3& clear, double ux, double uy,
+                 double margin, double room) {
+  if (margin <= 0 || room <= 2 * margin) return clear;
+  const Point3 behind{clear.x - margin * ux, clear.y - margin * uy, clear.z};
+  if (point_gouge(check, behind) <= 10 * margin) return clear;
+  const Point3 away{clear.x + margin * ux, clear.y + margin * uy, clear.z};
+  return point_gouge(check, away) <= kTol ? away : clear;
+}
+
+// A gouging vertex slid along its edge towards the low end: the point nearest the contour
+// vertex that is gouge-free (bisection, to 1/4096 of the edge). nullopt when the low end gouges.
+std::optional<Point3> settle_vertex(const GougeChecker& check, const ContourVertex& v,
+                                    double margin) {
+  const Point3 low{v.low_x, v.low_y, v.p.z};
+  const double length = std::hypot(low.x - v.p.x, low.y - v.p.y);
+  // t: fraction of the way from the vertex to the low end; kept off the sample itself.
+  double bad = 0.0, good = 1.0 - 1e-7;
+  if (length < 1e-12 || point_gouge(check, lerp(v.p, low, good)) > kTol) return std::nullopt;
+  for (int k = 0; k < 12; ++k) {
+    const double mid = 0.5 * (bad + good);
+    if (point_gouge(check, lerp(v.p, low, mid)) <= kTol) good = mid;
+    else bad = mid;
+  }
+  const double ux = (low.x - v.p.x) / length, uy = (low.y - v.p.y) / length;
+  return off_cliff(check, lerp(v.p, low, good), ux, uy, margin, (1.0 - good) * length);
+}
+
+double distance_to_chord(const Point3& p, const Point3& a, const Point3& b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  double u = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  return std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy));
+}
+
+// The midpoint of a→b raised by the least lift, up to `cap` (bisection to 1/16 of the first
+// verified lift), that makes both halves gouge-free; nullopt when `cap` does not. Along a short
+// chord of a convex wall the CL rises like a parabola of height g (the chord's gouge) over it,
+// which a midpoint raised by 2 g clears, so that is tried first.
+std::optional<Point3> lifted_midpoint(const GougeChecker& check, const Point3& a, const Point3& b,
+                                      double g, double cap) {
+  if (!(cap > 0)) return std::nullopt;
+  const Point3 m = lerp(a, b, 0.5);
+  const auto passes = [&](double lift) {
+    const Point3 up{m.x, m.y, m.z + lift};
+    return point_gouge(check, up) <= kTol && check.gouge_between_clear_ends_mm(a, up) <= kTol &&
+           check.gouge_between_clear_ends_mm(up, b) <= kTol;
+  };
+  double good = std::min(2 * g, cap);
+  if (!passes(good)) {
+    if (good >= cap || !passes(cap)) return std::nullopt;
+    good = cap;
+  }
+  double bad = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double mid = 0.5 * (bad + good);
+    if (passes(mid)) good = mid;
+    else bad = mid;
+  }
+  return Point3{m.x, m.y, m.z + good};
+}
+
+// Greedy chord simplification of a closed loop of gouge-free points. From each kept vertex a, the
+// farthest k within the window whose chord stays within the tolerance of every skipped vertex
+// (and skips only vertices at a's height: lifted ones stay) is found; the exact swept test then
+// accepts the longest chord it verifies, straight or with a lifted midpoint (the farthest, else a
+// binary search down to a + 1, which is kept unverified for repair). `verified[i]` tells whether
+// segment i of the result passed.
+std::vector<Point3> simplify(const std::vector<Point3>& loop, const GougeChecker& check,
+                             const RepairOptions& o, std::vector<bool>& verified) {
+  constexpr std::size_t kWindow = 64;
+  const double tol = o.tolerance_mm;
+  verified.clear();
+  if (loop.size() < 5 || tol <= 0) {
+    verified.assign(loop.size() > 0 ? loop.size() - 1 : 0, false);
+    return loop;
+  }
+  std::vector<Point3> out{loop.front()};
+  std::size_t a = 0;
+  std::optional<Point3> mid;  // the lifted midpoint of the accepted chord, if it needs one
+  const auto chord_ok = [&](std::size_t k) {
+    const double g = check.gouge_between_clear_ends_mm(loop[a], loop[k]);
+    mid.reset();
+    if (g <= kTol) return true;
+    mid = lifted_midpoint(check, loop[a], loop[k], g, o.lift_cap_mm);
+    return mid.has_value();
+  };
+  while (a + 1 < loop.size()) {
+    std::size_t reach = a + 1;
+    for (std::size_t k = a + 2; k < loop.size() && k <= a + kWindow; ++k) {
+      bool ok = loop[k].z == loop[a].z;
+      for (std::size_t m = a + 1; m < k && ok; ++m)
+        ok = loop[m].z == loop[a].z && distance_to_chord(loop[m], loop[a], loop[k]) <= tol;
+      if (!ok) break;
+      reach = k;
+    }
+    std::size_t best = a + 1;  // unverified unless a longer chord passes
+    std::optional<Point3> best_mid;
+    if (reach > a + 1) {
+      if (chord_ok(reach)) {
+        best = reach, best_mid = mid;
+      } else {
+        std::size_t hi = reach;  // fails; best passes (or is a + 1)
+        while (hi - best > 1) {
+          const std::size_t k = (best + hi) / 2;
+          if (chord_ok(k)) best = k, best_mid = mid;
+          else hi = k;
+        }
+      }
+    }
+    const bool ok = best > a + 1;
+    if (best_mid) {
+      out.push_back(*best_mid);
+      verified.push_back(true);
+    }
+    out.push_back(loop[best]);
+    verified.push_back(ok);
+    a = best;
+  }
+  return out;
+}
+
+// The midpoint of a→b (both at the same height) moved towards the free side (unit normal n) by
+// the least distance, up to a quarter of the segment, at which the tool there is gouge-free.
+std::optional<Point3> pushed_midpoint(const GougeChecker& check, const Point3& a, const Point3& b,
+                                      bool free_on_right, double margin) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+  if (len < 1e-6) return std::nullopt;
+  const double nx = (free_on_right ? dy : -dy) / len, ny = (free_on_right ? -dx : dx) / len;
+  const Point3 m = lerp(a, b, 0.5);
+  const auto at = [&](double t) { return Point3{m.x + t * nx, m.y + t * ny, m.z}; };
+  const double t_max = 0.25 * len;
+  double bad = 0.0, good = -1.0;
+  for (double t = std::min(1e-4, t_max); ; t = std::min(2 * t, t_max)) {
+    if (point_gouge(check, at(t)) <= kTol) {
+      good = t;
+      break;
+    }
+    bad = t;
+    if (t >= t_max) return std::nullopt;
+  }
+  while (good - bad > 1e-5) {
+    const double mid = 0.5 * (bad + good);
+    if (point_gouge(check, at(mid)) <= kTol) good = mid;
+    else bad = mid;
+  }
+  // Twice the least push: on a round wall (the rim of a cliff) the two halves then run along its
+  // tangents instead of cutting it again.
+  const double twice = std::min(2 * good, t_max);
+  if (twice > good && point_gouge(check, at(twice)) <= kTol) good = twice;
+  return off_cliff(check, at(good), nx, ny, margin, t_max - good + 2 * margin);
+}
+
+// Appends a→b made gouge-free (out ends with a; a and b are gouge-free positions): the segment
+// itself when it passes, else split at a pushed midpoint (up to `depth` times), else bridged.
+void append_repaired(const GougeChecker& check, const Point3& a, const Point3& b,
+                     const RepairOptions& o, int depth, std::vector<Point3>& out) {
+  const double g = check.gouge_between_clear_ends_mm(a, b);
+  if (g <= kTol) return out.push_back(b);
+  if (const auto m = lifted_midpoint(check, a, b, g, o.lift_cap_mm)) {
+    out.push_back(*m);
+    return out.push_back(b);
+  }
+  if (depth > 0 && a.z == b.z)
+    if (const auto m = pushed_midpoint(check, a, b, o.free_on_right, o.cliff_margin_mm)) {
+      append_repaired(check, a, *m, o, depth - 1, out);
+      return append_repaired(check, *m, b, o, depth - 1, out);
+    }
+  // Raising both ends by h lowers the gouge by exactly h; rounding aside, h = g is the least lift.
+  for (double lift = g + 1e-6;; lift *= 2) {
+    const Point3 a_up{a.x, a.y, a.z + lift}, b_up{b.x, b.y, b.z + lift};
+    if (check.gouge_between_clear_ends_mm(a_up, b_up) > kTol) continue;
+    out.push_back(a_up);  // straight up from a gouge-free position: gouge-free
+    out.push_back(b_up);
+    return out.push_back(b);  // straight down to a gouge-free position: gouge-free
+  }
+}
+
+// Simplified and repaired: every segment verified or rebuilt.
+std::vector<Point3> finish_loop(const std::vector<Point3>& settled, const GougeChecker& check,
+                                const RepairOptions& o) {
+  std::vector<bool> verified;
+  const auto simple = simplify(settled, check, o, verified);
+  std::vector<Point3> out;
+  out.reserve(simple.size() + 8);
+  out.push_back(simple.front());
+  for (std::size_t i = 1; i < simple.size(); ++i) {
+    if (verified[i - 1]) out.push_back(simple[i]);
+    else append_repaired(check, simple[i - 1], simple[i], o, 6, out);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& check,
+                                   const RepairOptions& o) {
+  if (loop.size() < 2) return {};
+  std::vector<Point3> settled;
+  settled.reserve(loop.size());
+  for (std::size_t i = 0; i + 1 < loop.size(); ++i) {
+    const ContourVertex& v = loop[i];
+    const double g = point_gouge(check, v.p);
+    if (g <= kTol) {
+      settled.push_back(v.p);
+    } else if (const auto p = settle_vertex(check, v, o.cliff_margin_mm)) {
+      settled.push_back(*p);
+    } else {
+      settled.push_back({v.p.x, v.p.y, v.p.z + g});  // standing at p raised by its gouge: clear
+    }
+  }
+  settled.push_back(settled.front());
+  return finish_loop(settled, check, o);
+}
+
+std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const GougeChecker& check,
+                                const RepairOptions& o) {
+  if (loop.size() < 2) return {};
+  for (const auto& p : loop)
+    if (point_gouge(check, p) > kTol) return {};
+  return finish_loop(loop, check, o);
+}
+
+}  // namespace basso::cam::detail

@@ -1,0 +1,65 @@
+#pragma once
+// Private to basso_cam: the waterline's gouge repair. Marching squares puts a loop vertex where
+// the CL, interpolated linearly along a grid edge, equals z; the exact CL there may be higher
+// (between two samples a steep wall's CL can jump by millimetres: at a cliff of the field's edge,
+// at the stock edge in stock-top mode, at a wall) and a straight segment between two vertices on
+// the contour can cut a convex wall between them. These functions make every move of a loop
+// gouge-free by the exact swept criterion of gouge_check.h (GougeChecker::gouge_mm).
+
+#include <vector>
+
+#include "basso/cam/gouge_check.h"
+#include "basso/cam/toolpath.h"
+#include "basso/core/heightfield.h"
+
+namespace basso::cam::detail {
+
+// Largest gouge (mm) a waterline move may have: the field heights and the CL are float (about
+// 2e-7 mm of rounding at a few mm), as the raster strategy allows (raster_passes.cpp).
+constexpr double kWaterlineGougeTolMm = 3e-7;
+
+// A marching-squares vertex with the end of its grid edge on the low side (CL <= z there).
+struct ContourVertex {
+  Point3 p;
+  double low_x = 0.0, low_y = 0.0;
+};
+using VertexLoop = std::vector<ContourVertex>;  // closed: front().p == back().p
+
+// The loops of iso_contours (same order, orientation and points) with each vertex's edge.
+std::vector<VertexLoop> iso_contour_vertices(const Heightfield& cl, double z, double outside_mm);
+
+// Which side of a loop is free of material: iso-contours of a CL map keep CL > z on their left
+// (push_right = true); offset loops of a distance map keep the blocked side on their right.
+struct RepairOptions {
+  double tolerance_mm = 0.01;  // chord tolerance of the simplification, mm (>= 0; 0 = none)
+  bool free_on_right = true;   // the side a split segment's midpoint may move to
+  // A vertex that lands beside a cliff (the CL rising steeply towards the material) is kept this
+  // far from it, so that G-code rounding (0.5 um at 3 decimals) cannot step onto it. mm.
+  double cliff_margin_mm = 1e-3;
+  // A chord of a convex wall cuts it by its sagitta times the wall's slope (a few um); such a
+  // chord keeps its ends at z and gets a midpoint raised by the least lift up to this, mm.
+  double lift_cap_mm = 0.0025;
+};
+
+// The contour loop made gouge-free at height z: each vertex the tool would cut at slides along
+// its grid edge towards the low end to the exact contour (bisection on the exact test); a vertex
+// that cannot is lifted by its gouge. Then the loop is simplified (chords verified exactly, or
+// with a midpoint lifted by at most lift_cap_mm) and every remaining segment that gouges gets such
+// a lifted midpoint, or is split at a midpoint moved to the free side (a wall's corner), or,
+// failing that, bridged: raised by exactly its gouge (the least uniform lift), with vertical moves
+// at its ends. The result is closed; every move of it is gouge-free.
+std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& check,
+                                   const RepairOptions& options);
+
+// A loop without edge information (offset loops): empty when a vertex would cut (the loop is left
+// out), else simplified and repaired like repair_contour.
+std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const GougeChecker& check,
+                                const RepairOptions& options);
+
+// The offset loops of one level (waterline.h clearing_loops) before any gouge check: iso-contours
+// of the distance to the blocked samples at stepover, 2 stepover, ..., at height z, with the
+// blocked side on their right.
+std::vector<std::vector<Point3>> offset_loop_candidates(const Heightfield& cl, int r0, int c0, int rows,
+                                                        int cols, double z, double stepover_mm);
+
+}  // namespace basso::cam::detail
