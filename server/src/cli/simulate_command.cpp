@@ -12,7 +12,6 @@
 #include <optional>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -298,13 +297,8 @@ int run_grbl_check(const std::string& path, bool quiet) {
 }  // namespace
 
 int run_simulate(std::span<const std::string> args) {
-  const ArgParser parser = simulate_parser();
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::cout << parser.help();
-    return 0;
-  }
-  auto parsed = parser.parse(args);
-  if (!parsed) return report_error(kName, parsed.error());
+  auto parsed = simulate_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
   const ParsedArgs& a = *parsed;
   const std::string program_path = a.positional[0];
   if (a.flags.count("grbl-check")) return run_grbl_check(program_path, a.flags.count("quiet") > 0);

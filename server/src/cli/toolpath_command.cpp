@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -39,6 +38,7 @@ ArgParser toolpath_parser() {
               "below. Writes OUT.nc and prints a summary.");
   p.positionals(1, 1)
       .option("output", "OUT.nc", "G-code file to write (also -o)")
+      .alias("-o", "output")
       .option("spec", "JOB.json", "job spec (stock, operations, dialect); see docs/job-spec.md")
       .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
       .option("tool", "NAME", "library tool for the single operation (default ball3.175)")
@@ -280,17 +280,8 @@ Result<void> run(const ParsedArgs& a) {
 }  // namespace
 
 int run_toolpath(std::span<const std::string> args) {
-  const ArgParser parser = toolpath_parser();
-  std::vector<std::string> normalised;
-  for (const auto& arg : args) {
-    if (arg == "--help" || arg == "-h") {
-      std::cout << parser.help();
-      return 0;
-    }
-    normalised.push_back(arg == "-o" ? "--output" : arg);
-  }
-  auto parsed = parser.parse(normalised);
-  if (!parsed) return report_error(kName, parsed.error());
+  auto parsed = toolpath_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
   if (auto done = run(*parsed); !done) return report_error(kName, done.error());
   return 0;
 }
