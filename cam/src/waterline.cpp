@@ -58,6 +58,9 @@ Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
 
 namespace {
 
+// Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
+double cliff_margin_mm(const Heightfield& field) { return std::min(1e-3, 0.003 * field.pitch_mm); }
+
 // The deepest CL over the field's own samples (the padding ring is `pad` samples wide).
 double deepest_over_field(const Heightfield& map, int pad, int rows, int cols) {
   double deepest = 0.0;
@@ -87,11 +90,12 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   std::vector<double> levels;
   for (int k = 1; -k * o.stepdown_mm > deepest + 1e-9; ++k) levels.push_back(-k * o.stepdown_mm);
 
-  const GougeChecker gouge(field, tool,
-                           {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
+  const GougeCheckOptions exact{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm};
+  const GougeChecker moves(field, tool, exact);
+  const detail::PointCl points(field, tool, exact);
+  const detail::LoopChecks gouge{moves, points};
   const double clear_step = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
-  // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
-  const double margin = std::min(1e-3, 0.004 * field.pitch_mm);
+  const double margin = cliff_margin_mm(field);
   // A repair's midpoint may rise a quarter of the chord tolerance (as the raster's band).
   const detail::RepairOptions contour{.tolerance_mm = o.tolerance_mm, .free_on_right = true,
                                       .cliff_margin_mm = margin,
@@ -161,11 +165,13 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
                    .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : tool.diameter_mm,
                    .feed_mm_per_min = tool.feed_mm_per_min,
                    .plunge_mm_per_min = tool.plunge_mm_per_min};
-  // Links join two loop points (gouge-free positions), so the clear-ends test is exact.
+  // Links join two loop points (gouge-free positions), so the clear-ends test is exact; they
+  // must also keep clear of cliffs on both sides (robust_clear).
   auto gouge = std::make_shared<const GougeChecker>(
       field, tool, GougeCheckOptions{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
-  const LinkCheck clear = [gouge](const Point3& a, const Point3& b) {
-    return gouge->gouge_between_clear_ends_mm(a, b) <= detail::kWaterlineGougeTolMm;
+  const double margin = cliff_margin_mm(field);
+  const LinkCheck clear = [gouge, margin](const Point3& a, const Point3& b) {
+    return detail::robust_clear(*gouge, a, b, margin, true, true);
   };
   Operation op;
   op.name = "waterline";

@@ -6,13 +6,89 @@
 #include <cmath>
 #include <optional>
 
+#include "swept_cutter.h"
+
 namespace basso::cam::detail {
+
+PointCl::PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options)
+    : field_(&field), tool_(tool), radius_(tool.radius_mm()),
+      stock_to_leave_(options.stock_to_leave_mm), stock_top_(options.border == BorderMode::stock_top) {}
+
+double PointCl::h(double r) const { return CutterShape(tool_).h(r); }
+
+double PointCl::at(double x, double y) const {
+  const Heightfield& f = *field_;
+  const CutterShape shape(tool_);
+  const double p = f.pitch_mm, reach_sq = radius_ * radius_ + 1e-9;  // the kernel's rim rule
+  const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
+  const int rc = static_cast<int>(std::lround(cy)), span = static_cast<int>(std::ceil(radius_ / p)) + 1;
+  double best = -1e300;
+  // Rows from the centre outwards: the nearest samples usually set the maximum early, and a
+  // sample no higher than it cannot beat it (h >= 0), which skips its square root.
+  for (int k = 0; k <= 2 * span; ++k) {
+    const int r = rc + (k % 2 == 0 ? k / 2 : -(k + 1) / 2);
+    const bool row_in = r >= 0 && r < f.rows;
+    if (!row_in && !stock_top_) continue;
+    const double dy = f.y_mm(r) - y, rest = reach_sq - dy * dy;
+    if (rest < 0) continue;
+    const double half = std::sqrt(rest) / p;
+    const int c0 = static_cast<int>(std::ceil(cx - half - 1e-9)), c1 = static_cast<int>(std::floor(cx + half + 1e-9));
+    for (int c = c0; c <= c1; ++c) {
+      const bool in = row_in && c >= 0 && c < f.cols;
+      if (!in && !stock_top_) continue;
+      const double fq = (in ? f.at(r, c) : 0.0) + stock_to_leave_;
+      if (fq <= best) continue;
+      const double dx = f.x_mm(c) - x, d_sq = dx * dx + dy * dy;
+      if (d_sq > reach_sq) continue;
+      best = std::max(best, fq - shape.h(std::min(radius_, std::sqrt(d_sq))));
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// The move a→b shifted sideways by `margin` cuts no more than 10 margins (see robust_clear).
+bool shifted_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
+                   bool material_left, bool both_sides) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+  if (margin <= 0 || len < 1e-9) return true;
+  for (int side : {1, -1}) {
+    if (!both_sides && (side == 1) != material_left) continue;
+    const double nx = -side * dy / len * margin, ny = side * dx / len * margin;  // side 1: left
+    if (check.gouge_mm({a.x + nx, a.y + ny, a.z}, {b.x + nx, b.y + ny, b.z}) > 10 * margin)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool robust_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
+                  bool material_left, bool both_sides) {
+  return check.gouge_between_clear_ends_mm(a, b) <= kWaterlineGougeTolMm &&
+         shifted_clear(check, a, b, margin, material_left, both_sides);
+}
+
 namespace {
 
 constexpr double kTol = kWaterlineGougeTolMm;
 
-// Gouge of the tool standing at p (a zero-length move: the exact CL at p minus p.z, if positive).
-double point_gouge(const GougeChecker& check, const Point3& p) { return check.gouge_mm(p, p); }
+double point_gouge(const LoopChecks& check, const Point3& p) { return check.gouge_at(p); }
+
+// The exact swept gouge of a move between gouge-free positions.
+double move_gouge(const LoopChecks& check, const Point3& a, const Point3& b) {
+  return check.moves.gouge_between_clear_ends_mm(a, b);
+}
+
+// A move with gouge g (move_gouge) is accepted when g is within rounding and, for a chord that
+// skips vertices (`skips`: it may stray up to the tolerance from them, towards a cliff), it runs
+// clear of cliffs by the margin on the material's side. Vertices keep the margin themselves.
+bool accepted(const LoopChecks& check, const Point3& a, const Point3& b, double g,
+              const RepairOptions& o, bool skips) {
+  return g <= kTol &&
+         (!skips || shifted_clear(check.moves, a, b, o.cliff_margin_mm, o.free_on_right, false));
+}
 
 Point3 lerp(const Point3& a, const Point3& b, double t) {
   return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
@@ -22,7 +98,7 @@ Point3 lerp(const Point3& a, const Point3& b, double t) {
 // away from the material when the material rises steeply just behind it (a cliff: the CL climbs
 // more than 10 times the margin within the margin), keeping it only if it stays gouge-free and
 // within `room` of travel.
-Point3 off_cliff(const GougeChecker& check, const Point3& clear, double ux, double uy,
+Point3 off_cliff(const LoopChecks& check, const Point3& clear, double ux, double uy,
                  double margin, double room) {
   if (margin <= 0 || room <= 2 * margin) return clear;
   const Point3 behind{clear.x - margin * ux, clear.y - margin * uy, clear.z};
@@ -31,19 +107,36 @@ Point3 off_cliff(const GougeChecker& check, const Point3& clear, double ux, doub
   return point_gouge(check, away) <= kTol ? away : clear;
 }
 
-// A gouging vertex slid along its edge towards the low end: the point nearest the contour
-// vertex that is gouge-free (bisection, to 1/4096 of the edge). nullopt when the low end gouges.
-std::optional<Point3> settle_vertex(const GougeChecker& check, const ContourVertex& v,
+// A gouging vertex (gouge g0 > 0 there) slid along its edge towards the low end to the exact
+// contour: the gouge-free point nearest the vertex, to 0.1 % of the edge, by the Illinois variant
+// of regula falsi on CL - z (bisection where it stalls). nullopt when the low end gouges.
+std::optional<Point3> settle_vertex(const LoopChecks& check, const ContourVertex& v, double g0,
                                     double margin) {
-  const Point3 low{v.low_x, v.low_y, v.p.z};
+  const double z = v.p.z;
+  const Point3 low{v.low_x, v.low_y, z};
   const double length = std::hypot(low.x - v.p.x, low.y - v.p.y);
   // t: fraction of the way from the vertex to the low end; kept off the sample itself.
-  double bad = 0.0, good = 1.0 - 1e-7;
-  if (length < 1e-12 || point_gouge(check, lerp(v.p, low, good)) > kTol) return std::nullopt;
-  for (int k = 0; k < 12; ++k) {
-    const double mid = 0.5 * (bad + good);
-    if (point_gouge(check, lerp(v.p, low, mid)) <= kTol) good = mid;
-    else bad = mid;
+  const auto excess = [&](double t) {  // CL - z, floored so that "nothing" stays finite
+    const Point3 q = lerp(v.p, low, t);
+    return std::max(check.points.at(q.x, q.y) - z, -4.0 * g0 - 1e-3);
+  };
+  double bad = 0.0, f_bad = g0, good = 1.0 - 1e-7;
+  double f_good = excess(good);
+  if (length < 1e-12 || f_good > kTol) return std::nullopt;
+  int last = 0;  // which end moved last (Illinois: halve the other end's value on a repeat)
+  for (int k = 0; k < 20 && good - bad > 0.001; ++k) {
+    double t = (bad * f_good - good * f_bad) / (f_good - f_bad);
+    if (!(t > bad && t < good) || k % 3 == 2) t = 0.5 * (bad + good);  // safeguard
+    const double f = excess(t);
+    if (f > kTol) {
+      bad = t, f_bad = f;
+      if (last == -1) f_good *= 0.5;
+      last = -1;
+    } else {
+      good = t, f_good = f;
+      if (last == 1) f_bad *= 0.5;
+      last = 1;
+    }
   }
   const double ux = (low.x - v.p.x) / length, uy = (low.y - v.p.y) / length;
   return off_cliff(check, lerp(v.p, low, good), ux, uy, margin, (1.0 - good) * length);
@@ -56,31 +149,23 @@ double distance_to_chord(const Point3& p, const Point3& a, const Point3& b) {
   return std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy));
 }
 
-// The midpoint of a→b raised by the least lift, up to `cap` (bisection to 1/16 of the first
-// verified lift), that makes both halves gouge-free; nullopt when `cap` does not. Along a short
-// chord of a convex wall the CL rises like a parabola of height g (the chord's gouge) over it,
-// which a midpoint raised by 2 g clears, so that is tried first.
-std::optional<Point3> lifted_midpoint(const GougeChecker& check, const Point3& a, const Point3& b,
-                                      double g, double cap) {
-  if (!(cap > 0)) return std::nullopt;
+// The midpoint of a→b raised so that both halves are accepted: by 2 g (along a short chord of a
+// convex wall the CL rises like a parabola of height g, the chord's gouge, which a midpoint raised
+// by 2 g clears), else by the cap; nullopt when neither passes or g > cap.
+std::optional<Point3> lifted_midpoint(const LoopChecks& check, const Point3& a, const Point3& b,
+                                      double g, const RepairOptions& o, bool skips) {
+  const double cap = o.lift_cap_mm;
+  if (!(cap > 0) || g > cap) return std::nullopt;
   const Point3 m = lerp(a, b, 0.5);
   const auto passes = [&](double lift) {
     const Point3 up{m.x, m.y, m.z + lift};
-    return point_gouge(check, up) <= kTol && check.gouge_between_clear_ends_mm(a, up) <= kTol &&
-           check.gouge_between_clear_ends_mm(up, b) <= kTol;
+    return point_gouge(check, up) <= kTol &&
+           accepted(check, a, up, move_gouge(check, a, up), o, skips) &&
+           accepted(check, up, b, move_gouge(check, up, b), o, skips);
   };
-  double good = std::min(2 * g, cap);
-  if (!passes(good)) {
-    if (good >= cap || !passes(cap)) return std::nullopt;
-    good = cap;
-  }
-  double bad = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const double mid = 0.5 * (bad + good);
-    if (passes(mid)) good = mid;
-    else bad = mid;
-  }
-  return Point3{m.x, m.y, m.z + good};
+  for (double lift : {std::min(2 * g, cap), cap})
+    if (passes(lift)) return Point3{m.x, m.y, m.z + lift};
+  return std::nullopt;
 }
 
 // Greedy chord simplification of a closed loop of gouge-free points. From each kept vertex a, the
@@ -89,7 +174,7 @@ std::optional<Point3> lifted_midpoint(const GougeChecker& check, const Point3& a
 // accepts the longest chord it verifies, straight or with a lifted midpoint (the farthest, else a
 // binary search down to a + 1, which is kept unverified for repair). `verified[i]` tells whether
 // segment i of the result passed.
-std::vector<Point3> simplify(const std::vector<Point3>& loop, const GougeChecker& check,
+std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& check,
                              const RepairOptions& o, std::vector<bool>& verified) {
   constexpr std::size_t kWindow = 64;
   const double tol = o.tolerance_mm;
@@ -102,10 +187,10 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const GougeChecker
   std::size_t a = 0;
   std::optional<Point3> mid;  // the lifted midpoint of the accepted chord, if it needs one
   const auto chord_ok = [&](std::size_t k) {
-    const double g = check.gouge_between_clear_ends_mm(loop[a], loop[k]);
+    const double g = move_gouge(check, loop[a], loop[k]);
     mid.reset();
-    if (g <= kTol) return true;
-    mid = lifted_midpoint(check, loop[a], loop[k], g, o.lift_cap_mm);
+    if (g <= kTol) return accepted(check, loop[a], loop[k], g, o, true);
+    mid = lifted_midpoint(check, loop[a], loop[k], g, o, true);
     return mid.has_value();
   };
   while (a + 1 < loop.size()) {
@@ -145,7 +230,7 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const GougeChecker
 
 // The midpoint of a→b (both at the same height) moved towards the free side (unit normal n) by
 // the least distance, up to a quarter of the segment, at which the tool there is gouge-free.
-std::optional<Point3> pushed_midpoint(const GougeChecker& check, const Point3& a, const Point3& b,
+std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, const Point3& b,
                                       bool free_on_right, double margin) {
   const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
   if (len < 1e-6) return std::nullopt;
@@ -176,11 +261,11 @@ std::optional<Point3> pushed_midpoint(const GougeChecker& check, const Point3& a
 
 // Appends a→b made gouge-free (out ends with a; a and b are gouge-free positions): the segment
 // itself when it passes, else split at a pushed midpoint (up to `depth` times), else bridged.
-void append_repaired(const GougeChecker& check, const Point3& a, const Point3& b,
+void append_repaired(const LoopChecks& check, const Point3& a, const Point3& b,
                      const RepairOptions& o, int depth, std::vector<Point3>& out) {
-  const double g = check.gouge_between_clear_ends_mm(a, b);
-  if (g <= kTol) return out.push_back(b);
-  if (const auto m = lifted_midpoint(check, a, b, g, o.lift_cap_mm)) {
+  const double g = move_gouge(check, a, b);
+  if (accepted(check, a, b, g, o, false)) return out.push_back(b);
+  if (const auto m = lifted_midpoint(check, a, b, g, o, false)) {
     out.push_back(*m);
     return out.push_back(b);
   }
@@ -189,10 +274,11 @@ void append_repaired(const GougeChecker& check, const Point3& a, const Point3& b
       append_repaired(check, a, *m, o, depth - 1, out);
       return append_repaired(check, *m, b, o, depth - 1, out);
     }
-  // Raising both ends by h lowers the gouge by exactly h; rounding aside, h = g is the least lift.
-  for (double lift = g + 1e-6;; lift *= 2) {
+  // Raising both ends by h lowers the gouge by exactly h; rounding aside, h = g is the least lift
+  // (more where the move runs beside a cliff).
+  for (double lift = g + 1e-6;; lift = 2 * lift + 1e-3) {
     const Point3 a_up{a.x, a.y, a.z + lift}, b_up{b.x, b.y, b.z + lift};
-    if (check.gouge_between_clear_ends_mm(a_up, b_up) > kTol) continue;
+    if (!accepted(check, a_up, b_up, move_gouge(check, a_up, b_up), o, false)) continue;
     out.push_back(a_up);  // straight up from a gouge-free position: gouge-free
     out.push_back(b_up);
     return out.push_back(b);  // straight down to a gouge-free position: gouge-free
@@ -200,7 +286,7 @@ void append_repaired(const GougeChecker& check, const Point3& a, const Point3& b
 }
 
 // Simplified and repaired: every segment verified or rebuilt.
-std::vector<Point3> finish_loop(const std::vector<Point3>& settled, const GougeChecker& check,
+std::vector<Point3> finish_loop(const std::vector<Point3>& settled, const LoopChecks& check,
                                 const RepairOptions& o) {
   std::vector<bool> verified;
   const auto simple = simplify(settled, check, o, verified);
@@ -216,7 +302,7 @@ std::vector<Point3> finish_loop(const std::vector<Point3>& settled, const GougeC
 
 }  // namespace
 
-std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& check,
+std::vector<Point3> repair_contour(const VertexLoop& loop, const LoopChecks& check,
                                    const RepairOptions& o) {
   if (loop.size() < 2) return {};
   std::vector<Point3> settled;
@@ -224,9 +310,13 @@ std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& c
   for (std::size_t i = 0; i + 1 < loop.size(); ++i) {
     const ContourVertex& v = loop[i];
     const double g = point_gouge(check, v.p);
-    if (g <= kTol) {
-      settled.push_back(v.p);
-    } else if (const auto p = settle_vertex(check, v, o.cliff_margin_mm)) {
+    if (g <= kTol) {  // already clear: only kept off a cliff
+      const Point3 low{v.low_x, v.low_y, v.p.z};
+      const double length = std::hypot(low.x - v.p.x, low.y - v.p.y);
+      settled.push_back(length < 1e-12 ? v.p
+                                       : off_cliff(check, v.p, (low.x - v.p.x) / length,
+                                                   (low.y - v.p.y) / length, o.cliff_margin_mm, length));
+    } else if (const auto p = settle_vertex(check, v, g, o.cliff_margin_mm)) {
       settled.push_back(*p);
     } else {
       settled.push_back({v.p.x, v.p.y, v.p.z + g});  // standing at p raised by its gouge: clear
@@ -236,7 +326,7 @@ std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& c
   return finish_loop(settled, check, o);
 }
 
-std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const GougeChecker& check,
+std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const LoopChecks& check,
                                 const RepairOptions& o) {
   if (loop.size() < 2) return {};
   for (const auto& p : loop)

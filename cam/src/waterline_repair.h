@@ -6,6 +6,7 @@
 // the contour can cut a convex wall between them. These functions make every move of a loop
 // gouge-free by the exact swept criterion of gouge_check.h (GougeChecker::gouge_mm).
 
+#include <algorithm>
 #include <vector>
 
 #include "basso/cam/gouge_check.h"
@@ -17,6 +18,31 @@ namespace basso::cam::detail {
 // Largest gouge (mm) a waterline move may have: the field heights and the CL are float (about
 // 2e-7 mm of rounding at a few mm), as the raster strategy allows (raster_passes.cpp).
 constexpr double kWaterlineGougeTolMm = 3e-7;
+
+// The exact CL at a point: the lowest tip height at which the tool standing there cuts no sample
+// (each counted as f + stock_to_leave; outside the field material at z = 0 in stock-top mode,
+// nothing in open air), by the reach rule of gouge_check's kernel (a sample at the rim counts).
+// So max(0, at(x, y) - z) is GougeChecker::gouge_mm of the tool standing at (x, y, z), with its
+// value: the repair's root finding needs the CL, not only whether it cuts.
+class PointCl {
+ public:
+  PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options);
+  double at(double x, double y) const;
+
+ private:
+  const Heightfield* field_;
+  Tool tool_;
+  double radius_ = 0, stock_to_leave_ = 0;
+  bool stock_top_ = false;
+  double h(double r) const;
+};
+
+// The two exact tests a repair needs: the swept test of moves and the CL at points.
+struct LoopChecks {
+  const GougeChecker& moves;
+  const PointCl& points;
+  double gouge_at(const Point3& p) const { return std::max(0.0, points.at(p.x, p.y) - p.z); }
+};
 
 // A marching-squares vertex with the end of its grid edge on the low side (CL <= z there).
 struct ContourVertex {
@@ -48,13 +74,20 @@ struct RepairOptions {
 // a lifted midpoint, or is split at a midpoint moved to the free side (a wall's corner), or,
 // failing that, bridged: raised by exactly its gouge (the least uniform lift), with vertical moves
 // at its ends. The result is closed; every move of it is gouge-free.
-std::vector<Point3> repair_contour(const VertexLoop& loop, const GougeChecker& check,
+std::vector<Point3> repair_contour(const VertexLoop& loop, const LoopChecks& check,
                                    const RepairOptions& options);
 
 // A loop without edge information (offset loops): empty when a vertex would cut (the loop is left
 // out), else simplified and repaired like repair_contour.
-std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const GougeChecker& check,
+std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const LoopChecks& check,
                                 const RepairOptions& options);
+
+// A move between two gouge-free positions that is gouge-free (exact swept test) and robust to
+// rounding: the same move shifted by `margin` sideways (to the side `material_left` names, or to
+// both when `both_sides`) cuts no more than 10 margins — so it runs clear of cliffs, where a
+// sideways error of a micrometre would cut millimetres.
+bool robust_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
+                  bool material_left, bool both_sides = false);
 
 // The offset loops of one level (waterline.h clearing_loops) before any gouge check: iso-contours
 // of the distance to the blocked samples at stepover, 2 stepover, ..., at height z, with the

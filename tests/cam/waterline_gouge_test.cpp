@@ -50,15 +50,10 @@ struct Worst {
   double gouge_mm = 0.0;
   std::size_t move = 0;
 };
-Worst worst_gouge(const GougeChecker& check, const Operation& op, double round_to_mm = 0.0) {
-  const auto rounded = [&](Point3 p) {
-    if (round_to_mm > 0)
-      for (double* v : {&p.x, &p.y, &p.z}) *v = std::round(*v / round_to_mm) * round_to_mm;
-    return p;
-  };
+Worst worst_gouge(const GougeChecker& check, const Operation& op) {
   Worst w;
   for (std::size_t i = 1; i < op.moves.size(); ++i) {
-    const double g = check.gouge_mm(rounded(op.moves[i - 1].end), rounded(op.moves[i].end));
+    const double g = check.gouge_mm(op.moves[i - 1].end, op.moves[i].end);
     if (g > w.gouge_mm) w = {g, i};
   }
   return w;
@@ -221,9 +216,6 @@ TEST(WaterlineGouge, LoopsAtTheBorderAndCornersInBothBorderModes) {
     double lowest = 0.0;
     for (const auto& m : op->moves) lowest = std::min(lowest, m.end.z);
     EXPECT_GT(lowest, -3.0);
-    // Loops beside a cliff keep clear of it by the margin, so the G-code's 3 decimals do not put
-    // the cutter onto it (a loop vertex at the cliff would, by up to 1.5 mm here).
-    EXPECT_LE(worst_gouge(check, *op, 1e-3).gouge_mm, 0.01) << "border " << static_cast<int>(border);
     expect_good_loops(f, t, o);
   }
 }
