@@ -124,6 +124,23 @@ TEST(SimGrblController, DwellPausesDuringAHoldAndCheckModeIgnoresHolds) {
   EXPECT_EQ(fw.c.stats().state, "Check");
 }
 
+TEST(SimGrblController, PerAxisLimitsTimeTheMoveAndShowInSettings) {
+  GrblControllerOptions o;
+  o.accel_mm_per_s2 = 1e7;  // stiff: the move is all cruise
+  o.axis_max_rate_mm_per_min = {0, 0, 600};
+  o.axis_accel_mm_per_s2 = {0, 0, 1e6};
+  Fw fw(o);
+  std::string settings = fw.send("$$\n");
+  EXPECT_NE(settings.find("$110=5000.000"), std::string::npos) << settings;
+  EXPECT_NE(settings.find("$112=600.000"), std::string::npos);
+  EXPECT_NE(settings.find("$122=1000000.000"), std::string::npos);
+  fw.send("G0Z-10\n");  // 10 mm at Z's 10 mm/s
+  fw.run_for(0.99);
+  EXPECT_EQ(fw.c.stats().state, "Run");
+  fw.run_for(0.02);
+  EXPECT_EQ(fw.c.stats().state, "Idle");
+}
+
 TEST(SimGrblController, DwellAnswersOnlyAfterMotionEnds) {
   Fw fw;
   std::string out = fw.send("G1X10F600\nG4P0.01\n");

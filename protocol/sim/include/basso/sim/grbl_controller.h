@@ -13,6 +13,7 @@
 //  - `G4` answers ok only once all motion before it and the dwell are done (mc_dwell syncs);
 //  - `$$ $I $G $# $C $X $H $N=V` and alarms (error:9 while locked).
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -30,6 +31,10 @@ struct GrblControllerOptions {
   double speed = 1.0;
   double max_rate_mm_per_min = 5000;  // every axis ($110–$112), > 0
   double accel_mm_per_s2 = 500;       // every axis ($120–$122), > 0
+  // Per-axis limits (X, Y, Z) where > 0; an axis left at 0 takes the single value above.
+  std::array<double, 3> axis_max_rate_mm_per_min{};  // $110–$112, mm/min
+  std::array<double, 3> axis_accel_mm_per_s2{};      // $120–$122, mm/s^2
+  double junction_deviation_mm = 0.01;               // $11, mm, > 0
   bool alarm_at_power_on = false;     // start locked, as grbl with homing enabled ($22=1)
 };
 
