@@ -91,7 +91,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   }
   unknown_keys(op, path,
                {"name", "strategy", "tool", "tool_number", "stepover_mm", "scallop_mm", "stepdown_mm",
-                "stock_to_leave_mm", "cut", "entry", "ramp_angle_deg", "tolerance_mm", "clear", "pattern",
+                "stock_to_leave_mm", "cut", "entry", "ramp_angle_deg", "tolerance_mm", "clear", "pattern", "boundary",
                 "feed_mm_per_min", "plunge_mm_per_min", "spindle_rpm"},
                p);
   if (!op.contains("strategy")) p.add(path + ".strategy", "is required");
@@ -131,6 +131,12 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
                         {"conventional", CutDirection::conventional}});
   detail::read_bool(op, "clear", path, s.clear_levels, p);
   choice<bool>(op, "pattern", path, s.offset_loops, p, {{"raster", false}, {"offset", true}});
+  choice<MachiningBoundary>(op, "boundary", path, s.boundary, p,
+                            {{"stock", MachiningBoundary::stock}, {"relief", MachiningBoundary::relief}});
+  const bool raster = s.strategy == Strategy::raster_x || s.strategy == Strategy::raster_y ||
+                      s.strategy == Strategy::raster_xy;
+  if (op.contains("boundary") && !raster)
+    p.add(path + ".boundary", "applies to the raster strategies only (roughing and waterline clear the background)");
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
   return s;

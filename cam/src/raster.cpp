@@ -76,7 +76,8 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                                 .tolerance_mm = options.tolerance_mm,
                                 .cut = options.cut,
                                 .threads = options.threads,
-                                .progress = options.progress};
+                                .progress = options.progress,
+                                .limit_to_mask = options.boundary == MachiningBoundary::relief};
   const bool do_x = options.axis != RasterAxis::y;
   const bool do_y = options.axis != RasterAxis::x;
   pass.progress_scale = do_x && do_y ? 0.5 : 1.0;

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <thread>
 
 #include "basso/cam/gouge_check.h"
 #include "basso/cam/path_simplify.h"
+#include "distance_transform.h"
 
 namespace basso::cam::detail {
 
@@ -123,10 +125,11 @@ double band_lift_mm(const Tool& tool, double pitch_mm, double tolerance_mm) {
   return std::min(0.5 * tolerance_mm, sagitta);
 }
 
-// Section for one line of the working field (a row of `work`); coordinates in the real field.
-// Each simplified segment is tested with the exact swept criterion; one that gouges (a steep
-// wall between samples) is replaced by the CL polyline it bridged, each step repaired.
-Section make_pass(const std::vector<float>& cl_line, int line, const Heightfield& work,
+// Section for samples first .. first + cl_line.size() - 1 of one line of the working field (a row
+// of `work`); coordinates in the real field. Each simplified segment is tested with the exact
+// swept criterion; one that gouges (a steep wall between samples) is replaced by the CL polyline
+// it bridged, each step repaired.
+Section make_pass(std::span<const float> cl_line, int first, int line, const Heightfield& work,
                   const GougeChecker& check, const PassGroupOptions& o) {
   const int n = static_cast<int>(cl_line.size());
   // The band is [CL + lift, CL + tolerance]: the lift covers the CL's rise above the chord between
@@ -135,10 +138,8 @@ Section make_pass(const std::vector<float>& cl_line, int line, const Heightfield
   std::vector<double> s(n), z(n);
   for (int k = 0; k < n; ++k) s[k] = k * work.pitch_mm, z[k] = cl_line[k] + lift;
   const auto kept = simplify_in_band(s, z, o.tolerance_mm - lift);
-  const double along0 = work.origin_x_mm, across = work.origin_y_mm + line * work.pitch_mm;
-  const auto at = [&](int index, double height) {
-    return Point3{along0 + index * work.pitch_mm, across, height};
-  };
+  const double across = work.y_mm(line);
+  const auto at = [&](int index, double height) { return Point3{work.x_mm(first + index), across, height}; };
   // Exact and cheap: along a lattice line the CL between two samples never exceeds the larger of
   // theirs (append_repaired), so a step whose lower end is at or above that is gouge-free; only
   // the other steps go to the swept test.
@@ -181,6 +182,37 @@ Section make_pass(const std::vector<float>& cl_line, int line, const Heightfield
   return sec;
 }
 
+// The sample runs of one line that a pass cuts: all of it, or (with a reach row) the runs of
+// samples from which the cutter reaches the part, gaps shorter than `bridge` samples cut through,
+// each run widened by one sample so that the cutter's positions between samples are kept too.
+std::vector<std::pair<int, int>> cut_runs(std::span<const unsigned char> reach, int n, int bridge) {
+  if (reach.empty()) return {{0, n - 1}};
+  std::vector<std::pair<int, int>> runs;
+  for (int k = 0; k < n;) {
+    if (!reach[k]) {
+      ++k;
+      continue;
+    }
+    int end = k;
+    while (end + 1 < n && reach[end + 1]) ++end;
+    const int from = std::max(0, k - 1), to = std::min(n - 1, end + 1);
+    if (!runs.empty() && from - runs.back().second <= bridge) runs.back().second = to;
+    else runs.push_back({from, to});
+    k = end + 1;
+  }
+  return runs;
+}
+
+// Per sample of `w`: 1 where a cutter of reach `reach_mm` centred there touches a sample inside
+// the mask (exact Euclidean distance transform of the mask).
+std::vector<unsigned char> part_reach(const Heightfield& w, double reach_mm) {
+  const auto distance = distance_transform(w.mask, w.rows, w.cols);  // samples
+  const double limit = reach_mm / w.pitch_mm + 1e-9;
+  std::vector<unsigned char> reach(distance.size());
+  for (std::size_t i = 0; i < distance.size(); ++i) reach[i] = distance[i] <= limit;
+  return reach;
+}
+
 }  // namespace
 
 Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
@@ -192,7 +224,13 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
       1, std::min<int>(o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
                        static_cast<int>(lines.size())));
   PassGroup group;
-  group.sections.resize(lines.size());
+  std::vector<std::vector<Section>> line_sections(lines.size());
+  // Machining boundary "relief": only where the cutter (with the allowance) reaches the part; gaps
+  // shorter than the tool's diameter are cut through rather than lifted over.
+  const bool limited = o.limit_to_mask && w.has_mask();
+  const double reach_mm = tool.radius_mm() + cl.stock_to_leave_mm;
+  const auto reach = limited ? part_reach(w, reach_mm) : std::vector<unsigned char>{};
+  const int bridge = static_cast<int>(std::ceil(tool.diameter_mm / w.pitch_mm));
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex m;
   Error first_error;
@@ -209,7 +247,12 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
         if (!failed) failed = true, first_error = row.error();
         return;
       }
-      group.sections[i] = make_pass(*row, lines[i], w, pass_check, o);
+      const std::span<const float> cl_line(*row);
+      const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
+                                     : std::span<const unsigned char>{};
+      for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
+        line_sections[i].push_back(
+            make_pass(cl_line.subspan(from, to - from + 1), from, lines[i], w, pass_check, o));
       const std::size_t d = done.fetch_add(1) + 1;
       if (o.progress && (d % 8 == 0 || d == lines.size())) {
         std::lock_guard lock(m);
@@ -223,6 +266,8 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
     work_fn();
   }
   if (failed) return std::unexpected(first_error);
+  for (auto& sections : line_sections)
+    for (auto& sec : sections) group.sections.push_back(std::move(sec));
 
   // Links run along the field's edge lines perpendicular to the passes (the first and last column
   // for X passes, the first and last row for Y passes) and stay down only when the exact swept

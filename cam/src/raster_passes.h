@@ -19,10 +19,11 @@ struct PassGroupOptions {
   std::function<void(double)> progress;
   double progress_scale = 1.0, progress_offset = 0.0;  // reported = offset + scale * fraction
   bool along_y = false;          // passes along Y (one per selected column) instead of X
+  bool limit_to_mask = false;    // cut only where the cutter reaches a sample inside the mask
 };
 
 struct PassGroup {
-  std::vector<Section> sections;  // one per pass, in line order
+  std::vector<Section> sections;  // one per pass (or per cut run of a pass), in line order
   LinkCheck link_check;           // exact check for links along the field's edge lines
 };
 

@@ -45,6 +45,7 @@ struct OperationSpec {
   RoughEntry entry = RoughEntry::plunge;    // rough
   bool offset_loops = false;     // rough: "pattern": "offset" (offset loops) or "raster" (default)
   double ramp_angle_deg = 3.0;   // rough ramps, degrees (0 < a <= 45)
+  MachiningBoundary boundary = MachiningBoundary::stock;  // raster: "boundary": "stock" | "relief"
   bool clear_levels = false;     // waterline: contour-parallel clearing at each level (spacing:
                                  // stepover_mm or the tool's default)
   std::optional<double> tolerance_mm;       // overrides the job's tolerance

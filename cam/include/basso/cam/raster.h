@@ -27,6 +27,9 @@ struct RasterOptions {
   double tolerance_mm = 0.01;            // chord tolerance of the simplification, mm (>= 0)
   double stock_to_leave_mm = 0.0;        // finishing allowance, mm (>= 0)
   BorderMode border = BorderMode::open_air;
+  // stock (default): passes cross the whole field; relief: passes are cut into runs where the
+  // cutter reaches the mask's part (gaps under one tool diameter are cut through).
+  MachiningBoundary boundary = MachiningBoundary::stock;
   double safe_z_mm = 5.0;                // retract height above the stock top, mm (> 0)
   double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = 2 x stepover
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
