@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -94,6 +95,19 @@ inline CliResult run_basso(const std::vector<std::string>& args,
   ::waitpid(pid, &status, 0);
   r.exit_status = detail::decode_status(status);
   return r;
+}
+
+// `basso` with `words` split at spaces — no shell, so no quoting: for arguments without spaces
+// (the tests' paths have none).
+inline CliResult run_basso_line(const std::string& words,
+                                std::chrono::milliseconds limit = std::chrono::seconds(60)) {
+  std::vector<std::string> args;
+  for (std::size_t at = 0; at < words.size();) {
+    const std::size_t end = std::min(words.find(' ', at), words.size());
+    if (end > at) args.push_back(words.substr(at, end - at));
+    at = end + 1;
+  }
+  return run_basso(args, limit);
 }
 
 // A background `basso` (e.g. `sim grbl --tcp 127.0.0.1:0`); stopped when destroyed.

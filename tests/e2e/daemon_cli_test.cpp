@@ -4,28 +4,14 @@
 
 #include <cstdio>
 
+#include "e2e/cli_process.h"
 #include "e2e/daemon_process.h"
 #include "server/test_util.h"
 
 namespace basso::e2e {
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string output;
-};
-
-Run basso(const std::string& args) {
-  Run r;
-  const std::string cmd = BASSO_BINARY_DIR "/server/basso " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+CliResult basso(const std::string& args) { return run_basso_line(args); }
 
 TEST(DaemonCli, SubmitFollowToDoneThenListShowAndRefusedActions) {
   server::test::TempDir dir;
@@ -39,33 +25,33 @@ TEST(DaemonCli, SubmitFollowToDoneThenListShowAndRefusedActions) {
   const std::string server = " --server http://127.0.0.1:" + std::to_string(port);
 
   auto submit = basso("submit " + program.string() + " --machine router --start --follow" + server);
-  EXPECT_EQ(submit.status, 0) << submit.output;
+  EXPECT_EQ(submit.exit_status, 0) << submit.output;
   EXPECT_NE(submit.output.find("job 1 submitted"), std::string::npos) << submit.output;
   EXPECT_NE(submit.output.find("100.0%  10/10 lines"), std::string::npos) << submit.output;
   EXPECT_NE(submit.output.find("done"), std::string::npos);
 
   auto jobs = basso("jobs" + server);
-  EXPECT_EQ(jobs.status, 0);
+  EXPECT_EQ(jobs.exit_status, 0);
   EXPECT_NE(jobs.output.find("#1     done"), std::string::npos) << jobs.output;
   auto job = basso("job 1" + server);
-  EXPECT_EQ(job.status, 0);
+  EXPECT_EQ(job.exit_status, 0);
   EXPECT_NE(job.output.find("started_at"), std::string::npos) << job.output;
 
   auto pause = basso("pause 1" + server);  // done: 409 → bad input exit status
-  EXPECT_EQ(pause.status, 2) << pause.output;
+  EXPECT_EQ(pause.exit_status, 2) << pause.output;
   EXPECT_NE(pause.output.find("cannot pause a job that is done"), std::string::npos) << pause.output;
   auto missing = basso("cancel 99" + server);
-  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.exit_status, 2);
   EXPECT_NE(missing.output.find("no job 99"), std::string::npos) << missing.output;
   auto dry = basso("submit " + program.string() + " --dry-run --follow" + server);
-  EXPECT_EQ(dry.status, 0) << dry.output;
+  EXPECT_EQ(dry.exit_status, 0) << dry.output;
   auto bad_spec = basso("submit " + program.string() + " --machine nowhere" + server);
-  EXPECT_EQ(bad_spec.status, 2);
+  EXPECT_EQ(bad_spec.exit_status, 2);
   EXPECT_NE(bad_spec.output.find("machine: no machine named 'nowhere'"), std::string::npos) << bad_spec.output;
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(), 0);
   auto down = basso("jobs" + server);
-  EXPECT_EQ(down.status, 3) << down.output;
+  EXPECT_EQ(down.exit_status, 3) << down.output;
   EXPECT_NE(down.output.find("is bassod running?"), std::string::npos) << down.output;
 }
 

@@ -3,8 +3,6 @@
 // non-zero exit status and a message that names the problem.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,35 +14,18 @@
 #include "basso/core/image_io.h"
 #include "basso/core/stl_export.h"
 #include "core/image_files.h"
+#include "e2e/cli_process.h"
 
 namespace basso {
 namespace {
 
-const std::string kBasso = BASSO_BINARY_DIR "/server/basso";
 const std::string kPortrait = BASSO_SOURCE_DIR "/examples/portrait.png";
 const std::string kEmblem = BASSO_SOURCE_DIR "/examples/emblem.png";
 
-struct CliRun {
-  int exit_status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun basso(const std::string& arguments) {
-  CliRun run;
-  std::FILE* pipe = ::popen((kBasso + " " + arguments + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-void expect_failure(const CliRun& run, int status, const std::string& words) {
-  EXPECT_EQ(run.exit_status, status) << run.output;
-  EXPECT_NE(run.output.find(words), std::string::npos) << "output: " << run.output;
-  EXPECT_EQ(run.output.find("internal"), std::string::npos) << run.output;
-}
+using CliRun = e2e::CliResult;
+// `basso ARGUMENTS` (split at spaces) to its end: exit status and stdout + stderr.
+CliRun basso(const std::string& arguments) { return e2e::run_basso_line(arguments); }
+constexpr auto expect_failure = e2e::expect_cli_failure;
 
 TEST(ReliefCli, PortraitBecomesHeightmapStlAndPreview) {
   test::TempDir dir;
