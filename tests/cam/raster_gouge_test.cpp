@@ -11,18 +11,12 @@
 #include "basso/cam/gouge_check.h"
 #include "basso/cam/raster.h"
 #include "basso/core/heightmap_io.h"
+#include "toolpath_checks.h"
 
 namespace basso::cam {
 namespace {
 
-Tool make_tool(ToolKind kind, double d) {
-  Tool t;
-  t.name = std::string(to_string(kind));
-  t.kind = kind;
-  t.diameter_mm = d;
-  t.included_angle_deg = 60;
-  return t;
-}
+using test::make_tool;
 
 // Dry run of one raster of `field` against `field` itself: the deepest gouge, mm.
 double raster_gouge_mm(const Heightfield& field, const Tool& tool, RasterAxis axis, double stepover_mm) {

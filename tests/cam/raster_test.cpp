@@ -11,17 +11,7 @@
 namespace basso::cam {
 namespace {
 
-Tool tool(ToolKind kind, double d) {
-  Tool t;
-  t.name = std::string(to_string(kind));
-  t.kind = kind;
-  t.diameter_mm = d;
-  t.corner_radius_mm = 0.5;
-  t.included_angle_deg = 60;
-  t.tip_diameter_mm = kind == ToolKind::tapered_ball ? 0.6 : 0.0;
-  t.taper_half_angle_deg = 10;
-  return t;
-}
+using test::make_tool;
 
 double segment_distance(double px, double py, const Point3& a, const Point3& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
@@ -65,7 +55,7 @@ TEST(Raster, NoGougeOnTheCLAndFullCoverageForEveryShape) {
     SCOPED_TRACE(std::string(to_string(k.kind)) + " " + std::string(to_string(k.axis)));
     const Heightfield f = test::random_relief(41 + static_cast<int>(seed) * 3, 57, 0.2, seed);
     ++seed;
-    const Tool t = tool(k.kind, k.diameter);
+    const Tool t = make_tool(k.kind, k.diameter);
     RasterOptions o;
     o.axis = k.axis;
     o.cut = k.cut;
@@ -113,7 +103,7 @@ TEST(Raster, OneWayPassesRunOneWay) {
   for (CutDirection cut : {CutDirection::climb, CutDirection::conventional}) {
     for (RasterAxis axis : {RasterAxis::x, RasterAxis::y}) {
       RasterOptions o{.axis = axis, .cut = cut, .stepover_mm = 1.0};
-      auto op = raster_finish(f, tool(ToolKind::ball, 2), o);
+      auto op = raster_finish(f, make_tool(ToolKind::ball, 2), o);
       ASSERT_TRUE(op);
       int forward = 0, backward = 0;
       for (std::size_t i = 1; i < op->moves.size(); ++i) {
@@ -136,7 +126,7 @@ TEST(Raster, OneWayPassesRunOneWay) {
 
 TEST(Raster, ZigzagStaysDownBetweenPassesOnAFlatField) {
   Heightfield f(20, 30, 0.5, -1.0f);
-  auto op = raster_finish(f, tool(ToolKind::ball, 3), {.stepover_mm = 1.0});
+  auto op = raster_finish(f, make_tool(ToolKind::ball, 3), {.stepover_mm = 1.0});
   ASSERT_TRUE(op);
   int rapids = 0;
   for (const auto& m : op->moves) rapids += m.kind == MoveKind::rapid;
@@ -148,12 +138,12 @@ TEST(Raster, ZigzagStaysDownBetweenPassesOnAFlatField) {
 
 TEST(Raster, ScallopStepoverFormula) {
   // Ball: s = 2 sqrt(2 R h - h^2).
-  EXPECT_NEAR(stepover_for_scallop_mm(tool(ToolKind::ball, 3), 0.01), 2 * std::sqrt(2 * 1.5 * 0.01 - 1e-4), 1e-12);
+  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::ball, 3), 0.01), 2 * std::sqrt(2 * 1.5 * 0.01 - 1e-4), 1e-12);
   // A 60-degree V-bit: s = 2 h tan(30°).
-  EXPECT_NEAR(stepover_for_scallop_mm(tool(ToolKind::vbit, 6), 0.1), 2 * 0.1 * std::tan(M_PI / 6), 1e-12);
+  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::vbit, 6), 0.1), 2 * 0.1 * std::tan(M_PI / 6), 1e-12);
   RasterOptions o{.scallop_height_mm = 0.01};
-  EXPECT_NEAR(resolved_stepover_mm(tool(ToolKind::ball, 3), o), 0.34583, 1e-5);
-  Tool t = tool(ToolKind::ball, 3);
+  EXPECT_NEAR(resolved_stepover_mm(make_tool(ToolKind::ball, 3), o), 0.34583, 1e-5);
+  Tool t = make_tool(ToolKind::ball, 3);
   t.stepover_mm = 0.5;
   EXPECT_EQ(resolved_stepover_mm(t, {}), 0.5);
   EXPECT_EQ(resolved_stepover_mm(t, {.stepover_mm = 0.2}), 0.2);
@@ -161,10 +151,10 @@ TEST(Raster, ScallopStepoverFormula) {
 
 TEST(Raster, BadOptionsAreErrors) {
   const Heightfield f = test::random_relief(10, 10, 0.2, 3);
-  EXPECT_FALSE(raster_finish(f, tool(ToolKind::ball, 3), {.stepover_mm = -1}));
-  EXPECT_FALSE(raster_finish(f, tool(ToolKind::ball, 3), {.tolerance_mm = std::nan("")}));
-  EXPECT_FALSE(raster_finish(f, tool(ToolKind::ball, -3), {}));
-  EXPECT_FALSE(raster_finish(Heightfield{}, tool(ToolKind::ball, 3), {}));
+  EXPECT_FALSE(raster_finish(f, make_tool(ToolKind::ball, 3), {.stepover_mm = -1}));
+  EXPECT_FALSE(raster_finish(f, make_tool(ToolKind::ball, 3), {.tolerance_mm = std::nan("")}));
+  EXPECT_FALSE(raster_finish(f, make_tool(ToolKind::ball, -3), {}));
+  EXPECT_FALSE(raster_finish(Heightfield{}, make_tool(ToolKind::ball, 3), {}));
 }
 
 }  // namespace

@@ -7,12 +7,28 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "basso/cam/cl_map.h"
 #include "basso/cam/toolpath.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam::test {
+
+// A tool of `kind` and diameter `d` (mm) named after its kind, with the shape parameters the
+// other kinds ignore: bull corner radius 0.5 mm, V-bit 60° included, tapered ball tip 0.6 mm and
+// 10° taper half-angle.
+inline Tool make_tool(ToolKind kind, double d) {
+  Tool t;
+  t.name = std::string(to_string(kind));
+  t.kind = kind;
+  t.diameter_mm = d;
+  t.corner_radius_mm = 0.5;
+  t.included_angle_deg = 60;
+  t.tip_diameter_mm = kind == ToolKind::tapered_ball ? 0.6 : 0.0;
+  t.taper_half_angle_deg = 10;
+  return t;
+}
 
 // A smooth random relief in [-depth, 0] with a little noise: bumps of random size and height.
 inline Heightfield random_relief(int rows, int cols, double pitch, unsigned seed, double depth = 3.0) {

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "core/image_files.h"
+#include "support/random_heightfield.h"
 
 namespace basso {
 namespace {
@@ -18,17 +19,9 @@ using test::RawPicture;
 using test::TempDir;
 
 Heightfield random_field(int rows, int cols, bool with_mask, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> z(-7.5f, 0.0f);
-  Heightfield f(rows, cols, 0.25);
-  f.origin_x_mm = 12.5;
-  f.origin_y_mm = -3.0;
-  for (float& h : f.heights) h = z(rng);
-  if (with_mask) {
-    f.mask.resize(f.size());
-    for (auto& m : f.mask) m = rng() % 3 != 0;
-  }
-  return f;
+  return test::random_heightfield(rows, cols, seed,
+                                  {.pitch_mm = 0.25, .origin_x_mm = 12.5, .origin_y_mm = -3.0,
+                                   .depth_mm = 7.5f, .mask = with_mask});
 }
 
 TEST(HeightmapIo, SidecarPathReplacesTheExtension) {

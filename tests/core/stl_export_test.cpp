@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "core/image_files.h"
+#include "support/random_heightfield.h"
 
 namespace basso {
 namespace {
@@ -54,12 +55,8 @@ double dot(const Vertex& u, const Vertex& v) {
 }
 
 Heightfield random_field(int rows, int cols, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> z(-3.0f, 0.0f);
-  Heightfield f(rows, cols, 0.5);
-  f.origin_x_mm = 10.0;
-  f.origin_y_mm = -4.0;
-  for (float& h : f.heights) h = z(rng);
+  Heightfield f = test::random_heightfield(
+      rows, cols, seed, {.pitch_mm = 0.5, .origin_x_mm = 10.0, .origin_y_mm = -4.0, .depth_mm = 3.0f});
   f.at(0, 0) = 0.0f;  // depth exactly 3 mm
   f.at(rows - 1, cols - 1) = -3.0f;
   return f;
