@@ -137,6 +137,10 @@ TEST_F(ModbusMachine, PauseHoldsTheControllerAndResumeLosesNoLine) {
   EXPECT_EQ(m["link"], "streaming");
   EXPECT_EQ(m["controller_state"], "hold");
   EXPECT_EQ(m["current_job"], id);
+  // Held, the machine stands still: the reported position is the simulator's, and not zero.
+  const auto um = simulator->status().position_um;
+  EXPECT_EQ(m["position_mm"], (json{{"x", um[0] / 1000.0}, {"y", um[1] / 1000.0}, {"z", um[2] / 1000.0}})) << m.dump();
+  EXPECT_EQ(um[2], -1000);  // at cutting depth, on the square
   EXPECT_EQ(action(id, "resume")["state"], "streaming");
   auto done = wait_state(id, "done");
   ASSERT_EQ(done["state"], "done") << done.dump();
