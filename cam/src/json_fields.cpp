@@ -32,32 +32,31 @@ const json* typed(const json& j, const char* key, const std::string& path, Probl
   return &*it;
 }
 
+// An optional scalar field of type T, accepted when (value.*is)() holds.
+template <class T>
+bool read_scalar(const json& j, const char* key, const std::string& path, T& out, Problems& problems,
+                 bool (json::*is)() const noexcept, const char* wanted) {
+  const json* v = typed(j, key, path, problems, [is](const json& x) { return (x.*is)(); }, wanted);
+  if (v) out = v->get<T>();
+  return v != nullptr;
+}
+
 }  // namespace
 
 bool read_number(const json& j, const char* key, const std::string& path, double& out, Problems& problems) {
-  const json* v = typed(j, key, path, problems, [](const json& x) { return x.is_number(); }, "must be a number");
-  if (v) out = v->get<double>();
-  return v != nullptr;
+  return read_scalar(j, key, path, out, problems, &json::is_number, "must be a number");
 }
 
 bool read_int(const json& j, const char* key, const std::string& path, int& out, Problems& problems) {
-  const json* v =
-      typed(j, key, path, problems, [](const json& x) { return x.is_number_integer(); }, "must be a whole number");
-  if (v) out = v->get<int>();
-  return v != nullptr;
+  return read_scalar(j, key, path, out, problems, &json::is_number_integer, "must be a whole number");
 }
 
 bool read_string(const json& j, const char* key, const std::string& path, std::string& out, Problems& problems) {
-  const json* v = typed(j, key, path, problems, [](const json& x) { return x.is_string(); }, "must be a string");
-  if (v) out = v->get<std::string>();
-  return v != nullptr;
+  return read_scalar(j, key, path, out, problems, &json::is_string, "must be a string");
 }
 
 bool read_bool(const json& j, const char* key, const std::string& path, bool& out, Problems& problems) {
-  const json* v =
-      typed(j, key, path, problems, [](const json& x) { return x.is_boolean(); }, "must be true or false");
-  if (v) out = v->get<bool>();
-  return v != nullptr;
+  return read_scalar(j, key, path, out, problems, &json::is_boolean, "must be true or false");
 }
 
 bool read_axes(const json& j, const char* key, const std::string& path, std::array<double, 3>& out,
