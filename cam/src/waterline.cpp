@@ -59,7 +59,7 @@ Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
 namespace {
 
 // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
-double cliff_margin_mm(const Heightfield& field) { return std::min(1e-3, 0.003 * field.pitch_mm); }
+double cliff_margin_mm(const Heightfield& field) { return std::min(1e-3, 0.005 * field.pitch_mm); }
 
 // The deepest CL over the field's own samples (the padding ring is `pad` samples wide).
 double deepest_over_field(const Heightfield& map, int pad, int rows, int cols) {
@@ -93,12 +93,10 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   const GougeCheckOptions exact{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm};
   const GougeChecker moves(field, tool, exact);
   const detail::PointCl points(field, tool, exact);
-  const detail::LoopChecks gouge{moves, points};
+  const detail::LoopChecks gouge{moves, points, cliff_margin_mm(field), field.pitch_mm};
   const double clear_step = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
-  const double margin = cliff_margin_mm(field);
   // A repair's midpoint may rise a quarter of the chord tolerance (as the raster's band).
   const detail::RepairOptions contour{.tolerance_mm = o.tolerance_mm, .free_on_right = true,
-                                      .cliff_margin_mm = margin,
                                       .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
   detail::RepairOptions offset = contour;
   offset.free_on_right = false;  // offset loops keep the blocked side on their right
@@ -166,12 +164,17 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
                    .feed_mm_per_min = tool.feed_mm_per_min,
                    .plunge_mm_per_min = tool.plunge_mm_per_min};
   // Links join two loop points (gouge-free positions), so the clear-ends test is exact; they
-  // must also keep clear of cliffs on both sides (robust_clear).
-  auto gouge = std::make_shared<const GougeChecker>(
-      field, tool, GougeCheckOptions{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
-  const double margin = cliff_margin_mm(field);
-  const LinkCheck clear = [gouge, margin](const Point3& a, const Point3& b) {
-    return detail::robust_clear(*gouge, a, b, margin, true, true);
+  // must also keep clear of cliffs (LoopChecks).
+  struct LinkChecks {
+    GougeChecker moves;
+    detail::PointCl points;
+  };
+  const GougeCheckOptions exact{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm};
+  auto checks = std::make_shared<const LinkChecks>(
+      LinkChecks{GougeChecker(field, tool, exact), detail::PointCl(field, tool, exact)});
+  const double margin = cliff_margin_mm(field), pitch = field.pitch_mm;
+  const LinkCheck clear = [checks, margin, pitch](const Point3& a, const Point3& b) {
+    return detail::robust_clear({checks->moves, checks->points, margin, pitch}, a, b);
   };
   Operation op;
   op.name = "waterline";

@@ -14,14 +14,13 @@ PointCl::PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOpt
     : field_(&field), tool_(tool), radius_(tool.radius_mm()),
       stock_to_leave_(options.stock_to_leave_mm), stock_top_(options.border == BorderMode::stock_top) {}
 
-double PointCl::h(double r) const { return CutterShape(tool_).h(r); }
-
-double PointCl::at(double x, double y) const {
+double PointCl::at(double x, double y, double rim_pad_mm) const {
   const Heightfield& f = *field_;
   const CutterShape shape(tool_);
-  const double p = f.pitch_mm, reach_sq = radius_ * radius_ + 1e-9;  // the kernel's rim rule
+  const double p = f.pitch_mm, reach = radius_ + std::max(0.0, rim_pad_mm);
+  const double reach_sq = reach * reach + 1e-9;  // the kernel's rim rule
   const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
-  const int rc = static_cast<int>(std::lround(cy)), span = static_cast<int>(std::ceil(radius_ / p)) + 1;
+  const int rc = static_cast<int>(std::lround(cy)), span = static_cast<int>(std::ceil(reach / p)) + 1;
   double best = -1e300;
   // Rows from the centre outwards: the nearest samples usually set the maximum early, and a
   // sample no higher than it cannot beat it (h >= 0), which skips its square root.
@@ -32,7 +31,8 @@ double PointCl::at(double x, double y) const {
     const double dy = f.y_mm(r) - y, rest = reach_sq - dy * dy;
     if (rest < 0) continue;
     const double half = std::sqrt(rest) / p;
-    const int c0 = static_cast<int>(std::ceil(cx - half - 1e-9)), c1 = static_cast<int>(std::floor(cx + half + 1e-9));
+    const int c0 = static_cast<int>(std::ceil(cx - half - 1e-9));
+    const int c1 = static_cast<int>(std::floor(cx + half + 1e-9));
     for (int c = c0; c <= c1; ++c) {
       const bool in = row_in && c >= 0 && c < f.cols;
       if (!in && !stock_top_) continue;
@@ -46,28 +46,27 @@ double PointCl::at(double x, double y) const {
   return best;
 }
 
-namespace {
-
-// The move a→b shifted sideways by `margin` cuts no more than 10 margins (see robust_clear).
-bool shifted_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
-                   bool material_left, bool both_sides) {
-  const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
+bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) const {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
   if (margin <= 0 || len < 1e-9) return true;
-  for (int side : {1, -1}) {
-    if (!both_sides && (side == 1) != material_left) continue;
-    const double nx = -side * dy / len * margin, ny = side * dx / len * margin;  // side 1: left
-    if (check.gouge_mm({a.x + nx, a.y + ny, a.z}, {b.x + nx, b.y + ny, b.z}) > 10 * margin)
-      return false;
+  // Every point of the move is within len / 2 of its midpoint: with nothing to cut there for a
+  // rim padded by that much more, at the move's lowest height, no point can come near a cliff.
+  const double z_low = std::min(a.z, b.z);
+  if (points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin + 0.5 * len) <= z_low + kWaterlineGougeTolMm)
+    return true;
+  if (!sample) return false;
+  const int n = std::max(2, static_cast<int>(std::ceil(len / (0.25 * pitch))));
+  for (int i = 1; i < n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y), z = a.z + t * (b.z - a.z);
+    if (points.at(x, y, margin) > z + kWaterlineGougeTolMm) return false;
   }
   return true;
 }
 
-}  // namespace
-
-bool robust_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
-                  bool material_left, bool both_sides) {
-  return check.gouge_between_clear_ends_mm(a, b) <= kWaterlineGougeTolMm &&
-         shifted_clear(check, a, b, margin, material_left, both_sides);
+bool robust_clear(const LoopChecks& check, const Point3& a, const Point3& b) {
+  return check.moves.gouge_between_clear_ends_mm(a, b) <= kWaterlineGougeTolMm &&
+         check.clear_of_cliffs(a, b);
 }
 
 namespace {
@@ -81,44 +80,29 @@ double move_gouge(const LoopChecks& check, const Point3& a, const Point3& b) {
   return check.moves.gouge_between_clear_ends_mm(a, b);
 }
 
-// A move with gouge g (move_gouge) is accepted when g is within rounding and, for a chord that
-// skips vertices (`skips`: it may stray up to the tolerance from them, towards a cliff), it runs
-// clear of cliffs by the margin on the material's side. Vertices keep the margin themselves.
-bool accepted(const LoopChecks& check, const Point3& a, const Point3& b, double g,
-              const RepairOptions& o, bool skips) {
-  return g <= kTol &&
-         (!skips || shifted_clear(check.moves, a, b, o.cliff_margin_mm, o.free_on_right, false));
-}
-
 Point3 lerp(const Point3& a, const Point3& b, double t) {
   return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
 }
 
-// Moves the clear point `clear` (gouge-free) a further `margin` along the unit direction (ux, uy)
-// away from the material when the material rises steeply just behind it (a cliff: the CL climbs
-// more than 10 times the margin within the margin), keeping it only if it stays gouge-free and
-// within `room` of travel.
-Point3 off_cliff(const LoopChecks& check, const Point3& clear, double ux, double uy,
-                 double margin, double room) {
-  if (margin <= 0 || room <= 2 * margin) return clear;
-  const Point3 behind{clear.x - margin * ux, clear.y - margin * uy, clear.z};
-  if (point_gouge(check, behind) <= 10 * margin) return clear;
-  const Point3 away{clear.x + margin * ux, clear.y + margin * uy, clear.z};
-  return point_gouge(check, away) <= kTol ? away : clear;
+// A move with gouge g (move_gouge) is accepted when g is within rounding and it keeps clear of
+// cliffs (long chords, `long_chord`, only by the midpoint test: a failing one is not worth
+// sampling, a shorter chord will do).
+bool accepted(const LoopChecks& check, const Point3& a, const Point3& b, double g,
+              bool long_chord = false) {
+  return g <= kTol && check.clear_of_cliffs(a, b, !long_chord);
 }
 
 // A gouging vertex (gouge g0 > 0 there) slid along its edge towards the low end to the exact
 // contour: the gouge-free point nearest the vertex, to 0.1 % of the edge, by the Illinois variant
 // of regula falsi on CL - z (bisection where it stalls). nullopt when the low end gouges.
-std::optional<Point3> settle_vertex(const LoopChecks& check, const ContourVertex& v, double g0,
-                                    double margin) {
+std::optional<Point3> settle_vertex(const LoopChecks& check, const ContourVertex& v, double g0) {
   const double z = v.p.z;
   const Point3 low{v.low_x, v.low_y, z};
   const double length = std::hypot(low.x - v.p.x, low.y - v.p.y);
   // t: fraction of the way from the vertex to the low end; kept off the sample itself.
   const auto excess = [&](double t) {  // CL - z, floored so that "nothing" stays finite
     const Point3 q = lerp(v.p, low, t);
-    return std::max(check.points.at(q.x, q.y) - z, -4.0 * g0 - 1e-3);
+    return std::max(check.points.at(q.x, q.y, check.margin) - z, -4.0 * g0 - 1e-3);
   };
   double bad = 0.0, f_bad = g0, good = 1.0 - 1e-7;
   double f_good = excess(good);
@@ -138,8 +122,7 @@ std::optional<Point3> settle_vertex(const LoopChecks& check, const ContourVertex
       last = 1;
     }
   }
-  const double ux = (low.x - v.p.x) / length, uy = (low.y - v.p.y) / length;
-  return off_cliff(check, lerp(v.p, low, good), ux, uy, margin, (1.0 - good) * length);
+  return lerp(v.p, low, good);
 }
 
 double distance_to_chord(const Point3& p, const Point3& a, const Point3& b) {
@@ -153,15 +136,15 @@ double distance_to_chord(const Point3& p, const Point3& a, const Point3& b) {
 // convex wall the CL rises like a parabola of height g, the chord's gouge, which a midpoint raised
 // by 2 g clears), else by the cap; nullopt when neither passes or g > cap.
 std::optional<Point3> lifted_midpoint(const LoopChecks& check, const Point3& a, const Point3& b,
-                                      double g, const RepairOptions& o, bool skips) {
+                                      double g, const RepairOptions& o, bool long_chord) {
   const double cap = o.lift_cap_mm;
   if (!(cap > 0) || g > cap) return std::nullopt;
   const Point3 m = lerp(a, b, 0.5);
   const auto passes = [&](double lift) {
     const Point3 up{m.x, m.y, m.z + lift};
     return point_gouge(check, up) <= kTol &&
-           accepted(check, a, up, move_gouge(check, a, up), o, skips) &&
-           accepted(check, up, b, move_gouge(check, up, b), o, skips);
+           accepted(check, a, up, move_gouge(check, a, up), long_chord) &&
+           accepted(check, up, b, move_gouge(check, up, b), long_chord);
   };
   for (double lift : {std::min(2 * g, cap), cap})
     if (passes(lift)) return Point3{m.x, m.y, m.z + lift};
@@ -189,8 +172,9 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& 
   const auto chord_ok = [&](std::size_t k) {
     const double g = move_gouge(check, loop[a], loop[k]);
     mid.reset();
-    if (g <= kTol) return accepted(check, loop[a], loop[k], g, o, true);
-    mid = lifted_midpoint(check, loop[a], loop[k], g, o, true);
+    const bool long_chord = std::hypot(loop[k].x - loop[a].x, loop[k].y - loop[a].y) > 4 * check.pitch;
+    if (g <= kTol) return accepted(check, loop[a], loop[k], g, long_chord);
+    mid = lifted_midpoint(check, loop[a], loop[k], g, o, long_chord);
     return mid.has_value();
   };
   while (a + 1 < loop.size()) {
@@ -231,7 +215,7 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& 
 // The midpoint of a→b (both at the same height) moved towards the free side (unit normal n) by
 // the least distance, up to a quarter of the segment, at which the tool there is gouge-free.
 std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, const Point3& b,
-                                      bool free_on_right, double margin) {
+                                      bool free_on_right) {
   const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
   if (len < 1e-6) return std::nullopt;
   const double nx = (free_on_right ? dy : -dy) / len, ny = (free_on_right ? -dx : dx) / len;
@@ -256,7 +240,7 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
   // tangents instead of cutting it again.
   const double twice = std::min(2 * good, t_max);
   if (twice > good && point_gouge(check, at(twice)) <= kTol) good = twice;
-  return off_cliff(check, at(good), nx, ny, margin, t_max - good + 2 * margin);
+  return at(good);
 }
 
 // Appends a→b made gouge-free (out ends with a; a and b are gouge-free positions): the segment
@@ -264,13 +248,13 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
 void append_repaired(const LoopChecks& check, const Point3& a, const Point3& b,
                      const RepairOptions& o, int depth, std::vector<Point3>& out) {
   const double g = move_gouge(check, a, b);
-  if (accepted(check, a, b, g, o, false)) return out.push_back(b);
+  if (accepted(check, a, b, g)) return out.push_back(b);
   if (const auto m = lifted_midpoint(check, a, b, g, o, false)) {
     out.push_back(*m);
     return out.push_back(b);
   }
   if (depth > 0 && a.z == b.z)
-    if (const auto m = pushed_midpoint(check, a, b, o.free_on_right, o.cliff_margin_mm)) {
+    if (const auto m = pushed_midpoint(check, a, b, o.free_on_right)) {
       append_repaired(check, a, *m, o, depth - 1, out);
       return append_repaired(check, *m, b, o, depth - 1, out);
     }
@@ -278,7 +262,7 @@ void append_repaired(const LoopChecks& check, const Point3& a, const Point3& b,
   // (more where the move runs beside a cliff).
   for (double lift = g + 1e-6;; lift = 2 * lift + 1e-3) {
     const Point3 a_up{a.x, a.y, a.z + lift}, b_up{b.x, b.y, b.z + lift};
-    if (!accepted(check, a_up, b_up, move_gouge(check, a_up, b_up), o, false)) continue;
+    if (!accepted(check, a_up, b_up, move_gouge(check, a_up, b_up))) continue;
     out.push_back(a_up);  // straight up from a gouge-free position: gouge-free
     out.push_back(b_up);
     return out.push_back(b);  // straight down to a gouge-free position: gouge-free
@@ -310,13 +294,9 @@ std::vector<Point3> repair_contour(const VertexLoop& loop, const LoopChecks& che
   for (std::size_t i = 0; i + 1 < loop.size(); ++i) {
     const ContourVertex& v = loop[i];
     const double g = point_gouge(check, v.p);
-    if (g <= kTol) {  // already clear: only kept off a cliff
-      const Point3 low{v.low_x, v.low_y, v.p.z};
-      const double length = std::hypot(low.x - v.p.x, low.y - v.p.y);
-      settled.push_back(length < 1e-12 ? v.p
-                                       : off_cliff(check, v.p, (low.x - v.p.x) / length,
-                                                   (low.y - v.p.y) / length, o.cliff_margin_mm, length));
-    } else if (const auto p = settle_vertex(check, v, g, o.cliff_margin_mm)) {
+    if (g <= kTol) {
+      settled.push_back(v.p);
+    } else if (const auto p = settle_vertex(check, v, g)) {
       settled.push_back(*p);
     } else {
       settled.push_back({v.p.x, v.p.y, v.p.z + g});  // standing at p raised by its gouge: clear

@@ -23,26 +23,42 @@ constexpr double kWaterlineGougeTolMm = 3e-7;
 // (each counted as f + stock_to_leave; outside the field material at z = 0 in stock-top mode,
 // nothing in open air), by the reach rule of gouge_check's kernel (a sample at the rim counts).
 // So max(0, at(x, y) - z) is GougeChecker::gouge_mm of the tool standing at (x, y, z), with its
-// value: the repair's root finding needs the CL, not only whether it cuts.
+// value: the repair's root finding needs the CL, not only whether it cuts. With rim_pad_mm > 0
+// the tool's rim is extended outwards by that much at the rim's height (a superset of the tool):
+// the CL is the same except beside a cliff, where it keeps that far off it.
 class PointCl {
  public:
   PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options);
-  double at(double x, double y) const;
+  double at(double x, double y, double rim_pad_mm = 0.0) const;
 
  private:
   const Heightfield* field_;
   Tool tool_;
   double radius_ = 0, stock_to_leave_ = 0;
   bool stock_top_ = false;
-  double h(double r) const;
 };
 
-// The two exact tests a repair needs: the swept test of moves and the CL at points.
+// The tests a repair needs: the exact swept test of moves, and the CL at points for the tool with
+// its rim padded by `margin`. Beside a cliff (the CL drops by millimetres where the rim leaves a
+// high sample) a sideways error of a micrometre — G-code rounds to 0.5 um at 3 decimals — would
+// cut millimetres, so loops keep `margin` off cliffs; elsewhere the padding changes nothing.
 struct LoopChecks {
   const GougeChecker& moves;
   const PointCl& points;
-  double gouge_at(const Point3& p) const { return std::max(0.0, points.at(p.x, p.y) - p.z); }
+  double margin = 0.0;  // mm, >= 0
+  double pitch = 0.1;   // the field's pitch, mm
+  // Gouge of the padded tool standing at p (>= the exact one).
+  double gouge_at(const Point3& p) const {
+    return std::max(0.0, points.at(p.x, p.y, margin) - p.z);
+  }
+  // The move a→b, between positions gouge_at passes, keeps `margin` off cliffs: one test of the
+  // midpoint with the rim padded by half the move, else (when `sample`) the padded tool at every
+  // quarter pitch along the move.
+  bool clear_of_cliffs(const Point3& a, const Point3& b, bool sample = true) const;
 };
+
+// A link between two loop points: exactly gouge-free and clear of cliffs.
+bool robust_clear(const LoopChecks& check, const Point3& a, const Point3& b);
 
 // A marching-squares vertex with the end of its grid edge on the low side (CL <= z there).
 struct ContourVertex {
@@ -59,16 +75,14 @@ std::vector<VertexLoop> iso_contour_vertices(const Heightfield& cl, double z, do
 struct RepairOptions {
   double tolerance_mm = 0.01;  // chord tolerance of the simplification, mm (>= 0; 0 = none)
   bool free_on_right = true;   // the side a split segment's midpoint may move to
-  // A vertex that lands beside a cliff (the CL rising steeply towards the material) is kept this
-  // far from it, so that G-code rounding (0.5 um at 3 decimals) cannot step onto it. mm.
-  double cliff_margin_mm = 1e-3;
   // A chord of a convex wall cuts it by its sagitta times the wall's slope (a few um); such a
   // chord keeps its ends at z and gets a midpoint raised by the least lift up to this, mm.
   double lift_cap_mm = 0.0025;
 };
 
 // The contour loop made gouge-free at height z: each vertex the tool would cut at slides along
-// its grid edge towards the low end to the exact contour (bisection on the exact test); a vertex
+// its grid edge towards the low end to the exact contour (regula falsi on the padded point CL,
+// so beside a cliff it stops `margin` short of it); a vertex
 // that cannot is lifted by its gouge. Then the loop is simplified (chords verified exactly, or
 // with a midpoint lifted by at most lift_cap_mm) and every remaining segment that gouges gets such
 // a lifted midpoint, or is split at a midpoint moved to the free side (a wall's corner), or,
@@ -82,12 +96,7 @@ std::vector<Point3> repair_contour(const VertexLoop& loop, const LoopChecks& che
 std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const LoopChecks& check,
                                 const RepairOptions& options);
 
-// A move between two gouge-free positions that is gouge-free (exact swept test) and robust to
-// rounding: the same move shifted by `margin` sideways (to the side `material_left` names, or to
-// both when `both_sides`) cuts no more than 10 margins — so it runs clear of cliffs, where a
-// sideways error of a micrometre would cut millimetres.
-bool robust_clear(const GougeChecker& check, const Point3& a, const Point3& b, double margin,
-                  bool material_left, bool both_sides = false);
+
 
 // The offset loops of one level (waterline.h clearing_loops) before any gouge check: iso-contours
 // of the distance to the blocked samples at stepover, 2 stepover, ..., at height z, with the

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -50,10 +51,15 @@ struct Worst {
   double gouge_mm = 0.0;
   std::size_t move = 0;
 };
-Worst worst_gouge(const GougeChecker& check, const Operation& op) {
+Worst worst_gouge(const GougeChecker& check, const Operation& op, double round_to_mm = 0.0) {
+  const auto rounded = [&](Point3 p) {
+    if (round_to_mm > 0)
+      for (double* v : {&p.x, &p.y, &p.z}) *v = std::round(*v / round_to_mm) * round_to_mm;
+    return p;
+  };
   Worst w;
   for (std::size_t i = 1; i < op.moves.size(); ++i) {
-    const double g = check.gouge_mm(op.moves[i - 1].end, op.moves[i].end);
+    const double g = check.gouge_mm(rounded(op.moves[i - 1].end), rounded(op.moves[i].end));
     if (g > w.gouge_mm) w = {g, i};
   }
   return w;
@@ -71,8 +77,9 @@ bool cross(const Point3& p1, const Point3& p2, const Point3& p3, const Point3& p
 
 // A loop vertex at its level z lying on a grid line is on the contour CL = z within 1 % of the
 // pitch: either where the CL, linear between the line's two samples, crosses z (marching
-// squares), or on the exact contour — the tool at the vertex cuts nothing and 1 % of a pitch
-// along the line the exact CL reaches z. Returns false for a point on no grid line (a repair's
+// squares), or on the exact contour — the tool at the vertex cuts nothing and within 1 % of a
+// pitch of it the exact CL reaches z (beside a cliff, where the CL jumps past z, the vertex keeps
+// a margin of 0.5 % of the pitch at most). Returns false for a point on no grid line (a repair's
 // midpoint); such points must still cut nothing.
 bool on_contour(const Heightfield& f, const Tool& t, BorderMode border, const test::BruteMap& map,
                 const Point3& p, double z, int& on_line) {
@@ -83,9 +90,12 @@ bool on_contour(const Heightfield& f, const Tool& t, BorderMode border, const te
   for (bool vertical : {true, false}) {
     if (std::abs((vertical ? gx : gy) - std::round(vertical ? gx : gy)) > 1e-6) continue;
     on_a_line = true;
-    const double ex = vertical ? 0.0 : tol_mm, ey = vertical ? tol_mm : 0.0;
-    const double reach = std::max(test::brute_cl(f, t, p.x + ex, p.y + ey, border),
-                                  test::brute_cl(f, t, p.x - ex, p.y - ey, border));
+    double reach = -1e300;  // the highest CL within 1 % of a pitch (16 directions)
+    for (int k = 0; k < 16; ++k) {
+      const double a = k * std::numbers::pi / 8;
+      reach = std::max(reach, test::brute_cl(f, t, p.x + tol_mm * std::cos(a),
+                                             p.y + tol_mm * std::sin(a), border));
+    }
     if (reach >= z - 1e-5) return ++on_line, true;
     // Linear along the edge of the brute-force map (its origin is shifted by the ring).
     const double mx = (p.x - map.cl.origin_x_mm) / f.pitch_mm, my = (p.y - map.cl.origin_y_mm) / f.pitch_mm;
@@ -135,8 +145,8 @@ void expect_good_loops(const Heightfield& f, const Tool& t, const WaterlineOptio
   }
   EXPECT_GT(checked, 50) << to_string(t.kind) << " border " << static_cast<int>(o.border);
   // Not vacuous: many are marching-squares vertices (the others are midpoints of segments split
-  // round a convex wall, pushed off it).
-  EXPECT_GT(on_line, checked / 4) << to_string(t.kind) << " border " << static_cast<int>(o.border);  // most loop vertices are marching-squares vertices
+  // round a convex wall or a cliff's rim, pushed off it).
+  EXPECT_GT(on_line, 50) << to_string(t.kind) << " border " << static_cast<int>(o.border);  // most loop vertices are marching-squares vertices
 }
 
 TEST(WaterlineGouge, EveryMoveIsGougeFreeOnRandomWalledFields) {
@@ -216,6 +226,14 @@ TEST(WaterlineGouge, LoopsAtTheBorderAndCornersInBothBorderModes) {
     double lowest = 0.0;
     for (const auto& m : op->moves) lowest = std::min(lowest, m.end.z);
     EXPECT_GT(lowest, -3.0);
+    // Loops keep a margin off cliffs, so that the G-code's 3 decimals do not put the cutter onto
+    // one (a loop vertex at the cliff would cut up to 1.5 mm here); what rounding leaves is its
+    // 0.5 um times the slope of a steep but smooth wall.
+    const Worst rounded = worst_gouge(check, *op, 1e-3);
+    EXPECT_LE(rounded.gouge_mm, 0.02) << "border " << static_cast<int>(border) << " move "
+                                      << rounded.move << " to " << op->moves[rounded.move].end.x
+                                      << ", " << op->moves[rounded.move].end.y << ", "
+                                      << op->moves[rounded.move].end.z;
     expect_good_loops(f, t, o);
   }
 }
