@@ -12,7 +12,16 @@ namespace basso::cam::detail {
 
 PointCl::PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options)
     : field_(&field), tool_(tool), radius_(tool.radius_mm()),
-      stock_to_leave_(options.stock_to_leave_mm), stock_top_(options.border == BorderMode::stock_top) {}
+      stock_to_leave_(options.stock_to_leave_mm), stock_top_(options.border == BorderMode::stock_top) {
+  tile_rows_ = (field.rows + kTile - 1) / kTile;
+  tile_cols_ = (field.cols + kTile - 1) / kTile;
+  tile_max_.assign(static_cast<std::size_t>(tile_rows_) * tile_cols_, -1e30f);
+  for (int r = 0; r < field.rows; ++r)
+    for (int c = 0; c < field.cols; ++c) {
+      float& m = tile_max_[static_cast<std::size_t>(r / kTile) * tile_cols_ + c / kTile];
+      m = std::max(m, field.at(r, c));
+    }
+}
 
 double PointCl::at(double x, double y, double rim_pad_mm) const {
   const Heightfield& f = *field_;
@@ -20,29 +29,56 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
   const double p = f.pitch_mm, reach = radius_ + std::max(0.0, rim_pad_mm);
   const double reach_sq = reach * reach + 1e-9;  // the kernel's rim rule
   const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
-  const int rc = static_cast<int>(std::lround(cy)), span = static_cast<int>(std::ceil(reach / p)) + 1;
+  const auto h_at = [&](double d_sq) { return shape.h(std::min(radius_, std::sqrt(d_sq))); };
   double best = -1e300;
-  // Rows from the centre outwards: the nearest samples usually set the maximum early, and a
-  // sample no higher than it cannot beat it (h >= 0), which skips its square root.
-  for (int k = 0; k <= 2 * span; ++k) {
-    const int r = rc + (k % 2 == 0 ? k / 2 : -(k + 1) / 2);
-    const bool row_in = r >= 0 && r < f.rows;
-    if (!row_in && !stock_top_) continue;
-    const double dy = f.y_mm(r) - y, rest = reach_sq - dy * dy;
-    if (rest < 0) continue;
-    const double half = std::sqrt(rest) / p;
-    const int c0 = static_cast<int>(std::ceil(cx - half - 1e-9));
-    const int c1 = static_cast<int>(std::floor(cx + half + 1e-9));
-    for (int c = c0; c <= c1; ++c) {
-      const bool in = row_in && c >= 0 && c < f.cols;
-      if (!in && !stock_top_) continue;
-      const double fq = (in ? f.at(r, c) : 0.0) + stock_to_leave_;
-      if (fq <= best) continue;
-      const double dx = f.x_mm(c) - x, d_sq = dx * dx + dy * dy;
-      if (d_sq > reach_sq) continue;
-      best = std::max(best, fq - shape.h(std::min(radius_, std::sqrt(d_sq))));
+  // Stock top: every lattice point off the field is material at 0; the nearest one counts: the
+  // nearest lattice point in each of the four half-planes beyond the field's edges.
+  if (stock_top_) {
+    const double rr = std::round(cy), rc = std::round(cx);
+    const double cols = f.cols, rows = f.rows;
+    const double cands[4][2] = {{std::min(-1.0, rc), rr}, {std::max(cols, rc), rr},
+                                {rc, std::min(-1.0, rr)}, {rc, std::max(rows, rr)}};
+    for (const auto& q : cands) {
+      const double dx = (q[0] - cx) * p, dy = (q[1] - cy) * p, d_sq = dx * dx + dy * dy;
+      if (d_sq <= reach_sq) best = std::max(best, stock_to_leave_ - h_at(d_sq));
     }
   }
+  // The field's samples, by tiles: a tile whose highest sample, at its least distance, cannot beat
+  // the best is skipped. The tile holding the point goes first, so the best is high early.
+  const int r0 = std::max(0, static_cast<int>(std::ceil(cy - reach / p - 1e-9)));
+  const int r1 = std::min(f.rows - 1, static_cast<int>(std::floor(cy + reach / p + 1e-9)));
+  const int c0 = std::max(0, static_cast<int>(std::ceil(cx - reach / p - 1e-9)));
+  const int c1 = std::min(f.cols - 1, static_cast<int>(std::floor(cx + reach / p + 1e-9)));
+  if (r0 > r1 || c0 > c1) return best;
+  const auto tile = [&](int tr, int tc, bool first) {
+    const int tr0 = std::max(r0, tr * kTile), tr1 = std::min(r1, tr * kTile + kTile - 1);
+    const int tc0 = std::max(c0, tc * kTile), tc1 = std::min(c1, tc * kTile + kTile - 1);
+    if (tr0 > tr1 || tc0 > tc1) return;
+    if (!first) {
+      const double dx = std::max({0.0, tc0 - cx, cx - tc1}) * p, dy = std::max({0.0, tr0 - cy, cy - tr1}) * p;
+      const double d_sq = dx * dx + dy * dy;
+      if (d_sq > reach_sq) return;
+      if (tile_max_[static_cast<std::size_t>(tr) * tile_cols_ + tc] + stock_to_leave_ - h_at(d_sq) <= best)
+        return;
+    }
+    for (int r = tr0; r <= tr1; ++r) {
+      const double dy = f.y_mm(r) - y, dy_sq = dy * dy;
+      if (dy_sq > reach_sq) continue;
+      for (int c = tc0; c <= tc1; ++c) {
+        const double fq = f.at(r, c) + stock_to_leave_;
+        if (fq <= best) continue;
+        const double dx = f.x_mm(c) - x, d_sq = dx * dx + dy_sq;
+        if (d_sq > reach_sq) continue;
+        best = std::max(best, fq - h_at(d_sq));
+      }
+    }
+  };
+  const int home_r = std::clamp(static_cast<int>(std::lround(cy)), r0, r1) / kTile;
+  const int home_c = std::clamp(static_cast<int>(std::lround(cx)), c0, c1) / kTile;
+  tile(home_r, home_c, true);
+  for (int tr = r0 / kTile; tr <= r1 / kTile; ++tr)
+    for (int tc = c0 / kTile; tc <= c1 / kTile; ++tc)
+      if (tr != home_r || tc != home_c) tile(tr, tc, false);
   return best;
 }
 

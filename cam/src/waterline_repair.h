@@ -36,6 +36,9 @@ class PointCl {
   Tool tool_;
   double radius_ = 0, stock_to_leave_ = 0;
   bool stock_top_ = false;
+  static constexpr int kTile = 8;
+  int tile_rows_ = 0, tile_cols_ = 0;
+  std::vector<float> tile_max_;  // the highest sample of each kTile x kTile tile
 };
 
 // The tests a repair needs: the exact swept test of moves, and the CL at points for the tool with

@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "../../cam/src/waterline_repair.h"
 #include "basso/cam/gouge_check.h"
 #include "basso/cam/waterline.h"
 #include "toolpath_checks.h"
@@ -147,6 +148,29 @@ void expect_good_loops(const Heightfield& f, const Tool& t, const WaterlineOptio
   // Not vacuous: many are marching-squares vertices (the others are midpoints of segments split
   // round a convex wall or a cliff's rim, pushed off it).
   EXPECT_GT(on_line, 50) << to_string(t.kind) << " border " << static_cast<int>(o.border);  // most loop vertices are marching-squares vertices
+}
+
+TEST(WaterlineGouge, PointClIsTheBruteForceClAndTheCheckersStandingGouge) {
+  const Heightfield f = walled_relief(30, 34, 0.25, 7);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> ux(f.origin_x_mm - 2.0, f.x_mm(f.cols - 1) + 2.0);
+  std::uniform_real_distribution<double> uy(f.origin_y_mm - 2.0, f.y_mm(f.rows - 1) + 2.0);
+  std::uniform_real_distribution<double> uz(-3.5, 0.5);
+  for (const Tool& t : {make_tool(ToolKind::ball, 2.0), make_tool(ToolKind::flat, 1.5),
+                        make_tool(ToolKind::vbit, 3.0)})
+    for (BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
+      const detail::PointCl points(f, t, {.border = border});
+      const GougeChecker check(f, t, {.border = border});
+      for (int i = 0; i < 300; ++i) {
+        const double x = ux(rng), y = uy(rng), z = uz(rng);
+        const double exact = points.at(x, y), brute = test::brute_cl(f, t, x, y, border);
+        if (std::isinf(brute)) EXPECT_LT(exact, -1e200);
+        else EXPECT_NEAR(exact, brute, 1e-6) << x << ", " << y;
+        EXPECT_NEAR(std::max(0.0, exact - z), check.gouge_mm({x, y, z}, {x, y, z}), 1e-9);
+        // The padded rim only adds material to cut: never lower.
+        EXPECT_GE(points.at(x, y, 0.05), exact);
+      }
+    }
 }
 
 TEST(WaterlineGouge, EveryMoveIsGougeFreeOnRandomWalledFields) {
