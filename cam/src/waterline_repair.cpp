@@ -85,6 +85,10 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
 bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) const {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   if (margin <= 0 || len < 1e-9) return true;
+  // A move within one cell: its ends pass, so its midpoint is the one to test (the check guards
+  // against rounding, the exact test against gouges).
+  if (len <= pitch)
+    return points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin) <= 0.5 * (a.z + b.z) + kWaterlineGougeTolMm;
   // Every point of the move is within len / 2 of its midpoint: with nothing to cut there for a
   // rim padded by that much more, at the move's lowest height, no point can come near a cliff.
   const double z_low = std::min(a.z, b.z);

@@ -54,9 +54,9 @@ struct LoopChecks {
   double gouge_at(const Point3& p) const {
     return std::max(0.0, points.at(p.x, p.y, margin) - p.z);
   }
-  // The move a→b, between positions gouge_at passes, keeps `margin` off cliffs: one test of the
-  // midpoint with the rim padded by half the move, else (when `sample`) the padded tool at every
-  // quarter pitch along the move.
+  // The move a→b, between positions gouge_at passes, keeps `margin` off cliffs: within a pitch,
+  // the padded tool at its midpoint; longer, one test of the midpoint with the rim padded by half
+  // the move, else (when `sample`) the padded tool at every quarter pitch along the move.
   bool clear_of_cliffs(const Point3& a, const Point3& b, bool sample = true) const;
 };
 
