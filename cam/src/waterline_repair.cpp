@@ -29,7 +29,9 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
   const double p = f.pitch_mm, reach = radius_ + std::max(0.0, rim_pad_mm);
   const double reach_sq = reach * reach + 1e-9;  // the kernel's rim rule
   const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
-  const auto h_at = [&](double d_sq) { return shape.h(std::min(radius_, std::sqrt(d_sq))); };
+  const double pad = reach - radius_;
+  // The profile of the tool dilated by `pad` (its Minkowski sum with a disc): h(d - pad).
+  const auto h_at = [&](double d_sq) { return shape.h(std::clamp(std::sqrt(d_sq) - pad, 0.0, radius_)); };
   double best = -1e300;
   // Stock top: every lattice point off the field is material at 0; the nearest one counts: the
   // nearest lattice point in each of the four half-planes beyond the field's edges.
@@ -89,8 +91,8 @@ bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) 
   // against rounding, the exact test against gouges).
   if (len <= pitch)
     return points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin) <= 0.5 * (a.z + b.z) + kWaterlineGougeTolMm;
-  // Every point of the move is within len / 2 of its midpoint: with nothing to cut there for a
-  // rim padded by that much more, at the move's lowest height, no point can come near a cliff.
+  // Every point of the move is within len / 2 of its midpoint: the tool dilated by that much more
+  // there, at the move's lowest height, covers the dilated tool anywhere along it.
   const double z_low = std::min(a.z, b.z);
   if (points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin + 0.5 * len) <= z_low + kWaterlineGougeTolMm)
     return true;

@@ -24,8 +24,9 @@ constexpr double kWaterlineGougeTolMm = 3e-7;
 // nothing in open air), by the reach rule of gouge_check's kernel (a sample at the rim counts).
 // So max(0, at(x, y) - z) is GougeChecker::gouge_mm of the tool standing at (x, y, z), with its
 // value: the repair's root finding needs the CL, not only whether it cuts. With rim_pad_mm > 0
-// the tool's rim is extended outwards by that much at the rim's height (a superset of the tool):
-// the CL is the same except beside a cliff, where it keeps that far off it.
+// it is the CL of the tool dilated by that much (its Minkowski sum with a disc of that radius,
+// profile h(d - pad)): the highest CL within that distance of the point, so a position clear for
+// it stays clear for the tool when moved by less — G-code rounding, beside a cliff or a steep wall.
 class PointCl {
  public:
   PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options);
@@ -41,22 +42,24 @@ class PointCl {
   std::vector<float> tile_max_;  // the highest sample of each kTile x kTile tile
 };
 
-// The tests a repair needs: the exact swept test of moves, and the CL at points for the tool with
-// its rim padded by `margin`. Beside a cliff (the CL drops by millimetres where the rim leaves a
-// high sample) a sideways error of a micrometre — G-code rounds to 0.5 um at 3 decimals — would
-// cut millimetres, so loops keep `margin` off cliffs; elsewhere the padding changes nothing.
+// The tests a repair needs: the exact swept test of moves, and the CL at points for the tool
+// dilated by `margin`. Beside a cliff (the CL drops by millimetres where the rim leaves a high
+// sample) or a near-vertical wall a sideways error of a micrometre — G-code rounds to 0.5 um at 3
+// decimals — would cut millimetres, so loop points keep `margin` off them; on gentle slopes the
+// dilation moves them by a negligible margin times the slope.
 struct LoopChecks {
   const GougeChecker& moves;
   const PointCl& points;
   double margin = 0.0;  // mm, >= 0
   double pitch = 0.1;   // the field's pitch, mm
-  // Gouge of the padded tool standing at p (>= the exact one).
+  // Gouge of the dilated tool standing at p (>= the exact one).
   double gouge_at(const Point3& p) const {
     return std::max(0.0, points.at(p.x, p.y, margin) - p.z);
   }
   // The move a→b, between positions gouge_at passes, keeps `margin` off cliffs: within a pitch,
-  // the padded tool at its midpoint; longer, one test of the midpoint with the rim padded by half
-  // the move, else (when `sample`) the padded tool at every quarter pitch along the move.
+  // the dilated tool at its midpoint; longer, the tool dilated by half the move more at its
+  // midpoint (which covers the whole move), else (when `sample`) the dilated tool at every quarter
+  // pitch along the move.
   bool clear_of_cliffs(const Point3& a, const Point3& b, bool sample = true) const;
 };
 
@@ -84,7 +87,7 @@ struct RepairOptions {
 };
 
 // The contour loop made gouge-free at height z: each vertex the tool would cut at slides along
-// its grid edge towards the low end to the exact contour (regula falsi on the padded point CL,
+// its grid edge towards the low end to the exact contour (regula falsi on the dilated tool's CL,
 // so beside a cliff it stops `margin` short of it); a vertex
 // that cannot is lifted by its gouge. Then the loop is simplified (chords verified exactly, or
 // with a midpoint lifted by at most lift_cap_mm) and every remaining segment that gouges gets such
