@@ -58,6 +58,19 @@ Result<Heightfield> padded_cl_map(const Heightfield& field, const Tool& tool,
 
 namespace {
 
+// fn(0), ..., fn(n - 1) on up to `threads` threads (the caller's included), in any order.
+template <class Fn>
+void parallel_for(std::size_t n, int threads, const Fn& fn) {
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  const int count = static_cast<int>(std::min<std::size_t>(std::max(1, threads), std::max<std::size_t>(1, n)));
+  std::vector<std::jthread> pool;
+  for (int t = 1; t < count; ++t) pool.emplace_back(work);
+  work();
+}
+
 // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
 double cliff_margin_mm(const Heightfield& field) { return std::min(1e-3, 0.005 * field.pitch_mm); }
 
@@ -100,43 +113,54 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
                                       .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
   detail::RepairOptions offset = contour;
   offset.free_on_right = false;  // offset loops keep the blocked side on their right
-  std::vector<WaterlineLevel> out(levels.size());
-  const auto one_level = [&](std::size_t i) {
-    WaterlineLevel& level = out[i];
-    level.z_mm = levels[i];
-    const auto keep = [&](std::vector<Point3> loop) {
-      if (loop.size() < 3) return;
-      // iso_contours keeps CL > z on the left; climb milling wants the material on the right.
-      if (o.cut != CutDirection::conventional) std::reverse(loop.begin(), loop.end());
-      level.loops.push_back(std::move(loop));
-    };
-    for (const auto& loop : detail::iso_contour_vertices(map, levels[i], outside))
-      keep(detail::repair_contour(loop, gouge, contour));
-    if (o.clear_levels)
-      for (const auto& loop : detail::offset_loop_candidates(map, pad, pad, field.rows, field.cols,
-                                                             levels[i], clear_step))
-        keep(detail::repair_loop(loop, gouge, offset));
-  };
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex progress_mutex;
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < levels.size();) {
-      one_level(i);
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (o.progress) {
-        std::lock_guard lock(progress_mutex);
-        o.progress(static_cast<double>(d) / levels.size());
-      }
-    }
-  };
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads =
-      std::max(1, std::min<int>(o.threads > 0 ? o.threads : hardware, static_cast<int>(levels.size())));
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
+  const int threads = o.threads > 0 ? o.threads : hardware;
+  // 1. Each level's raw loops (marching squares, offset loop candidates), levels in parallel.
+  struct RawLevel {
+    std::vector<detail::VertexLoop> contours;
+    std::vector<std::vector<Point3>> offsets;
+  };
+  std::vector<RawLevel> raw(levels.size());
+  parallel_for(levels.size(), threads, [&](std::size_t i) {
+    raw[i].contours = detail::iso_contour_vertices(map, levels[i], outside);
+    if (o.clear_levels)
+      raw[i].offsets = detail::offset_loop_candidates(map, pad, pad, field.rows, field.cols,
+                                                      levels[i], clear_step);
+  });
+  // 2. Every loop of every level repaired, loops in parallel (levels differ much in size).
+  struct Task {
+    std::size_t level, index;
+    bool offset;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    for (std::size_t k = 0; k < raw[i].contours.size(); ++k) tasks.push_back({i, k, false});
+    for (std::size_t k = 0; k < raw[i].offsets.size(); ++k) tasks.push_back({i, k, true});
   }
+  std::vector<std::vector<Point3>> repaired(tasks.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  parallel_for(tasks.size(), threads, [&](std::size_t t) {
+    const Task& task = tasks[t];
+    repaired[t] = task.offset ? detail::repair_loop(raw[task.level].offsets[task.index], gouge, offset)
+                              : detail::repair_contour(raw[task.level].contours[task.index], gouge, contour);
+    const std::size_t d = done.fetch_add(1) + 1;
+    if (o.progress && (d % 16 == 0 || d == tasks.size())) {
+      std::lock_guard lock(progress_mutex);
+      o.progress(static_cast<double>(d) / tasks.size());
+    }
+  });
+  // 3. In order: per level its contours, then its offset loops.
+  std::vector<WaterlineLevel> out(levels.size());
+  for (std::size_t i = 0; i < levels.size(); ++i) out[i].z_mm = levels[i];
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    auto& loop = repaired[t];
+    if (loop.size() < 3) continue;
+    // iso_contours keeps CL > z on the left; climb milling wants the material on the right.
+    if (o.cut != CutDirection::conventional) std::reverse(loop.begin(), loop.end());
+    out[tasks[t].level].loops.push_back(std::move(loop));
+  }
+  if (o.progress) o.progress(1.0);
   return out;
 }
 
