@@ -255,7 +255,8 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& 
 }
 
 // The midpoint of a→b (both at the same height) moved towards the free side (unit normal n) by
-// the least distance, up to a quarter of the segment, at which the tool there is gouge-free.
+// twice the least distance (found to 10 %), up to a quarter of the segment, at which the tool
+// there is gouge-free.
 std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, const Point3& b,
                                       bool free_on_right) {
   const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
@@ -265,7 +266,7 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
   const auto at = [&](double t) { return Point3{m.x + t * nx, m.y + t * ny, m.z}; };
   const double t_max = 0.25 * len;
   double bad = 0.0, good = -1.0;
-  for (double t = std::min(1e-4, t_max); ; t = std::min(2 * t, t_max)) {
+  for (double t = std::min(1e-4, t_max); ; t = std::min(4 * t, t_max)) {
     if (point_gouge(check, at(t)) <= kTol) {
       good = t;
       break;
@@ -273,7 +274,8 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
     bad = t;
     if (t >= t_max) return std::nullopt;
   }
-  while (good - bad > 1e-5) {
+  // To 10 % (or 10 nm): the push is doubled below anyway.
+  while (good - bad > std::max(1e-5, 0.1 * good)) {
     const double mid = 0.5 * (bad + good);
     if (point_gouge(check, at(mid)) <= kTol) good = mid;
     else bad = mid;
