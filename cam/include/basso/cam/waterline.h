@@ -13,9 +13,12 @@
 // millimetres within one pitch), and a chord between two contour points can cut a convex wall.
 // So every vertex the tool would cut at slides along its grid edge to the exact contour, every
 // segment is verified by the exact swept test of gouge_check.h (GougeChecker::gouge_mm, the dry
-// run's kernel) and one that fails is split at a midpoint moved to the free side or, failing that,
-// bridged (lifted by exactly its gouge). Every feed move of the operation — loops, stay-down links,
-// plunges — is gouge-free to within float rounding (3e-7 mm).
+// run's kernel) and one that fails gets a midpoint lifted by at most tolerance/4 (a convex wall),
+// or is split at a midpoint moved to the free side (a wall's corner, a cliff's rim) or, failing
+// that, bridged (lifted by exactly its gouge). Every feed move of the operation — loops, stay-down
+// links, plunges — is gouge-free to within float rounding (3e-7 mm). Loop points also stay clear
+// for the tool dilated by min(1 um, 0.5 % of the pitch), so that G-code rounding beside a cliff or
+// a near-vertical wall does not cut (it moves a point by 0.5 um at 3 decimals).
 
 #include <functional>
 #include <vector>
