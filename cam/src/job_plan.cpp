@@ -133,6 +133,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         o.clear_levels = s.clear_levels;
         o.stepover_mm = s.stepover_mm;
         o.tolerance_mm = tol;
+        o.cancel = job.cancel;
         o.stock_to_leave_mm = s.stock_to_leave_mm;
         o.border = border;
         o.safe_z_mm = job.safe_z_mm;

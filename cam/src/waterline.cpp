@@ -90,7 +90,7 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   if (auto valid = validate(tool); !valid) return std::unexpected(valid.error());
   auto cl = padded_cl_map(field, tool,
                           {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm,
-                           .threads = o.threads});
+                           .threads = o.threads, .cancel = o.cancel});
   if (!cl) return std::unexpected(cl.error());
   const Heightfield& map = *cl;
   const int pad = (map.cols - field.cols) / 2;  // padded_cl_map pads evenly
@@ -122,11 +122,14 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   };
   std::vector<RawLevel> raw(levels.size());
   parallel_for(levels.size(), threads, [&](std::size_t i) {
+    if (o.cancel.cancelled()) return;
     raw[i].contours = detail::iso_contour_vertices(map, levels[i], outside);
     if (o.clear_levels)
       raw[i].offsets = detail::offset_loop_candidates(map, pad, pad, field.rows, field.cols,
                                                       levels[i], clear_step);
   });
+  const auto cancelled = [] { return fail(ErrorCode::cancelled, "waterline cancelled"); };
+  if (o.cancel.cancelled()) return cancelled();
   // 2. Every loop of every level repaired, loops in parallel (levels differ much in size).
   struct Task {
     std::size_t level, index;
@@ -141,6 +144,7 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   parallel_for(tasks.size(), threads, [&](std::size_t t) {
+    if (o.cancel.cancelled()) return;
     const Task& task = tasks[t];
     repaired[t] = task.offset ? detail::repair_loop(raw[task.level].offsets[task.index], gouge, offset)
                               : detail::repair_contour(raw[task.level].contours[task.index], gouge, contour);
@@ -150,6 +154,7 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
       o.progress(static_cast<double>(d) / tasks.size());
     }
   });
+  if (o.cancel.cancelled()) return cancelled();
   // 3. In order: per level its contours, then its offset loops.
   std::vector<WaterlineLevel> out(levels.size());
   for (std::size_t i = 0; i < levels.size(); ++i) out[i].z_mm = levels[i];

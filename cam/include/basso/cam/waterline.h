@@ -26,6 +26,7 @@
 #include "basso/cam/cl_map.h"
 #include "basso/cam/milling.h"
 #include "basso/cam/toolpath.h"
+#include "basso/core/cancel.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
@@ -53,6 +54,9 @@ struct WaterlineOptions {
   // and the relief's edge), from an exact Euclidean distance transform. Default off.
   bool clear_levels = false;
   double stepover_mm = 0.0;             // clearing loop spacing, mm; 0 = the tool's default
+  // Polled by the CL map and per level and loop; once cancelled the strategy returns
+  // ErrorCode::cancelled. Default: a token nobody cancels.
+  CancelToken cancel;
 };
 
 // The clearing loops of one level (see WaterlineOptions::clear_levels) on a CL map whose samples
