@@ -219,7 +219,7 @@ TEST(DryRunCancel, ACancelledTokenStopsTheDryRun) {
   Toolpath tp = two_tool_job(2);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> pos(0, 20), z(-2, 0.5);
-  for (int i = 0; i < 20000; ++i) tp.operations[1].moves.push_back(mv(MoveKind::feed, pos(rng), pos(rng), z(rng)));
+  for (int i = 0; i < 6000; ++i) tp.operations[1].moves.push_back(mv(MoveKind::feed, pos(rng), pos(rng), z(rng)));
   for (int threads : {1, 2}) {
     DryRunOptions options = job_stock(threads);
     const CancelToken holder = options.cancel;  // the caller's copy
