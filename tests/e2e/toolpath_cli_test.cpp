@@ -194,6 +194,8 @@ TEST(ToolpathCliErrors, BadOptionsNameTheProblem) {
   expect_cli_failure(toolpath({"--strategy", "nonsense"}), 2, "strategy 'nonsense' is not one of");
   expect_cli_failure(toolpath({"--dialect", "fanuc"}), 2, "fanuc");
   expect_cli_failure(toolpath({"--origin", "middle"}), 2, "--origin");
+  expect_cli_failure(toolpath({"--boundary", "part"}), 2, "operations[0].boundary");
+  expect_cli_failure(toolpath({"--strategy", "rough", "--boundary", "relief"}), 2, "raster strategies only");
   expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools}), 2, "-o OUT.nc");
   expect_cli_failure(run_basso({"toolpath", relief, "--tools", dir.file("none.json"), "-o", out}), 2,
                      dir.file("none.json"));

@@ -48,6 +48,7 @@ ArgParser toolpath_parser() {
       .option("stepdown-mm", "D", "rough/waterline: distance between levels (default 1)")
       .option("stock-to-leave-mm", "S", "allowance (default 0; 0.3 for rough)")
       .option("cut", "C", "zigzag (default), climb or conventional")
+      .option("boundary", "B", "raster: stock (default, whole field) or relief (only near the mask's part)")
       .option("dialect", "D", "grbl (default) or linuxcnc; overrides the spec's")
       .option("tolerance-mm", "T", "chord tolerance (default 0.01)")
       .option("safe-z-mm", "Z", "retract height above the stock top (default 5)")
@@ -104,6 +105,7 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
       op[key] = *v;
     }
   if (auto c = a.get("cut")) op["cut"] = *c;
+  if (auto b = a.get("boundary")) op["boundary"] = *b;
   nlohmann::json spec = {{"operations", nlohmann::json::array({op})}};
   if (auto d = a.get("dialect")) spec["dialect"] = *d;
   for (auto [flag, key] : {std::pair{"tolerance-mm", "tolerance_mm"}, std::pair{"safe-z-mm", "safe_z_mm"}})
@@ -216,7 +218,7 @@ Result<void> run(const ParsedArgs& a) {
   std::string spec_text, spec_source = "command line";
   if (auto spec_path = a.get("spec")) {
     for (const char* single : {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm",
-                               "stock-to-leave-mm", "cut", "tolerance-mm", "safe-z-mm", "origin",
+                               "stock-to-leave-mm", "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin",
                                "z-zero", "stock-thickness-mm"})
       if (a.has(single))
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
