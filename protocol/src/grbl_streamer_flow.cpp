@@ -26,10 +26,7 @@ StreamFault Streamer::fault_for_line(ErrorCode code, std::string message, std::s
 
 void Streamer::fail_with(StreamState state, ErrorCode code, std::string message,
                          bool feed_hold_first) {
-  if (feed_hold_first) {
-    output_.push_back(realtime::feed_hold);
-    ++link_sent_;
-  }
+  if (feed_hold_first) send_feed_hold();
   std::string where = last_acked_index_ == SIZE_MAX
                           ? std::string(" (no job line acknowledged yet)")
                           : " (last acknowledged: line " +
@@ -66,8 +63,7 @@ void Streamer::handle_job_answer(const InFlight& entry, const Reply& reply, Cloc
     // Check mode moves nothing: collect every error of the program instead of stopping.
     if (!options_.check_mode && (state_ == StreamState::streaming || state_ == StreamState::holding ||
         state_ == StreamState::finishing)) {
-      output_.push_back(realtime::feed_hold);
-      ++link_sent_;
+      send_feed_hold();
       state_ = StreamState::paused_error;
       fault_ = f;
     }
@@ -109,6 +105,12 @@ void Streamer::handle_status(const StatusReport& status, Clock::time_point now) 
   last_status_ = status;
   status_outstanding_ = false;
   const bool idle = status.state == MachineState::idle;
+  if (status.state == MachineState::hold) hold_complete_ = status.sub_state == 0;
+  if (resume_pending_) {
+    if (hold_complete_) send_cycle_start();
+    else if (status.state != MachineState::hold) resume_pending_ = false;  // resumed otherwise
+    else if (options_.status_poll_interval.count() == 0) request_status(now);  // no poll: ask again
+  }
   if (state_ == StreamState::aborting) {
     bool stopped = idle || status.state == MachineState::alarm || status.state == MachineState::door ||
                    (status.state == MachineState::hold && status.sub_state == 0);
@@ -216,10 +218,22 @@ Result<void> Streamer::hold(Clock::time_point now) {
   if (state_ != StreamState::streaming && state_ != StreamState::finishing)
     return fail(ErrorCode::conflict, "hold: the job is " + std::string(to_string(state_)) +
                                          ", not streaming");
-  output_.push_back(realtime::feed_hold);
-  ++link_sent_;
+  send_feed_hold();
   state_ = StreamState::holding;
   return {};
+}
+
+void Streamer::send_feed_hold() {
+  output_.push_back(realtime::feed_hold);
+  ++link_sent_;
+  hold_complete_ = false;
+  resume_pending_ = false;
+}
+
+void Streamer::send_cycle_start() {
+  output_.push_back(realtime::cycle_resume);
+  ++link_sent_;
+  resume_pending_ = false;
 }
 
 Result<void> Streamer::resume(Clock::time_point now) {
@@ -227,8 +241,15 @@ Result<void> Streamer::resume(Clock::time_point now) {
   if (state_ != StreamState::holding && state_ != StreamState::paused_error)
     return fail(ErrorCode::conflict, "resume: the job is " + std::string(to_string(state_)) +
                                          ", not holding or paused by an error");
-  output_.push_back(realtime::cycle_resume);
-  ++link_sent_;
+  // GRBL ignores a cycle start while a feed hold is still decelerating (Hold:1; protocol.c runs
+  // it only once SUSPEND_HOLD_COMPLETE is set): send it now when a report has shown Hold:0, else
+  // ask for a report and send it when one does (handle_status).
+  if (hold_complete_) {
+    send_cycle_start();
+  } else {
+    resume_pending_ = true;
+    if (!status_outstanding_) request_status(now);
+  }
   if (state_ == StreamState::paused_error) fault_.reset();
   state_ = phase_ == Phase::none ? StreamState::streaming : StreamState::finishing;
   pump(now);
@@ -245,8 +266,7 @@ Result<void> Streamer::abort(Clock::time_point now) {
     return {};
   }
   if (state_ == StreamState::aborting) return {};
-  output_.push_back(realtime::feed_hold);
-  ++link_sent_;
+  send_feed_hold();
   state_ = StreamState::aborting;
   abort_deadline_ = now + options_.abort_hold_timeout;
   request_status(now);

@@ -132,7 +132,8 @@ TEST(GrblStreamer, ErrorFeedHoldsStopsAndNamesTheLine) {
   EXPECT_EQ(h.tick(1s).find('\n'), std::string::npos);
   EXPECT_EQ(h.streamer.state(), StreamState::paused_error);
   ASSERT_TRUE(h.streamer.resume(h.clock.now()));
-  EXPECT_EQ(h.streamer.take_output(), "~G4P0.01\n");  // all lines done: sync
+  EXPECT_EQ(h.streamer.take_output(), "G4P0.01\n");  // all lines done: sync (the poll is out)
+  EXPECT_EQ(h.feed("<Hold:0|MPos:1,0,0>\r\n"), "~");   // the cycle start once the hold is complete
 }
 
 TEST(GrblStreamer, ManualCommandOkIsNotCreditedToTheJob) {
@@ -272,8 +273,10 @@ TEST(GrblStreamer, HoldResumeAndAbortWithSoftReset) {
   ASSERT_TRUE(h.streamer.hold(h.clock.now()));
   EXPECT_EQ(h.streamer.take_output(), "!");
   EXPECT_EQ(h.feed("ok\r\n"), "");  // holding: no new lines
+  // No report since the hold: the cycle start waits for one that says Hold:0 (lines resume).
   ASSERT_TRUE(h.streamer.resume(h.clock.now()));
-  EXPECT_EQ(h.streamer.take_output(), "~G1F1000X6.000000000\n");
+  EXPECT_EQ(h.streamer.take_output(), "?G1F1000X6.000000000\n");
+  EXPECT_EQ(h.feed("<Hold:0|MPos:0,0,0>\r\n"), "~");
   ASSERT_TRUE(h.streamer.abort(h.clock.now()));
   EXPECT_EQ(h.streamer.take_output(), "!?");
   EXPECT_EQ(h.feed("<Hold:1|MPos:0,0,0>\r\n"), "");
@@ -281,6 +284,38 @@ TEST(GrblStreamer, HoldResumeAndAbortWithSoftReset) {
   EXPECT_EQ(h.streamer.state(), StreamState::aborted);
   EXPECT_EQ(h.streamer.progress(h.clock.now()).fault->error.code, ErrorCode::cancelled);
   EXPECT_FALSE(h.streamer.resume(h.clock.now()));
+}
+
+// GRBL ignores `~` while a feed hold decelerates (Hold:1): the streamer sends it only once a
+// report shows the hold complete, at once when one already has, and drops it when the machine
+// was resumed otherwise (a pendant's cycle start).
+TEST(GrblStreamer, CycleStartWaitsForTheHoldToComplete) {
+  Harness h(fixed_lines(20, 20));
+  h.start();
+  ASSERT_TRUE(h.streamer.hold(h.clock.now()));
+  EXPECT_EQ(h.streamer.take_output(), "!");
+  EXPECT_EQ(h.feed("<Hold:1|MPos:1,0,0>\r\n"), "");
+  ASSERT_TRUE(h.streamer.resume(h.clock.now()));
+  EXPECT_EQ(h.streamer.take_output(), "?");                    // still decelerating: ask
+  EXPECT_EQ(h.feed("<Hold:1|MPos:1.5,0,0>\r\n"), "");          // not yet: the next poll asks again
+  EXPECT_EQ(h.tick(std::chrono::milliseconds(250)), "?");
+  EXPECT_EQ(h.feed("<Hold:0|MPos:2,0,0>\r\n"), "~");
+  EXPECT_EQ(h.streamer.state(), StreamState::streaming);
+
+  // Complete before resume: `~` at once.
+  ASSERT_TRUE(h.streamer.hold(h.clock.now()));
+  EXPECT_EQ(h.streamer.take_output(), "!");
+  h.feed("<Hold:0|MPos:2,0,0>\r\n");
+  ASSERT_TRUE(h.streamer.resume(h.clock.now()));
+  EXPECT_EQ(h.streamer.take_output(), "~");
+
+  // Resumed from the machine while the request waits: nothing more is sent.
+  ASSERT_TRUE(h.streamer.hold(h.clock.now()));
+  h.streamer.take_output();
+  ASSERT_TRUE(h.streamer.resume(h.clock.now()));
+  EXPECT_EQ(h.streamer.take_output(), "?");
+  EXPECT_EQ(h.feed("<Run|MPos:2,0,0>\r\n"), "");
+  EXPECT_EQ(h.feed("<Hold:0|MPos:2,0,0>\r\n"), "");
 }
 
 TEST(GrblStreamer, AbortResetsAfterTimeoutEvenWithoutHoldReport) {

@@ -83,6 +83,8 @@ class Streamer {
   // Feed hold and stop sending (streaming → holding). conflict in other states.
   Result<void> hold(Clock::time_point now);
   // Cycle start: holding → streaming, or paused_error → streaming with the line after the error.
+  // The `~` goes out once a status report shows the hold complete (Hold:0): GRBL ignores it while
+  // the hold still decelerates (Hold:1), so it may wait for the next report.
   Result<void> resume(Clock::time_point now);
   // Feed hold, wait for the stop, soft reset → aborted. From any non-final state.
   Result<void> abort(Clock::time_point now);
@@ -128,6 +130,8 @@ class Streamer {
   void soft_reset_now();
   StreamFault fault_for_line(ErrorCode code, std::string message, std::size_t index) const;
   bool outstanding() const { return !inflight_.empty() || status_outstanding_; }
+  void send_feed_hold();    // `!`: the hold is not complete until a report says Hold:0
+  void send_cycle_start();  // `~`
   void note_request(Clock::time_point now);
   int rx_capacity() const;
 
@@ -158,6 +162,8 @@ class Streamer {
   bool reset_sent_for_banner_ = false;
   std::optional<StatusReport> last_status_;
   bool status_outstanding_ = false;
+  bool hold_complete_ = false;   // a report since the last feed hold said Hold:0
+  bool resume_pending_ = false;  // resume() asked for a cycle start not yet sent
 
   Clock::time_point now_{};        // time of the latest input, for fail_with()
   Clock::time_point opened_at_{};
