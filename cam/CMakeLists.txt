@@ -7,7 +7,3 @@ target_include_directories(basso_cam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(basso_cam PUBLIC basso_core PRIVATE nlohmann_json::nlohmann_json)
 basso_warnings(basso_cam)
-# The gouge check's ball row kernel (sqrt, selects) vectorises only when sqrt need not set errno
-# and FP selects may be if-converted; results are unchanged (no -ffast-math). As in core.
-set_source_files_properties(src/gouge_check.cpp
-                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -1,6 +1,6 @@
-// GougeChecker against the dry run's swept envelope, for the vectorised path it takes for a ball
-// moving along X (raster passes) as well as for the general path: both must give the dry run's
-// deepest cut below the field, whatever the move's length, direction, slope and row offset.
+// GougeChecker against the dry run's swept envelope: moves along X (raster passes, on a row or
+// between rows) and in other directions must give the dry run's deepest cut below the field,
+// whatever the move's length, direction, slope and the allowance.
 #include <gtest/gtest.h>
 
 #include <algorithm>
