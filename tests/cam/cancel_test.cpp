@@ -13,22 +13,8 @@
 namespace basso::cam {
 namespace {
 
-Tool ball(double d) {
-  Tool t;
-  t.name = "ball";
-  t.kind = ToolKind::ball;
-  t.diameter_mm = d;
-  t.feed_mm_per_min = 1500;
-  t.plunge_mm_per_min = 400;
-  return t;
-}
-
-Tool flat(double d) {
-  Tool t = ball(d);
-  t.name = "flat";
-  t.kind = ToolKind::flat;
-  return t;
-}
+Tool ball(double d) { return test::make_tool(ToolKind::ball, d); }
+Tool flat(double d) { return test::make_tool(ToolKind::flat, d); }
 
 CancelToken cancelled_token() {
   CancelToken t;
