@@ -43,6 +43,18 @@ void JobManager::generate(std::int64_t id) {
     forget_token();
     return;
   }
+  {
+    // A token cancelled while the job is (still) generating was cancelled for the job's earlier
+    // queued life: cancel committed `cancelled` first, a retry queued it again and this worker
+    // took it up. That cancel is done with; this generation gets a fresh token. (A cancel of this
+    // generation commits `cancelled` before it cancels the token, so the state tells them apart.)
+    std::lock_guard lock(mutex_);
+    const auto now = store_.get(id);
+    if (cancel.cancelled() && !stopping_ && now && now->state == JobState::generating) {
+      cancel = CancelToken{};
+      cancel_flags_[id] = cancel;
+    }
+  }
   publish_job(*job, "generating");
   const auto t0 = std::chrono::steady_clock::now();
   GenerationRequest request{*job,

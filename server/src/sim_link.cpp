@@ -43,8 +43,12 @@ Result<std::unique_ptr<MachineLink>> make_sim_link(const MachineConfig& machine)
   if (!machine.time_profile_file.empty()) {
     auto profile = cam::load_machine_profile(machine.time_profile_file);
     if (!profile) return std::unexpected(profile.error());
+    // The profile's per-axis limits ($110-$122) and $11, so the sim runs as the estimate plans.
     options.controller.max_rate_mm_per_min = profile->max_rate_mm_per_min[0];
     options.controller.accel_mm_per_s2 = profile->accel_mm_per_s2[0];
+    options.controller.axis_max_rate_mm_per_min = profile->max_rate_mm_per_min;
+    options.controller.axis_accel_mm_per_s2 = profile->accel_mm_per_s2;
+    options.controller.junction_deviation_mm = profile->junction_deviation_mm;
     options.controller.rx_buffer_bytes = profile->rx_buffer_bytes;
   }
   auto simulator = std::make_unique<sim::GrblSimulator>(options);
