@@ -1,5 +1,6 @@
 // The toolpath and dry-run stages of LibraryPipeline (cam's job spec, planner, writer, dry run).
 #include <chrono>
+#include <cstdio>
 
 #include "basso/cam/dry_run.h"
 #include "basso/cam/dry_run_output.h"
@@ -7,6 +8,18 @@
 #include "pipeline_stages.h"
 
 namespace basso::server {
+
+namespace {
+// A length for a message: "1", "0.25", "0.013" (at most 3 decimals, no trailing zeros).
+std::string mm_text(double mm) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", mm);
+  std::string t = text;
+  while (t.back() == '0') t.pop_back();
+  if (t.back() == '.') t.pop_back();
+  return t;
+}
+}  // namespace
 
 using nlohmann::json;
 
@@ -80,10 +93,9 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
     warnings.push_back(std::to_string(result->rapid_into_material_count) + " rapid moves touch material");
   if (result->deep_plunge_count > 0)
     warnings.push_back(std::to_string(result->deep_plunge_count) + " feed plunges deeper than " +
-                       std::to_string(o.plunge_limit_mm) + " mm");
+                       mm_text(o.plunge_limit_mm) + " mm");
   if (result->target && result->target->max_gouge_mm > o.tolerance_mm)
-    warnings.push_back("the dry run gouges the relief by up to " + std::to_string(result->target->max_gouge_mm) +
-                       " mm");
+    warnings.push_back("the dry run gouges the relief by up to " + mm_text(result->target->max_gouge_mm) + " mm");
   return {};
 }
 
