@@ -14,16 +14,6 @@ namespace {
 
 constexpr double kLarge = 1e38;  // GRBL SOME_LARGE_VALUE
 
-// GRBL limit_value_by_axis_maximum: the largest value along `unit` that keeps every axis within
-// its maximum.
-double limit_by_axes(const std::array<double, 3>& max, const std::array<double, 3>& unit) {
-  double limit = kLarge;
-  for (int i = 0; i < 3; ++i)
-    if (unit[static_cast<std::size_t>(i)] != 0.0)
-      limit = std::min(limit, std::abs(max[static_cast<std::size_t>(i)] / unit[static_cast<std::size_t>(i)]));
-  return limit;
-}
-
 std::array<double, 3> per_second(const std::array<double, 3>& per_minute) {
   return {per_minute[0] / 60.0, per_minute[1] / 60.0, per_minute[2] / 60.0};
 }
@@ -31,6 +21,31 @@ std::array<double, 3> per_second(const std::array<double, 3>& per_minute) {
 bool is_rapid(MoveKind k) { return k == MoveKind::rapid || k == MoveKind::home; }
 
 }  // namespace
+
+double limit_by_axes(const std::array<double, 3>& limits, const std::array<double, 3>& unit) {
+  double limit = kLarge;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (unit[i] != 0.0) limit = std::min(limit, std::abs(limits[i] / unit[i]));
+  return limit;
+}
+
+double max_junction_speed_sq(const std::array<double, 3>& prev_unit, const std::array<double, 3>& unit,
+                             const MachineProfile& profile) {
+  double cos_theta = 0.0;
+  std::array<double, 3> junction{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    cos_theta -= prev_unit[i] * unit[i];
+    junction[i] = unit[i] - prev_unit[i];
+  }
+  const double min_js = profile.minimum_junction_speed_mm_per_min / 60.0;
+  if (cos_theta > 0.999999) return min_js * min_js;  // reversal
+  if (cos_theta < -0.999999) return kLarge;          // straight on
+  const double jl = std::sqrt(junction[0] * junction[0] + junction[1] * junction[1] + junction[2] * junction[2]);
+  for (auto& j : junction) j /= jl;
+  const double sin_half = std::sqrt(0.5 * (1.0 - cos_theta));
+  return std::max(min_js * min_js, limit_by_axes(profile.accel_mm_per_s2, junction) *
+                                       profile.junction_deviation_mm * sin_half / (1.0 - sin_half));
+}
 
 double trapezoid_time_s(double L, double v0, double vn, double v1, double a) {
   if (L <= 0.0) return 0.0;
@@ -124,28 +139,7 @@ void MotionPlanner::add_line(const Move& move, const Point3& from, const Point3&
   double nominal = is_rapid(move.kind) ? rapid : move.feed_mm_per_min / 60.0;
   nominal = std::max(std::min(nominal, rapid), profile_.minimum_feed_mm_per_min / 60.0);
 
-  double max_junction_sq = 0.0;
-  if (!at_rest_) {
-    double cos_theta = 0.0;
-    std::array<double, 3> junction{};
-    for (std::size_t i = 0; i < 3; ++i) {
-      cos_theta -= prev_unit_[i] * unit[i];
-      junction[i] = unit[i] - prev_unit_[i];
-    }
-    const double min_js = profile_.minimum_junction_speed_mm_per_min / 60.0;
-    if (cos_theta > 0.999999) {
-      max_junction_sq = min_js * min_js;  // reversal
-    } else if (cos_theta < -0.999999) {
-      max_junction_sq = kLarge;  // straight on
-    } else {
-      const double jl = std::sqrt(junction[0] * junction[0] + junction[1] * junction[1] + junction[2] * junction[2]);
-      for (auto& j : junction) j /= jl;
-      const double junction_accel = limit_by_axes(accel, junction);
-      const double sin_half = std::sqrt(0.5 * (1.0 - cos_theta));
-      max_junction_sq = std::max(min_js * min_js, junction_accel * profile_.junction_deviation_mm *
-                                                      sin_half / (1.0 - sin_half));
-    }
-  }
+  const double max_junction_sq = at_rest_ ? 0.0 : max_junction_speed_sq(prev_unit_, unit, profile_);
   const double max_entry_sq =
       std::min({max_junction_sq, nominal * nominal, prev_nominal_mm_per_s_ * prev_nominal_mm_per_s_});
 

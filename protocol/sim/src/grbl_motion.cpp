@@ -8,14 +8,6 @@
 namespace basso::sim {
 namespace {
 
-// GRBL limit_value_by_axis_maximum: the largest value along `unit` no axis limit exceeds.
-double limit_by_axes(const std::array<double, 3>& limits, const std::array<double, 3>& unit) {
-  double value = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < 3; ++i)
-    if (unit[i] != 0.0) value = std::min(value, std::abs(limits[i] / unit[i]));
-  return value;
-}
-
 bool is_rapid(cam::MoveKind kind) { return kind == cam::MoveKind::rapid || kind == cam::MoveKind::home; }
 
 }  // namespace
@@ -44,31 +36,12 @@ void GrblMotion::push(const cam::Move& move) {
                                        (pb.end.z - pb.start.z) / pb.length_mm};
       b.rapid = is_rapid(pb.kind);
       b.accel_mm_per_s2 = pb.accel_mm_per_s2;
-      b.rapid_mm_per_s = limit_by_axes(max_rate, unit);
+      b.rapid_mm_per_s = cam::limit_by_axes(max_rate, unit);
       b.programmed_mm_per_s = b.rapid ? b.rapid_mm_per_s : move.feed_mm_per_min / 60.0;
       // Junction speed (planner.c plan_buffer_line); a block entering an empty buffer (or after
       // a dwell) starts from rest.
-      if (!blocks_.empty() && !blocks_.back().timed) {
-        double cos_theta = 0.0;
-        std::array<double, 3> junction{};
-        for (std::size_t i = 0; i < 3; ++i) {
-          cos_theta -= prev_unit_[i] * unit[i];
-          junction[i] = unit[i] - prev_unit_[i];
-        }
-        const double min_js = profile_.minimum_junction_speed_mm_per_min / 60.0;
-        if (cos_theta > 0.999999) {
-          b.max_junction_sq = min_js * min_js;
-        } else if (cos_theta < -0.999999) {
-          b.max_junction_sq = std::numeric_limits<double>::infinity();
-        } else {
-          const double jl = std::hypot(junction[0], junction[1], junction[2]);
-          for (auto& j : junction) j /= jl;
-          const double sin_half = std::sqrt(0.5 * (1.0 - cos_theta));
-          b.max_junction_sq =
-              std::max(min_js * min_js, limit_by_axes(profile_.accel_mm_per_s2, junction) *
-                                            profile_.junction_deviation_mm * sin_half / (1.0 - sin_half));
-        }
-      }
+      if (!blocks_.empty() && !blocks_.back().timed)
+        b.max_junction_sq = cam::max_junction_speed_sq(prev_unit_, unit, profile_);
       prev_unit_ = unit;
     }
     if (blocks_.empty()) {

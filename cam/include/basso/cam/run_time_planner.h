@@ -117,6 +117,17 @@ class MotionPlanner {
   std::size_t move_count_ = 0;
 };
 
+// GRBL limit_value_by_axis_maximum: the largest value along the unit vector `unit` that keeps
+// every axis i within limits[i]; 1e38 (GRBL's SOME_LARGE_VALUE) when unit is zero.
+double limit_by_axes(const std::array<double, 3>& limits, const std::array<double, 3>& unit);
+
+// GRBL's junction speed limit (planner.c plan_buffer_line, the junction deviation model) between a
+// block along prev_unit and the next along unit, (mm/s)^2: the minimum junction speed squared
+// for a reversal, 1e38 straight on, else max(min^2, a_junction * $11 * sin(theta/2) / (1 -
+// sin(theta/2))) with a_junction the profile's acceleration limited along the junction vector.
+double max_junction_speed_sq(const std::array<double, 3>& prev_unit, const std::array<double, 3>& unit,
+                             const MachineProfile& profile);
+
 // Time of a trapezoid/triangle profile over length_mm from entry to exit speed, cruising at most
 // at nominal, accelerating at accel (mm, mm/s, mm/s^2 -> s). Speeds are clamped so the profile
 // is feasible.
