@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.25)
 project(basso VERSION 0.1.0 LANGUAGES CXX)
 
 # basso — pictures and meshes to carved reliefs, toolpaths, G-code and machine streams.
-# Four libraries with one-way dependencies (see docs/architecture.md):
-#   basso_core <- basso_cam, basso_protocol <- basso_sim (also uses cam) <- basso_server
+# Layers with one-way dependencies, enforced by PRIVATE links (see docs/architecture.md):
+#   basso_base <- basso_core <- basso_cam <- basso_pipeline <- basso_server (bassod) | basso_cli (basso)
+#   basso_base <- basso_protocol <- basso_sim (also uses cam)
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -47,10 +48,12 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+add_subdirectory(base)
 add_subdirectory(core)
 add_subdirectory(cam)
 add_subdirectory(protocol)
 add_subdirectory(server)
+add_subdirectory(cli)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,5 +1,5 @@
 # basso_core: Heightfield, Mesh, image/heightmap/mesh IO, relief algorithms, Poisson solver,
-# shaded previews, Result/Error. OpenCV and FFTW are private: only .cpp adapters see them.
+# shaded previews. Builds on basso_base. OpenCV and FFTW are private: only .cpp adapters see them.
 file(GLOB BASSO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(basso_core ${BASSO_CORE_SOURCES})
 target_include_directories(basso_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -7,7 +7,7 @@ target_include_directories(basso_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(basso_core PUBLIC Eigen3::Eigen Threads::Threads
+target_link_libraries(basso_core PUBLIC basso_base Eigen3::Eigen Threads::Threads
                                  PRIVATE ${OpenCV_LIBS} PkgConfig::FFTW3F nlohmann_json::nlohmann_json)
 target_include_directories(basso_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 basso_warnings(basso_core)

@@ -13,7 +13,7 @@ scripts/build.sh release
 
 out=out/demo
 mkdir -p "$out"
-basso=build/release/server/basso
+basso=build/release/cli/basso
 
 echo
 echo "== relief: examples/portrait.png → $out/portrait.*"

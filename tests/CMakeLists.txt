@@ -17,11 +17,17 @@ function(basso_test_binary name folder)
 endfunction()
 
 find_package(nlohmann_json 3 REQUIRED)
+basso_test_binary(basso_base_tests base basso_base)
 basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
-basso_test_binary(basso_server_tests server basso_server nlohmann_json::nlohmann_json)
-basso_test_binary(basso_e2e_tests e2e basso_server nlohmann_json::nlohmann_json)
+basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json)
+basso_test_binary(basso_cli_tests cli basso_cli basso_server nlohmann_json::nlohmann_json)
+basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json)
+
+# The include rules of docs/architecture.md (layers, and cam's folders: gcode/ and simulate/ never
+# include strategy/).
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 
 if(BASSO_BENCH)
   add_subdirectory(bench)

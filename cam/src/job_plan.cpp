@@ -5,9 +5,9 @@
 #include <map>
 
 #include "basso/cam/job_spec.h"
-#include "basso/cam/raster.h"
-#include "basso/cam/roughing.h"
-#include "basso/cam/waterline.h"
+#include "basso/cam/strategy/raster.h"
+#include "basso/cam/strategy/roughing.h"
+#include "basso/cam/strategy/waterline.h"
 #include "spec_problems.h"
 
 namespace basso::cam {

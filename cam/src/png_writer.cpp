@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "basso/cam/dry_run_output.h"
+#include "basso/cam/simulate/dry_run_output.h"
 
 namespace basso::cam {
 namespace {

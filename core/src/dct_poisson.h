@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <memory>
 
-#include "basso/core/cancel.h"
+#include "basso/base/cancel.h"
 
 namespace basso::detail {
 

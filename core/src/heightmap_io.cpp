@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "basso/core/text_position.h"
+#include "basso/base/text_position.h"
 #include "image_decode.h"
 
 namespace basso {

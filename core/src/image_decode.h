@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/image_io.h"
 
 namespace basso::detail {

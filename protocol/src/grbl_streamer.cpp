@@ -4,7 +4,7 @@
 #include <cctype>
 #include <utility>
 
-#include "basso/core/grbl_codes.h"
+#include "basso/base/grbl_codes.h"
 #include "basso/protocol/grbl_realtime.h"
 
 namespace basso::protocol::grbl {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <expected>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/protocol/modbus_master.h"
 #include "basso/protocol/modbus_register_map.h"
 #include "basso/protocol/modbus_streamer.h"

@@ -7,7 +7,7 @@
 
 #include "api_json.h"
 #include "basso/core/image_io.h"
-#include "basso/core/text_position.h"
+#include "basso/base/text_position.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
 

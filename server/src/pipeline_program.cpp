@@ -1,7 +1,7 @@
 // The program stage of LibraryPipeline: line checks and the planned run time.
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/machine_profile.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
 #include "basso/protocol/stream_program.h"
 #include "pipeline_stages.h"
 

@@ -2,9 +2,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/dry_run_output.h"
-#include "basso/cam/gcode_writer.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/dry_run_output.h"
+#include "basso/cam/gcode/gcode_writer.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {

@@ -2,7 +2,7 @@
 // (protocol/sim), which runs cam's motion planner at sim_speedup times real time and records the
 // lines it executed. transport.faults (config) are the simulator's fault specs (grbl_faults.h),
 // applied to every connection: line K of each streamed job.
-#include "basso/cam/machine_profile.h"
+#include "basso/cam/simulate/machine_profile.h"
 #include "basso/protocol/tcp_stream.h"
 #include "basso/sim/grbl_simulator.h"
 #include "grbl_link.h"

@@ -6,7 +6,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(stem ${src} NAME_WE)
   add_executable(bench_${stem} ${src})
-  target_link_libraries(bench_${stem} PRIVATE basso_server benchmark::benchmark Threads::Threads
+  target_link_libraries(bench_${stem} PRIVATE basso_server basso_cli benchmark::benchmark Threads::Threads
                         ${OpenCV_LIBS} PkgConfig::FFTW3F)
   target_include_directories(bench_${stem} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(bench_${stem} PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

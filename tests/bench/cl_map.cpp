@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "basso/cam/cl_map.h"
+#include "basso/cam/cl/cl_map.h"
 
 using namespace basso;
 using namespace basso::cam;

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <string>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/run_time_planner.h"
 
 namespace {
 

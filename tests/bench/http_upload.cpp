@@ -13,9 +13,9 @@
 #include <sstream>
 #include <thread>
 
-#include "basso/cam/dry_run_output.h"
+#include "basso/cam/simulate/dry_run_output.h"
 #include "basso/server/daemon.h"
-#include "basso/server/http_client.h"
+#include "basso/cli/http_client.h"
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +23,7 @@ namespace {
 
 using namespace basso;
 using namespace basso::server;
+using namespace basso::cli;
 
 // A 1000 x 1000 gray picture with soft shapes (a medallion-like test pattern).
 std::string picture_png(const std::filesystem::path& dir, int n) {

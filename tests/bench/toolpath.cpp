@@ -18,11 +18,11 @@
 #include <sstream>
 #include <string>
 
-#include "basso/cam/cl_map.h"
-#include "basso/cam/gcode_writer.h"
-#include "basso/cam/gouge_check.h"
+#include "basso/cam/cl/cl_map.h"
+#include "basso/cam/gcode/gcode_writer.h"
+#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/raster.h"
+#include "basso/cam/strategy/raster.h"
 #include "basso/core/heightmap_io.h"
 
 using namespace basso;

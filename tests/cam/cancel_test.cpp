@@ -1,13 +1,13 @@
-// Cancellation of the toolpath computations (CancelToken, basso/core/cancel.h): a pre-cancelled
+// Cancellation of the toolpath computations (CancelToken, basso/base/cancel.h): a pre-cancelled
 // token makes every long function return ErrorCode::cancelled, a token cancelled part way (from
 // the progress callback, so the point is deterministic) stops the work before the end, and an
 // untouched token changes nothing.
 #include <gtest/gtest.h>
 
-#include "basso/cam/cl_map.h"
+#include "basso/cam/cl/cl_map.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/raster.h"
-#include "basso/cam/roughing.h"
+#include "basso/cam/strategy/raster.h"
+#include "basso/cam/strategy/roughing.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "../../cam/src/distance_transform.h"
+#include "../../cam/src/strategy/distance_transform.h"
 
 namespace basso::cam::detail {
 namespace {

@@ -8,9 +8,9 @@
 #include <limits>
 #include <random>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/dry_run_output.h"
-#include "basso/cam/gcode_interpreter.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/dry_run_output.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 
 namespace basso::cam {
 namespace {

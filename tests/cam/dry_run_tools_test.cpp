@@ -8,10 +8,10 @@
 #include <cmath>
 #include <random>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/dry_run_output.h"
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/gcode_writer.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/dry_run_output.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/tool_library.h"
 
 namespace basso::cam {

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "basso/cam/arc_geometry.h"
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/gcode_writer.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/gcode/gcode_writer.h"
 
 namespace basso::cam {
 namespace {

@@ -5,7 +5,7 @@
 #include <set>
 #include <sstream>
 
-#include "basso/cam/gcode_writer.h"
+#include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
 #include "toolpath_checks.h"
 

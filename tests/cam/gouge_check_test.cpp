@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <random>
 
-#include "basso/cam/cl_map.h"
-#include "basso/cam/dry_run.h"
-#include "basso/cam/gouge_check.h"
+#include "basso/cam/cl/cl_map.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/cl/gouge_check.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "basso/cam/grbl_check.h"
-#include "basso/core/grbl_codes.h"
+#include "basso/cam/gcode/grbl_check.h"
+#include "basso/base/grbl_codes.h"
 
 namespace basso::cam {
 namespace {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "basso/cam/machine_profile.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
 
 namespace basso::cam {
 namespace {

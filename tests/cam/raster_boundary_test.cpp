@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "basso/cam/dry_run.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/raster.h"
+#include "basso/cam/strategy/raster.h"
 #include "basso/cam/toolpath_summary.h"
 #include "toolpath_checks.h"
 

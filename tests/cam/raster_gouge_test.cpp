@@ -7,9 +7,9 @@
 #include <random>
 #include <string>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/gouge_check.h"
-#include "basso/cam/raster.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/strategy/raster.h"
 #include "basso/core/heightmap_io.h"
 #include "toolpath_checks.h"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "basso/cam/raster.h"
+#include "basso/cam/strategy/raster.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

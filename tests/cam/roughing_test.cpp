@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "basso/cam/roughing.h"
+#include "basso/cam/strategy/roughing.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "basso/cam/arc_geometry.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/simulate/run_time_planner.h"
 
 namespace basso::cam {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "basso/cam/path_simplify.h"
+#include "basso/cam/strategy/path_simplify.h"
 
 namespace basso::cam {
 namespace {

@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "basso/cam/cl_map.h"
+#include "basso/cam/cl/cl_map.h"
 #include "basso/cam/toolpath.h"
 #include "basso/core/heightfield.h"
 

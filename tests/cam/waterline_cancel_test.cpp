@@ -1,9 +1,9 @@
-// Cancellation of the waterline strategy (CancelToken, basso/core/cancel.h): a pre-cancelled token
+// Cancellation of the waterline strategy (CancelToken, basso/base/cancel.h): a pre-cancelled token
 // returns ErrorCode::cancelled, a token cancelled from the first progress report stops the loop
 // repair part way, and an untouched token changes nothing.
 #include <gtest/gtest.h>
 
-#include "basso/cam/waterline.h"
+#include "basso/cam/strategy/waterline.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

@@ -12,9 +12,9 @@
 #include <random>
 #include <string>
 
-#include "../../cam/src/waterline_repair.h"
-#include "basso/cam/gouge_check.h"
-#include "basso/cam/waterline.h"
+#include "../../cam/src/strategy/waterline_repair.h"
+#include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/strategy/waterline.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

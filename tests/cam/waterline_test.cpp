@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "basso/cam/gouge_check.h"
-#include "basso/cam/waterline.h"
+#include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/strategy/waterline.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {

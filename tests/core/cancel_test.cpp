@@ -1,4 +1,4 @@
-// Cancellation of the relief computations (CancelToken, basso/core/cancel.h): a pre-cancelled
+// Cancellation of the relief computations (CancelToken, basso/base/cancel.h): a pre-cancelled
 // token makes make_bas_relief (every mode) and solve_poisson_neumann return ErrorCode::cancelled;
 // a token cancelled from another thread during the run gives either the complete relief (equal
 // to an uncancelled run) or cancelled — never a partial result.

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "basso/core/error.h"
-#include "basso/core/grbl_codes.h"
+#include "basso/base/error.h"
+#include "basso/base/grbl_codes.h"
 #include "basso/core/heightfield.h"
 
 using namespace basso;

@@ -21,7 +21,7 @@
 
 namespace basso::e2e {
 
-inline const std::string kBassoProgram = BASSO_BINARY_DIR "/server/basso";
+inline const std::string kBassoProgram = BASSO_BINARY_DIR "/cli/basso";
 
 struct CliResult {
   int exit_status = -1;  // the exit code; 128 + signal number when killed

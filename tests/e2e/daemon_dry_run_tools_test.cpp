@@ -15,7 +15,7 @@ namespace basso::e2e {
 namespace {
 
 std::string run_basso_shell(const std::string& args, int& status) {
-  const std::string cmd = BASSO_BINARY_DIR "/server/basso " + args + " 2>&1";
+  const std::string cmd = BASSO_BINARY_DIR "/cli/basso " + args + " 2>&1";
   std::string out;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return out;

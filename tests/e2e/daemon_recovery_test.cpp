@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/server/http_client.h"
+#include "basso/cli/http_client.h"
 #include "basso/server/job_store.h"
 #include "e2e/daemon_process.h"
 #include "server/test_util.h"
@@ -13,8 +13,8 @@ namespace basso::e2e {
 namespace {
 
 using nlohmann::json;
-using server::HttpClient;
-using server::ServerUrl;
+using cli::HttpClient;
+using cli::ServerUrl;
 
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -51,7 +51,7 @@ class DaemonRecovery : public ::testing::Test {
     return r ? json::parse(r->body, nullptr, false) : json();
   }
   std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type, const std::string& spec) {
-    auto [body, ctype] = server::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
+    auto [body, ctype] = cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
     auto r = c.request("POST", "/api/jobs", body, ctype);
     EXPECT_TRUE(r && r->status == 201) << (r ? r->body : r.error().to_string());
     return r ? json::parse(r->body)["id"].get<std::int64_t>() : 0;

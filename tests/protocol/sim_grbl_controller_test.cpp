@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "basso/cam/gcode_interpreter.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/protocol/grbl_reply.h"
 
 namespace basso::sim {

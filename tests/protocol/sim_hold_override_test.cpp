@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/run_time_planner.h"
 #include "basso/protocol/grbl_reply.h"
 #include "basso/sim/grbl_controller.h"
 

@@ -11,8 +11,17 @@
 #include <nlohmann/json.hpp>
 
 #include "basso/server/daemon.h"
-#include "basso/server/http_client.h"
+#include "basso/cli/http_client.h"
 #include "server/test_util.h"
+
+namespace basso::server {
+// The daemon's tests talk to it with the CLI's client.
+using cli::HttpClient;
+using cli::HttpResponse;
+using cli::ServerUrl;
+using cli::FormField;
+using cli::multipart_form;
+}  // namespace basso::server
 
 namespace basso::server::test {
 

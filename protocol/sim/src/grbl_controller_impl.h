@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/machine_profile.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/machine_profile.h"
 #include "basso/sim/grbl_controller.h"
 #include "grbl_motion.h"
 

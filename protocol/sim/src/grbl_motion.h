@@ -30,8 +30,8 @@
 #include <deque>
 #include <limits>
 
-#include "basso/cam/machine_profile.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
 #include "basso/cam/toolpath.h"
 
 namespace basso::sim {

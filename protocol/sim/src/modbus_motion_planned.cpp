@@ -5,8 +5,8 @@
 // the planner's total for the program, while each line's share is the look-ahead estimate.
 #include <algorithm>
 
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/run_time_planner.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/run_time_planner.h"
 #include "modbus_motion.h"
 
 namespace basso::sim {

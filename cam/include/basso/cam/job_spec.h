@@ -14,13 +14,13 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/cl_map.h"
-#include "basso/cam/gcode_writer.h"
-#include "basso/cam/milling.h"
-#include "basso/cam/roughing.h"
+#include "basso/cam/cl/cl_map.h"
+#include "basso/cam/gcode/gcode_writer.h"
+#include "basso/cam/strategy/milling.h"
+#include "basso/cam/strategy/roughing.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath.h"
-#include "basso/core/cancel.h"
+#include "basso/base/cancel.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {

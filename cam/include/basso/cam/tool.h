@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::cam {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "basso/cam/tool.h"
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::cam {
 

@@ -16,8 +16,8 @@
 // relief's highest point, −depth_mm its deepest point. Masked-out (background) samples sit exactly
 // at the base level −depth_mm: the relief stands up from a flat ground cut to the full depth.
 
-#include "basso/core/cancel.h"
-#include "basso/core/error.h"
+#include "basso/base/cancel.h"
+#include "basso/base/error.h"
 #include "basso/core/gray_image.h"
 #include "basso/core/heightfield.h"
 

@@ -16,7 +16,7 @@
 
 #include <string>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/heightfield.h"
 #include "basso/core/image_io.h"
 

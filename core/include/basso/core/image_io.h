@@ -23,7 +23,7 @@
 #include <string>
 #include <string_view>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/gray_image.h"
 
 namespace basso {

@@ -16,8 +16,8 @@
 #include <span>
 #include <vector>
 
-#include "basso/core/cancel.h"
-#include "basso/core/error.h"
+#include "basso/base/cancel.h"
+#include "basso/base/error.h"
 
 namespace basso {
 

@@ -8,7 +8,7 @@
 // part is exactly W wide. The pitch is then adjusted to W / (cols - 1) (within half a sample of
 // the request) and the other side follows the picture's aspect ratio (rows / cols of pixels).
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/gray_image.h"
 
 namespace basso {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/heightfield.h"
 
 namespace basso {

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <string>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/heightfield.h"
 
 namespace basso {

@@ -8,7 +8,7 @@
 #include <span>
 #include <string>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::protocol {
 

@@ -24,8 +24,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/core/clock.h"
-#include "basso/core/error.h"
+#include "basso/base/clock.h"
+#include "basso/base/error.h"
 #include "basso/protocol/grbl_reply.h"
 #include "basso/protocol/stream_program.h"
 #include "basso/protocol/stream_progress.h"

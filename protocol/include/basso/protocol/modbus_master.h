@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/protocol/modbus_register_map.h"
 #include "basso/protocol/modbus_streamer.h"
 #include "basso/protocol/stream_program.h"

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "basso/core/clock.h"
+#include "basso/base/clock.h"
 #include "basso/protocol/byte_stream.h"
 #include "basso/protocol/grbl_streamer.h"
 #include "basso/protocol/stream_progress.h"

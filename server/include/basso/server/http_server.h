@@ -7,7 +7,7 @@
 #include <memory>
 #include <string_view>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/server/event_bus.h"
 #include "basso/server/job_manager.h"
 #include "basso/server/metrics.h"

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/server/config.h"
 
 namespace basso::server {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/cancel.h"
-#include "basso/core/error.h"
+#include "basso/base/cancel.h"
+#include "basso/base/error.h"
 #include "basso/server/config.h"
 #include "basso/server/job.h"
 

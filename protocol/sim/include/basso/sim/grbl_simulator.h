@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/sim/grbl_controller.h"
 #include "basso/sim/grbl_faults.h"
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/protocol/modbus_register_map.h"
 
 namespace basso::sim {

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::sim {
 

@@ -1,0 +1,66 @@
+#pragma once
+// Exact gouge test of straight cutter moves against a sampled heightfield.
+//
+// A move from a to b is gouge-free iff for every field sample q within the cutter's reach of the
+// move, swept(q) >= f(q), where swept(q) is the lowest point of the cutter swept along the move
+// above q — dry_run.h's swept envelope, computed by the same kernel (swept_cutter_height). The
+// CL at the samples a move passes is not enough: between samples 0.1 mm apart the CL of a steep
+// wall can jump by millimetres, and the straight move between two CL points cuts into the wall.
+//
+// Raising either end of a move only raises its swept envelope (monotone), so a move can always be
+// repaired by lifting it. Cost: samples are skipped in blocks of 16 along a row with an exact
+// lower bound (the lowest end of the move plus the profile at the block's least distance from the
+// move), so only samples that could be touched reach the kernel.
+
+#include <vector>
+
+#include "basso/cam/cl/cl_map.h"
+#include "basso/cam/tool.h"
+#include "basso/cam/toolpath.h"
+#include "basso/core/heightfield.h"
+
+namespace basso::cam {
+
+struct GougeCheckOptions {
+  // What lies beyond the field: stock_top = lattice points outside the field are material at z = 0;
+  // open_air = nothing there. Default open_air.
+  BorderMode border = BorderMode::open_air;
+  // Every sample counts as f(q) + stock_to_leave_mm (the real tool must stay that far above it
+  // vertically), mm, >= 0, default 0.
+  double stock_to_leave_mm = 0.0;
+};
+
+// Checks many moves against one field (keeps block maxima of the field; holds references to the
+// field and a copy of the tool, so the field must outlive the checker). The tool must be valid.
+class GougeChecker {
+ public:
+  GougeChecker(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options = {});
+
+  // max(0, max over samples q within reach of the move of [f(q) - swept(q)]) in mm: 0 means
+  // gouge-free (compare with a tolerance such as 1e-6 mm: heights are float).
+  double gouge_mm(const Point3& a, const Point3& b) const;
+
+  // The same value, faster, for a move whose two ends are known to be gouge-free positions (the
+  // tool standing at a, or at b, cuts no sample: e.g. at or above the CL there). Then only samples
+  // whose swept height can dip below both ends' are visited: along the move, z(s) + h(|q - P(s)|)
+  // is convex, and it is monotone from an end where the distance to q grows and z does not fall;
+  // for a ball (h'(r) >= r / R) also beyond the upper end by more than slope * R.
+  double gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const;
+
+  const Tool& tool() const { return tool_; }
+
+ private:
+  const Heightfield* field_;
+  Tool tool_;
+  GougeCheckOptions options_;
+  std::vector<float> block_max_;  // per row, max height over blocks of kBlock samples
+  int blocks_per_row_ = 0;
+  static constexpr int kBlock = 16;
+  double scan(const Point3& a, const Point3& b, bool clear_ends) const;
+};
+
+// One move: GougeChecker(field, tool).gouge_mm(a, b) (builds the block maxima each call).
+double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a, const Point3& b,
+                        const GougeCheckOptions& options = {});
+
+}  // namespace basso::cam

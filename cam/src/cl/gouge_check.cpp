@@ -1,0 +1,109 @@
+#include "basso/cam/cl/gouge_check.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "simulate/swept_cutter.h"
+
+namespace basso::cam {
+
+namespace {
+constexpr double kNothing = 0.0;
+
+// Distance between the XY box [ax0, ax1] x [ay0, ay1] and the box [bx0, bx1] x [by0, by1].
+double box_distance(double ax0, double ax1, double ay0, double ay1, double bx0, double bx1, double by0,
+                    double by1) {
+  const double dx = std::max({0.0, bx0 - ax1, ax0 - bx1});
+  const double dy = std::max({0.0, by0 - ay1, ay0 - by1});
+  return std::sqrt(dx * dx + dy * dy);
+}
+}  // namespace
+
+GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options)
+    : field_(&field), tool_(tool), options_(options) {
+  blocks_per_row_ = (field.cols + kBlock - 1) / kBlock;
+  block_max_.assign(static_cast<std::size_t>(field.rows) * blocks_per_row_, -1e30f);
+  for (int r = 0; r < field.rows; ++r)
+    for (int c = 0; c < field.cols; ++c) {
+      float& m = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + c / kBlock];
+      m = std::max(m, field.at(r, c));
+    }
+}
+
+double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const { return scan(a, b, false); }
+
+double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const {
+  return scan(a, b, true);
+}
+
+double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) const {
+  const Heightfield& f = *field_;
+  const detail::CutterShape shape(tool_);
+  const detail::SegmentSweep sweep(shape, a, b);
+  const double R = shape.radius, pitch = f.pitch_mm, s = options_.stock_to_leave_mm;
+  const double bx0 = std::min(a.x, b.x), bx1 = std::max(a.x, b.x);
+  const double by0 = std::min(a.y, b.y), by1 = std::max(a.y, b.y);
+  const int c0 = static_cast<int>(std::floor((bx0 - R - f.origin_x_mm) / pitch)) - 1;
+  const int c1 = static_cast<int>(std::ceil((bx1 + R - f.origin_x_mm) / pitch)) + 1;
+  const int r0 = static_cast<int>(std::floor((by0 - R - f.origin_y_mm) / pitch)) - 1;
+  const int r1 = static_cast<int>(std::ceil((by1 + R - f.origin_y_mm) / pitch)) + 1;
+  const bool stock_top = options_.border == BorderMode::stock_top;
+  // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
+  double lo_a = -1e300, hi_a = 1e300;
+  if (clear_ends) {
+    if (sweep.vertical) return 0.0;  // its lowest point is its lower end
+    const double m = sweep.slope;
+    const bool ball = shape.kind == ToolKind::ball;
+    lo_a = m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0);
+    hi_a = m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length);
+  }
+  int col_lo = c0, col_hi = c1;  // along X, the window is a column range
+  if (clear_ends && std::abs(sweep.uy) < 1e-12) {
+    // Clamped to the scan range before converting (the window may be unbounded).
+    const double span = sweep.length + R + 2 * pitch;
+    const double xa = a.x + sweep.ux * std::clamp(lo_a, -span, span);
+    const double xb = a.x + sweep.ux * std::clamp(hi_a, -span, span);
+    col_lo = std::max(c0, static_cast<int>(std::floor((std::min(xa, xb) - f.origin_x_mm) / pitch)) - 1);
+    col_hi = std::min(c1, static_cast<int>(std::ceil((std::max(xa, xb) - f.origin_x_mm) / pitch)) + 1);
+  }
+  double worst = kNothing;
+  const auto visit = [&](int r, int c, double fq) {
+    const double qx = f.x_mm(c), qy = f.y_mm(r);
+    const double along = sweep.along(qx, qy);
+    if (along <= lo_a || along >= hi_a) return;
+    const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
+    if (z < fq) worst = std::max(worst, fq - z);
+  };
+  for (int r = r0; r <= r1; ++r) {
+    const bool row_in = r >= 0 && r < f.rows;
+    if (!row_in && !stock_top) continue;
+    const double y = f.y_mm(r);
+    for (int blk = static_cast<int>(std::floor(static_cast<double>(col_lo) / kBlock));
+         blk * kBlock <= col_hi; ++blk) {
+      const int k0 = std::max(col_lo, blk * kBlock), k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
+      // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
+      const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
+      if (d > R + 1e-6) continue;
+      const double floor_z = sweep.z_low + shape.h(std::min(d, R));
+      const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
+      const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
+      double top = -1e30;
+      if (block_in) top = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + blk];
+      if (stock_top && has_outside) top = std::max(top, 0.0);
+      if (top + s <= floor_z - 1e-9) continue;  // nothing here can be touched
+      for (int c = k0; c <= k1; ++c) {
+        const bool in = row_in && c >= 0 && c < f.cols;
+        if (!in && !stock_top) continue;
+        visit(r, c, (in ? f.at(r, c) : 0.0) + s);
+      }
+    }
+  }
+  return worst;
+}
+
+double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a, const Point3& b,
+                        const GougeCheckOptions& options) {
+  return GougeChecker(field, tool, options).gouge_mm(a, b);
+}
+
+}  // namespace basso::cam

@@ -1,0 +1,232 @@
+#include "basso/cam/gcode/gcode_writer.h"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+
+namespace basso::cam {
+
+std::string_view to_string(Dialect d) { return d == Dialect::grbl ? "grbl" : "linuxcnc"; }
+
+Result<Dialect> dialect_from_string(std::string_view name) {
+  if (name == "grbl") return Dialect::grbl;
+  if (name == "linuxcnc") return Dialect::linuxcnc;
+  return fail(ErrorCode::unsupported,
+              "unknown G-code dialect '" + std::string(name) + "' (expected grbl or linuxcnc)");
+}
+
+namespace {
+
+constexpr std::size_t kGrblMaxLine = 79;  // characters before '\n'
+
+class Writer {
+ public:
+  Writer(const GcodeOptions& o) : o_(o), decimals_(o.dialect == Dialect::grbl ? 3 : 4) {
+    scale_ = decimals_ == 3 ? 1000.0 : 10000.0;
+  }
+
+  // Fixed-point value in units of 10^-decimals; Z rounds up (never deeper than asked).
+  long long fixed(double v, bool up) const {
+    const double s = v * scale_;
+    return static_cast<long long>(up ? std::ceil(s - 1e-6) : std::llround(s));
+  }
+  std::string number(long long q) const {
+    std::string out;
+    if (q < 0) out += '-', q = -q;
+    const long long whole = q / static_cast<long long>(scale_);
+    long long frac = q % static_cast<long long>(scale_);
+    out += std::to_string(whole);
+    if (frac != 0) {
+      std::string f = std::to_string(frac);
+      f.insert(0, static_cast<std::size_t>(decimals_) - f.size(), '0');
+      while (f.back() == '0') f.pop_back();
+      out += '.' + f;
+    }
+    return out;
+  }
+  std::string plain(double v) const { return number(fixed(v, false)); }
+
+  void line(std::string text) {
+    if (o_.dialect == Dialect::grbl && text.size() > kGrblMaxLine) text.resize(kGrblMaxLine);
+    out_ += text;
+    out_ += '\n';
+  }
+  void comment(std::string text) {
+    for (char& c : text)
+      if (c == '(' || c == ')' || c == '\n' || c == '\r') c = ' ';
+    line("(" + text.substr(0, kGrblMaxLine - 2) + ")");
+  }
+
+  Result<void> move(const Move& m);
+  void motion(std::string_view g, const Point3& p, std::optional<double> feed);
+  void set_plane(Plane p);
+  std::string take() { return std::move(out_); }
+  void forget_motion() { last_g_.clear(); }
+
+ private:
+  const GcodeOptions& o_;
+  int decimals_;
+  double scale_ = 1000.0;
+  std::string out_;
+  std::string last_g_;  // modal motion word in effect ("G0", "G1", ...)
+  long long last_f_ = -1;
+  long long pos_[3] = {0, 0, 0};
+  bool have_ = false;   // pos_ known
+  Plane plane_ = Plane::xy;
+};
+
+void Writer::motion(std::string_view g, const Point3& p, std::optional<double> feed) {
+  const long long q[3] = {fixed(p.x, false), fixed(p.y, false), fixed(p.z, true)};
+  std::string words;
+  const bool first_rapid = !have_ && g == "G0";
+  if (first_rapid) {  // unknown start: climb (or descend) in Z alone, then move over
+    line("G0 Z" + number(q[2]));
+    last_g_ = "G0";
+    pos_[2] = q[2];
+  }
+  static constexpr char kAxis[3] = {'X', 'Y', 'Z'};
+  for (int a = 0; a < 3; ++a) {
+    if ((have_ && q[a] == pos_[a]) || (first_rapid && a == 2)) continue;
+    words += ' ';
+    words += kAxis[a];
+    words += number(q[a]);
+  }
+  if (feed) {
+    const long long f = std::llround(*feed * 10.0);  // 0.1 mm/min resolution
+    if (f != last_f_) {
+      words += " F" + number(f * static_cast<long long>(scale_) / 10);
+      last_f_ = f;
+    }
+  }
+  for (int a = 0; a < 3; ++a) pos_[a] = q[a];
+  have_ = true;
+  if (words.empty()) return;  // no motion: nothing to say
+  if (g != last_g_) {
+    words.insert(0, g);
+    last_g_ = std::string(g);
+  } else {
+    words.erase(0, 1);
+  }
+  line(std::move(words));
+}
+
+void Writer::set_plane(Plane p) {
+  if (p == plane_) return;
+  plane_ = p;
+  line(p == Plane::xy ? "G17" : p == Plane::xz ? "G18" : "G19");
+}
+
+Result<void> Writer::move(const Move& m) {
+  const Point3& e = m.end;
+  constexpr double kLimitMm = 1e6;  // 1 km: beyond any machine, and far inside fixed-point range
+  const auto sane = [](double v) { return std::isfinite(v) && std::abs(v) < kLimitMm; };
+  if (!sane(e.x) || !sane(e.y) || !sane(e.z) || !sane(m.center.x) || !sane(m.center.y) ||
+      !sane(m.center.z) || !(std::abs(m.feed_mm_per_min) < kLimitMm) || !(std::abs(m.dwell_s) < kLimitMm))
+    return fail(ErrorCode::invalid_argument,
+                "toolpath move with a non-finite or out-of-range coordinate, feed or dwell");
+  switch (m.kind) {
+    case MoveKind::rapid: motion("G0", e, std::nullopt); return {};
+    case MoveKind::feed:
+      if (!(m.feed_mm_per_min > 0) || !std::isfinite(m.feed_mm_per_min))
+        return fail(ErrorCode::invalid_argument, "feed move without a positive feed rate");
+      motion("G1", e, m.feed_mm_per_min);
+      return {};
+    case MoveKind::arc_cw:
+    case MoveKind::arc_ccw: {
+      if (!(m.feed_mm_per_min > 0)) return fail(ErrorCode::invalid_argument, "arc without a feed rate");
+      if (!have_) return fail(ErrorCode::invalid_argument, "arc from an unknown position");
+      if (m.turns != 1 && o_.dialect == Dialect::grbl)
+        return fail(ErrorCode::unsupported, "GRBL has no multi-turn arcs (G2/G3 P)");
+      set_plane(m.plane);
+      const double start[3] = {pos_[0] / scale_, pos_[1] / scale_, pos_[2] / scale_};
+      const double c[3] = {m.center.x, m.center.y, m.center.z};
+      std::string off;
+      const char* names = "IJK";
+      for (int a = 0; a < 3; ++a) {
+        const bool in_plane = m.plane == Plane::xy ? a != 2 : m.plane == Plane::xz ? a != 1 : a != 0;
+        if (in_plane) off += std::string(" ") + names[a] + plain(c[a] - start[a]);
+      }
+      if (m.turns != 1) off += " P" + std::to_string(m.turns);
+      have_ = true;
+      // Arcs always state their offsets; the axes follow the modal rule.
+      const long long q[3] = {fixed(e.x, false), fixed(e.y, false), fixed(e.z, true)};
+      std::string words;
+      static constexpr char kAxis[3] = {'X', 'Y', 'Z'};
+      for (int a = 0; a < 3; ++a)
+        if (q[a] != pos_[a]) words += std::string(" ") + kAxis[a] + number(q[a]);
+      words += off;
+      const long long f = std::llround(m.feed_mm_per_min * 10.0);
+      if (f != last_f_) words += " F" + number(f * static_cast<long long>(scale_) / 10), last_f_ = f;
+      for (int a = 0; a < 3; ++a) pos_[a] = q[a];
+      const std::string g = m.kind == MoveKind::arc_cw ? "G2" : "G3";
+      if (g != last_g_) words.insert(0, g), last_g_ = g;
+      else words.erase(0, 1);
+      line(std::move(words));
+      return {};
+    }
+    case MoveKind::dwell:
+      line("G4 P" + plain(std::max(0.0, m.dwell_s)));
+      return {};
+    case MoveKind::pause: line("M0"); return {};
+    case MoveKind::home:
+      line("G28");
+      last_g_.clear();
+      for (int a = 0; a < 3; ++a) pos_[a] = a == 0 ? fixed(e.x, false) : a == 1 ? fixed(e.y, false) : fixed(e.z, true);
+      have_ = true;
+      return {};
+  }
+  return {};
+}
+
+bool multi_tool(const Toolpath& tp) {
+  for (const auto& op : tp.operations)
+    if (op.tool_number != tp.operations.front().tool_number || !(op.tool == tp.operations.front().tool))
+      return true;
+  return false;
+}
+
+}  // namespace
+
+Result<std::string> write_gcode(const Toolpath& tp, const GcodeOptions& o) {
+  if (o.dialect == Dialect::linuxcnc && !(o.blend_tolerance_mm > 0))
+    return fail(ErrorCode::invalid_argument, "blend_tolerance_mm must be > 0");
+  if (!(o.spindle_dwell_s >= 0)) return fail(ErrorCode::invalid_argument, "spindle_dwell_s must be >= 0");
+  Writer w(o);
+  const bool lcnc = o.dialect == Dialect::linuxcnc;
+  w.line(lcnc ? "G21 G90 G17 G94 G64 P" + w.plain(o.blend_tolerance_mm) : "G21 G90 G17 G94");
+  const bool change_tools = multi_tool(tp);
+  double rpm = 0;
+  bool spindle_cw = true;
+  const Tool* current = nullptr;
+  for (std::size_t i = 0; i < tp.operations.size(); ++i) {
+    const auto& op = tp.operations[i];
+    if (o.comments) w.comment(op.name + ": " + op.tool.name);
+    const bool new_tool = current && (!(op.tool == *current));
+    if (change_tools && (new_tool || (lcnc && !current))) {  // LinuxCNC also loads the first tool
+      if (rpm > 0) w.line("M5"), rpm = 0;
+      if (lcnc) {
+        w.line("T" + std::to_string(op.tool_number) + " M6");
+      } else {
+        w.comment("tool change: T" + std::to_string(op.tool_number) + " " + op.tool.name);
+        w.line("M0");
+      }
+      w.forget_motion();
+    }
+    current = &op.tool;
+    if (op.spindle_rpm > 0 && (op.spindle_rpm != rpm || op.spindle_clockwise != spindle_cw)) {
+      w.line(std::string(op.spindle_clockwise ? "M3" : "M4") + " S" +
+             std::to_string(std::llround(op.spindle_rpm)));
+      if (o.spindle_dwell_s > 0) w.line("G4 P" + w.plain(o.spindle_dwell_s));
+      rpm = op.spindle_rpm, spindle_cw = op.spindle_clockwise;
+    } else if (op.spindle_rpm <= 0 && rpm > 0) {
+      w.line("M5"), rpm = 0;
+    }
+    for (const auto& m : op.moves)
+      if (auto ok = w.move(m); !ok) return std::unexpected(ok.error());
+  }
+  w.line("M5");
+  w.line("M30");
+  return w.take();
+}
+
+}  // namespace basso::cam

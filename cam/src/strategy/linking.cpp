@@ -1,0 +1,107 @@
+#include "basso/cam/strategy/linking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace basso::cam {
+namespace {
+
+double xy_distance(const Point3& a, const Point3& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+Move rapid(Point3 p) { return Move{.kind = MoveKind::rapid, .end = p}; }
+Move feed(Point3 p, double f) { return Move{.kind = MoveKind::feed, .end = p, .feed_mm_per_min = f}; }
+
+// Start a closed loop at point k (the loop's first point is repeated as its last).
+void rotate_loop(Section& s, std::size_t k) {
+  if (k == 0 || s.points.size() < 3) return;
+  std::vector<Point3> out(s.points.begin() + static_cast<std::ptrdiff_t>(k), s.points.end() - 1);
+  out.insert(out.end(), s.points.begin(), s.points.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+  s.points = std::move(out);
+}
+
+}  // namespace
+
+void order_sections(std::vector<Section>& sections, const Point3& start) {
+  std::vector<Section> out;
+  out.reserve(sections.size());
+  std::vector<bool> used(sections.size(), false);
+  Point3 at = start;
+  for (std::size_t n = 0; n < sections.size(); ++n) {
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_i = 0, best_k = 0;
+    bool best_reverse = false;
+    for (std::size_t i = 0; i < sections.size(); ++i) {
+      if (used[i] || sections[i].points.empty()) continue;
+      const auto& pts = sections[i].points;
+      if (sections[i].closed) {
+        for (std::size_t k = 0; k + 1 < pts.size() || k == 0; ++k) {
+          const double d = xy_distance(at, pts[k]);
+          if (d < best) best = d, best_i = i, best_k = k, best_reverse = false;
+          if (pts.size() < 2) break;
+        }
+        continue;
+      }
+      if (double d = xy_distance(at, pts.front()); d < best)
+        best = d, best_i = i, best_k = 0, best_reverse = false;
+      if (sections[i].reversible)
+        if (double d = xy_distance(at, pts.back()); d < best)
+          best = d, best_i = i, best_k = 0, best_reverse = true;
+    }
+    if (best == std::numeric_limits<double>::infinity()) break;
+    used[best_i] = true;
+    Section s = std::move(sections[best_i]);
+    if (best_reverse) std::reverse(s.points.begin(), s.points.end());
+    if (s.closed) rotate_loop(s, best_k);
+    at = s.points.back();
+    out.push_back(std::move(s));
+  }
+  for (std::size_t i = 0; i < sections.size(); ++i)  // empty sections keep their place at the end
+    if (!used[i]) out.push_back(std::move(sections[i]));
+  sections = std::move(out);
+}
+
+std::vector<Move> link_sections(const std::vector<Section>& sections, const LinkOptions& options,
+                                const LinkCheck& check) {
+  std::vector<Move> moves;
+  bool down = false;  // tool at the end of the previous section, not retracted
+  Point3 at;
+  for (const auto& s : sections) {
+    if (s.points.empty()) continue;
+    // Staying down on a section with an entry ramp skips the ramp: the link goes to its bottom.
+    const std::size_t entry = std::min<std::size_t>(
+        static_cast<std::size_t>(std::max(0, s.ramp_segments)), s.points.size() - 1);
+    const Point3& first = s.points.front();
+    const Point3& deep = s.points[entry];
+    const bool stay = down && options.max_stay_down_mm > 0 && check &&
+                      xy_distance(at, deep) <= options.max_stay_down_mm && check(at, deep);
+    std::size_t k = 1;
+    if (stay) {  // a link that descends goes at plunge feed
+      moves.push_back(feed(deep, deep.z < at.z - 1e-9 ? options.plunge_mm_per_min
+                                                       : options.feed_mm_per_min));
+      k = entry + 1;
+    } else {
+      if (down) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));
+      moves.push_back(rapid({first.x, first.y, options.safe_z_mm}));
+      const double approach =
+          std::min(options.safe_z_mm, s.clear_z_mm + options.approach_clearance_mm);
+      if (first.z < approach) {
+        moves.push_back(rapid({first.x, first.y, approach}));
+        moves.push_back(feed(first, options.plunge_mm_per_min));
+      } else {
+        moves.push_back(rapid(first));
+      }
+    }
+    for (; k < s.points.size(); ++k) {
+      const bool ramp = static_cast<int>(k) <= s.ramp_segments;
+      moves.push_back(
+          feed(s.points[k], ramp ? options.plunge_mm_per_min : options.feed_mm_per_min));
+    }
+    at = s.points.back();
+    down = true;
+  }
+  if (down) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));
+  return moves;
+}
+
+}  // namespace basso::cam

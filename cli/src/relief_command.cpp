@@ -1,0 +1,226 @@
+// `basso relief INPUT -o OUT_PREFIX [options]`: picture or depth map → bas relief heightmap
+// (OUT_PREFIX.png + OUT_PREFIX.json), and on request a binary STL solid (OUT_PREFIX.stl) and a
+// shaded preview (OUT_PREFIX-preview.png). Exit 0 on success, 2 for bad input, 3 when an output
+// cannot be written, 1 for an internal failure.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "basso/core/bas_relief.h"
+#include "basso/core/heightmap_io.h"
+#include "basso/core/image_io.h"
+#include "basso/core/resample.h"
+#include "basso/core/shaded_preview.h"
+#include "basso/core/stl_export.h"
+#include "args.h"
+
+namespace basso::cli {
+namespace {
+
+constexpr const char* kName = "relief";
+constexpr double kDefaultWidthMm = 100.0;
+
+ArgParser relief_parser() {
+  ArgParser p("basso relief INPUT -o OUT_PREFIX [options]",
+              "Turns a picture (PNG, JPEG, TIFF, BMP; 8/16-bit; alpha = background) or a depth map\n"
+              "into a bas relief with the gradient-domain method of Wang 2011, ch. 3. Writes the\n"
+              "heightmap OUT_PREFIX.png (16-bit) with its scale in OUT_PREFIX.json, and with --stl\n"
+              "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
+              "Heights: 0 = stock top, the relief spans [-depth, 0] mm.");
+  p.positionals(1, 1)
+      .alias("-o", "output")
+      .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
+      .option("mode", "MODE", "gradient (default), linear (gray level to depth) or depth (depth map)")
+      .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
+      .option("height-mm", "H", "relief height in mm (instead of --width-mm)")
+      .option("pitch-mm", "P", "distance between samples in mm (default 0.1)")
+      .option("depth-mm", "D", "relief depth in mm (default 5)")
+      .option("base-mm", "B", "STL base thickness under the deepest point, mm (default 2)")
+      .flag("invert", "dark is high (depth mode: dark is near)")
+      .option("sigma-px", "S", "unsharp-mask Gaussian sigma, pixels (default 2)")
+      .option("lambda", "L", "unsharp-mask strength (default 5)")
+      .option("alpha-ratio", "A", "attenuation threshold as a fraction of mean |G| (default 0.1)")
+      .option("beta", "B", "attenuation exponent, (0, 1] (default 0.9)")
+      .option("gamma", "G", "gamma of the normalised relief (default 2.5)")
+      .option("silhouette", "T", "depth mode: gradients above T are cut as silhouettes (default 0.05)")
+      .flag("bilateral", "edge-preserving pre-smoothing of noisy photos")
+      .option("threads", "N", "worker threads, 0 = all cores (default 0)")
+      .option("max-megapixels", "N", "refuse pictures over N megapixels (default 64)")
+      .flag("stl", "also write OUT_PREFIX.stl (closed solid with side walls and base)")
+      .flag("preview", "also write OUT_PREFIX-preview.png (shaded, light from the upper left)")
+      .option("light-azimuth-deg", "AZ", "preview light azimuth, clockwise from up (default 315)")
+      .option("light-elevation-deg", "EL", "preview light elevation, (0, 90] (default 45)");
+  return p;
+}
+
+std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
+  Error e{ErrorCode::invalid_argument, message};
+  e.field = "--" + option;
+  return std::unexpected(e);
+}
+
+// A number option that must be finite and > 0 (or >= 0 with allow_zero).
+Result<double> positive(const ParsedArgs& a, const std::string& name, double fallback, bool allow_zero = false) {
+  if (!a.has(name)) return fallback;
+  auto v = a.number(name, fallback);
+  if (!v) return v;
+  if (*v < 0 || (!allow_zero && *v == 0))
+    return bad_option(name, "must be " + std::string(allow_zero ? ">= 0" : "> 0") + " (got " +
+                                a.get(name).value_or("?") + ")");
+  return v;
+}
+
+struct ReliefJob {
+  std::string input, prefix;
+  GridRequest grid;
+  BasReliefOptions relief;
+  ImageLoadOptions image;
+  StlOptions stl;
+  ShadeOptions shade;
+  bool write_stl = false, write_preview = false;
+};
+
+Result<ReliefMode> parse_mode(const ParsedArgs& a) {
+  const std::string mode = a.get("mode").value_or("gradient");
+  if (mode == "gradient") return ReliefMode::gradient;
+  if (mode == "linear") return ReliefMode::linear;
+  if (mode == "depth") return ReliefMode::depth;
+  return bad_option("mode", "'" + mode + "' is not a mode (gradient, linear or depth)");
+}
+
+Result<ReliefJob> job_from_args(const ParsedArgs& a) {
+  ReliefJob job;
+  job.input = a.positional[0];
+  job.prefix = a.get("output").value_or("");
+  if (job.prefix.empty()) return bad_option("output", "give the output prefix with -o OUT_PREFIX");
+  if (job.prefix.ends_with(".png")) job.prefix.resize(job.prefix.size() - 4);
+  if (a.has("width-mm") && a.has("height-mm"))
+    return bad_option("height-mm", "give --width-mm or --height-mm, not both");
+
+  auto mode = parse_mode(a);
+  if (!mode) return std::unexpected(mode.error());
+  job.relief.mode = *mode;
+  job.relief.invert = a.has("invert");
+  job.relief.bilateral = a.has("bilateral");
+  struct NumberOption {
+    const char* name;
+    double* out;
+    bool allow_zero;
+  };
+  const bool by_height = a.has("height-mm");
+  double width = by_height ? 0.0 : kDefaultWidthMm, height = 0.0;
+  const NumberOption numbers[] = {
+      {"width-mm", &width, false},          {"height-mm", &height, false},
+      {"pitch-mm", &job.grid.pitch_mm, false}, {"depth-mm", &job.relief.depth_mm, false},
+      {"base-mm", &job.stl.base_thickness_mm, false}, {"sigma-px", &job.relief.sigma_px, false},
+      {"lambda", &job.relief.lambda, true}, {"alpha-ratio", &job.relief.alpha_ratio, false},
+      {"beta", &job.relief.beta, false},    {"gamma", &job.relief.gamma, false},
+      {"silhouette", &job.relief.silhouette_threshold, false},
+      {"max-megapixels", &job.image.max_megapixels, false},
+      {"light-elevation-deg", &job.shade.elevation_deg, false},
+  };
+  for (const auto& n : numbers) {
+    auto v = positive(a, n.name, *n.out, n.allow_zero);
+    if (!v) return std::unexpected(v.error());
+    *n.out = *v;
+  }
+  // Checked here too so that a bad value fails before any output is written.
+  if (job.shade.elevation_deg > 90) return bad_option("light-elevation-deg", "must be in (0, 90] degrees");
+  if (job.stl.base_thickness_mm > 10000) return bad_option("base-mm", "must be in (0, 10000] mm");
+  auto azimuth = a.number("light-azimuth-deg", job.shade.azimuth_deg);
+  if (!azimuth) return std::unexpected(azimuth.error());
+  job.shade.azimuth_deg = *azimuth;
+  auto threads = a.integer("threads", 0);
+  if (!threads) return std::unexpected(threads.error());
+  job.relief.threads = *threads;
+  job.grid.width_mm = by_height ? 0.0 : width;
+  job.grid.height_mm = by_height ? height : 0.0;
+  job.write_stl = a.has("stl");
+  job.write_preview = a.has("preview");
+  return job;
+}
+
+// Library option errors name struct fields ("sigma_px"); the CLI user knows "--sigma-px".
+Error as_cli_error(Error e) {
+  static const std::pair<const char*, const char*> names[] = {
+      {"silhouette_threshold", "silhouette"}, {"base_thickness_mm", "base-mm"},
+      {"max_megapixels", "max-megapixels"},   {"elevation_deg", "light-elevation-deg"}};
+  if (!e.field.empty() && e.field.rfind("--", 0) != 0) {
+    std::string name = e.field;
+    for (const auto& [field, option] : names)
+      if (name == field) name = option;
+    for (char& ch : name)
+      if (ch == '_') ch = '-';
+    e.field = "--" + name;
+  }
+  return e;
+}
+
+int run_job(const ReliefJob& job) {
+  const auto start = std::chrono::steady_clock::now();
+  auto picture = load_gray_image(job.input, job.image);
+  if (!picture) return report_error(kName, picture.error());
+  auto grid = grid_for_picture(picture->rows, picture->cols, job.grid);
+  if (!grid) return report_error(kName, as_cli_error(grid.error()));
+  BasReliefOptions relief_options = job.relief;
+  relief_options.pitch_mm = grid->pitch_mm;
+  auto valid = validate(relief_options);
+  if (!valid) return report_error(kName, as_cli_error(valid.error()));
+  auto samples = resample(*picture, grid->rows, grid->cols);
+  if (!samples) return report_error(kName, samples.error());
+  auto relief = make_bas_relief(*samples, *valid);
+  if (!relief) return report_error(kName, as_cli_error(relief.error()));
+
+  const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (ec) return report_error(kName, Error{ErrorCode::io_error, "cannot create the folder: " + ec.message(), parent.string()});
+
+  std::vector<std::pair<std::string, std::string>> written;
+  const std::string heightmap = job.prefix + ".png";
+  if (auto ok = save_heightmap(*relief, heightmap); !ok) return report_error(kName, ok.error());
+  written.emplace_back(heightmap, "heightmap, 16-bit PNG");
+  written.emplace_back(heightmap_sidecar_path(heightmap), "heightmap scale (pitch, z range, origin)");
+  if (job.write_stl) {
+    auto stl = write_stl(*relief, job.prefix + ".stl", job.stl);
+    if (!stl) return report_error(kName, as_cli_error(stl.error()));
+    written.emplace_back(job.prefix + ".stl", "binary STL solid, " + std::to_string(stl->triangles) + " triangles");
+  }
+  if (job.write_preview) {
+    auto preview = write_shaded_preview(*relief, job.prefix + "-preview.png", job.shade);
+    if (!preview) return report_error(kName, as_cli_error(preview.error()));
+    written.emplace_back(job.prefix + "-preview.png", "shaded preview, 8-bit PNG");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::cout << "basso relief: wrote\n";
+  for (const auto& [path, what] : written) {
+    std::string left = "  " + path;
+    left.resize(std::max<std::size_t>(left.size() + 2, 40), ' ');
+    std::cout << left << what << "\n";
+  }
+  const HeightRange range = height_range(*relief);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "relief %.2f x %.2f mm, depth %.3f mm (z %.3f .. %.3f), %d x %d samples at %.4f mm pitch, %.2f s\n",
+                relief->width_mm(), relief->height_mm(), range.max - range.min, range.min, range.max,
+                relief->cols, relief->rows, relief->pitch_mm, seconds);
+  std::cout << line;
+  return 0;
+}
+
+}  // namespace
+
+int run_relief(std::span<const std::string> args) {
+  auto parsed = relief_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
+  auto job = job_from_args(*parsed);
+  if (!job) return report_error(kName, job.error());
+  return run_job(*job);
+}
+
+}  // namespace basso::cli

@@ -1,0 +1,217 @@
+// `basso stream PROGRAM.nc --port DEV [--baud B] | --tcp HOST:PORT`: streams G-code to a GRBL 1.1
+// controller with a progress bar on a terminal, keys or signals for hold/resume/abort, and a final
+// report. The Modbus branch (--modbus-tcp / --modbus-rtu) lives in stream_modbus.cpp.
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
+#include "basso/protocol/serial_port_stream.h"
+#include "basso/protocol/stream_session.h"
+#include "basso/protocol/tcp_stream.h"
+#include "args.h"
+#include "interrupt.h"
+#include "line_time_estimate.h"
+#include "modbus_cli.h"
+#include "progress_bar.h"
+
+namespace basso::cli {
+namespace {
+
+using namespace std::chrono_literals;
+namespace pr = protocol;
+
+ArgParser stream_parser() {
+  ArgParser p("basso stream PROGRAM.nc (--port DEV [--baud B] | --tcp HOST:PORT | --modbus-tcp "
+              "HOST:PORT | --modbus-rtu DEV) [options]",
+              "Streams a G-code program to a GRBL 1.1 controller by character counting (grbl's\n"
+              "stream.py method). On a terminal: a progress bar; keys h = feed hold, r = resume\n"
+              "(also after a controller error), a = abort, +/-/= feed override +10 %/-10 %/100 %.\n"
+              "Signals: SIGUSR1 hold, SIGUSR2 resume, Ctrl-C / SIGTERM abort (feed hold, then\n"
+              "soft reset). Never resumes on its own.\n"
+              "Exit 0 when done, 3 on a machine or link failure, 4 when aborted, 2 for bad input.\n"
+              "--modbus-tcp / --modbus-rtu stream over the basso Modbus protocol (see its --help).");
+  p.positionals(1, 1)
+      .option("port", "DEV", "serial device of the controller, e.g. /dev/ttyUSB0")
+      .option("baud", "B", "serial bits per second (default 115200)")
+      .option("tcp", "HOST:PORT", "controller behind a TCP serial bridge (ser2net) or a simulator")
+      .flag("check", "GRBL check mode ($C): the controller parses every line without moving")
+      .flag("send-and-wait", "send one line at a time, each after the previous ok (slow)")
+      .option("poll-ms", "MS", "status poll period, ms (default 200 = 5 Hz; 0 = no polling)")
+      .option("reply-timeout-s", "S", "give up when the controller is silent this long (default 5)")
+      .option("machine", "JSON", "machine profile for the time estimate (config/machines/*.json)")
+      .flag("quiet", "no progress bar");
+  return p;
+}
+
+Result<protocol::grbl::StreamerOptions> streamer_options(const ParsedArgs& a) {
+  pr::grbl::StreamerOptions o;
+  o.check_mode = a.flags.count("check") > 0;
+  if (a.flags.count("send-and-wait")) o.method = pr::grbl::StreamMethod::send_and_wait;
+  auto poll = a.integer("poll-ms", 200);
+  if (!poll) return std::unexpected(poll.error());
+  if (*poll < 0 || (*poll > 0 && *poll < 50))
+    return fail(ErrorCode::invalid_argument, "--poll-ms must be 0 (off) or >= 50 (at most 20 Hz)");
+  o.status_poll_interval = std::chrono::milliseconds(*poll);
+  auto timeout = a.number("reply-timeout-s", 5);
+  if (!timeout) return std::unexpected(timeout.error());
+  if (*timeout <= 0) return fail(ErrorCode::invalid_argument, "--reply-timeout-s must be > 0");
+  o.reply_timeout = std::chrono::milliseconds(static_cast<long>(*timeout * 1000));
+  if (*poll == 0 && *timeout < 60) o.reply_timeout = 60s;  // oks may take a whole long move
+  return o;
+}
+
+Result<std::unique_ptr<pr::ByteStream>> open_link(const ParsedArgs& a) {
+  if (a.has("port") == a.has("tcp"))
+    return fail(ErrorCode::invalid_argument, "give exactly one of --port DEV or --tcp HOST:PORT");
+  if (a.has("tcp")) {
+    auto address = pr::parse_host_port(*a.get("tcp"));
+    if (!address) return std::unexpected(address.error());
+    return pr::connect_tcp(*address);
+  }
+  auto baud = a.integer("baud", 115200);
+  if (!baud) return std::unexpected(baud.error());
+  if (*baud <= 0) return fail(ErrorCode::invalid_argument, "--baud must be positive");
+  return pr::open_serial_port(*a.get("port"), {.baud = static_cast<unsigned>(*baud)});
+}
+
+// ---- the terminal side: keys (signals: cli/interrupt.h, bar: cli/progress_bar.h) ----------------
+
+// Raw keys from a terminal on stdin while it lives; restores the terminal after.
+class KeyReader {
+ public:
+  KeyReader() : active_(::isatty(STDIN_FILENO) == 1) {
+    if (!active_ || ::tcgetattr(STDIN_FILENO, &saved_) != 0) {
+      active_ = false;
+      return;
+    }
+    termios raw = saved_;
+    raw.c_lflag &= ~(ICANON | ECHO);
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    ::tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+  }
+  ~KeyReader() {
+    if (active_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  int key() {
+    if (!active_) return -1;
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    char c = 0;
+    if (::poll(&p, 1, 0) == 1 && ::read(STDIN_FILENO, &c, 1) == 1) return c;
+    return -1;
+  }
+
+ private:
+  bool active_;
+  termios saved_{};
+};
+
+std::string clock_text(double seconds) {
+  long s = static_cast<long>(seconds + 0.5);
+  char text[32];
+  std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+void handle_operator(pr::StreamJob& job, KeyReader& keys, OperatorSignals& signals, pr::StreamState state) {
+  int key = keys.key();
+  auto report = [](const Result<void>& r) {
+    if (!r) std::fprintf(stderr, "\n%s\n", r.error().message.c_str());
+  };
+  if (signals.take_stop() || key == 'a' || key == 'q') {
+    if (state != pr::StreamState::aborting) report(job.abort());
+  } else if (signals.take_hold() || key == 'h' || key == ' ') {
+    report(job.hold());
+  } else if (signals.take_resume() || key == 'r' || key == 'c') {
+    report(job.resume());
+  } else if (key == '+' || key == '-' || key == '=') {  // feed override +10 %, -10 %, 100 %
+    report(job.send_realtime(key == '+' ? '\x91' : key == '-' ? '\x92' : '\x90'));
+  }
+}
+
+void print_report(const pr::StreamProgress& p, const std::string& link, unsigned baud) {
+  std::printf("%s: %zu/%zu lines acknowledged, %llu bytes in %s on %s\n",
+              std::string(to_string(p.state)).c_str(), p.lines_acked, p.lines_total,
+              static_cast<unsigned long long>(p.bytes_sent), clock_text(p.elapsed_seconds).c_str(),
+              link.c_str());
+  if (baud > 0 && p.streaming_seconds > 0 && p.bytes_sent > 2048)  // small jobs fit the buffer
+    std::printf("link use while streaming: %.1f %% of %u baud\n",
+                100.0 * static_cast<double>(p.bytes_sent) / (p.streaming_seconds * baud / 10.0), baud);
+  for (const auto& e : p.controller_errors) std::printf("controller: %s\n", e.error.message.c_str());
+  if (p.fault) std::printf("%s\n", p.fault->error.to_string().c_str());
+}
+
+// Streams to the end, the operator's keys and signals steering; the final progress.
+pr::StreamProgress stream_to_end(pr::GrblStreamSession& job, ProgressBar& bar) {
+  OperatorSignals signals;
+  KeyReader keys;
+  pr::StreamProgress p = job.progress();
+  pr::StreamState shown = p.state;
+  while (!is_terminal(p.state)) {
+    p = job.wait(100ms);
+    for (const auto& m : job.take_messages()) bar.note(m);
+    if (p.state == pr::StreamState::paused_error && shown != p.state && p.fault)
+      bar.note(p.fault->error.to_string() +
+               "\npaused: r or SIGUSR2 = continue with the next line, a or Ctrl-C = abort");
+    shown = p.state;
+    bar.draw(p);
+    handle_operator(job, keys, signals, p.state);
+  }
+  bar.finish();
+  return p;
+}
+
+int drive(pr::GrblStreamSession& job, bool show_bar, unsigned baud) {
+  ProgressBar bar(show_bar, 0ms);  // job.wait() already paces the loop
+  const pr::StreamProgress p = stream_to_end(job, bar);
+  print_report(p, job.link_description(), baud);
+  if (p.state == pr::StreamState::done && !p.controller_errors.empty()) {
+    // Only check mode ends done with errors: the program has lines GRBL rejects.
+    std::printf("check mode: %zu line(s) rejected by the controller\n", p.controller_errors.size());
+    return exit_status(ErrorCode::parse_error);
+  }
+  if (p.state == pr::StreamState::done) return 0;
+  return exit_status(p.fault ? p.fault->error.code : ErrorCode::internal);
+}
+
+}  // namespace
+
+int run_stream(std::span<const std::string> args) {
+  auto parser = stream_parser();
+  for (const auto& a : args)
+    if (a == "--modbus-tcp" || a == "--modbus-rtu" || a.starts_with("--modbus-tcp=") ||
+        a.starts_with("--modbus-rtu="))
+      return run_stream_modbus(args);
+  auto parsed = parser.parse_or_help(args, "stream");
+  if (!parsed) return parsed.error();
+  auto options = streamer_options(*parsed);
+  if (!options) return report_error("stream", options.error());
+  if (parsed->has("port") == parsed->has("tcp"))
+    return report_error("stream", Error{ErrorCode::invalid_argument,
+                                        "give exactly one of --port DEV or --tcp HOST:PORT"});
+  auto program = pr::load_program_file(parsed->positional[0]);
+  if (!program) return report_error("stream", program.error());
+  cam::MachineProfile profile;
+  if (auto m = parsed->get("machine")) {
+    auto loaded = cam::load_machine_profile(*m);
+    if (!loaded) return report_error("stream", loaded.error());
+    profile = *loaded;
+  }
+  estimate_line_times(*program, profile);
+  auto link = open_link(*parsed);
+  if (!link) return report_error("stream", link.error());
+  unsigned baud = parsed->has("port") ? static_cast<unsigned>(*parsed->integer("baud", 115200)) : 0;
+  const bool show_bar = progress_bar_wanted(*parsed);
+  pr::GrblStreamSession session(std::move(*link), pr::grbl::Streamer(std::move(*program), *options));
+  return drive(session, show_bar, baud);
+}
+
+}  // namespace basso::cli

@@ -1,0 +1,137 @@
+// `basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV`: the Modbus branch of
+// `basso stream` — ModbusMaster (basso/protocol/modbus_master.h) with a progress bar on a terminal
+// (cli/progress_bar.h), signals for hold/resume/abort (cli/interrupt.h), and a final report.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
+#include "basso/protocol/modbus_master.h"
+#include "basso/protocol/stream_program.h"
+#include "args.h"
+#include "interrupt.h"
+#include "line_time_estimate.h"
+#include "modbus_cli.h"
+#include "progress_bar.h"
+
+namespace basso::cli {
+namespace {
+
+namespace mb = protocol::modbus;
+constexpr const char* kName = "stream";
+
+ArgParser stream_modbus_parser() {
+  ArgParser p("basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV [options]",
+              "Streams a G-code program to a controller speaking the basso Modbus line protocol\n"
+              "(docs/modbus.md). SIGUSR1 = feed hold, SIGUSR2 = resume, Ctrl-C / SIGTERM = abort\n"
+              "(soft reset). Exit 0 when every line executed, 3 on a machine or link failure,\n"
+              "4 when aborted, 2 for bad input.");
+  p.positionals(1, 1)
+      .option("modbus-tcp", "HOST:PORT", "Modbus TCP controller")
+      .option("modbus-rtu", "DEV", "Modbus RTU controller on a serial device")
+      .option("baud", "B", "RTU bits per second (default 115200)")
+      .option("unit", "N", "unit id (default 1)")
+      .option("timeout-ms", "MS", "response timeout, ms (default 100)")
+      .option("retries", "N", "failed transactions in a row before giving up (default 12)")
+      .option("lines-per-write", "N", "most lines per transaction, 1..8 (default 8)")
+      .flag("fc16", "write with FC16 and read with FC03 instead of one FC23 round trip")
+      .option("on-error", "WHAT", "when the controller rejects a line: abort (default) or continue")
+      .option("machine", "JSON", "machine profile for the time estimate (config/machines/*.json)")
+      .flag("quiet", "no progress bar");
+  return p;
+}
+
+Result<mb::ModbusMasterOptions> options_from(const ParsedArgs& a) {
+  mb::ModbusMasterOptions o;
+  if (a.has("modbus-tcp") == a.has("modbus-rtu")) {
+    return fail(ErrorCode::invalid_argument, "give exactly one of --modbus-tcp or --modbus-rtu");
+  }
+  auto unit = a.integer("unit", 1);
+  auto baud = a.integer("baud", 115200);
+  auto timeout = a.integer("timeout-ms", 100);
+  auto retries = a.integer("retries", 12);
+  auto per_write = a.integer("lines-per-write", 8);
+  for (const Result<int>* r : {&unit, &baud, &timeout, &retries, &per_write}) {
+    if (!*r) return std::unexpected(r->error());
+  }
+  if (*timeout < 1 || *retries < 1 || *per_write < 1 || *per_write > 8 || *baud < 1) {
+    return fail(ErrorCode::invalid_argument,
+                "--timeout-ms, --retries, --baud must be >= 1 and --lines-per-write 1..8");
+  }
+  if (auto tcp = a.get("modbus-tcp")) {
+    auto endpoint = mb::parse_modbus_tcp_endpoint(*tcp, *unit);
+    if (!endpoint) return std::unexpected(endpoint.error());
+    o.endpoint = *endpoint;
+  } else {
+    o.endpoint = mb::modbus_rtu_endpoint(*a.get("modbus-rtu"), *baud, *unit);
+  }
+  const std::string on_error = a.get("on-error").value_or("abort");
+  if (on_error != "abort" && on_error != "continue") {
+    return fail(ErrorCode::invalid_argument, "--on-error must be abort or continue");
+  }
+  o.return_on_error = on_error == "abort";
+  o.response_timeout = std::chrono::milliseconds(*timeout);
+  o.max_attempts = *retries;
+  o.stream.max_lines_per_write = *per_write;
+  o.stream.write_and_read = !a.has("fc16");
+  return o;
+}
+
+void print_report(const mb::ModbusStreamReport& r, const std::string& where) {
+  const auto& p = r.progress;
+  std::cout << "stream " << to_string(p.state) << ": " << where << "\n"
+            << "  lines: " << p.lines_acked << "/" << p.lines_total << " taken, "
+            << r.lines_executed << " executed, " << r.lines_rewritten << " re-sent\n"
+            << "  time: " << r.elapsed_seconds << " s, " << r.lines_per_second << " lines/s\n"
+            << "  link: " << r.link.transactions << " transactions, " << r.link.timeouts
+            << " timeouts, " << r.link.busy_responses << " busy, " << r.link.reconnects
+            << " reconnects, " << r.link.request_bytes << " bytes sent\n";
+  if (p.fault) std::cout << "  fault: " << p.fault->error.to_string() << "\n";
+}
+
+}  // namespace
+
+int run_stream_modbus(std::span<const std::string> args) {
+  auto parsed = stream_modbus_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
+  auto options = options_from(*parsed);
+  if (!options) return report_error(kName, options.error());
+  auto program = protocol::load_program_file(parsed->positional[0], mb::kSlotPayloadChars + 1);
+  if (!program) return report_error(kName, program.error());
+  cam::MachineProfile profile;
+  if (auto m = parsed->get("machine")) {
+    auto loaded = cam::load_machine_profile(*m);
+    if (!loaded) return report_error(kName, loaded.error());
+    profile = *loaded;
+  }
+  estimate_line_times(*program, profile);
+  OperatorSignals signals;
+  ProgressBar bar(progress_bar_wanted(*parsed));
+  mb::ModbusMaster master(*options);
+  auto report = master.stream(*program, [&](const protocol::StreamProgress& p) {
+    if (signals.take_hold()) master.hold();
+    if (signals.take_resume()) master.resume();
+    if (signals.take_stop()) master.abort();
+    if (p.state == protocol::StreamState::paused_error && !options->return_on_error) {
+      master.continue_after_error();
+    }
+    bar.draw(p);
+  });
+  bar.finish();
+  if (!report) return report_error(kName, report.error());
+  if (report->progress.state == protocol::StreamState::paused_error) {
+    (void)master.send_command(mb::CommandCode::reset);  // --on-error abort: stop the machine
+  }
+  print_report(*report, options->endpoint.describe());
+  const auto state = report->progress.state;
+  if (state == protocol::StreamState::done) return 0;
+  if (state == protocol::StreamState::aborted) return exit_status(ErrorCode::cancelled);
+  if (report->progress.fault) return exit_status(report->progress.fault->error.code);
+  return exit_status(ErrorCode::internal);
+}
+
+}  // namespace basso::cli

@@ -1,0 +1,291 @@
+// `basso toolpath RELIEF.png --spec job.json -o out.nc`: a relief heightmap → toolpath → G-code.
+// Without --spec, the single-operation flags (--tool, --strategy, --stepover-mm, ...) make the spec;
+// either way it goes through the same validation as the daemon's (cam/job_spec.h). Prints a
+// summary: operations, moves, cutting length, feed-only time, G-code bytes and lines. Exit 0 on
+// success, 2 for bad input or an impossible job, 3 when the output cannot be written.
+// --spec also takes the daemon's job document (docs/job-spec.md, "The daemon's document"): its
+// daemon-only keys are type-checked as bassod checks them, then set aside with a note on stderr.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "basso/cam/gcode/gcode_writer.h"
+#include "basso/cam/job_spec.h"
+#include "basso/cam/tool_library.h"
+#include "basso/cam/toolpath_summary.h"
+#include "basso/core/heightmap_io.h"
+#include "args.h"
+#include "pipeline_stages.h"
+
+namespace basso::cli {
+namespace {
+
+constexpr const char* kName = "toolpath";
+
+ArgParser toolpath_parser() {
+  ArgParser p("basso toolpath RELIEF.png [--spec JOB.json] -o OUT.nc [options]",
+              "Turns a relief heightmap (a 16-bit PNG with its .json sidecar, as `basso relief`\n"
+              "writes; or any picture as a depth map with --depth-mm and --pitch-mm) into G-code.\n"
+              "The job comes from --spec (docs/job-spec.md) or, for one operation, from the flags\n"
+              "below. Writes OUT.nc and prints a summary.");
+  p.positionals(1, 1)
+      .option("output", "OUT.nc", "G-code file to write (also -o)")
+      .alias("-o", "output")
+      .option("spec", "JOB.json", "job spec (stock, operations, dialect); see docs/job-spec.md")
+      .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
+      .option("tool", "NAME", "library tool for the single operation (default ball3.175)")
+      .option("strategy", "S", "raster-x (default), raster-y, raster-xy, rough or waterline")
+      .option("stepover-mm", "S", "distance between passes (default: the tool's)")
+      .option("scallop-mm", "H", "raster: stepover from a target scallop height")
+      .option("stepdown-mm", "D", "rough/waterline: distance between levels (default 1)")
+      .option("stock-to-leave-mm", "S", "allowance (default 0; 0.3 for rough)")
+      .option("cut", "C", "zigzag (default), climb or conventional")
+      .option("boundary", "B", "raster: stock (default, whole field) or relief (only near the mask's part)")
+      .option("dialect", "D", "grbl (default) or linuxcnc; overrides the spec's")
+      .option("tolerance-mm", "T", "chord tolerance (default 0.01)")
+      .option("safe-z-mm", "Z", "retract height above the stock top (default 5)")
+      .option("origin", "O", "X/Y zero: lower-left (default) or center")
+      .option("z-zero", "Z", "Z zero: stock-top (default) or table (needs --stock-thickness-mm)")
+      .option("stock-thickness-mm", "T", "stock thickness, for the depth check and --z-zero table")
+      .flag("comments", "write (operation: tool) comments")
+      .option("depth-mm", "D", "picture input without sidecar: relief depth (default 5)")
+      .option("pitch-mm", "P", "picture input without sidecar: mm per pixel (default 0.1)")
+      .flag("invert", "picture input without sidecar: dark is high")
+      .flag("quiet", "no summary and no progress bar");
+  return p;
+}
+
+std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
+  Error e{ErrorCode::invalid_argument, message};
+  e.field = "--" + option;
+  return std::unexpected(e);
+}
+
+Result<std::string> read_text(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return fail(ErrorCode::file_not_found, "file not found", path);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  if (!in || std::filesystem::is_directory(path, ec) || (s << in.rdbuf(), in.bad()))
+    return fail(ErrorCode::file_unreadable, "cannot read the file", path);
+  return s.str();
+}
+
+Result<Heightfield> load_relief(const std::string& path, const ParsedArgs& a) {
+  std::error_code ec;
+  if (std::filesystem::exists(heightmap_sidecar_path(path), ec)) return load_heightmap(path);
+  DepthImageOptions o;
+  auto depth = a.number("depth-mm", o.depth_mm);
+  auto pitch = a.number("pitch-mm", o.pitch_mm);
+  if (!depth) return std::unexpected(depth.error());
+  if (!pitch) return std::unexpected(pitch.error());
+  o.depth_mm = *depth, o.pitch_mm = *pitch, o.invert = a.flags.count("invert") > 0;
+  return load_depth_image(path, o);
+}
+
+// The single-operation spec the flags describe, as JSON text for parse_job_spec.
+Result<std::string> spec_from_flags(const ParsedArgs& a) {
+  nlohmann::json op = {{"strategy", a.get("strategy").value_or("raster-x")},
+                       {"tool", a.get("tool").value_or("ball3.175")}};
+  const std::pair<const char*, const char*> numbers[] = {
+      {"stepover-mm", "stepover_mm"}, {"scallop-mm", "scallop_mm"},
+      {"stepdown-mm", "stepdown_mm"}, {"stock-to-leave-mm", "stock_to_leave_mm"}};
+  for (auto [flag, key] : numbers)
+    if (a.has(flag)) {
+      auto v = a.number(flag, 0);
+      if (!v) return std::unexpected(v.error());
+      op[key] = *v;
+    }
+  if (auto c = a.get("cut")) op["cut"] = *c;
+  if (auto b = a.get("boundary")) op["boundary"] = *b;
+  nlohmann::json spec = {{"operations", nlohmann::json::array({op})}};
+  if (auto d = a.get("dialect")) spec["dialect"] = *d;
+  for (auto [flag, key] : {std::pair{"tolerance-mm", "tolerance_mm"}, std::pair{"safe-z-mm", "safe_z_mm"}})
+    if (a.has(flag)) {
+      auto v = a.number(flag, 0);
+      if (!v) return std::unexpected(v.error());
+      spec[key] = *v;
+    }
+  if (a.has("stock-thickness-mm")) {
+    auto v = a.number("stock-thickness-mm", 0);
+    if (!v) return std::unexpected(v.error());
+    spec["stock"] = {{"thickness_mm", *v}};
+  }
+  nlohmann::json origin = nlohmann::json::object();
+  if (auto o = a.get("origin")) {
+    if (*o != "lower-left" && *o != "center") return bad_option("origin", "must be lower-left or center");
+    origin["xy"] = *o == "center" ? "center" : "lower_left";
+  }
+  if (auto z = a.get("z-zero")) {
+    if (*z != "stock-top" && *z != "table") return bad_option("z-zero", "must be stock-top or table");
+    origin["z"] = *z == "table" ? "table" : "stock_top";
+  }
+  if (!origin.empty()) spec["origin"] = origin;
+  if (a.flags.count("comments")) spec["comments"] = true;
+  return spec.dump();
+}
+
+// The daemon's job document wraps the toolpath spec: the same top-level keys plus its own
+// (machine, name, dry_run, input_kind, bas_relief). When `text` is such a document, checks the
+// daemon keys' types as bassod does (bas_relief in full, by the daemon's own parser), returns the
+// toolpath part and says so on stderr; any other text (a plain spec, or not JSON: parse_job_spec
+// reports that) comes back unchanged.
+Result<std::string> toolpath_part(std::string text, const std::string& path, bool quiet) {
+  const auto doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return text;
+  std::vector<std::string> keys;
+  for (const char* key : {"machine", "name", "dry_run", "input_kind", "bas_relief"})
+    if (doc.contains(key)) keys.push_back(key);
+  if (keys.empty()) return text;
+  auto bad = [&](const std::string& key, const std::string& what) {
+    Error e{ErrorCode::invalid_spec, what + " (a key of the daemon's job document, docs/api.md)"};
+    e.file = path;
+    e.field = key;
+    return std::unexpected(e);
+  };
+  for (const char* key : {"machine", "name"})
+    if (doc.contains(key) && !doc[key].is_string()) return bad(key, "must be a string");
+  if (doc.contains("dry_run") && !doc["dry_run"].is_boolean()) return bad("dry_run", "must be true or false");
+  if (doc.contains("input_kind")) {
+    const std::string kind = doc["input_kind"].is_string() ? doc["input_kind"].get<std::string>() : "";
+    if (kind != "image" && kind != "heightmap" && kind != "gcode")
+      return bad("input_kind", "must be image, heightmap or gcode");
+    if (kind == "gcode") return bad("input_kind", "is gcode: that job streams a ready program; there is no toolpath to plan");
+  }
+  if (auto relief = server::parse_relief_spec(doc); !relief) {
+    Error e = relief.error();
+    e.file = path;
+    return std::unexpected(std::move(e));
+  }
+  if (!quiet) {
+    std::string list;
+    for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+    std::fprintf(stderr,
+                 "basso toolpath: note: %s is a bassod job document; using its toolpath spec and setting aside %s "
+                 "(docs/job-spec.md)\n",
+                 path.c_str(), list.c_str());
+  }
+  return server::cam_spec_text(doc);
+}
+
+std::string clock_text(double seconds) {
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  return buf;
+}
+
+// A one-line progress bar on stderr, redrawn in place; only on a terminal.
+struct ProgressBar {
+  bool on = false;
+  int last = -1;
+  void operator()(double f, std::size_t op, const cam::JobSpec& job) {
+    if (!on) return;
+    const int pct = static_cast<int>(std::floor(f * 100));
+    if (pct == last) return;
+    last = pct;
+    const int width = 30, fill = pct * width / 100;
+    std::fprintf(stderr, "\r[%s%s] %3d%% %s   ", std::string(fill, '#').c_str(),
+                 std::string(width - fill, ' ').c_str(), pct,
+                 op < job.operations.size() ? job.operations[op].name.c_str() : "");
+    if (pct >= 100) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+};
+
+Result<void> run(const ParsedArgs& a) {
+  const std::string input = a.positional.front();
+  const auto output = a.get("output");
+  if (!output) return bad_option("output", "give the G-code file with -o OUT.nc");
+  const bool quiet = a.flags.count("quiet") > 0;
+
+  auto library = cam::load_tool_library(a.get("tools").value_or(cam::default_tool_library_path()));
+  if (!library) {
+    Error e = library.error();
+    if (e.code == ErrorCode::file_not_found && !a.has("tools"))
+      e.message += " (give --tools FILE or set BASSO_TOOLS; basso ships config/tools.json)";
+    return std::unexpected(std::move(e));
+  }
+
+  std::string spec_text, spec_source = "command line";
+  if (auto spec_path = a.get("spec")) {
+    for (const char* single : {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm",
+                               "stock-to-leave-mm", "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin",
+                               "z-zero", "stock-thickness-mm"})
+      if (a.has(single))
+        return bad_option(single, "is for jobs without --spec; put it in the spec instead");
+    auto text = read_text(*spec_path);
+    if (!text) return std::unexpected(text.error());
+    auto cam_text = toolpath_part(std::move(*text), *spec_path, quiet);
+    if (!cam_text) return std::unexpected(cam_text.error());
+    spec_text = std::move(*cam_text), spec_source = *spec_path;
+  } else {
+    auto text = spec_from_flags(a);
+    if (!text) return std::unexpected(text.error());
+    spec_text = std::move(*text);
+  }
+  auto job = cam::parse_job_spec(spec_text, *library, spec_source);
+  if (!job) return std::unexpected(job.error());
+  if (auto d = a.get("dialect"); d && a.has("spec")) {
+    auto dialect = cam::dialect_from_string(*d);
+    if (!dialect) return bad_option("dialect", dialect.error().message);
+    job->dialect = *dialect;
+  }
+
+  auto relief = load_relief(input, a);
+  if (!relief) return std::unexpected(relief.error());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ProgressBar bar{.on = !quiet && ::isatty(STDERR_FILENO) != 0};
+  auto toolpath = cam::plan_job(*relief, *job, [&](double f, std::size_t op) { bar(f, op, *job); });
+  if (!toolpath) return std::unexpected(toolpath.error());
+  auto gcode = cam::write_gcode(*toolpath, cam::gcode_options(*job));
+  if (!gcode) return std::unexpected(gcode.error());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::error_code ec;
+  if (const auto dir = std::filesystem::path(*output).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir, ec);
+  std::ofstream out(*output, std::ios::binary);
+  if (!out || !out.write(gcode->data(), static_cast<std::streamsize>(gcode->size())) || !out.flush())
+    return fail(ErrorCode::io_error, "cannot write the G-code", *output);
+
+  if (quiet) return {};
+  const auto sum = cam::summarize(*toolpath);
+  std::size_t lines = 0;
+  for (char c : *gcode) lines += c == '\n';
+  std::printf("%s: %zu operation%s, %zu moves, cutting %.1f mm, feed time %s (%.0f s), "
+              "G-code %zu bytes, %zu lines (%s) in %.2f s\n",
+              output->c_str(), sum.operations, sum.operations == 1 ? "" : "s", sum.moves,
+              sum.cutting_length_mm, clock_text(sum.feed_time_s).c_str(), sum.feed_time_s,
+              gcode->size(), lines, std::string(cam::to_string(job->dialect)).c_str(), seconds);
+  for (std::size_t i = 0; i < toolpath->operations.size(); ++i) {
+    cam::Toolpath one;
+    one.operations.push_back(toolpath->operations[i]);
+    const auto s = cam::summarize(one);
+    std::printf("  %zu. %s (T%d %s): %zu moves, cutting %.1f mm, feed time %s\n", i + 1,
+                one.operations[0].name.c_str(), one.operations[0].tool_number,
+                one.operations[0].tool.name.c_str(), s.moves, s.cutting_length_mm,
+                clock_text(s.feed_time_s).c_str());
+  }
+  return {};
+}
+
+}  // namespace
+
+int run_toolpath(std::span<const std::string> args) {
+  auto parsed = toolpath_parser().parse_or_help(args, kName);
+  if (!parsed) return parsed.error();
+  if (auto done = run(*parsed); !done) return report_error(kName, done.error());
+  return 0;
+}
+
+}  // namespace basso::cli
