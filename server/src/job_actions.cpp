@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "basso/server/job_manager.h"
+#include "basso/server/resume.h"
 
 namespace basso::server {
 
@@ -90,16 +91,24 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
     }
     return r;
   }
+  const MachineConfig* m = machine(job.machine);
   if (from_line) {
     std::ifstream in(job_dir(job.id) / "program.nc", std::ios::binary);
     std::int64_t lines = 0;
-    for (std::string l; std::getline(in, l);) ++lines;
+    std::string program;
+    for (std::string l; std::getline(in, l);) {
+      ++lines;
+      program += l + "\n";
+    }
     if (*from_line < 1 || *from_line > lines)
       return fail(ErrorCode::invalid_argument, "from_line " + std::to_string(*from_line) +
                                                    " is outside program.nc (1.." + std::to_string(lines) + ")");
+    // A resume the preamble cannot make safe is refused now, not when the stream starts.
+    if (m)
+      if (auto plan = plan_resume(program, *from_line, *m); !plan)
+        return std::unexpected(plan.error());
   }
   const std::int64_t line = from_line.value_or(1);
-  const MachineConfig* m = machine(job.machine);
   auto r = store_.transition(job.id, JobState::waiting,
                              "operator retried from line " + std::to_string(line), [&](Job& j) {
                                j.error.reset();

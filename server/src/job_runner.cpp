@@ -97,7 +97,7 @@ void JobManager::stream_job(Runner& runner, const Job& job) {
     if (f) publish_job(*f, "failed");
     return;
   }
-  auto plan = plan_resume(*program, job.resume_from_line, runner.config->safe_z_mm);
+  auto plan = plan_resume(*program, job.resume_from_line, *runner.config);
   if (!plan) {
     auto f = store_.transition(job.id, JobState::failed, "cannot resume",
                                [&](Job& j) { j.error = plan.error(); });

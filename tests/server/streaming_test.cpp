@@ -154,14 +154,32 @@ TEST_F(Streaming, RetryFromALineStreamsThePreambleThenTheRest) {
   ASSERT_EQ(done["state"], "done") << done.dump();
   auto all = executed("router1");
   std::vector<std::string> resumed(all.begin() + static_cast<long>(before), all.end());
-  auto plan = plan_resume(program, 12, 5.0);
-  ASSERT_TRUE(plan);
+  MachineConfig machine;  // the fixture's sim machines: grbl, safe Z 5 mm
+  auto plan = plan_resume(program, 12, machine);
+  ASSERT_TRUE(plan) << plan.error().to_string();
   EXPECT_EQ(resumed, streamed(plan->text));
-  EXPECT_EQ(resumed.at(0), "G21");
-  EXPECT_EQ(resumed.at(2), "M3S12000.0000");
+  EXPECT_EQ(resumed.at(0), "G21G90G91.1G94G17");
+  EXPECT_EQ(resumed.at(1), "G54G0Z5");  // retract first, then the spindle
+  EXPECT_EQ(resumed.at(2), "M3S12000");
   EXPECT_EQ(done["lines_acked"], done["lines_total"]);
   auto bad = call("POST", "/api/jobs/" + std::to_string(id) + "/retry", R"({"from_line": 999})", "application/json");
   EXPECT_EQ(bad.status, 422);
+}
+
+TEST_F(Streaming, RetryFromALineThePreambleCannotMakeSafeIs422AtOnce) {
+  // Line 4 starts where G28 left the tool: the controller's stored home, unknown to basso.
+  const std::string program = "G21 G90\nG0 X10 Y10 Z5\nG28\nM3 S1000\nG1 X20 Z-1 F900\nM5\n";
+  const auto id = submit_program(program, "router1");
+  wait_state(id, "waiting");
+  action(id, "start");
+  ASSERT_EQ(wait_state(id, "done")["state"], "done");
+  auto r = call("POST", "/api/jobs/" + std::to_string(id) + "/retry", R"({"from_line": 4})",
+                "application/json");
+  EXPECT_EQ(r.status, 422) << r.body;
+  auto j = json_of(r);
+  EXPECT_EQ(j["error"]["code"], "unsupported");
+  EXPECT_EQ(j["error"]["line"], 3);
+  EXPECT_EQ(json_of(call("GET", "/api/jobs/" + std::to_string(id)))["state"], "done");  // unchanged
 }
 
 TEST_F(Streaming, TwoHundredStatusClientsWhileStreaming) {
