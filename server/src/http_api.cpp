@@ -16,7 +16,8 @@ namespace {
 ApiResponse json_response(int status, const json& body) {
   ApiResponse r;
   r.status = status;
-  r.body = body.dump();
+  r.body = body.dump(-1, ' ', false,
+                     json::error_handler_t::replace);  // client bytes in messages: never a throw
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <deque>
 #include <limits>
 #include <list>
+#include <optional>
 #include <thread>
 
 #include <boost/asio.hpp>
@@ -56,6 +57,46 @@ std::string sse_frame(const Event& e) {
   return "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
 }
 
+// The answer to a request that does not parse, or nullopt when `ec` is no parse error.
+std::optional<ApiResponse> malformed_request(beast::error_code ec) {
+  if (ec.category() != beast::http::make_error_code(http::error::bad_method).category())
+    return std::nullopt;
+  int status = 400;
+  ErrorCode code = ErrorCode::parse_error;
+  std::string what;
+  switch (static_cast<http::error>(ec.value())) {
+    case http::error::header_limit:
+      status = 431;
+      code = ErrorCode::too_large;
+      what = "request header over the limit of 16384 bytes";
+      break;
+    case http::error::bad_content_length:
+      what = "bad Content-Length header";
+      break;
+    case http::error::bad_transfer_encoding:
+      what = "bad Transfer-Encoding header";
+      break;
+    case http::error::bad_chunk:
+    case http::error::bad_chunk_extension:
+      what = "bad chunk size line in a chunked body";
+      break;
+    case http::error::bad_line_ending:
+    case http::error::bad_method:
+    case http::error::bad_target:
+    case http::error::bad_version:
+    case http::error::bad_field:
+    case http::error::bad_value:
+    case http::error::bad_obs_fold:
+      what = "malformed request header";
+      break;
+    default:
+      return std::nullopt;  // end_of_stream, partial_message: the client went away
+  }
+  auto r = Api::error(Error{code, what + " (" + ec.message() + ")"}, status);
+  r.close = true;
+  return r;
+}
+
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, Api& api, SseHub& hub)
@@ -90,7 +131,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void on_header(beast::error_code ec) {
-    if (ec) return close_quietly(ec);
+    if (ec) return refuse_or_close(ec);
     auto& h = parser_->get();
     request_ = request_of(h);
     std::optional<std::uint64_t> length;
@@ -126,13 +167,22 @@ class Session : public std::enable_shared_from_this<Session> {
       api_.metrics().count_request(413);
       return send(std::move(r), false);
     }
-    if (ec) return close_quietly(ec);  // the client went away mid-request: nobody to answer
+    if (ec) return refuse_or_close(ec);
     request_.body = std::move(parser_->get().body());
     keep_alive_ = parser_->get().keep_alive();
     version_ = parser_->get().version();
     ApiResponse r = api_.handle(request_);
     if (r.event_stream) return start_event_stream();
     send(std::move(r), keep_alive_);
+  }
+
+  // A request Beast cannot parse gets a status and a JSON error (docs/api.md, Errors), then the
+  // connection closes; a client that went away (EOF, reset, timeout) gets nothing.
+  void refuse_or_close(beast::error_code ec) {
+    auto refusal = malformed_request(ec);
+    if (!refusal) return close_quietly(ec);  // the client went away mid-request: nobody to answer
+    api_.metrics().count_request(refusal->status);
+    send(std::move(*refusal), false);
   }
 
   template <class Body>

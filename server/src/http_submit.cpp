@@ -10,6 +10,7 @@
 #include "basso/base/text_position.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
+#include "json_text.h"
 
 namespace basso::server {
 
@@ -136,18 +137,10 @@ Result<JobKeys> take_job_keys(json& spec) {
 
 Result<json> parse_spec_text(std::string_view text, const std::string& where) {
   if (text.empty()) return json::object();
-  try {
-    json j = json::parse(text);
-    if (!j.is_object()) return std::unexpected(field_error(ErrorCode::invalid_spec, where, "must be a JSON object"));
-    return j;
-  } catch (const json::parse_error& e) {
-    const TextPosition at = text_position(text, e.byte);  // from nlohmann's byte offset
-    Error err{ErrorCode::parse_error, "malformed JSON in " + where + ": " + e.what()};
-    err.line = at.line;
-    err.column = at.column;
-    err.field = where;
-    return std::unexpected(err);
-  }
+  auto j = parse_client_json(text, where);  // 400 malformed, 422 number out of range (json_text.h)
+  if (j && !j->is_object())
+    return std::unexpected(field_error(ErrorCode::invalid_spec, where, "must be a JSON object"));
+  return j;
 }
 
 }  // namespace
@@ -210,6 +203,9 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
     return error(field_error(ErrorCode::invalid_spec, "file", "the multipart body has no 'file' part with the input"));
   auto spec = parse_spec_text(spec_text, "spec");
   if (!spec) return error(spec.error());
+  for (const auto& [key, value] : fields)  // text fields go into JSON: UTF-8 only (issue 18 item 7)
+    if (!is_utf8(value))
+      return error(field_error(ErrorCode::invalid_spec, key, "is not valid UTF-8 text"));
   for (const char* key : {"machine", "name", "input_kind"})
     if (fields.count(key)) (*spec)[key] = fields[key];
   if (fields.count("dry_run")) (*spec)["dry_run"] = fields["dry_run"] == "true" || fields["dry_run"] == "1";
@@ -221,8 +217,10 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
   if (auto ok = check_input(*detected, file->body, jobs_.config().limits); !ok) return error(ok.error());
   auto stored = store_bytes(jobs_.config().data_dir, random_id(), detected->extension, file->body);
   if (!stored) return error(stored.error());
-  SubmitRequest s{detected->kind, *stored, spec->dump(),
-                  keys->name.empty() ? display_name(file->filename) : keys->name, keys->machine, keys->dry_run};
+  SubmitRequest s{
+      detected->kind, *stored,
+      spec->dump(),   keys->name.empty() ? display_name(utf8_lossy(file->filename)) : keys->name,
+      keys->machine,  keys->dry_run};
   auto job = jobs_.submit(s);
   if (!job) return error(job.error(), job.error().code == ErrorCode::too_large ? 429 : 0);
   ApiResponse r;
