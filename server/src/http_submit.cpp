@@ -8,6 +8,7 @@
 #include "api_json.h"
 #include "basso/core/image_io.h"
 #include "basso/base/text_position.h"
+#include "basso/server/durable_file.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
 #include "json_text.h"
@@ -165,15 +166,8 @@ Result<std::string> store_bytes(const std::filesystem::path& data_dir, const std
   std::error_code ec;
   std::filesystem::create_directories(data_dir / "uploads", ec);
   const std::string relative = "uploads/" + id + ext;
-  const auto tmp = data_dir / (relative + ".part");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) return fail(ErrorCode::io_error, "cannot store the upload in " + (data_dir / "uploads").string());
-  }
-  std::filesystem::rename(tmp, data_dir / relative, ec);  // complete or absent, never half-written
-  if (ec) return fail(ErrorCode::io_error, "cannot store the upload: " + ec.message());
+  if (auto ok = write_durably(data_dir / relative, bytes); !ok)  // complete or absent, and on disk
+    return fail(ErrorCode::io_error, "cannot store the upload: " + ok.error().message);
   return relative;
 }
 

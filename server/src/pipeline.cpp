@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "basso/core/heightmap_io.h"
+#include "basso/server/durable_file.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -20,20 +21,6 @@ Result<std::string> read_all(const std::filesystem::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-Result<void> write_all(const std::filesystem::path& p, const std::string& text) {
-  const auto tmp = p.string() + ".part";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) return fail(ErrorCode::io_error, "cannot write", tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, p, ec);  // artifacts appear complete or not at all
-  if (ec) return fail(ErrorCode::io_error, "cannot write: " + ec.message(), p.string());
-  return {};
 }
 
 }  // namespace
@@ -110,7 +97,8 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
     if (auto written = files.wait(out.timings); !written) return std::unexpected(written.error());
   }
   if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the program was written");
-  if (auto w = write_all(request.out_dir / "program.nc", program); !w) return std::unexpected(w.error());
+  if (auto w = write_durably(request.out_dir / "program.nc", program); !w)
+    return std::unexpected(w.error());
   auto t1 = clock::now();
   auto checked = program_stage(request, program, report, out.warnings);
   if (!checked) return std::unexpected(checked.error());
@@ -121,7 +109,7 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
   for (const auto& t : out.timings) timings[t.stage] = t.seconds;
   report["stage_seconds"] = timings;
   report["warnings"] = out.warnings;
-  if (auto w = write_all(request.out_dir / "report.json", report.dump(2) + "\n"); !w)
+  if (auto w = write_durably(request.out_dir / "report.json", report.dump(2) + "\n"); !w)
     return std::unexpected(w.error());
   return out;
 }

@@ -3,6 +3,7 @@
 #include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
+#include "basso/server/durable_file.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -110,11 +111,30 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
                                 const CancelToken& cancel) {
   auto stopped = [&] { return fail(ErrorCode::cancelled, "cancelled while writing the relief files"); };
-  if (auto ok = save_heightmap(relief, (dir / "relief.png").string()); !ok) return std::unexpected(ok.error());
+  using Temps = std::vector<std::filesystem::path>;
+  // The heightmap's sidecar follows its PNG's name: relief.part.png -> relief.part.json.
+  if (auto ok =
+          write_durably({dir / "relief.png", dir / "relief.json"},
+                        [&](const Temps& t) { return save_heightmap(relief, t[0].string()); });
+      !ok)
+    return std::unexpected(ok.error());
   if (cancel.cancelled()) return stopped();
-  if (auto ok = write_stl(relief, (dir / "relief.stl").string()); !ok) return std::unexpected(ok.error());
+  if (auto ok = write_durably({dir / "relief.stl"},
+                              [&](const Temps& t) -> Result<void> {
+                                if (auto w = write_stl(relief, t[0].string()); !w)
+                                  return std::unexpected(w.error());
+                                return {};
+                              });
+      !ok)
+    return std::unexpected(ok.error());
   if (cancel.cancelled()) return stopped();
-  if (auto ok = write_shaded_preview(relief, (dir / "preview.png").string()); !ok)
+  if (auto ok = write_durably({dir / "preview.png"},
+                              [&](const Temps& t) -> Result<void> {
+                                if (auto w = write_shaded_preview(relief, t[0].string()); !w)
+                                  return std::unexpected(w.error());
+                                return {};
+                              });
+      !ok)
     return std::unexpected(ok.error());
   return {};
 }

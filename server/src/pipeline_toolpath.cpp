@@ -5,6 +5,7 @@
 #include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/gcode/gcode_writer.h"
+#include "basso/server/durable_file.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -80,11 +81,18 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   auto result = cam::dry_run(planned.toolpath, o, &target);
   if (!result) return std::unexpected(result.error());
   const auto dir = request.out_dir;
-  if (auto ok = cam::write_carved_preview(result->stock, (dir / "carved.png").string()); !ok)
+  using Temps = std::vector<std::filesystem::path>;
+  if (auto ok = write_durably(
+          {dir / "carved.png"},
+          [&](const Temps& t) { return cam::write_carved_preview(result->stock, t[0].string()); });
+      !ok)
     return std::unexpected(ok.error());
   auto map = cam::error_map_image(result->stock, target, o.tolerance_mm);
   if (!map) return std::unexpected(map.error());
-  if (auto ok = cam::write_png(*map, (dir / "error-map.png").string()); !ok) return std::unexpected(ok.error());
+  if (auto ok = write_durably({dir / "error-map.png"},
+                              [&](const Temps& t) { return cam::write_png(*map, t[0].string()); });
+      !ok)
+    return std::unexpected(ok.error());
   report["dry_run"] = json::parse(cam::dry_run_report_json(*result), nullptr, false);
   json tools = json::array();
   for (const auto& op : result->operations) tools.push_back(op.tool);

@@ -1,0 +1,83 @@
+#include "basso/server/durable_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace basso::server {
+namespace {
+
+Error io_error(const std::string& what, const std::filesystem::path& path, int err) {
+  return Error{ErrorCode::io_error, what + ": " + std::strerror(err), path.string()};
+}
+
+// fsync of a file or directory by path.
+Result<void> sync_path(const std::filesystem::path& path, bool directory) {
+  const int fd = ::open(path.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0) return std::unexpected(io_error("cannot open to sync", path, errno));
+  const int r = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (r != 0) return std::unexpected(io_error("cannot sync to disk", path, err));
+  return {};
+}
+
+void remove_all(const std::vector<std::filesystem::path>& temps) {
+  std::error_code ec;
+  for (const auto& t : temps) std::filesystem::remove(t, ec);
+}
+
+}  // namespace
+
+std::filesystem::path temp_path_for(const std::filesystem::path& path) {
+  return path.parent_path() / (path.stem().string() + ".part" + path.extension().string());
+}
+
+Result<void> write_durably(const std::vector<std::filesystem::path>& paths,
+                           const TempWriter& write) {
+  std::vector<std::filesystem::path> temps;
+  for (const auto& p : paths) temps.push_back(temp_path_for(p));
+  auto fail_with = [&](Error e) -> Result<void> {
+    remove_all(temps);
+    return std::unexpected(std::move(e));
+  };
+  if (auto ok = write(temps); !ok) return fail_with(ok.error());
+  for (const auto& t : temps)
+    if (auto ok = sync_path(t, false); !ok) return fail_with(ok.error());
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    if (::rename(temps[i].c_str(), paths[i].c_str()) != 0)
+      return fail_with(io_error("cannot rename into place", paths[i], errno));
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& p : paths) {
+    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (std::find(dirs.begin(), dirs.end(), dir) != dirs.end()) continue;
+    dirs.push_back(dir);
+    if (auto ok = sync_path(dir, true); !ok) return ok;
+  }
+  return {};
+}
+
+Result<void> write_durably(const std::filesystem::path& path, std::string_view bytes) {
+  return write_durably(
+      {path}, [&](const std::vector<std::filesystem::path>& temps) -> Result<void> {
+        const int fd = ::open(temps[0].c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd < 0) return std::unexpected(io_error("cannot write", path, errno));
+        for (std::size_t done = 0; done < bytes.size();) {
+          const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+          if (n < 0 && errno == EINTR) continue;
+          if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            return std::unexpected(io_error("cannot write", path, err));
+          }
+          done += static_cast<std::size_t>(n);
+        }
+        if (::close(fd) != 0) return std::unexpected(io_error("cannot write", path, errno));
+        return {};
+      });
+}
+
+}  // namespace basso::server
