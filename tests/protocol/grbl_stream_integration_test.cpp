@@ -90,8 +90,7 @@ TEST(GrblStreamIntegration, LoopbackTcpExactlyOnceInOrder) {
 
 TEST(GrblStreamIntegration, ErrorAtLineKStopsWithinTheRxBufferAndNamesLineK) {
   auto o = fast_sim(SimLink::pty, 115200);
-  o.faults.error_at_line = 700;
-  o.faults.error_code = 22;
+  o.faults.errors = {{700, 22}};
   GrblSimulator sim(o);
   ASSERT_TRUE(sim.start());
   auto program = zigzag_program(2000);

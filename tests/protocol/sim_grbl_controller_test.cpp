@@ -185,9 +185,8 @@ TEST(SimGrblController, FaultsAtLineK) {
   GrblControllerOptions o;
   o.speed = 0;
   GrblFaults f;
-  f.error_at_line = 2;
-  f.error_code = 33;
-  f.garble_at_line = 3;
+  f.errors = {{2, 33}};
+  f.garble_lines = {3};
   Fw fw(o, f);
   EXPECT_EQ(fw.send("G0X1\nG0X2\nG0X3\n"), "ok\r\nerror:33\r\no#k\r\n");
   GrblFaults silent;
@@ -221,8 +220,7 @@ TEST(SimGrblController, TimedAlarmAndSlowConsumption) {
 TEST(SimGrblFaults, SpecsParseAndBadOnesAreNamed) {
   GrblFaults f;
   ASSERT_TRUE(apply_fault_spec("error@120:22", f));
-  EXPECT_EQ(f.error_at_line, 120);
-  EXPECT_EQ(f.error_code, 22);
+  EXPECT_EQ(f.errors, (std::vector<LineErrorFault>{{120, 22}}));
   ASSERT_TRUE(apply_fault_spec("alarm-at-s@1.5:2", f));
   EXPECT_DOUBLE_EQ(f.alarm_at_s, 1.5);
   ASSERT_TRUE(apply_fault_spec("split", f));
@@ -232,6 +230,30 @@ TEST(SimGrblFaults, SpecsParseAndBadOnesAreNamed) {
   EXPECT_EQ(bad.error().code, ErrorCode::invalid_argument);
   EXPECT_NE(bad.error().message.find("explode"), std::string::npos);
   EXPECT_FALSE(apply_fault_spec("error@-1", f));
+}
+
+}  // namespace
+}  // namespace basso::sim
+
+namespace basso::sim {
+namespace {
+
+// Issue 18 item 6: "error@2000:20,error@2001:20" kept only the last error.
+TEST(SimGrblFaults, ErrorFaultListErrorsOnEveryListedLine) {
+  GrblFaults f;
+  for (const char* spec : {"error@2:20", "error@3:22", "garble@4", "garble@5"})
+    ASSERT_TRUE(apply_fault_spec(spec, f)) << spec;
+  GrblControllerOptions o;
+  o.speed = 0;
+  Fw fw(o, f);
+  EXPECT_EQ(fw.send("G0X1\nG0X2\nG0X3\nG0X4\nG0X5\nG0X6\n"),
+            "ok\r\nerror:20\r\nerror:22\r\no#k\r\no#k\r\nok\r\n");
+  // A once-only fault given twice is refused rather than silently replaced.
+  auto twice = apply_fault_spec("alarm@9", f);
+  ASSERT_TRUE(twice);
+  twice = apply_fault_spec("alarm@10", f);
+  ASSERT_FALSE(twice);
+  EXPECT_NE(twice.error().message.find("given twice"), std::string::npos) << twice.error().message;
 }
 
 }  // namespace

@@ -131,9 +131,11 @@ void GrblController::Impl::execute_line(const std::string& line, double now_s) {
     enter_alarm(faults.alarm_code);
     return;
   }
-  if (k == faults.error_at_line) {
+  if (auto e = std::find_if(faults.errors.begin(), faults.errors.end(),
+                            [k](const LineErrorFault& f) { return f.line == k; });
+      e != faults.errors.end()) {
     ++stats.errors_sent;
-    send("error:" + std::to_string(faults.error_code));
+    send("error:" + std::to_string(e->code));
     return;
   }
   if (alarm) {
@@ -142,7 +144,8 @@ void GrblController::Impl::execute_line(const std::string& line, double now_s) {
     return;
   }
   execute_gcode(line);
-  if (k == faults.garble_at_line && out.ends_with("ok\r\n")) {
+  if (std::ranges::find(faults.garble_lines, k) != faults.garble_lines.end() &&
+      out.ends_with("ok\r\n")) {
     out.resize(out.size() - 4);
     out += "o#k\r\n";
   }

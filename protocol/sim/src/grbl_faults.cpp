@@ -34,6 +34,9 @@ Result<void> apply_fault_spec(std::string_view spec, GrblFaults& f) {
   auto line_value = [&](int& where) -> Result<void> {
     int k = 0;
     if (!parse_number(first, k) || k <= 0) return bad("line must be a positive integer");
+    if (where > 0)
+      return bad("given twice: only one " + std::string(kind) + " fault (already at " +
+                 std::to_string(where) + ")");
     where = k;
     return {};
   };
@@ -45,8 +48,17 @@ Result<void> apply_fault_spec(std::string_view spec, GrblFaults& f) {
     return {};
   };
   if (kind == "error") {
-    if (auto r = line_value(f.error_at_line); !r) return r;
-    return code_value(f.error_code);
+    LineErrorFault e;
+    if (auto r = line_value(e.line); !r) return r;
+    if (auto r = code_value(e.code); !r) return r;
+    f.errors.push_back(e);
+    return {};
+  }
+  if (kind == "garble") {
+    int k = 0;
+    if (auto r = line_value(k); !r) return r;
+    f.garble_lines.push_back(k);
+    return {};
   }
   if (kind == "alarm") {
     if (auto r = line_value(f.alarm_at_line); !r) return r;
@@ -55,13 +67,13 @@ Result<void> apply_fault_spec(std::string_view spec, GrblFaults& f) {
   if (kind == "alarm-at-s") {
     double t = 0;
     if (!parse_number(first, t) || t < 0) return bad("time must be seconds >= 0");
+    if (f.alarm_at_s >= 0) return bad("given twice: only one alarm-at-s fault");
     f.alarm_at_s = t;
     return code_value(f.alarm_code);
   }
   if (kind == "reset") return line_value(f.reset_at_line);
   if (kind == "disconnect") return line_value(f.disconnect_at_line);
   if (kind == "silent") return line_value(f.stop_answering_at_line);
-  if (kind == "garble") return line_value(f.garble_at_line);
   if (kind == "slow") {
     double ms = 0;
     if (!parse_number(first, ms) || ms < 0) return bad("milliseconds must be >= 0");

@@ -65,6 +65,12 @@ struct GrblSimulator::Impl {
   void drop_client();
   void pump(double now);
   void wait(double now);
+  // Writes to the client; a TCP client that has gone away gives EPIPE, never SIGPIPE (which would
+  // kill `basso sim grbl --tcp`: issue 18 item 6).
+  ssize_t put(const char* data, std::size_t n) const {
+    if (options.link == SimLink::tcp) return ::send(client_fd, data, n, MSG_NOSIGNAL);
+    return ::write(client_fd, data, n);
+  }
 };
 
 Result<void> GrblSimulator::Impl::open_link() {
@@ -167,7 +173,7 @@ void GrblSimulator::Impl::pump(double now) {
     for (auto& [at, bytes] : delayed_out) pending_out += bytes;
     delayed_out.clear();
     pending_out += controller.take_output();
-    if (!pending_out.empty()) (void)!::write(client_fd, pending_out.data(), pending_out.size());
+    if (!pending_out.empty()) (void)put(pending_out.data(), pending_out.size());
     drop_requested = true;
     drop_client();
     return;
@@ -187,11 +193,13 @@ void GrblSimulator::Impl::pump(double now) {
       next_split_write_s = now + 0.002;
     }
     if (n > 0) {
-      ssize_t put = ::write(client_fd, pending_out.data(), n);
-      if (put > 0) {
-        stats.wire_bytes_out += put;
-        if (paced()) out_budget -= put;
-        pending_out.erase(0, put);
+      const ssize_t sent = put(pending_out.data(), n);
+      if (sent > 0) {
+        stats.wire_bytes_out += sent;
+        if (paced()) out_budget -= sent;
+        pending_out.erase(0, sent);
+      } else if (sent < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+        drop_client();  // the client went away (EPIPE / ECONNRESET on tcp, EIO on a pty)
       }
     }
   }

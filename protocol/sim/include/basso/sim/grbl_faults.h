@@ -7,14 +7,21 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "basso/base/error.h"
 
 namespace basso::sim {
 
+// One "error@K:N" fault: answer error:code for line k (and do not execute it).
+struct LineErrorFault {
+  int line = 0;
+  int code = 20;  // 20 = unsupported command
+  friend bool operator==(const LineErrorFault&, const LineErrorFault&) = default;
+};
+
 struct GrblFaults {
-  int error_at_line = 0;           // answer error:error_code for line k (and do not execute it)
-  int error_code = 20;             // 20 = unsupported command
+  std::vector<LineErrorFault> errors;  // each listed line answers its error (any number of them)
   int alarm_at_line = 0;           // raise ALARM:alarm_code when line k arrives
   double alarm_at_s = -1;          // raise ALARM:alarm_code this many seconds after power-on
   int alarm_code = 1;              // 1 = hard limit
@@ -23,11 +30,13 @@ struct GrblFaults {
   int stop_answering_at_line = 0;  // from line k: read nothing, answer nothing (hung firmware)
   double slow_ms_per_line = 0;     // extra wall time each line takes to parse (slow consumer), ms
   bool split_replies = false;      // write every reply burst in two pieces, 2 ms apart
-  int garble_at_line = 0;          // the ok for line k arrives garbled ("o#k")
+  std::vector<int> garble_lines;   // the ok for each listed line arrives garbled ("o#k")
 };
 
 // Parses one `--fault` spec: "error@K:N", "alarm@K:N", "alarm-at-s@T:N", "reset@K",
-// "disconnect@K", "silent@K", "slow@MS", "split", "garble@K". invalid_argument names the spec.
+// "disconnect@K", "silent@K", "slow@MS", "split", "garble@K". error@ and garble@ add to a list
+// (each listed line faults); the other kinds happen once, so giving one twice is invalid_argument,
+// as is a malformed spec (the message names it).
 Result<void> apply_fault_spec(std::string_view spec, GrblFaults& faults);
 
 }  // namespace basso::sim
