@@ -22,13 +22,13 @@ Frames program_start_frames(bool program_sets_g92, bool program_sets_tlo) {
   return f;
 }
 
-Frames resume_start_frames(const Frames& program, bool program_sets_g92, bool program_sets_tlo) {
+Frames resume_start_frames(const std::array<std::array<int, 3>, 6>& changed_work,
+                           bool program_sets_g92, bool program_sets_tlo) {
   Frames f = program_start_frames(program_sets_g92, program_sets_tlo);
   f.position = all(Anchor::of(resume_position));
   for (std::size_t k = 0; k < 6; ++k)
     for (std::size_t a = 0; a < 3; ++a)
-      if (program.work_line[k][a] != 0)
-        f.work[k][a] = Anchor::of(stale_offset + static_cast<int>(k));
+      if (changed_work[k][a] != 0) f.work[k][a] = Anchor::of(stale_offset + static_cast<int>(k));
   if (program_sets_g92) f.g92 = all(Anchor::of(stale_g92));
   if (program_sets_tlo) f.tlo = Anchor::of(stale_tlo);
   return f;

@@ -68,9 +68,11 @@ struct Frames {
 // counts it from zero: GRBL clears both on every reset, so they are no part of a machine's setup.
 Frames program_start_frames(bool program_sets_g92, bool program_sets_tlo);
 
-// The frames of a controller about to run the preamble for `program` (the frames at the resume
-// line): the tool anywhere, offsets the program changed stale, the rest as at program start.
-Frames resume_start_frames(const Frames& program, bool program_sets_g92, bool program_sets_tlo);
+// The frames of a controller about to run a resume preamble: the tool anywhere, the offsets the
+// program changes anywhere (`changed_work`, G92, tool length) stale — the first run may have
+// changed them — and the rest as at program start.
+Frames resume_start_frames(const std::array<std::array<int, 3>, 6>& changed_work,
+                           bool program_sets_g92, bool program_sets_tlo);
 
 // Follows one executed line; `after` is the interpreter's state after it.
 void follow_line(Frames& frames, Block block, const ModalState& after, int line);

@@ -1,11 +1,13 @@
 #include "basso/cam/resume_preamble.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 
 #include "gcode_block.h"
 #include "resume_frames.h"
+#include "resume_skipped.h"
 
 // The preamble is built by executing each of its blocks on a second interpreter while its frames
 // (resume_frames.h) are followed, so every choice sees exactly the state the controller will have.
@@ -14,20 +16,11 @@ namespace basso::cam {
 namespace {
 
 using detail::Anchor;
+using detail::block_of;
 using detail::Frames;
+using Skipped = detail::SkippedLines;
 
 constexpr const char* kAxis[3] = {"X", "Y", "Z"};
-
-std::vector<std::string_view> split_lines(std::string_view text) {
-  std::vector<std::string_view> lines;
-  for (std::size_t start = 0; start < text.size();) {
-    auto end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    lines.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return lines;
-}
 
 // Up to 6 decimals, trailing zeros dropped ("10", "-1.5", "0.000125").
 std::string num(double v) {
@@ -43,16 +36,6 @@ std::string num(double v) {
 
 double axis(const Point3& p, std::size_t a) { return a == 0 ? p.x : a == 1 ? p.y : p.z; }
 
-// The line's words sorted into a Block; nullopt for blank, comment-only and skipped lines.
-std::optional<detail::Block> block_of(std::string_view line, int number,
-                                      const ReaderOptions& options) {
-  auto lexed = detail::lex_line(line, number, options);
-  if (!lexed || lexed->skipped || lexed->words.empty()) return std::nullopt;
-  auto block = detail::parse_block(lexed->words, number, options);
-  if (!block) return std::nullopt;
-  return *block;
-}
-
 Error refuse(int from_line, const std::string& why, int line = 0) {
   Error e{ErrorCode::unsupported,
           "cannot resume at line " + std::to_string(from_line) + ": " + why};
@@ -60,8 +43,15 @@ Error refuse(int from_line, const std::string& why, int line = 0) {
   return e;
 }
 
+std::string stored_offset_changed(std::size_t k, int line) {
+  return "G" + std::to_string(54 + k) + "'s stored offset, which the G10 at line " +
+         std::to_string(line) +
+         " changes from a tool position or after the line (the first run may have stored the new "
+         "value); basso cannot know the one the line needs";
+}
+
 // Why an axis anchored at `a` cannot be reached, for the operator.
-std::string unreachable(const Anchor& a, std::size_t ax, int line, const Frames& program) {
+std::string unreachable_why(const Anchor& a, std::size_t ax, int line) {
   const std::string what = std::string("the start point's ") + kAxis[ax];
   const std::string at = line ? " (line " + std::to_string(line) + ")" : "";
   if (a.uses(detail::start_position))
@@ -72,68 +62,20 @@ std::string unreachable(const Anchor& a, std::size_t ax, int line, const Frames&
   if (a.uses(detail::stored_g28) || a.uses(detail::stored_g30))
     return what + " is the controller's stored G28/G30 position" + at +
            ", which basso does not know";
-  for (std::size_t k = 0; k < 6; ++k)
-    if (a.uses(detail::operator_offset + static_cast<int>(k)) && program.work_line[k][ax])
-      return what + at + " counts from G" + std::to_string(54 + k) +
-             "'s stored offset, which the G10 at line " + std::to_string(program.work_line[k][ax]) +
-             " replaced; resume from a line before it";
   return what + at +
          " mixes machine coordinates and work offsets in a way the preamble cannot repeat";
 }
 
-// The state of the skipped lines, as the interpreter and the frames see it.
-struct Skipped {
-  ModalState state;
-  Frames frames;
-  std::optional<double> plunge_feed;  // last straight-down feed move before the line
-  bool sets_g92 = false, sets_tlo = false, spindle_was_on = false;
-};
-
-Result<Skipped> run_skipped(const std::vector<std::string_view>& lines, int from_line,
-                            const ReaderOptions& ro) {
-  struct Done {
-    detail::Block block;
-    ModalState after;
-    int line;
-  };
-  std::vector<Done> done;
-  Skipped s;
-  GcodeInterpreter in(ro);
-  auto watch_plunges = [](const std::vector<Move>& moves, Point3 from, std::optional<double>& feed,
-                          bool last) {
-    for (const Move& m : moves) {
-      if (m.kind == MoveKind::feed && m.end.x == from.x && m.end.y == from.y && m.end.z < from.z &&
-          (last || !feed))
-        feed = m.feed_mm_per_min;
-      from = m.end;
-    }
-  };
-  for (int n = 1; n < from_line; ++n) {
-    const Point3 from = in.state().position;
-    auto moves = in.execute_line(lines[static_cast<std::size_t>(n - 1)], n);
-    if (!moves) return std::unexpected(moves.error());
-    watch_plunges(*moves, from, s.plunge_feed, true);
-    if (in.state().spindle != SpindleState::off) s.spindle_was_on = true;
-    auto block = block_of(lines[static_cast<std::size_t>(n - 1)], n, ro);
-    if (!block) continue;
-    using detail::NonModal;
-    s.sets_g92 |= block->non_modal == NonModal::set_offset ||
-                  block->non_modal == NonModal::clear_offset ||
-                  block->stop == detail::StopCommand::end;
-    s.sets_tlo |= block->axis_command == detail::AxisCommand::tool_length;
-    done.push_back({*block, in.state(), n});
-  }
-  s.state = in.state();
-  s.frames = detail::program_start_frames(s.sets_g92, s.sets_tlo);
-  for (const Done& d : done) detail::follow_line(s.frames, d.block, d.after, d.line);
-  for (std::size_t n = static_cast<std::size_t>(from_line); n <= lines.size() && !s.plunge_feed;
-       ++n) {
-    const Point3 from = in.state().position;  // no plunge before the line: the first one after it
-    auto moves = in.execute_line(lines[n - 1], static_cast<int>(n));
-    if (!moves) break;
-    watch_plunges(*moves, from, s.plunge_feed, false);
-  }
-  return s;
+// The refusal for an axis anchored at `a`; `line` moved it last.
+Error unreachable(int from_line, const Anchor& a, std::size_t ax, int line,
+                  const Skipped& program) {
+  for (std::size_t k = 0; k < 6; ++k)
+    if (a.uses(detail::operator_offset + static_cast<int>(k)) && program.changed_work[k][ax])
+      return refuse(from_line,
+                    std::string("the start point's ") + kAxis[ax] + " counts from " +
+                        stored_offset_changed(k, program.changed_work[k][ax]),
+                    program.changed_work[k][ax]);
+  return refuse(from_line, unreachable_why(a, ax, line), line);
 }
 
 struct Builder {
@@ -224,9 +166,8 @@ Result<void> Builder::build() {
   for (std::size_t a = 0; a < 3; ++a) {
     auto f = frame_for(a, want.position[a]);
     if (!f)
-      return std::unexpected(refuse(from_line,
-                                    unreachable(want.position[a], a, want.position_line[a], want),
-                                    want.position_line[a]));
+      return std::unexpected(
+          unreachable(from_line, want.position[a], a, want.position_line[a], skipped));
     frame[a] = *f;
   }
   const Point3 start = g.position;
@@ -363,22 +304,25 @@ Result<void> Builder::check() const {
               p.inches == g.inches && p.absolute == g.absolute &&
               p.arc_center_absolute == g.arc_center_absolute && p.plane == g.plane &&
               p.inverse_time == g.inverse_time && p.spindle == g.spindle &&
-              p.spindle_rpm == g.spindle_rpm && p.coord_system == g.coord_system &&
+              std::abs(p.spindle_rpm - g.spindle_rpm) < 1e-5 && p.coord_system == g.coord_system &&
               p.coolant == g.coolant && p.path_mode == g.path_mode &&
               p.selected_tool == g.selected_tool && p.tool_number == g.tool_number;
   for (std::size_t k = 0; k < 6; ++k) same = same && near(p.work_offsets[k], g.work_offsets[k]);
   if (!g.inverse_time && g.feed_set)
-    same =
-        same && std::abs(p.feed_mm_per_min - g.feed_mm_per_min) < 1e-6 * g.feed_mm_per_min + 1e-9;
+    same = same && std::abs(p.feed_mm_per_min - g.feed_mm_per_min) <
+                       1e-4;  // 6 decimals in inches: 1.3e-5 mm/min
   if (g.motion != MotionMode::arc_cw && g.motion != MotionMode::arc_ccw)
     same = same && p.motion == g.motion;
   if (!same)
     return fail(ErrorCode::internal, "resume preamble does not reproduce the state at line " +
                                          std::to_string(from_line));
-  bool frames_same =
-      frames.position == want.position && frames.g92 == want.g92 && frames.tlo == want.tlo;
-  for (std::size_t k = 0; k < 6; ++k) frames_same = frames_same && frames.work[k] == want.work[k];
-  if (!frames_same)
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t a = 0; a < 3; ++a)
+      if (!(frames.work[k][a] == want.work[k][a]))
+        return std::unexpected(refuse(from_line,
+                                      stored_offset_changed(k, skipped.changed_work[k][a]),
+                                      skipped.changed_work[k][a]));
+  if (!(frames.position == want.position && frames.g92 == want.g92 && frames.tlo == want.tlo))
     return std::unexpected(refuse(
         from_line, "the offsets before it mix coordinate frames the preamble cannot restore"));
   return {};
@@ -396,7 +340,7 @@ Result<ResumePreamble> resume_preamble(std::string_view program, int from_line,
       !std::isfinite(options.default_plunge_feed_mm_per_min))
     return fail(ErrorCode::invalid_argument,
                 "default_plunge_feed_mm_per_min must be a finite number > 0");
-  const auto lines = split_lines(program);
+  const auto lines = detail::split_lines(program);
   if (from_line < 1 || static_cast<std::size_t>(from_line) > lines.size())
     return fail(ErrorCode::invalid_argument, "from_line " + std::to_string(from_line) +
                                                  " is outside the program (1.." +
@@ -405,7 +349,7 @@ Result<ResumePreamble> resume_preamble(std::string_view program, int from_line,
   if (from_line == 1) return out;
   ReaderOptions reader;
   reader.dialect = options.dialect;
-  auto skipped = run_skipped(lines, from_line, reader);
+  auto skipped = detail::run_skipped_lines(lines, from_line, reader);
   if (!skipped) return std::unexpected(skipped.error());
   const ModalState& g = skipped->state;
   if (g.motion == MotionMode::arc_cw || g.motion == MotionMode::arc_ccw) {
@@ -416,7 +360,8 @@ Result<ResumePreamble> resume_preamble(std::string_view program, int from_line,
                  "the line continues a modal G2/G3 arc; resume from the line that gives G2/G3"));
   }
   Builder b{from_line, options, reader, *skipped, GcodeInterpreter(reader), {}, {}};
-  b.frames = detail::resume_start_frames(skipped->frames, skipped->sets_g92, skipped->sets_tlo);
+  b.frames =
+      detail::resume_start_frames(skipped->changed_work, skipped->sets_g92, skipped->sets_tlo);
   if (auto r = b.build(); !r) return std::unexpected(r.error());
   if (auto r = b.check(); !r) return std::unexpected(r.error());
   out.lines = std::move(b.lines);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -290,6 +291,10 @@ TEST(ResumePreamble, RefusesWhatItCannotMakeSafe) {
   EXPECT_EQ(refusal("G0 X0 Y0 Z5\nM3 S1\nG1 Z-1 F100\nM5\nG1 X5\n", 5).code,
             ErrorCode::unsupported);
   EXPECT_EQ(refusal("G0 X0 Y0 Z5\nG28.1\nG1 X5 F100\n", 3).code, ErrorCode::unsupported);
+  // A G10 after the line: the first run may have stored its value over the one the line needs.
+  e = refusal("G0 X1 Y1 Z5\nM3 S1\nG1 Z-1 F100\nG1 X5\nG10 L2 P1 X50\nG1 X6\n", 4);
+  EXPECT_EQ(e.line, 5) << e.message;
+  EXPECT_NE(e.message.find("G54"), std::string::npos) << e.message;
 }
 
 TEST(ResumePreamble, RejectsBadArgumentsAndSkippedLinesThatDoNotExecute) {
@@ -301,6 +306,83 @@ TEST(ResumePreamble, RejectsBadArgumentsAndSkippedLinesThatDoNotExecute) {
   auto bad = resume_preamble("G0 X1 Y1 Z1\nG1 X2\nG1 X3 F100\n", 3);  // G1 without feed at line 2
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().line, 2);
+}
+
+// Random programs mixing every offset command the preamble handles; each line where a resume is
+// not refused must resume exactly (the same checks as above), and most lines must resume.
+// (Each refusal is one of the documented kinds; this counts only that they do not dominate.)
+TEST(ResumePreamble, RandomProgramsResumeExactlyOrAreRefused) {
+  std::mt19937 rng(11);
+  auto r = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  int resumed = 0, refused = 0;
+  for (int program_index = 0; program_index < 60; ++program_index) {
+    std::string program = "G21 G90\nM3 S10000\nG0 Z5\nG0 X" + std::to_string(r(0, 50)) + " Y" +
+                          std::to_string(r(0, 50)) + "\nG1 Z-1 F" + std::to_string(r(100, 400)) +
+                          "\n";
+    std::vector<std::string> stale;
+    for (int i = 0; i < 14; ++i) {
+      const int k = r(1, 6);
+      int kind = r(0, 13);
+      if ((kind == 4 || kind == 8) && i > 1) kind = 10;  // G10s early: later ones make earlier
+      switch (kind) {                                    // lines unresumable (see above)
+        case 0:
+          program += "G91\n";
+          break;
+        case 1:
+          program += "G90\n";
+          break;
+        case 2:
+          program += r(0, 1) ? "G20\n" : "G21\n";
+          break;
+        case 3:
+          program += "G" + std::to_string(53 + k) + "\n";
+          break;
+        case 4:
+          program += "G10 L2 P" + std::to_string(k) + " X" + std::to_string(r(-20, 20)) + " Z" +
+                     std::to_string(r(-9, 0)) + "\n";
+          stale.push_back("G10 L2 P" + std::to_string(k) + " X999 Z99");  // the axes it sets
+          break;
+        case 5:
+          program += "G92 X" + std::to_string(r(-5, 5)) + " Y" + std::to_string(r(-5, 5)) + "\n";
+          stale.push_back("G92 X7 Y8 Z9");
+          break;
+        case 6:
+          program += "G92.1\n";
+          break;
+        case 7:
+          program += "G53 G0 Z" + std::to_string(r(-3, 0)) + "\n";
+          break;
+        case 8:
+          program += "G10 L20 P" + std::to_string(k) + " Y" + std::to_string(r(-3, 3)) + "\n";
+          stale.push_back("G10 L2 P" + std::to_string(k) + " Y-999");
+          break;
+        case 9:
+          program += "G0 Z" + std::to_string(r(1, 5)) + "\n";
+          break;
+        default:
+          program += "G1 X" + std::to_string(r(-9, 9)) + " Y" + std::to_string(r(-9, 9)) + " Z-" +
+                     std::to_string(r(0, 2)) + " F" + std::to_string(r(500, 900)) + "\n";
+      }
+    }
+    const int count = static_cast<int>(lines_of(program).size());
+    for (int line = 2; line <= count; ++line) {
+      SCOPED_TRACE(program + "resume at line " + std::to_string(line));
+      auto p = resume_preamble(program, line);
+      if (!p) {
+        EXPECT_EQ(p.error().code, ErrorCode::unsupported) << p.error().to_string();
+        ++refused;
+        continue;
+      }
+      ++resumed;
+      auto run = resume(program, line, stale);
+      expect_exact_resume(run, state_at(program, line, GcodeDialect::grbl),
+                          p->plunge_feed_mm_per_min);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  RecordProperty("resumed", resumed);
+  RecordProperty("refused", refused);
+  EXPECT_GT(resumed, refused) << resumed << " resumed, " << refused << " refused";
 }
 
 }  // namespace
