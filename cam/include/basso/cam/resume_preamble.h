@@ -26,8 +26,11 @@
 // stopped. A resume whose preamble would depend on one of them is refused with ErrorCode
 // unsupported naming the line and the reason: e.g. the start point's axis last set by G28/G30 or
 // a probe, a G92 or G10 L20 taken before any absolute move, G28.1/G30.1, G53 Z against work-frame
-// safe Z, a modal G2/G3 the resume line continues, the spindle off below safe Z. Every preamble is
-// checked before it is returned: executed by a fresh interpreter it reproduces the line's state.
+// safe Z, a modal G2/G3 the resume line continues, the spindle off below safe Z, a work offset
+// the line needs that a G10 anywhere after it changes (the first run may have stored the new
+// value). G92 and tool length offsets the program sets anywhere count from zero (GRBL clears both
+// on reset): the preamble clears and re-sets them. Every preamble is checked before it is
+// returned: executed by a fresh interpreter it reproduces the line's state.
 
 #include <string>
 #include <string_view>
