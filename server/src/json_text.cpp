@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "basso/core/text_position.h"
+#include "basso/base/text_position.h"
 
 namespace basso::server {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::server {
 

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "basso/cam/resume_preamble.h"
+#include "basso/cam/gcode/resume_preamble.h"
 
 namespace basso::server {
 

@@ -2,7 +2,7 @@
 // runs the program to the line; another one — same setup, the tool somewhere else, offsets the
 // program changed left stale — runs the preamble and the rest. The rest must move exactly as in
 // the first run, and the preamble must retract first and plunge to the line's start point.
-#include "basso/cam/resume_preamble.h"
+#include "basso/cam/gcode/resume_preamble.h"
 
 #include <gtest/gtest.h>
 

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::server {
 

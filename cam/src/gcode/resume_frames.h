@@ -12,8 +12,8 @@
 
 #include <array>
 
-#include "basso/cam/gcode_interpreter.h"
-#include "gcode_block.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "gcode/gcode_block.h"
 
 namespace basso::cam::detail {
 

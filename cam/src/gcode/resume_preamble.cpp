@@ -1,11 +1,11 @@
-#include "basso/cam/resume_preamble.h"
+#include "basso/cam/gcode/resume_preamble.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 
-#include "gcode_block.h"
+#include "gcode/gcode_block.h"
 #include "resume_frames.h"
 #include "resume_skipped.h"
 

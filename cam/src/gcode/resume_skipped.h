@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gcode_block.h"
+#include "gcode/gcode_block.h"
 #include "resume_frames.h"
 
 namespace basso::cam::detail {
