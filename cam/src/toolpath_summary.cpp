@@ -64,6 +64,8 @@ ToolpathSummary summarize(const Toolpath& tp) {
         }
       }
       s.rapid_moves += m.kind == MoveKind::rapid;
+      s.retracts += have && m.kind == MoveKind::rapid && m.end.z >= tp.safe_z_mm - 1e-9 &&
+                    at.z < tp.safe_z_mm - 1e-9;
       s.cutting_moves += m.kind == MoveKind::feed || m.kind == MoveKind::arc_cw ||
                          m.kind == MoveKind::arc_ccw;
       if (!have) s.min = s.max = m.end;

@@ -27,7 +27,8 @@ std::string http_date(std::time_t t) {
 }  // namespace
 
 ApiResponse Api::job_file(std::int64_t id, const std::string& name, const ApiRequest& req) {
-  if (!jobs_.store().get(id)) return error(Error{ErrorCode::not_found, "no job " + std::to_string(id)});
+  const auto job = jobs_.store().get(id);
+  if (!job) return error(Error{ErrorCode::not_found, "no job " + std::to_string(id)});
   const ArtifactInfo* info = nullptr;
   for (const auto& a : artifacts)
     if (name == a.file) info = &a;
@@ -35,6 +36,13 @@ ApiResponse Api::job_file(std::int64_t id, const std::string& name, const ApiReq
   if (!info) return error(Error{ErrorCode::not_found, "no artifact '" + name + "' (see docs/api.md)"});
   const fs::path file = jobs_.job_dir(id) / info->file;
   std::error_code ec;
+  // On demand, from relief.png + sidecar, once generation has written them (and not while a
+  // regeneration may be rewriting them).
+  const bool relief_final = job->state != JobState::queued && job->state != JobState::generating;
+  if (name == "relief.stl" && relief_final && !fs::exists(file, ec))
+    if (auto made = make_relief_stl(jobs_.job_dir(id));
+        !made && made.error().code != ErrorCode::file_not_found)
+      return error(made.error());
   const auto size = fs::file_size(file, ec);
   if (ec) return error(Error{ErrorCode::not_found, std::string(info->file) + " is not (yet) made for job " +
                                                        std::to_string(id)});

@@ -1,4 +1,8 @@
 // The relief stage: job spec "relief" section, picture → bas relief → relief artifacts.
+#include <atomic>
+#include <functional>
+#include <thread>
+
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
@@ -110,12 +114,39 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
                                 const CancelToken& cancel) {
   auto stopped = [&] { return fail(ErrorCode::cancelled, "cancelled while writing the relief files"); };
+  // relief.stl is made on its first GET (make_relief_stl); one from an earlier run is stale.
+  std::error_code ec;
+  std::filesystem::remove(dir / "relief.stl", ec);
   if (auto ok = save_heightmap(relief, (dir / "relief.png").string()); !ok) return std::unexpected(ok.error());
-  if (cancel.cancelled()) return stopped();
-  if (auto ok = write_stl(relief, (dir / "relief.stl").string()); !ok) return std::unexpected(ok.error());
   if (cancel.cancelled()) return stopped();
   if (auto ok = write_shaded_preview(relief, (dir / "preview.png").string()); !ok)
     return std::unexpected(ok.error());
+  return {};
+}
+
+Result<void> make_relief_stl(const std::filesystem::path& job_dir) {
+  namespace fs = std::filesystem;
+  const fs::path stl = job_dir / "relief.stl";
+  std::error_code ec;
+  if (fs::exists(stl, ec)) return {};
+  const fs::path png = job_dir / "relief.png";
+  if (!fs::exists(png, ec) || !fs::exists(heightmap_sidecar_path(png.string()), ec))
+    return fail(ErrorCode::file_not_found, "the job has no relief (yet)", png.string());
+  auto relief = load_heightmap(png.string());
+  if (!relief) return std::unexpected(relief.error());
+  // A name no other request uses: this thread's id and a counter.
+  static std::atomic<unsigned long long> serial{0};
+  const fs::path tmp = job_dir / ("relief.stl.tmp-" + std::to_string(serial.fetch_add(1)) + "-" +
+                                  std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+  if (auto ok = write_stl(*relief, tmp.string()); !ok) {
+    fs::remove(tmp, ec);
+    return std::unexpected(ok.error());
+  }
+  fs::rename(tmp, stl, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return fail(ErrorCode::io_error, "cannot move the STL into place: " + ec.message(), stl.string());
+  }
   return {};
 }
 

@@ -5,6 +5,7 @@
 #include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/gcode/gcode_writer.h"
+#include "basso/cam/toolpath_summary.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -86,6 +87,13 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   if (!map) return std::unexpected(map.error());
   if (auto ok = cam::write_png(*map, (dir / "error-map.png").string()); !ok) return std::unexpected(ok.error());
   report["dry_run"] = json::parse(cam::dry_run_report_json(*result), nullptr, false);
+  // The program as planned (the dry run's time_s.planned is its machine time).
+  const auto sum = cam::summarize(planned.toolpath);
+  report["toolpath"] = {{"moves", sum.moves},
+                        {"cutting_length_mm", sum.cutting_length_mm},
+                        {"rapid_length_mm", sum.rapid_length_mm},
+                        {"retracts", sum.retracts},
+                        {"feed_time_s", sum.feed_time_s}};
   json tools = json::array();
   for (const auto& op : result->operations) tools.push_back(op.tool);
   report["dry_run_tools"] = std::move(tools);  // per operation, in program order

@@ -3,6 +3,8 @@
 its Tk dialog, for the side-by-side benchmark in tests/bench/toolpath.cpp.
 
     image_to_gcode_peer.py make-relief OUT.png [SIZE]     write the benchmark relief picture
+    image_to_gcode_peer.py make-photo IN.jpg OUT.png [SIZE]  a photograph as a SIZE x SIZE
+                                                          8-bit gray depth picture (bicubic)
     image_to_gcode_peer.py run IN.png OUT.ngc [options]   time convert(), print one JSON line
 
 The job matches basso's bench: 0.1 mm/px, 3 mm ball, stepover 5 px, rows only (zig-zag),
@@ -39,6 +41,13 @@ def make_relief(path, size):
     v = np.where((abs(x - 0.75) < 0.1) & (abs(y - 0.2) < 0.08), 0.95, v)  # plateau, steep walls
     v = np.clip(v, 0, 1)
     Image.fromarray((v * 255 + 0.5).astype(np.uint8), mode="L").save(path)
+
+
+def make_photo(source, path, size):
+    """A real photograph as the job's depth picture: luminance, resized to size x size (bicubic),
+    8-bit gray; both tools read this same file."""
+    from PIL import Image
+    Image.open(source).convert("L").resize((size, size), Image.BICUBIC).save(path)
 
 
 def load_image_to_gcode(path):
@@ -90,6 +99,10 @@ def main():
     m = sub.add_parser("make-relief")
     m.add_argument("output")
     m.add_argument("size", type=int, nargs="?", default=1000)
+    ph = sub.add_parser("make-photo")
+    ph.add_argument("source")
+    ph.add_argument("output")
+    ph.add_argument("size", type=int, nargs="?", default=1000)
     r = sub.add_parser("run")
     r.add_argument("input")
     r.add_argument("output")
@@ -106,6 +119,8 @@ def main():
     a = p.parse_args()
     if a.cmd == "make-relief":
         make_relief(a.output, a.size)
+    elif a.cmd == "make-photo":
+        make_photo(a.source, a.output, a.size)
     else:
         run(a)
 

@@ -6,6 +6,14 @@
 // $TMPDIR/basso_bench_relief.png); BM_ImageToGcode runs the peer through the same script (its
 // convert() only is timed, reported as manual time). Needs /usr/bin/python3 with python3-numpy,
 // python3-pil and linuxcnc-uspace (scripts/deps.sh).
+//
+// Photographs (issue #13): the same job on real photographs used as depth maps, 5 mm deep, in
+// both dialects (BM_PhotoJob), next to the peer on the same picture (BM_ImageToGcodePhoto): three
+// kinds from Debian's opencv-doc (scripts/deps.sh): baboon (fur and whiskers), building (straight
+// edges, windows), fruits (smooth shaded curves), each resized to 1000 x 1000 by the peer script.
+// Counters: bytes, lines, the exact swept gouge (max_gouge_um), the mean |program - exact CL| at
+// the samples of every pass (mean_dev_um), and from the program text read back: the planned time
+// on config/machines/grbl-defaults.json and hobby-router.json, cutting and rapid length, retracts.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,14 +23,19 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include "basso/cam/cl/cl_map.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/job_spec.h"
+#include "basso/cam/simulate/machine_profile.h"
 #include "basso/cam/strategy/raster.h"
+#include "basso/cam/simulate/run_time_planner.h"
+#include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
 
 using namespace basso;
@@ -169,6 +182,156 @@ void BM_ImageToGcode(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ImageToGcode)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// --- Photographs (issue #13) ---
+
+constexpr const char* kPhotos[] = {"baboon", "building", "fruits"};
+constexpr double kPhotoDepthMm = 5.0;
+
+std::string photo_png(int i) {
+  static std::map<int, std::string> made;
+  if (auto it = made.find(i); it != made.end()) return it->second;
+  const std::string name = kPhotos[i];
+  const fs::path p = fs::temp_directory_path() / ("basso_bench_photo_" + name + ".png");
+  if (!fs::exists(p)) {
+    const std::string src = "/usr/share/doc/opencv-doc/examples/data/" + name + ".jpg";
+    const std::string cmd = "/usr/bin/python3 " + kScript + " make-photo " + src + " " + p.string() + " 1000";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "cannot make %s (opencv-doc?)\n", p.c_str());
+  }
+  return made[i] = p.string();
+}
+
+const Heightfield& photo(int i) {
+  static std::map<int, Heightfield> fields;
+  if (auto it = fields.find(i); it != fields.end()) return it->second;
+  auto f = load_depth_image(photo_png(i), {.depth_mm = kPhotoDepthMm, .pitch_mm = 0.1});
+  if (!f) {
+    std::fprintf(stderr, "%s\n", f.error().to_string().c_str());
+    std::exit(1);
+  }
+  return fields[i] = std::move(*f);
+}
+
+// Mean |program - exact CL| (mm) over the samples that the X passes of `tp` pass: every feed
+// move along a lattice row, interpolated at each column it spans, against that row's exact CL.
+double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Tool& tool) {
+  std::map<int, std::vector<float>> rows;
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto& op : tp.operations)
+    for (std::size_t i = 1; i < op.moves.size(); ++i) {
+      const Point3 a = op.moves[i - 1].end, b = op.moves[i].end;
+      if (op.moves[i].kind != MoveKind::feed || std::abs(a.y - b.y) > 1e-9 || std::abs(a.x - b.x) < 1e-9)
+        continue;
+      const double rf = (a.y - field.origin_y_mm) / field.pitch_mm;
+      const int r = static_cast<int>(std::lround(rf));
+      if (std::abs(rf - r) > 1e-6 || r < 0 || r >= field.rows) continue;
+      auto it = rows.find(r);
+      if (it == rows.end()) it = rows.emplace(r, *cutter_location_row(field, tool, r)).first;
+      const int c0 = static_cast<int>(std::ceil((std::min(a.x, b.x) - field.origin_x_mm) / field.pitch_mm - 1e-6));
+      const int c1 = static_cast<int>(std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
+      for (int c = std::max(0, c0); c <= std::min(field.cols - 1, c1); ++c) {
+        const double t = (field.x_mm(c) - a.x) / (b.x - a.x);
+        sum += std::abs(a.z + t * (b.z - a.z) - it->second[c]);
+        ++n;
+      }
+    }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+// Planned time (both machine profiles), lengths and retracts of a program, from its text.
+void program_counters(benchmark::State& state, const std::string& text, const std::string& prefix) {
+  auto tp = read_gcode(text);
+  if (!tp) {
+    state.SkipWithError(tp.error().to_string().c_str());
+    return;
+  }
+  const auto sum = summarize(*tp);
+  state.counters[prefix + "cutting_mm"] = sum.cutting_length_mm;
+  state.counters[prefix + "rapid_mm"] = sum.rapid_length_mm;
+  state.counters[prefix + "retracts"] = static_cast<double>(sum.retracts);
+  for (const char* machine : {"grbl-defaults", "hobby-router"}) {
+    auto profile = load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" + machine + ".json");
+    if (!profile) {
+      state.SkipWithError(profile.error().to_string().c_str());
+      return;
+    }
+    auto t = estimate_run_time(*tp, *profile);
+    if (t) state.counters[prefix + "planned_s_" + machine] = t->planned_s;
+  }
+}
+
+
+void BM_PhotoJob(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const Dialect dialect = state.range(1) == 0 ? Dialect::grbl : Dialect::linuxcnc;
+  const Heightfield& field = photo(which);
+  const JobSpec job = peer_job(dialect);
+  std::string gcode;
+  Toolpath tp;
+  double cpu_s = 0;
+  for (auto _ : state) {
+    const double c0 = process_cpu_s();
+    auto planned = plan_job(field, job);
+    if (!planned) {
+      state.SkipWithError(planned.error().to_string().c_str());
+      return;
+    }
+    auto text = write_gcode(*planned, gcode_options(job));
+    benchmark::DoNotOptimize(text->data());
+    gcode = std::move(*text);
+    tp = std::move(*planned);
+    cpu_s += process_cpu_s() - c0;
+  }
+  state.SetLabel(kPhotos[which]);
+  state.counters["process_cpu_ms"] = cpu_s * 1000.0 / static_cast<double>(state.iterations());
+  state.counters["bytes"] = static_cast<double>(gcode.size());
+  state.counters["lines"] = static_cast<double>(count_lines(gcode));
+  state.counters["max_gouge_um"] = max_gouge_mm(tp, field) * 1000.0;
+  state.counters["mean_dev_um"] = mean_deviation_mm(tp, field, job.operations[0].tool) * 1000.0;
+  program_counters(state, gcode, "");
+}
+BENCHMARK(BM_PhotoJob)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"photo", "linuxcnc"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// image-to-gcode on the same photograph (depth 5 mm): convert() time, bytes, and the same
+// program counters as BM_PhotoJob from its G-code.
+void BM_ImageToGcodePhoto(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const std::string name = kPhotos[which];
+  const fs::path out = fs::temp_directory_path() / ("basso_bench_peer_" + name + ".ngc");
+  const fs::path json = fs::temp_directory_path() / ("basso_bench_peer_" + name + ".json");
+  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + photo_png(which) + " " + out.string() +
+                          " --depth-mm " + std::to_string(kPhotoDepthMm) + " > " + json.string();
+  std::string text;
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
+      return;
+    }
+    std::ifstream in(json);
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+    auto field = [&](const std::string& key) {
+      const auto p = text.find("\"" + key + "\": ");
+      return p == std::string::npos ? 0.0 : std::atof(text.c_str() + p + key.size() + 4);
+    };
+    state.SetIterationTime(field("seconds"));
+    state.counters["bytes"] = field("bytes");
+    state.counters["lines"] = field("lines");
+    state.counters["process_cpu_ms"] = field("cpu_seconds") * 1000.0;
+  }
+  state.SetLabel(name);
+  std::ifstream in(out);
+  std::stringstream program;
+  program << in.rdbuf();
+  program_counters(state, program.str(), "");
+}
+BENCHMARK(BM_ImageToGcodePhoto)->DenseRange(0, 2)->ArgName("photo")->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

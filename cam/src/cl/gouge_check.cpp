@@ -74,6 +74,19 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
     if (z < fq) worst = std::max(worst, fq - z);
   };
+  // Lowest tip height of the positions that can reach a sample of the row block x in [xa, xb] at
+  // y: along the move those within the reach rho = sqrt(R^2 - p^2) of the block's along range,
+  // p the block's least |across| (z is linear along the move, so the least is at an end).
+  const auto local_floor = [&](double xa, double xb, double y) {
+    if (sweep.vertical) return sweep.z_low;
+    const double ta = sweep.along(xa, y), tb = sweep.along(xb, y);
+    const double pa = sweep.across(xa, y), pb = sweep.across(xb, y);
+    const double p = (pa > 0) != (pb > 0) ? 0.0 : std::min(std::abs(pa), std::abs(pb));
+    const double rho = std::sqrt(std::max(0.0, R * R - p * p)) + 1e-6;
+    const double s0 = std::clamp(std::min(ta, tb) - rho, 0.0, sweep.length);
+    const double s1 = std::clamp(std::max(ta, tb) + rho, 0.0, sweep.length);
+    return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
+  };
   for (int r = r0; r <= r1; ++r) {
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
@@ -84,7 +97,7 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
       const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
       if (d > R + 1e-6) continue;
-      const double floor_z = sweep.z_low + shape.h(std::min(d, R));
+      const double floor_z = local_floor(f.x_mm(k0), f.x_mm(k1), y) + shape.h(std::min(d, R));
       const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
       const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
       double top = -1e30;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace basso::cam {
 namespace {
@@ -18,6 +19,27 @@ void rotate_loop(Section& s, std::size_t k) {
   std::vector<Point3> out(s.points.begin() + static_cast<std::ptrdiff_t>(k), s.points.end() - 1);
   out.insert(out.end(), s.points.begin(), s.points.begin() + static_cast<std::ptrdiff_t>(k) + 1);
   s.points = std::move(out);
+}
+
+// Least height z in [max(a.z, b.z), safe Z) at which the lifted link a -> (a, z) -> (b, z) -> b
+// passes `check` in all three parts, to 1 um (bisection keeps the verified side; the check is
+// monotone in z for every strategy: raising a move only raises its swept envelope); none when
+// even a link just under safe Z fails.
+std::optional<double> lifted_link_z(const Point3& a, const Point3& b, const LinkOptions& o,
+                                    const LinkCheck& check) {
+  const double lo0 = std::max(a.z, b.z);
+  const double top = o.safe_z_mm - o.approach_clearance_mm;
+  if (!(top > lo0)) return std::nullopt;
+  const auto over = [&](double z) { return check(Point3{a.x, a.y, z}, Point3{b.x, b.y, z}); };
+  if (!over(top)) return std::nullopt;
+  double lo = lo0, hi = top;
+  if (over(lo)) hi = lo;
+  while (hi - lo > 1e-3)
+    if (const double mid = 0.5 * (lo + hi); over(mid)) hi = mid;
+    else lo = mid;
+  const Point3 a_up{a.x, a.y, hi}, b_up{b.x, b.y, hi};
+  if ((hi > a.z && !check(a, a_up)) || (hi > b.z && !check(b_up, b))) return std::nullopt;
+  return hi;
 }
 
 }  // namespace
@@ -75,10 +97,19 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
     const Point3& deep = s.points[entry];
     const bool stay = down && options.max_stay_down_mm > 0 && check &&
                       xy_distance(at, deep) <= options.max_stay_down_mm && check(at, deep);
+    // Else a lifted link: up at feed, across, down at plunge feed, all three checked.
+    const bool may_lift = !stay && down && options.lift_links && options.max_stay_down_mm > 0 &&
+                          check && xy_distance(at, deep) <= options.max_stay_down_mm;
+    const auto lift = may_lift ? lifted_link_z(at, deep, options, check) : std::nullopt;
     std::size_t k = 1;
     if (stay) {  // a link that descends goes at plunge feed
       moves.push_back(feed(deep, deep.z < at.z - 1e-9 ? options.plunge_mm_per_min
                                                        : options.feed_mm_per_min));
+      k = entry + 1;
+    } else if (lift) {
+      if (*lift > at.z) moves.push_back(feed({at.x, at.y, *lift}, options.feed_mm_per_min));
+      moves.push_back(feed({deep.x, deep.y, *lift}, options.feed_mm_per_min));
+      if (*lift > deep.z) moves.push_back(feed(deep, options.plunge_mm_per_min));
       k = entry + 1;
     } else {
       if (down) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));

@@ -60,6 +60,13 @@ class LibraryPipeline final : public Pipeline {
   Result<GenerationResult> generate(const GenerationRequest& request) override;
 };
 
+// relief.stl is an on-demand artifact: generation writes relief.png and its sidecar only; the
+// first GET of relief.stl makes it from them (written to a private temporary file, then renamed
+// into place, so concurrent requests never see half a file) and later GETs serve that copy.
+// `job_dir` is the job's artifact directory. Errors: file_not_found when the job has no relief
+// (a G-code job, or generation not that far yet), the heightmap loader's and STL writer's errors.
+Result<void> make_relief_stl(const std::filesystem::path& job_dir);
+
 // Validates the parts of a job spec the daemon can check at submission (JSON object, known
 // bas_relief options, the cam job spec of docs/job-spec.md) so a bad spec is 422 at POST time,
 // with the field path.
