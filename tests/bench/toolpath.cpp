@@ -331,7 +331,13 @@ void BM_ImageToGcodePhoto(benchmark::State& state) {
   program << in.rdbuf();
   program_counters(state, program.str(), "");
 }
-BENCHMARK(BM_ImageToGcodePhoto)->DenseRange(0, 2)->ArgName("photo")->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImageToGcodePhoto)
+    ->DenseRange(0, 2)
+    ->ArgName("photo")
+    ->Iterations(1)
+    ->Repetitions(1)  // ~13 s of CPU per run: once per photograph
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -98,8 +98,10 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
     const bool stay = down && options.max_stay_down_mm > 0 && check &&
                       xy_distance(at, deep) <= options.max_stay_down_mm && check(at, deep);
     // Else a lifted link: up at feed, across, down at plunge feed, all three checked.
-    const bool may_lift = !stay && down && options.lift_links && options.max_stay_down_mm > 0 &&
-                          check && xy_distance(at, deep) <= options.max_stay_down_mm;
+    const double lift_reach =
+        options.max_lifted_link_mm > 0 ? options.max_lifted_link_mm : options.max_stay_down_mm;
+    const bool may_lift = !stay && down && options.lift_links && lift_reach > 0 && check &&
+                          xy_distance(at, deep) <= lift_reach;
     const auto lift = may_lift ? lifted_link_z(at, deep, options, check) : std::nullopt;
     std::size_t k = 1;
     if (stay) {  // a link that descends goes at plunge feed

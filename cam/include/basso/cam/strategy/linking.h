@@ -34,6 +34,8 @@ struct LinkOptions {
   // below safe Z - approach_clearance at which the level move passes, across, down at plunge
   // feed; each part checked) before retracting to safe Z. Default true.
   bool lift_links = true;
+  // Longest lifted link (XY, mm): 0 = max_stay_down_mm. >= 0.
+  double max_lifted_link_mm = 0.0;
   double feed_mm_per_min = 1500.0;     // cutting feed (> 0)
   double plunge_mm_per_min = 500.0;    // plunge and ramp feed (> 0)
 };
