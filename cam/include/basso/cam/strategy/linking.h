@@ -30,14 +30,14 @@ struct LinkOptions {
   double safe_z_mm = 5.0;              // retract height, mm above the stock top (> 0)
   double approach_clearance_mm = 1.0;  // rapid down to this above clear_z, then plunge (>= 0)
   double max_stay_down_mm = 0.0;       // longest link cut at depth; 0 = never stay down (>= 0)
+  double feed_mm_per_min = 1500.0;     // cutting feed (> 0)
+  double plunge_mm_per_min = 500.0;    // plunge and ramp feed (> 0)
   // When the straight link fails the check: try a lifted one (up at feed to the least height z
   // below safe Z - approach_clearance at which the level move passes, across, down at plunge
   // feed; each part checked) before retracting to safe Z. Default true.
   bool lift_links = true;
   // Longest lifted link (XY, mm): 0 = max_stay_down_mm. >= 0.
   double max_lifted_link_mm = 0.0;
-  double feed_mm_per_min = 1500.0;     // cutting feed (> 0)
-  double plunge_mm_per_min = 500.0;    // plunge and ramp feed (> 0)
 };
 
 // Greedy nearest-neighbour order starting from `start` (XY distance): each next section is the
