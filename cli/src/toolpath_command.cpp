@@ -262,12 +262,13 @@ Result<void> run(const ParsedArgs& a) {
   const auto sum = cam::summarize(*toolpath);
   std::size_t lines = 0;
   for (char c : *gcode) lines += c == '\n';
-  std::printf("%s: %zu operation%s, %zu moves, cutting %.1f mm, rapid %.1f mm, %zu retracts, "
-              "feed time %s (%.0f s), G-code %zu bytes, %zu lines (%s) in %.2f s\n",
-              output->c_str(), sum.operations, sum.operations == 1 ? "" : "s", sum.moves,
-              sum.cutting_length_mm, sum.rapid_length_mm, sum.retracts,
-              clock_text(sum.feed_time_s).c_str(), sum.feed_time_s, gcode->size(), lines,
-              std::string(cam::to_string(job->dialect)).c_str(), seconds);
+  std::printf(
+      "%s: %zu operation%s, %zu moves, cutting %.1f mm, rapid %.1f mm, %zu retracts, "
+      "feed time %s (%.0f s), G-code %zu bytes, %zu lines (%s) in %.2f s\n",
+      output->c_str(), sum.operations, sum.operations == 1 ? "" : "s", sum.moves,
+      sum.cutting_length_mm, sum.rapid_length_mm, sum.retracts, clock_text(sum.feed_time_s).c_str(),
+      sum.feed_time_s, gcode->size(), lines, std::string(cam::to_string(job->dialect)).c_str(),
+      seconds);
   for (std::size_t i = 0; i < toolpath->operations.size(); ++i) {
     cam::Toolpath one;
     one.operations.push_back(toolpath->operations[i]);

@@ -136,8 +136,9 @@ Result<void> make_relief_stl(const std::filesystem::path& job_dir) {
   if (!relief) return std::unexpected(relief.error());
   // A name no other request uses: this thread's id and a counter.
   static std::atomic<unsigned long long> serial{0};
-  const fs::path tmp = job_dir / ("relief.stl.tmp-" + std::to_string(serial.fetch_add(1)) + "-" +
-                                  std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+  const fs::path tmp =
+      job_dir / ("relief.stl.tmp-" + std::to_string(serial.fetch_add(1)) + "-" +
+                 std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
   if (auto ok = write_stl(*relief, tmp.string()); !ok) {
     fs::remove(tmp, ec);
     return std::unexpected(ok.error());
@@ -145,7 +146,8 @@ Result<void> make_relief_stl(const std::filesystem::path& job_dir) {
   fs::rename(tmp, stl, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    return fail(ErrorCode::io_error, "cannot move the STL into place: " + ec.message(), stl.string());
+    return fail(ErrorCode::io_error, "cannot move the STL into place: " + ec.message(),
+                stl.string());
   }
   return {};
 }

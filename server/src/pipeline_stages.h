@@ -45,7 +45,8 @@ class StageClock {
 // resample), relief.
 Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec,
                                  nlohmann::json& report, std::vector<StageTiming>& timings);
-// relief.png (+ relief.json scale sidecar), relief.stl, preview.png; cancelled between files.
+// relief.png (+ relief.json scale sidecar), preview.png (relief.stl is on demand: make_relief_stl,
+// pipeline.h; a stale one is removed); cancelled between files.
 // LibraryPipeline runs it on its own thread while the toolpath and the dry run are computed.
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
                                 const CancelToken& cancel);

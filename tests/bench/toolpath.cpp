@@ -195,8 +195,10 @@ std::string photo_png(int i) {
   const fs::path p = fs::temp_directory_path() / ("basso_bench_photo_" + name + ".png");
   if (!fs::exists(p)) {
     const std::string src = "/usr/share/doc/opencv-doc/examples/data/" + name + ".jpg";
-    const std::string cmd = "/usr/bin/python3 " + kScript + " make-photo " + src + " " + p.string() + " 1000";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "cannot make %s (opencv-doc?)\n", p.c_str());
+    const std::string cmd =
+        "/usr/bin/python3 " + kScript + " make-photo " + src + " " + p.string() + " 1000";
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "cannot make %s (opencv-doc?)\n", p.c_str());
   }
   return made[i] = p.string();
 }
@@ -221,15 +223,18 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
   for (const auto& op : tp.operations)
     for (std::size_t i = 1; i < op.moves.size(); ++i) {
       const Point3 a = op.moves[i - 1].end, b = op.moves[i].end;
-      if (op.moves[i].kind != MoveKind::feed || std::abs(a.y - b.y) > 1e-9 || std::abs(a.x - b.x) < 1e-9)
+      if (op.moves[i].kind != MoveKind::feed || std::abs(a.y - b.y) > 1e-9 ||
+          std::abs(a.x - b.x) < 1e-9)
         continue;
       const double rf = (a.y - field.origin_y_mm) / field.pitch_mm;
       const int r = static_cast<int>(std::lround(rf));
       if (std::abs(rf - r) > 1e-6 || r < 0 || r >= field.rows) continue;
       auto it = rows.find(r);
       if (it == rows.end()) it = rows.emplace(r, *cutter_location_row(field, tool, r)).first;
-      const int c0 = static_cast<int>(std::ceil((std::min(a.x, b.x) - field.origin_x_mm) / field.pitch_mm - 1e-6));
-      const int c1 = static_cast<int>(std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
+      const int c0 = static_cast<int>(
+          std::ceil((std::min(a.x, b.x) - field.origin_x_mm) / field.pitch_mm - 1e-6));
+      const int c1 = static_cast<int>(
+          std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
       for (int c = std::max(0, c0); c <= std::min(field.cols - 1, c1); ++c) {
         const double t = (field.x_mm(c) - a.x) / (b.x - a.x);
         sum += std::abs(a.z + t * (b.z - a.z) - it->second[c]);
@@ -251,7 +256,8 @@ void program_counters(benchmark::State& state, const std::string& text, const st
   state.counters[prefix + "rapid_mm"] = sum.rapid_length_mm;
   state.counters[prefix + "retracts"] = static_cast<double>(sum.retracts);
   for (const char* machine : {"grbl-defaults", "hobby-router"}) {
-    auto profile = load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" + machine + ".json");
+    auto profile = load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" +
+                                        machine + ".json");
     if (!profile) {
       state.SkipWithError(profile.error().to_string().c_str());
       return;
@@ -260,7 +266,6 @@ void program_counters(benchmark::State& state, const std::string& text, const st
     if (t) state.counters[prefix + "planned_s_" + machine] = t->planned_s;
   }
 }
-
 
 void BM_PhotoJob(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
@@ -304,12 +309,14 @@ void BM_ImageToGcodePhoto(benchmark::State& state) {
   const std::string name = kPhotos[which];
   const fs::path out = fs::temp_directory_path() / ("basso_bench_peer_" + name + ".ngc");
   const fs::path json = fs::temp_directory_path() / ("basso_bench_peer_" + name + ".json");
-  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + photo_png(which) + " " + out.string() +
-                          " --depth-mm " + std::to_string(kPhotoDepthMm) + " > " + json.string();
+  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + photo_png(which) + " " +
+                          out.string() + " --depth-mm " + std::to_string(kPhotoDepthMm) + " > " +
+                          json.string();
   std::string text;
   for (auto _ : state) {
     if (std::system(cmd.c_str()) != 0) {
-      state.SkipWithError("image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
+      state.SkipWithError(
+          "image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
       return;
     }
     std::ifstream in(json);

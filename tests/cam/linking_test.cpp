@@ -64,9 +64,10 @@ TEST(Linking, RetractsWhenLiftingIsOffOrTooHigh) {
   const LinkCheck check = [&](const Point3& a, const Point3& b) {
     return checker.gouge_between_clear_ends_mm(a, b) <= 1e-7;
   };
-  for (const LinkOptions& o : {LinkOptions{.safe_z_mm = 5, .max_stay_down_mm = 3, .lift_links = false},
-                               // the ridge (-0.3) is above safe Z - approach clearance (-0.5)
-                               LinkOptions{.safe_z_mm = 0.5, .max_stay_down_mm = 3}}) {
+  for (const LinkOptions& o :
+       {LinkOptions{.safe_z_mm = 5, .max_stay_down_mm = 3, .lift_links = false},
+        // the ridge (-0.3) is above safe Z - approach clearance (-0.5)
+        LinkOptions{.safe_z_mm = 0.5, .max_stay_down_mm = 3}}) {
     const auto moves = link_sections(ridge.sections(), o, check);
     Toolpath tp;
     tp.safe_z_mm = o.safe_z_mm;

@@ -35,8 +35,10 @@ std::optional<double> lifted_link_z(const Point3& a, const Point3& b, const Link
   double lo = lo0, hi = top;
   if (over(lo)) hi = lo;
   while (hi - lo > 1e-3)
-    if (const double mid = 0.5 * (lo + hi); over(mid)) hi = mid;
-    else lo = mid;
+    if (const double mid = 0.5 * (lo + hi); over(mid))
+      hi = mid;
+    else
+      lo = mid;
   const Point3 a_up{a.x, a.y, hi}, b_up{b.x, b.y, hi};
   if ((hi > a.z && !check(a, a_up)) || (hi > b.z && !check(b_up, b))) return std::nullopt;
   return hi;

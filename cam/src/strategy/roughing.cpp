@@ -124,13 +124,13 @@ Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, cons
   const double deepest = *std::min_element(cl->heights.begin(), cl->heights.end());
   const auto levels = roughing_levels(deepest, o.stepdown_mm);
 
-  LinkOptions link{.safe_z_mm = o.safe_z_mm,
-                   .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm
-                                                              : 2.0 * step * field.pitch_mm,
-                   .feed_mm_per_min = tool.feed_mm_per_min,
-                   .plunge_mm_per_min = tool.plunge_mm_per_min,
-                   // over a gap of up to two diameters at the height it needs, not via safe Z
-                   .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm)};
+  LinkOptions link{
+      .safe_z_mm = o.safe_z_mm,
+      .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : 2.0 * step * field.pitch_mm,
+      .feed_mm_per_min = tool.feed_mm_per_min,
+      .plunge_mm_per_min = tool.plunge_mm_per_min,
+      // over a gap of up to two diameters at the height it needs, not via safe Z
+      .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm)};
   const Heightfield& map = *cl;
   const LinkCheck clear = [&map](const Point3& a, const Point3& b) {
     return detail::segment_clear_conservative(map, a, b);

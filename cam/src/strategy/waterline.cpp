@@ -188,12 +188,13 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
     if (!sections.empty()) at = sections.back().points.back();
     for (auto& s : sections) all.push_back(std::move(s));
   }
-  LinkOptions link{.safe_z_mm = o.safe_z_mm,
-                   .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : tool.diameter_mm,
-                   .feed_mm_per_min = tool.feed_mm_per_min,
-                   .plunge_mm_per_min = tool.plunge_mm_per_min,
-                   // over a gap of up to two diameters at the height it needs, not via safe Z
-                   .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm)};
+  LinkOptions link{
+      .safe_z_mm = o.safe_z_mm,
+      .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : tool.diameter_mm,
+      .feed_mm_per_min = tool.feed_mm_per_min,
+      .plunge_mm_per_min = tool.plunge_mm_per_min,
+      // over a gap of up to two diameters at the height it needs, not via safe Z
+      .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm)};
   // Links join two loop points (gouge-free positions), so the clear-ends test is exact; they
   // must also keep clear of cliffs (LoopChecks).
   struct LinkChecks {

@@ -9,8 +9,9 @@
 //
 // Raising either end of a move only raises its swept envelope (monotone), so a move can always be
 // repaired by lifting it. Cost: samples are skipped in blocks of 16 along a row with an exact
-// lower bound (the lowest end of the move plus the profile at the block's least distance from the
-// move), so only samples that could be touched reach the kernel.
+// lower bound (the lowest tip height of the positions along the move within reach of the block,
+// plus the profile at the block's least distance from the move), so only samples that could be
+// touched reach the kernel.
 
 #include <vector>
 
