@@ -382,7 +382,10 @@ std::vector<Move> motion_moves(const Toolpath& tp) {
   return out;
 }
 
+// `tol`: the arcs' resolution; G0/G1 axis words are written at 3 decimals (1 um) in every
+// dialect, so lines come back to within 1.01e-3 mm.
 void expect_round_trip(Dialect dialect, GcodeDialect reader_dialect, double tol) {
+  constexpr double kLinearTol = 1.01e-3;
   std::mt19937 rng(dialect == Dialect::grbl ? 1 : 2);
   for (int trial = 0; trial < 10; ++trial) {
     const Toolpath ir = random_toolpath(rng);
@@ -402,7 +405,9 @@ void expect_round_trip(Dialect dialect, GcodeDialect reader_dialect, double tol)
     for (std::size_t i = 0; i < want.size(); ++i) {
       SCOPED_TRACE("trial " + std::to_string(trial) + " move " + std::to_string(i));
       EXPECT_EQ(got[i].kind, want[i].kind);
-      expect_point(got[i].end, want[i].end.x, want[i].end.y, want[i].end.z, tol);
+      const bool arc = want[i].kind == MoveKind::arc_cw || want[i].kind == MoveKind::arc_ccw;
+      const double end_tol = arc ? tol : kLinearTol;
+      expect_point(got[i].end, want[i].end.x, want[i].end.y, want[i].end.z, end_tol);
       if (want[i].kind == MoveKind::feed || want[i].kind == MoveKind::arc_cw || want[i].kind == MoveKind::arc_ccw) {
         EXPECT_NEAR(got[i].feed_mm_per_min, want[i].feed_mm_per_min, 1e-9);
       }

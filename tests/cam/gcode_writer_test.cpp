@@ -78,7 +78,7 @@ TEST(GcodeWriter, LinuxcncExactTextWithToolChanges) {
             "G4 P1.5\n"
             "G0 Z5\n"
             "X1 Y1\n"
-            "G1 Z-1.2345 F300\n"
+            "G1 Z-1.234 F300\n"  // G0/G1 at 3 decimals (1 um), Z rounded up
             "G0 Z5\n"
             "(finish raster-x: ball3)\n"
             "M5\n"
@@ -89,7 +89,7 @@ TEST(GcodeWriter, LinuxcncExactTextWithToolChanges) {
             "Z1\n"
             "G1 Z-0.5 F400\n"
             "X1.25 F1500\n"
-            "X2.5 Z-0.7501\n"
+            "X2.5 Z-0.75\n"
             "Y0.5\n"
             "X0 Z-0.25\n"
             "G0 Z5\n"

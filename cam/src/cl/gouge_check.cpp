@@ -97,13 +97,16 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
       const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
       if (d > R + 1e-6) continue;
-      const double floor_z = local_floor(f.x_mm(k0), f.x_mm(k1), y) + shape.h(std::min(d, R));
+      const double h_d = shape.h(std::min(d, R));
       const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
       const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
       double top = -1e30;
       if (block_in) top = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + blk];
       if (stock_top && has_outside) top = std::max(top, 0.0);
-      if (top + s <= floor_z - 1e-9) continue;  // nothing here can be touched
+      // Nothing here can be touched: first the move's lowest end, then (only for blocks that
+      // pass that cheap test) the lowest tip within reach of the block.
+      if (top + s <= sweep.z_low + h_d - 1e-9) continue;
+      if (top + s <= local_floor(f.x_mm(k0), f.x_mm(k1), y) + h_d - 1e-9) continue;
       for (int c = k0; c <= k1; ++c) {
         const bool in = row_in && c >= 0 && c < f.cols;
         if (!in && !stock_top) continue;

@@ -25,10 +25,15 @@ class Writer {
     scale_ = decimals_ == 3 ? 1000.0 : 10000.0;
   }
 
-  // Fixed-point value in units of 10^-decimals; Z rounds up (never deeper than asked).
-  long long fixed(double v, bool up) const {
-    const double s = v * scale_;
-    return static_cast<long long>(up ? std::ceil(s - 1e-6) : std::llround(s));
+  // Fixed-point value in units of 10^-decimals; Z rounds up (never deeper than asked). `linear`:
+  // a G0/G1 axis word, at 3 decimals (1 um) in both dialects — the shortest numbers at a
+  // resolution below any router's; arcs keep the dialect's decimals (LinuxCNC checks an arc's
+  // radii to 0.1 % of the radius).
+  long long fixed(double v, bool up, bool linear = false) const {
+    const double unit = linear ? 1000.0 : scale_;
+    const double s = v * unit;
+    const auto q = static_cast<long long>(up ? std::ceil(s - 1e-6) : std::llround(s));
+    return q * static_cast<long long>(scale_ / unit);
   }
   std::string number(long long q) const {
     std::string out;
@@ -76,7 +81,7 @@ class Writer {
 };
 
 void Writer::motion(std::string_view g, const Point3& p, std::optional<double> feed) {
-  const long long q[3] = {fixed(p.x, false), fixed(p.y, false), fixed(p.z, true)};
+  const long long q[3] = {fixed(p.x, false, true), fixed(p.y, false, true), fixed(p.z, true, true)};
   std::string words;
   const bool first_rapid = !have_ && g == "G0";
   if (first_rapid) {  // unknown start: climb (or descend) in Z alone, then move over

@@ -6,7 +6,8 @@
 //    decimals; only words GRBL accepts (no G64, G61.1, M6, canned cycles, arc P turns); every line
 //    at most 79 characters plus '\n' (GRBL's 80-byte line buffer). A tool change between
 //    operations is "M5", a comment naming the next tool, and "M0" (pause), then the spindle again.
-//  - linuxcnc: the same plus "G64 P<tolerance>" (path blending) in the header, 4 decimals, and
+//  - linuxcnc: the same plus "G64 P<tolerance>" (path blending) in the header, 4 decimals on
+//    arcs (G0/G1 axis words have 3, 1 um, as on GRBL: the shortest numbers), and
 //    "T<n> M6" in a multi-tool job, before the first operation and wherever the tool changes.
 // Both: modal words (G0/G1, F, unchanged axes) are omitted when unchanged; the feed rate is given
 // on the first move that needs it; numbers drop trailing zeros ("X12.5", "Z-0.25"); Z is rounded
