@@ -15,7 +15,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:?usage: toolpath_photos.sh BUILD_DIR [OUT_DIR]}
 out=${2:-$(mktemp -d)}
 mkdir -p "$out"
-basso="$build/server/basso"
+basso="$build/cli/basso"
 peer="$root/tests/bench/image_to_gcode_peer.py"
 export BASSO_TOOLS="$root/config/tools.json"
 data=/usr/share/doc/opencv-doc/examples/data
