@@ -1,4 +1,8 @@
 // The relief stage: job spec "relief" section, picture → bas relief → relief artifacts.
+#include <atomic>
+#include <functional>
+#include <thread>
+
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
@@ -112,19 +116,13 @@ Result<void> write_relief_files(const Heightfield& relief, const std::filesystem
                                 const CancelToken& cancel) {
   auto stopped = [&] { return fail(ErrorCode::cancelled, "cancelled while writing the relief files"); };
   using Temps = std::vector<std::filesystem::path>;
+  // relief.stl is made on its first GET (make_relief_stl); one from an earlier run is stale.
+  std::error_code ec;
+  std::filesystem::remove(dir / "relief.stl", ec);
   // The heightmap's sidecar follows its PNG's name: relief.part.png -> relief.part.json.
   if (auto ok =
           write_durably({dir / "relief.png", dir / "relief.json"},
                         [&](const Temps& t) { return save_heightmap(relief, t[0].string()); });
-      !ok)
-    return std::unexpected(ok.error());
-  if (cancel.cancelled()) return stopped();
-  if (auto ok = write_durably({dir / "relief.stl"},
-                              [&](const Temps& t) -> Result<void> {
-                                if (auto w = write_stl(relief, t[0].string()); !w)
-                                  return std::unexpected(w.error());
-                                return {};
-                              });
       !ok)
     return std::unexpected(ok.error());
   if (cancel.cancelled()) return stopped();
@@ -136,6 +134,34 @@ Result<void> write_relief_files(const Heightfield& relief, const std::filesystem
                               });
       !ok)
     return std::unexpected(ok.error());
+  return {};
+}
+
+Result<void> make_relief_stl(const std::filesystem::path& job_dir) {
+  namespace fs = std::filesystem;
+  const fs::path stl = job_dir / "relief.stl";
+  std::error_code ec;
+  if (fs::exists(stl, ec)) return {};
+  const fs::path png = job_dir / "relief.png";
+  if (!fs::exists(png, ec) || !fs::exists(heightmap_sidecar_path(png.string()), ec))
+    return fail(ErrorCode::file_not_found, "the job has no relief (yet)", png.string());
+  auto relief = load_heightmap(png.string());
+  if (!relief) return std::unexpected(relief.error());
+  // A name no other request uses: this thread's id and a counter.
+  static std::atomic<unsigned long long> serial{0};
+  const fs::path tmp =
+      job_dir / ("relief.stl.tmp-" + std::to_string(serial.fetch_add(1)) + "-" +
+                 std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+  if (auto ok = write_stl(*relief, tmp.string()); !ok) {
+    fs::remove(tmp, ec);
+    return std::unexpected(ok.error());
+  }
+  fs::rename(tmp, stl, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return fail(ErrorCode::io_error, "cannot move the STL into place: " + ec.message(),
+                stl.string());
+  }
   return {};
 }
 
