@@ -1,17 +1,21 @@
 # basso_core: Heightfield, Mesh, image/heightmap/mesh IO, relief algorithms, Poisson solver,
-# shaded previews. Builds on basso_base. OpenCV and FFTW are private: only .cpp adapters see them.
+# shaded previews. Builds on basso_base. The picture codecs (libpng, libjpeg-turbo, libtiff) and
+# FFTW are private: only .cpp adapters see them. No OpenCV: its image codecs pull in ~140 shared
+# libraries (GDAL, HDF5, …) and cost 0.2 s at every start of `basso` (issue 12, item 6).
 file(GLOB BASSO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(basso_core ${BASSO_CORE_SOURCES})
 target_include_directories(basso_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(basso_core PUBLIC basso_base Eigen3::Eigen Threads::Threads
-                                 PRIVATE ${OpenCV_LIBS} PkgConfig::FFTW3F nlohmann_json::nlohmann_json)
-target_include_directories(basso_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+                                 PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF PkgConfig::FFTW3F
+                                         nlohmann_json::nlohmann_json)
 basso_warnings(basso_core)
 # The relief pipeline's per-sample loops (sqrt, selects, fast pow) vectorise only when sqrt need
 # not set errno and FP selects may be if-converted; results are unchanged (no -ffast-math).
-set_source_files_properties(src/gradient_relief.cpp src/bas_relief.cpp src/dct_rows.cpp
+set_source_files_properties(src/gradient_relief.cpp src/bas_relief.cpp src/dct_rows.cpp src/smoothing.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

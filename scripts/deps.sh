@@ -5,14 +5,22 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ccache git
-  libeigen3-dev libopencv-dev libfftw3-dev
+  libeigen3-dev libfftw3-dev
+  libpng-dev libjpeg62-turbo-dev libtiff-dev   # picture codecs of basso_core
+  libopencv-dev                       # only the relief benchmark's plain-OpenCV peer uses it
   libboost-dev libboost-system-dev
   nlohmann-json3-dev libmodbus-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-pil   # LinuxCNC's image-to-gcode (speed peer) runs on these
   mbpoll                              # an independent Modbus peer for the register-map test
   wrk curl sqlite3                    # HTTP benchmark and client, store inspection
+  hyperfine                           # whole-process timings (docs/performance.md)
 )
+# Real photographs for bench_relief_photos (portraits, animals, coins, a printed page, a
+# building, a still life): opencv-doc's samples and scikit-image's data folder, the latter
+# without its recommends.
+photo_packages=(opencv-doc)
+lean_photo_packages=(python3-skimage)
 # LinuxCNC's rs274 interpreter and image-to-gcode; its recommends pull in a realtime kernel
 # and a desktop, so it is installed without them.
 lean_packages=(linuxcnc-uspace)
@@ -28,8 +36,8 @@ missing() {
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
-need=$(missing "${packages[@]}")
-need_lean=$(missing "${lean_packages[@]}")
+need=$(missing "${packages[@]}" "${photo_packages[@]}")
+need_lean=$(missing "${lean_packages[@]}" "${lean_photo_packages[@]}")
 if [ -z "$need" ] && [ -z "$need_lean" ]; then
   echo "deps: all packages present"
   exit 0

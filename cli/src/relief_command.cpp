@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "basso/cam/relief_tool.h"
+#include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
@@ -34,20 +36,34 @@ ArgParser relief_parser() {
   p.positionals(1, 1)
       .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
-      .option("mode", "MODE", "gradient (default), linear (gray level to depth) or depth (depth map)")
+      .option("mode", "MODE",
+              "gradient (default), linear (gray level to depth) or depth (depth map)")
       .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
       .option("height-mm", "H", "relief height in mm (instead of --width-mm)")
       .option("pitch-mm", "P", "distance between samples in mm (default 0.1)")
       .option("depth-mm", "D", "relief depth in mm (default 5)")
       .option("base-mm", "B", "STL base thickness under the deepest point, mm (default 2)")
       .flag("invert", "dark is high (depth mode: dark is near)")
-      .option("sigma-px", "S", "unsharp-mask Gaussian sigma, pixels (default 2)")
-      .option("lambda", "L", "unsharp-mask strength (default 5)")
-      .option("alpha-ratio", "A", "attenuation threshold as a fraction of mean |G| (default 0.1)")
+      .option("sigma-px", "S", "unsharp-mask Gaussian sigma, pixels (default 4)")
+      .option("lambda", "L", "unsharp-mask strength (default 8)")
+      .option("alpha-ratio", "A", "attenuation knee as a fraction of mean |G| (default 1)")
       .option("beta", "B", "attenuation exponent, (0, 1] (default 0.9)")
-      .option("gamma", "G", "gamma of the normalised relief (default 2.5)")
-      .option("silhouette", "T", "depth mode: gradients above T are cut as silhouettes (default 0.05)")
+      .option("gamma", "G", "gamma of the normalised relief (default 1; the thesis uses 2.5)")
+      .option("tool", "NAME",
+              "finishing tool (ball or tapered ball) from the tool library: detail\n"
+              "narrower than its ball is not given depth it cannot carve")
+      .option("tools", "TOOLS.json",
+              "tool library for --tool (default: $BASSO_TOOLS, ./config/tools.json)")
+      .flag("thesis",
+            "Wang 2011's own settings (min/max scaling, alpha 0.1, gamma 2.5, no noise handling)")
+      .option("silhouette", "T",
+              "depth mode: gradients above T are cut as silhouettes (default 0.05)")
       .flag("bilateral", "edge-preserving pre-smoothing of noisy photos")
+      .option("presmooth-px", "S",
+              "Gaussian pre-smoothing of the picture, pixels, 0 = off (default 3)")
+      .option("tail-percent", "T",
+              "robust depth scaling: % of samples in each soft tail (default 8)")
+      .flag("min-max", "scale by the extremes (the thesis) instead of robust percentiles")
       .option("threads", "N", "worker threads, 0 = all cores (default 0)")
       .option("max-megapixels", "N", "refuse pictures over N megapixels (default 64)")
       .flag("stl", "also write OUT_PREFIX.stl (closed solid with side walls and base)")
@@ -92,6 +108,28 @@ Result<ReliefMode> parse_mode(const ParsedArgs& a) {
   return bad_option("mode", "'" + mode + "' is not a mode (gradient, linear or depth)");
 }
 
+// --tool NAME from the library: the radius of its ball tip (the tool-aware relief's limit).
+Result<double> tool_radius(const ParsedArgs& a) {
+  auto library = cam::load_tool_library(a.get("tools").value_or(cam::default_tool_library_path()));
+  if (!library) {
+    Error e = library.error();
+    if (e.code == ErrorCode::file_not_found && !a.has("tools"))
+      e.message += " (give --tools FILE or set BASSO_TOOLS; basso ships config/tools.json)";
+    return std::unexpected(std::move(e));
+  }
+  const std::string name = a.get("tool").value_or("");
+  const cam::Tool* tool = library->find(name);
+  if (tool == nullptr)
+    return bad_option("tool",
+                      "no tool '" + name + "' in the library (it has " + library->names() + ")");
+  const auto radius = cam::ball_tip_radius_mm(*tool);
+  if (!radius)
+    return bad_option("tool",
+                      "'" + name + "' is a " + std::string(cam::to_string(tool->kind)) +
+                          " tool: a tool-aware relief needs a ball or tapered-ball finishing tool");
+  return *radius;
+}
+
 Result<ReliefJob> job_from_args(const ParsedArgs& a) {
   ReliefJob job;
   job.input = a.positional[0];
@@ -103,9 +141,11 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
 
   auto mode = parse_mode(a);
   if (!mode) return std::unexpected(mode.error());
+  if (a.has("thesis")) job.relief = wang2011_options(*mode);
   job.relief.mode = *mode;
   job.relief.invert = a.has("invert");
   job.relief.bilateral = a.has("bilateral");
+  if (a.has("min-max")) job.relief.scaling = DepthScaling::min_max;
   struct NumberOption {
     const char* name;
     double* out;
@@ -114,12 +154,19 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
   const bool by_height = a.has("height-mm");
   double width = by_height ? 0.0 : kDefaultWidthMm, height = 0.0;
   const NumberOption numbers[] = {
-      {"width-mm", &width, false},          {"height-mm", &height, false},
-      {"pitch-mm", &job.grid.pitch_mm, false}, {"depth-mm", &job.relief.depth_mm, false},
-      {"base-mm", &job.stl.base_thickness_mm, false}, {"sigma-px", &job.relief.sigma_px, false},
-      {"lambda", &job.relief.lambda, true}, {"alpha-ratio", &job.relief.alpha_ratio, false},
-      {"beta", &job.relief.beta, false},    {"gamma", &job.relief.gamma, false},
+      {"width-mm", &width, false},
+      {"height-mm", &height, false},
+      {"pitch-mm", &job.grid.pitch_mm, false},
+      {"depth-mm", &job.relief.depth_mm, false},
+      {"base-mm", &job.stl.base_thickness_mm, false},
+      {"sigma-px", &job.relief.sigma_px, false},
+      {"lambda", &job.relief.lambda, true},
+      {"alpha-ratio", &job.relief.alpha_ratio, false},
+      {"beta", &job.relief.beta, false},
+      {"gamma", &job.relief.gamma, false},
       {"silhouette", &job.relief.silhouette_threshold, false},
+      {"presmooth-px", &job.relief.presmooth_sigma_px, true},
+      {"tail-percent", &job.relief.tail_percent, false},
       {"max-megapixels", &job.image.max_megapixels, false},
       {"light-elevation-deg", &job.shade.elevation_deg, false},
   };
@@ -139,6 +186,13 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
   job.relief.threads = *threads;
   job.grid.width_mm = by_height ? 0.0 : width;
   job.grid.height_mm = by_height ? height : 0.0;
+  if (a.has("tool")) {
+    auto radius = tool_radius(a);
+    if (!radius) return std::unexpected(radius.error());
+    job.relief.tool_radius_mm = *radius;
+  } else if (a.has("tools")) {
+    return bad_option("tools", "--tools only names the library for --tool NAME");
+  }
   job.write_stl = a.has("stl");
   job.write_preview = a.has("preview");
   return job;
@@ -147,8 +201,11 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
 // Library option errors name struct fields ("sigma_px"); the CLI user knows "--sigma-px".
 Error as_cli_error(Error e) {
   static const std::pair<const char*, const char*> names[] = {
-      {"silhouette_threshold", "silhouette"}, {"base_thickness_mm", "base-mm"},
-      {"max_megapixels", "max-megapixels"},   {"elevation_deg", "light-elevation-deg"}};
+      {"silhouette_threshold", "silhouette"},
+      {"base_thickness_mm", "base-mm"},
+      {"max_megapixels", "max-megapixels"},
+      {"elevation_deg", "light-elevation-deg"},
+      {"presmooth_sigma_px", "presmooth-px"}};
   if (!e.field.empty() && e.field.rfind("--", 0) != 0) {
     std::string name = e.field;
     for (const auto& [field, option] : names)

@@ -1,10 +1,9 @@
 // make_bas_relief and validate (basso/core/bas_relief.h): input checks, the optional bilateral
-// pre-smoothing, the linear baseline, and step 6 of Wang 2011 ch. 3 — normalise to [0, 1],
-// gamma (eq. 3.8), scale to the depth, background at the base level.
+// and Gaussian pre-smoothing, the noise estimate, the linear baseline, and step 6 of Wang 2011
+// ch. 3 — map to [0, 1] (robust or min/max), gamma (eq. 3.8), scale to the depth, background at
+// the base level — then the tool-aware closing.
 
 #include "basso/core/bas_relief.h"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +17,8 @@
 #include "fast_math.h"
 #include "gradient_relief.h"
 #include "parallel_rows.h"
+#include "smoothing.h"
+#include "tool_reach.h"
 
 namespace basso {
 namespace {
@@ -61,6 +62,27 @@ std::optional<std::unexpected<Error>> check(const BasReliefOptions& o) {
     if (!std::isfinite(p.value) || !(p.value > 0.0) || p.value > p.max)
       return bad_option(p.field, p.value, p.range);
   if (!std::isfinite(o.lambda) || o.lambda < 0.0) return bad_option("lambda", o.lambda, ">= 0");
+  struct Bounded {
+    const char* field;
+    double value, min, max;
+    bool open_min, open_max;
+    const char* range;
+  };
+  const Bounded bounded[] = {
+      {"tail_percent", o.tail_percent, 0.0, 25.0, true, true, "in (0, 25)"},
+      {"presmooth_sigma_px", o.presmooth_sigma_px, 0.0, 20.0, false, false, "in [0, 20]"},
+      {"noise_floor_factor", o.noise_floor_factor, 0.0, 100.0, false, false, "in [0, 100]"},
+      {"tool_radius_mm", o.tool_radius_mm, 0.0, 1000.0, false, false, "in [0, 1000]"},
+  };
+  for (const Bounded& b : bounded) {
+    const bool low_ok = b.open_min ? b.value > b.min : b.value >= b.min;
+    const bool high_ok = b.open_max ? b.value < b.max : b.value <= b.max;
+    if (!std::isfinite(b.value) || !low_ok || !high_ok)
+      return bad_option(b.field, b.value, b.range);
+  }
+  if (o.scaling != DepthScaling::robust && o.scaling != DepthScaling::min_max)
+    return bad_option("scaling", static_cast<double>(static_cast<int>(o.scaling)),
+                      "robust or min_max");
   if (o.threads < 0 || o.threads > 256) return bad_option("threads", o.threads, "in [0, 256]");
   if (o.mode != ReliefMode::gradient && o.mode != ReliefMode::linear && o.mode != ReliefMode::depth)
     return bad_option("mode", static_cast<double>(static_cast<int>(o.mode)), "gradient, linear or depth");
@@ -131,33 +153,109 @@ Range part_range(const float* u, const std::uint8_t* mask, int rows, int cols, i
   return all;
 }
 
-// z = depth·(n^(1/g) − 1) with n = clamp((u − low)·scale, 0, 1) on [begin, end) (eq. 3.8);
-// g = 1 skips the power.
+// Step 6's map u → n ∈ [0, 1]. min_max: n = (u − low)·scale with low/high the extremes.
+// robust: t = (u − low)·scale with low/high the tail percentiles; n = m + (1 − 2m)·t inside
+// [0, 1], tails m·2^(c·t) and 1 − m·2^(−c(t − 1)) with c = (1 − 2m)/(m ln 2) (value and slope
+// continuous), then stretched by (n − n_lo)·n_scale so that the part's extremes map to 0 and 1.
+struct Mapping {
+  float low = 0, scale = 0;
+  float u_min = 0, u_max = 0;  // the part's extremes: exactly 0 and 1
+  bool robust = false;
+  float margin = 0.05f, tail_rate = 0, n_lo = 0, n_scale = 1;
+};
+
+inline float map_value(float u, const Mapping& m) {
+  const float t = (u - m.low) * m.scale;
+  if (!m.robust) return u >= m.u_max ? 1.0f : detail::clamp_value(t, 0.0f, 1.0f);
+  const float below = m.margin * detail::fast_exp2(m.tail_rate * detail::min_value(t, 0.0f));
+  const float above =
+      1.0f - m.margin * detail::fast_exp2(-m.tail_rate * detail::max_value(t - 1.0f, 0.0f));
+  const float inside = m.margin + (1.0f - 2.0f * m.margin) * t;
+  const float n = t < 0.0f ? below : (t > 1.0f ? above : inside);
+  const float stretched = detail::clamp_value((n - m.n_lo) * m.n_scale, 0.0f, 1.0f);
+  return u >= m.u_max ? 1.0f : (u <= m.u_min ? 0.0f : stretched);
+}
+
+// z = depth·(n^(1/g) − 1) with n = map(u) on [begin, end) (eq. 3.8); g = 1 skips the power.
 BASSO_VECTOR_CLONES
-void depth_span(const float* u, std::size_t begin, std::size_t end, float low, float scale,
-                float depth, float exponent, bool apply_gamma, float* z) {
-  using detail::clamp_value;
+void depth_span(const float* u, std::size_t begin, std::size_t end, const Mapping& map, float depth,
+                float exponent, bool apply_gamma, float* z) {
   if (apply_gamma) {
     for (std::size_t i = begin; i < end; ++i) {
-      const float n = clamp_value((u[i] - low) * scale, 0.0f, 1.0f);
+      const float n = map_value(u[i], map);
       const float h = detail::fast_pow(detail::max_value(n, 1e-30f), exponent);
       z[i] = depth * (detail::min_value(n > 1e-30f ? h : 0.0f, 1.0f) - 1.0f);
     }
   } else {
-    for (std::size_t i = begin; i < end; ++i)
-      z[i] = depth * (clamp_value((u[i] - low) * scale, 0.0f, 1.0f) - 1.0f);
+    for (std::size_t i = begin; i < end; ++i) z[i] = depth * (map_value(u[i], map) - 1.0f);
   }
 }
 
-// Step 6: z = depth·(n^(1/g) − 1), n = (u − min)/(max − min) over the part (eq. 3.8), background
-// at −depth. Highest part sample → exactly 0, lowest → exactly −depth. A flat part → 0.
+// The values at fractions `tail` and 1 − `tail` of the part's sorted samples, from a 4096-bin
+// histogram over [range.min, range.max] (linear inside a bin: within 1/4096 of the range).
+Range tail_percentiles(const float* u, const std::uint8_t* mask, std::size_t n, Range range,
+                       double tail) {
+  constexpr int bins = 4096;
+  std::vector<std::uint32_t> count(bins, 0);
+  const float width = (range.max - range.min) / bins;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mask != nullptr && mask[i] == 0) continue;
+    const int b = std::min(bins - 1, static_cast<int>((u[i] - range.min) / width));
+    ++count[static_cast<std::size_t>(std::max(b, 0))];
+    ++total;
+  }
+  auto quantile = [&](double q) {
+    const double target = q * static_cast<double>(total);
+    double seen = 0;
+    for (int b = 0; b < bins; ++b) {
+      const double next = seen + count[static_cast<std::size_t>(b)];
+      if (next >= target && count[static_cast<std::size_t>(b)] > 0)
+        return range.min +
+               width * static_cast<float>(b + (target - seen) / count[static_cast<std::size_t>(b)]);
+      seen = next;
+    }
+    return range.max;
+  };
+  return {quantile(tail), quantile(1.0 - tail)};
+}
+
+Mapping make_mapping(const float* u, const std::uint8_t* mask, std::size_t n, Range range,
+                     const BasReliefOptions& o) {
+  Mapping m;
+  m.u_min = range.min;
+  m.u_max = range.max;
+  m.low = range.min;
+  m.scale = 1.0f / (range.max - range.min);
+  if (o.scaling != DepthScaling::robust) return m;
+  const Range p = tail_percentiles(u, mask, n, range, o.tail_percent / 100.0);
+  if (!(p.max > p.min)) return m;  // (almost) all samples equal: min/max it is
+  m.robust = true;
+  m.low = p.min;
+  m.scale = 1.0f / (p.max - p.min);
+  m.tail_rate = static_cast<float>((1.0 - 2.0 * m.margin) / (m.margin * std::log(2.0)));
+  m.n_scale = 1.0f;
+  m.n_lo = 0.0f;
+  m.u_min = -std::numeric_limits<float>::infinity();  // unsnapped while measuring the ends
+  m.u_max = std::numeric_limits<float>::infinity();
+  const float lo = map_value(range.min, m), hi = map_value(range.max, m);
+  m.u_min = range.min;
+  m.u_max = range.max;
+  m.n_lo = lo;
+  m.n_scale = 1.0f / (hi - lo);
+  return m;
+}
+
+// Step 6: z = depth·(n^(1/g) − 1), n = map(Ir) (eq. 3.8), background at −depth. Highest part
+// sample → exactly 0, lowest → exactly −depth. A flat part → 0.
 void normalise_to_depth(const float* u, const std::uint8_t* mask, int rows, int cols,
-                        double depth_mm, double gamma, int workers, float* z) {
+                        const BasReliefOptions& o, double gamma, int workers, float* z) {
   const Range range = part_range(u, mask, rows, cols, workers);
-  const float depth = static_cast<float>(depth_mm);
+  const float depth = static_cast<float>(o.depth_mm);
   const float span = range.max - range.min;
   const bool flat = !(span > 0.0f) || !std::isfinite(span);
-  const float scale = flat ? 0.0f : 1.0f / span;
+  const std::size_t n = static_cast<std::size_t>(rows) * cols;
+  const Mapping map = flat ? Mapping{} : make_mapping(u, mask, n, range, o);
   const float exponent = static_cast<float>(1.0 / gamma);
   detail::parallel_rows(rows, workers, [&](int r0, int r1, int) {
     const std::size_t begin = static_cast<std::size_t>(r0) * cols;
@@ -165,23 +263,52 @@ void normalise_to_depth(const float* u, const std::uint8_t* mask, int rows, int 
     if (flat)
       std::fill(z + begin, z + end, 0.0f);
     else
-      depth_span(u, begin, end, range.min, scale, depth, exponent, gamma != 1.0, z);
+      depth_span(u, begin, end, map, depth, exponent, gamma != 1.0, z);
     if (mask != nullptr)
       for (std::size_t i = begin; i < end; ++i) z[i] = mask[i] != 0 ? z[i] : -depth;
   });
 }
 
-// Optional edge-preserving pre-smoothing (cv::bilateralFilter on a float copy), else the input.
-std::vector<float> pre_smoothed(const GrayImage& image, const BasReliefOptions& o) {
+// Tool-aware: z := closing of z by the ball, stretched back to [−depth, 0] over the part, until
+// the closing spans at least 99.9 % of the depth (at most 8 rounds; usually 2–4).
+void fit_to_tool(Heightfield& f, const BasReliefOptions& o, int workers) {
+  const float depth = static_cast<float>(o.depth_mm);
+  const std::uint8_t* mask = f.mask.empty() ? nullptr : f.mask.data();
+  for (int round = 0; round < 8 && !o.cancel.cancelled(); ++round) {
+    detail::close_by_ball(f.heights.data(), f.rows, f.cols, f.pitch_mm, o.tool_radius_mm, workers);
+    const Range r = part_range(f.heights.data(), mask, f.rows, f.cols, workers);
+    const float span = r.max - r.min;
+    if (!(span > 0.0f)) break;
+    const float scale = depth / span;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      f.heights[i] = mask != nullptr && mask[i] == 0 ? -depth : (f.heights[i] - r.max) * scale;
+    if (span >= 0.999f * depth) break;
+  }
+}
+
+// Optional edge-preserving pre-smoothing (smoothing.h), into a new buffer.
+std::vector<float> pre_smoothed(const GrayImage& image, const BasReliefOptions& o, int workers) {
   std::vector<float> out(image.values.size());
-  const cv::Mat src(image.rows, image.cols, CV_32F, const_cast<float*>(image.values.data()));
-  cv::Mat dst(image.rows, image.cols, CV_32F, out.data());
-  cv::bilateralFilter(src, dst, -1, o.bilateral_sigma_gray, o.bilateral_sigma_space_px,
-                      cv::BORDER_REFLECT_101);
+  detail::bilateral_filter(image.values.data(), image.rows, image.cols, o.bilateral_sigma_space_px,
+                           o.bilateral_sigma_gray, workers, out.data());
   return out;
 }
 
 }  // namespace
+
+BasReliefOptions wang2011_options(ReliefMode mode) {
+  BasReliefOptions o;
+  o.mode = mode;
+  o.alpha_ratio = 0.1;
+  o.boost_weak_gradients = true;
+  o.sigma_px = 2.0;
+  o.lambda = 5.0;
+  o.gamma = 2.5;
+  o.scaling = DepthScaling::min_max;
+  o.presmooth_sigma_px = 0.0;
+  o.noise_floor_factor = 0.0;
+  return o;
+}
 
 Result<BasReliefOptions> validate(BasReliefOptions options) {
   if (auto error = check(options)) return *error;
@@ -201,7 +328,14 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
   std::vector<float> smoothed;
   const float* values = image.values.data();
   if (options.bilateral) {
-    smoothed = pre_smoothed(image, options);
+    smoothed = pre_smoothed(image, options, workers);
+    values = smoothed.data();
+    if (options.cancel.cancelled()) return stopped();
+  }
+  if (options.presmooth_sigma_px > 0.0 && options.mode == ReliefMode::gradient) {
+    std::vector<float> blurred(samples);
+    detail::gaussian_blur(values, rows, cols, options.presmooth_sigma_px, workers, blurred.data());
+    smoothed = std::move(blurred);
     values = smoothed.data();
     if (options.cancel.cancelled()) return stopped();
   }
@@ -217,15 +351,25 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
     std::vector<float> h(values, values + samples);
     if (options.invert)
       for (float& v : h) v = -v;
-    normalise_to_depth(h.data(), mask, rows, cols, options.depth_mm, 1.0, workers,
+    BasReliefOptions plain = options;
+    plain.scaling = DepthScaling::min_max;  // the baseline maps gray levels as they are
+    normalise_to_depth(h.data(), mask, rows, cols, plain, 1.0, workers, field.heights.data());
+  } else {
+    // ν = k·σ_noise·√2: a forward difference of white noise σ has standard deviation σ√2.
+    const double noise_floor =
+        options.noise_floor_factor > 0.0 && options.mode == ReliefMode::gradient
+            ? options.noise_floor_factor * std::sqrt(2.0) *
+                  detail::noise_sigma(values, mask, rows, cols)
+            : 0.0;
+    detail::Scratch relief(samples);
+    if (!detail::gradient_domain_relief(values, mask, rows, cols, options, noise_floor, workers,
+                                        relief.data()))
+      return stopped();
+    normalise_to_depth(relief.data(), mask, rows, cols, options, options.gamma, workers,
                        field.heights.data());
-    return field;
   }
-  detail::Scratch relief(samples);
-  if (!detail::gradient_domain_relief(values, mask, rows, cols, options, workers, relief.data()))
-    return stopped();
-  normalise_to_depth(relief.data(), mask, rows, cols, options.depth_mm, options.gamma, workers,
-                     field.heights.data());
+  if (options.tool_radius_mm > 0.0) fit_to_tool(field, options, workers);
+  if (options.cancel.cancelled()) return stopped();
   return field;
 }
 

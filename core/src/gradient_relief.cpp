@@ -1,7 +1,8 @@
 // The gradient-domain part of the bas relief (Wang 2011, ch. 3), fused for speed:
 //   pass 1  mean |G| over the part, for α (eq. 3.3)
 //   pass 2  G = forward differences (eq. 3.1–3.2), [depth mode: silhouette edges → 0], noise
-//           guard, Fattal attenuation G' = G·(α/|G|)(|G|/α)^β (eq. 3.4), masked-out edges → 0
+//           guard, Fattal attenuation G' = G·(α/|G|)(|G|/α)^β (eq. 3.4; with the knee, the factor
+//           is capped at 1 below α), noise floor G'·|G|²/(|G|² + ν²), masked-out edges → 0
 //   pass 3  per row: separable Gaussian of G' (σ px), unsharp mask G'' = G' + λ(G' − blur G')
 //           (eq. 3.5–3.6), masked-out edges → 0, div G'' (the adjoint of the forward differences)
 //   then    the exact DCT Poisson solve ∇²Ir = div G'' (eq. 3.7)
@@ -122,28 +123,37 @@ double mean_gradient_magnitude(const Grid& g, int workers, const CancelToken& ca
 // 2002; eq. 3.4), in logs so that no α, however small, overflows. Zero gradients (flat, masked,
 // silhouette or below the noise guard) stay exactly 0; the others have |G|² ≥ noise² > 0, a
 // normal float, as fast_log2 needs.
+// `knee` is log2 α² when weak gradients are not boosted (the knee: the factor is
+// capped at 1), else −∞. noise_sq = ν² of the noise floor (0 = off).
 BASSO_VECTOR_CLONES
-void attenuate_row(float* gx, float* gy, int cols, float log2_alpha_sq, float half_exponent) {
+void attenuate_row(float* gx, float* gy, int cols, float log2_alpha_sq, float half_exponent,
+                   float knee, float noise_sq) {
   for (int c = 0; c < cols; ++c) {
     const float mag_sq = gx[c] * gx[c] + gy[c] * gy[c];
-    const float log2_mag_sq = fast_log2(mag_sq > 0.0f ? mag_sq : 1.0f);
-    const float factor = fast_exp2(half_exponent * (log2_mag_sq - log2_alpha_sq));
+    const float safe_sq = mag_sq > 0.0f ? mag_sq : 1.0f;
+    const float log2_mag_sq = detail::max_value(fast_log2(safe_sq), knee);
+    const float factor =
+        fast_exp2(half_exponent * (log2_mag_sq - log2_alpha_sq)) * (safe_sq / (safe_sq + noise_sq));
     gx[c] *= factor;
     gy[c] *= factor;
   }
 }
 
 // Pass 2: attenuated gradients G' of the whole field (rows stop early once cancelled).
-void attenuated_gradients(const Grid& g, double alpha, double beta, int workers, const CancelToken& cancel,
-                          float* out_x, float* out_y) {
+void attenuated_gradients(const Grid& g, double alpha, const BasReliefOptions& o,
+                          double noise_floor, int workers, const CancelToken& cancel, float* out_x,
+                          float* out_y) {
   const float log2_alpha_sq = static_cast<float>(2.0 * std::log2(alpha));
-  const float half_exponent = static_cast<float>((beta - 1.0) / 2.0);
+  const float half_exponent = static_cast<float>((o.beta - 1.0) / 2.0);
+  const float knee =
+      o.boost_weak_gradients ? -std::numeric_limits<float>::infinity() : log2_alpha_sq;
+  const float noise_sq = static_cast<float>(noise_floor * noise_floor);
   parallel_rows(g.rows, workers, [&](int r0, int r1, int) {
     for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       float* gx = out_x + static_cast<size_t>(r) * g.cols;
       float* gy = out_y + static_cast<size_t>(r) * g.cols;
       row_gradients(g, r, gx, gy);
-      attenuate_row(gx, gy, g.cols, log2_alpha_sq, half_exponent);
+      attenuate_row(gx, gy, g.cols, log2_alpha_sq, half_exponent, knee, noise_sq);
     }
   });
 }
@@ -266,7 +276,8 @@ void sharpened_divergence(const Grid& g, const float* gx, const float* gy, doubl
 }  // namespace
 
 bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
-                            const BasReliefOptions& o, int workers, float* out) {
+                            const BasReliefOptions& o, double noise_floor, int workers,
+                            float* out) {
   const CancelToken& cancel = o.cancel;
   const Grid grid{values,
                   mask,
@@ -285,7 +296,7 @@ bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int r
   }
   const size_t samples = static_cast<size_t>(rows) * static_cast<size_t>(cols);
   Scratch gx(samples), gy(samples);
-  attenuated_gradients(grid, alpha, o.beta, workers, cancel, gx.data(), gy.data());
+  attenuated_gradients(grid, alpha, o, noise_floor, workers, cancel, gx.data(), gy.data());
   if (cancel.cancelled()) return false;
   sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, cancel, out);
   if (cancel.cancelled()) return false;

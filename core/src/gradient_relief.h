@@ -12,9 +12,10 @@ namespace basso::detail {
 
 // The unnormalised relief Ir (∇²Ir = div G'', Neumann boundaries, zero mean) of the height field
 // `values` (rows × cols, row-major, the input after pre-smoothing). `mask` is null or rows × cols
-// (0 = background). `out` (rows × cols floats) receives Ir. Options must be valid. Returns false
+// (0 = background). `noise_floor` is ν of the noise floor, gray levels per pixel (0 = none).
+// `out` (rows × cols floats) receives Ir. Options must be valid. Returns false
 // (out unusable) when options.cancel was cancelled: polled between passes and once per row.
 bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
-                            const BasReliefOptions& options, int workers, float* out);
+                            const BasReliefOptions& options, double noise_floor, int workers, float* out);
 
 }  // namespace basso::detail

@@ -6,10 +6,9 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "basso/base/text_position.h"
+#include "basso/core/png_file.h"
 #include "image_decode.h"
 
 namespace basso {
@@ -59,11 +58,14 @@ std::uint16_t encode(float z, const Scale& s) {
   return static_cast<std::uint16_t>(std::lround(std::clamp((z - s.z_min) / range, 0.0, 1.0) * kLevels));
 }
 
-cv::Mat encode_png_pixels(const Heightfield& f, const Scale& s) {
+// 16-bit gray, or RGBA with R = G = B = v and alpha from the mask; PNG top = field's highest row.
+PngImage encode_png_pixels(const Heightfield& f, const Scale& s) {
   const bool mask = f.has_mask();
-  cv::Mat m(f.rows, f.cols, mask ? CV_16UC4 : CV_16UC1);
+  PngImage m{f.cols, f.rows, mask ? 4 : 1, 16, {}};
+  m.samples.resize(f.size() * m.channels);
   for (int r = 0; r < f.rows; ++r) {
-    std::uint16_t* row = m.ptr<std::uint16_t>(f.rows - 1 - r);  // PNG top = field's highest row
+    std::uint16_t* row =
+        m.samples.data() + static_cast<std::size_t>(f.rows - 1 - r) * f.cols * m.channels;
     for (int c = 0; c < f.cols; ++c) {
       const std::uint16_t v = encode(f.at(r, c), s);
       if (!mask) {
@@ -148,18 +150,17 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
   return s;
 }
 
-template <class T>
-void decode_samples(const cv::Mat& m, const Sidecar& s, Heightfield& f) {
-  const double levels = std::is_same_v<T, std::uint8_t> ? 255.0 : kLevels;
+void decode_samples(const detail::DecodedPicture& m, const Sidecar& s, Heightfield& f) {
+  const double levels = m.full_scale;
   const double step = (s.scale.z_max - s.scale.z_min) / levels;
-  const int channels = m.channels();
+  const int channels = m.channels;
   const bool alpha = s.mask && (channels == 2 || channels == 4);
   if (alpha) f.mask.assign(f.size(), 0);
   for (int r = 0; r < f.rows; ++r) {
-    const T* row = m.ptr<T>(f.rows - 1 - r);
     for (int c = 0; c < f.cols; ++c) {
-      f.at(r, c) = static_cast<float>(s.scale.z_min + row[c * channels] * step);
-      if (alpha) f.mask[f.index(r, c)] = row[c * channels + channels - 1] >= (levels + 1) / 2 ? 1 : 0;
+      f.at(r, c) = static_cast<float>(s.scale.z_min + m.at(f.rows - 1 - r, c, 0) * step);
+      if (alpha)
+        f.mask[f.index(r, c)] = m.at(f.rows - 1 - r, c, channels - 1) >= (levels + 1) / 2 ? 1 : 0;
     }
   }
 }
@@ -173,21 +174,15 @@ std::string heightmap_sidecar_path(const std::string& png_path) {
 Result<void> save_heightmap(const Heightfield& field, const std::string& png_path) {
   auto scale = check_field(field, png_path);
   if (!scale) return std::unexpected(scale.error());
-  const cv::Mat pixels = encode_png_pixels(field, *scale);
-  std::vector<std::uint8_t> png;
-  try {
-    // zlib level 1 with run-length matching (OpenCV's PNG default): lossless like any level,
-    // ~1.7x faster than level 3 on a 1 MP relief for ~35 % more bytes (docs/performance.md).
-    if (!cv::imencode(".png", pixels, png,
-                      {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE}))
-      return fail(ErrorCode::internal, "PNG encoding failed", png_path);
-  } catch (const cv::Exception& e) {
-    return fail(ErrorCode::internal, "PNG encoding failed: " + e.msg, png_path);
+  // zlib level 1 with run-length matching: lossless like any level, several times faster than
+  // the default level on a 1 MP relief for a somewhat larger file (docs/performance.md).
+  if (auto ok = write_png(encode_png_pixels(field, *scale), png_path,
+                          {.compression_level = 1, .run_length = true});
+      !ok) {
+    Error e = ok.error();
+    if (e.code == ErrorCode::io_error) e.message = "cannot write the heightmap PNG";
+    return std::unexpected(e);
   }
-  std::ofstream out(png_path, std::ios::binary | std::ios::trunc);
-  if (!out || !out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size())) ||
-      !out.flush())
-    return fail(ErrorCode::io_error, "cannot write the heightmap PNG", png_path);
   const std::string json_path = heightmap_sidecar_path(png_path);
   std::ofstream json(json_path, std::ios::trunc);
   if (!json || !(json << sidecar_json(field, *scale).dump(2) << "\n") || !json.flush())
@@ -203,22 +198,23 @@ Result<Heightfield> load_heightmap(const std::string& png_path, const ImageLoadO
   if (!sidecar) return std::unexpected(sidecar.error());
   auto decoded = detail::decode_checked(std::as_bytes(std::span(*bytes)), png_path, image_options);
   if (!decoded) return std::unexpected(decoded.error());
-  const cv::Mat& m = decoded->pixels;
-  if (m.rows != sidecar->rows || m.cols != sidecar->cols)
+  const detail::DecodedPicture& m = *decoded;
+  if (m.height != sidecar->rows || m.width != sidecar->cols)
     return fail(ErrorCode::bad_format,
-                "the picture is " + std::to_string(m.cols) + " x " + std::to_string(m.rows) +
+                "the picture is " + std::to_string(m.width) + " x " + std::to_string(m.height) +
                     " pixels but its sidecar says " + std::to_string(sidecar->cols) + " x " +
                     std::to_string(sidecar->rows),
                 png_path);
-  if (sidecar->mask && m.channels() != 2 && m.channels() != 4)
+  if (sidecar->mask && m.channels != 2 && m.channels != 4)
     return fail(ErrorCode::bad_format, "the sidecar says the heightmap has a mask but the PNG has no alpha channel",
                 png_path);
   Heightfield f(sidecar->rows, sidecar->cols, sidecar->pitch_mm);
   f.origin_x_mm = sidecar->origin_x_mm;
   f.origin_y_mm = sidecar->origin_y_mm;
-  if (m.depth() == CV_16U) decode_samples<std::uint16_t>(m, *sidecar, f);
-  else if (m.depth() == CV_8U) decode_samples<std::uint8_t>(m, *sidecar, f);
-  else return fail(ErrorCode::unsupported, "heightmap samples must be 8- or 16-bit unsigned", png_path);
+  if (m.full_scale != 65535.0f && m.full_scale != 255.0f)
+    return fail(ErrorCode::unsupported, "heightmap samples must be 8- or 16-bit unsigned",
+                png_path);
+  decode_samples(m, *sidecar, f);
   return f;
 }
 

@@ -1,25 +1,56 @@
 #pragma once
-// Private to basso_core: the checked OpenCV decode shared by image_io.cpp (pictures) and
-// heightmap_io.cpp (16-bit heightmaps, which need the raw samples, not luminance).
+// Private to basso_core: the checked picture decode shared by image_io.cpp (pictures) and
+// heightmap_io.cpp (16-bit heightmaps, which need the raw samples, not luminance), and the
+// per-format decoders behind it (png_codec.cpp, jpeg_codec.cpp, tiff_codec.cpp, bmp_codec.cpp).
 
+#include <algorithm>
+#include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
-
-#include <opencv2/core.hpp>
+#include <vector>
 
 #include "basso/base/error.h"
 #include "basso/core/image_io.h"
 
 namespace basso::detail {
 
-struct DecodedImage {
+// A decoded picture as stored: samples interleaved gray / gray+alpha / RGB / RGBA, top row first,
+// each the raw stored value (0..255, 0..65535, or a float sample) held in a float (exact for
+// integers up to 2^24). `full_scale` is the value of white / opaque (255, 65535 or 1).
+struct DecodedPicture {
   ImageHeader header;
-  cv::Mat pixels;  // as stored: 1-4 channels (B, G, R, A order), CV_8U / CV_16U / CV_32F
+  int width = 0, height = 0;
+  int channels = 1;           // 1..4
+  float full_scale = 255.0f;  // 255 (8-bit), 65535 (16-bit), 1 (float samples)
+  std::vector<float> samples;
+  float at(int row_from_top, int col, int channel) const {
+    return samples[(static_cast<std::size_t>(row_from_top) * width + col) * channels + channel];
+  }
 };
 
-// Header check, pixel limit (before decoding), then cv::imdecode; errors name `name`.
-Result<DecodedImage> decode_checked(std::span<const std::byte> bytes, std::string_view name,
-                                    const ImageLoadOptions& options);
+// What a decoder may allocate: the pixel limit (checked with the sizes the decoder itself reads)
+// and a byte cap on any single allocation inside the codec library.
+struct DecodeLimits {
+  std::string_view name;       // for error messages
+  double max_megapixels = 64;  // ImageLoadOptions::max_megapixels
+  std::size_t max_alloc_bytes() const {
+    return static_cast<std::size_t>(std::min(max_megapixels * 1e6 * 16.0 + 64e6, 1.6e10));
+  }
+};
+
+// too_large naming `name` when width × height is over the limit.
+Result<void> check_pixel_limit(std::string_view name, double width, double height, double limit);
+
+Result<DecodedPicture> decode_png(std::span<const std::byte> bytes, const DecodeLimits& limits);
+Result<DecodedPicture> decode_jpeg(std::span<const std::byte> bytes, const DecodeLimits& limits);
+Result<DecodedPicture> decode_tiff(std::span<const std::byte> bytes, const DecodeLimits& limits);
+Result<DecodedPicture> decode_bmp(std::span<const std::byte> bytes, const DecodeLimits& limits);
+
+// Header check, pixel limit (before decoding, and again with the decoder's own sizes), then the
+// format's decoder; errors name `name`.
+Result<DecodedPicture> decode_checked(std::span<const std::byte> bytes, std::string_view name,
+                                      const ImageLoadOptions& options);
 
 // Reads the file at `path` within options.max_file_mib.
 Result<std::string> read_image_file(const std::string& path, const ImageLoadOptions& options);

@@ -142,8 +142,11 @@ Result<ImageHeader> tiff_header(const Bytes& b, std::string_view name) {
     const std::uint32_t tag = u16(e), type = u16(e + 2);
     const std::uint32_t value = type == 3 ? u16(e + 8) : u32(e + 8);
     if (type != 3 && type != 4) continue;
-    if (tag == 256) h.width = static_cast<int>(std::min<std::uint32_t>(value, INT32_MAX));
-    if (tag == 257) h.height = static_cast<int>(std::min<std::uint32_t>(value, INT32_MAX));
+    // A tag given twice (issue 18): keep the larger value, so that the limit holds whichever
+    // one the decoder uses (the decoder's own reading is checked again in tiff_codec.cpp).
+    const int v = static_cast<int>(std::min<std::uint32_t>(value, INT32_MAX));
+    if (tag == 256) h.width = std::max(h.width, v);
+    if (tag == 257) h.height = std::max(h.height, v);
   }
   return checked(h, name);
 }

@@ -1,5 +1,5 @@
-// Picture decoding through OpenCV's imgcodecs (the only place basso's image input touches
-// OpenCV). See image_io.h for the contract.
+// Picture decoding: the header probe, the limits, and the format's own library (libpng,
+// libjpeg-turbo, libtiff; BMP by hand) — see image_io.h for the contract.
 #include "basso/core/image_io.h"
 
 #include <algorithm>
@@ -9,10 +9,6 @@
 #include <fstream>
 #include <system_error>
 
-#include <opencv2/core.hpp>
-#include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include "image_decode.h"
 
 namespace basso {
@@ -21,32 +17,26 @@ namespace {
 // Rec. 709 luma weights (ITU-R BT.709-6, item 3.2).
 constexpr float kWeightR = 0.2126f, kWeightG = 0.7152f, kWeightB = 0.0722f;
 
-template <class T>
-float unit_value(T v) {
-  if constexpr (std::is_same_v<T, std::uint8_t>) return static_cast<float>(v) * (1.0f / 255.0f);
-  else if constexpr (std::is_same_v<T, std::uint16_t>) return static_cast<float>(v) * (1.0f / 65535.0f);
-  else return std::isnan(v) ? 0.0f : std::clamp(static_cast<float>(v), 0.0f, 1.0f);
-}
-
 // Copies a decoded 1..4-channel picture into a GrayImage, flipping rows (row 0 = bottom).
-template <class T>
-GrayImage to_gray(const cv::Mat& m) {
-  GrayImage out(m.rows, m.cols);
-  const int channels = m.channels();
+GrayImage to_gray(const detail::DecodedPicture& p) {
+  GrayImage out(p.height, p.width);
+  const int channels = p.channels;
   const bool alpha = channels == 2 || channels == 4;
+  const bool is_float = p.full_scale == 1.0f;
+  const float unit = 1.0f / p.full_scale;
+  auto value = [&](float v) {
+    return is_float ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : v * unit;
+  };
   if (alpha) out.mask.assign(out.size(), 0);
-  for (int r = 0; r < m.rows; ++r) {
-    const T* src = m.ptr<T>(r);
-    const int dst_row = m.rows - 1 - r;
+  for (int r = 0; r < p.height; ++r) {
+    const float* src = p.samples.data() + static_cast<std::size_t>(r) * p.width * channels;
+    const int dst_row = p.height - 1 - r;
     float* dst = out.values.data() + out.index(dst_row, 0);
-    for (int c = 0; c < m.cols; ++c, src += channels) {
-      if (channels <= 2) {
-        dst[c] = unit_value(src[0]);
-      } else {  // OpenCV stores colour as B, G, R(, A)
-        dst[c] = kWeightB * unit_value(src[0]) + kWeightG * unit_value(src[1]) +
-                 kWeightR * unit_value(src[2]);
-      }
-      if (alpha) out.mask[out.index(dst_row, c)] = unit_value(src[channels - 1]) >= 0.5f ? 1 : 0;
+    for (int c = 0; c < p.width; ++c, src += channels) {
+      dst[c] = channels <= 2
+                   ? value(src[0])
+                   : kWeightR * value(src[0]) + kWeightG * value(src[1]) + kWeightB * value(src[2]);
+      if (alpha) out.mask[out.index(dst_row, c)] = value(src[channels - 1]) >= 0.5f ? 1 : 0;
     }
   }
   return out;
@@ -63,28 +53,6 @@ Result<void> check_options(const ImageLoadOptions& o, std::string_view name) {
     return bad("max_megapixels", o.max_megapixels);
   if (!std::isfinite(o.max_file_mib) || o.max_file_mib <= 0) return bad("max_file_mib", o.max_file_mib);
   return {};
-}
-
-Result<void> check_pixel_limit(std::string_view name, double width, double height, double limit) {
-  const double megapixels = width * height / 1e6;
-  if (megapixels <= limit) return {};
-  char text[160];
-  std::snprintf(text, sizeof text,
-                "%.0f x %.0f pixels = %.2f megapixels is over the limit of %g megapixels "
-                "(raise max_megapixels / --max-megapixels, or scale the picture down)",
-                width, height, megapixels, limit);
-  return fail(ErrorCode::too_large, text, std::string(name));
-}
-
-cv::Mat decode(std::span<const std::byte> bytes, ImageFormat format) {
-  // imdecode only reads the buffer; the const_cast is for cv::Mat's non-const constructor.
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U,
-                       const_cast<std::byte*>(bytes.data()));
-  // JPEG has no alpha: decoding with ANYCOLOR|ANYDEPTH lets OpenCV apply EXIF orientation.
-  const int flags = format == ImageFormat::jpeg ? (cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR)
-                                                : cv::IMREAD_UNCHANGED;
-  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  return cv::imdecode(buffer, flags);
 }
 
 }  // namespace
@@ -117,8 +85,19 @@ Result<std::string> read_file_bytes(const std::string& path, std::size_t max_byt
 
 namespace detail {
 
-Result<DecodedImage> decode_checked(std::span<const std::byte> bytes, std::string_view name,
-                                    const ImageLoadOptions& options) {
+Result<void> check_pixel_limit(std::string_view name, double width, double height, double limit) {
+  const double megapixels = width * height / 1e6;
+  if (megapixels <= limit) return {};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "%.0f x %.0f pixels = %.2f megapixels is over the limit of %g megapixels "
+                "(raise max_megapixels / --max-megapixels, or scale the picture down)",
+                width, height, megapixels, limit);
+  return fail(ErrorCode::too_large, text, std::string(name));
+}
+
+Result<DecodedPicture> decode_checked(std::span<const std::byte> bytes, std::string_view name,
+                                      const ImageLoadOptions& options) {
   if (auto ok = check_options(options, name); !ok) return std::unexpected(ok.error());
   auto header = read_image_header(bytes, name);
   if (!header) return std::unexpected(header.error());
@@ -127,21 +106,28 @@ Result<DecodedImage> decode_checked(std::span<const std::byte> bytes, std::strin
   if (bytes.size() > static_cast<std::size_t>(INT32_MAX))
     return fail(ErrorCode::too_large, "encoded image over 2 GiB", std::string(name));
 
-  DecodedImage out{*header, {}};
-  const std::string kind(to_string(header->format));
-  try {
-    out.pixels = decode(bytes, header->format);
-  } catch (const cv::Exception& e) {
-    return fail(ErrorCode::bad_format, "corrupt " + kind + " data: " + e.msg, std::string(name));
-  }
-  if (out.pixels.empty())
-    return fail(ErrorCode::bad_format, "corrupt " + kind + " data: the decoder could not read the pixels",
+  const DecodeLimits limits{name, options.max_megapixels};
+  Result<DecodedPicture> out = [&] {
+    switch (header->format) {
+      case ImageFormat::png:
+        return decode_png(bytes, limits);
+      case ImageFormat::jpeg:
+        return decode_jpeg(bytes, limits);
+      case ImageFormat::tiff:
+        return decode_tiff(bytes, limits);
+      case ImageFormat::bmp:
+        return decode_bmp(bytes, limits);
+      case ImageFormat::unknown:
+        break;
+    }
+    return Result<DecodedPicture>(
+        fail(ErrorCode::bad_format, "unknown picture format", std::string(name)));
+  }();
+  if (!out) return out;
+  out->header = *header;
+  if (out->channels < 1 || out->channels > 4)
+    return fail(ErrorCode::unsupported, std::to_string(out->channels) + " channels",
                 std::string(name));
-  const cv::Mat& m = out.pixels;
-  if (auto ok = check_pixel_limit(name, m.cols, m.rows, options.max_megapixels); !ok)
-    return std::unexpected(ok.error());
-  if (m.channels() > 4)
-    return fail(ErrorCode::unsupported, std::to_string(m.channels()) + " channels", std::string(name));
   return out;
 }
 
@@ -157,18 +143,7 @@ Result<GrayImage> decode_gray_image(std::span<const std::byte> bytes, std::strin
                                     const ImageLoadOptions& options) {
   auto decoded = detail::decode_checked(bytes, name, options);
   if (!decoded) return std::unexpected(decoded.error());
-  const cv::Mat& m = decoded->pixels;
-  GrayImage image;
-  switch (m.depth()) {
-    case CV_8U: image = to_gray<std::uint8_t>(m); break;
-    case CV_16U: image = to_gray<std::uint16_t>(m); break;
-    case CV_32F: image = to_gray<float>(m); break;
-    default:
-      return fail(ErrorCode::unsupported,
-                  "sample type " + std::to_string(m.depth()) +
-                      " (OpenCV depth code) is not supported; use 8- or 16-bit unsigned samples",
-                  std::string(name));
-  }
+  GrayImage image = to_gray(*decoded);
   if (!image.mask.empty() && std::ranges::none_of(image.mask, [](std::uint8_t v) { return v != 0; }))
     return fail(ErrorCode::bad_format,
                 "every pixel is transparent (alpha < 50 %): there is nothing to carve",

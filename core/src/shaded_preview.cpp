@@ -1,4 +1,4 @@
-// Lambertian hillshade of a heightfield (see shaded_preview.h); PNG encoding through OpenCV.
+// Lambertian hillshade of a heightfield (see shaded_preview.h); PNG through write_png.
 #include "basso/core/shaded_preview.h"
 
 #include <algorithm>
@@ -6,8 +6,7 @@
 #include <fstream>
 #include <numbers>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "basso/core/png_file.h"
 
 namespace basso {
 namespace {
@@ -74,17 +73,12 @@ Result<ShadedImage> write_shaded_preview(const Heightfield& f, const std::string
     e.file = png_path;
     return std::unexpected(e);
   }
-  const cv::Mat m(image->rows, image->cols, CV_8U, image->pixels.data());
-  std::vector<std::uint8_t> png;
-  try {
-    if (!cv::imencode(".png", m, png)) return fail(ErrorCode::internal, "PNG encoding failed", png_path);
-  } catch (const cv::Exception& e) {
-    return fail(ErrorCode::internal, "PNG encoding failed: " + e.msg, png_path);
+  const PngImage png{image->cols, image->rows, 1, 8, {image->pixels.begin(), image->pixels.end()}};
+  if (auto ok = write_png(png, png_path); !ok) {
+    Error e = ok.error();
+    if (e.code == ErrorCode::io_error) e.message = "cannot write the preview PNG";
+    return std::unexpected(e);
   }
-  std::ofstream out(png_path, std::ios::binary | std::ios::trunc);
-  if (!out || !out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size())) ||
-      !out.flush())
-    return fail(ErrorCode::io_error, "cannot write the preview PNG", png_path);
   return image;
 }
 

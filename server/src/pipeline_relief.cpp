@@ -1,4 +1,5 @@
 // The relief stage: job spec "relief" section, picture → bas relief → relief artifacts.
+#include "basso/cam/relief_tool.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
@@ -17,10 +18,29 @@ Error spec_error(const std::string& field, std::string message) {
   return e;
 }
 
+struct FinishingBall {
+  std::string name;        // the finishing operation's tool, "" when none
+  double radius_mm = 0.0;  // its ball tip, 0 when it has none or tool_aware is false
+};
+
+// The job's finishing operation's tool (cam/relief_tool.h), for the tool-aware relief.
+Result<FinishingBall> finishing_ball_radius(const GenerationRequest& request,
+                                            const ReliefSpec& spec) {
+  if (!spec.tool_aware) return FinishingBall{};
+  auto library = daemon_tool_library(request.tools_file);
+  if (!library) return std::unexpected(library.error());
+  auto job = cam::parse_job_spec(spec.cam_spec, *library, "spec");
+  if (!job) return std::unexpected(job.error());
+  const cam::OperationSpec* finish = cam::finishing_operation(*job);
+  if (finish == nullptr) return FinishingBall{};
+  return FinishingBall{finish->tool.name, cam::ball_tip_radius_mm(finish->tool).value_or(0.0)};
+}
+
 }  // namespace
 
 Result<ReliefSpec> parse_relief_spec(const json& spec) {
   ReliefSpec out;
+  out.cam_spec = cam_spec_text(spec);
   if (!spec.contains("bas_relief")) return out;
   const json& r = spec["bas_relief"];
   if (!r.is_object()) {
@@ -34,12 +54,23 @@ Result<ReliefSpec> parse_relief_spec(const json& spec) {
     double* out;
   };
   double width = 0, height = 0;
-  const Number numbers[] = {
-      {"alpha_ratio", &o.alpha_ratio}, {"beta", &o.beta}, {"noise_threshold", &o.noise_threshold},
-      {"sigma_px", &o.sigma_px}, {"lambda", &o.lambda}, {"gamma", &o.gamma}, {"depth_mm", &o.depth_mm},
-      {"silhouette_threshold", &o.silhouette_threshold}, {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
-      {"bilateral_sigma_gray", &o.bilateral_sigma_gray}, {"pitch_mm", &out.grid.pitch_mm},
-      {"width_mm", &width}, {"height_mm", &height}};
+  const Number numbers[] = {{"alpha_ratio", &o.alpha_ratio},
+                            {"beta", &o.beta},
+                            {"noise_threshold", &o.noise_threshold},
+                            {"sigma_px", &o.sigma_px},
+                            {"lambda", &o.lambda},
+                            {"gamma", &o.gamma},
+                            {"depth_mm", &o.depth_mm},
+                            {"silhouette_threshold", &o.silhouette_threshold},
+                            {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
+                            {"bilateral_sigma_gray", &o.bilateral_sigma_gray},
+                            {"pitch_mm", &out.grid.pitch_mm},
+                            {"width_mm", &width},
+                            {"height_mm", &height},
+                            {"tail_percent", &o.tail_percent},
+                            {"presmooth_sigma_px", &o.presmooth_sigma_px},
+                            {"noise_floor_factor", &o.noise_floor_factor},
+                            {"tool_radius_mm", &o.tool_radius_mm}};
   for (auto it = r.begin(); it != r.end(); ++it) {
     const std::string& key = it.key();
     bool known = false;
@@ -49,10 +80,25 @@ Result<ReliefSpec> parse_relief_spec(const json& spec) {
         if (!it->is_number()) return std::unexpected(spec_error(key, "must be a number"));
         *n.out = it->get<double>();
       }
-    if (key == "invert" || key == "bilateral") {
+    if (key == "invert" || key == "bilateral" || key == "boost_weak_gradients" ||
+        key == "tool_aware") {
       known = true;
       if (!it->is_boolean()) return std::unexpected(spec_error(key, "must be true or false"));
-      (key == "invert" ? o.invert : o.bilateral) = it->get<bool>();
+      bool& flag = key == "invert"       ? o.invert
+                   : key == "bilateral"  ? o.bilateral
+                   : key == "tool_aware" ? out.tool_aware
+                                         : o.boost_weak_gradients;
+      flag = it->get<bool>();
+    }
+    if (key == "scaling") {
+      known = true;
+      const std::string m = it->is_string() ? it->get<std::string>() : "";
+      if (m == "robust")
+        o.scaling = DepthScaling::robust;
+      else if (m == "min_max")
+        o.scaling = DepthScaling::min_max;
+      else
+        return std::unexpected(spec_error(key, "must be robust or min_max"));
     }
     if (key == "mode") {
       known = true;
@@ -90,6 +136,9 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
   if (!grid) return std::unexpected(grid.error());
   BasReliefOptions options = spec.options;
   options.pitch_mm = grid->pitch_mm;
+  auto tool = finishing_ball_radius(request, spec);
+  if (!tool) return std::unexpected(tool.error());
+  if (tool->radius_mm > 0 && options.tool_radius_mm == 0) options.tool_radius_mm = tool->radius_mm;
   if (request.job.input_kind == InputKind::heightmap) options.mode = ReliefMode::depth;
   auto samples = resample(*picture, grid->rows, grid->cols);
   if (!samples) return std::unexpected(samples.error());
@@ -99,11 +148,16 @@ Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefS
   if (!relief) return std::unexpected(relief.error());
   clock.lap("relief");
   const HeightRange range = height_range(*relief);
-  report["relief"] = {{"rows", relief->rows},          {"cols", relief->cols},
-                      {"pitch_mm", relief->pitch_mm},  {"width_mm", relief->width_mm()},
-                      {"height_mm", relief->height_mm()}, {"z_min_mm", range.min},
+  report["relief"] = {{"rows", relief->rows},
+                      {"cols", relief->cols},
+                      {"pitch_mm", relief->pitch_mm},
+                      {"width_mm", relief->width_mm()},
+                      {"height_mm", relief->height_mm()},
+                      {"z_min_mm", range.min},
                       {"z_max_mm", range.max},
-                      {"picture", {{"rows", picture->rows}, {"cols", picture->cols}}}};
+                      {"picture", {{"rows", picture->rows}, {"cols", picture->cols}}},
+                      {"tool_radius_mm", options.tool_radius_mm},
+                      {"finishing_tool", tool->name}};
   return relief;
 }
 

@@ -22,6 +22,10 @@ namespace basso::server {
 struct ReliefSpec {
   BasReliefOptions options;
   GridRequest grid{.width_mm = 100.0};
+  // bas_relief.tool_aware (default true): shape the relief for the ball tip of the job's
+  // finishing operation's tool (cam/relief_tool.h), unless bas_relief.tool_radius_mm is given.
+  bool tool_aware = true;
+  std::string cam_spec;  // the spec's toolpath part, to find that tool
 };
 // Reads spec["bas_relief"] (absent = defaults); invalid_spec with the field "bas_relief.<name>".
 Result<ReliefSpec> parse_relief_spec(const nlohmann::json& spec);

@@ -1,13 +1,14 @@
 # Google Benchmark targets: one executable per file, bench_<file>. Results go to docs/performance.md.
 find_package(benchmark REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(JPEG REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(stem ${src} NAME_WE)
   add_executable(bench_${stem} ${src})
   target_link_libraries(bench_${stem} PRIVATE basso_server basso_cli benchmark::benchmark Threads::Threads
-                        ${OpenCV_LIBS} PkgConfig::FFTW3F)
+                        ${OpenCV_LIBS} PkgConfig::FFTW3F JPEG::JPEG)
   target_include_directories(bench_${stem} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(bench_${stem} PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   basso_warnings(bench_${stem})

@@ -1,4 +1,5 @@
-// Whole image → relief pipeline (after decode, before encode), basso's make_bas_relief against a
+// Whole image → relief pipeline (after decode, before encode), basso's make_bas_relief with the
+// thesis settings (wang2011_options) against a
 // plain single-threaded OpenCV version of the same steps (forward differences, magnitude,
 // attenuation with cv::pow, cv::GaussianBlur, divergence, cv::dct solve, normalise, gamma).
 // Results: docs/performance.md. Run with
@@ -43,7 +44,7 @@ void set_sizes(benchmark::internal::Benchmark* b) {
 void BM_basso_relief(benchmark::State& state, int threads, basso::FftPlanning planning) {
   basso::set_fft_planning(planning);
   const basso::GrayImage image = test_picture(int(state.range(0)), int(state.range(1)));
-  basso::BasReliefOptions options;
+  basso::BasReliefOptions options = basso::wang2011_options();  // the steps the peer implements
   options.threads = threads;
   (void)basso::make_bas_relief(image, options);  // warm-up: FFTW plans are made once per size
   for (auto _ : state) {
@@ -116,7 +117,7 @@ void BM_opencv_plain(benchmark::State& state) {
   cv::setNumThreads(1);
   basso::GrayImage image = test_picture(int(state.range(0)), int(state.range(1)));
   const cv::Mat mat(image.rows, image.cols, CV_32F, image.values.data());
-  const basso::BasReliefOptions options;
+  const basso::BasReliefOptions options = basso::wang2011_options();
   cv::Mat relief;
   for (auto _ : state) {
     relief = opencv_relief(mat, options);

@@ -53,8 +53,7 @@ TEST(BasRelief, FusedPipelineMatchesStepByStepReference) {
   for (const ReliefMode mode : {ReliefMode::gradient, ReliefMode::depth, ReliefMode::linear}) {
     for (const GrayImage* image : {&scene, &noisy, &masked, &row, &column, &tiny}) {
       for (const double sigma : {2.0, 5.0}) {
-        BasReliefOptions options;
-        options.mode = mode;
+        BasReliefOptions options = wang2011_options(mode);  // the reference is the thesis
         options.sigma_px = sigma;
         options.invert = sigma > 3.0;
         options.depth_mm = 3.0;
@@ -147,10 +146,11 @@ TEST(BasRelief, NoiseGuardZeroesGradientsBelowTheThreshold) {
   tiny.noise_threshold = 1e-12;
   for (float z : relief(faint, tiny).heights) EXPECT_TRUE(std::isfinite(z));
   // One gradient of 2e-18 in a black image with a tiny α (α² ≈ 1e-55, below float range): the
-  // attenuation works in logs, so the relief is finite and spans the depth.
+  // attenuation works in logs, so the relief is finite and spans the depth (thesis settings: no
+  // pre-smoothing or noise floor to spread or fade the lone speck).
   GrayImage speck(100, 100, 0.0f);
   speck.at(50, 50) = 2e-18f;
-  BasReliefOptions tiny_alpha;
+  BasReliefOptions tiny_alpha = wang2011_options();
   tiny_alpha.noise_threshold = 1e-19;
   tiny_alpha.alpha_ratio = 1e-6;
   const Heightfield h = relief(speck, tiny_alpha);
@@ -218,9 +218,10 @@ TEST(BasRelief, BilateralPreSmoothingCalmsNoiseButKeepsTheRange) {
   std::mt19937 rng(3);
   std::normal_distribution<float> noise(0.0f, 0.02f);
   for (float& v : noisy.values) v += noise(rng);
-  BasReliefOptions smoothed;
+  // Thesis settings: no Gaussian pre-smoothing already calming the noise, min/max scaling.
+  BasReliefOptions smoothed = wang2011_options();
   smoothed.bilateral = true;
-  const Heightfield rough = relief(noisy), calm = relief(noisy, smoothed);
+  const Heightfield rough = relief(noisy, wang2011_options()), calm = relief(noisy, smoothed);
   EXPECT_NEAR(height_range(calm).min, -5.0, 0.05);
   EXPECT_LT(detail_energy(calm, 4, 1.0), 0.8 * detail_energy(rough, 4, 1.0));
 }
@@ -272,7 +273,8 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
                         {"silhouette_threshold", &BasReliefOptions::silhouette_threshold},
                         {"bilateral_sigma_space_px", &BasReliefOptions::bilateral_sigma_space_px},
                         {"bilateral_sigma_gray", &BasReliefOptions::bilateral_sigma_gray},
-                        {"pitch_mm", &BasReliefOptions::pitch_mm}};
+                        {"pitch_mm", &BasReliefOptions::pitch_mm},
+                        {"tail_percent", &BasReliefOptions::tail_percent}};
   const GrayImage image(4, 4, 0.5f);
   for (const Case& c : cases) {
     for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), c.field == std::string("lambda") ? -0.1 : 0.0}) {
@@ -292,6 +294,27 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
   options = {};
   options.threads = -2;
   EXPECT_EQ(validate(options).error().field, "threads");
+  // Fields where 0 means "off": negative, NaN, infinite or over the top of the range are refused.
+  const Case zero_ok[] = {{"presmooth_sigma_px", &BasReliefOptions::presmooth_sigma_px},
+                          {"noise_floor_factor", &BasReliefOptions::noise_floor_factor},
+                          {"tool_radius_mm", &BasReliefOptions::tool_radius_mm}};
+  for (const Case& c : zero_ok) {
+    for (const double bad : {std::nan(""), -0.5, std::numeric_limits<double>::infinity(), 1e6}) {
+      options = {};
+      options.*c.member = bad;
+      ASSERT_FALSE(validate(options)) << c.field << " = " << bad;
+      EXPECT_EQ(validate(options).error().field, c.field);
+    }
+    options = {};
+    options.*c.member = 0.0;
+    EXPECT_TRUE(validate(options)) << c.field;
+  }
+  options = {};
+  options.tail_percent = 25.0;
+  EXPECT_EQ(validate(options).error().field, "tail_percent");
+  options = {};
+  options.scaling = static_cast<DepthScaling>(7);
+  EXPECT_EQ(validate(options).error().field, "scaling");
   options = {};
   options.lambda = 0.0;  // no unsharp masking: allowed
   EXPECT_TRUE(validate(options));

@@ -1,10 +1,15 @@
 // Picture → sample grid: the grid arithmetic (exact width, pitch within half a sample, aspect
-// kept), area resampling (block means when shrinking by whole factors), masks staying 0/1.
+// kept), area resampling (block means when shrinking by whole factors), cubic enlargement (exact
+// on ramps, no periodic component at the source pitch in the relief), masks staying 0/1.
 #include "basso/core/resample.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "basso/core/bas_relief.h"
 
 namespace basso {
 namespace {
@@ -82,6 +87,59 @@ TEST(Resample, ConstantStaysConstantAndMaskStaysBinary) {
 TEST(Resample, BadSizesAreRefused) {
   EXPECT_FALSE(resample(GrayImage(3, 3), 0, 3));
   EXPECT_FALSE(resample(GrayImage(), 3, 3));
+}
+
+// Amplitude of the component of period `period` samples in row `r` of `h` after removing the
+// best straight line (the ramp), over the central columns.
+double periodic_amplitude(const Heightfield& h, int r, double period) {
+  const int c0 = h.cols / 5, c1 = h.cols - h.cols / 5, n = c1 - c0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int c = c0; c < c1; ++c)
+    sx += c, sy += h.at(r, c), sxx += double(c) * c, sxy += c * double(h.at(r, c));
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), icpt = (sy - slope * sx) / n;
+  std::complex<double> sum = 0;
+  for (int c = c0; c < c1; ++c)
+    sum += (h.at(r, c) - (icpt + slope * c)) * std::polar(1.0, -2 * std::numbers::pi * c / period);
+  return 2 * std::abs(sum) / n;
+}
+
+TEST(Resample, EnlargingIsExactOnARamp) {
+  GrayImage ramp(9, 20);
+  for (int r = 0; r < 9; ++r)
+    for (int c = 0; c < 20; ++c) ramp.at(r, c) = 0.1f + 0.04f * c;
+  auto big = resample(ramp, 15, 34);  // 1.7x across
+  ASSERT_TRUE(big);
+  // Pixel centres aligned: output column j sits at source x = (j + 0.5)/1.7 − 0.5.
+  for (int j = 4; j < 30; ++j)
+    EXPECT_NEAR(big->at(7, j), 0.1 + 0.04 * ((j + 0.5) * 20 / 34 - 0.5), 1e-5) << j;
+}
+
+TEST(Resample, SmoothRampEnlargedHasNoPeriodicComponentAtTheSourcePitch) {
+  // Issue 12: a picture enlarged 1.7x with unevenly spaced samples gives the gradient relief a
+  // cross-hatch at the source pixel pitch (1.7 output samples). The cubic enlargement must not:
+  // the relief of an enlarged smooth ramp has no component at that period, while the same ramp
+  // enlarged by repeating pixels (the uneven spacing, exaggerated) has a clear one.
+  const int rows = 60, cols = 60, out = 102;
+  GrayImage ramp(rows, cols);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) ramp.at(r, c) = 0.2f + 0.6f * (c + 0.3f * r) / cols;
+  auto cubic = resample(ramp, out, out);
+  ASSERT_TRUE(cubic);
+  GrayImage repeated(out, out);
+  for (int i = 0; i < out; ++i)
+    for (int j = 0; j < out; ++j) repeated.at(i, j) = ramp.at(i * rows / out, j * cols / out);
+  BasReliefOptions o;
+  o.depth_mm = 3.0;
+  o.presmooth_sigma_px = 0.0;  // the enlargement alone (pre-smoothing would also hide the rhythm)
+  auto smooth = make_bas_relief(*cubic, o), stepped = make_bas_relief(repeated, o);
+  ASSERT_TRUE(smooth && stepped);
+  const double period = double(out) / cols;  // 1.7 samples
+  const double a_smooth = periodic_amplitude(*smooth, out / 2, period);
+  const double a_stepped = periodic_amplitude(*stepped, out / 2, period);
+  RecordProperty("amplitude_cubic_mm", std::to_string(a_smooth));
+  RecordProperty("amplitude_repeated_mm", std::to_string(a_stepped));
+  EXPECT_LT(a_smooth, 1e-3 * o.depth_mm);
+  EXPECT_GT(a_stepped, 10 * a_smooth);
 }
 
 }  // namespace

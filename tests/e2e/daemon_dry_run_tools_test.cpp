@@ -57,6 +57,9 @@ TEST(DaemonDryRun, EachOperationCarvesWithItsOwnTool) {
   const auto report = nlohmann::json::parse(text.str(), nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << text.str();
   EXPECT_EQ(report["dry_run_tools"], nlohmann::json::array({"flat6", "ball3.175"})) << report.dump(2);
+  // The relief was shaped for the finishing operation's ball (docs/relief.md, tool-aware).
+  EXPECT_EQ(report["relief"]["finishing_tool"], "ball3.175") << report["relief"].dump();
+  EXPECT_NEAR(report["relief"]["tool_radius_mm"].get<double>(), 3.175 / 2, 1e-9);
   const auto& ops = report["dry_run"]["operations"];
   ASSERT_EQ(ops.size(), 2u) << report.dump(2);
   EXPECT_EQ(ops[0]["name"], "rough");

@@ -127,7 +127,37 @@ TEST(ReliefCliErrors, BadOptionsNameTheOption) {
   expect_failure(basso(base + "--width-mm 10 --height-mm 10"), 2, "not both");
   expect_failure(basso(base + "--colour red"), 2, "unknown option --colour");
   expect_failure(basso("relief " + kPortrait), 2, "-o OUT_PREFIX");
+  expect_failure(basso(base + "--tail-percent 30"), 2, "--tail-percent");
+  expect_failure(basso(base + "--presmooth-px -1"), 2, "--presmooth-px");
+  const std::string tools = " --tools " BASSO_SOURCE_DIR "/config/tools.json";
+  expect_failure(basso(base + "--tool nosuch" + tools), 2, "no tool 'nosuch' in the library");
+  expect_failure(basso(base + "--tool flat6" + tools), 2,
+                 "needs a ball or tapered-ball finishing tool");
+  expect_failure(basso(base + "--tool ball3 --tools " + dir.file("none.json")), 2, "none.json");
+  expect_failure(basso(base + "--tools " BASSO_SOURCE_DIR "/config/tools.json"), 2,
+                 "--tools only names the library");
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.png")));
+}
+
+TEST(ReliefCli, ToolAwareReliefForALibraryBall) {
+  // --tool ball3 shapes the relief for a 1.5 mm ball: it still spans the depth exactly, and it
+  // differs from the plain relief (hollows narrower than the ball are filled).
+  test::TempDir dir;
+  const std::string base = "relief " + kPortrait + " --width-mm 40 --pitch-mm 0.2 --depth-mm 2 -o ";
+  ASSERT_EQ(basso(base + dir.file("plain")).exit_status, 0);
+  const CliRun aware = basso(base + dir.file("ball") +
+                             " --tool ball3 --tools " BASSO_SOURCE_DIR "/config/tools.json");
+  ASSERT_EQ(aware.exit_status, 0) << aware.output;
+  auto plain = load_heightmap(dir.file("plain.png"));
+  auto ball = load_heightmap(dir.file("ball.png"));
+  ASSERT_TRUE(plain && ball);
+  const HeightRange range = height_range(*ball);
+  EXPECT_NEAR(range.max, 0.0, 1e-3);
+  EXPECT_NEAR(range.min, -2.0, 1e-3);
+  double filled = 0;
+  for (std::size_t i = 0; i < ball->size(); ++i)
+    filled = std::max(filled, double(ball->heights[i] - plain->heights[i]));
+  EXPECT_GT(filled, 0.05);
 }
 
 TEST(ReliefCliErrors, UnwritableOutputIsAnIoFailure) {

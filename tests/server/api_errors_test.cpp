@@ -63,6 +63,21 @@ TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
   auto bad = submit("\x89PNG\r\n\x1a\n", "image/png", "a.png", R"({"machine": "router1", "bas_relief": {"gamma": "high"}})");
   expect_error(bad, 422, "invalid_spec");
   EXPECT_EQ(json_of(bad)["error"]["field"], "bas_relief.gamma");
+  struct Case {
+    const char *option, *field, *code;  // wrong type: invalid_spec; out of range: invalid_argument
+  };
+  for (const Case& c :
+       {Case{R"("tool_aware": 1)", "bas_relief.tool_aware", "invalid_spec"},
+        Case{R"("scaling": "max")", "bas_relief.scaling", "invalid_spec"},
+        Case{R"("tail_percent": 40)", "bas_relief.tail_percent", "invalid_argument"},
+        Case{R"("tool_radius_mm": -1)", "bas_relief.tool_radius_mm", "invalid_argument"}}) {
+    const auto& [option, field, code] = c;
+    auto rejected =
+        submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
+               std::string(R"({"machine": "router1", "bas_relief": {)") + option + "}}");
+    expect_error(rejected, 422, code);
+    EXPECT_EQ(json_of(rejected)["error"]["field"], field) << option;
+  }
   auto range = submit("G0 X1\n", "text/x-gcode", "a.nc", R"({"machine": "router1", "dry_run": "yes"})");
   expect_error(range, 422, "invalid_spec");
   EXPECT_EQ(json_of(range)["error"]["field"], "dry_run");

@@ -1,11 +1,21 @@
-// Dry-run outputs: the JSON report and the carved-stock preview.
+// Dry-run outputs: the JSON report, the carved-stock preview and the error-map PNG.
 
 #include <nlohmann/json.hpp>
 
 #include "basso/cam/simulate/dry_run_output.h"
+#include "basso/core/png_file.h"
 #include "basso/core/shaded_preview.h"
 
 namespace basso::cam {
+
+Result<void> write_png(const RgbImage& image, const std::string& path) {
+  if (image.rows <= 0 || image.cols <= 0 ||
+      image.pixels.size() != static_cast<std::size_t>(image.rows) * image.cols * 3)
+    return fail(ErrorCode::invalid_argument,
+                "image is empty or its pixel buffer has the wrong size", path);
+  const PngImage png{image.cols, image.rows, 3, 8, {image.pixels.begin(), image.pixels.end()}};
+  return basso::write_png(png, path);
+}
 
 Result<void> write_carved_preview(const Heightfield& stock, const std::string& path) {
   auto r = write_shaded_preview(stock, path);

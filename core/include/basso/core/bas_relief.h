@@ -8,8 +8,11 @@
 //   gradients G (eq. 3.1–3.2) → [depth mode: |G| > silhouette threshold set to 0, Weyrich et al.
 //   2007] → attenuation G' = G·(α/|G|)(|G|/α)^β (Fattal et al. 2002; eq. 3.3–3.4) → unsharp
 //   masking G'' = G' + λ(G' − blur_σ(G')) (eq. 3.5–3.6) → masked-out gradients 0 → Poisson
-//   ∇²Ir = div G'' with Neumann boundaries, solved exactly by DCT (eq. 3.7) → normalise to [0, 1]
-//   → gamma (eq. 3.8) → scale to the depth.
+//   ∇²Ir = div G'' with Neumann boundaries, solved exactly by DCT (eq. 3.7) → map to [0, 1]
+//   (robust percentiles with soft tails, or the thesis's min/max) → gamma (eq. 3.8) → scale to the
+//   depth → [tool-aware: closing by the finishing tool's ball, so that all of it can be carved].
+// wang2011_options() gives the thesis's own settings; the defaults are chosen from measurements on
+// photographs (docs/relief.md, "Measured on photographs").
 // mode = linear is the ArtCAM-style baseline: gray level linearly to height.
 //
 // Output convention (docs/architecture.md, "Heights"): z in [−depth_mm, 0], 0 = stock top = the
@@ -22,6 +25,13 @@
 #include "basso/core/heightfield.h"
 
 namespace basso {
+
+// How the reconstructed relief is mapped onto [0, 1] before gamma (step 6).
+enum class DepthScaling {
+  robust,  // the central samples (all but tail_percent at each end) span [m, 1 − m], the tails are
+           // compressed softly into the outer m = 5 % (narrow edge spikes no longer set the scale)
+  min_max,  // n = (Ir − min)/(max − min), the thesis (eq. 3.8): the extremes set the scale
+};
 
 enum class ReliefMode {
   gradient,  // the input is a picture; Wang 2011 ch. 3 gradient-domain pipeline
@@ -38,9 +48,14 @@ struct BasReliefOptions {
   bool invert = false;
 
   // Attenuation threshold as a fraction of the mean gradient magnitude: α = alpha_ratio · mean|G|
-  // over the part (eq. 3.3–3.4). Gradients weaker than α are boosted, stronger ones compressed.
-  // Unitless, default 0.1 (thesis), range (0, ∞).
-  double alpha_ratio = 0.1;
+  // over the part (eq. 3.3–3.4). Gradients stronger than α are compressed; weaker ones are kept
+  // as they are (or boosted, with boost_weak_gradients — then α is only an overall scale, which
+  // the depth scaling cancels). Unitless, default 1, range (0, ∞); the thesis uses 0.1.
+  double alpha_ratio = 1.0;
+
+  // Thesis attenuation (Fattal et al. 2002): gradients weaker than α are boosted by (α/|G|)^(1−β),
+  // noise included. false: the factor is capped at 1 below α (a knee). Default false.
+  bool boost_weak_gradients = false;
 
   // Attenuation exponent β of G' = G·(α/|G|)(|G|/α)^β (eq. 3.4). 1 = no attenuation, smaller =
   // stronger compression of large gradients. Unitless, default 0.9 (thesis), range (0, 1].
@@ -53,16 +68,42 @@ struct BasReliefOptions {
   double noise_threshold = 1e-5;
 
   // Standard deviation of the Gaussian of the unsharp mask (eq. 3.5), pixels. Larger σ boosts
-  // coarser detail. Default 2 (thesis), range (0, 100].
-  double sigma_px = 2.0;
+  // coarser detail. Default 4 (measured on photographs; the thesis uses 2), range (0, 100].
+  double sigma_px = 4.0;
 
   // Unsharp-mask strength λ of G'' = G' + λ(G' − blur(G')) (eq. 3.6). 0 = no sharpening.
-  // Unitless, default 5 (thesis), range [0, ∞).
-  double lambda = 5.0;
+  // Unitless, default 8 (measured; the thesis uses 5), range [0, ∞).
+  double lambda = 8.0;
 
   // Gamma g of eq. 3.8 applied to the normalised relief n ∈ [0, 1]: h = n^(1/g). g > 1 lifts the
-  // middle levels. Unitless, default 2.5 (thesis), range (0, ∞). Not used in linear mode.
-  double gamma = 2.5;
+  // middle levels. Unitless, default 1 (measured; the thesis uses 2.5), range (0, ∞). Not used in
+  // linear mode.
+  double gamma = 1.0;
+
+  // Step 6 mapping (see DepthScaling). Default robust; min_max is the thesis.
+  DepthScaling scaling = DepthScaling::robust;
+  // robust: percentage of the part's samples in each tail (below the low / above the high
+  // percentile), compressed softly. Percent, default 8 (measured), range (0, 25).
+  double tail_percent = 8.0;
+
+  // Gaussian pre-smoothing of the picture before the gradients, σ in pixels: removes JPEG block
+  // edges and sensor noise at the finest scale that the unsharp mask would otherwise boost
+  // sixfold. Gradient mode only (a depth map's jumps must stay one pixel wide for the silhouette
+  // test). 0 = off (thesis). Pixels, default 3 (measured), range [0, 20].
+  double presmooth_sigma_px = 3.0;
+
+  // Noise floor of the gradients as a multiple of the picture's measured noise σ (Immerkær 1996,
+  // after pre-smoothing): G is scaled by |G|²/(|G|² + (k·σ)²), so gradients at the noise level
+  // are halved and weaker ones fade out instead of being boosted. Gradient mode only. 0 = off
+  // (thesis). Unitless,
+  // default 0 (measured: no effect on photographs after pre-smoothing), range [0, 100].
+  double noise_floor_factor = 0.0;
+
+  // Tool-aware relief: the ball radius of the finishing tool, mm. > 0: the relief is closed by
+  // that ball (no trench or hole narrower than the ball can reach) and rescaled to the depth,
+  // repeatedly, so that the carved surface spans (nearly) all of depth_mm. 0 = off (default).
+  // Range [0, 1000].
+  double tool_radius_mm = 0.0;
 
   // Relief depth: the output spans z ∈ [−depth_mm, 0]. Millimetres, default 5, range (0, ∞).
   double depth_mm = 5.0;
@@ -95,6 +136,11 @@ struct BasReliefOptions {
 
   friend bool operator==(const BasReliefOptions&, const BasReliefOptions&) = default;
 };
+
+// The settings of Wang 2011 ch. 3 (min/max scaling, weak gradients boosted, α = 0.1 mean |G|,
+// σ = 2 px, λ = 5, gamma 2.5, no pre-smoothing, no noise floor), `mode` and the other fields left
+// at their defaults.
+BasReliefOptions wang2011_options(ReliefMode mode = ReliefMode::gradient);
 
 // The options back if every field is in range; otherwise invalid_argument with Error::field naming
 // the first bad field (e.g. "sigma_px") and a message giving the value and the allowed range.

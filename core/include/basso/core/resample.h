@@ -1,7 +1,8 @@
 #pragma once
 // Resampling a picture to the sample grid of the relief it becomes: the user asks for a width (or
-// height) in mm and a pixel pitch in mm; the picture is resampled with area interpolation to that
-// many samples before any relief algorithm runs (issue 2, step 7).
+// height) in mm and a pixel pitch in mm; the picture is resampled to that many samples before any
+// relief algorithm runs (issue 2, step 7): area interpolation where it shrinks, cubic where it
+// grows.
 //
 // Grid convention (matches Heightfield::width_mm()): a relief of width W mm has
 // cols = round(W / pitch) + 1 samples, the first at x = 0 and the last at x = W, so the carved
@@ -35,8 +36,11 @@ struct GridRequest {
 // too_large over max_megasamples.
 Result<SampleGrid> grid_for_picture(int image_rows, int image_cols, const GridRequest& request);
 
-// `image` resampled to rows x cols: values with area interpolation (cv::INTER_AREA, which
-// averages when shrinking), the mask (if any) with nearest neighbour so it stays 0/1.
+// `image` resampled to rows x cols, each axis on its own: values with area interpolation where
+// the axis shrinks (each output sample averages the source area it covers) and Keys cubic
+// convolution (a = -1/2, borders replicated, clamped to [0, 1]) where it grows — evenly spaced
+// samples, no cross-hatch when the gradient method amplifies them. The mask (if any) with
+// nearest neighbour so it stays 0/1.
 // Same size → an exact copy. Errors: invalid_argument for sizes < 1 or an empty image.
 Result<GrayImage> resample(const GrayImage& image, int rows, int cols);
 

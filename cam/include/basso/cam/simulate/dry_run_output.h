@@ -32,7 +32,7 @@ std::array<std::uint8_t, 3> error_colour(double diff_mm, double tolerance_mm, do
 Result<RgbImage> error_map_image(const Heightfield& carved, const Heightfield& target,
                                  double tolerance_mm, double scale_mm = 0.0);
 
-// An 8-bit RGB PNG (stored deflate, no compression library needed). io_error names the file.
+// An 8-bit RGB PNG, deflated by core's write_png (basso/core/png_file.h). io_error names the file.
 Result<void> write_png(const RgbImage& image, const std::string& path);
 
 // Shaded preview of the carved stock (core's write_shaded_preview) as a PNG.
