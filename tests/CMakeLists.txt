@@ -32,3 +32,15 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P 
 if(BASSO_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The web page in a real browser (tests/ui): headless Chromium with software WebGL, chromedriver
+# and Debian's python3-selenium (scripts/deps.sh). The test starts its own bassod. Without a
+# browser it fails; BASSO_UI_TESTS=off in the environment skips it explicitly (exit 77).
+find_program(BASSO_UI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BASSO_UI_PYTHON)
+  find_program(BASSO_UI_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME web_page_ui
+         COMMAND ${BASSO_UI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ui/test_web_page.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ui-screenshots)
+set_tests_properties(web_page_ui PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")

@@ -94,17 +94,7 @@ std::uint64_t Api::body_limit(const std::string& method, const std::string& targ
 std::optional<ApiResponse> Api::precheck(const ApiRequest& req,
                                          std::optional<std::uint64_t> content_length) const {
   const std::string path = req.target.substr(0, req.target.find('?'));
-  const std::string& token = jobs_.config().api_token;
-  if (!token.empty() && path != "/api/health") {
-    const std::string expected = "Bearer " + token;
-    if (!constant_time_equal(req.authorization, expected)) {
-      auto r = error(Error{ErrorCode::invalid_argument,
-                           "missing or wrong API token: send 'Authorization: Bearer <token>'"},
-                     401);
-      r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"bassod\"");
-      return r;
-    }
-  }
+  if (auto refused = access_check(req, path)) return refused;
   const std::uint64_t limit = body_limit(req.method, req.target);
   if (content_length && *content_length > limit) {
     auto r = error(Error{ErrorCode::too_large, "request body of " + std::to_string(*content_length) +
@@ -143,6 +133,7 @@ ApiResponse Api::handle(const ApiRequest& req) {
 ApiResponse Api::route(const ApiRequest& req, const std::string& path, const std::string& query) {
   const auto parts = split_path(path);
   const std::string& m = req.method;
+  if (auto web = route_web(req, path)) return std::move(*web);
   if (path == "/api/health") return m == "GET" ? health() : method_not_allowed("GET");
   if (path == "/metrics") {
     if (m != "GET") return method_not_allowed("GET");
@@ -183,6 +174,8 @@ ApiResponse Api::route(const ApiRequest& req, const std::string& path, const std
                        {"at_ms", t.at_ms}, {"reason", t.reason}});
       return json_response(200, {{"transitions", out}});
     }
+    if (parts.size() == 5 && parts[3] == "3d")
+      return m == "GET" ? job_3d(*id, parts[4], query, req) : method_not_allowed("GET");
     if (parts.size() == 5 && parts[3] == "files")
       return m == "GET" ? job_file(*id, parts[4], req) : method_not_allowed("GET");
     if (parts.size() == 4) return m == "POST" ? job_action(*id, parts[3], req) : method_not_allowed("POST");

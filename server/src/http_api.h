@@ -15,6 +15,7 @@
 #include "basso/server/http_server.h"
 #include "basso/server/job_manager.h"
 #include "basso/server/metrics.h"
+#include "basso/server/session_auth.h"
 
 namespace basso::server {
 
@@ -24,6 +25,10 @@ struct ApiRequest {
   std::string content_type;
   std::string authorization;
   std::string if_none_match;
+  std::string cookie;          // the web page's session (session_auth.h)
+  std::string origin;          // Origin, Sec-Fetch-Site, Host: the Origin check of
+  std::string sec_fetch_site;  // state-changing requests
+  std::string host;
   std::string body;
 };
 
@@ -66,10 +71,16 @@ class Api {
   ApiResponse machines();
   ApiResponse machine(const std::string& name);
   ApiResponse health();
+  // The web page (http_web.cpp): its files, login/logout/session, and the access rules.
+  std::optional<ApiResponse> access_check(const ApiRequest& request, const std::string& path) const;
+  std::optional<ApiResponse> route_web(const ApiRequest& request, const std::string& path);
+  // 3D data of a job (http_grids.cpp): "relief", "carved" grids and the "toolpath".
+  ApiResponse job_3d(std::int64_t id, const std::string& what, const std::string& query, const ApiRequest& request);
 
   JobManager& jobs_;
   EventBus& events_;
   Metrics& metrics_;
+  mutable SessionStore sessions_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -86,6 +86,10 @@ class Session : public std::enable_shared_from_this<Session> {
     r.content_type = std::string(h[http::field::content_type]);
     r.authorization = std::string(h[http::field::authorization]);
     r.if_none_match = std::string(h[http::field::if_none_match]);
+    r.cookie = std::string(h[http::field::cookie]);
+    r.origin = std::string(h[http::field::origin]);
+    r.sec_fetch_site = std::string(h["Sec-Fetch-Site"]);
+    r.host = std::string(h[http::field::host]);
     return r;
   }
 

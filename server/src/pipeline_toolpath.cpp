@@ -5,6 +5,7 @@
 #include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/gcode/gcode_writer.h"
+#include "basso/core/heightmap_io.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -81,6 +82,9 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   if (!result) return std::unexpected(result.error());
   const auto dir = request.out_dir;
   if (auto ok = cam::write_carved_preview(result->stock, (dir / "carved.png").string()); !ok)
+    return std::unexpected(ok.error());
+  // The carved stock's heights, for the web page's 3D view (GET /api/jobs/{id}/3d/carved).
+  if (auto ok = save_heightmap(result->stock, (dir / "carved-stock.png").string()); !ok)
     return std::unexpected(ok.error());
   auto map = cam::error_map_image(result->stock, target, o.tolerance_mm);
   if (!map) return std::unexpected(map.error());

@@ -1,0 +1,91 @@
+// GET /api/jobs/{id}/3d/{relief|carved|toolpath}: the web page's 3D data (grid_data.h), made
+// from the job's artifacts on request; the ETag follows the artifact it is made from.
+#include <charconv>
+#include <filesystem>
+
+#include "basso/cam/gcode_interpreter.h"
+#include "basso/core/heightmap_io.h"
+#include "basso/server/grid_data.h"
+#include "http_api.h"
+
+namespace basso::server {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The "max" query parameter: an integer in lo..hi, `fallback` when absent.
+Result<int> max_parameter(const std::string& query, int lo, int hi, int fallback) {
+  std::size_t pos = 0;
+  while (pos < query.size()) {
+    auto amp = query.find('&', pos);
+    if (amp == std::string::npos) amp = query.size();
+    const std::string item = query.substr(pos, amp - pos);
+    pos = amp + 1;
+    if (!item.starts_with("max=")) continue;
+    int v = 0;
+    const char* first = item.data() + 4;
+    const char* last = item.data() + item.size();
+    auto [p, ec] = std::from_chars(first, last, v);
+    if (ec != std::errc{} || p != last || v < lo || v > hi) {
+      Error e{ErrorCode::invalid_argument, "max must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi)};
+      e.field = "max";
+      return std::unexpected(e);
+    }
+    return v;
+  }
+  return fallback;
+}
+
+// "<size>-<mtime ns>" of an artifact, nullopt when it is not there.
+std::optional<std::string> file_stamp(const fs::path& file) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (ec) return std::nullopt;
+  const auto mtime = fs::last_write_time(file, ec);
+  if (ec) return std::nullopt;
+  return std::to_string(size) + "-" + std::to_string(mtime.time_since_epoch().count());
+}
+
+}  // namespace
+
+ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::string& query, const ApiRequest& req) {
+  auto job = jobs_.store().get(id);
+  if (!job) return error(Error{ErrorCode::not_found, "no job " + std::to_string(id)});
+  const bool grid = what == "relief" || what == "carved";
+  if (!grid && what != "toolpath")
+    return error(Error{ErrorCode::not_found, "no 3D data '" + what + "' (relief, carved, toolpath; see docs/api.md)"});
+  auto max = grid ? max_parameter(query, 16, 1024, 256) : max_parameter(query, 1000, 1000000, 100000);
+  if (!max) return error(max.error());
+  const char* source = what == "relief" ? "relief.png" : what == "carved" ? "carved-stock.png" : "program.nc";
+  const fs::path file = jobs_.job_dir(id) / source;
+  const auto stamp = file_stamp(file);
+  if (!stamp)
+    return error(Error{ErrorCode::not_found, what + " data is not (yet) made for job " + std::to_string(id) +
+                                                 (job->input_kind == InputKind::gcode && grid ? " (a G-code job has no relief)" : "")});
+  ApiResponse r;
+  const std::string etag = "\"" + what + "-" + *stamp + "-" + std::to_string(*max) + "\"";
+  r.headers.emplace_back("ETag", etag);
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  if (req.if_none_match == etag) {
+    r.status = 304;
+    r.content_type.clear();
+    return r;
+  }
+  r.content_type = "application/octet-stream";
+  if (grid) {
+    auto field = load_heightmap(file.string());
+    if (!field) return error(field.error());
+    r.body = encode_grid(downsample(*field, *max));
+    return r;
+  }
+  cam::ReaderOptions reader;
+  const MachineConfig* machine = job->machine.empty() ? nullptr : jobs_.machine(job->machine);
+  reader.dialect = machine && machine->dialect == "linuxcnc" ? cam::GcodeDialect::rs274 : cam::GcodeDialect::grbl;
+  auto toolpath = cam::read_gcode_file(file, reader);
+  if (!toolpath) return error(toolpath.error());
+  r.body = encode_toolpath(decimate_polyline(toolpath_polyline(*toolpath, 0.05), 0.02, static_cast<std::size_t>(*max)));
+  return r;
+}
+
+}  // namespace basso::server
