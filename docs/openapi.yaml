@@ -11,6 +11,7 @@ servers:
   - url: http://127.0.0.1:8080
 security:
   - bearer: []
+  - session: []
 paths:
   /api/health:
     get:
@@ -191,6 +192,100 @@ paths:
             application/json: {schema: {type: object}}
         "304": {description: not modified}
         "404": {$ref: "#/components/responses/Error"}
+  /api/jobs/{id}/3d/{name}:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: integer}}
+      - {name: name, in: path, required: true, schema: {type: string, enum: [relief, carved, toolpath]}}
+      - name: max
+        in: query
+        description: "grids: cells on the longer side, 16..1024 (default 256); toolpath: vertices, 1000..1000000 (default 100000)"
+        schema: {type: integer}
+    get:
+      summary: 3D data for the web page (binary float32 grid "BGRD" or decimated toolpath "BTPH"; formats in api.md)
+      parameters:
+        - {name: If-None-Match, in: header, schema: {type: string}}
+      responses:
+        "200":
+          description: the grid or the toolpath, little-endian
+          headers:
+            ETag: {schema: {type: string}}
+          content:
+            application/octet-stream: {schema: {type: string, format: binary}}
+        "304": {description: not modified}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+        "405": {$ref: "#/components/responses/Error"}
+  /:
+    get:
+      summary: The web page (index.html); its files are under /web/{name}, from a fixed allow-list
+      security: []
+      responses:
+        "200":
+          description: the page
+          content:
+            text/html: {schema: {type: string}}
+  /web/{name}:
+    parameters:
+      - {name: name, in: path, required: true, schema: {type: string}, description: "a file of the allow-list (server/CMakeLists.txt BASSO_WEB_FILES), e.g. app.js, vendor/three.module.min.js"}
+    get:
+      summary: A file of the web page (ETag = content hash)
+      security: []
+      responses:
+        "200":
+          description: the file
+          content:
+            text/javascript: {schema: {type: string}}
+            text/css: {schema: {type: string}}
+            application/json: {schema: {type: object}}
+        "304": {description: not modified}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/session:
+    get:
+      summary: Whether a login is needed and whether this request is authenticated
+      security: []
+      responses:
+        "200":
+          description: session state
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  auth_required: {type: boolean}
+                  authenticated: {type: boolean}
+  /api/login:
+    post:
+      summary: Trade the API token for an HttpOnly, SameSite=Strict session cookie (basso_session)
+      security: []
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [token]
+              properties:
+                token: {type: string}
+      responses:
+        "200":
+          description: logged in
+          headers:
+            Set-Cookie: {schema: {type: string}, description: "basso_session=<64 hex>; Path=/; HttpOnly; SameSite=Strict; Max-Age=43200"}
+          content:
+            application/json:
+              schema: {type: object, properties: {authenticated: {type: boolean}}}
+        "400": {$ref: "#/components/responses/Error"}
+        "401": {$ref: "#/components/responses/Error"}
+        "403": {$ref: "#/components/responses/Error"}
+        "409": {$ref: "#/components/responses/Error"}
+  /api/logout:
+    post:
+      summary: Close the session and clear its cookie
+      responses:
+        "200":
+          description: logged out
+          headers:
+            Set-Cookie: {schema: {type: string}}
   /api/jobs/{id}/{action}:
     parameters:
       - {name: id, in: path, required: true, schema: {type: integer}}
@@ -250,6 +345,7 @@ paths:
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
+    session: {type: apiKey, in: cookie, name: basso_session, description: "set by POST /api/login; state-changing requests must also pass the Origin check (403)"}
   responses:
     Error:
       description: an error

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "basso/cam/gcode_interpreter.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/server/grid_data.h"
@@ -47,6 +49,29 @@ std::optional<std::string> file_stamp(const fs::path& file) {
   return std::to_string(size) + "-" + std::to_string(mtime.time_since_epoch().count());
 }
 
+// Moves a relief into program coordinates as the dry run places it (pipeline_toolpath.cpp:
+// relief.x_mm / y_mm in the stock, origin.xy centre, relief.top_offset_mm), so the relief, the
+// carved stock and the toolpath share one frame.
+void place_in_program(Heightfield& relief, const std::string& spec_json) {
+  const auto spec = nlohmann::json::parse(spec_json, nullptr, false);
+  if (!spec.is_object()) return;
+  auto number = [&](const char* section, const char* key) {
+    auto s = spec.find(section);
+    if (s == spec.end() || !s->is_object()) return 0.0;
+    auto v = s->find(key);
+    return v != s->end() && v->is_number() ? v->get<double>() : 0.0;
+  };
+  const double x = number("relief", "x_mm"), y = number("relief", "y_mm");
+  const double width = number("stock", "width_mm") > 0 ? number("stock", "width_mm") : x + relief.width_mm();
+  const double height = number("stock", "height_mm") > 0 ? number("stock", "height_mm") : y + relief.height_mm();
+  const auto origin = spec.find("origin");
+  const bool centre = origin != spec.end() && origin->is_object() && origin->value("xy", "") == "center";
+  relief.origin_x_mm = x - (centre ? width / 2 : 0.0);
+  relief.origin_y_mm = y - (centre ? height / 2 : 0.0);
+  const auto top = static_cast<float>(number("relief", "top_offset_mm"));
+  for (float& z : relief.heights) z -= top;
+}
+
 }  // namespace
 
 ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::string& query, const ApiRequest& req) {
@@ -76,6 +101,7 @@ ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::str
   if (grid) {
     auto field = load_heightmap(file.string());
     if (!field) return error(field.error());
+    if (what == "relief") place_in_program(*field, job->spec_json);
     r.body = encode_grid(downsample(*field, *max));
     return r;
   }

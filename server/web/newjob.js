@@ -110,16 +110,30 @@ export function mount(root, store) {
     for (const p of form.querySelectorAll('.field-error')) p.textContent = '';
     for (const i of form.querySelectorAll('[aria-invalid]')) i.removeAttribute('aria-invalid');
   }
+  // The server's problems: one {field, message}, or a spec's list ("job spec: 2 problems\n  path message").
+  function problems(e) {
+    if (e.field) return [{field: e.field, message: e.message}];
+    const out = [];
+    for (const line of (e.message || '').split('\n').slice(1)) {
+      const m = /^\s+([A-Za-z_][\w]*(?:\[\d+\])?(?:\.[A-Za-z_][\w]*(?:\[\d+\])?)*)\s+(.*)$/.exec(line);
+      if (m) out.push({field: m[1], message: m[2]});
+    }
+    return out;
+  }
   function showError(err) {
     const e = err.error || {message: String(err.message || err)};
     formError.textContent = errorText(err);
-    const id = e.field ? inputFor(e.field) : null;
-    if (!id) return;
-    if (id === 'spec') advanced.open = true;
-    const p = form.querySelector(`[data-error-for="${id}"]`);
-    p.textContent = `${e.field}: ${e.message}`;
-    document.getElementById(id).setAttribute('aria-invalid', 'true');
-    document.getElementById(id).focus();
+    let first = null;
+    for (const p of problems(e)) {
+      const id = inputFor(p.field);
+      if (!id) continue;
+      if (id === 'spec') advanced.open = true;
+      const box = form.querySelector(`[data-error-for="${id}"]`);
+      box.textContent = (box.textContent ? box.textContent + '; ' : '') + `${p.field}: ${p.message}`;
+      document.getElementById(id).setAttribute('aria-invalid', 'true');
+      first = first || id;
+    }
+    if (first) document.getElementById(first).focus();
   }
 
   form.addEventListener('submit', async (ev) => {

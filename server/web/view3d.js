@@ -61,6 +61,7 @@ function firstCutLines(grid, path) {
   return first;
 }
 
+// Background cells (NaN) are drawn at the grid's lowest level: the flat ground around a relief.
 function surfaceGeometry(grid) {
   const {cols, rows} = grid;
   const pos = new Float32Array(cols * rows * 3);
@@ -75,7 +76,6 @@ function surfaceGeometry(grid) {
   for (let r = 0; r + 1 < rows; ++r)
     for (let c = 0; c + 1 < cols; ++c) {
       const a = r * cols + c, b = a + 1, d = a + cols, e = d + 1;
-      if ([a, b, d, e].some((k) => isNaN(grid.z[k]))) continue;
       index.push(a, b, e, a, e, d);
     }
   const g = new THREE.BufferGeometry();

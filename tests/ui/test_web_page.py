@@ -79,13 +79,22 @@ class PageTest(unittest.TestCase):
         from selenium.webdriver.common.by import By
         return self.driver.find_elements(By.CSS_SELECTOR, selector)
 
-    def card(self, job_id):
-        found = self.css('article.card[data-job="%d"]' % job_id)
-        return found[0] if found else None
-
+    # The queue re-renders on every event: read and click through one script call each, so no
+    # element reference goes stale between finding and using it.
     def card_state(self, job_id):
-        c = self.card(job_id)
-        return c.get_attribute("data-state") if c else None
+        return self.driver.execute_script(
+            "const c = document.querySelector(`article.card[data-job='${arguments[0]}']`); return c && c.dataset.state", job_id)
+
+    def card_actions(self, job_id):
+        return self.driver.execute_script(
+            "return [...document.querySelectorAll(`article.card[data-job='${arguments[0]}'] button`)].map(b => b.dataset.action)",
+            job_id)
+
+    def click_card_action(self, job_id, action):
+        self.wait(lambda: action in (self.card_actions(job_id) or []), message="%s on card %d" % (action, job_id))
+        self.driver.execute_script(
+            "document.querySelector(`article.card[data-job='${arguments[0]}'] button[data-action='${arguments[1]}']`).click()",
+            job_id, action)
 
     def shot(self, name):
         if ARTIFACTS:
@@ -124,7 +133,6 @@ class WebPageTest(PageTest):
         lists = self.driver.execute_script(
             "return performance.getEntriesByType('resource').filter(e => e.name.includes('/api/jobs?')).length")
         self.assertEqual(lists, 1)
-        self.wait(lambda: self.card(job_id).find_elements("css selector", "img.thumb"), message="thumbnail")
         self.wait(lambda: self.driver.execute_script(
             "const i = document.querySelector('img.thumb'); return i && i.complete && i.naturalWidth > 0"), message="thumbnail loads")
         self.__class__.dry_job = job_id
@@ -200,14 +208,14 @@ class WebPageTest(PageTest):
         self.open("#/")
         self.live()
         self.wait(lambda: self.card_state(job_id) in ("ready", "waiting"), timeout=90, message="generated")
-        self.card(job_id).find_element("css selector", "button[data-action=start]").click()
+        self.click_card_action(job_id, "start")
         self.wait(lambda: self.card_state(job_id) == "streaming", message="streaming")
-        self.wait(lambda: not self.css("#controls")[0].get_attribute("hidden") is not None or self.css("#controls")[0].is_displayed(),
-                  message="controls shown")
+        self.wait(lambda: self.css("#hold")[0].is_displayed() and self.css("#hold")[0].is_enabled(), message="Hold shown")
         self.css("#hold")[0].click()
         self.wait(lambda: self.card_state(job_id) == "paused", message="held")
         self.assertEqual(self.daemon.job(job_id)["state"], "paused")
         self.shot("queue-paused")
+        self.wait(lambda: self.css("#resume")[0].is_enabled(), message="Resume enabled")
         self.css("#resume")[0].click()
         self.wait(lambda: self.card_state(job_id) == "streaming", message="resumed")
         self.assertIn(self.daemon.job(job_id)["state"], ("streaming", "done"))
@@ -216,11 +224,12 @@ class WebPageTest(PageTest):
         seen = set()
 
         def progressed():
-            text = self.css("[data-testid=job-progress]")[0].text if self.css("[data-testid=job-progress]") else ""
+            text, state = self.driver.execute_script(
+                "const p = document.querySelector('[data-testid=job-progress]'), s = document.querySelector('[data-testid=job-state]');"
+                "return [p ? p.textContent : '', s ? s.textContent : '']")
             if text:
                 seen.add(text.split(" %")[0])
-            state = self.css("[data-testid=job-state]")
-            return state and state[0].text == "done"
+            return state == "done"
         self.wait(progressed, timeout=120, message="done")
         self.assertGreaterEqual(len([s for s in seen if s not in ("0.0", "100.0")]), 2, seen)
         self.assertEqual(self.daemon.job(job_id)["state"], "done")
@@ -238,7 +247,7 @@ class WebPageTest(PageTest):
         self.open("#/")
         self.live()
         self.wait(lambda: self.card_state(job_id) in ("ready", "waiting"), timeout=90, message="generated")
-        self.card(job_id).find_element("css selector", "button[data-action=start]").click()
+        self.click_card_action(job_id, "start")
         self.wait(lambda: self.card_state(job_id) == "streaming", message="streaming")
         self.wait(lambda: self.css("#stop")[0].is_displayed(), message="Stop shown")
         self.css("#stop")[0].click()
@@ -246,8 +255,7 @@ class WebPageTest(PageTest):
         self.assertEqual(self.daemon.job(job_id)["state"], "cancelled")
         self.wait(lambda: not self.css("#stop")[0].is_displayed(), message="Stop hidden when nothing moves")
         # Only the actions the state allows: a cancelled job can be retried or deleted.
-        actions = [b.get_attribute("data-action") for b in self.card(job_id).find_elements("css selector", "button")]
-        self.assertEqual(actions, ["retry", "retry-from", "delete"])
+        self.assertEqual(self.card_actions(job_id), ["retry", "retry-from", "delete"])
         self.shot("queue")
 
     def test_6_phone_layout(self):
