@@ -212,7 +212,7 @@ paths:
           content:
             application/octet-stream: {schema: {type: string, format: binary}}
         "304": {description: not modified}
-        "400": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
         "405": {$ref: "#/components/responses/Error"}
   /:
@@ -274,7 +274,7 @@ paths:
           content:
             application/json:
               schema: {type: object, properties: {authenticated: {type: boolean}}}
-        "400": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
         "401": {$ref: "#/components/responses/Error"}
         "403": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}

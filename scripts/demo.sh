@@ -45,7 +45,7 @@ trap 'echo; echo "demo: interrupted, stopping bassod"; stop_bassod; exit 130' IN
 trap 'stop_bassod' EXIT
 
 echo
-echo "== bassod: config/bassod.json, data in $data, API at $server/api"
+echo "== bassod: config/bassod.json, data in $data, API at $server/api, web page at $server/"
 build/release/server/bassod --config config/bassod.json --data-dir "$data" --listen "127.0.0.1:$port" \
   --port-file "$data/port" > "$data/bassod.log" 2>&1 &
 bassod_pid=$!
@@ -68,6 +68,7 @@ echo "== artifacts of job $job ($data/jobs/$job/):"
 ls -l "$data/jobs/$job/"
 echo
 echo "API: $server/api/jobs/$job   files: $server/api/jobs/$job/files/preview.png (see docs/api.md)"
+echo "web page: $server/   (the queue; this job: $server/#/jobs/$job)"
 if [ -t 0 ]; then
   echo "demo: done. bassod keeps running for you to explore the API; Ctrl-C stops it."
   wait "$bassod_pid" || true

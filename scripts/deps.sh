@@ -15,7 +15,8 @@ packages=(
 )
 # LinuxCNC's rs274 interpreter and image-to-gcode; its recommends pull in a realtime kernel
 # and a desktop, so it is installed without them.
-lean_packages=(linuxcnc-uspace)
+# The browser tests of the web page (tests/ui): headless Chromium, its WebDriver and Selenium.
+lean_packages=(linuxcnc-uspace chromium chromium-driver python3-selenium)
 
 missing() {
   local out=()

@@ -90,6 +90,7 @@ std::string progress_event_json(const Job& j, const LinkProgress& p) {
               {"lines_total", j.lines_total},
               {"lines_sent", j.lines_sent},
               {"lines_acked", j.lines_acked},
+              {"last_acked_line", j.last_acked_line},
               {"progress_percent", j.progress_percent()},
               {"eta_seconds", p.remaining_seconds ? json(*p.remaining_seconds) : json(nullptr)},
               {"machine_state", p.machine_state}}

@@ -76,5 +76,7 @@ export function mount(root, store) {
     if (focused) board.querySelector(`[data-focus="${focused}"]`)?.focus();
   };
   render();
-  return {update: render, unmount() {}};
+  let frame = 0;  // progress events come at up to 4 Hz per job: one render per animation frame
+  return {update() { cancelAnimationFrame(frame); frame = requestAnimationFrame(render); },
+          unmount() { cancelAnimationFrame(frame); }};
 }

@@ -90,7 +90,7 @@ TEST_F(WebPage, LoginTradesTheTokenForAnHttpOnlySessionCookie) {
   auto wrong = browser.request("POST", "/api/login", R"({"token": "nope"})", "application/json", origin);
   EXPECT_EQ(wrong->status, 401);
   EXPECT_EQ(nlohmann::json::parse(wrong->body)["error"]["field"], "token");
-  EXPECT_EQ(browser.request("POST", "/api/login", R"({"tok": 1})", "application/json", origin)->status, 400);
+  EXPECT_EQ(browser.request("POST", "/api/login", R"({"tok": 1})", "application/json", origin)->status, 422);
   auto in = browser.request("POST", "/api/login", R"({"token": ")" + token + R"("})", "application/json", origin);
   ASSERT_EQ(in->status, 200) << in->body;
   const std::string set_cookie = in->header("set-cookie");
@@ -151,9 +151,9 @@ TEST_F(WebPage, ThreeDDataOfADryRun) {
   EXPECT_EQ(path.body.size(), 16u + 16u * n);
   // Validation: every parameter and name is checked.
   auto bad = call("GET", base + "relief?max=4");
-  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(bad.status, 422);
   EXPECT_EQ(json_of(bad)["error"]["field"], "max");
-  EXPECT_EQ(call("GET", base + "toolpath?max=abc").status, 400);
+  EXPECT_EQ(call("GET", base + "toolpath?max=abc").status, 422);
   EXPECT_EQ(call("GET", base + "mesh").status, 404);
   EXPECT_EQ(call("GET", "/api/jobs/999/3d/relief").status, 404);
   EXPECT_EQ(call("POST", base + "relief", "", "text/plain").status, 405);
@@ -171,8 +171,9 @@ TEST_F(WebPage, GcodeJobHasAToolpathButNoGrids) {
   auto path = call("GET", base + "toolpath");
   ASSERT_EQ(path.status, 200);
   const auto n = read_at<std::uint32_t>(path.body, 8);
-  // The square at two depths: every corner kept, the straight edges not split.
-  ASSERT_EQ(n, 12u);
+  // Every move of the square at two depths is a corner (G0 Z5 and G0 X0 Y0 both end at the
+  // origin, 5 mm up: the second stays, it is where the cutting starts).
+  ASSERT_EQ(n, 13u);
   const auto word = read_at<std::uint32_t>(path.body, 16 + 12);
   EXPECT_EQ(word >> 31, 1u);  // the first vertex is the G0 Z5 of line 4
   EXPECT_EQ(word & 0x7fffffffu, 4u);
@@ -224,7 +225,9 @@ TEST(GridData, DecimationKeepsEveryVertexWithinTheTolerance) {
     EXPECT_LE(std::hypot(a.x + t * dx - path[i].x, a.y + t * dy - path[i].y), tolerance + 1e-4) << i;
   }
   for (std::size_t i = 1; i < path.size(); ++i)
-    if (path[i].rapid) EXPECT_NE(std::find(out.begin(), out.end(), path[i]), out.end()) << i;
+    if (path[i].rapid) {
+      EXPECT_NE(std::find(out.begin(), out.end(), path[i]), out.end()) << i;
+    }
   EXPECT_LE(decimate_polyline(path, tolerance, 100).size(), 100u);
 }
 
