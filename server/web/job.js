@@ -6,7 +6,8 @@ import {actionButtons} from './queue.js';
 import {between, clock, duration, errorText, h, toast} from './ui.js';
 import {createView} from './view3d.js';
 
-const madeStates = ['ready', 'waiting', 'streaming', 'paused', 'done', 'interrupted'];
+// A job has its artifacts once it has a program (and is not being generated again after a retry).
+const hasArtifacts = (job) => job.lines_total > 0 && !['queued', 'generating'].includes(job.state);
 const finished = ['done', 'failed', 'cancelled', 'interrupted'];
 const files = ['preview.png', 'relief.png', 'relief.stl', 'program.nc', 'carved.png', 'error-map.png', 'report.json'];
 const PAGE = 400;  // program lines shown at a time
@@ -94,7 +95,7 @@ export function mount(root, store, id, params) {
   }
 
   async function loadArtifacts() {
-    if (!job || !madeStates.includes(job.state)) return;
+    if (!job || !hasArtifacts(job)) return;
     const gcode = job.input_kind === 'gcode';
     images.replaceChildren(h('h2', {}, 'Pictures'), ...(gcode ? [h('p', {}, 'A G-code job has no relief pictures.')]
       : [['preview.png', 'shaded relief'], ['carved.png', 'dry run: carved stock'], ['error-map.png', 'dry run: error map']].map(([f, label]) =>

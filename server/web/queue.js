@@ -9,7 +9,6 @@ const columns = [
   {key: 'running', title: 'Running', states: ['streaming', 'paused']},
   {key: 'finished', title: 'Finished', states: ['done', 'failed', 'cancelled', 'interrupted']},
 ];
-const previewStates = ['ready', 'waiting', 'streaming', 'paused', 'done', 'interrupted'];
 
 function column(job) {
   if (job.dry_run && job.state === 'ready') return 'finished';  // a dry run ends at ready
@@ -17,7 +16,8 @@ function column(job) {
 }
 
 export function thumbnail(job) {
-  if (job.input_kind === 'gcode' || !previewStates.includes(job.state))
+  // A job with a program has its relief pictures (they are written before program.nc).
+  if (job.input_kind === 'gcode' || !(job.lines_total > 0) || ['queued', 'generating'].includes(job.state))
     return h('div', {class: 'thumb empty', 'aria-hidden': 'true'}, job.input_kind === 'gcode' ? 'G-code' : '…');
   return h('img', {class: 'thumb', src: `/api/jobs/${job.id}/files/preview.png?v=${encodeURIComponent(job.updated_at || '')}`,
                    alt: `preview of ${job.name}`, loading: 'lazy'});

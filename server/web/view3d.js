@@ -135,7 +135,7 @@ export function createView(container) {
       size = Math.max(b.max.x - b.min.x, b.max.y - b.min.y, 10);
     }
     controls.target.set(cx, cy, 0);
-    camera.position.set(cx, cy - size * 1.1, size * 1.0);
+    camera.position.set(cx, cy - size * 1.35, size * 1.15);
     camera.near = size / 1000; camera.far = size * 20;
     camera.updateProjectionMatrix();
     controls.update();

@@ -96,10 +96,21 @@ class PageTest(unittest.TestCase):
             "document.querySelector(`article.card[data-job='${arguments[0]}'] button[data-action='${arguments[1]}']`).click()",
             job_id, action)
 
-    def shot(self, name):
-        if ARTIFACTS:
-            os.makedirs(ARTIFACTS, exist_ok=True)
-            self.driver.save_screenshot(os.path.join(ARTIFACTS, name + ".png"))
+    def shot(self, name, full_page=False):
+        """Saves a screenshot to ARTIFACT_DIR; full_page grows the window to the page's height."""
+        if not ARTIFACTS:
+            return
+        os.makedirs(ARTIFACTS, exist_ok=True)
+        size = self.driver.get_window_size()
+        if full_page:
+            height = self.driver.execute_script("return document.documentElement.scrollHeight")
+            self.driver.set_window_size(size["width"], min(2400, height + 140))
+            self.wait(lambda: self.driver.execute_script("return innerHeight") >= min(2400, height + 140) - 200,
+                      timeout=5, message="window resized")
+            time.sleep(0.3)  # the 3D view redraws at its new size
+        self.driver.save_screenshot(os.path.join(ARTIFACTS, name + ".png"))
+        if full_page:
+            self.driver.set_window_size(size["width"], size["height"])
 
     def live(self):
         self.wait(lambda: self.css("#live")[0].get_attribute("data-state") == "live", message="event stream")
@@ -218,6 +229,7 @@ class WebPageTest(PageTest):
         self.wait(lambda: self.css("#resume")[0].is_enabled(), message="Resume enabled")
         self.css("#resume")[0].click()
         self.wait(lambda: self.card_state(job_id) == "streaming", message="resumed")
+        self.shot("queue-live", full_page=True)
         self.assertIn(self.daemon.job(job_id)["state"], ("streaming", "done"))
         # The job page's progress advances live, then the job is done.
         self.open("#/jobs/%d" % job_id)
@@ -234,7 +246,7 @@ class WebPageTest(PageTest):
         self.assertGreaterEqual(len([s for s in seen if s not in ("0.0", "100.0")]), 2, seen)
         self.assertEqual(self.daemon.job(job_id)["state"], "done")
         self.wait(lambda: self.css(".view3d-box[data-loaded]"), message="3D data")
-        self.shot("job")
+        self.shot("job", full_page=True)
         self.open("#/machines/router1")
         self.wait(lambda: "work position" in self.css("main")[0].text, message="machine view")
         self.assertIn("ui stream", self.css("main")[0].text)
@@ -256,7 +268,7 @@ class WebPageTest(PageTest):
         self.wait(lambda: not self.css("#stop")[0].is_displayed(), message="Stop hidden when nothing moves")
         # Only the actions the state allows: a cancelled job can be retried or deleted.
         self.assertEqual(self.card_actions(job_id), ["retry", "retry-from", "delete"])
-        self.shot("queue")
+        self.shot("queue", full_page=True)
 
     def test_6_phone_layout(self):
         self.driver.set_window_size(390, 844)
