@@ -58,14 +58,16 @@ GridData downsample(const Heightfield& f, int max_cells) {
   GridData g;
   if (f.empty()) return g;
   max_cells = std::max(max_cells, 2);
-  const int step = std::max(1, static_cast<int>(std::ceil(std::max(f.rows, f.cols) / static_cast<double>(max_cells))));
+  const int step = std::max(
+      1, static_cast<int>(std::ceil(std::max(f.rows, f.cols) / static_cast<double>(max_cells))));
   g.rows = (f.rows + step - 1) / step;
   g.cols = (f.cols + step - 1) / step;
   g.pitch_x_mm = g.pitch_y_mm = f.pitch_mm * step;
   // Each cell stands at the centre of its block of samples.
   g.origin_x_mm = f.origin_x_mm + f.pitch_mm * (std::min(step, f.cols) - 1) / 2.0;
   g.origin_y_mm = f.origin_y_mm + f.pitch_mm * (std::min(step, f.rows) - 1) / 2.0;
-  g.z.assign(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols), std::numeric_limits<float>::quiet_NaN());
+  g.z.assign(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.cols),
+             std::numeric_limits<float>::quiet_NaN());
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (int gr = 0; gr < g.rows; ++gr)
     for (int gc = 0; gc < g.cols; ++gc) {
@@ -79,7 +81,8 @@ GridData downsample(const Heightfield& f, int max_cells) {
           }
       if (n == 0) continue;
       const float z = static_cast<float>(sum / n);
-      g.z[static_cast<std::size_t>(gr) * static_cast<std::size_t>(g.cols) + static_cast<std::size_t>(gc)] = z;
+      g.z[static_cast<std::size_t>(gr) * static_cast<std::size_t>(g.cols) +
+          static_cast<std::size_t>(gc)] = z;
       lo = std::min(lo, z);
       hi = std::max(hi, z);
     }
@@ -96,7 +99,8 @@ std::string encode_grid(const GridData& g) {
   put<std::uint32_t>(out, 1);
   put<std::uint32_t>(out, static_cast<std::uint32_t>(g.cols));
   put<std::uint32_t>(out, static_cast<std::uint32_t>(g.rows));
-  for (double v : {g.origin_x_mm, g.origin_y_mm, g.pitch_x_mm, g.pitch_y_mm}) put(out, static_cast<float>(v));
+  for (double v : {g.origin_x_mm, g.origin_y_mm, g.pitch_x_mm, g.pitch_y_mm})
+    put(out, static_cast<float>(v));
   put(out, g.z_min_mm);
   put(out, g.z_max_mm);
   put<std::uint32_t>(out, has_nan ? 1 : 0);
@@ -105,7 +109,8 @@ std::string encode_grid(const GridData& g) {
   return out;
 }
 
-std::vector<PathVertex> toolpath_polyline(const cam::Toolpath& toolpath, double chord_tolerance_mm) {
+std::vector<PathVertex> toolpath_polyline(const cam::Toolpath& toolpath,
+                                          double chord_tolerance_mm) {
   std::vector<PathVertex> out;
   cam::Point3 at{};
   bool started = false;
@@ -133,7 +138,8 @@ std::vector<PathVertex> toolpath_polyline(const cam::Toolpath& toolpath, double 
 std::vector<PathVertex> decimate_polyline(const std::vector<PathVertex>& path, double tolerance_mm,
                                           std::size_t max_vertices) {
   std::vector<PathVertex> out = decimate_once(path, tolerance_mm);
-  for (int i = 0; i < 16 && out.size() > max_vertices; ++i) out = decimate_once(path, tolerance_mm *= 2);
+  for (int i = 0; i < 16 && out.size() > max_vertices; ++i)
+    out = decimate_once(path, tolerance_mm *= 2);
   if (out.size() > max_vertices && max_vertices >= 2) {
     const std::size_t stride = (out.size() + max_vertices - 2) / (max_vertices - 1);
     std::vector<PathVertex> thinned;

@@ -75,7 +75,8 @@ class Api {
   std::optional<ApiResponse> access_check(const ApiRequest& request, const std::string& path) const;
   std::optional<ApiResponse> route_web(const ApiRequest& request, const std::string& path);
   // 3D data of a job (http_grids.cpp): "relief", "carved" grids and the "toolpath".
-  ApiResponse job_3d(std::int64_t id, const std::string& what, const std::string& query, const ApiRequest& request);
+  ApiResponse job_3d(std::int64_t id, const std::string& what, const std::string& query,
+                     const ApiRequest& request);
 
   JobManager& jobs_;
   EventBus& events_;

@@ -30,7 +30,8 @@ Result<int> max_parameter(const std::string& query, int lo, int hi, int fallback
     const char* last = item.data() + item.size();
     auto [p, ec] = std::from_chars(first, last, v);
     if (ec != std::errc{} || p != last || v < lo || v > hi) {
-      Error e{ErrorCode::invalid_argument, "max must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi)};
+      Error e{ErrorCode::invalid_argument,
+              "max must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi)};
       e.field = "max";
       return std::unexpected(e);
     }
@@ -62,10 +63,13 @@ void place_in_program(Heightfield& relief, const std::string& spec_json) {
     return v != s->end() && v->is_number() ? v->get<double>() : 0.0;
   };
   const double x = number("relief", "x_mm"), y = number("relief", "y_mm");
-  const double width = number("stock", "width_mm") > 0 ? number("stock", "width_mm") : x + relief.width_mm();
-  const double height = number("stock", "height_mm") > 0 ? number("stock", "height_mm") : y + relief.height_mm();
+  const double width =
+      number("stock", "width_mm") > 0 ? number("stock", "width_mm") : x + relief.width_mm();
+  const double height =
+      number("stock", "height_mm") > 0 ? number("stock", "height_mm") : y + relief.height_mm();
   const auto origin = spec.find("origin");
-  const bool centre = origin != spec.end() && origin->is_object() && origin->value("xy", "") == "center";
+  const bool centre =
+      origin != spec.end() && origin->is_object() && origin->value("xy", "") == "center";
   relief.origin_x_mm = x - (centre ? width / 2 : 0.0);
   relief.origin_y_mm = y - (centre ? height / 2 : 0.0);
   const auto top = static_cast<float>(number("relief", "top_offset_mm"));
@@ -74,20 +78,27 @@ void place_in_program(Heightfield& relief, const std::string& spec_json) {
 
 }  // namespace
 
-ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::string& query, const ApiRequest& req) {
+ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::string& query,
+                        const ApiRequest& req) {
   auto job = jobs_.store().get(id);
   if (!job) return error(Error{ErrorCode::not_found, "no job " + std::to_string(id)});
   const bool grid = what == "relief" || what == "carved";
   if (!grid && what != "toolpath")
-    return error(Error{ErrorCode::not_found, "no 3D data '" + what + "' (relief, carved, toolpath; see docs/api.md)"});
-  auto max = grid ? max_parameter(query, 16, 1024, 256) : max_parameter(query, 1000, 1000000, 100000);
+    return error(Error{ErrorCode::not_found,
+                       "no 3D data '" + what + "' (relief, carved, toolpath; see docs/api.md)"});
+  auto max =
+      grid ? max_parameter(query, 16, 1024, 256) : max_parameter(query, 1000, 1000000, 100000);
   if (!max) return error(max.error());
-  const char* source = what == "relief" ? "relief.png" : what == "carved" ? "carved-stock.png" : "program.nc";
+  const char* source = what == "relief"   ? "relief.png"
+                       : what == "carved" ? "carved-stock.png"
+                                          : "program.nc";
   const fs::path file = jobs_.job_dir(id) / source;
   const auto stamp = file_stamp(file);
   if (!stamp)
-    return error(Error{ErrorCode::not_found, what + " data is not (yet) made for job " + std::to_string(id) +
-                                                 (job->input_kind == InputKind::gcode && grid ? " (a G-code job has no relief)" : "")});
+    return error(Error{
+        ErrorCode::not_found,
+        what + " data is not (yet) made for job " + std::to_string(id) +
+            (job->input_kind == InputKind::gcode && grid ? " (a G-code job has no relief)" : "")});
   ApiResponse r;
   const std::string etag = "\"" + what + "-" + *stamp + "-" + std::to_string(*max) + "\"";
   r.headers.emplace_back("ETag", etag);
@@ -107,10 +118,12 @@ ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::str
   }
   cam::ReaderOptions reader;
   const MachineConfig* machine = job->machine.empty() ? nullptr : jobs_.machine(job->machine);
-  reader.dialect = machine && machine->dialect == "linuxcnc" ? cam::GcodeDialect::rs274 : cam::GcodeDialect::grbl;
+  reader.dialect = machine && machine->dialect == "linuxcnc" ? cam::GcodeDialect::rs274
+                                                             : cam::GcodeDialect::grbl;
   auto toolpath = cam::read_gcode_file(file, reader);
   if (!toolpath) return error(toolpath.error());
-  r.body = encode_toolpath(decimate_polyline(toolpath_polyline(*toolpath, 0.05), 0.02, static_cast<std::size_t>(*max)));
+  r.body = encode_toolpath(
+      decimate_polyline(toolpath_polyline(*toolpath, 0.05), 0.02, static_cast<std::size_t>(*max)));
   return r;
 }
 

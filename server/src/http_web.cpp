@@ -28,7 +28,8 @@ std::string content_type_of(std::string_view name) {
 // The page loads nothing from elsewhere: every fetch, script, style and image is same-origin.
 constexpr const char* content_security_policy =
     "default-src 'self'; img-src 'self' blob: data:; style-src 'self'; script-src 'self'; "
-    "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action 'self'";
+    "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action "
+    "'self'";
 
 ApiResponse asset_response(const WebAsset& asset, const ApiRequest& req) {
   ApiResponse r;
@@ -51,7 +52,9 @@ bool is_page_path(const std::string& path) {
   return path == "/" || path == "/index.html" || path.starts_with("/web/");
 }
 
-bool state_changing(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
+bool state_changing(const std::string& method) {
+  return method != "GET" && method != "HEAD" && method != "OPTIONS";
+}
 
 }  // namespace
 
@@ -60,16 +63,19 @@ std::optional<ApiResponse> Api::access_check(const ApiRequest& req, const std::s
   const std::string session = cookie_value(req.cookie, session_cookie_name);
   const bool by_session = !token.empty() && !session.empty() && sessions_.valid(session);
   // A browser's request from another site must not act on the workshop's machines, token or not.
-  if (state_changing(req.method) && !same_origin(req.origin, req.sec_fetch_site, req.host, by_session))
-    return error(Error{ErrorCode::invalid_argument, "cross-origin request refused: Origin '" + req.origin +
-                                                        "' is not this server (" + req.host + ")"},
-                 403);
+  if (state_changing(req.method) &&
+      !same_origin(req.origin, req.sec_fetch_site, req.host, by_session))
+    return error(
+        Error{ErrorCode::invalid_argument, "cross-origin request refused: Origin '" + req.origin +
+                                               "' is not this server (" + req.host + ")"},
+        403);
   if (token.empty() || path == "/api/health" || path == "/api/session" || path == "/api/login" ||
       is_page_path(path))
     return std::nullopt;
   if (by_session || constant_time_equal(req.authorization, "Bearer " + token)) return std::nullopt;
   auto r = error(Error{ErrorCode::invalid_argument,
-                       "missing or wrong API token: send 'Authorization: Bearer <token>' (or log in on the web page)"},
+                       "missing or wrong API token: send 'Authorization: Bearer <token>' (or log "
+                       "in on the web page)"},
                  401);
   r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"bassod\"");
   return r;
@@ -79,7 +85,8 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
   const std::string& token = jobs_.config().api_token;
   const std::string session = cookie_value(req.cookie, session_cookie_name);
   if (is_page_path(path)) {
-    if (req.method != "GET") return error(Error{ErrorCode::conflict, "the web page's files are GET only"}, 405);
+    if (req.method != "GET")
+      return error(Error{ErrorCode::conflict, "the web page's files are GET only"}, 405);
     const std::string name = path.starts_with("/web/") ? path.substr(5) : "index.html";
     for (const WebAsset& asset : web_assets())  // the allow-list: names are compared, never opened
       if (asset.name == name) return asset_response(asset, req);
@@ -96,19 +103,22 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
   if (path == "/api/login") {
     if (req.method != "POST") return error(Error{ErrorCode::conflict, "POST only"}, 405);
     json body = json::parse(req.body, nullptr, false);
-    if (body.is_discarded() || !body.is_object() || !body.contains("token") || !body["token"].is_string()) {
+    if (body.is_discarded() || !body.is_object() || !body.contains("token") ||
+        !body["token"].is_string()) {
       Error e{ErrorCode::invalid_argument, "the login body must be {\"token\": \"<API token>\"}"};
       e.field = "token";
       return error(e);
     }
-    if (token.empty()) return error(Error{ErrorCode::conflict, "no API token is configured: nothing to log in to"});
+    if (token.empty())
+      return error(Error{ErrorCode::conflict, "no API token is configured: nothing to log in to"});
     if (!constant_time_equal(body["token"].get<std::string>(), token)) {
       Error e{ErrorCode::invalid_argument, "wrong API token"};
       e.field = "token";
       return error(e, 401);
     }
     ApiResponse r;
-    r.headers.emplace_back("Set-Cookie", session_set_cookie(sessions_.open(), sessions_.lifetime()));
+    r.headers.emplace_back("Set-Cookie",
+                           session_set_cookie(sessions_.open(), sessions_.lifetime()));
     r.body = json{{"authenticated", true}}.dump();
     return r;
   }

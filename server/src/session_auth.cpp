@@ -49,7 +49,8 @@ std::string cookie_value(std::string_view header, std::string_view name) {
     std::string_view item = header.substr(pos, end - pos);
     while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
     auto eq = item.find('=');
-    if (eq != std::string_view::npos && item.substr(0, eq) == name) return std::string(item.substr(eq + 1));
+    if (eq != std::string_view::npos && item.substr(0, eq) == name)
+      return std::string(item.substr(eq + 1));
     pos = end + 1;
   }
   return "";
@@ -57,8 +58,8 @@ std::string cookie_value(std::string_view header, std::string_view name) {
 
 std::string session_set_cookie(std::string_view id, std::chrono::seconds lifetime) {
   const auto age = id.empty() ? 0 : lifetime.count();
-  return std::string(session_cookie_name) + "=" + std::string(id) + "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" +
-         std::to_string(age);
+  return std::string(session_cookie_name) + "=" + std::string(id) +
+         "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" + std::to_string(age);
 }
 
 bool same_origin(std::string_view origin, std::string_view sec_fetch_site, std::string_view host,

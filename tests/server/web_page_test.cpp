@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "basso/server/grid_data.h"
-#include "server/daemon_fixture.h"
 #include "basso/server/session_auth.h"
+#include "server/daemon_fixture.h"
 
 namespace basso::server {
 namespace {
@@ -25,7 +25,8 @@ T read_at(const std::string& bytes, std::size_t offset) {
 
 class WebPage : public DaemonFixture {
  protected:
-  HttpResponse get(const std::string& target, std::vector<std::pair<std::string, std::string>> headers = {}) {
+  HttpResponse get(const std::string& target,
+                   std::vector<std::pair<std::string, std::string>> headers = {}) {
     auto r = client->request("GET", target, "", "", headers);
     EXPECT_TRUE(r) << r.error().to_string();
     return r ? *r : HttpResponse{};
@@ -49,8 +50,8 @@ TEST_F(WebPage, ServesThePageFromTheAllowListOnly) {
   EXPECT_EQ(get("/web/vendor/three.module.min.js", {{"If-None-Match", etag}}).status, 304);
   EXPECT_EQ(call("GET", "/web/presets.json").header("content-type"), "application/json");
   // Nothing outside the list, however the name is spelled.
-  for (const char* bad : {"/web/", "/web/../CMakeLists.txt", "/web/%2e%2e/http_api.cpp", "/web/vendor", "/web/app.js.bak",
-                          "/web//etc/passwd", "/index.htm"}) {
+  for (const char* bad : {"/web/", "/web/../CMakeLists.txt", "/web/%2e%2e/http_api.cpp",
+                          "/web/vendor", "/web/app.js.bak", "/web//etc/passwd", "/index.htm"}) {
     auto r = call("GET", bad);
     EXPECT_EQ(r.status, 404) << bad;
   }
@@ -63,11 +64,13 @@ TEST_F(WebPage, RefusesStateChangesFromAnotherOrigin) {
   ASSERT_EQ(created.status, 201);
   const std::string id = std::to_string(json_of(created)["id"].get<int>());
   wait_state(std::stoi(id), "ready");
-  auto refused = client->request("DELETE", "/api/jobs/" + id, "", "", {{"Origin", "http://evil.example"}});
+  auto refused =
+      client->request("DELETE", "/api/jobs/" + id, "", "", {{"Origin", "http://evil.example"}});
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 403);
   EXPECT_NE(refused->body.find("cross-origin request refused"), std::string::npos);
-  auto cross_site = client->request("DELETE", "/api/jobs/" + id, "", "", {{"Sec-Fetch-Site", "cross-site"}});
+  auto cross_site =
+      client->request("DELETE", "/api/jobs/" + id, "", "", {{"Sec-Fetch-Site", "cross-site"}});
   EXPECT_EQ(cross_site->status, 403);
   EXPECT_EQ(call("GET", "/api/jobs/" + id).status, 200);  // reads are not state changes
   auto same = client->request("DELETE", "/api/jobs/" + id, "", "",
@@ -87,26 +90,37 @@ TEST_F(WebPage, LoginTradesTheTokenForAnHttpOnlySessionCookie) {
   EXPECT_EQ(browser.request("GET", "/api/jobs")->status, 401);
   EXPECT_EQ(browser.request("GET", "/api/events")->status, 401);
   const std::vector<std::pair<std::string, std::string>> origin = {{"Origin", "http://127.0.0.1"}};
-  auto wrong = browser.request("POST", "/api/login", R"({"token": "nope"})", "application/json", origin);
+  auto wrong =
+      browser.request("POST", "/api/login", R"({"token": "nope"})", "application/json", origin);
   EXPECT_EQ(wrong->status, 401);
   EXPECT_EQ(nlohmann::json::parse(wrong->body)["error"]["field"], "token");
-  EXPECT_EQ(browser.request("POST", "/api/login", R"({"tok": 1})", "application/json", origin)->status, 422);
-  auto in = browser.request("POST", "/api/login", R"({"token": ")" + token + R"("})", "application/json", origin);
+  EXPECT_EQ(
+      browser.request("POST", "/api/login", R"({"tok": 1})", "application/json", origin)->status,
+      422);
+  auto in = browser.request("POST", "/api/login", R"({"token": ")" + token + R"("})",
+                            "application/json", origin);
   ASSERT_EQ(in->status, 200) << in->body;
   const std::string set_cookie = in->header("set-cookie");
   for (const char* part : {"HttpOnly", "SameSite=Strict", "Path=/", "Max-Age=43200"})
     EXPECT_NE(set_cookie.find(part), std::string::npos) << set_cookie;
-  const std::string id = cookie_value(set_cookie.substr(0, set_cookie.find(';')), session_cookie_name);
+  const std::string id =
+      cookie_value(set_cookie.substr(0, set_cookie.find(';')), session_cookie_name);
   ASSERT_EQ(id.size(), 64u);
-  const std::vector<std::pair<std::string, std::string>> cookie = {{"Cookie", "a=b; basso_session=" + id}};
+  const std::vector<std::pair<std::string, std::string>> cookie = {
+      {"Cookie", "a=b; basso_session=" + id}};
   EXPECT_EQ(browser.request("GET", "/api/jobs", "", "", cookie)->status, 200);
-  EXPECT_EQ(browser.request("GET", "/api/jobs", "", "", {{"Cookie", "basso_session=" + std::string(64, 'a')}})->status, 401);
+  EXPECT_EQ(browser
+                .request("GET", "/api/jobs", "", "",
+                         {{"Cookie", "basso_session=" + std::string(64, 'a')}})
+                ->status,
+            401);
   // A state change on the cookie needs the page's Origin (a cookie alone could be a forgery).
   const std::string gcode = R"({"upload_id": "0000000000000000", "dry_run": true})";
   EXPECT_EQ(browser.request("POST", "/api/jobs", gcode, "application/json", cookie)->status, 403);
   auto with_origin = cookie;
   with_origin.emplace_back("Origin", "http://127.0.0.1");
-  EXPECT_EQ(browser.request("POST", "/api/jobs", gcode, "application/json", with_origin)->status, 422);
+  EXPECT_EQ(browser.request("POST", "/api/jobs", gcode, "application/json", with_origin)->status,
+            422);
   auto out = browser.request("POST", "/api/logout", "", "", with_origin);
   EXPECT_EQ(out->status, 200);
   EXPECT_NE(out->header("set-cookie").find("Max-Age=0"), std::string::npos);
@@ -119,8 +133,9 @@ TEST_F(WebPage, ThreeDDataOfADryRun) {
   std::ifstream in(picture, std::ios::binary);
   std::stringstream bytes;
   bytes << in.rdbuf();
-  auto created = submit(bytes.str(), "image/png", "emblem.png",
-                        R"({"dry_run": true, "bas_relief": {"width_mm": 20, "pitch_mm": 0.2, "depth_mm": 1},
+  auto created =
+      submit(bytes.str(), "image/png", "emblem.png",
+             R"({"dry_run": true, "bas_relief": {"width_mm": 20, "pitch_mm": 0.2, "depth_mm": 1},
                             "operations": [{"strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 1}]})");
   ASSERT_EQ(created.status, 201) << created.body;
   const std::int64_t id = json_of(created)["id"];
@@ -131,7 +146,8 @@ TEST_F(WebPage, ThreeDDataOfADryRun) {
   EXPECT_EQ(relief.header("content-type"), "application/octet-stream");
   ASSERT_GE(relief.body.size(), 48u);
   EXPECT_EQ(relief.body.substr(0, 4), "BGRD");
-  const auto cols = read_at<std::uint32_t>(relief.body, 8), rows = read_at<std::uint32_t>(relief.body, 12);
+  const auto cols = read_at<std::uint32_t>(relief.body, 8),
+             rows = read_at<std::uint32_t>(relief.body, 12);
   EXPECT_LE(std::max(cols, rows), 32u);
   EXPECT_GE(std::max(cols, rows), 16u);
   EXPECT_EQ(relief.body.size(), 48u + 4u * cols * rows);
@@ -205,7 +221,8 @@ TEST(GridData, DecimationKeepsEveryVertexWithinTheTolerance) {
   std::vector<PathVertex> path;
   for (int i = 0; i < 5000; ++i) {
     const float t = static_cast<float>(i) * 0.1f;
-    path.push_back({t, std::sin(t * 0.05f) * 20 + jitter(rng), -1.0f, static_cast<std::uint32_t>(i + 1), i % 700 == 0});
+    path.push_back({t, std::sin(t * 0.05f) * 20 + jitter(rng), -1.0f,
+                    static_cast<std::uint32_t>(i + 1), i % 700 == 0});
   }
   const double tolerance = 0.05;
   const auto out = decimate_polyline(path, tolerance, 1000000);
@@ -221,8 +238,10 @@ TEST(GridData, DecimationKeepsEveryVertexWithinTheTolerance) {
     const auto& a = out[k];
     const auto& b = out[k + 1];
     const double dx = b.x - a.x, dy = b.y - a.y;
-    const double t = std::clamp(((path[i].x - a.x) * dx + (path[i].y - a.y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
-    EXPECT_LE(std::hypot(a.x + t * dx - path[i].x, a.y + t * dy - path[i].y), tolerance + 1e-4) << i;
+    const double t = std::clamp(
+        ((path[i].x - a.x) * dx + (path[i].y - a.y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    EXPECT_LE(std::hypot(a.x + t * dx - path[i].x, a.y + t * dy - path[i].y), tolerance + 1e-4)
+        << i;
   }
   for (std::size_t i = 1; i < path.size(); ++i)
     if (path[i].rapid) {
@@ -250,8 +269,8 @@ TEST(SessionAuth, StoreCookiesAndOrigins) {
   EXPECT_FALSE(same_origin("null", "", "127.0.0.1:8080", false));
   EXPECT_TRUE(same_origin("", "same-origin", "h", true));
   EXPECT_FALSE(same_origin("", "same-site", "h", false));
-  EXPECT_TRUE(same_origin("", "", "h", false));   // curl, basso's client
-  EXPECT_FALSE(same_origin("", "", "h", true));   // a cookie alone is no proof
+  EXPECT_TRUE(same_origin("", "", "h", false));  // curl, basso's client
+  EXPECT_FALSE(same_origin("", "", "h", true));  // a cookie alone is no proof
 }
 
 }  // namespace

@@ -20,7 +20,8 @@ class SessionStore {
  public:
   // lifetime: how long a session stays valid after login (default 12 h, one workshop shift and
   // a half). max_sessions: the oldest session is dropped beyond this many (default 256).
-  explicit SessionStore(std::chrono::seconds lifetime = std::chrono::hours(12), std::size_t max_sessions = 256)
+  explicit SessionStore(std::chrono::seconds lifetime = std::chrono::hours(12),
+                        std::size_t max_sessions = 256)
       : lifetime_(lifetime), max_sessions_(max_sessions) {}
   // A new session id: 256 random bits from std::random_device, as 64 hex digits.
   std::string open();
