@@ -52,6 +52,13 @@ bool is_page_path(const std::string& path) {
   return path == "/" || path == "/index.html" || path.starts_with("/web/");
 }
 
+ApiResponse only(const char* method) {
+  auto r = Api::error(
+      Error{ErrorCode::conflict, std::string("method not allowed here; allowed: ") + method}, 405);
+  r.headers.emplace_back("Allow", method);
+  return r;
+}
+
 bool state_changing(const std::string& method) {
   return method != "GET" && method != "HEAD" && method != "OPTIONS";
 }
@@ -85,15 +92,14 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
   const std::string& token = jobs_.config().api_token;
   const std::string session = cookie_value(req.cookie, session_cookie_name);
   if (is_page_path(path)) {
-    if (req.method != "GET")
-      return error(Error{ErrorCode::conflict, "the web page's files are GET only"}, 405);
+    if (req.method != "GET") return only("GET");
     const std::string name = path.starts_with("/web/") ? path.substr(5) : "index.html";
     for (const WebAsset& asset : web_assets())  // the allow-list: names are compared, never opened
       if (asset.name == name) return asset_response(asset, req);
     return error(Error{ErrorCode::not_found, "no web page file '" + name + "'"});
   }
   if (path == "/api/session") {
-    if (req.method != "GET") return error(Error{ErrorCode::conflict, "GET only"}, 405);
+    if (req.method != "GET") return only("GET");
     const bool in = token.empty() || sessions_.valid(session) ||
                     constant_time_equal(req.authorization, "Bearer " + token);
     ApiResponse r;
@@ -101,7 +107,7 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
     return r;
   }
   if (path == "/api/login") {
-    if (req.method != "POST") return error(Error{ErrorCode::conflict, "POST only"}, 405);
+    if (req.method != "POST") return only("POST");
     json body = json::parse(req.body, nullptr, false);
     if (body.is_discarded() || !body.is_object() || !body.contains("token") ||
         !body["token"].is_string()) {
@@ -123,7 +129,7 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
     return r;
   }
   if (path == "/api/logout") {
-    if (req.method != "POST") return error(Error{ErrorCode::conflict, "POST only"}, 405);
+    if (req.method != "POST") return only("POST");
     if (!session.empty()) sessions_.close(session);
     ApiResponse r;
     r.headers.emplace_back("Set-Cookie", session_set_cookie("", sessions_.lifetime()));

@@ -55,7 +55,9 @@ TEST_F(WebPage, ServesThePageFromTheAllowListOnly) {
     auto r = call("GET", bad);
     EXPECT_EQ(r.status, 404) << bad;
   }
-  EXPECT_EQ(call("POST", "/web/app.js", "x", "text/plain").status, 405);
+  auto post = call("POST", "/web/app.js", "x", "text/plain");
+  EXPECT_EQ(post.status, 405);
+  EXPECT_EQ(post.header("allow"), "GET");
 }
 
 TEST_F(WebPage, RefusesStateChangesFromAnotherOrigin) {

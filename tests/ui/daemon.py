@@ -29,12 +29,22 @@ class Daemon:
         self.config = os.path.join(self.dir, "bassod.json")
         with open(self.config, "w") as f:
             json.dump(config, f)
+        self.binary = os.path.join(binary_dir, "server", "bassod")
+        self.log = open(os.path.join(self.dir, "bassod.log"), "w")
+        self.port = 0
+        self.start()
+
+    def start(self):
+        """Starts bassod (again: on the same port, with the same data)."""
         port_file = os.path.join(self.dir, "port")
+        if os.path.exists(port_file):
+            os.remove(port_file)
         env = dict(os.environ)
         env.pop("BASSO_API_TOKEN", None)
-        self.log = open(os.path.join(self.dir, "bassod.log"), "w")
-        self.process = subprocess.Popen([os.path.join(binary_dir, "server", "bassod"), "--config", self.config,
-                                         "--port-file", port_file], stdout=self.log, stderr=subprocess.STDOUT, env=env)
+        args = [self.binary, "--config", self.config, "--port-file", port_file]
+        if self.port:
+            args += ["--listen", "127.0.0.1:%d" % self.port]
+        self.process = subprocess.Popen(args, stdout=self.log, stderr=subprocess.STDOUT, env=env)
         deadline = time.monotonic() + 30
         self.port = 0
         while time.monotonic() < deadline:
@@ -57,7 +67,8 @@ class Daemon:
         with open(os.path.join(self.dir, "bassod.log")) as f:
             return f.read()
 
-    def stop(self):
+    def stop(self, close_log=True):
+        """SIGTERM (bassod's graceful stop); its exit status."""
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
             try:
@@ -65,7 +76,8 @@ class Daemon:
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
-        self.log.close()
+        if close_log:
+            self.log.close()
         return self.process.returncode
 
     # --- the API, for setting up and for checking what the page shows -----------------------

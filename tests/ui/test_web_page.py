@@ -282,6 +282,26 @@ class WebPageTest(PageTest):
         finally:
             self.driver.set_window_size(1280, 900)
 
+    def test_7_reconnects_and_refetches_after_a_restart(self):
+        # While bassod is down the event stream's reconnection attempts are refused.
+        self.allowed_console = ("/api/events", "ERR_CONNECTION_REFUSED")
+        job = self.daemon.submit(PICTURE, RUN_SPEC, machine="router1", name="ui restart")
+        job_id = job["id"]
+        self.daemon.wait_state(job_id, ("ready", "waiting"), timeout=90)
+        self.daemon.request("POST", "/api/jobs/%d/start" % job_id)
+        self.open("#/")
+        self.live()
+        self.wait(lambda: self.card_state(job_id) == "streaming", message="streaming")
+        lists = "return performance.getEntriesByType('resource').filter(e => e.name.includes('/api/jobs?')).length"
+        self.assertEqual(self.driver.execute_script(lists), 1)
+        self.assertEqual(self.daemon.stop(close_log=False), 0)  # streaming → interrupted, committed
+        self.wait(lambda: self.css("#live")[0].get_attribute("data-state") != "live", message="stream lost")
+        self.daemon.start()
+        self.live()
+        self.wait(lambda: self.card_state(job_id) == "interrupted", message="refetched after reconnecting")
+        self.assertEqual(self.driver.execute_script(lists), 2)  # once per connect
+        self.assertEqual(self.daemon.job(job_id)["state"], "interrupted")
+
 
 class LoginTest(PageTest):
     token = TOKEN
