@@ -112,6 +112,18 @@ class PageTest(unittest.TestCase):
         if full_page:
             self.driver.set_window_size(size["width"], size["height"])
 
+    def text(self, selector):
+        """The textContent of the first match, read in one script call (views re-render on events)."""
+        return self.driver.execute_script("const e = document.querySelector(arguments[0]); return e ? e.textContent : ''",
+                                          selector)
+
+    def assert_fits_width(self):
+        width, inner, wide = self.driver.execute_script(
+            "return [document.documentElement.scrollWidth, innerWidth, [...document.querySelectorAll('main *')]"
+            ".filter(e => e.getBoundingClientRect().right > innerWidth + 1).slice(0, 5)"
+            ".map(e => e.tagName + '.' + e.className + ' ' + Math.round(e.getBoundingClientRect().right))]")
+        self.assertLessEqual(width, inner, "no sideways scrolling; too wide: %s" % wide)
+
     def live(self):
         self.wait(lambda: self.css("#live")[0].get_attribute("data-state") == "live", message="event stream")
 
@@ -122,6 +134,7 @@ class WebPageTest(PageTest):
         self.live()
         self.wait(lambda: len(self.css("#preset option")) == 3, message="presets")
         self.shot("new-job")
+        self.assert_fits_width()
         self.css("input[type=file]")[0].send_keys(PICTURE)
         for field, value in (("width", "24"), ("depth", "1.5"), ("stepover", "1.2")):
             el = self.css("#" + field)[0]
@@ -135,8 +148,9 @@ class WebPageTest(PageTest):
         self.assertEqual(spec["operations"][-1]["stepover_mm"], 1.2)
         self.css("button[type=submit]")[0].click()
         self.wait(lambda: self.driver.execute_script("return location.hash") == "#/", message="back to the queue")
-        self.wait(lambda: self.css("article.card"), message="the card")
-        job_id = int(self.css("article.card")[0].get_attribute("data-job"))
+        first_card = "const c = document.querySelector('article.card'); return c && c.dataset.job"
+        self.wait(lambda: self.driver.execute_script(first_card), message="the card")
+        job_id = int(self.driver.execute_script(first_card))
         self.wait(lambda: self.card_state(job_id) == "ready", timeout=90, message="card ready")
         self.assertEqual(self.daemon.job(job_id)["state"], "ready")
         self.assertTrue(self.daemon.job(job_id)["dry_run"])
@@ -184,11 +198,12 @@ class WebPageTest(PageTest):
                   message="orbit redraws")
         self.wait(lambda: self.css(".report dl"), message="report")
         self.wait(lambda: self.css(".gcode li"), message="program")
-        self.assertEqual(self.css(".gcode li .ln")[0].text, "1")
+        self.assertEqual(self.text(".gcode li .ln"), "1")
         self.wait(lambda: self.css(".transitions tbody tr"), message="transitions")
         self.wait(lambda: self.driver.execute_script(
             "return [...document.querySelectorAll('.images img')].every(i => i.complete && i.naturalWidth > 0)"), message="pictures")
         self.shot("job-dry-run")
+        self.assert_fits_width()
 
     def test_3_bad_spec_shows_the_servers_field_error(self):
         self.allowed_console = ("status of 422",)
@@ -248,8 +263,8 @@ class WebPageTest(PageTest):
         self.wait(lambda: self.css(".view3d-box[data-loaded]"), message="3D data")
         self.shot("job", full_page=True)
         self.open("#/machines/router1")
-        self.wait(lambda: "work position" in self.css("main")[0].text, message="machine view")
-        self.assertIn("ui stream", self.css("main")[0].text)
+        self.wait(lambda: "work position" in self.text("main"), message="machine view")
+        self.assertIn("ui stream", self.text("main"))
         self.shot("machine")
         self.__class__.done_job = job_id
 
@@ -273,12 +288,14 @@ class WebPageTest(PageTest):
     def test_6_phone_layout(self):
         self.driver.set_window_size(390, 844)
         try:
-            self.open("#/")
-            self.live()
-            self.wait(lambda: self.css("article.card"), message="cards")
-            width = self.driver.execute_script("return document.documentElement.scrollWidth")
-            self.assertLessEqual(width, 400, "no sideways scrolling on a phone")
-            self.shot("queue-phone")
+            for hash_, ready, name in (("#/", "article.card", "queue-phone"), ("#/new", "#preset option", "new-job-phone"),
+                                       ("#/jobs/%d" % self.__class__.done_job, ".view3d-box[data-loaded]", "job-phone"),
+                                       ("#/machines/router1", ".dro", "machine-phone")):
+                self.open(hash_)
+                self.live()
+                self.wait(lambda: self.css(ready), message=name)
+                self.assert_fits_width()
+                self.shot(name)
         finally:
             self.driver.set_window_size(1280, 900)
 
