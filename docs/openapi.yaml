@@ -333,6 +333,28 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Machine"}
         "404": {$ref: "#/components/responses/Error"}
+  /api/machines/{name}/override:
+    parameters:
+      - {name: name, in: path, required: true, schema: {type: string}}
+    post:
+      summary: GRBL real-time feed / rapid override for the job streaming on the machine
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              oneOf:
+                - {type: object, required: [feed], properties: {feed: {type: string, enum: ["+10", "-10", "100"]}}}
+                - {type: object, required: [rapid], properties: {rapid: {type: integer, enum: [100, 50, 25]}}}
+      responses:
+        "202":
+          description: sent; overrides_percent shows it with the next status reports
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Machine"}
+        "404": {$ref: "#/components/responses/Error"}
+        "409": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
   /api/events:
     get:
       summary: Server-Sent Events (event types job, progress)

@@ -157,6 +157,8 @@ ApiResponse Api::route(const ApiRequest& req, const std::string& path, const std
   if (path == "/api/machines") return m == "GET" ? machines() : method_not_allowed("GET");
   if (parts.size() == 3 && parts[0] == "api" && parts[1] == "machines")
     return m == "GET" ? machine(parts[2]) : method_not_allowed("GET");
+  if (parts.size() == 4 && parts[0] == "api" && parts[1] == "machines" && parts[3] == "override")
+    return m == "POST" ? machine_override(parts[2], req) : method_not_allowed("POST");
   if (parts.size() >= 3 && parts[0] == "api" && parts[1] == "jobs") {
     auto id = parse_id(parts[2]);
     if (!id) return not_found("no job '" + parts[2] + "'");

@@ -74,6 +74,8 @@ class Api {
   // The web page (http_web.cpp): its files, login/logout/session, and the access rules.
   std::optional<ApiResponse> access_check(const ApiRequest& request, const std::string& path) const;
   std::optional<ApiResponse> route_web(const ApiRequest& request, const std::string& path);
+  // POST /api/machines/{name}/override (http_overrides.cpp).
+  ApiResponse machine_override(const std::string& name, const ApiRequest& request);
   // 3D data of a job (http_grids.cpp): "relief", "carved" grids and the "toolpath".
   ApiResponse job_3d(std::int64_t id, const std::string& what, const std::string& query,
                      const ApiRequest& request);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "basso/protocol/grbl_realtime.h"
 #include "basso/protocol/serial_port_stream.h"
 #include "basso/protocol/stream_session.h"
 #include "basso/protocol/tcp_stream.h"
@@ -11,6 +12,21 @@
 namespace basso::server {
 
 using namespace std::chrono_literals;
+
+namespace {
+// The GRBL real-time byte of an override command (grbl_realtime.h).
+char override_byte(StreamCommands::Kind k) {
+  namespace rt = protocol::grbl::realtime;
+  switch (k) {
+    case StreamCommands::Kind::feed_plus_10: return rt::feed_override_plus_10;
+    case StreamCommands::Kind::feed_minus_10: return rt::feed_override_minus_10;
+    case StreamCommands::Kind::rapid_50: return rt::rapid_override_50;
+    case StreamCommands::Kind::rapid_25: return rt::rapid_override_25;
+    case StreamCommands::Kind::rapid_100: return rt::rapid_override_100;
+    default: return rt::feed_override_reset;
+  }
+}
+}  // namespace
 
 LinkProgress to_link_progress(const protocol::StreamProgress& p) {
   LinkProgress out;
@@ -97,7 +113,8 @@ StreamOutcome GrblLink::stream(const std::string& program_text, StreamCommands& 
       Result<void> r;
       if (c == StreamCommands::Kind::hold) r = session.hold();
       else if (c == StreamCommands::Kind::resume) r = session.resume();
-      else r = session.abort();
+      else if (c == StreamCommands::Kind::abort) r = session.abort();
+      else r = session.send_realtime(override_byte(c));
       (void)r;  // a hold on a finishing stream is a no-op conflict
     }
     p = session.wait(50ms);

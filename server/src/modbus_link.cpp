@@ -72,7 +72,7 @@ StreamOutcome ModbusMachineLink::stream(const std::string& program_text, StreamC
         if (p.state == protocol::StreamState::paused_error) master.continue_after_error();
         if (held) master.resume();
         held = false;
-      } else {
+      } else if (c == StreamCommands::Kind::abort) {
         master.hold();  // force stop: feed hold, then the soft reset drops the queued lines
         master.abort();
       }

@@ -13,7 +13,7 @@ import urllib.request
 
 
 class Daemon:
-    def __init__(self, binary_dir, source_dir, token="", sim_speedup=12.0):
+    def __init__(self, binary_dir, source_dir, token="", sim_speedup=6.0):
         self.dir = tempfile.mkdtemp(prefix="basso-ui-")
         self.token = token
         machines = os.path.join(self.dir, "machines")

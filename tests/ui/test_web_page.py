@@ -228,7 +228,7 @@ class WebPageTest(PageTest):
         self.shot("new-job-error")
         self.assertEqual(self.driver.execute_script("return location.hash"), "#/new")
 
-    def test_4_start_hold_resume_progress_done(self):
+    def test_4_start_override_hold_resume_progress_done(self):
         job = self.daemon.submit(PICTURE, RUN_SPEC, machine="router1", name="ui stream")
         job_id = job["id"]
         self.open("#/")
@@ -236,29 +236,36 @@ class WebPageTest(PageTest):
         self.wait(lambda: self.card_state(job_id) in ("ready", "waiting"), timeout=90, message="generated")
         self.click_card_action(job_id, "start")
         self.wait(lambda: self.card_state(job_id) == "streaming", message="streaming")
+        self.shot("queue-live", full_page=True)
+        # Feed override from the machine's view: the controller reports it back.
+        self.open("#/machines/router1")
+        self.live()
+        plus = ("const b = document.querySelector(`button[data-override='{\"feed\":\"+10\"}']`);"
+                "if (b && !b.disabled) b.click(); return !!b && !b.disabled")
+        self.wait(lambda: self.driver.execute_script(plus), message="Feed +10 % enabled")
+        self.wait(lambda: "feed 110 %" in self.text("[data-testid=overrides]"), message="override reported")
+        status, machine, _ = self.daemon.request("GET", "/api/machines/router1")
+        self.assertEqual(machine["overrides_percent"]["feed"], 110, machine)
+        self.shot("machine-streaming")
+        # Hold and resume from the strip on the job's page, then its progress advances live to done.
+        self.open("#/jobs/%d" % job_id)
+        self.live()
         self.wait(lambda: self.css("#hold")[0].is_displayed() and self.css("#hold")[0].is_enabled(), message="Hold shown")
         self.css("#hold")[0].click()
-        self.wait(lambda: self.card_state(job_id) == "paused", message="held")
+        self.wait(lambda: self.text("[data-testid=job-state]") == "paused", message="held")
         self.assertEqual(self.daemon.job(job_id)["state"], "paused")
-        self.shot("queue-paused")
         self.wait(lambda: self.css("#resume")[0].is_enabled(), message="Resume enabled")
         self.css("#resume")[0].click()
-        self.wait(lambda: self.card_state(job_id) == "streaming", message="resumed")
-        self.shot("queue-live", full_page=True)
-        self.assertIn(self.daemon.job(job_id)["state"], ("streaming", "done"))
-        # The job page's progress advances live, then the job is done.
-        self.open("#/jobs/%d" % job_id)
+        self.wait(lambda: self.text("[data-testid=job-state]") in ("streaming", "done"), message="resumed")
         seen = set()
 
         def progressed():
-            text, state = self.driver.execute_script(
-                "const p = document.querySelector('[data-testid=job-progress]'), s = document.querySelector('[data-testid=job-state]');"
-                "return [p ? p.textContent : '', s ? s.textContent : '']")
+            text = self.text("[data-testid=job-progress]")
             if text:
                 seen.add(text.split(" %")[0])
-            return state == "done"
+            return self.text("[data-testid=job-state]") == "done"
         self.wait(progressed, timeout=120, message="done")
-        self.assertGreaterEqual(len([s for s in seen if s not in ("0.0", "100.0")]), 2, seen)
+        self.assertGreaterEqual(len([v for v in seen if v not in ("0.0", "100.0")]), 2, seen)
         self.assertEqual(self.daemon.job(job_id)["state"], "done")
         self.wait(lambda: self.css(".view3d-box[data-loaded]"), message="3D data")
         self.shot("job", full_page=True)

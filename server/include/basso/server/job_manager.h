@@ -78,6 +78,9 @@ class JobManager {
   std::optional<MachineStatus> machine_status(const std::string& name) const;
   std::optional<std::int64_t> machine_current_job(const std::string& name) const;
   const std::vector<Recovered>& recovered() const { return recovered_; }
+  // Posts a real-time override (feed / rapid) to the job streaming on `machine`
+  // (job_overrides.cpp): not_found, unsupported (Modbus machines), conflict (nothing streams).
+  Result<void> post_override(const std::string& machine, StreamCommands::Kind kind);
   // Test access to a machine's link (simulated controllers record executed lines).
   const MachineLink* link(const std::string& name) const;
 

@@ -22,7 +22,9 @@ namespace basso::server {
 // Operator requests delivered to a running stream (thread-safe mailbox).
 class StreamCommands {
  public:
-  enum class Kind { hold, resume, abort };
+  // hold, resume, abort; then GRBL's real-time overrides (0x90–0x97): feed +10 %, -10 %,
+  // back to 100 %; rapids at 100, 50 or 25 %. A link without overrides ignores the last six.
+  enum class Kind { hold, resume, abort, feed_plus_10, feed_minus_10, feed_100, rapid_100, rapid_50, rapid_25 };
   void post(Kind k) {
     std::lock_guard lock(mutex_);
     pending_.push_back(k);
