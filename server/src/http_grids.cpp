@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/cam/gcode_interpreter.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/server/grid_data.h"
 #include "http_api.h"

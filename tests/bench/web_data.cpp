@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "basso/cam/gcode_interpreter.h"
-#include "basso/cam/gcode_writer.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/heightmap_io.h"
