@@ -23,7 +23,8 @@ photo_packages=(opencv-doc)
 lean_photo_packages=(python3-skimage)
 # LinuxCNC's rs274 interpreter and image-to-gcode; its recommends pull in a realtime kernel
 # and a desktop, so it is installed without them.
-lean_packages=(linuxcnc-uspace)
+# The browser tests of the web page (tests/ui): headless Chromium, its WebDriver and Selenium.
+lean_packages=(linuxcnc-uspace chromium chromium-driver python3-selenium)
 
 missing() {
   local out=()

@@ -7,6 +7,7 @@
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/server/durable_file.h"
 #include "basso/cam/toolpath_summary.h"
+#include "basso/core/heightmap_io.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -86,6 +87,12 @@ Result<void> dry_run_stage(const GenerationRequest& request, const PlannedProgra
   if (auto ok = write_durably(
           {dir / "carved.png"},
           [&](const Temps& t) { return cam::write_carved_preview(result->stock, t[0].string()); });
+      !ok)
+    return std::unexpected(ok.error());
+  // The carved stock's heights, for the web page's 3D view (GET /api/jobs/{id}/3d/carved).
+  if (auto ok = write_durably(
+          {dir / "carved-stock.png", dir / "carved-stock.json"},
+          [&](const Temps& t) { return save_heightmap(result->stock, t[0].string()); });
       !ok)
     return std::unexpected(ok.error());
   auto map = cam::error_map_image(result->stock, target, o.tolerance_mm);
