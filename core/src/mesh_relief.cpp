@@ -1,0 +1,154 @@
+// Bas and high reliefs from a mesh by 3D unsharp masking (mesh_relief.h; Wang 2011 ch. 4).
+#include "basso/core/mesh_relief.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "basso/core/bas_relief.h"
+#include "basso/core/mesh_smooth.h"
+
+namespace basso {
+namespace {
+
+std::unexpected<Error> bad(const char* field, std::string message) {
+  Error e{ErrorCode::invalid_argument, std::move(message)};
+  e.field = field;
+  return std::unexpected(e);
+}
+
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// Grid fitting the projected extent to the requested size (the grid rule of resample.h: the
+// fitted side is exactly width_mm with round(width/pitch) + 1 samples).
+struct Fit {
+  DepthGrid grid;
+  double pitch_mm = 0, mm_per_unit = 0;
+};
+
+Result<Fit> fit_grid(const ViewExtent& e, const MeshReliefOptions& o) {
+  const double eu = e.u_max - e.u_min, ev = e.v_max - e.v_min;
+  if (!(eu > 0) || !(ev > 0))
+    return fail(ErrorCode::bad_format, "the view sees nothing: the model is flat or a line seen along this view");
+  const bool by_width = o.width_mm > 0;
+  const double size_mm = by_width ? o.width_mm : o.height_mm;
+  const double extent = by_width ? eu : ev;
+  const double n = std::round(size_mm / o.pitch_mm);
+  const double other = (by_width ? ev : eu) * (n / extent);
+  if ((n + 1) * (other + 1) > o.max_megasamples * 1e6 || n + 1 > 1e6 || other + 1 > 1e6)
+    return fail(ErrorCode::too_large, "the relief would have about " + std::to_string((n + 1) * (other + 1) / 1e6) +
+                                          " million samples, over the limit of " + std::to_string(o.max_megasamples));
+  Fit f;
+  const int fitted = std::max(2, static_cast<int>(n) + 1);
+  f.grid.pitch = extent / (fitted - 1);
+  const int rest = std::max(1, static_cast<int>(std::floor((by_width ? ev : eu) / f.grid.pitch + 1e-9)) + 1);
+  f.grid.cols = by_width ? fitted : rest;
+  f.grid.rows = by_width ? rest : fitted;
+  f.grid.origin_u = e.u_min;
+  f.grid.origin_v = e.v_min;
+  f.pitch_mm = size_mm / (fitted - 1);
+  f.mm_per_unit = f.pitch_mm / f.grid.pitch;
+  return f;
+}
+
+double default_sf(MeshReliefKind kind) { return kind == MeshReliefKind::bas ? 0.02 : 0.6; }
+
+}  // namespace
+
+Result<MeshReliefOptions> validate(MeshReliefOptions o) {
+  if (!(in(o.width_mm, 0, 1e6) && in(o.height_mm, 0, 1e6)) || (o.width_mm > 0) == (o.height_mm > 0))
+    return bad(o.width_mm > 0 ? "height_mm" : "width_mm", "give exactly one of width_mm and height_mm, > 0 mm");
+  if (!in(o.pitch_mm, 1e-6, 1e4) || o.pitch_mm <= 0) return bad("pitch_mm", "must be in (0, 10000] mm");
+  if (!in(o.max_megasamples, 1e-6, 1e6)) return bad("max_megasamples", "must be > 0");
+  if (!in(o.smoothing, 1e-12, 1e4)) return bad("smoothing", "must be in (0, 10000]");
+  if (!in(o.lambda, 0, 10)) return bad("lambda", "must be in [0, 10]");
+  if (!in(o.beta, 1e-12, 1)) return bad("beta", "must be in (0, 1]");
+  if (!in(o.a, 1e-12, 1)) return bad("a", "must be in (0, 1]");
+  if (!in(o.sf, 0, 10)) return bad("sf", "must be in [0, 10] (0 = the kind's default)");
+  if (!in(o.depth_mm, 0, 1e4)) return bad("depth_mm", "must be in [0, 10000] mm (0 = from sf)");
+  if (o.threads < 0 || o.threads > 256) return bad("threads", "must be in [0, 256]");
+  if (auto f = make_view_frame(o.view, o.up); !f) return std::unexpected(f.error());
+  return o;
+}
+
+Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOptions& options) {
+  auto valid = validate(options);
+  if (!valid) return std::unexpected(valid.error());
+  const MeshReliefOptions& o = *valid;
+  if (mesh.triangles.empty()) return fail(ErrorCode::bad_format, "no triangles");
+  auto frame = make_view_frame(o.view, o.up);
+  if (!frame) return std::unexpected(frame.error());
+  MeshReliefResult out;
+
+  // §4.2: M_smooth and 3D unsharp masking X' = X + λ(X − X_s).
+  std::vector<Vec3f> sharp = mesh.vertices;
+  if (o.lambda > 0) {
+    MeshSmoothStats stats;
+    auto smooth = smooth_mesh(mesh, {.s = o.smoothing, .threads = o.threads, .cancel = o.cancel}, &stats);
+    if (!smooth) return std::unexpected(smooth.error());
+    for (std::size_t i = 0; i < sharp.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        sharp[i][k] = static_cast<float>(mesh.vertices[i][k] + o.lambda * (double(mesh.vertices[i][k]) - (*smooth)[i][k]));
+    out.cg_iterations = *std::max_element(stats.iterations.begin(), stats.iterations.end());
+  }
+  if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after smoothing");
+
+  // §4.3: heights along the view.
+  auto fit = fit_grid(view_extent(sharp, *frame), o);
+  if (!fit) return std::unexpected(fit.error());
+  const DepthBuffer depth = render_depth(sharp, mesh.triangles, *frame, fit->grid, o.threads);
+  if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after the z-buffer");
+  float lo = 0, hi = 0;
+  bool any = false;
+  for (std::size_t i = 0; i < depth.height.size(); ++i)
+    if (depth.triangle[i] >= 0) {
+      lo = any ? std::min(lo, depth.height[i]) : depth.height[i];
+      hi = any ? std::max(hi, depth.height[i]) : depth.height[i];
+      any = true;
+    }
+  if (!any) return fail(ErrorCode::bad_format, "the view sees nothing: no sample of the grid covers the model (empty mask)");
+  out.mm_per_unit = fit->mm_per_unit;
+  out.model_depth_mm = (double(hi) - lo) * fit->mm_per_unit;
+  const double sf = o.sf > 0 ? o.sf : default_sf(o.kind);
+  if (out.model_depth_mm <= 0 && o.depth_mm <= 0)
+    return fail(ErrorCode::bad_format, "the model is flat along the view: no depth to scale (give depth_mm)");
+  out.depth_mm = o.depth_mm > 0 ? o.depth_mm : sf * out.model_depth_mm;
+  out.sf = out.model_depth_mm > 0 ? out.depth_mm / out.model_depth_mm : 0;
+
+  Heightfield& field = out.field;
+  field = Heightfield(fit->grid.rows, fit->grid.cols, fit->pitch_mm, static_cast<float>(-out.depth_mm));
+  field.mask.assign(field.size(), 0);
+  for (std::size_t i = 0; i < field.size(); ++i) field.mask[i] = depth.triangle[i] >= 0;
+  out.foreground = depth.covered();
+  const double range = double(hi) - lo;
+
+  if (o.method == MeshReliefMethod::gradient && range > 0) {
+    GrayImage image(field.rows, field.cols, 0.0f);
+    image.mask = field.mask;
+    for (std::size_t i = 0; i < field.size(); ++i)
+      if (field.mask[i]) image.values[i] = static_cast<float>((double(depth.height[i]) - lo) / range);
+    BasReliefOptions b;
+    b.mode = ReliefMode::depth;
+    b.depth_mm = out.depth_mm;
+    b.pitch_mm = fit->pitch_mm;
+    b.threads = o.threads;
+    b.cancel = o.cancel;
+    auto relief = make_bas_relief(image, b);
+    if (!relief) return std::unexpected(relief.error());
+    field.heights = std::move(relief->heights);
+    return out;
+  }
+  // §4.4: h' = SF·sgn(h)·a^(1−β)·|h|^β about the middle of the range, h in units of the range, so
+  // the result spans exactly depth_mm; the highest point at 0.
+  const double mid = 0.5 * (double(hi) + lo);
+  auto f = [&](double h) { return (h < 0 ? -1.0 : 1.0) * std::pow(o.a, 1 - o.beta) * std::pow(std::abs(h), o.beta); };
+  const double f_top = f(0.5), f_span = 2 * f_top;
+  for (std::size_t i = 0; i < field.size(); ++i) {
+    if (!field.mask[i]) continue;
+    const double h = range > 0 ? (double(depth.height[i]) - mid) / range : 0.5;
+    field.heights[i] = static_cast<float>(out.depth_mm * (f(h) - f_top) / f_span);
+  }
+  return out;
+}
+
+}  // namespace basso
