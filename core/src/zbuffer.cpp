@@ -130,22 +130,30 @@ DepthBuffer render_depth(const std::vector<Vec3f>& vertices, const std::vector<T
       const double area = (b.u - a.u) * (c.v - a.v) - (b.v - a.v) * (c.u - a.u);
       if (area == 0) continue;  // seen edge-on
       const double s = area > 0 ? 1.0 : -1.0, inv_area = 1.0 / area;
-      // Edge functions w_k(u, v) = A_k u + B_k v + C_k, signed so the inside is >= 0.
-      const Projected* q[3] = {&a, &b, &c};
-      double A[3], B[3], C[3];
+      // Edge functions w_k = cross(e1 − e0, P − e0) of the edge opposite corner k, signed so the
+      // inside is >= 0. Each edge is evaluated from its lower-numbered vertex, so two triangles
+      // sharing it compute the same value with opposite signs: no sample on an edge falls
+      // through both (watertight).
+      struct Edge {
+        const Projected* e0;
+        const Projected* e1;
+        double sign;
+      } edge[3];
       for (int k = 0; k < 3; ++k) {
-        const Projected& e0 = *q[(k + 1) % 3];
-        const Projected& e1 = *q[(k + 2) % 3];
-        A[k] = s * (e0.v - e1.v);
-        B[k] = s * (e1.u - e0.u);
-        C[k] = s * (e0.u * e1.v - e1.u * e0.v);
+        std::uint32_t i = triangles[t][(k + 1) % 3], j = triangles[t][(k + 2) % 3];
+        double sign = s;
+        if (i > j) std::swap(i, j), sign = -s;
+        edge[k] = {&p[i], &p[j], sign};
       }
+      auto w = [&](int k, double u, double v) {
+        const Edge& e = edge[k];
+        return e.sign * ((e.e1->u - e.e0->u) * (v - e.e0->v) - (e.e1->v - e.e0->v) * (u - e.e0->u));
+      };
       const auto id = static_cast<std::int32_t>(t);
       for (int r = r0; r <= r1; ++r) {
         std::size_t at = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.cols) + static_cast<std::size_t>(c0);
         for (int col = c0; col <= c1; ++col, ++at) {
-          const double w0 = A[0] * col + B[0] * r + C[0], w1 = A[1] * col + B[1] * r + C[1],
-                       w2 = A[2] * col + B[2] * r + C[2];
+          const double w0 = w(0, col, r), w1 = w(1, col, r), w2 = w(2, col, r);
           if (w0 < 0 || w1 < 0 || w2 < 0) continue;
           const auto h = static_cast<float>((w0 * a.h + w1 * b.h + w2 * c.h) * (s * inv_area));
           if (h > out.height[at]) {
