@@ -41,7 +41,7 @@ Result<Fit> fit_grid(const ViewExtent& e, const MeshReliefOptions& o) {
   Fit f;
   const int fitted = std::max(2, static_cast<int>(n) + 1);
   f.grid.pitch = extent / (fitted - 1);
-  const int rest = std::max(1, static_cast<int>(std::floor((by_width ? ev : eu) / f.grid.pitch + 1e-9)) + 1);
+  const int rest = std::max(1, static_cast<int>(std::round((by_width ? ev : eu) / f.grid.pitch)) + 1);
   f.grid.cols = by_width ? fitted : rest;
   f.grid.rows = by_width ? rest : fitted;
   f.grid.origin_u = e.u_min;
