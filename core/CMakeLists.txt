@@ -11,6 +11,13 @@ target_link_libraries(basso_core PUBLIC Eigen3::Eigen Threads::Threads
                                  PRIVATE ${OpenCV_LIBS} PkgConfig::FFTW3F nlohmann_json::nlohmann_json)
 target_include_directories(basso_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 basso_warnings(basso_core)
+# CGAL (header-only, Debian libcgal-dev) for mesh repair, in exactly one translation unit
+# (src/mesh_repair_cgal.cpp). Its flags go on that file only: CGAL::CGAL would put
+# -frounding-math on every core source. GMP/MPFR back the exact predicates.
+find_library(BASSO_GMP gmp REQUIRED)
+find_library(BASSO_MPFR mpfr REQUIRED)
+target_link_libraries(basso_core PRIVATE ${BASSO_MPFR} ${BASSO_GMP})
+set_source_files_properties(src/mesh_repair_cgal.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math")
 # The relief pipeline's per-sample loops (sqrt, selects, fast pow) vectorise only when sqrt need
 # not set errno and FP selects may be if-converted; results are unchanged (no -ffast-math).
 set_source_files_properties(src/gradient_relief.cpp src/bas_relief.cpp src/dct_rows.cpp

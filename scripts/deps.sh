@@ -12,6 +12,8 @@ packages=(
   python3 python3-numpy python3-pil   # LinuxCNC's image-to-gcode (speed peer) runs on these
   mbpoll                              # an independent Modbus peer for the register-map test
   wrk curl sqlite3                    # HTTP benchmark and client, store inspection
+  libcgal-dev libgmp-dev libmpfr-dev          # mesh repair (one CGAL translation unit)
+  libassimp-dev assimp-testmodels opencv-doc  # mesh benchmark: assimp (the reader peer), real meshes
 )
 # LinuxCNC's rs274 interpreter and image-to-gcode; its recommends pull in a realtime kernel
 # and a desktop, so it is installed without them.

@@ -27,7 +27,8 @@ std::uint64_t bits_hash(const Vec3f& v) {
 bool same(const Vec3f& a, const Vec3f& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
 
 // remap[i] = index of input vertex i in `unique`.
-void weld_exact(const std::vector<Vec3f>& in, std::vector<Vec3f>& unique, std::vector<std::uint32_t>& remap) {
+void weld_exact(const std::vector<Vec3f>& in, std::vector<Vec3f>& unique,
+                std::vector<std::uint32_t>& remap) {
   const std::size_t size = mesh_detail::table_size_for(in.size());
   std::vector<std::uint32_t> slots(size, kNone);
   remap.resize(in.size());
@@ -44,14 +45,16 @@ void weld_exact(const std::vector<Vec3f>& in, std::vector<Vec3f>& unique, std::v
 }
 
 // Merges vertices within tol; remap[i] = the kept vertex i goes to (an index into `v`).
-void weld_tolerance(const std::vector<Vec3f>& v, const Box3& box, double tol, std::vector<std::uint32_t>& remap) {
+void weld_tolerance(const std::vector<Vec3f>& v, const Box3& box, double tol,
+                    std::vector<std::uint32_t>& remap) {
   remap.resize(v.size());
   const double cell = 2 * tol;
   const std::size_t size = mesh_detail::table_size_for(v.size());
   std::vector<std::uint32_t> head(size, kNone), next(v.size(), kNone);
   auto bucket = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-    return mix64(static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^ mix64(static_cast<std::uint64_t>(cy)) ^
-                 (static_cast<std::uint64_t>(cz) << 21)) & (size - 1);
+    return mix64(static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^
+                 mix64(static_cast<std::uint64_t>(cy)) ^ (static_cast<std::uint64_t>(cz) << 21)) &
+           (size - 1);
   };
   for (std::size_t i = 0; i < v.size(); ++i) {
     double g[3];
@@ -88,20 +91,23 @@ void weld_tolerance(const std::vector<Vec3f>& v, const Box3& box, double tol, st
 double twice_area(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
   const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
   const double w[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-  const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+  const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
+               z = u[0] * w[1] - u[1] * w[0];
   return std::sqrt(x * x + y * y + z * z);
 }
 
 }  // namespace
 
-Result<CleanMesh> clean_mesh(const Mesh& mesh, const std::string& name, const MeshCleanOptions& options) {
+Result<CleanMesh> clean_mesh(const Mesh& mesh, const std::string& name,
+                             const MeshCleanOptions& options) {
   if (!(options.weld_tolerance >= 0 && options.weld_tolerance <= 1e-2)) {
     Error e{ErrorCode::invalid_argument, "weld tolerance must be in [0, 0.01] of the diagonal"};
     e.field = "weld_tolerance";
     return std::unexpected(e);
   }
   if (!(options.area_tolerance >= 0 && options.area_tolerance <= 1e-3)) {
-    Error e{ErrorCode::invalid_argument, "area tolerance must be in [0, 0.001] of the diagonal squared"};
+    Error e{ErrorCode::invalid_argument,
+            "area tolerance must be in [0, 0.001] of the diagonal squared"};
     e.field = "area_tolerance";
     return std::unexpected(e);
   }
@@ -117,7 +123,8 @@ Result<CleanMesh> clean_mesh(const Mesh& mesh, const std::string& name, const Me
   std::vector<std::uint32_t> exact, near;
   weld_exact(mesh.vertices, unique, exact);
   const double tol = options.weld_tolerance * r.diagonal;
-  if (tol > 0) weld_tolerance(unique, box, tol, near);
+  if (tol > 0)
+    weld_tolerance(unique, box, tol, near);
   else {
     near.resize(unique.size());
     for (std::size_t i = 0; i < near.size(); ++i) near[i] = static_cast<std::uint32_t>(i);
@@ -149,9 +156,11 @@ Result<CleanMesh> clean_mesh(const Mesh& mesh, const std::string& name, const Me
   r.unused_vertices = kept_after_weld - r.vertices;
   r.triangles = out.mesh.triangles.size();
   if (out.mesh.triangles.empty())
-    return fail(ErrorCode::bad_format,
-                "every triangle has zero area (degenerate-only mesh: " + std::to_string(r.input_triangles) +
-                    " triangles, none left after welding): no triangles", name);
+    return fail(
+        ErrorCode::bad_format,
+        "every triangle has zero area (degenerate-only mesh: " + std::to_string(r.input_triangles) +
+            " triangles, none left after welding): no triangles",
+        name);
   count_topology(out.mesh, r);
   return out;
 }

@@ -12,10 +12,14 @@ namespace basso {
 
 std::string_view to_string(MeshFormat format) {
   switch (format) {
-    case MeshFormat::stl: return "STL";
-    case MeshFormat::obj: return "OBJ";
-    case MeshFormat::ply: return "PLY";
-    case MeshFormat::off: return "OFF";
+    case MeshFormat::stl:
+      return "STL";
+    case MeshFormat::obj:
+      return "OBJ";
+    case MeshFormat::ply:
+      return "PLY";
+    case MeshFormat::off:
+      return "OFF";
   }
   return "?";
 }
@@ -62,31 +66,40 @@ Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::st
   if (bytes.size() > options.max_bytes)
     return fail(ErrorCode::too_large,
                 "the mesh file has " + std::to_string(bytes.size()) + " bytes, over the limit of " +
-                    std::to_string(options.max_bytes), name);
+                    std::to_string(options.max_bytes),
+                name);
   switch (format) {
-    case MeshFormat::stl: return mesh_detail::read_stl(bytes, name, options);
-    case MeshFormat::obj: return mesh_detail::read_obj(bytes, name, options);
-    case MeshFormat::ply: return mesh_detail::read_ply(bytes, name, options);
-    case MeshFormat::off: return mesh_detail::read_off(bytes, name, options);
+    case MeshFormat::stl:
+      return mesh_detail::read_stl(bytes, name, options);
+    case MeshFormat::obj:
+      return mesh_detail::read_obj(bytes, name, options);
+    case MeshFormat::ply:
+      return mesh_detail::read_ply(bytes, name, options);
+    case MeshFormat::off:
+      return mesh_detail::read_off(bytes, name, options);
   }
   return mesh_detail::mesh_error(name, "unknown mesh format");
 }
 
 Result<Mesh> load_mesh(const std::string& path, const MeshLoadOptions& options) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return fail(ErrorCode::file_not_found, "no such file", path);
-  if (std::filesystem::is_directory(path, ec)) return fail(ErrorCode::file_unreadable, "is a directory", path);
+  if (!std::filesystem::exists(path, ec))
+    return fail(ErrorCode::file_not_found, "no such file", path);
+  if (std::filesystem::is_directory(path, ec))
+    return fail(ErrorCode::file_unreadable, "is a directory", path);
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) return fail(ErrorCode::file_unreadable, "cannot read its size: " + ec.message(), path);
   if (size > options.max_bytes)
     return fail(ErrorCode::too_large,
                 "the mesh file has " + std::to_string(size) + " bytes, over the limit of " +
-                    std::to_string(options.max_bytes), path);
+                    std::to_string(options.max_bytes),
+                path);
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(ErrorCode::file_unreadable, "cannot open the file", path);
   std::string bytes(size, '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (static_cast<std::uint64_t>(in.gcount()) != size) return fail(ErrorCode::file_unreadable, "read failed", path);
+  if (static_cast<std::uint64_t>(in.gcount()) != size)
+    return fail(ErrorCode::file_unreadable, "read failed", path);
   if (bytes.empty()) return mesh_detail::mesh_error(path, "empty file: no triangles");
   auto format = mesh_format_from_name(path);
   if (!format) format = sniff_mesh_format(bytes);

@@ -31,30 +31,41 @@ Result<Mesh> read_obj(std::string_view b, const std::string& name, const MeshLoa
         if (!parse_number(next_token(rest), x))
           return mesh_error(name, "'v' needs three numbers", lines.number());
       if (!finite(v)) return mesh_error(name, "a NaN or infinite coordinate", lines.number());
-      if (mesh.vertices.size() >= 0xFFFFFFFFull) return mesh_error(name, "more than 2^32 - 1 vertices");
+      if (mesh.vertices.size() >= 0xFFFFFFFFull)
+        return mesh_error(name, "more than 2^32 - 1 vertices");
       mesh.vertices.push_back(v);
     } else if (word == "f") {
       faces.starts.push_back(faces.corners.size());
       faces.lines.push_back(lines.number());
       std::size_t count = 0;
-      for (std::string_view corner = next_token(rest); !corner.empty(); corner = next_token(rest), ++count) {
+      for (std::string_view corner = next_token(rest); !corner.empty();
+           corner = next_token(rest), ++count) {
         std::int64_t index = 0;
         if (!parse_number(corner.substr(0, corner.find('/')), index))
-          return mesh_error(name, "face corner '" + std::string(corner.substr(0, 40)) + "' is not an index",
-                            lines.number());
-        if (index == 0) return mesh_error(name, "face index 0 (OBJ indices start at 1)", lines.number());
+          return mesh_error(
+              name, "face corner '" + std::string(corner.substr(0, 40)) + "' is not an index",
+              lines.number());
+        if (index == 0)
+          return mesh_error(name, "face index 0 (OBJ indices start at 1)", lines.number());
         if (index < 0) {
           index += static_cast<std::int64_t>(mesh.vertices.size()) + 1;
           if (index < 1)
-            return mesh_error(name, "relative face index " + std::string(corner.substr(0, corner.find('/'))) +
-                                        " points before the first vertex (" + std::to_string(mesh.vertices.size()) +
-                                        " read so far)", lines.number());
+            return mesh_error(name,
+                              "relative face index " +
+                                  std::string(corner.substr(0, corner.find('/'))) +
+                                  " points before the first vertex (" +
+                                  std::to_string(mesh.vertices.size()) + " read so far)",
+                              lines.number());
         }
         faces.corners.push_back(index);
       }
-      if (count < 3) return mesh_error(name, "a face needs at least 3 corners, this has " + std::to_string(count), lines.number());
+      if (count < 3)
+        return mesh_error(name,
+                          "a face needs at least 3 corners, this has " + std::to_string(count),
+                          lines.number());
       triangle_estimate += count - 2;
-      if (triangle_estimate > options.max_triangles) return too_many_triangles(name, triangle_estimate, options);
+      if (triangle_estimate > options.max_triangles)
+        return too_many_triangles(name, triangle_estimate, options);
     }
   }
   faces.starts.push_back(faces.corners.size());
@@ -66,8 +77,11 @@ Result<Mesh> read_obj(std::string_view b, const std::string& name, const MeshLoa
     polygon.clear();
     for (std::size_t k = faces.starts[f]; k < faces.starts[f + 1]; ++k) {
       if (faces.corners[k] > vertex_count)
-        return mesh_error(name, "face index " + std::to_string(faces.corners[k]) + " is out of range (the file has " +
-                                    std::to_string(vertex_count) + " vertices)", faces.lines[f]);
+        return mesh_error(name,
+                          "face index " + std::to_string(faces.corners[k]) +
+                              " is out of range (the file has " + std::to_string(vertex_count) +
+                              " vertices)",
+                          faces.lines[f]);
       polygon.push_back(static_cast<std::uint32_t>(faces.corners[k] - 1));
     }
     triangulate_polygon(mesh.vertices, polygon, mesh.triangles);

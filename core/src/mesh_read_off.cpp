@@ -38,50 +38,65 @@ Result<Mesh> read_off(std::string_view b, const std::string& name, const MeshLoa
   std::string_view rest;
   if (!tokens.next_line(rest)) return mesh_error(name, "empty OFF file: no triangles");
   const std::string_view magic = next_token(rest);
-  if (!magic.ends_with("OFF") || magic.find('4') != std::string_view::npos || magic.find("ST") != std::string_view::npos)
-    return mesh_error(name, "not an OFF file (first word '" + std::string(magic.substr(0, 20)) + "')", tokens.line());
-  if (magic.starts_with("n")) return fail(ErrorCode::unsupported, "n-dimensional OFF is not supported", name);
-  if (next_token(rest) == "BINARY") return fail(ErrorCode::unsupported, "binary OFF is not supported", name);
+  if (!magic.ends_with("OFF") || magic.find('4') != std::string_view::npos ||
+      magic.find("ST") != std::string_view::npos)
+    return mesh_error(name,
+                      "not an OFF file (first word '" + std::string(magic.substr(0, 20)) + "')",
+                      tokens.line());
+  if (magic.starts_with("n"))
+    return fail(ErrorCode::unsupported, "n-dimensional OFF is not supported", name);
+  if (next_token(rest) == "BINARY")
+    return fail(ErrorCode::unsupported, "binary OFF is not supported", name);
   std::string_view counts = rest;
-  if (next_token(counts).empty() && !tokens.next_line(rest)) return mesh_error(name, "OFF without counts");
+  if (next_token(counts).empty() && !tokens.next_line(rest))
+    return mesh_error(name, "OFF without counts");
   std::uint64_t nv = 0, nf = 0;
   if (!parse_number(next_token(rest), nv) || !parse_number(next_token(rest), nf))
     return mesh_error(name, "expected 'vertices faces edges' counts", tokens.line());
   const int count_line = tokens.line();
   const long double left = static_cast<long double>(b.size() - tokens.position());
   if (6.0L * nv + 8.0L * nf > left + 1)
-    return mesh_error(name, "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-                                " faces, more than the file's " + std::to_string(b.size()) +
-                                " bytes can hold (truncated or corrupt file)", count_line);
+    return mesh_error(name,
+                      "the header declares " + std::to_string(nv) + " vertices and " +
+                          std::to_string(nf) + " faces, more than the file's " +
+                          std::to_string(b.size()) + " bytes can hold (truncated or corrupt file)",
+                      count_line);
   if (nf == 0) return mesh_error(name, "OFF with no faces: no triangles", count_line);
   if (nf > options.max_triangles) return too_many_triangles(name, nf, options);
   if (nv >= 0xFFFFFFFFull) return mesh_error(name, "more than 2^32 - 1 vertices", count_line);
   Mesh mesh;
   mesh.vertices.resize(nv);
   for (Vec3f& v : mesh.vertices) {
-    if (!tokens.next_line(rest)) return mesh_error(name, "truncated OFF: fewer vertex lines than declared");
+    if (!tokens.next_line(rest))
+      return mesh_error(name, "truncated OFF: fewer vertex lines than declared");
     for (float& x : v)
-      if (!parse_number(next_token(rest), x)) return mesh_error(name, "a vertex needs three numbers", tokens.line());
+      if (!parse_number(next_token(rest), x))
+        return mesh_error(name, "a vertex needs three numbers", tokens.line());
     if (!finite(v)) return mesh_error(name, "a NaN or infinite coordinate", tokens.line());
   }
   mesh.triangles.reserve(nf);
   std::vector<std::uint32_t> polygon;
   for (std::uint64_t f = 0; f < nf; ++f) {
-    if (!tokens.next_line(rest)) return mesh_error(name, "truncated OFF: fewer face lines than declared");
+    if (!tokens.next_line(rest))
+      return mesh_error(name, "truncated OFF: fewer face lines than declared");
     std::uint64_t n = 0;
     if (!parse_number(next_token(rest), n) || n < 3)
       return mesh_error(name, "a face needs a corner count of at least 3", tokens.line());
     polygon.clear();
     for (std::uint64_t k = 0; k < n; ++k) {
       std::uint64_t i = 0;
-      if (!parse_number(next_token(rest), i)) return mesh_error(name, "fewer face indices than its count", tokens.line());
+      if (!parse_number(next_token(rest), i))
+        return mesh_error(name, "fewer face indices than its count", tokens.line());
       if (i >= nv)
-        return mesh_error(name, "face index " + std::to_string(i) + " is out of range (" + std::to_string(nv) +
-                                    " vertices, indices start at 0)", tokens.line());
+        return mesh_error(name,
+                          "face index " + std::to_string(i) + " is out of range (" +
+                              std::to_string(nv) + " vertices, indices start at 0)",
+                          tokens.line());
       polygon.push_back(static_cast<std::uint32_t>(i));
     }
     triangulate_polygon(mesh.vertices, polygon, mesh.triangles);
-    if (mesh.triangles.size() > options.max_triangles) return too_many_triangles(name, mesh.triangles.size(), options);
+    if (mesh.triangles.size() > options.max_triangles)
+      return too_many_triangles(name, mesh.triangles.size(), options);
   }
   return mesh;
 }

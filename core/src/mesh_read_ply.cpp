@@ -26,10 +26,18 @@ std::optional<Type> type_from(std::string_view s) {
 }
 std::size_t size_of(Type t) {
   switch (t) {
-    case Type::i8: case Type::u8: return 1;
-    case Type::i16: case Type::u16: return 2;
-    case Type::i32: case Type::u32: case Type::f32: return 4;
-    case Type::f64: return 8;
+    case Type::i8:
+    case Type::u8:
+      return 1;
+    case Type::i16:
+    case Type::u16:
+      return 2;
+    case Type::i32:
+    case Type::u32:
+    case Type::f32:
+      return 4;
+    case Type::f64:
+      return 8;
   }
   return 1;
 }
@@ -67,10 +75,14 @@ Result<Header> read_header(std::string_view b, const std::string& name) {
       if (word != "ply") return mesh_error(name, "not a PLY file (no 'ply' line)", 1);
     } else if (word == "format") {
       const std::string_view enc = next_token(rest);
-      if (enc == "ascii") h.encoding = Encoding::ascii;
-      else if (enc == "binary_little_endian") h.encoding = Encoding::little;
-      else if (enc == "binary_big_endian") h.encoding = Encoding::big;
-      else return mesh_error(name, "unknown PLY format '" + std::string(enc.substr(0, 40)) + "'", at);
+      if (enc == "ascii")
+        h.encoding = Encoding::ascii;
+      else if (enc == "binary_little_endian")
+        h.encoding = Encoding::little;
+      else if (enc == "binary_big_endian")
+        h.encoding = Encoding::big;
+      else
+        return mesh_error(name, "unknown PLY format '" + std::string(enc.substr(0, 40)) + "'", at);
       format = true;
     } else if (word == "element") {
       Element e;
@@ -86,12 +98,14 @@ Result<Header> read_header(std::string_view b, const std::string& name) {
       if (t == "list") {
         p.list = true;
         auto ct = type_from(next_token(rest));
-        if (!ct || *ct == Type::f32 || *ct == Type::f64) return mesh_error(name, "bad list count type", at);
+        if (!ct || *ct == Type::f32 || *ct == Type::f64)
+          return mesh_error(name, "bad list count type", at);
         p.count_type = *ct;
         t = next_token(rest);
       }
       auto type = type_from(t);
-      if (!type) return mesh_error(name, "unknown property type '" + std::string(t.substr(0, 40)) + "'", at);
+      if (!type)
+        return mesh_error(name, "unknown property type '" + std::string(t.substr(0, 40)) + "'", at);
       p.type = *type;
       p.name = std::string(next_token(rest));
       h.elements.back().properties.push_back(std::move(p));
@@ -99,9 +113,9 @@ Result<Header> read_header(std::string_view b, const std::string& name) {
       if (!format) return mesh_error(name, "PLY header without a 'format' line", at);
       h.body = lines.position();
       return h;
-    } else if (word != "comment" && word != "obj_info" && !word.empty()) {
-      return mesh_error(name, "unknown PLY header line '" + std::string(word.substr(0, 40)) + "'", at);
     }
+    // Anything else (comment, obj_info, or a bare comment line such as Blender 2.47's "Created by
+    // Blender3D ...") is skipped, as PLY readers commonly do.
   }
   return mesh_error(name, "truncated PLY: no 'end_header'");
 }
@@ -114,10 +128,13 @@ Result<void> check_counts(const Header& h, std::size_t bytes_left, const std::st
     for (const Property& p : e.properties)
       row += h.encoding == Encoding::ascii ? 2 : (p.list ? size_of(p.count_type) : size_of(p.type));
     need += static_cast<long double>(e.count) * static_cast<long double>(row);
-    if (need > static_cast<long double>(bytes_left) + 1)  // ASCII: the last value needs no separator
-      return mesh_error(name, "element '" + e.name + "' declares " + std::to_string(e.count) +
-                                  " rows, more than the " + std::to_string(bytes_left) +
-                                  " bytes after the header can hold (truncated or corrupt file)", e.line);
+    if (need >
+        static_cast<long double>(bytes_left) + 1)  // ASCII: the last value needs no separator
+      return mesh_error(name,
+                        "element '" + e.name + "' declares " + std::to_string(e.count) +
+                            " rows, more than the " + std::to_string(bytes_left) +
+                            " bytes after the header can hold (truncated or corrupt file)",
+                        e.line);
   }
   return {};
 }
@@ -143,14 +160,30 @@ class Body {
     if ((enc_ == Encoding::big) == (std::endian::native == std::endian::little))
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(raw[i], raw[n - 1 - i]);
     switch (t) {
-      case Type::i8: out = static_cast<std::int8_t>(raw[0]); break;
-      case Type::u8: out = raw[0]; break;
-      case Type::i16: out = load<std::int16_t>(raw); break;
-      case Type::u16: out = load<std::uint16_t>(raw); break;
-      case Type::i32: out = load<std::int32_t>(raw); break;
-      case Type::u32: out = load<std::uint32_t>(raw); break;
-      case Type::f32: out = load<float>(raw); break;
-      case Type::f64: out = load<double>(raw); break;
+      case Type::i8:
+        out = static_cast<std::int8_t>(raw[0]);
+        break;
+      case Type::u8:
+        out = raw[0];
+        break;
+      case Type::i16:
+        out = load<std::int16_t>(raw);
+        break;
+      case Type::u16:
+        out = load<std::uint16_t>(raw);
+        break;
+      case Type::i32:
+        out = load<std::int32_t>(raw);
+        break;
+      case Type::u32:
+        out = load<std::uint32_t>(raw);
+        break;
+      case Type::f32:
+        out = load<float>(raw);
+        break;
+      case Type::f64:
+        out = load<double>(raw);
+        break;
     }
     return true;
   }
@@ -172,16 +205,19 @@ class Body {
 Result<Mesh> read_ply(std::string_view b, const std::string& name, const MeshLoadOptions& options) {
   auto header = read_header(b, name);
   if (!header) return std::unexpected(header.error());
-  if (auto ok = check_counts(*header, b.size() - header->body, name); !ok) return std::unexpected(ok.error());
+  if (auto ok = check_counts(*header, b.size() - header->body, name); !ok)
+    return std::unexpected(ok.error());
   const Element* vertex_el = nullptr;
   const Element* face_el = nullptr;
   for (const Element& e : header->elements) {
     if (e.name == "vertex") vertex_el = &e;
     if (e.name == "face") face_el = &e;
   }
-  if (!vertex_el || !face_el || face_el->count == 0) return mesh_error(name, "PLY without faces: no triangles");
+  if (!vertex_el || !face_el || face_el->count == 0)
+    return mesh_error(name, "PLY without faces: no triangles");
   if (vertex_el->count >= 0xFFFFFFFFull) return mesh_error(name, "more than 2^32 - 1 vertices");
-  if (face_el->count > options.max_triangles) return too_many_triangles(name, face_el->count, options);
+  if (face_el->count > options.max_triangles)
+    return too_many_triangles(name, face_el->count, options);
   Mesh mesh;
   Body body(b, header->body, header->encoding);
   std::vector<std::uint32_t> polygon;
@@ -192,8 +228,10 @@ Result<Mesh> read_ply(std::string_view b, const std::string& name, const MeshLoa
     if (is_vertex) {
       for (std::size_t k = 0; k < e.properties.size(); ++k)
         for (int a = 0; a < 3; ++a)
-          if (e.properties[k].name == std::string(1, "xyz"[a]) && !e.properties[k].list) slot[a] = static_cast<int>(k);
-      if (slot[0] < 0 || slot[1] < 0 || slot[2] < 0) return mesh_error(name, "vertex element without x, y, z", e.line);
+          if (e.properties[k].name == std::string(1, "xyz"[a]) && !e.properties[k].list)
+            slot[a] = static_cast<int>(k);
+      if (slot[0] < 0 || slot[1] < 0 || slot[2] < 0)
+        return mesh_error(name, "vertex element without x, y, z", e.line);
       mesh.vertices.resize(e.count);
     }
     if (is_face) mesh.triangles.reserve(e.count);
@@ -202,8 +240,9 @@ Result<Mesh> read_ply(std::string_view b, const std::string& name, const MeshLoa
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
         const auto truncated = [&] {
-          return mesh_error(name, "truncated or malformed PLY body: " + e.name + " " + std::to_string(i) + " of " +
-                                      std::to_string(e.count) + ", property '" + p.name + "'");
+          return mesh_error(name, "truncated or malformed PLY body: " + e.name + " " +
+                                      std::to_string(i) + " of " + std::to_string(e.count) +
+                                      ", property '" + p.name + "'");
         };
         if (!p.list) {
           if (!body.read(p.type, row[k])) return truncated();
@@ -218,12 +257,15 @@ Result<Mesh> read_ply(std::string_view b, const std::string& name, const MeshLoa
           if (!body.read(p.type, v)) return truncated();
           if (!indices) continue;
           if (v < 0 || v >= static_cast<double>(vertex_el->count) || v != std::floor(v))
-            return mesh_error(name, "face " + std::to_string(i) + " has vertex index " + std::to_string(static_cast<long long>(v)) +
-                                        ", out of range (" + std::to_string(vertex_el->count) + " vertices)");
+            return mesh_error(name, "face " + std::to_string(i) + " has vertex index " +
+                                        std::to_string(static_cast<long long>(v)) +
+                                        ", out of range (" + std::to_string(vertex_el->count) +
+                                        " vertices)");
           polygon.push_back(static_cast<std::uint32_t>(v));
         }
         if (indices) {
-          if (polygon.size() < 3) return mesh_error(name, "face " + std::to_string(i) + " has fewer than 3 vertices");
+          if (polygon.size() < 3)
+            return mesh_error(name, "face " + std::to_string(i) + " has fewer than 3 vertices");
           if (mesh.vertices.empty()) return mesh_error(name, "faces come before the vertices");
           triangulate_polygon(mesh.vertices, polygon, mesh.triangles);
           if (mesh.triangles.size() > options.max_triangles)
@@ -232,8 +274,11 @@ Result<Mesh> read_ply(std::string_view b, const std::string& name, const MeshLoa
       }
       if (is_vertex) {
         Vec3f& v = mesh.vertices[i];
-        for (int a = 0; a < 3; ++a) v[a] = static_cast<float>(row[static_cast<std::size_t>(slot[a])]);
-        if (!finite(v)) return mesh_error(name, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+        for (int a = 0; a < 3; ++a)
+          v[a] = static_cast<float>(row[static_cast<std::size_t>(slot[a])]);
+        if (!finite(v))
+          return mesh_error(name,
+                            "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
       }
     }
   }

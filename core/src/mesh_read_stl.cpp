@@ -12,15 +12,16 @@
 namespace basso::mesh_detail {
 namespace {
 
-Result<Mesh> read_binary(std::string_view b, const std::string& name, const MeshLoadOptions& options) {
+Result<Mesh> read_binary(std::string_view b, const std::string& name,
+                         const MeshLoadOptions& options) {
   std::uint32_t n = 0;
   std::memcpy(&n, b.data() + 80, 4);
   if constexpr (std::endian::native == std::endian::big) n = std::byteswap(n);
   const std::uint64_t need = 84 + 50ull * n;
   if (b.size() < need)
     return mesh_error(name, "truncated binary STL: the header declares " + std::to_string(n) +
-                                " triangles (" + std::to_string(need) + " bytes) but the file has " +
-                                std::to_string(b.size()) + " bytes");
+                                " triangles (" + std::to_string(need) +
+                                " bytes) but the file has " + std::to_string(b.size()) + " bytes");
   if (n == 0) return mesh_error(name, "binary STL with no triangles");
   if (n > options.max_triangles) return too_many_triangles(name, n, options);
   Mesh mesh;
@@ -31,7 +32,8 @@ Result<Mesh> read_binary(std::string_view b, const std::string& name, const Mesh
     std::memcpy(mesh.vertices[3ull * t].data(), p, 36);
     for (int k = 0; k < 3; ++k)
       if (!finite(mesh.vertices[3ull * t + k]))
-        return mesh_error(name, "triangle " + std::to_string(t + 1) + " has a NaN or infinite coordinate");
+        return mesh_error(
+            name, "triangle " + std::to_string(t + 1) + " has a NaN or infinite coordinate");
     mesh.triangles[t] = {3 * t, 3 * t + 1, 3 * t + 2};
   }
   if constexpr (std::endian::native == std::endian::big)
@@ -40,7 +42,8 @@ Result<Mesh> read_binary(std::string_view b, const std::string& name, const Mesh
   return mesh;
 }
 
-Result<Mesh> read_ascii(std::string_view b, const std::string& name, const MeshLoadOptions& options) {
+Result<Mesh> read_ascii(std::string_view b, const std::string& name,
+                        const MeshLoadOptions& options) {
   Mesh mesh;
   LineReader lines(b);
   std::string_view line;
@@ -51,7 +54,8 @@ Result<Mesh> read_ascii(std::string_view b, const std::string& name, const MeshL
     std::string_view rest = line;
     const std::string_view word = next_token(rest);
     if (word == "facet") {
-      if (in_facet) return mesh_error(name, "'facet' inside a facet (missing 'endfacet')", lines.number());
+      if (in_facet)
+        return mesh_error(name, "'facet' inside a facet (missing 'endfacet')", lines.number());
       in_facet = true;
       facet_line = lines.number();
       loop.clear();
@@ -67,18 +71,22 @@ Result<Mesh> read_ascii(std::string_view b, const std::string& name, const MeshL
     } else if (word == "endfacet") {
       if (!in_facet) return mesh_error(name, "'endfacet' without 'facet'", lines.number());
       if (loop.size() < 3)
-        return mesh_error(name, "a facet with " + std::to_string(loop.size()) + " vertices", facet_line);
+        return mesh_error(name, "a facet with " + std::to_string(loop.size()) + " vertices",
+                          facet_line);
       triangulate_polygon(mesh.vertices, loop, mesh.triangles);
       if (mesh.triangles.size() > options.max_triangles)
         return too_many_triangles(name, mesh.triangles.size(), options);
       in_facet = false;
-    } else if (word == "solid" || word == "endsolid" || word == "outer" || word == "endloop" || word.empty()) {
+    } else if (word == "solid" || word == "endsolid" || word == "outer" || word == "endloop" ||
+               word.empty()) {
       continue;
     } else {
-      return mesh_error(name, "unexpected '" + std::string(word.substr(0, 40)) + "' in ASCII STL", lines.number());
+      return mesh_error(name, "unexpected '" + std::string(word.substr(0, 40)) + "' in ASCII STL",
+                        lines.number());
     }
   }
-  if (in_facet) return mesh_error(name, "truncated ASCII STL: the last facet has no 'endfacet'", facet_line);
+  if (in_facet)
+    return mesh_error(name, "truncated ASCII STL: the last facet has no 'endfacet'", facet_line);
   if (mesh.triangles.empty()) return mesh_error(name, "ASCII STL with no triangles");
   return mesh;
 }

@@ -14,19 +14,26 @@
 
 namespace basso::mesh_detail {
 
-Result<Mesh> read_stl(std::string_view bytes, const std::string& name, const MeshLoadOptions& options);
-Result<Mesh> read_obj(std::string_view bytes, const std::string& name, const MeshLoadOptions& options);
-Result<Mesh> read_ply(std::string_view bytes, const std::string& name, const MeshLoadOptions& options);
-Result<Mesh> read_off(std::string_view bytes, const std::string& name, const MeshLoadOptions& options);
+Result<Mesh> read_stl(std::string_view bytes, const std::string& name,
+                      const MeshLoadOptions& options);
+Result<Mesh> read_obj(std::string_view bytes, const std::string& name,
+                      const MeshLoadOptions& options);
+Result<Mesh> read_ply(std::string_view bytes, const std::string& name,
+                      const MeshLoadOptions& options);
+Result<Mesh> read_off(std::string_view bytes, const std::string& name,
+                      const MeshLoadOptions& options);
 
 // bad_format naming the file (and the line, when > 0).
-inline std::unexpected<Error> mesh_error(const std::string& name, std::string message, int line = 0) {
+inline std::unexpected<Error> mesh_error(const std::string& name, std::string message,
+                                         int line = 0) {
   return fail(ErrorCode::bad_format, std::move(message), name, line);
 }
 std::unexpected<Error> too_many_triangles(const std::string& name, std::uint64_t count,
                                           const MeshLoadOptions& options);
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
 
 // Lines of a text file, numbered from 1; a final line without '\n' counts.
 class LineReader {
@@ -71,7 +78,9 @@ bool parse_number(std::string_view token, T& out) {
 }
 
 // "line N: coordinate 'x' is not finite" style check of a parsed vertex.
-inline bool finite(const Vec3f& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+inline bool finite(const Vec3f& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 
 // Appends the triangles of a simple polygon (indices into `vertices`, already checked) by ear
 // clipping in the plane of its Newell normal, so non-convex faces come out right; triangles and

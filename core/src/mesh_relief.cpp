@@ -29,19 +29,22 @@ struct Fit {
 Result<Fit> fit_grid(const ViewExtent& e, const MeshReliefOptions& o) {
   const double eu = e.u_max - e.u_min, ev = e.v_max - e.v_min;
   if (!(eu > 0) || !(ev > 0))
-    return fail(ErrorCode::bad_format, "the view sees nothing: the model is flat or a line seen along this view");
+    return fail(ErrorCode::bad_format,
+                "the view sees nothing: the model is flat or a line seen along this view");
   const bool by_width = o.width_mm > 0;
   const double size_mm = by_width ? o.width_mm : o.height_mm;
   const double extent = by_width ? eu : ev;
   const double n = std::round(size_mm / o.pitch_mm);
   const double other = (by_width ? ev : eu) * (n / extent);
   if ((n + 1) * (other + 1) > o.max_megasamples * 1e6 || n + 1 > 1e6 || other + 1 > 1e6)
-    return fail(ErrorCode::too_large, "the relief would have about " + std::to_string((n + 1) * (other + 1) / 1e6) +
-                                          " million samples, over the limit of " + std::to_string(o.max_megasamples));
+    return fail(ErrorCode::too_large,
+                "the relief would have about " + std::to_string((n + 1) * (other + 1) / 1e6) +
+                    " million samples, over the limit of " + std::to_string(o.max_megasamples));
   Fit f;
   const int fitted = std::max(2, static_cast<int>(n) + 1);
   f.grid.pitch = extent / (fitted - 1);
-  const int rest = std::max(1, static_cast<int>(std::round((by_width ? ev : eu) / f.grid.pitch)) + 1);
+  const int rest =
+      std::max(1, static_cast<int>(std::round((by_width ? ev : eu) / f.grid.pitch)) + 1);
   f.grid.cols = by_width ? fitted : rest;
   f.grid.rows = by_width ? rest : fitted;
   f.grid.origin_u = e.u_min;
@@ -57,8 +60,10 @@ double default_sf(MeshReliefKind kind) { return kind == MeshReliefKind::bas ? 0.
 
 Result<MeshReliefOptions> validate(MeshReliefOptions o) {
   if (!(in(o.width_mm, 0, 1e6) && in(o.height_mm, 0, 1e6)) || (o.width_mm > 0) == (o.height_mm > 0))
-    return bad(o.width_mm > 0 ? "height_mm" : "width_mm", "give exactly one of width_mm and height_mm, > 0 mm");
-  if (!in(o.pitch_mm, 1e-6, 1e4) || o.pitch_mm <= 0) return bad("pitch_mm", "must be in (0, 10000] mm");
+    return bad(o.width_mm > 0 ? "height_mm" : "width_mm",
+               "give exactly one of width_mm and height_mm, > 0 mm");
+  if (!in(o.pitch_mm, 1e-6, 1e4) || o.pitch_mm <= 0)
+    return bad("pitch_mm", "must be in (0, 10000] mm");
   if (!in(o.max_megasamples, 1e-6, 1e6)) return bad("max_megasamples", "must be > 0");
   if (!in(o.smoothing, 1e-12, 1e4)) return bad("smoothing", "must be in (0, 10000]");
   if (!in(o.lambda, 0, 10)) return bad("lambda", "must be in [0, 10]");
@@ -84,11 +89,13 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   std::vector<Vec3f> sharp = mesh.vertices;
   if (o.lambda > 0) {
     MeshSmoothStats stats;
-    auto smooth = smooth_mesh(mesh, {.s = o.smoothing, .threads = o.threads, .cancel = o.cancel}, &stats);
+    auto smooth =
+        smooth_mesh(mesh, {.s = o.smoothing, .threads = o.threads, .cancel = o.cancel}, &stats);
     if (!smooth) return std::unexpected(smooth.error());
     for (std::size_t i = 0; i < sharp.size(); ++i)
       for (int k = 0; k < 3; ++k)
-        sharp[i][k] = static_cast<float>(mesh.vertices[i][k] + o.lambda * (double(mesh.vertices[i][k]) - (*smooth)[i][k]));
+        sharp[i][k] = static_cast<float>(
+            mesh.vertices[i][k] + o.lambda * (double(mesh.vertices[i][k]) - (*smooth)[i][k]));
     out.cg_iterations = *std::max_element(stats.iterations.begin(), stats.iterations.end());
   }
   if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after smoothing");
@@ -106,17 +113,21 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
       hi = any ? std::max(hi, depth.height[i]) : depth.height[i];
       any = true;
     }
-  if (!any) return fail(ErrorCode::bad_format, "the view sees nothing: no sample of the grid covers the model (empty mask)");
+  if (!any)
+    return fail(ErrorCode::bad_format,
+                "the view sees nothing: no sample of the grid covers the model (empty mask)");
   out.mm_per_unit = fit->mm_per_unit;
   out.model_depth_mm = (double(hi) - lo) * fit->mm_per_unit;
   const double sf = o.sf > 0 ? o.sf : default_sf(o.kind);
   if (out.model_depth_mm <= 0 && o.depth_mm <= 0)
-    return fail(ErrorCode::bad_format, "the model is flat along the view: no depth to scale (give depth_mm)");
+    return fail(ErrorCode::bad_format,
+                "the model is flat along the view: no depth to scale (give depth_mm)");
   out.depth_mm = o.depth_mm > 0 ? o.depth_mm : sf * out.model_depth_mm;
   out.sf = out.model_depth_mm > 0 ? out.depth_mm / out.model_depth_mm : 0;
 
   Heightfield& field = out.field;
-  field = Heightfield(fit->grid.rows, fit->grid.cols, fit->pitch_mm, static_cast<float>(-out.depth_mm));
+  field =
+      Heightfield(fit->grid.rows, fit->grid.cols, fit->pitch_mm, static_cast<float>(-out.depth_mm));
   field.mask.assign(field.size(), 0);
   for (std::size_t i = 0; i < field.size(); ++i) field.mask[i] = depth.triangle[i] >= 0;
   out.foreground = depth.covered();
@@ -126,7 +137,8 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
     GrayImage image(field.rows, field.cols, 0.0f);
     image.mask = field.mask;
     for (std::size_t i = 0; i < field.size(); ++i)
-      if (field.mask[i]) image.values[i] = static_cast<float>((double(depth.height[i]) - lo) / range);
+      if (field.mask[i])
+        image.values[i] = static_cast<float>((double(depth.height[i]) - lo) / range);
     BasReliefOptions b;
     b.mode = ReliefMode::depth;
     b.depth_mm = out.depth_mm;
@@ -141,7 +153,9 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   // §4.4: h' = SF·sgn(h)·a^(1−β)·|h|^β about the middle of the range, h in units of the range, so
   // the result spans exactly depth_mm; the highest point at 0.
   const double mid = 0.5 * (double(hi) + lo);
-  auto f = [&](double h) { return (h < 0 ? -1.0 : 1.0) * std::pow(o.a, 1 - o.beta) * std::pow(std::abs(h), o.beta); };
+  auto f = [&](double h) {
+    return (h < 0 ? -1.0 : 1.0) * std::pow(o.a, 1 - o.beta) * std::pow(std::abs(h), o.beta);
+  };
   const double f_top = f(0.5), f_span = 2 * f_top;
   for (std::size_t i = 0; i < field.size(); ++i) {
     if (!field.mask[i]) continue;

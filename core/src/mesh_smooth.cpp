@@ -27,24 +27,28 @@ Error bad(const char* field, std::string message) {
 }
 
 Result<void> check(const MeshSmoothOptions& o) {
-  if (!(o.s > 0 && o.s <= 1e4)) return std::unexpected(bad("s", "smoothing s must be in (0, 10000]"));
+  if (!(o.s > 0 && o.s <= 1e4))
+    return std::unexpected(bad("s", "smoothing s must be in (0, 10000]"));
   if (!(o.tolerance >= 1e-12 && o.tolerance <= 0.1))
     return std::unexpected(bad("tolerance", "CG tolerance must be in [1e-12, 0.1]"));
   if (o.max_iterations < 1 || o.max_iterations > 100000)
     return std::unexpected(bad("max_iterations", "must be in [1, 100000]"));
-  if (o.threads < 0 || o.threads > 256) return std::unexpected(bad("threads", "must be in [0, 256]"));
+  if (o.threads < 0 || o.threads > 256)
+    return std::unexpected(bad("threads", "must be in [0, 256]"));
   return {};
 }
 
 // A = M + t·L_c and the lumped masses; `mean_edge` gets ē.
-SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge, double& t) {
+SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge,
+               double& t) {
   const std::size_t n = mesh.vertices.size();
   auto p = [&](std::uint32_t i, int k) { return double(mesh.vertices[i][k]); };
   double edge_sum = 0;
   for (const Triangle& tri : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       double d2 = 0;
-      for (int a = 0; a < 3; ++a) d2 += (p(tri[k], a) - p(tri[(k + 1) % 3], a)) * (p(tri[k], a) - p(tri[(k + 1) % 3], a));
+      for (int a = 0; a < 3; ++a)
+        d2 += (p(tri[k], a) - p(tri[(k + 1) % 3], a)) * (p(tri[k], a) - p(tri[(k + 1) % 3], a));
       edge_sum += std::sqrt(d2);
     }
   mean_edge = edge_sum / (3.0 * static_cast<double>(mesh.triangles.size()));
@@ -61,7 +65,8 @@ SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& me
     double e[3][3];  // e[k] = corner k+2 - corner k+1 (the edge opposite corner k)
     for (int k = 0; k < 3; ++k)
       for (int a = 0; a < 3; ++a) e[k][a] = p(tri[(k + 2) % 3], a) - p(tri[(k + 1) % 3], a);
-    const double cx = e[0][1] * e[1][2] - e[0][2] * e[1][1], cy = e[0][2] * e[1][0] - e[0][0] * e[1][2],
+    const double cx = e[0][1] * e[1][2] - e[0][2] * e[1][1],
+                 cy = e[0][2] * e[1][0] - e[0][0] * e[1][2],
                  cz = e[0][0] * e[1][1] - e[0][1] * e[1][0];
     const double twice_area = std::sqrt(cx * cx + cy * cy + cz * cz);
     for (int k = 0; k < 3; ++k) {
@@ -116,11 +121,13 @@ SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& me
 
 }  // namespace
 
-Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions& options, MeshSmoothStats* stats) {
+Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions& options,
+                                       MeshSmoothStats* stats) {
   if (auto ok = check(options); !ok) return std::unexpected(ok.error());
   for (const Triangle& tri : mesh.triangles)
     for (std::uint32_t i : tri)
-      if (i >= mesh.vertices.size()) return std::unexpected(bad("triangles", "a vertex index is out of range"));
+      if (i >= mesh.vertices.size())
+        return std::unexpected(bad("triangles", "a vertex index is out of range"));
   if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled before smoothing");
   if (mesh.triangles.empty()) return mesh.vertices;
   std::vector<double> mass;
@@ -131,7 +138,8 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
   Eigen::MatrixX3d x(n, 3), b(n, 3);
   for (Eigen::Index i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
-      x(i, k) = double(mesh.vertices[static_cast<std::size_t>(i)][k]) - 0.5 * (double(box.min[k]) + box.max[k]);
+      x(i, k) = double(mesh.vertices[static_cast<std::size_t>(i)][k]) -
+                0.5 * (double(box.min[k]) + box.max[k]);
       b(i, k) = mass[static_cast<std::size_t>(i)] * x(i, k);
     }
   Eigen::MatrixX3d result(n, 3);

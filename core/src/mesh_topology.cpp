@@ -1,7 +1,9 @@
 // Edge counts of a mesh (mesh_clean.h, count_topology): every undirected edge with the number of
 // triangles using it, from an open-addressing table keyed by (min, max) vertex index; boundary
 // loops are the connected components of the boundary edges (union–find over their vertices).
+#include <cstdio>
 #include <numeric>
+#include <string>
 
 #include "basso/core/mesh_clean.h"
 #include "mesh_hash.h"
@@ -51,7 +53,8 @@ void count_topology(const Mesh& mesh, MeshReport& report) {
     if (uses[s] > 2) ++report.non_manifold_edges;
     if (uses[s] != 1) continue;
     ++report.boundary_edges;
-    const auto a = static_cast<std::uint32_t>(keys[s] >> 32), b = static_cast<std::uint32_t>(keys[s]);
+    const auto a = static_cast<std::uint32_t>(keys[s] >> 32),
+               b = static_cast<std::uint32_t>(keys[s]);
     for (std::uint32_t v : {a, b})
       if (!on_boundary[v]) {
         on_boundary[v] = 1;
@@ -60,6 +63,28 @@ void count_topology(const Mesh& mesh, MeshReport& report) {
     unions += sets.unite(a, b);
   }
   report.boundary_loops = boundary_vertices - unions;  // components of the boundary-edge graph
+}
+
+}  // namespace basso
+
+namespace basso {
+
+std::string mesh_report_text(const MeshReport& r) {
+  auto line = [](const char* name, std::uint64_t v) {
+    return std::string(name) + ": " + std::to_string(v) + "\n";
+  };
+  std::string out =
+      line("triangles", r.triangles) + line("vertices", r.vertices) +
+      line("input triangles", r.input_triangles) + line("input vertices", r.input_vertices) +
+      line("welded vertices", r.welded_vertices) +
+      line("dropped zero-area triangles", r.dropped_triangles) +
+      line("unused vertices", r.unused_vertices) + line("edges", r.edges) +
+      line("boundary edges", r.boundary_edges) + line("boundary loops", r.boundary_loops) +
+      line("non-manifold edges", r.non_manifold_edges);
+  out += std::string("closed: ") + (r.closed() ? "yes" : "no") + "\n";
+  char diag[64];
+  std::snprintf(diag, sizeof diag, "bounding-box diagonal: %.6g (model units)\n", r.diagonal);
+  return out + diag;
 }
 
 }  // namespace basso

@@ -40,8 +40,10 @@ void triangulate_polygon(const std::vector<Vec3f>& vertices, std::span<const std
     normal[2] += (double(a[0]) - b[0]) * (double(a[1]) + b[1]);
   }
   int drop = 2;
-  if (std::abs(normal[0]) >= std::abs(normal[1]) && std::abs(normal[0]) >= std::abs(normal[2])) drop = 0;
-  else if (std::abs(normal[1]) >= std::abs(normal[2])) drop = 1;
+  if (std::abs(normal[0]) >= std::abs(normal[1]) && std::abs(normal[0]) >= std::abs(normal[2]))
+    drop = 0;
+  else if (std::abs(normal[1]) >= std::abs(normal[2]))
+    drop = 1;
   const int ax = (drop + 1) % 3, ay = (drop + 2) % 3;
   const bool flip = normal[drop] < 0;  // keep the 2-D polygon counter-clockwise
   std::vector<P2> p(n);

@@ -34,13 +34,16 @@ struct Projected {
 
 Result<ViewFrame> make_view_frame(Vec3d toward, std::optional<Vec3d> up) {
   const double n = norm(toward);
-  if (!std::isfinite(n) || n == 0) return bad("view", "the view direction must be a finite, non-zero vector");
+  if (!std::isfinite(n) || n == 0)
+    return bad("view", "the view direction must be a finite, non-zero vector");
   toward = scaled(toward, 1 / n);
   Vec3d u = up.value_or(std::abs(toward[2]) >= std::sqrt(0.5) ? Vec3d{0, 1, 0} : Vec3d{0, 0, 1});
   const double un = norm(u);
-  if (!std::isfinite(un) || un == 0) return bad("up", "the up direction must be a finite, non-zero vector");
+  if (!std::isfinite(un) || un == 0)
+    return bad("up", "the up direction must be a finite, non-zero vector");
   u = scaled(u, 1 / un);
-  Vec3d w = {u[0] - dot(u, toward) * toward[0], u[1] - dot(u, toward) * toward[1], u[2] - dot(u, toward) * toward[2]};
+  Vec3d w = {u[0] - dot(u, toward) * toward[0], u[1] - dot(u, toward) * toward[1],
+             u[2] - dot(u, toward) * toward[2]};
   const double wn = norm(w);
   if (wn < 1e-6) return bad("up", "the up direction is parallel to the view direction");
   ViewFrame f;
@@ -68,15 +71,18 @@ Result<Vec3d> parse_view_direction(std::string_view text, const char* field) {
     const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
     return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
   };
-  if (comma == std::string_view::npos || !number(text.substr(0, comma), az) || !number(text.substr(comma + 1), el))
-    return bad(field, "'" + std::string(text) + "' is not a direction: give +x, -x, +y, -y, +z, -z or AZ,EL in degrees");
+  if (comma == std::string_view::npos || !number(text.substr(0, comma), az) ||
+      !number(text.substr(comma + 1), el))
+    return bad(field, "'" + std::string(text) +
+                          "' is not a direction: give +x, -x, +y, -y, +z, -z or AZ,EL in degrees");
   if (el < -90 || el > 90) return bad(field, "elevation must be in [-90, 90] degrees");
   const double a = az * std::numbers::pi / 180, e = el * std::numbers::pi / 180;
   return Vec3d{std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
 }
 
 std::size_t DepthBuffer::covered() const {
-  return static_cast<std::size_t>(std::count_if(triangle.begin(), triangle.end(), [](std::int32_t t) { return t >= 0; }));
+  return static_cast<std::size_t>(
+      std::count_if(triangle.begin(), triangle.end(), [](std::int32_t t) { return t >= 0; }));
 }
 
 ViewExtent view_extent(const std::vector<Vec3f>& vertices, const ViewFrame& frame) {
@@ -98,7 +104,8 @@ DepthBuffer render_depth(const std::vector<Vec3f>& vertices, const std::vector<T
                          const ViewFrame& frame, const DepthGrid& grid, int threads) {
   DepthBuffer out;
   out.grid = grid;
-  const std::size_t samples = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
+  const std::size_t samples =
+      static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
   out.height.assign(samples, std::numeric_limits<float>::lowest());
   out.triangle.assign(samples, -1);
   if (samples == 0 || triangles.empty()) return out;
@@ -108,10 +115,12 @@ DepthBuffer render_depth(const std::vector<Vec3f>& vertices, const std::vector<T
   detail::parallel_rows(static_cast<int>(std::min<std::size_t>(vertices.size(), 1u << 30)), workers,
                         [&](int begin, int end, int) {
                           for (int i = begin; i < end; ++i) {
-                            const Vec3d q{vertices[static_cast<std::size_t>(i)][0], vertices[static_cast<std::size_t>(i)][1],
+                            const Vec3d q{vertices[static_cast<std::size_t>(i)][0],
+                                          vertices[static_cast<std::size_t>(i)][1],
                                           vertices[static_cast<std::size_t>(i)][2]};
-                            p[static_cast<std::size_t>(i)] = {(dot(q, frame.right) - grid.origin_u) * inv,
-                                                               (dot(q, frame.up) - grid.origin_v) * inv, dot(q, frame.toward)};
+                            p[static_cast<std::size_t>(i)] = {
+                                (dot(q, frame.right) - grid.origin_u) * inv,
+                                (dot(q, frame.up) - grid.origin_v) * inv, dot(q, frame.toward)};
                           }
                         });
   detail::parallel_rows(grid.rows, workers, [&](int row_begin, int row_end, int) {
@@ -151,7 +160,8 @@ DepthBuffer render_depth(const std::vector<Vec3f>& vertices, const std::vector<T
       };
       const auto id = static_cast<std::int32_t>(t);
       for (int r = r0; r <= r1; ++r) {
-        std::size_t at = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.cols) + static_cast<std::size_t>(c0);
+        std::size_t at = static_cast<std::size_t>(r) * static_cast<std::size_t>(grid.cols) +
+                         static_cast<std::size_t>(c0);
         for (int col = c0; col <= c1; ++col, ++at) {
           const double w0 = w(0, col, r), w1 = w(1, col, r), w2 = w(2, col, r);
           if (w0 < 0 || w1 < 0 || w2 < 0) continue;

@@ -235,6 +235,10 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
     errors.push_back(config_error(f, "limits.max_upload_bytes", "must be >= 1024"));
   if (!(c.limits.max_megapixels > 0 && c.limits.max_megapixels <= 1000))
     errors.push_back(config_error(f, "limits.max_megapixels", "must be in (0, 1000]"));
+  if (c.limits.max_mesh_bytes < 1024)
+    errors.push_back(config_error(f, "limits.max_mesh_bytes", "must be >= 1024"));
+  if (c.limits.max_mesh_triangles < 1)
+    errors.push_back(config_error(f, "limits.max_mesh_triangles", "must be >= 1"));
   if (c.limits.max_queued_jobs < 1)
     errors.push_back(config_error(f, "limits.max_queued_jobs", "must be >= 1"));
   if (c.data_dir.empty()) errors.push_back(config_error(f, "data_dir", "must not be empty"));
@@ -336,6 +340,8 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
     lr.read("max_upload_bytes", c.limits.max_upload_bytes);
     lr.read("max_megapixels", c.limits.max_megapixels);
     lr.read("max_queued_jobs", c.limits.max_queued_jobs);
+    lr.read("max_mesh_bytes", c.limits.max_mesh_bytes);
+    lr.read("max_mesh_triangles", c.limits.max_mesh_triangles);
     lr.reject_unknown();
   }
   r.reject_unknown();

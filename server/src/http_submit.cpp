@@ -7,6 +7,8 @@
 
 #include "api_json.h"
 #include "basso/core/image_io.h"
+#include "basso/core/mesh_clean.h"
+#include "basso/core/mesh_io.h"
 #include "basso/core/text_position.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
@@ -64,6 +66,28 @@ Result<Detected> detect_input(const std::string& content_type, std::string_view 
                           type == "image/bmp";
   const bool gcode_type = type == "text/x-gcode" || type == "text/plain" || type == "application/x-gcode" ||
                           type == "text/x.gcode";
+  // 3D models: by declared type, else by the client's extension or the content (sniff_mesh_format).
+  const bool mesh_type = type == "model/stl" || type == "model/x.stl-binary" || type == "model/x.stl-ascii" ||
+                         type == "application/sla" || type == "model/obj" || type == "application/ply" ||
+                         type == "model/x-ply" || type == "model/off";
+  const auto named_mesh = mesh_format_from_name(client_name);
+  const bool named_gcode = gcode_name(client_name);
+  if (mesh_type || ((generic || type == "text/plain") && named_mesh) ||
+      (generic && image_ext.empty() && !named_gcode && sniff_mesh_format(bytes)) || requested == InputKind::mesh) {
+    auto format = type == "model/obj" ? std::optional(MeshFormat::obj)
+                  : type == "application/ply" || type == "model/x-ply" ? std::optional(MeshFormat::ply)
+                  : type == "model/off" ? std::optional(MeshFormat::off)
+                  : mesh_type ? std::optional(MeshFormat::stl) : named_mesh;
+    if (!format) format = sniff_mesh_format(bytes);
+    if (!format) return fail(ErrorCode::bad_format, "the file is not a mesh basso reads (STL, OBJ, PLY or OFF)");
+    if (requested && requested != InputKind::mesh)
+      return std::unexpected(field_error(ErrorCode::invalid_spec, "input_kind", "a 3D model can only be a mesh input"));
+    return Detected{InputKind::mesh, "." + [&] {
+                      std::string ext(to_string(*format));
+                      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+                      return ext;
+                    }()};
+  }
   if (image_type || (generic && !image_ext.empty())) {
     if (image_ext.empty()) return fail(ErrorCode::bad_format, "the file is declared " + type + " but is not an image");
     if (requested == InputKind::gcode)
@@ -78,7 +102,8 @@ Result<Detected> detect_input(const std::string& content_type, std::string_view 
   }
   return fail(ErrorCode::unsupported_media_type,
               "unsupported input type '" + (type.empty() ? std::string("(none)") : type) +
-                  "': send image/png, image/jpeg, image/tiff, image/bmp or text/x-gcode");
+                  "': send image/png, image/jpeg, image/tiff, image/bmp, text/x-gcode, model/stl, "
+                  "model/obj or application/ply");
 }
 
 std::string random_id() {
@@ -123,7 +148,7 @@ Result<JobKeys> take_job_keys(json& spec) {
   if (!kind.empty()) {
     k.input_kind = input_kind_from(kind);
     if (!k.input_kind)
-      return std::unexpected(field_error(ErrorCode::invalid_spec, "input_kind", "must be image, heightmap or gcode"));
+      return std::unexpected(field_error(ErrorCode::invalid_spec, "input_kind", "must be image, heightmap, gcode or mesh"));
   }
   if (spec.contains("dry_run")) {
     if (!spec["dry_run"].is_boolean())
@@ -158,6 +183,21 @@ namespace {
 Result<void> check_input(const Detected& d, std::string_view bytes, const Limits& limits) {
   if (bytes.empty()) return fail(ErrorCode::bad_format, "the input file is empty");
   if (d.kind == InputKind::gcode) return {};
+  if (d.kind == InputKind::mesh) {  // parsed and welded here, so a bad model is a 4xx, not a failed job
+    if (bytes.size() > limits.max_mesh_bytes)
+      return fail(ErrorCode::too_large, "the mesh has " + std::to_string(bytes.size()) + " bytes, over the limit of " +
+                                            std::to_string(limits.max_mesh_bytes) + " (limits.max_mesh_bytes)");
+    const auto format = mesh_format_from_name(d.extension);
+    auto mesh = parse_mesh(bytes, format.value_or(MeshFormat::stl), "upload" + d.extension,
+                           {.max_bytes = limits.max_mesh_bytes, .max_triangles = limits.max_mesh_triangles});
+    if (!mesh) {
+      Error e = mesh.error();
+      if (e.code == ErrorCode::too_large) e.message += " (limits.max_mesh_triangles)";
+      return std::unexpected(e);
+    }
+    if (auto clean = clean_mesh(*mesh, "upload" + d.extension); !clean) return std::unexpected(clean.error());
+    return {};
+  }
   auto header = read_image_header(std::as_bytes(std::span(bytes.data(), bytes.size())), "upload");
   if (!header) return std::unexpected(header.error());
   const double mp = static_cast<double>(header->width) * header->height / 1e6;
@@ -251,8 +291,8 @@ ApiResponse Api::submit_json(const ApiRequest& req) {
   if (!keys) return error(keys.error());
   InputKind kind = upload->kind;
   if (keys->input_kind) {
-    const bool image_like = kind != InputKind::gcode;
-    if (image_like != (*keys->input_kind != InputKind::gcode))
+    auto family = [](InputKind k) { return k == InputKind::heightmap ? InputKind::image : k; };
+    if (family(kind) != family(*keys->input_kind))
       return error(field_error(ErrorCode::invalid_spec, "input_kind", "does not match the uploaded file"));
     kind = *keys->input_kind;
   }

@@ -49,6 +49,7 @@ std::string_view to_string(InputKind kind) {
     case InputKind::image: return "image";
     case InputKind::heightmap: return "heightmap";
     case InputKind::gcode: return "gcode";
+    case InputKind::mesh: return "mesh";
   }
   return "image";
 }
@@ -57,6 +58,7 @@ std::optional<InputKind> input_kind_from(std::string_view text) {
   if (text == "image") return InputKind::image;
   if (text == "heightmap") return InputKind::heightmap;
   if (text == "gcode") return InputKind::gcode;
+  if (text == "mesh") return InputKind::mesh;
   return std::nullopt;
 }
 

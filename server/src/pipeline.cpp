@@ -49,6 +49,9 @@ Result<void> validate_job_spec(const std::string& spec_json, InputKind kind,
   if (kind != InputKind::gcode) {
     auto relief = parse_relief_spec(spec);
     if (!relief) return std::unexpected(relief.error());
+    if (kind == InputKind::mesh) {
+      if (auto mesh = parse_mesh_relief_spec(spec); !mesh) return std::unexpected(mesh.error());
+    }
     auto library = daemon_tool_library(tools_file);
     if (!library) return std::unexpected(library.error());
     auto job = cam::parse_job_spec(cam_spec_text(spec), *library, "spec");
@@ -96,7 +99,14 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
   } else {
     auto relief_spec = parse_relief_spec(spec);
     if (!relief_spec) return std::unexpected(relief_spec.error());
-    auto relief = relief_stage(request, *relief_spec, report, out.timings);
+    Result<Heightfield> relief;
+    if (request.job.input_kind == InputKind::mesh) {
+      auto mesh_spec = parse_mesh_relief_spec(spec);
+      if (!mesh_spec) return std::unexpected(mesh_spec.error());
+      relief = mesh_relief_stage(request, *mesh_spec, report, out.timings);
+    } else {
+      relief = relief_stage(request, *relief_spec, report, out.timings);
+    }
     if (!relief) return std::unexpected(relief.error());
     if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled after the relief stage");
     BackgroundFiles files(*relief, request.out_dir, request.cancel);

@@ -12,6 +12,7 @@
 #include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
 #include "basso/core/heightfield.h"
+#include "basso/core/mesh_relief.h"
 #include "basso/core/resample.h"
 #include "basso/server/pipeline.h"
 
@@ -25,6 +26,10 @@ struct ReliefSpec {
 };
 // Reads spec["bas_relief"] (absent = defaults); invalid_spec with the field "bas_relief.<name>".
 Result<ReliefSpec> parse_relief_spec(const nlohmann::json& spec);
+
+// The "mesh_relief" section of a mesh job's request (pipeline_mesh_relief.cpp), 1:1 onto
+// MeshReliefOptions (view/up as "+z" or "AZ,EL"); invalid_spec with "mesh_relief.<name>".
+Result<MeshReliefOptions> parse_mesh_relief_spec(const nlohmann::json& spec);
 
 // Appends {stage, seconds since the previous lap} to a job's stage timings.
 class StageClock {
@@ -45,6 +50,10 @@ class StageClock {
 // resample), relief.
 Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec,
                                  nlohmann::json& report, std::vector<StageTiming>& timings);
+// 3D model → relief (mesh jobs; polls request.cancel). Timings: decode (read, parse, weld), relief.
+// report["mesh"] gets the model's counts (triangles, welded vertices, boundary loops, ...).
+Result<Heightfield> mesh_relief_stage(const GenerationRequest& request, const MeshReliefOptions& spec,
+                                      nlohmann::json& report, std::vector<StageTiming>& timings);
 // relief.png (+ relief.json scale sidecar), relief.stl, preview.png; cancelled between files.
 // LibraryPipeline runs it on its own thread while the toolpath and the dry run are computed.
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,

@@ -25,7 +25,7 @@ using nlohmann::json;
 
 std::string cam_spec_text(const json& spec) {
   json cam = spec;
-  for (const char* key : {"bas_relief", "machine", "name", "dry_run", "input_kind"}) cam.erase(key);
+  for (const char* key : {"bas_relief", "mesh_relief", "machine", "name", "dry_run", "input_kind"}) cam.erase(key);
   return cam.dump();
 }
 

@@ -12,3 +12,7 @@ foreach(src ${bench_sources})
   target_compile_definitions(bench_${stem} PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   basso_warnings(bench_${stem})
 endforeach()
+# The mesh benchmark also times assimp's readers as the peer (bench only: basso does not link it).
+find_package(assimp REQUIRED)
+target_link_libraries(bench_mesh_relief PRIVATE assimp::assimp)
+target_include_directories(bench_mesh_relief PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -66,7 +66,8 @@ TEST(MeshClean, CountsBoundaryLoopsAndNonManifoldEdges) {
   EXPECT_EQ(c->report.non_manifold_edges, 0u);
 
   Mesh fin;  // three triangles on one edge (a fin), plus a separate triangle
-  fin.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}};
+  fin.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0},
+                  {0, 0, 1}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}};
   fin.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {5, 6, 7}};
   auto f = clean_mesh(fin, "fin");
   ASSERT_TRUE(f.has_value());
@@ -109,7 +110,7 @@ TEST(MeshSmooth, ShrinksASphereUniformlyAndConverges) {
     lo = std::min(lo, r);
     hi = std::max(hi, r);
   }
-  EXPECT_LT(hi, 1.0);          // mean-curvature flow shrinks a sphere
+  EXPECT_LT(hi, 1.0);  // mean-curvature flow shrinks a sphere
   EXPECT_GT(lo, 0.9);
   EXPECT_LT(hi - lo, 0.01 * (1 - lo) + 1e-4);  // and keeps it round
   for (int k = 0; k < 3; ++k) {
@@ -125,7 +126,8 @@ TEST(MeshSmooth, RemovesBumpsAndWorksOnOpenAndNonManifoldMeshes) {
   auto spread = [](const std::vector<Vec3f>& v) {
     double lo = 1e9, hi = 0;
     for (std::size_t i = 1; i + 1 < v.size(); ++i) {
-      const double r = std::sqrt(double(v[i][0]) * v[i][0] + double(v[i][1]) * v[i][1] + double(v[i][2]) * v[i][2]);
+      const double r = std::sqrt(double(v[i][0]) * v[i][0] + double(v[i][1]) * v[i][1] +
+                                 double(v[i][2]) * v[i][2]);
       lo = std::min(lo, r), hi = std::max(hi, r);
     }
     return hi - lo;
@@ -149,7 +151,8 @@ TEST(ZBuffer, ViewFramesAreOrthonormalAndParse) {
     ASSERT_TRUE(d.has_value()) << text;
     auto f = make_view_frame(*d);
     ASSERT_TRUE(f.has_value()) << text;
-    const Vec3d c{f->right[1] * f->up[2] - f->right[2] * f->up[1], f->right[2] * f->up[0] - f->right[0] * f->up[2],
+    const Vec3d c{f->right[1] * f->up[2] - f->right[2] * f->up[1],
+                  f->right[2] * f->up[0] - f->right[0] * f->up[2],
                   f->right[0] * f->up[1] - f->right[1] * f->up[0]};
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], f->toward[k], 1e-12) << text;
   }
@@ -230,10 +233,13 @@ TEST(ZBuffer, MatchesABruteForceOracleOnARandomSoup) {
       double best = -1e300;
       for (const Triangle& t : m.triangles) {  // barycentric coordinates, in double
         const Vec3f &a = m.vertices[t[0]], &b = m.vertices[t[1]], &cc = m.vertices[t[2]];
-        const double den = (double(b[1]) - cc[1]) * (double(a[0]) - cc[0]) + (double(cc[0]) - b[0]) * (double(a[1]) - cc[1]);
+        const double den = (double(b[1]) - cc[1]) * (double(a[0]) - cc[0]) +
+                           (double(cc[0]) - b[0]) * (double(a[1]) - cc[1]);
         if (den == 0) continue;
-        const double l0 = ((double(b[1]) - cc[1]) * (u - cc[0]) + (double(cc[0]) - b[0]) * (v - cc[1])) / den;
-        const double l1 = ((double(cc[1]) - a[1]) * (u - cc[0]) + (double(a[0]) - cc[0]) * (v - cc[1])) / den;
+        const double l0 =
+            ((double(b[1]) - cc[1]) * (u - cc[0]) + (double(cc[0]) - b[0]) * (v - cc[1])) / den;
+        const double l1 =
+            ((double(cc[1]) - a[1]) * (u - cc[0]) + (double(a[0]) - cc[0]) * (v - cc[1])) / den;
         const double l2 = 1 - l0 - l1;
         if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
         best = std::max(best, l0 * a[2] + l1 * b[2] + l2 * cc[2]);

@@ -18,9 +18,12 @@ namespace {
 
 using test::TempDir;
 
-Result<Mesh> parse(const std::string& bytes, MeshFormat format) { return parse_mesh(bytes, format, "model.x"); }
+Result<Mesh> parse(const std::string& bytes, MeshFormat format) {
+  return parse_mesh(bytes, format, "model.x");
+}
 
-void expect_error(const Result<Mesh>& r, const std::string& fragment, ErrorCode code = ErrorCode::bad_format) {
+void expect_error(const Result<Mesh>& r, const std::string& fragment,
+                  ErrorCode code = ErrorCode::bad_format) {
   ASSERT_FALSE(r.has_value()) << "expected an error containing '" << fragment << "'";
   EXPECT_EQ(r.error().code, code) << r.error().to_string();
   EXPECT_NE(r.error().message.find(fragment), std::string::npos) << r.error().to_string();
@@ -83,8 +86,11 @@ TEST(MeshIo, EmptyAndTriangleFreeFilesSayNoTriangles) {
   expect_error(parse("solid x\nendsolid x\n", MeshFormat::stl), "no triangles");
   expect_error(parse("# nothing\nv 0 0 0\n", MeshFormat::obj), "no triangles");
   expect_error(parse("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", MeshFormat::off), "no triangles");
-  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
-                     "end_header\n", MeshFormat::ply), "no triangles");
+  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float "
+                     "y\nproperty float z\n"
+                     "end_header\n",
+                     MeshFormat::ply),
+               "no triangles");
   std::string zero(84, '\0');
   expect_error(parse(zero, MeshFormat::stl), "no triangles");
 }
@@ -101,15 +107,21 @@ TEST(MeshIo, HugeDeclaredCountsAreRefusedBeforeAllocating) {
   const std::uint32_t n = 4'000'000'000u;
   std::memcpy(stl.data() + 80, &n, 4);
   expect_error(parse(stl, MeshFormat::stl), "truncated binary STL");
-  expect_error(parse("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
-                     "property float y\nproperty float z\nelement face 4000000000\nproperty list uchar int "
-                     "vertex_indices\nend_header\n" + std::string(100, '\0'), MeshFormat::ply),
-               "more than the 100 bytes");
-  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 99999999999999\nproperty float x\nproperty float y\n"
-                     "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n",
+  expect_error(
+      parse("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 4000000000\nproperty list uchar int "
+            "vertex_indices\nend_header\n" +
+                std::string(100, '\0'),
+            MeshFormat::ply),
+      "more than the 100 bytes");
+  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 99999999999999\nproperty float "
+                     "x\nproperty float y\n"
+                     "property float z\nelement face 1\nproperty list uchar int "
+                     "vertex_indices\nend_header\n0 0 0\n",
                      MeshFormat::ply),
                "declares 99999999999999 rows");
-  expect_error(parse("OFF\n4000000000 4000000000 0\n0 0 0\n", MeshFormat::off), "more than the file");
+  expect_error(parse("OFF\n4000000000 4000000000 0\n0 0 0\n", MeshFormat::off),
+               "more than the file");
   // Nothing of the declared size was allocated (peak memory grew by far less than 200 MB).
   EXPECT_LT(peak_rss_kb() - before, 200 * 1024);
 }
@@ -134,13 +146,18 @@ TEST(MeshIo, ObjIndexErrors) {
 }
 
 TEST(MeshIo, IndicesOutOfRangeInPlyAndOff) {
-  expect_error(parse("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", MeshFormat::off), "face index 3 is out of range");
-  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+  expect_error(parse("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", MeshFormat::off),
+               "face index 3 is out of range");
+  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                     "y\nproperty float z\n"
+                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 "
+                     "0 0\n0 1 0\n3 0 1 7\n",
                      MeshFormat::ply),
                "vertex index 7, out of range (3 vertices)");
-  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                     "y\nproperty float z\n"
+                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 "
+                     "0 0\n0 1 0\n3 0 -1 2\n",
                      MeshFormat::ply),
                "out of range");
 }
@@ -149,7 +166,8 @@ TEST(MeshIo, TruncatedPlyBody) {
   std::string bytes = test::ply_bytes(test::icosphere(1), test::PlyEncoding::little);
   bytes.resize(bytes.size() - 5);
   expect_error(parse(bytes, MeshFormat::ply), "truncated or malformed PLY body");
-  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\n", MeshFormat::ply), "no 'end_header'");
+  expect_error(parse("ply\nformat ascii 1.0\nelement vertex 3\n", MeshFormat::ply),
+               "no 'end_header'");
 }
 
 TEST(MeshIo, NanAndInfinityAreRejectedInEveryFormat) {
@@ -159,9 +177,11 @@ TEST(MeshIo, NanAndInfinityAreRejectedInEveryFormat) {
   expect_error(parse(test::stl_ascii(bad), MeshFormat::stl), "NaN or infinite");
   expect_error(parse(test::obj_text(bad), MeshFormat::obj), "NaN or infinite");
   expect_error(parse(test::off_text(bad), MeshFormat::off), "NaN or infinite");
-  expect_error(parse(test::ply_bytes(bad, test::PlyEncoding::ascii), MeshFormat::ply), "NaN or infinite");
+  expect_error(parse(test::ply_bytes(bad, test::PlyEncoding::ascii), MeshFormat::ply),
+               "NaN or infinite");
   bad.vertices[3][1] = INFINITY;
-  expect_error(parse(test::ply_bytes(bad, test::PlyEncoding::big), MeshFormat::ply), "NaN or infinite");
+  expect_error(parse(test::ply_bytes(bad, test::PlyEncoding::big), MeshFormat::ply),
+               "NaN or infinite");
   expect_error(parse("v 0 0 inf\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::obj), "NaN or infinite");
 }
 
@@ -174,7 +194,8 @@ TEST(MeshIo, NonConvexObjPolygonIsEarClipped) {
   double area = 0;
   for (const Triangle& t : m->triangles) {
     const Vec3f &a = m->vertices[t[0]], &b = m->vertices[t[1]], &c = m->vertices[t[2]];
-    const double signed_area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    const double signed_area =
+        0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
     EXPECT_GT(signed_area, 0) << "every triangle keeps the polygon's orientation";
     area += signed_area;
   }
@@ -207,6 +228,18 @@ TEST(MeshIo, LoadMeshByExtensionAndByContent) {
   auto many = load_mesh(dir.file("a.STL"), {.max_triangles = 10});
   ASSERT_FALSE(many.has_value());
   EXPECT_EQ(many.error().code, ErrorCode::too_large);
+}
+
+
+// Regression: Blender 2.47's PLY exporter writes a header line without "comment" (assimp's
+// models/PLY/Wuson.ply); it is skipped like a comment.
+TEST(MeshIo, PlyHeaderWithABareCommentLine) {
+  auto m = parse("ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: \n"
+                 "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                 "property list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                 MeshFormat::ply);
+  ASSERT_TRUE(m.has_value()) << m.error().to_string();
+  EXPECT_EQ(m->triangles.size(), 1u);
 }
 
 }  // namespace

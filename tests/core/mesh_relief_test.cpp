@@ -42,7 +42,8 @@ double detail_energy(const Heightfield& f) {
     return out;
   };
   std::vector<double> h(f.size());
-  for (std::size_t i = 0; i < f.size(); ++i) h[i] = (f.heights[i] - range.min) / (range.max - range.min);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    h[i] = (f.heights[i] - range.min) / (range.max - range.min);
   const std::vector<double> b = blur(blur(h));
   double sum = 0, sum2 = 0;
   std::size_t n = 0;
@@ -96,8 +97,10 @@ TEST(MeshRelief, SameFieldFromStlObjPlyAndOff) {
   const MeshReliefOptions o{.width_mm = 40, .pitch_mm = 0.5};
   const Heightfield reference = relief(clean(bumpy), o).field;
   const std::pair<std::string, MeshFormat> files[] = {
-      {test::stl_binary(bumpy), MeshFormat::stl},  {test::stl_ascii(bumpy, "\tx"), MeshFormat::stl},
-      {test::obj_text(bumpy), MeshFormat::obj},    {test::off_text(bumpy), MeshFormat::off},
+      {test::stl_binary(bumpy), MeshFormat::stl},
+      {test::stl_ascii(bumpy, "\tx"), MeshFormat::stl},
+      {test::obj_text(bumpy), MeshFormat::obj},
+      {test::off_text(bumpy), MeshFormat::off},
       {test::ply_bytes(bumpy, test::PlyEncoding::ascii), MeshFormat::ply},
       {test::ply_bytes(bumpy, test::PlyEncoding::big), MeshFormat::ply}};
   for (const auto& [bytes, format] : files) {
@@ -116,7 +119,8 @@ TEST(MeshRelief, ViewInvariance) {
                           {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
                           {t * x * z - s * y, t * y * z + s * x, t * z * z + c}};
   auto rot = [&](const Vec3d& v) {
-    return Vec3d{R[0][0] * v[0] + R[0][1] * v[1] + R[0][2] * v[2], R[1][0] * v[0] + R[1][1] * v[1] + R[1][2] * v[2],
+    return Vec3d{R[0][0] * v[0] + R[0][1] * v[1] + R[0][2] * v[2],
+                 R[1][0] * v[0] + R[1][1] * v[1] + R[1][2] * v[2],
                  R[2][0] * v[0] + R[2][1] * v[1] + R[2][2] * v[2]};
   };
   Mesh turned = bumpy;
@@ -155,8 +159,10 @@ TEST(MeshRelief, BasReliefKeepsMoreFineDetailThanLinearScaling) {
   MeshReliefOptions linear = bas;
   linear.lambda = 0;
   linear.beta = 1;
-  const double e_bas = detail_energy(relief(bumpy, bas).field), e_lin = detail_energy(relief(bumpy, linear).field);
-  std::printf("fine-detail energy: bas relief %.3g, linear %.3g, ratio %.2f\n", e_bas, e_lin, e_bas / e_lin);
+  const double e_bas = detail_energy(relief(bumpy, bas).field),
+               e_lin = detail_energy(relief(bumpy, linear).field);
+  std::printf("fine-detail energy: bas relief %.3g, linear %.3g, ratio %.2f\n", e_bas, e_lin,
+              e_bas / e_lin);
   EXPECT_GT(e_bas, 1.05 * e_lin);  // measured 1.12 (docs/relief.md)
 }
 
@@ -168,7 +174,8 @@ TEST(MeshRelief, HighReliefRangeIsSfTimesTheModelDepth) {
   EXPECT_GT(model_depth, 25.0);
   EXPECT_LT(model_depth, 28.0);
   for (const double sf : {0.5, 0.6, 0.7}) {
-    const MeshReliefResult r = relief(sphere, {.kind = MeshReliefKind::high, .width_mm = 50, .pitch_mm = 0.25, .sf = sf});
+    const MeshReliefResult r =
+        relief(sphere, {.kind = MeshReliefKind::high, .width_mm = 50, .pitch_mm = 0.25, .sf = sf});
     const HeightRange range = height_range(r.field);
     EXPECT_NEAR(range.max - range.min, sf * model_depth, 0.01 * sf * model_depth) << sf;
     EXPECT_FLOAT_EQ(range.max, 0.0f);
@@ -179,7 +186,9 @@ TEST(MeshRelief, HighReliefRangeIsSfTimesTheModelDepth) {
 
 TEST(MeshRelief, GradientMethodThroughThePictureDepthMode) {
   const Mesh bumpy = clean(test::bumpy_sphere(96, 48, 0.02, 8));
-  const MeshReliefResult r = relief(bumpy, {.method = MeshReliefMethod::gradient, .width_mm = 40, .pitch_mm = 0.25, .depth_mm = 3});
+  const MeshReliefResult r = relief(
+      bumpy,
+      {.method = MeshReliefMethod::gradient, .width_mm = 40, .pitch_mm = 0.25, .depth_mm = 3});
   const HeightRange range = height_range(r.field);
   EXPECT_NEAR(range.max, 0.0, 1e-4);
   EXPECT_NEAR(range.min, -3.0, 0.03);
@@ -209,11 +218,20 @@ TEST(MeshRelief, ViewThatSeesNothingAndBadOptionsAreRefused) {
   EXPECT_FALSE(make_mesh_relief(Mesh{}, {}).has_value());
 
   const std::pair<MeshReliefOptions, const char*> bad[] = {
-      {{.lambda = -1}, "lambda"},   {{.lambda = NAN}, "lambda"},       {{.beta = 0}, "beta"},
-      {{.beta = 1.5}, "beta"},      {{.a = 0}, "a"},                   {{.sf = -0.1}, "sf"},
-      {{.depth_mm = -2}, "depth_mm"}, {{.width_mm = 0}, "width_mm"},   {{.width_mm = 10, .height_mm = 10}, "height_mm"},
-      {{.pitch_mm = 0}, "pitch_mm"}, {{.smoothing = 0}, "smoothing"},  {{.view = {0, 0, 0}}, "view"},
-      {{.up = Vec3d{0, 0, 1}}, "up"}, {{.threads = -1}, "threads"}};
+      {{.lambda = -1}, "lambda"},
+      {{.lambda = NAN}, "lambda"},
+      {{.beta = 0}, "beta"},
+      {{.beta = 1.5}, "beta"},
+      {{.a = 0}, "a"},
+      {{.sf = -0.1}, "sf"},
+      {{.depth_mm = -2}, "depth_mm"},
+      {{.width_mm = 0}, "width_mm"},
+      {{.width_mm = 10, .height_mm = 10}, "height_mm"},
+      {{.pitch_mm = 0}, "pitch_mm"},
+      {{.smoothing = 0}, "smoothing"},
+      {{.view = {0, 0, 0}}, "view"},
+      {{.up = Vec3d{0, 0, 1}}, "up"},
+      {{.threads = -1}, "threads"}};
   for (const auto& [options, field] : bad) {
     auto r = make_mesh_relief(square, options);
     ASSERT_FALSE(r.has_value()) << field;
@@ -223,6 +241,32 @@ TEST(MeshRelief, ViewThatSeesNothingAndBadOptionsAreRefused) {
   auto huge = make_mesh_relief(square, {.width_mm = 1000, .pitch_mm = 0.01, .depth_mm = 1});
   ASSERT_FALSE(huge.has_value());
   EXPECT_EQ(huge.error().code, ErrorCode::too_large);
+}
+
+// The 143 k-triangle bumpy sphere (143 360 triangles) as a binary STL soup: it welds back
+// exactly into a closed mesh, and the default bas relief converges and spans its depth. (The
+// 1 M-triangle one is in tests/bench/mesh_relief.cpp: minutes under the sanitizers.)
+TEST(MeshRelief, BumpySphere143kWeldsClosedAndMakesARelief) {
+  const std::pair<int, int> sizes[] = {{448, 161}};
+  for (const auto& [nu, nv] : sizes) {
+    const Mesh model = test::bumpy_sphere(nu, nv);
+    ASSERT_EQ(model.triangles.size(), 2u * nu * (nv - 1));
+    auto soup = parse_mesh(test::stl_binary(model), MeshFormat::stl, "bumpy.stl");
+    ASSERT_TRUE(soup.has_value());
+    auto c = clean_mesh(*soup, "bumpy.stl");
+    ASSERT_TRUE(c.has_value());
+    EXPECT_EQ(c->report.vertices, model.vertices.size());
+    EXPECT_EQ(c->report.triangles, model.triangles.size());
+    EXPECT_TRUE(c->report.closed());
+    const MeshReliefResult r =
+        relief(c->mesh, {.width_mm = 51.1, .pitch_mm = 0.1, .depth_mm = 1.5});
+    EXPECT_EQ(r.field.cols, 512);
+    EXPECT_GT(r.cg_iterations, 0);
+    EXPECT_LT(r.cg_iterations, 500);
+    const HeightRange range = height_range(r.field);
+    EXPECT_FLOAT_EQ(range.max, 0.0f);
+    EXPECT_NEAR(range.min, -1.5, 1e-5);
+  }
 }
 
 }  // namespace

@@ -20,11 +20,13 @@ namespace basso::test {
 // Icosphere of radius r centred at c, `levels` subdivisions (20·4^levels triangles), outward.
 inline Mesh icosphere(int levels, double r = 1.0, Vec3f c = {0, 0, 0}) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<Triangle> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                          {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                          {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Triangle> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                             {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                             {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                             {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (auto& p : v) {
     const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     for (double& x : p) x /= n;
@@ -63,7 +65,9 @@ inline Mesh icosphere(int levels, double r = 1.0, Vec3f c = {0, 0, 0}) {
 // Axis-aligned box [lo, hi], 12 triangles, outward.
 inline Mesh box(Vec3f lo, Vec3f hi) {
   Mesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.push_back({(i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]});
+  for (int i = 0; i < 8; ++i)
+    m.vertices.push_back(
+        {(i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]});
   m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return m;
@@ -76,9 +80,12 @@ inline Mesh torus(double R, double r, int n, int m) {
     for (int j = 0; j < m; ++j) {
       const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
       t.vertices.push_back({static_cast<float>((R + r * std::cos(v)) * std::cos(u)),
-                            static_cast<float>((R + r * std::cos(v)) * std::sin(u)), static_cast<float>(r * std::sin(v))});
+                            static_cast<float>((R + r * std::cos(v)) * std::sin(u)),
+                            static_cast<float>(r * std::sin(v))});
     }
-  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(((i + n) % n) * m + (j + m) % m); };
+  auto id = [&](int i, int j) {
+    return static_cast<std::uint32_t>(((i + n) % n) * m + (j + m) % m);
+  };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) {
       t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
@@ -96,9 +103,11 @@ inline Mesh bumpy_sphere(int nu, int nv, double amp = 0.01, int k = 24) {
   s.vertices.push_back({0, 0, 1});
   for (int j = 1; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
-      const double th = 2 * std::numbers::pi * i / nu, ph = std::numbers::pi * j / nv, rr = radius(th, ph);
+      const double th = 2 * std::numbers::pi * i / nu, ph = std::numbers::pi * j / nv,
+                   rr = radius(th, ph);
       s.vertices.push_back({static_cast<float>(rr * std::sin(ph) * std::cos(th)),
-                            static_cast<float>(rr * std::sin(ph) * std::sin(th)), static_cast<float>(rr * std::cos(ph))});
+                            static_cast<float>(rr * std::sin(ph) * std::sin(th)),
+                            static_cast<float>(rr * std::cos(ph))});
     }
   s.vertices.push_back({0, 0, -1});
   const auto south = static_cast<std::uint32_t>(s.vertices.size() - 1);
@@ -135,7 +144,9 @@ inline std::string stl_ascii(const Mesh& m, const std::string& after_solid = " t
   o << "solid" << after_solid << "\n";
   for (const Triangle& t : m.triangles) {
     o << "  facet normal 0 0 0\n    outer loop\n";
-    for (std::uint32_t i : t) o << "      vertex " << m.vertices[i][0] << " " << m.vertices[i][1] << " " << m.vertices[i][2] << "\n";
+    for (std::uint32_t i : t)
+      o << "      vertex " << m.vertices[i][0] << " " << m.vertices[i][1] << " " << m.vertices[i][2]
+        << "\n";
     o << "    endloop\n  endfacet\n";
   }
   o << "endsolid test\n";
@@ -148,11 +159,14 @@ inline std::string obj_text(const Mesh& m, bool negative = false) {
   o << "# test mesh\no test\n";
   if (!negative) {
     for (const Vec3f& v : m.vertices) o << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
-    for (const Triangle& t : m.triangles) o << "f " << t[0] + 1 << "/1 " << t[1] + 1 << "//2 " << t[2] + 1 << "\n";
+    for (const Triangle& t : m.triangles)
+      o << "f " << t[0] + 1 << "/1 " << t[1] + 1 << "//2 " << t[2] + 1 << "\n";
     return o.str();
   }
-  for (const Triangle& t : m.triangles) {  // each face after its own three vertices, indices -3 -2 -1
-    for (std::uint32_t i : t) o << "v " << m.vertices[i][0] << " " << m.vertices[i][1] << " " << m.vertices[i][2] << "\n";
+  for (const Triangle& t :
+       m.triangles) {  // each face after its own three vertices, indices -3 -2 -1
+    for (std::uint32_t i : t)
+      o << "v " << m.vertices[i][0] << " " << m.vertices[i][1] << " " << m.vertices[i][2] << "\n";
     o << "f -3 -2 -1\n";
   }
   return o.str();
@@ -171,7 +185,10 @@ enum class PlyEncoding { ascii, little, big };
 inline std::string ply_bytes(const Mesh& m, PlyEncoding enc) {
   std::ostringstream o;
   o.precision(9);
-  o << "ply\nformat " << (enc == PlyEncoding::ascii ? "ascii" : enc == PlyEncoding::little ? "binary_little_endian" : "binary_big_endian")
+  o << "ply\nformat "
+    << (enc == PlyEncoding::ascii    ? "ascii"
+        : enc == PlyEncoding::little ? "binary_little_endian"
+                                     : "binary_big_endian")
     << " 1.0\ncomment test mesh\nelement vertex " << m.vertices.size()
     << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.triangles.size()
     << "\nproperty list uchar int vertex_indices\nend_header\n";
@@ -180,7 +197,8 @@ inline std::string ply_bytes(const Mesh& m, PlyEncoding enc) {
     char raw[sizeof value];
     std::memcpy(raw, &value, sizeof value);
     if (enc == PlyEncoding::big)
-      for (std::size_t i = 0; i < sizeof value / 2; ++i) std::swap(raw[i], raw[sizeof value - 1 - i]);
+      for (std::size_t i = 0; i < sizeof value / 2; ++i)
+        std::swap(raw[i], raw[sizeof value - 1 - i]);
     out.append(raw, sizeof value);
   };
   if (enc == PlyEncoding::ascii) {

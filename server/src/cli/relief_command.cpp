@@ -17,6 +17,7 @@
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "cli/args.h"
+#include "cli/mesh_cli.h"
 
 namespace basso::cli {
 namespace {
@@ -30,7 +31,8 @@ ArgParser relief_parser() {
               "into a bas relief with the gradient-domain method of Wang 2011, ch. 3. Writes the\n"
               "heightmap OUT_PREFIX.png (16-bit) with its scale in OUT_PREFIX.json, and with --stl\n"
               "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
-              "Heights: 0 = stock top, the relief spans [-depth, 0] mm.");
+              "Heights: 0 = stock top, the relief spans [-depth, 0] mm. A 3D model (.stl, .obj, .ply,\n"
+              ".off) takes the mesh options instead: see `basso relief MODEL.stl --help`.");
   p.positionals(1, 1)
       .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
@@ -216,6 +218,7 @@ int run_job(const ReliefJob& job) {
 }  // namespace
 
 int run_relief(std::span<const std::string> args) {
+  if (is_mesh_input(args)) return run_mesh_relief(args);
   auto parsed = relief_parser().parse_or_help(args, kName);
   if (!parsed) return parsed.error();
   auto job = job_from_args(*parsed);

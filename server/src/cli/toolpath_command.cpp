@@ -142,7 +142,7 @@ Result<std::string> toolpath_part(std::string text, const std::string& path, boo
   const auto doc = nlohmann::json::parse(text, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) return text;
   std::vector<std::string> keys;
-  for (const char* key : {"machine", "name", "dry_run", "input_kind", "bas_relief"})
+  for (const char* key : {"machine", "name", "dry_run", "input_kind", "bas_relief", "mesh_relief"})
     if (doc.contains(key)) keys.push_back(key);
   if (keys.empty()) return text;
   auto bad = [&](const std::string& key, const std::string& what) {
@@ -156,12 +156,17 @@ Result<std::string> toolpath_part(std::string text, const std::string& path, boo
   if (doc.contains("dry_run") && !doc["dry_run"].is_boolean()) return bad("dry_run", "must be true or false");
   if (doc.contains("input_kind")) {
     const std::string kind = doc["input_kind"].is_string() ? doc["input_kind"].get<std::string>() : "";
-    if (kind != "image" && kind != "heightmap" && kind != "gcode")
-      return bad("input_kind", "must be image, heightmap or gcode");
+    if (kind != "image" && kind != "heightmap" && kind != "gcode" && kind != "mesh")
+      return bad("input_kind", "must be image, heightmap, gcode or mesh");
     if (kind == "gcode") return bad("input_kind", "is gcode: that job streams a ready program; there is no toolpath to plan");
   }
   if (auto relief = server::parse_relief_spec(doc); !relief) {
     Error e = relief.error();
+    e.file = path;
+    return std::unexpected(std::move(e));
+  }
+  if (auto mesh = server::parse_mesh_relief_spec(doc); !mesh) {
+    Error e = mesh.error();
     e.file = path;
     return std::unexpected(std::move(e));
   }

@@ -17,10 +17,10 @@
 
 #include "basso/core/cancel.h"
 #include "basso/core/error.h"
+#include "basso/core/heightfield.h"
 #include "basso/core/mesh.h"
 #include "basso/core/mesh_clean.h"
 #include "basso/core/zbuffer.h"
-#include "basso/core/heightfield.h"
 
 namespace basso {
 
@@ -37,8 +37,8 @@ struct MeshReliefOptions {
   MeshReliefKind kind = MeshReliefKind::bas;            // see MeshReliefKind; default bas
   MeshReliefMethod method = MeshReliefMethod::unsharp;  // see MeshReliefMethod; default unsharp
 
-  Vec3d view{0, 0, 1};         // from the model toward the viewer; default +z (looking down)
-  std::optional<Vec3d> up;     // up in the relief; default +y for views near ±z, else +z
+  Vec3d view{0, 0, 1};      // from the model toward the viewer; default +z (looking down)
+  std::optional<Vec3d> up;  // up in the relief; default +y for views near ±z, else +z
 
   // Physical size: the projected model is fitted to width_mm (x extent) or, when width_mm is 0,
   // to height_mm (y extent). mm, default 100 wide; range >= 0, exactly one > 0.
@@ -73,13 +73,13 @@ struct MeshReliefOptions {
 Result<MeshReliefOptions> validate(MeshReliefOptions options);
 
 struct MeshReliefResult {
-  Heightfield field;          // z in [−depth, 0] mm; mask = foreground
-  double depth_mm = 0;        // the relief's depth
-  double model_depth_mm = 0;  // the foreground's height range along the view before scaling, mm
-  double mm_per_unit = 0;     // fit scale: mm per model unit
-  double sf = 0;              // the scale factor used (depth_mm / model_depth_mm)
-  int cg_iterations = 0;      // most CG iterations over x, y, z (0 when λ = 0)
-  std::size_t foreground = 0; // samples that see the model
+  Heightfield field;           // z in [−depth, 0] mm; mask = foreground
+  double depth_mm = 0;         // the relief's depth
+  double model_depth_mm = 0;   // the foreground's height range along the view before scaling, mm
+  double mm_per_unit = 0;      // fit scale: mm per model unit
+  double sf = 0;               // the scale factor used (depth_mm / model_depth_mm)
+  int cg_iterations = 0;       // most CG iterations over x, y, z (0 when λ = 0)
+  std::size_t foreground = 0;  // samples that see the model
 };
 
 // The relief of a cleaned mesh (clean_mesh). Errors: invalid_argument for options (field

@@ -50,7 +50,7 @@ struct DepthGrid {
 
 struct DepthBuffer {
   DepthGrid grid;
-  std::vector<float> height;           // rows * cols, model units along toward; lowest float where empty
+  std::vector<float> height;  // rows * cols, model units along toward; lowest float where empty
   std::vector<std::int32_t> triangle;  // rows * cols: the front triangle, -1 = background
   std::size_t covered() const;         // samples with a triangle
 };

@@ -58,6 +58,8 @@ struct Limits {
   std::uint64_t max_upload_bytes = 64ull << 20;  // a request body larger than this is 413
   double max_megapixels = 40.0;                  // decoded images larger than this are refused
   int max_queued_jobs = 1000;                    // non-terminal jobs allowed at once
+  std::uint64_t max_mesh_bytes = 64ull << 20;    // mesh uploads larger than this are refused (>= 1024)
+  std::uint64_t max_mesh_triangles = 5'000'000;  // meshes with more triangles are refused (>= 1)
 };
 
 struct DaemonConfig {

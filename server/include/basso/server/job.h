@@ -30,7 +30,7 @@ bool is_terminal(JobState state);  // done, failed, cancelled, interrupted (and 
 bool allowed_transition(JobState from, JobState to);
 
 // What the job was made from.
-enum class InputKind { image, heightmap, gcode };
+enum class InputKind { image, heightmap, gcode, mesh };
 std::string_view to_string(InputKind kind);
 std::optional<InputKind> input_kind_from(std::string_view text);
 
