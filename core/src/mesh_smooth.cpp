@@ -142,13 +142,17 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
                 0.5 * (double(box.min[k]) + box.max[k]);
       b(i, k) = mass[static_cast<std::size_t>(i)] * x(i, k);
     }
-  Eigen::MatrixX3d result(n, 3);
+  // Warm start at X, written as a solve for the detail layer D = X − X_s from 0:
+  // A D = A X − M X = t·L_c X, so the stopping rule measures D's own accuracy (not that of X_s,
+  // whose norm is the whole model's).
+  const Eigen::MatrixX3d detail_rhs = A * x - b;
+  Eigen::MatrixX3d detail(n, 3);
   auto solve = [&](int k) {
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(options.tolerance);
     cg.setMaxIterations(options.max_iterations);
     cg.compute(A);
-    result.col(k) = cg.solveWithGuess(b.col(k), x.col(k));
+    detail.col(k) = cg.solve(detail_rhs.col(k));
     local.iterations[static_cast<std::size_t>(k)] = static_cast<int>(cg.iterations());
     local.residual[static_cast<std::size_t>(k)] = cg.error();
   };
@@ -166,7 +170,7 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
   for (Eigen::Index i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)
       out[static_cast<std::size_t>(i)][k] =
-          static_cast<float>(result(i, k) + 0.5 * (double(box.min[k]) + box.max[k]));
+          static_cast<float>(x(i, k) - detail(i, k) + 0.5 * (double(box.min[k]) + box.max[k]));
   if (stats) *stats = local;
   return out;
 }

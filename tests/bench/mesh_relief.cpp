@@ -171,3 +171,5 @@ const int kRegistered = [] {
 }();
 
 }  // namespace
+
+BENCHMARK_MAIN();

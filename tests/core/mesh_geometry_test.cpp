@@ -115,7 +115,7 @@ TEST(MeshSmooth, ShrinksASphereUniformlyAndConverges) {
   EXPECT_LT(hi - lo, 0.01 * (1 - lo) + 1e-4);  // and keeps it round
   for (int k = 0; k < 3; ++k) {
     EXPECT_GT(stats.iterations[k], 0);
-    EXPECT_LE(stats.residual[k], 1e-5);
+    EXPECT_LE(stats.residual[k], 1e-3);
   }
 }
 

@@ -33,8 +33,8 @@ class ApiMeshJobs : public test::DaemonFixture {
 };
 
 TEST_F(ApiMeshJobs, StlJobRunsReliefToolpathAndDryRun) {
-  const Mesh model = test::bumpy_sphere(64, 32, 0.03, 6);
-  auto created = submit(test::stl_binary(model), "model/stl", "sphere.stl", spec());
+  const Mesh model = basso::test::bumpy_sphere(64, 32, 0.03, 6);
+  auto created = submit(basso::test::stl_binary(model), "model/stl", "sphere.stl", spec());
   ASSERT_EQ(created.status, 201) << created.body;
   EXPECT_EQ(json_of(created)["input_kind"], "mesh");
   const std::int64_t id = json_of(created)["id"];
@@ -55,13 +55,13 @@ TEST_F(ApiMeshJobs, StlJobRunsReliefToolpathAndDryRun) {
 }
 
 TEST_F(ApiMeshJobs, ObjPlyAndOffByTypeOrExtension) {
-  const Mesh model = test::icosphere(3, 1.0);
+  const Mesh model = basso::test::icosphere(3, 1.0);
   const std::tuple<std::string, const char*, const char*> inputs[] = {
-      {test::obj_text(model), "model/obj", "ball.obj"},
-      {test::ply_bytes(model, test::PlyEncoding::little), "application/ply", "ball.ply"},
-      {test::off_text(model), "application/octet-stream", "ball.off"},
-      {test::stl_ascii(model, "\tball"), "text/plain", "ball.stl"},
-      {test::ply_bytes(model, test::PlyEncoding::big), "application/octet-stream", "noname"}};
+      {basso::test::obj_text(model), "model/obj", "ball.obj"},
+      {basso::test::ply_bytes(model, basso::test::PlyEncoding::little), "application/ply", "ball.ply"},
+      {basso::test::off_text(model), "application/octet-stream", "ball.off"},
+      {basso::test::stl_ascii(model, "\tball"), "text/plain", "ball.stl"},
+      {basso::test::ply_bytes(model, basso::test::PlyEncoding::big), "application/octet-stream", "noname"}};
   for (const auto& [bytes, type, name] : inputs) {
     auto r = submit(bytes, type, name,
                     spec(R"({"width_mm": 30, "pitch_mm": 0.5, "kind": "high", "sf": 0.1})"));
@@ -77,9 +77,9 @@ TEST_F(ApiMeshJobs, EveryBadModelIsRefusedWithItsReason) {
   std::string huge_stl(84 + 50, '\0');
   const std::uint32_t billions = 4'000'000'000u;
   std::memcpy(huge_stl.data() + 80, &billions, 4);
-  std::string truncated = test::stl_binary(test::icosphere(1));
+  std::string truncated = basso::test::stl_binary(basso::test::icosphere(1));
   truncated.resize(truncated.size() - 9);
-  Mesh nan = test::icosphere(1);
+  Mesh nan = basso::test::icosphere(1);
   nan.vertices[0][2] = NAN;
   const std::tuple<std::string, const char*, const char*, const char*> bad[] = {
       {"solid x\nendsolid x\n", "model/stl", "e.stl", "no triangles"},
@@ -94,9 +94,9 @@ TEST_F(ApiMeshJobs, EveryBadModelIsRefusedWithItsReason) {
        "application/ply", "huge.ply", "more than the 64 bytes"},
       {huge_stl, "model/stl", "huge.stl", "truncated binary STL"},
       {truncated, "model/stl", "cut.stl", "truncated binary STL"},
-      {test::stl_binary(nan), "model/stl", "nan.stl", "NaN or infinite"},
+      {basso::test::stl_binary(nan), "model/stl", "nan.stl", "NaN or infinite"},
       {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n", "model/obj", "line.obj", "zero area"},
-      {test::stl_binary(test::icosphere(5)), "model/stl", "many.stl", "over the limit of 20000"},
+      {basso::test::stl_binary(basso::test::icosphere(5)), "model/stl", "many.stl", "over the limit of 20000"},
       {"not a mesh", "model/stl", "junk.stl", "not an STL file"}};
   for (const auto& [bytes, type, name, fragment] : bad) {
     SCOPED_TRACE(name);
@@ -104,14 +104,14 @@ TEST_F(ApiMeshJobs, EveryBadModelIsRefusedWithItsReason) {
   }
   // Options: 422 naming the field.
   auto lambda =
-      submit(test::obj_text(test::icosphere(1)), "model/obj", "a.obj", spec(R"({"lambda": -1})"));
+      submit(basso::test::obj_text(basso::test::icosphere(1)), "model/obj", "a.obj", spec(R"({"lambda": -1})"));
   expect_refused(lambda, "[0, 10]");
   EXPECT_EQ(json_of(lambda)["error"]["field"], "mesh_relief.lambda");
-  auto view = submit(test::obj_text(test::icosphere(1)), "model/obj", "a.obj",
+  auto view = submit(basso::test::obj_text(basso::test::icosphere(1)), "model/obj", "a.obj",
                      spec(R"({"view": "sideways"})"));
   expect_refused(view, "not a direction");
   EXPECT_EQ(json_of(view)["error"]["field"], "mesh_relief.view");
-  expect_refused(submit(test::obj_text(test::icosphere(1)), "image/png", "a.png", spec()),
+  expect_refused(submit(basso::test::obj_text(basso::test::icosphere(1)), "image/png", "a.png", spec()),
                  "not an image");
 }
 

@@ -3,7 +3,7 @@
 // M_smooth of Wang 2011, §4.2: one backward-Euler step of the heat flow,
 //     (I + t·L) X_s = X,   L = M⁻¹ L_c,   t = s · ē²,
 // solved in the symmetric form (M + t·L_c) X_s = M X by conjugate gradients (Eigen, Jacobi
-// preconditioner) warm-started at X. L_c is the cotangent Laplacian with weights
+// preconditioner) warm-started at X (as a solve for X − X_s from 0, see tolerance). L_c is the cotangent Laplacian with weights
 // w_ij = ½ Σ max(cot γ, 0) over the triangles sharing edge ij (γ the angle opposite the edge;
 // clamped at 0 so obtuse triangles never give negative weights, and at 1e4 for needle
 // triangles); M is the lumped (barycentric) mass, a third of each incident triangle's area; ē is
@@ -24,9 +24,10 @@ struct MeshSmoothOptions {
   // Smoothing time in units of the squared mean edge length: t = s·ē². Larger s removes coarser
   // detail. Unitless, default 8, range (0, 10000].
   double s = 8.0;
-  // Conjugate-gradient stopping rule: relative residual ‖b − A x‖ / ‖b‖ (coordinates taken about
-  // the bounding-box centre). Default 1e-5, range [1e-12, 0.1].
-  double tolerance = 1e-5;
+  // Conjugate-gradient stopping rule, relative to the detail layer: the solve is for
+  // D = X − X_s (A D = t·L_c X, from D = 0, which is the warm start at X), stopped at
+  // ‖r‖ / ‖t·L_c X‖ <= tolerance. Default 1e-3 (D to about 0.1 % of itself), range [1e-12, 0.1].
+  double tolerance = 1e-3;
   // Conjugate-gradient iteration cap per coordinate. Default 500, range [1, 100000].
   int max_iterations = 500;
   // Worker threads (one per coordinate, at most 3); 0 = hardware threads. Range [0, 256].
