@@ -160,7 +160,7 @@ TEST(ToolpathCli, SpecMayBeTheDaemonsJobDocument) {
       {R"("machine": 7)", "machine: must be a string"},
       {R"("name": ["x"])", "name: must be a string"},
       {R"("dry_run": "yes")", "dry_run: must be true or false"},
-      {R"("input_kind": "photo")", "input_kind: must be image, heightmap or gcode"},
+      {R"("input_kind": "photo")", "input_kind: must be image, heightmap, gcode or mesh"},
       {R"("input_kind": "gcode")", "input_kind: is gcode: that job streams a ready program"},
       {R"("bas_relief": {"gamma": "high"})", "bas_relief.gamma: must be a number"},
       {R"("bas_relief": {"colour": 1})", "bas_relief.colour: unknown relief option"},
