@@ -15,6 +15,8 @@ packages=(
   mbpoll                              # an independent Modbus peer for the register-map test
   wrk curl sqlite3                    # HTTP benchmark and client, store inspection
   hyperfine                           # whole-process timings (docs/performance.md)
+  libcgal-dev libgmp-dev libmpfr-dev          # mesh repair (one CGAL translation unit)
+  libassimp-dev assimp-testmodels opencv-doc  # mesh benchmark: assimp (the reader peer), real meshes
 )
 # Real photographs for bench_relief_photos (portraits, animals, coins, a printed page, a
 # building, a still life): opencv-doc's samples and scikit-image's data folder, the latter
