@@ -8,6 +8,7 @@
 #include "api_json.h"
 #include "basso/server/pipeline.h"
 #include "http_api.h"
+#include "json_depth.h"
 
 namespace basso::server {
 
@@ -68,6 +69,7 @@ ApiResponse Api::job_action(std::int64_t id, const std::string& action, const Ap
   if (!a) return error(Error{ErrorCode::not_found, "no action '" + action + "' (start, pause, resume, cancel, retry)"});
   std::optional<std::int64_t> from_line;
   if (*a == JobAction::retry && !req.body.empty()) {
+    if (auto deep = check_json_depth(req.body, "body"); !deep) return error(deep.error());
     json body = json::parse(req.body, nullptr, false);
     if (body.is_discarded() || !body.is_object())
       return error(Error{ErrorCode::parse_error, "retry body must be a JSON object like {\"from_line\": 120}"});

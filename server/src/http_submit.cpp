@@ -10,6 +10,7 @@
 #include "basso/base/text_position.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
+#include "json_depth.h"
 
 namespace basso::server {
 
@@ -136,6 +137,7 @@ Result<JobKeys> take_job_keys(json& spec) {
 
 Result<json> parse_spec_text(std::string_view text, const std::string& where) {
   if (text.empty()) return json::object();
+  if (auto deep = check_json_depth(text, where); !deep) return std::unexpected(deep.error());
   try {
     json j = json::parse(text);
     if (!j.is_object()) return std::unexpected(field_error(ErrorCode::invalid_spec, where, "must be a JSON object"));

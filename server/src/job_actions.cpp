@@ -7,6 +7,8 @@
 namespace basso::server {
 
 Result<Job> JobManager::act(std::int64_t id, JobAction action, std::optional<std::int64_t> from_line) {
+  // The whole check-and-act against the runners' claims and releases (see job_manager.h).
+  std::lock_guard act_lock(actions_mutex_);
   auto job = store_.get(id);
   if (!job) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
   if (std::string why = action_refusal(action, job->state, job->dry_run); !why.empty())
@@ -20,7 +22,9 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
   const std::int64_t id = job.id;
   switch (action) {
     case JobAction::start: {
-      auto r = store_.update(id, [](Job& j) { j.start_requested = true; });
+      auto r = store_.update_if(
+          id, [&](const Job& j) { return action_refusal(action, j.state, j.dry_run); },
+          [](Job& j) { j.start_requested = true; });
       if (r) {
         publish_job(*r, "start requested");
         notify_runners();
@@ -63,13 +67,14 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
     }
     case JobAction::retry: return retry(job, from_line);
     case JobAction::remove: {
-      auto r = store_.remove(id);
-      if (!r) return std::unexpected(r.error());
+      // Re-checked under the store's write lock: a worker may have taken a queued job up since.
+      auto r = store_.remove(
+          id, [&](const Job& j) { return action_refusal(action, j.state, j.dry_run); });
+      if (!r) return r;
       std::error_code ec;
       std::filesystem::remove_all(job_dir(id), ec);
-      Job gone = job;
       events_.publish("job", "{\"id\":" + std::to_string(id) + ",\"state\":\"deleted\"}");
-      return gone;
+      return r;
     }
   }
   return fail(ErrorCode::internal, "unknown action");

@@ -44,6 +44,7 @@ Result<void> JobManager::start() {
 void JobManager::shutdown() {
   std::vector<std::shared_ptr<StreamCommands>> streams;
   {
+    std::lock_guard act_lock(actions_mutex_);  // no claim or action between here and the holds
     std::lock_guard lock(mutex_);
     if (!started_ || stopping_) return;
     stopping_ = true;

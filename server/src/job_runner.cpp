@@ -30,24 +30,19 @@ std::optional<std::int64_t> JobManager::next_for(const std::string& machine) con
 void JobManager::runner_loop(Runner& runner) {
   const std::string& name = runner.config->name;
   for (;;) {
-    std::optional<std::int64_t> next;
     {
       std::unique_lock lock(mutex_);
-      runner_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] {
-        return stopping_ || (runner.link && (next = next_for(name)).has_value());
-      });
+      runner_cv_.wait_for(lock, std::chrono::milliseconds(500),
+                          [&] { return stopping_ || (runner.link && next_for(name).has_value()); });
       if (stopping_) return;
-      if (!next) continue;
     }
-    auto job = store_.transition_from(*next, {JobState::waiting}, JobState::streaming,
-                                      "operator started; streaming to " + name, [](Job& j) {
-                                        j.started_ms = unix_ms_now();
-                                        j.lines_sent = j.lines_acked = 0;
-                                        j.error.reset();
-                                      });
-    if (!job) continue;
-    publish_job(*job, "streaming");
-    stream_job(runner, *job);
+    std::optional<Claim> claim;
+    {
+      std::lock_guard act_lock(actions_mutex_);
+      claim = claim_next(runner);
+    }
+    if (!claim) continue;
+    stream_job(runner, *claim);
     publish_machine(runner);
   }
 }
@@ -88,37 +83,55 @@ std::int64_t streamable_before(const std::string& text, std::int64_t before_line
 
 }  // namespace
 
-void JobManager::stream_job(Runner& runner, const Job& job) {
-  auto program = read_text(job_dir(job.id) / "program.nc");
-  if (!program) {
-    auto f = store_.transition(job.id, JobState::failed, "program.nc missing", [](Job& j) {
-      j.error = Error{ErrorCode::file_not_found, "program.nc is missing from the job directory"};
-    });
-    if (f) publish_job(*f, "failed");
-    return;
-  }
-  auto plan = plan_resume(*program, job.resume_from_line, runner.config->safe_z_mm);
-  if (!plan) {
-    auto f = store_.transition(job.id, JobState::failed, "cannot resume",
-                               [&](Job& j) { j.error = plan.error(); });
-    if (f) publish_job(*f, "failed");
-    return;
-  }
-  const std::int64_t base_acked = streamable_before(*program, plan->from_line);
-  const std::int64_t preamble = plan->preamble_lines;
-  auto commands = std::make_shared<StreamCommands>();
+std::optional<JobManager::Claim> JobManager::claim_next(Runner& runner) {
   {
     std::lock_guard lock(mutex_);
-    runner.commands = commands;
-    runner.current_job = job.id;
+    if (stopping_ || !runner.link) return std::nullopt;
   }
+  const std::string& name = runner.config->name;
+  const auto next = next_for(name);
+  if (!next) return std::nullopt;
+  auto job = store_.transition_from(*next, {JobState::waiting}, JobState::streaming,
+                                    "operator started; streaming to " + name, [](Job& j) {
+                                      j.started_ms = unix_ms_now();
+                                      j.lines_sent = j.lines_acked = 0;
+                                      j.error.reset();
+                                    });
+  if (!job) return std::nullopt;
+  publish_job(*job, "streaming");
+  auto failed = [&](const std::string& reason, const Error& e) {
+    auto f = store_.transition(job->id, JobState::failed, reason, [&](Job& j) { j.error = e; });
+    if (f) publish_job(*f, "failed");
+    return std::nullopt;
+  };
+  auto program = read_text(job_dir(job->id) / "program.nc");
+  if (!program)
+    return failed("program.nc missing",
+                  Error{ErrorCode::file_not_found, "program.nc is missing from the job directory"});
+  auto plan = plan_resume(*program, job->resume_from_line, runner.config->safe_z_mm);
+  if (!plan) return failed("cannot resume", plan.error());
+  Claim claim{*job, std::move(plan->text), plan->preamble_lines,
+              streamable_before(*program, plan->from_line), std::make_shared<StreamCommands>()};
+  claim.job.resume_from_line = plan->from_line;
+  {
+    std::lock_guard lock(mutex_);
+    runner.commands = claim.commands;
+    runner.current_job = job->id;
+  }
+  return claim;
+}
+
+void JobManager::stream_job(Runner& runner, const Claim& claim) {
+  const Job& job = claim.job;
+  const std::int64_t base_acked = claim.base_acked;
+  const std::int64_t preamble = claim.preamble;
   publish_machine(runner);
   auto last_checkpoint = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   auto last_event = last_checkpoint;
   std::uint64_t bytes_reported = 0, lines_reported = 0;
   bool error_pause_reported = false;
   const std::int64_t id = job.id;
-  const std::int64_t from_line = plan->from_line;
+  const std::int64_t from_line = job.resume_from_line;
   auto to_job = [&](Job& j, const LinkProgress& p) {
     j.lines_sent = base_acked + std::max<std::int64_t>(0, p.lines_sent - preamble);
     j.lines_acked = base_acked + std::max<std::int64_t>(0, p.lines_acked - preamble);
@@ -179,7 +192,9 @@ void JobManager::stream_job(Runner& runner, const Job& job) {
       publish_machine(runner);  // live position and controller state (throttled with progress)
     }
   };
-  StreamOutcome outcome = runner.link->stream(plan->text, *commands, on_progress);
+  StreamOutcome outcome = runner.link->stream(claim.text, *claim.commands, on_progress);
+  // Release under the actions lock: no action sees the job streaming without commands to reach it.
+  std::lock_guard act_lock(actions_mutex_);
   {
     std::lock_guard lock(mutex_);
     runner.commands.reset();

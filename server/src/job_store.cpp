@@ -251,18 +251,14 @@ std::vector<Job> JobStore::list(const JobQuery& q) const {
 }
 
 Result<Job> JobStore::commit_change(std::int64_t id, std::optional<JobState> to,
-                                    const std::string& reason,
-                                    const std::function<bool(const Job&)>& may,
+                                    const std::string& reason, const Refusal& refusal,
                                     const std::function<void(Job&)>& mutate) {
   std::lock_guard lock(write_mutex_);
   auto current = get(id);
   if (!current) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
   Job job = *current;
-  if (to && !may(job)) {
-    Error e{ErrorCode::conflict, "job " + std::to_string(id) + " is " + std::string(to_string(job.state)) +
-                                     ", cannot become " + std::string(to_string(*to))};
-    return std::unexpected(e);
-  }
+  if (refusal)
+    if (std::string why = refusal(job); !why.empty()) return fail(ErrorCode::conflict, why);
   if (mutate) mutate(job);
   job.updated_ms = unix_ms_now();
   if (to) {
@@ -284,10 +280,20 @@ Result<Job> JobStore::commit_change(std::int64_t id, std::optional<JobState> to,
   return job;
 }
 
+namespace {
+
+std::string transition_refusal(const Job& j, JobState to) {
+  if (allowed_transition(j.state, to)) return {};
+  return "job " + std::to_string(j.id) + " is " + std::string(to_string(j.state)) +
+         ", cannot become " + std::string(to_string(to));
+}
+
+}  // namespace
+
 Result<Job> JobStore::transition(std::int64_t id, JobState to, const std::string& reason,
                                  const std::function<void(Job&)>& mutate) {
-  return commit_change(id, to, reason, [to](const Job& j) { return allowed_transition(j.state, to); },
-                       mutate);
+  return commit_change(
+      id, to, reason, [to](const Job& j) { return transition_refusal(j, to); }, mutate);
 }
 
 Result<Job> JobStore::transition_from(std::int64_t id, std::initializer_list<JobState> from_states,
@@ -297,8 +303,10 @@ Result<Job> JobStore::transition_from(std::int64_t id, std::initializer_list<Job
   return commit_change(
       id, to, reason,
       [to, from](const Job& j) {
-        return allowed_transition(j.state, to) &&
-               std::find(from.begin(), from.end(), j.state) != from.end();
+        if (std::find(from.begin(), from.end(), j.state) == from.end())
+          return "job " + std::to_string(j.id) + " is " + std::string(to_string(j.state)) +
+                 ", cannot become " + std::string(to_string(to));
+        return transition_refusal(j, to);
       },
       mutate);
 }
@@ -307,18 +315,36 @@ Result<Job> JobStore::update(std::int64_t id, const std::function<void(Job&)>& m
   return commit_change(id, std::nullopt, "", {}, mutate);
 }
 
-Result<void> JobStore::remove(std::int64_t id) {
+Result<Job> JobStore::update_if(std::int64_t id, const Refusal& refusal,
+                                const std::function<void(Job&)>& mutate) {
+  return commit_change(id, std::nullopt, "", refusal, mutate);
+}
+
+Result<Job> JobStore::remove(std::int64_t id, const Refusal& refusal) {
   std::lock_guard lock(write_mutex_);
-  if (!get(id)) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
-  Statement s(db_, "DELETE FROM jobs WHERE id = ?");
-  s.bind(1, id);
-  if (s.step() != SQLITE_DONE) return db_error(db_, "delete job");
-  Statement t(db_, "DELETE FROM transitions WHERE job_id = ?");
-  t.bind(1, id);
-  if (t.step() != SQLITE_DONE) return db_error(db_, "delete transitions");
+  auto current = get(id);
+  if (!current) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
+  if (refusal)
+    if (std::string why = refusal(*current); !why.empty()) return fail(ErrorCode::conflict, why);
+  if (auto r = exec("BEGIN IMMEDIATE"); !r) return std::unexpected(r.error());
+  Result<void> r;
+  for (const char* sql :
+       {"DELETE FROM jobs WHERE id = ?", "DELETE FROM transitions WHERE job_id = ?"}) {
+    Statement s(db_, sql);
+    s.bind(1, id);
+    if (s.step() != SQLITE_DONE) {
+      r = db_error(db_, "delete job");
+      break;
+    }
+  }
+  if (r) r = exec("COMMIT");
+  if (!r) {
+    (void)exec("ROLLBACK");
+    return std::unexpected(r.error());
+  }
   std::unique_lock cache(cache_mutex_);
   jobs_.erase(id);
-  return {};
+  return *current;
 }
 
 std::vector<Transition> JobStore::transitions(std::int64_t id) const {

@@ -8,6 +8,17 @@
 // Ordering contract: every state change is committed to the JobStore before it is acted on (a
 // cancel is stored as `cancelled`, then the worker's cancel flag is set or feed hold + soft reset
 // is sent). A crash between the two leaves a state recovery understands.
+//
+// Atomicity contract (issue #10): an operator action's check and its effect are one step against
+// the runners. act() holds actions_mutex_ from reading the state to acting on it, and a runner
+// holds it while it claims a job (waiting → streaming, program read, stream commands in place)
+// and while it releases one (commands gone, final transition). So an action never sees a job
+// streaming without the runner's commands to reach it, and a deleted job is never claimed.
+// The generation workers do not take it: their moves are check-and-set transitions in the store,
+// and the store re-checks each action's refusal under its own write lock.
+//
+// Lock order: actions_mutex_ → mutex_ → JobStore's locks; EventBus and link locks are leaves
+// (never held while calling back into the manager).
 
 #include <atomic>
 #include <condition_variable>
@@ -82,6 +93,14 @@ class JobManager {
   const MachineLink* link(const std::string& name) const;
 
  private:
+  // A job a runner has claimed (committed streaming), ready to hand to its link.
+  struct Claim {
+    Job job;
+    std::string text;             // what the link streams: resume preamble + program lines
+    std::int64_t preamble = 0;    // streamable preamble lines before the program's own
+    std::int64_t base_acked = 0;  // streamable program lines before the resume line
+    std::shared_ptr<StreamCommands> commands;
+  };
   struct Runner {
     const MachineConfig* config = nullptr;
     std::unique_ptr<MachineLink> link;
@@ -95,7 +114,9 @@ class JobManager {
   void generate(std::int64_t id);
   void runner_loop(Runner& runner);
   std::optional<std::int64_t> next_for(const std::string& machine) const;
-  void stream_job(Runner& runner, const Job& job);
+  // Under actions_mutex_: the oldest started waiting job → streaming, prepared; nullopt if none.
+  std::optional<Claim> claim_next(Runner& runner);
+  void stream_job(Runner& runner, const Claim& claim);
   void finish_stream(const Job& job, const StreamOutcome& outcome);
   void after_generated(const Job& job);
   void enqueue_generation(std::int64_t id);
@@ -112,6 +133,8 @@ class JobManager {
   EventBus& events_;
   Metrics& metrics_;
   std::vector<Recovered> recovered_;
+
+  std::mutex actions_mutex_;  // an action's check-and-act; a runner's claim and release
 
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable work_cv_, runner_cv_;

@@ -76,7 +76,15 @@ class JobStore {
                               const std::function<void(Job&)>& mutate = {});
   // Changes non-state fields (progress checkpoints, start_requested, timings).
   Result<Job> update(std::int64_t id, const std::function<void(Job&)>& mutate);
-  Result<void> remove(std::int64_t id);
+  // "" = go ahead; else why not (the conflict's message). Evaluated under the store's write lock,
+  // so the check and the change are one step against every other writer (issue #10).
+  using Refusal = std::function<std::string(const Job&)>;
+  // update() only when `refusal` says nothing against the job as it is now.
+  Result<Job> update_if(std::int64_t id, const Refusal& refusal,
+                        const std::function<void(Job&)>& mutate);
+  // Deletes the job and its transitions in one transaction, only when `refusal` (if given) says
+  // nothing against it; returns the job as it was.
+  Result<Job> remove(std::int64_t id, const Refusal& refusal = {});
   std::vector<Transition> transitions(std::int64_t id) const;
   std::map<JobState, int> count_by_state() const;
   int count_live() const;  // jobs not in a terminal state (and not dry-run ready)
@@ -95,10 +103,11 @@ class JobStore {
   Result<void> write_transition(const Transition& t);
   Result<void> load_all();
   Result<Job> commit_change(std::int64_t id, std::optional<JobState> to, const std::string& reason,
-                            const std::function<bool(const Job&)>& may,
-                            const std::function<void(Job&)>& mutate);
+                            const Refusal& refusal, const std::function<void(Job&)>& mutate);
 
   sqlite3* db_ = nullptr;
+  // Lock order: write_mutex_ before cache_mutex_; callers may hold their own locks (the job
+  // manager's) but the store never calls out while holding these.
   mutable std::mutex write_mutex_;        // one writer at a time (SQLite connection)
   mutable std::shared_mutex cache_mutex_;  // readers of jobs_
   std::map<std::int64_t, Job> jobs_;
