@@ -1,10 +1,7 @@
 // `basso stream PROGRAM.nc --port DEV [--baud B] | --tcp HOST:PORT`: streams G-code to a GRBL 1.1
-// controller with a progress bar on a terminal, keys or signals for hold/resume/abort, and a final
-// report. The Modbus branch (--modbus-tcp / --modbus-rtu) lives in stream_modbus.cpp.
-#include <poll.h>
-#include <termios.h>
-#include <unistd.h>
-
+// controller and prints a final report; the driver loop (keys, signals, progress bar, the
+// controller-error policy) is cli/stream_driver.h, shared with the Modbus branch
+// (--modbus-tcp / --modbus-rtu, stream_modbus.cpp).
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -17,10 +14,10 @@
 #include "basso/protocol/stream_session.h"
 #include "basso/protocol/tcp_stream.h"
 #include "args.h"
-#include "interrupt.h"
 #include "line_time_estimate.h"
 #include "modbus_cli.h"
 #include "progress_bar.h"
+#include "stream_driver.h"
 
 namespace basso::cli {
 namespace {
@@ -29,15 +26,21 @@ using namespace std::chrono_literals;
 namespace pr = protocol;
 
 ArgParser stream_parser() {
-  ArgParser p("basso stream PROGRAM.nc (--port DEV [--baud B] | --tcp HOST:PORT | --modbus-tcp "
-              "HOST:PORT | --modbus-rtu DEV) [options]",
-              "Streams a G-code program to a GRBL 1.1 controller by character counting (grbl's\n"
-              "stream.py method). On a terminal: a progress bar; keys h = feed hold, r = resume\n"
-              "(also after a controller error), a = abort, +/-/= feed override +10 %/-10 %/100 %.\n"
-              "Signals: SIGUSR1 hold, SIGUSR2 resume, Ctrl-C / SIGTERM abort (feed hold, then\n"
-              "soft reset). Never resumes on its own.\n"
-              "Exit 0 when done, 3 on a machine or link failure, 4 when aborted, 2 for bad input.\n"
-              "--modbus-tcp / --modbus-rtu stream over the basso Modbus protocol (see its --help).");
+  ArgParser p(
+      "basso stream PROGRAM.nc (--port DEV [--baud B] | --tcp HOST:PORT | --modbus-tcp "
+      "HOST:PORT | --modbus-rtu DEV) [options]",
+      "Streams a G-code program to a GRBL 1.1 controller by character counting (grbl's\n"
+      "stream.py method). On a terminal: a progress bar; keys h = feed hold, r = resume\n"
+      "(also after a controller error), a = abort, +/-/= feed override +10 %/-10 %/100 %.\n"
+      "Signals: SIGUSR1 hold, SIGUSR2 resume, Ctrl-C / SIGTERM abort (feed hold, then\n"
+      "soft reset). Never resumes on its own.\n"
+      "On a controller error (error:N) the machine is feed-held at once. Then, with standard\n"
+      "input a terminal, it waits for the operator (r / SIGUSR2 = skip the line and go on,\n"
+      "a / Ctrl-C = abort); without one nobody can answer, so it names the line, aborts\n"
+      "(soft reset: GRBL stops the spindle) and exits 3. --on-error pause always waits,\n"
+      "--on-error abort never does.\n"
+      "Exit 0 when done, 3 on a machine or link failure, 4 when aborted, 2 for bad input.\n"
+      "--modbus-tcp / --modbus-rtu stream over the basso Modbus protocol (see its --help).");
   p.positionals(1, 1)
       .option("port", "DEV", "serial device of the controller, e.g. /dev/ttyUSB0")
       .option("baud", "B", "serial bits per second (default 115200)")
@@ -46,6 +49,9 @@ ArgParser stream_parser() {
       .flag("send-and-wait", "send one line at a time, each after the previous ok (slow)")
       .option("poll-ms", "MS", "status poll period, ms (default 200 = 5 Hz; 0 = no polling)")
       .option("reply-timeout-s", "S", "give up when the controller is silent this long (default 5)")
+      .option("on-error", "WHAT",
+              "on error:N: pause (wait for the operator) or abort (exit 3); default: pause with a\n"
+              "terminal on standard input, abort without one")
       .option("machine", "JSON", "machine profile for the time estimate (config/machines/*.json)")
       .flag("quiet", "no progress bar");
   return p;
@@ -82,59 +88,11 @@ Result<std::unique_ptr<pr::ByteStream>> open_link(const ParsedArgs& a) {
   return pr::open_serial_port(*a.get("port"), {.baud = static_cast<unsigned>(*baud)});
 }
 
-// ---- the terminal side: keys (signals: cli/interrupt.h, bar: cli/progress_bar.h) ----------------
-
-// Raw keys from a terminal on stdin while it lives; restores the terminal after.
-class KeyReader {
- public:
-  KeyReader() : active_(::isatty(STDIN_FILENO) == 1) {
-    if (!active_ || ::tcgetattr(STDIN_FILENO, &saved_) != 0) {
-      active_ = false;
-      return;
-    }
-    termios raw = saved_;
-    raw.c_lflag &= ~(ICANON | ECHO);
-    raw.c_cc[VMIN] = 0;
-    raw.c_cc[VTIME] = 0;
-    ::tcsetattr(STDIN_FILENO, TCSANOW, &raw);
-  }
-  ~KeyReader() {
-    if (active_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
-  }
-  int key() {
-    if (!active_) return -1;
-    pollfd p{STDIN_FILENO, POLLIN, 0};
-    char c = 0;
-    if (::poll(&p, 1, 0) == 1 && ::read(STDIN_FILENO, &c, 1) == 1) return c;
-    return -1;
-  }
-
- private:
-  bool active_;
-  termios saved_{};
-};
-
 std::string clock_text(double seconds) {
   long s = static_cast<long>(seconds + 0.5);
   char text[32];
   std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
   return text;
-}
-
-void handle_operator(pr::StreamJob& job, KeyReader& keys, OperatorSignals& signals, pr::StreamState state) {
-  int key = keys.key();
-  auto report = [](const Result<void>& r) {
-    if (!r) std::fprintf(stderr, "\n%s\n", r.error().message.c_str());
-  };
-  if (signals.take_stop() || key == 'a' || key == 'q') {
-    if (state != pr::StreamState::aborting) report(job.abort());
-  } else if (signals.take_hold() || key == 'h' || key == ' ') {
-    report(job.hold());
-  } else if (signals.take_resume() || key == 'r' || key == 'c') {
-    report(job.resume());
-  } else if (key == '+' || key == '-' || key == '=') {  // feed override +10 %, -10 %, 100 %
-    report(job.send_realtime(key == '+' ? '\x91' : key == '-' ? '\x92' : '\x90'));
-  }
 }
 
 void print_report(const pr::StreamProgress& p, const std::string& link, unsigned baud) {
@@ -149,39 +107,6 @@ void print_report(const pr::StreamProgress& p, const std::string& link, unsigned
   if (p.fault) std::printf("%s\n", p.fault->error.to_string().c_str());
 }
 
-// Streams to the end, the operator's keys and signals steering; the final progress.
-pr::StreamProgress stream_to_end(pr::GrblStreamSession& job, ProgressBar& bar) {
-  OperatorSignals signals;
-  KeyReader keys;
-  pr::StreamProgress p = job.progress();
-  pr::StreamState shown = p.state;
-  while (!is_terminal(p.state)) {
-    p = job.wait(100ms);
-    for (const auto& m : job.take_messages()) bar.note(m);
-    if (p.state == pr::StreamState::paused_error && shown != p.state && p.fault)
-      bar.note(p.fault->error.to_string() +
-               "\npaused: r or SIGUSR2 = continue with the next line, a or Ctrl-C = abort");
-    shown = p.state;
-    bar.draw(p);
-    handle_operator(job, keys, signals, p.state);
-  }
-  bar.finish();
-  return p;
-}
-
-int drive(pr::GrblStreamSession& job, bool show_bar, unsigned baud) {
-  ProgressBar bar(show_bar, 0ms);  // job.wait() already paces the loop
-  const pr::StreamProgress p = stream_to_end(job, bar);
-  print_report(p, job.link_description(), baud);
-  if (p.state == pr::StreamState::done && !p.controller_errors.empty()) {
-    // Only check mode ends done with errors: the program has lines GRBL rejects.
-    std::printf("check mode: %zu line(s) rejected by the controller\n", p.controller_errors.size());
-    return exit_status(ErrorCode::parse_error);
-  }
-  if (p.state == pr::StreamState::done) return 0;
-  return exit_status(p.fault ? p.fault->error.code : ErrorCode::internal);
-}
-
 }  // namespace
 
 int run_stream(std::span<const std::string> args) {
@@ -194,6 +119,8 @@ int run_stream(std::span<const std::string> args) {
   if (!parsed) return parsed.error();
   auto options = streamer_options(*parsed);
   if (!options) return report_error("stream", options.error());
+  auto on_error = parse_on_error(parsed->get("on-error"), /*allow_continue=*/false);
+  if (!on_error) return report_error("stream", on_error.error());
   if (parsed->has("port") == parsed->has("tcp"))
     return report_error("stream", Error{ErrorCode::invalid_argument,
                                         "give exactly one of --port DEV or --tcp HOST:PORT"});
@@ -211,7 +138,10 @@ int run_stream(std::span<const std::string> args) {
   unsigned baud = parsed->has("port") ? static_cast<unsigned>(*parsed->integer("baud", 115200)) : 0;
   const bool show_bar = progress_bar_wanted(*parsed);
   pr::GrblStreamSession session(std::move(*link), pr::grbl::Streamer(std::move(*program), *options));
-  return drive(session, show_bar, baud);
+  ProgressBar bar(show_bar, 0ms);  // the driver's job.wait() already paces the loop
+  const DriveResult result = drive_stream(session, bar, *on_error);
+  print_report(reported_progress(result), session.link_description(), baud);
+  return stream_exit_status(result, options->check_mode);
 }
 
 }  // namespace basso::cli

@@ -1,6 +1,7 @@
 // `basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV`: the Modbus branch of
-// `basso stream` — ModbusMaster (basso/protocol/modbus_master.h) with a progress bar on a terminal
-// (cli/progress_bar.h), signals for hold/resume/abort (cli/interrupt.h), and a final report.
+// `basso stream` — a ModbusStreamSession (basso/protocol/modbus_stream_session.h) driven by the
+// same loop as GRBL (cli/stream_driver.h: keys, signals, progress bar, the controller-error
+// policy), then the Modbus report (link statistics).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,25 +12,31 @@
 #include "basso/cam/simulate/machine_profile.h"
 #include "basso/cam/simulate/run_time_planner.h"
 #include "basso/protocol/modbus_master.h"
+#include "basso/protocol/modbus_stream_session.h"
 #include "basso/protocol/stream_program.h"
 #include "args.h"
-#include "interrupt.h"
 #include "line_time_estimate.h"
 #include "modbus_cli.h"
 #include "progress_bar.h"
+#include "stream_driver.h"
 
 namespace basso::cli {
 namespace {
 
 namespace mb = protocol::modbus;
+using namespace std::chrono_literals;
 constexpr const char* kName = "stream";
 
 ArgParser stream_modbus_parser() {
-  ArgParser p("basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV [options]",
-              "Streams a G-code program to a controller speaking the basso Modbus line protocol\n"
-              "(docs/modbus.md). SIGUSR1 = feed hold, SIGUSR2 = resume, Ctrl-C / SIGTERM = abort\n"
-              "(soft reset). Exit 0 when every line executed, 3 on a machine or link failure,\n"
-              "4 when aborted, 2 for bad input.");
+  ArgParser p(
+      "basso stream PROGRAM --modbus-tcp HOST:PORT | --modbus-rtu DEV [options]",
+      "Streams a G-code program to a controller speaking the basso Modbus line protocol\n"
+      "(docs/modbus.md). On a terminal: a progress bar; keys h = hold, r = resume (also\n"
+      "after a rejected line), a = abort. SIGUSR1 = hold, SIGUSR2 = resume, Ctrl-C /\n"
+      "SIGTERM = abort (hold, then reset). A rejected line holds the job: with a terminal on\n"
+      "standard input it waits for the operator, without one it aborts and exits 3.\n"
+      "Exit 0 when every line executed, 3 on a machine or link failure, 4 when aborted,\n"
+      "2 for bad input.");
   p.positionals(1, 1)
       .option("modbus-tcp", "HOST:PORT", "Modbus TCP controller")
       .option("modbus-rtu", "DEV", "Modbus RTU controller on a serial device")
@@ -39,7 +46,9 @@ ArgParser stream_modbus_parser() {
       .option("retries", "N", "failed transactions in a row before giving up (default 12)")
       .option("lines-per-write", "N", "most lines per transaction, 1..8 (default 8)")
       .flag("fc16", "write with FC16 and read with FC03 instead of one FC23 round trip")
-      .option("on-error", "WHAT", "when the controller rejects a line: abort (default) or continue")
+      .option("on-error", "WHAT",
+              "when the controller rejects a line: pause (wait for the operator), abort (exit 3)\n"
+              "or continue (skip it); default: pause with a terminal on stdin, abort without one")
       .option("machine", "JSON", "machine profile for the time estimate (config/machines/*.json)")
       .flag("quiet", "no progress bar");
   return p;
@@ -69,11 +78,6 @@ Result<mb::ModbusMasterOptions> options_from(const ParsedArgs& a) {
   } else {
     o.endpoint = mb::modbus_rtu_endpoint(*a.get("modbus-rtu"), *baud, *unit);
   }
-  const std::string on_error = a.get("on-error").value_or("abort");
-  if (on_error != "abort" && on_error != "continue") {
-    return fail(ErrorCode::invalid_argument, "--on-error must be abort or continue");
-  }
-  o.return_on_error = on_error == "abort";
   o.response_timeout = std::chrono::milliseconds(*timeout);
   o.max_attempts = *retries;
   o.stream.max_lines_per_write = *per_write;
@@ -81,8 +85,8 @@ Result<mb::ModbusMasterOptions> options_from(const ParsedArgs& a) {
   return o;
 }
 
-void print_report(const mb::ModbusStreamReport& r, const std::string& where) {
-  const auto& p = r.progress;
+void print_report(const protocol::StreamProgress& p, const mb::ModbusStreamReport& r,
+                  const std::string& where) {
   std::cout << "stream " << to_string(p.state) << ": " << where << "\n"
             << "  lines: " << p.lines_acked << "/" << p.lines_total << " taken, "
             << r.lines_executed << " executed, " << r.lines_rewritten << " re-sent\n"
@@ -100,6 +104,8 @@ int run_stream_modbus(std::span<const std::string> args) {
   if (!parsed) return parsed.error();
   auto options = options_from(*parsed);
   if (!options) return report_error(kName, options.error());
+  auto on_error = parse_on_error(parsed->get("on-error"), /*allow_continue=*/true);
+  if (!on_error) return report_error(kName, on_error.error());
   auto program = protocol::load_program_file(parsed->positional[0], mb::kSlotPayloadChars + 1);
   if (!program) return report_error(kName, program.error());
   cam::MachineProfile profile;
@@ -109,29 +115,16 @@ int run_stream_modbus(std::span<const std::string> args) {
     profile = *loaded;
   }
   estimate_line_times(*program, profile);
-  OperatorSignals signals;
-  ProgressBar bar(progress_bar_wanted(*parsed));
-  mb::ModbusMaster master(*options);
-  auto report = master.stream(*program, [&](const protocol::StreamProgress& p) {
-    if (signals.take_hold()) master.hold();
-    if (signals.take_resume()) master.resume();
-    if (signals.take_stop()) master.abort();
-    if (p.state == protocol::StreamState::paused_error && !options->return_on_error) {
-      master.continue_after_error();
-    }
-    bar.draw(p);
-  });
-  bar.finish();
-  if (!report) return report_error(kName, report.error());
-  if (report->progress.state == protocol::StreamState::paused_error) {
-    (void)master.send_command(mb::CommandCode::reset);  // --on-error abort: stop the machine
-  }
-  print_report(*report, options->endpoint.describe());
-  const auto state = report->progress.state;
-  if (state == protocol::StreamState::done) return 0;
-  if (state == protocol::StreamState::aborted) return exit_status(ErrorCode::cancelled);
-  if (report->progress.fault) return exit_status(report->progress.fault->error.code);
-  return exit_status(ErrorCode::internal);
+  ProgressBar bar(progress_bar_wanted(*parsed), 0ms);  // the driver's job.wait() paces the loop
+  mb::ModbusStreamSession session(*options, std::move(*program));
+  const DriveResult result = drive_stream(session, bar, *on_error);
+  const auto report = session.report();
+  if (!report)
+    return report_error(kName, result.progress.fault
+                                   ? result.progress.fault->error
+                                   : Error{ErrorCode::internal, "no stream report"});
+  print_report(reported_progress(result), *report, session.link_description());
+  return stream_exit_status(result, /*check_mode=*/false);
 }
 
 }  // namespace basso::cli

@@ -18,13 +18,15 @@ class GrblLink : public MachineLink {
   using Opener = std::function<Result<std::unique_ptr<protocol::ByteStream>>()>;
   // `opener` connects for each job (a serial port, a TCP socket, the simulator's end of a pipe).
   GrblLink(std::string name, Opener opener, protocol::grbl::StreamerOptions options);
-  StreamOutcome stream(const std::string& program_text, StreamCommands& commands,
-                       const std::function<void(const LinkProgress&)>& on_progress) override;
+  // A GrblStreamSession on a fresh connection; status() follows its reports.
+  Result<std::unique_ptr<protocol::StreamJob>> open_stream(
+      const std::string& program_text) override;
   MachineStatus status() const override;
 
  private:
   // Folds one status report into status_ (keeps the last WCO and overrides across reports).
   void note_status(const protocol::grbl::StatusReport& report);
+  Error note_failure(const Error& e);
 
   std::string name_;
   Opener opener_;
@@ -37,6 +39,8 @@ class GrblLink : public MachineLink {
 LinkProgress to_link_progress(const protocol::StreamProgress& p);
 // How a final streamer state ends the job (done, aborted, interrupted; anything else failed).
 StreamEnd stream_end_of(protocol::StreamState state);
+// "idle" after a job that ended done or aborted, else "error".
+void note_stream_end(MachineStatus& status, const protocol::StreamProgress& p);
 
 // transport "sim": the in-process simulated GRBL controller at the machine's sim_speedup.
 Result<std::unique_ptr<MachineLink>> make_sim_link(const MachineConfig& machine);

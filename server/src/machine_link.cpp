@@ -7,6 +7,7 @@
 #include "basso/protocol/tcp_stream.h"
 #include "grbl_link.h"
 #include "modbus_link.h"
+#include "observed_job.h"
 
 namespace basso::server {
 
@@ -34,6 +35,42 @@ StreamEnd stream_end_of(protocol::StreamState state) {
     case protocol::StreamState::interrupted: return StreamEnd::interrupted;
     default: return StreamEnd::failed;
   }
+}
+
+void note_stream_end(MachineStatus& status, const protocol::StreamProgress& p) {
+  const StreamEnd end = stream_end_of(p.state);
+  status.link = end == StreamEnd::done || end == StreamEnd::aborted ? "idle" : "error";
+  if (p.fault && end != StreamEnd::done) status.last_error = p.fault->error.to_string();
+}
+
+StreamOutcome MachineLink::stream(const std::string& program_text, StreamCommands& commands,
+                                  const std::function<void(const LinkProgress&)>& on_progress) {
+  StreamOutcome out;
+  auto job = open_stream(program_text);
+  if (!job) {
+    out.end = StreamEnd::failed;
+    out.error = job.error();
+    return out;
+  }
+  protocol::StreamProgress p;
+  for (;;) {
+    for (auto c : commands.take()) {
+      Result<void> r = c == StreamCommands::Kind::hold     ? (*job)->hold()
+                       : c == StreamCommands::Kind::resume ? (*job)->resume()
+                                                           : (*job)->abort();
+      (void)r;  // a hold on a finishing stream is a no-op conflict
+    }
+    p = (*job)->wait(50ms);
+    on_progress(to_link_progress(p));
+    if (protocol::is_terminal(p.state)) break;
+  }
+  out.progress = to_link_progress(p);
+  out.end = stream_end_of(p.state);
+  // A line the operator continued past is no failure of a job that then ran to its end (the
+  // Modbus streamer keeps its fault; the GRBL streamer clears it on resume).
+  if (p.fault && out.end != StreamEnd::done) out.error = p.fault->error;
+  if (out.end == StreamEnd::done) out.progress.fault.reset();
+  return out;
 }
 
 GrblLink::GrblLink(std::string name, Opener opener, protocol::grbl::StreamerOptions options)
@@ -70,53 +107,36 @@ MachineStatus GrblLink::status() const {
   return status_;
 }
 
-StreamOutcome GrblLink::stream(const std::string& program_text, StreamCommands& commands,
-                               const std::function<void(const LinkProgress&)>& on_progress) {
-  StreamOutcome out;
-  auto fail_with = [&](const Error& e) {
-    std::lock_guard lock(mutex_);
-    status_.link = "error";
-    status_.last_error = e.to_string();
-    out.end = StreamEnd::failed;
-    out.error = e;
-    return out;
-  };
+Error GrblLink::note_failure(const Error& e) {
+  std::lock_guard lock(mutex_);
+  status_.link = "error";
+  status_.last_error = e.to_string();
+  return e;
+}
+
+Result<std::unique_ptr<protocol::StreamJob>> GrblLink::open_stream(
+    const std::string& program_text) {
   auto program = protocol::prepare_program(program_text, name_ + " program", options_.max_line_bytes);
-  if (!program) return fail_with(program.error());
+  if (!program) return std::unexpected(note_failure(program.error()));
   auto link = opener_();
-  if (!link) return fail_with(link.error());
+  if (!link) return std::unexpected(note_failure(link.error()));
   {
     std::lock_guard lock(mutex_);
     status_.link = "streaming";
     status_.last_error.clear();
   }
-  protocol::GrblStreamSession session(std::move(*link), protocol::grbl::Streamer(std::move(*program), options_));
-  protocol::StreamProgress p;
-  for (;;) {
-    for (auto c : commands.take()) {
-      Result<void> r;
-      if (c == StreamCommands::Kind::hold) r = session.hold();
-      else if (c == StreamCommands::Kind::resume) r = session.resume();
-      else r = session.abort();
-      (void)r;  // a hold on a finishing stream is a no-op conflict
-    }
-    p = session.wait(50ms);
-    if (auto report = session.last_status()) note_status(*report);
-    {
-      std::lock_guard lock(mutex_);
-      status_.controller_state = p.machine_state;
-    }
-    on_progress(to_link_progress(p));
-    if (protocol::is_terminal(p.state)) break;
-  }
-  out.progress = to_link_progress(p);
-  out.end = stream_end_of(p.state);
-  if (p.fault) out.error = p.fault->error;
-  if (auto report = session.last_status()) note_status(*report);  // the last known, kept after
-  std::lock_guard lock(mutex_);
-  status_.link = out.end == StreamEnd::done || out.end == StreamEnd::aborted ? "idle" : "error";
-  if (out.error) status_.last_error = out.error->to_string();
-  return out;
+  auto session = std::make_unique<protocol::GrblStreamSession>(
+      std::move(*link), protocol::grbl::Streamer(std::move(*program), options_));
+  const protocol::GrblStreamSession* reports = session.get();  // lives as long as the job
+  return std::make_unique<ObservedJob>(std::move(session),
+                                       [this, reports](const protocol::StreamProgress& p) {
+                                         if (auto report = reports->last_status())
+                                           note_status(*report);  // the last one is kept after
+                                         std::lock_guard lock(mutex_);
+                                         status_.controller_state = p.machine_state;
+                                         if (protocol::is_terminal(p.state))
+                                           note_stream_end(status_, p);
+                                       });
 }
 
 Result<std::unique_ptr<MachineLink>> make_machine_link(const MachineConfig& m) {

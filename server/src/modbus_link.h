@@ -2,12 +2,13 @@
 // MachineLink over the protocol library's Modbus master (basso/protocol/modbus_master.h): the
 // basso line-streaming register protocol (docs/modbus.md) over Modbus TCP or RTU. Private.
 //
-// Operator requests map to the protocol's commands: pause → hold (1), resume → resume (2) after
-// a hold and clear_error (4) after a rejected line (the job continues with the next line),
-// cancel → hold then reset (3), like cncjs's force stop. A rejected line puts the job in
-// paused_error as the GRBL streamer does; the link waits for the operator, never resumes alone.
-// The master connects for each job and closes when it ends; status() keeps the last status
-// block (state, machine position, feed), read every ~200 ms while streaming.
+// Each job is a protocol ModbusStreamSession (a StreamJob, driven by MachineLink::stream like a
+// GRBL job). Operator requests map to the protocol's commands: pause → hold (1), resume →
+// resume (2) after a hold and clear_error (4) after a rejected line (the job continues with the
+// next line), cancel → hold then reset (3), like cncjs's force stop. A rejected line puts the
+// job in paused_error as the GRBL streamer does; nothing resumes alone. The session connects for
+// each job and closes when it ends; status() keeps the last status block (state, machine
+// position, feed), read every ~200 ms while streaming.
 
 #include <chrono>
 #include <memory>
@@ -21,13 +22,12 @@ namespace basso::server {
 class ModbusMachineLink final : public MachineLink {
  public:
   ModbusMachineLink(std::string name, protocol::modbus::ModbusMasterOptions options);
-  StreamOutcome stream(const std::string& program_text, StreamCommands& commands,
-                       const std::function<void(const LinkProgress&)>& on_progress) override;
+  Result<std::unique_ptr<protocol::StreamJob>> open_stream(
+      const std::string& program_text) override;
   MachineStatus status() const override;
 
  private:
   void note_status(const protocol::modbus::ModbusStatus& status);
-  StreamOutcome failed(const Error& e);
 
   std::string name_;
   protocol::modbus::ModbusMasterOptions options_;

@@ -113,7 +113,10 @@ inline CliResult run_basso_line(const std::string& words,
 // A background `basso` (e.g. `sim grbl --tcp 127.0.0.1:0`); stopped when destroyed.
 class BackgroundBasso {
  public:
-  explicit BackgroundBasso(const std::vector<std::string>& args) { pid_ = detail::spawn_basso(args, fd_, false); }
+  // `merge_stderr`: read stderr with stdout (a `basso stream` whose notes go to stderr).
+  explicit BackgroundBasso(const std::vector<std::string>& args, bool merge_stderr = false) {
+    pid_ = detail::spawn_basso(args, fd_, merge_stderr);
+  }
   ~BackgroundBasso() { stop(); }
   BackgroundBasso(const BackgroundBasso&) = delete;
   BackgroundBasso& operator=(const BackgroundBasso&) = delete;
@@ -160,6 +163,35 @@ class BackgroundBasso {
     return exit_status_;
   }
   const std::string& rest() const { return pending_; }
+  // Sends `signal` to the process (SIGUSR1/SIGUSR2 for `basso stream`).
+  void signal(int signal) const {
+    if (pid_ > 0) ::kill(pid_, signal);
+  }
+  // Waits up to `limit` for the process to end by itself (then stop() ends it): its exit status,
+  // with everything it printed since the last read_line() in rest().
+  int wait(std::chrono::milliseconds limit) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    int status = 0;
+    while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{fd_, POLLIN, 0};
+      if (fd_ >= 0 && ::poll(&p, 1, 10) > 0) {
+        char buffer[1024];
+        const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+        if (n > 0) pending_.append(buffer, static_cast<std::size_t>(n));
+      }
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exit_status_ = detail::decode_status(status);
+        pid_ = -1;
+      }
+    }
+    if (pid_ > 0) return stop();
+    char buffer[1024];
+    for (ssize_t n; fd_ >= 0 && (n = ::read(fd_, buffer, sizeof buffer)) > 0;)
+      pending_.append(buffer, static_cast<std::size_t>(n));
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    return exit_status_;
+  }
 
  private:
   pid_t pid_ = -1;

@@ -6,9 +6,11 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <regex>
 #include <string>
 
 #include "core/image_files.h"
@@ -104,6 +106,96 @@ TEST(StreamCli, CheckModeNamesTheRejectedLine) {
   EXPECT_NE(r.output.find("1 line(s) rejected"), std::string::npos) << r.output;
 }
 
+// Issue #10, item 3: with standard input not a terminal (here /dev/null) nobody can answer a
+// controller error, so `basso stream` feed-holds, names the line, aborts (soft reset: GRBL stops
+// the spindle) and exits 3 — it used to hold forever. The time limit only guards against that hang.
+void expect_unattended_abort(const CliResult& r, const std::string& program) {
+  EXPECT_EQ(r.exit_status, 3) << r.output;
+  // The simulator's error@K counts every line it received (the streamer's own `$I` too).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(program + ":([0-9]+): error:20")))
+      << r.output;
+  EXPECT_NE(r.output.find("no operator at a terminal: aborting"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopped at line " + m[1].str() + " on the controller error"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("aborted: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(std::to_string(kRasterLines) + "/" + std::to_string(kRasterLines)),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(StreamCliOnError, UnattendedControllerErrorAbortsOverTcp) {
+  test::TempDir dir;
+  test::write_file(dir.file("prog.nc"), raster_program());
+  BackgroundBasso sim(
+      {"sim", "grbl", "--tcp", "127.0.0.1:0", "--speed", "20", "--fault", "error@10:20"});
+  const auto endpoint = sim.read_line();
+  ASSERT_TRUE(endpoint);
+  const CliResult r =
+      run_basso({"stream", dir.file("prog.nc"), "--tcp", *endpoint}, std::chrono::seconds(20));
+  expect_unattended_abort(r, dir.file("prog.nc"));
+  EXPECT_EQ(sim.stop(), 0);
+  EXPECT_EQ(sim.rest().find("lines executed " + std::to_string(kRasterLines)), std::string::npos)
+      << sim.rest();
+}
+
+TEST(StreamCliOnError, UnattendedControllerErrorAbortsOnAPseudoTerminal) {
+  test::TempDir dir;
+  test::write_file(dir.file("prog.nc"), raster_program());
+  BackgroundBasso sim({"sim", "grbl", "--pty", "--speed", "20", "--fault", "error@10:20"});
+  const auto device = sim.read_line();
+  ASSERT_TRUE(device && device->starts_with("/dev/")) << device.value_or("(none)");
+  const CliResult r =
+      run_basso({"stream", dir.file("prog.nc"), "--port", *device}, std::chrono::seconds(20));
+  expect_unattended_abort(r, dir.file("prog.nc"));
+}
+
+// `--on-error pause` keeps the waiting behaviour without a terminal; SIGUSR2 continues with the
+// next line. Issue #18, item 5: the job then ends done, exit 0 — not exit 2 with "check mode".
+void expect_pause_then_resume(const std::vector<std::string>& link) {
+  test::TempDir dir;
+  test::write_file(dir.file("prog.nc"), raster_program());
+  std::vector<std::string> args = {"stream", dir.file("prog.nc"), "--on-error", "pause"};
+  args.insert(args.end(), link.begin(), link.end());
+  BackgroundBasso stream(args, /*merge_stderr=*/true);
+  std::string seen;
+  for (auto line = stream.read_line(std::chrono::seconds(20)); line;
+       line = stream.read_line(std::chrono::seconds(20))) {
+    seen += *line + "\n";
+    if (line->starts_with("paused (feed hold)")) break;
+  }
+  ASSERT_NE(seen.find("paused (feed hold): SIGUSR2 = continue with the next line"),
+            std::string::npos)
+      << seen;
+  EXPECT_NE(seen.find(": error:20"), std::string::npos) << seen;
+  stream.signal(SIGUSR2);
+  EXPECT_EQ(stream.wait(std::chrono::seconds(20)), 0) << seen << stream.rest();
+  EXPECT_NE(stream.rest().find("done: " + std::to_string(kRasterLines) + "/" +
+                               std::to_string(kRasterLines)),
+            std::string::npos)
+      << stream.rest();
+  EXPECT_NE(stream.rest().find("done after the operator continued past 1 rejected line(s)"),
+            std::string::npos)
+      << stream.rest();
+  EXPECT_EQ(stream.rest().find("check mode"), std::string::npos) << stream.rest();
+}
+
+TEST(StreamCliOnError, PauseWaitsForTheOperatorOverTcp) {
+  BackgroundBasso sim(
+      {"sim", "grbl", "--tcp", "127.0.0.1:0", "--speed", "0", "--fault", "error@10:20"});
+  const auto endpoint = sim.read_line();
+  ASSERT_TRUE(endpoint);
+  expect_pause_then_resume({"--tcp", *endpoint});
+}
+
+TEST(StreamCliOnError, PauseWaitsForTheOperatorOnAPseudoTerminal) {
+  BackgroundBasso sim({"sim", "grbl", "--pty", "--speed", "0", "--fault", "error@10:20"});
+  const auto device = sim.read_line();
+  ASSERT_TRUE(device && device->starts_with("/dev/"));
+  expect_pause_then_resume({"--port", *device});
+}
+
 TEST(StreamCliErrors, NothingListeningIsALinkFailure) {
   test::TempDir dir;
   test::write_file(dir.file("prog.nc"), raster_program());
@@ -122,6 +214,9 @@ TEST(StreamCliErrors, BadInputIsExitTwo) {
                      "--poll-ms");
   expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:1", "--on-error", "skip"}),
                      2, "--on-error");
+  expect_cli_failure(
+      run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:1", "--on-error", "skip"}), 2,
+      "--on-error must be pause or abort");
   expect_cli_failure(run_basso({"sim", "grbl", "--tcp", "nowhere"}), 2, "--tcp wants HOST:PORT");
   expect_cli_failure(run_basso({"sim", "modbus"}), 2, "give exactly one of --tcp HOST:PORT or --rtu");
 }

@@ -4,7 +4,7 @@
 // it. Operator calls (hold/resume/abort/commands) and progress snapshots are thread-safe. Used by
 // `basso stream` and by the daemon (one session per running job).
 //
-// StreamJob is the link-independent face of a running job; the Modbus session implements it too.
+// It implements StreamJob (stream_job.h), the face the CLI and the daemon drive.
 
 #include <chrono>
 #include <condition_variable>
@@ -19,24 +19,10 @@
 #include "basso/base/clock.h"
 #include "basso/protocol/byte_stream.h"
 #include "basso/protocol/grbl_streamer.h"
+#include "basso/protocol/stream_job.h"
 #include "basso/protocol/stream_progress.h"
 
 namespace basso::protocol {
-
-class StreamJob {
- public:
-  virtual ~StreamJob() = default;
-  virtual Result<void> hold() = 0;
-  virtual Result<void> resume() = 0;   // also "continue" after paused_error
-  virtual Result<void> abort() = 0;
-  virtual Result<void> send_command(std::string_view line) = 0;
-  virtual Result<void> send_realtime(char byte) = 0;
-  virtual StreamProgress progress() const = 0;
-  // Blocks until the job is in a final state or `timeout` passes; returns the latest snapshot.
-  virtual StreamProgress wait(std::chrono::milliseconds timeout) = 0;
-  // Controller messages ([MSG:..], ALARM text) since the last call.
-  virtual std::vector<std::string> take_messages() = 0;
-};
 
 class GrblStreamSession final : public StreamJob {
  public:
@@ -62,7 +48,7 @@ class GrblStreamSession final : public StreamJob {
   // first. GRBL sends WCO and Ov only every 10-30 reports, so a caller that wants them keeps the
   // last ones it saw. Thread-safe; observes only.
   std::optional<grbl::StatusReport> last_status() const;
-  std::string link_description() const { return description_; }
+  std::string link_description() const override { return description_; }
 
   static const Clock& default_clock();
 

@@ -1,8 +1,9 @@
 #pragma once
 // The machine seam: one MachineLink per configured machine streams one program at a time and
-// reports progress. The real links (machine_link.cpp) drive the protocol library's streamers
-// over a ByteStream — the in-process simulated GRBL controller for transport "sim", serial or
-// TCP for GRBL — or the Modbus master for modbus-tcp / modbus-rtu (modbus_link.h).
+// reports progress. A link hands back a protocol::StreamJob for each program (open_stream) —
+// a GrblStreamSession over a ByteStream (the in-process simulated GRBL controller for transport
+// "sim", serial or TCP) or a ModbusStreamSession (modbus-tcp / modbus-rtu, modbus_link.h) — and
+// stream() is the daemon's one driver loop over it, whatever the protocol.
 
 #include <array>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "basso/base/error.h"
+#include "basso/protocol/stream_job.h"
 #include "basso/server/config.h"
 
 namespace basso::server {
@@ -79,13 +81,20 @@ struct MachineStatus {
 class MachineLink {
  public:
   virtual ~MachineLink() = default;
-  // Streams `program_text` (G-code, one command a line) and blocks until it ends. Calls
-  // `on_progress` from the streaming thread (throttling is the caller's business).
-  virtual StreamOutcome stream(const std::string& program_text, StreamCommands& commands,
-                               const std::function<void(const LinkProgress&)>& on_progress) = 0;
+  // Connects and starts streaming `program_text` (G-code, one command a line); the job runs on
+  // its own thread until it is final. The returned job keeps status() up to date each time its
+  // progress is read. One job at a time per link.
+  virtual Result<std::unique_ptr<protocol::StreamJob>> open_stream(
+      const std::string& program_text) = 0;
   virtual MachineStatus status() const = 0;
   // For tests: the lines the (simulated) controller executed in order; empty for real links.
   virtual std::vector<std::string> executed_lines() const { return {}; }
+
+  // The driver loop: opens a stream, applies `commands` (hold → hold(), resume → resume(), also
+  // after a rejected line; abort → abort()), calls `on_progress` about every 50 ms from the
+  // calling thread (throttling further is the caller's business) and blocks until the job ends.
+  StreamOutcome stream(const std::string& program_text, StreamCommands& commands,
+                       const std::function<void(const LinkProgress&)>& on_progress);
 };
 
 using LinkFactory = std::function<Result<std::unique_ptr<MachineLink>>(const MachineConfig&)>;
