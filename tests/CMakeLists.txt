@@ -22,6 +22,8 @@ basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
 basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json)
+# The server tests also unit-test private parts (the Api without a socket: server/src/http_api.h).
+target_include_directories(basso_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 basso_test_binary(basso_cli_tests cli basso_cli basso_server nlohmann_json::nlohmann_json)
 basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json)
 

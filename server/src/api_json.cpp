@@ -96,6 +96,24 @@ std::string progress_event_json(const Job& j, const LinkProgress& p) {
       .dump();
 }
 
+std::pair<std::string, std::string> sse_event(const JobEvent& event) {
+  struct Render {
+    std::pair<std::string, std::string> operator()(const JobChanged& e) const {
+      return {"job", job_event_json(e.job, e.reason)};
+    }
+    std::pair<std::string, std::string> operator()(const JobDeleted& e) const {
+      return {"job", json{{"id", e.id}, {"state", "deleted"}}.dump()};
+    }
+    std::pair<std::string, std::string> operator()(const JobProgress& e) const {
+      return {"progress", progress_event_json(e.job, e.progress)};
+    }
+    std::pair<std::string, std::string> operator()(const MachineChanged& e) const {
+      return {"machine", machine_json(*e.machine, e.status, e.current_job).dump()};
+    }
+  };
+  return std::visit(Render{}, event);
+}
+
 json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& status,
                   std::optional<std::int64_t> current_job) {
   json transport{{"kind", std::string(to_string(m.transport.kind))}};

@@ -3,9 +3,11 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "basso/server/job_events.h"
 #include "basso/server/job_manager.h"
 
 namespace basso::server {
@@ -16,6 +18,8 @@ nlohmann::json job_json(const Job& job, const std::optional<LiveStatus>& live = 
 nlohmann::json error_json(const Error& error);
 std::string job_event_json(const Job& job, const std::string& reason);
 std::string progress_event_json(const Job& job, const LinkProgress& progress);
+// The SSE event of a job manager event: its type ("job", "progress", "machine") and JSON data.
+std::pair<std::string, std::string> sse_event(const JobEvent& event);
 nlohmann::json machine_json(const MachineConfig& machine, const std::optional<MachineStatus>& status,
                             std::optional<std::int64_t> current_job);
 

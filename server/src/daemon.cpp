@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "api_json.h"
+
 namespace basso::server {
 
 Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFactory links) {
@@ -16,7 +18,12 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
   auto store = JobStore::open(config.data_dir / "basso.db");
   if (!store) return std::unexpected(store.error());
   d->store_ = std::move(*store);
-  d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links), d->events_,
+  // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus.
+  auto to_bus = [bus = &d->events_](const JobEvent& e) {
+    auto [type, data] = sse_event(e);
+    bus->publish(std::move(type), std::move(data));
+  };
+  d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links), to_bus,
                                           d->metrics_);
   d->http_ = std::make_unique<HttpServer>(*d->jobs_, d->events_, d->metrics_);
   return d;

@@ -26,8 +26,8 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
           id, [&](const Job& j) { return action_refusal(action, j.state, j.dry_run); },
           [](Job& j) { j.start_requested = true; });
       if (r) {
-        publish_job(*r, "start requested");
-        notify_runners();
+        publish(JobChanged{*r, "start requested"});
+        notify_runner(r->machine);
       }
       return r;
     }
@@ -38,14 +38,9 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
                                       pause ? JobState::paused : JobState::streaming,
                                       pause ? "operator paused (feed hold)" : "operator resumed (cycle start)");
       if (!r) return r;
-      std::shared_ptr<StreamCommands> commands;
-      {
-        std::lock_guard lock(mutex_);
-        for (auto& [name, runner] : runners_)
-          if (runner->current_job == id) commands = runner->commands;
-      }
-      if (commands) commands->post(pause ? StreamCommands::Kind::hold : StreamCommands::Kind::resume);
-      publish_job(*r, pause ? "paused" : "resumed");
+      if (auto commands = commands_for(id))
+        commands->post(pause ? StreamCommands::Kind::hold : StreamCommands::Kind::resume);
+      publish(JobChanged{*r, pause ? "paused" : "resumed"});
       return r;
     }
     case JobAction::cancel: {
@@ -53,16 +48,13 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
         j.error = Error{ErrorCode::cancelled, "cancelled by the operator"};
       });
       if (!r) return r;
-      std::shared_ptr<StreamCommands> commands;
       {
         std::lock_guard lock(mutex_);
         if (auto it = cancel_flags_.find(id); it != cancel_flags_.end()) it->second.cancel();
-        for (auto& [name, runner] : runners_)
-          if (runner->current_job == id) commands = runner->commands;
       }
       // Like cncjs's force stop: feed hold, then soft reset once the motion has stopped.
-      if (commands) commands->post(StreamCommands::Kind::abort);
-      publish_job(*r, "cancelled");
+      if (auto commands = commands_for(id)) commands->post(StreamCommands::Kind::abort);
+      publish(JobChanged{*r, "cancelled"});
       return r;
     }
     case JobAction::retry: return retry(job, from_line);
@@ -73,7 +65,7 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
       if (!r) return r;
       std::error_code ec;
       std::filesystem::remove_all(job_dir(id), ec);
-      events_.publish("job", "{\"id\":" + std::to_string(id) + ",\"state\":\"deleted\"}");
+      publish(JobDeleted{id});
       return r;
     }
   }
@@ -90,7 +82,7 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
       j.resume_from_line = 1;
     });
     if (r) {
-      publish_job(*r, "retry");
+      publish(JobChanged{*r, "retry"});
       enqueue_generation(job.id);
     }
     return r;
@@ -114,8 +106,8 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
                                j.finished_ms = 0;
                              });
   if (r) {
-    publish_job(*r, "retry");
-    notify_runners();
+    publish(JobChanged{*r, "retry"});
+    notify_runner(r->machine);
   }
   return r;
 }

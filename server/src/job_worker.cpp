@@ -55,8 +55,8 @@ void JobManager::generate(std::int64_t id) {
       cancel_flags_[id] = cancel;
     }
   }
-  publish_job(*job, "generating");
-  const auto t0 = std::chrono::steady_clock::now();
+  publish(JobChanged{*job, "generating"});
+  const auto t0 = clock_.now();
   GenerationRequest request{*job,
                             data_path(job->input_file),
                             job_dir(id),
@@ -72,7 +72,7 @@ void JobManager::generate(std::int64_t id) {
   } catch (const std::exception& e) {  // a bug in a library: the job fails, the daemon survives
     result = fail(ErrorCode::internal, std::string("generation crashed: ") + e.what());
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = std::chrono::duration<double>(clock_.now() - t0).count();
   forget_token();
   if (cancel.cancelled()) {
     bool stopping;
@@ -87,7 +87,7 @@ void JobManager::generate(std::int64_t id) {
   if (!result) {
     auto failed = store_.transition(id, JobState::failed, "generation failed: " + result.error().message,
                                     [&](Job& j) { j.error = result.error(); });
-    if (failed) publish_job(*failed, "generation failed");
+    if (failed) publish(JobChanged{*failed, "generation failed"});
     return;
   }
   metrics_.observe_generation(seconds);
@@ -99,7 +99,7 @@ void JobManager::generate(std::int64_t id) {
     j.warnings = result->warnings;
   });
   if (!ready) return;  // cancelled while finishing
-  publish_job(*ready, "ready");
+  publish(JobChanged{*ready, "ready"});
   after_generated(*ready);
 }
 
@@ -108,8 +108,8 @@ void JobManager::after_generated(const Job& job) {
   auto waiting = store_.transition_from(job.id, {JobState::ready}, JobState::waiting,
                                         "queued on machine " + job.machine);
   if (!waiting) return;
-  publish_job(*waiting, "waiting for operator");
-  notify_runners();
+  publish(JobChanged{*waiting, "waiting for operator"});
+  notify_runner(waiting->machine);
 }
 
 }  // namespace basso::server

@@ -1,6 +1,6 @@
 #include "json_depth.h"
 
-#include "basso/core/text_position.h"
+#include "basso/base/text_position.h"
 
 namespace basso::server {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 
 namespace basso::server {
 

@@ -73,10 +73,7 @@ class ActionRace : public DaemonFixture {
   // Waits until the runner streams nothing and the job (if it still exists) is final.
   void settle(std::int64_t id) {
     if (daemon->jobs().store().get(id)) wait_state(id, "done");
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (daemon->jobs().machine_current_job("router1") &&
-           std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    wait_machine_free("router1");
     EXPECT_FALSE(daemon->jobs().machine_current_job("router1")) << "the runner never finished";
   }
   // After a DELETE answered 204: the machine never streams that job. A later job started on the

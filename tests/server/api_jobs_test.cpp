@@ -1,5 +1,6 @@
 // The job API over real HTTP with G-code inputs (generation = program checks + run-time plan).
 #include <atomic>
+#include <future>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -131,23 +132,25 @@ TEST_F(ApiJobs, HealthMetricsMachinesAndCancelWhileWaiting) {
 }
 
 TEST_F(ApiJobs, EventStreamDeliversStateChanges) {
-  std::atomic<bool> subscribed{false};
+  std::promise<void> opened;
   std::vector<std::string> states;
   std::thread follower([&] {
     HttpClient sse(ServerUrl{"127.0.0.1", daemon->port()});
-    auto r = sse.follow_events("/api/events", [&](const std::string& type, const std::string& data) {
-      subscribed = true;
-      if (type != "job") return true;
-      auto j = nlohmann::json::parse(data);
-      states.push_back(j["state"]);
-      return j["state"] != "ready";
-    }, std::chrono::seconds(30));
+    auto r = sse.follow_events(
+        "/api/events",
+        [&](const std::string& type, const std::string& data) {
+          if (type != "job") return true;
+          auto j = nlohmann::json::parse(data);
+          states.push_back(j["state"]);
+          return j["state"] != "ready";
+        },
+        std::chrono::seconds(30), [&] {
+          opened.set_value();  // the server has subscribed the stream: nothing later is missed
+          return true;
+        });
     EXPECT_TRUE(r) << r.error().to_string();
   });
-  // The stream's first bytes arrive before any event; give the subscription a moment.
-  for (int i = 0; i < 200 && daemon->events().subscriber_count() == 0; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(opened.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
   auto created = submit(test::square_program(), "text/x-gcode", "a.nc", R"({"dry_run": true})");
   ASSERT_EQ(created.status, 201);
   follower.join();
@@ -189,7 +192,8 @@ namespace {
 
 class ApiCancelGenerating : public test::DaemonFixture {
  protected:
-  void SetUp() override { start(R"("limits": {"max_megapixels": 64})"); }
+  // One worker: the next job is ready only after the cancelled generation has returned.
+  void SetUp() override { start(R"("workers": 1, "limits": {"max_megapixels": 64})"); }
 };
 
 TEST_F(ApiCancelGenerating, CancelWhileGeneratingStopsAndTheResultIsDiscarded) {
@@ -202,8 +206,7 @@ TEST_F(ApiCancelGenerating, CancelWhileGeneratingStopsAndTheResultIsDiscarded) {
   ASSERT_EQ(r.status, 201) << r.body;
   const std::int64_t id = json_of(r)["id"];
   nlohmann::json j;
-  for (int i = 0; i < 5000 && (j = json_of(call("GET", "/api/jobs/" + std::to_string(id))))["state"] == "queued"; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  j = wait_leaves(id, "queued");
   ASSERT_EQ(j["state"], "generating") << j.dump();
   auto c = call("POST", "/api/jobs/" + std::to_string(id) + "/cancel");
   EXPECT_EQ(c.status, 200);
@@ -212,7 +215,6 @@ TEST_F(ApiCancelGenerating, CancelWhileGeneratingStopsAndTheResultIsDiscarded) {
   auto next = submit(test::square_program(), "text/x-gcode", "a.nc", R"({"dry_run": true})");
   auto n = wait_state(json_of(next)["id"], "ready");
   EXPECT_EQ(n["state"], "ready");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   auto after = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
   EXPECT_EQ(after["state"], "cancelled");
   auto ts = json_of(call("GET", "/api/jobs/" + std::to_string(id) + "/transitions"))["transitions"];

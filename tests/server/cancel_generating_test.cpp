@@ -24,16 +24,6 @@ class CancelGenerating : public test::DaemonFixture {
     return png.str();
   }
 
-  // Polls until the job leaves `from` (or 60 s pass); the last job JSON.
-  nlohmann::json wait_leaves(std::int64_t id, const std::string& from) {
-    nlohmann::json j;
-    for (int i = 0; i < 60000; ++i) {
-      j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
-      if (j.value("state", "") != from) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return j;
-  }
 };
 
 TEST_F(CancelGenerating, CancelStopsTheWorkAndWritesNoProgram) {

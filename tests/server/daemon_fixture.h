@@ -1,11 +1,16 @@
 #pragma once
 // An in-process bassod on an ephemeral loopback port with a fresh data directory, and a real
-// HTTP client talking to it.
+// HTTP client talking to it. Waits are on the daemon's events (its EventBus, in process) — a
+// condition variable, never a sleep.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -49,13 +54,17 @@ class DaemonFixture : public ::testing::Test {
     auto d = Daemon::open(config);
     ASSERT_TRUE(d) << d.error().to_string();
     daemon = std::move(*d);
+    subscription = daemon->events().subscribe([this](const Event& e) { note(e); });
     auto s = daemon->start();
     ASSERT_TRUE(s) << s.error().to_string();
     client = std::make_unique<HttpClient>(ServerUrl{"127.0.0.1", daemon->port()}, config.api_token);
   }
   void TearDown() override {
     client.reset();
-    if (daemon) daemon->stop();
+    if (daemon) {
+      daemon->events().unsubscribe(subscription);
+      daemon->stop();
+    }
   }
 
   HttpResponse call(const std::string& method, const std::string& target, const std::string& body = {},
@@ -73,23 +82,74 @@ class DaemonFixture : public ::testing::Test {
     return call("POST", "/api/jobs", body, type);
   }
 
-  // Polls GET /api/jobs/{id} until its state is `state` (or any terminal state) or 60 s pass.
+  // Waits until job `id` is in `state` (or any final state) or `limit` passes, on the daemon's
+  // job events; then GET /api/jobs/{id}.
   nlohmann::json wait_state(std::int64_t id, const std::string& state, std::chrono::seconds limit = std::chrono::seconds(60)) {
-    const auto deadline = std::chrono::steady_clock::now() + limit;
-    nlohmann::json j;
-    while (std::chrono::steady_clock::now() < deadline) {
-      j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
-      const std::string s = j.value("state", "");
-      if (s == state || s == "done" || s == "failed" || s == "cancelled" || s == "interrupted") return j;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto reached = [&](const std::string& s) {
+      return s == state || s == "done" || s == "failed" || s == "cancelled" || s == "interrupted";
+    };
+    nlohmann::json j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
+    if (reached(j.value("state", ""))) return j;
+    if (!wait_for_event([&] { return states_.count(id) && reached(states_[id]); }, limit)) return j;
+    return json_of(call("GET", "/api/jobs/" + std::to_string(id)));
+  }
+  // Waits until `done()` (evaluated under the event lock after every daemon event: machine,
+  // progress and job events alike) is true or `limit` passes; whether it came true.
+  bool wait_for_event(const std::function<bool()>& done, std::chrono::milliseconds limit = std::chrono::seconds(60)) {
+    std::unique_lock lock(events_mutex_);
+    return events_cv_.wait_for(lock, limit, done);
+  }
+  // Waits until job `id` is no longer in state `from` (or `limit` passes); GET /api/jobs/{id}.
+  nlohmann::json wait_leaves(std::int64_t id, const std::string& from, std::chrono::seconds limit = std::chrono::seconds(60)) {
+    nlohmann::json j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
+    if (j.value("state", "") != from) return j;
+    wait_for_event([&] { return states_.count(id) && states_[id] != from; }, limit);
+    return json_of(call("GET", "/api/jobs/" + std::to_string(id)));
+  }
+  // Waits until a progress event reports at least `lines` acknowledged lines of job `id`.
+  bool wait_acked(std::int64_t id, std::int64_t lines) {
+    return wait_for_event([&] { return acked_.count(id) && acked_[id] >= lines; });
+  }
+  // Waits for `count` more events of `type` ("job", "progress", "machine") than seen so far:
+  // while a job streams, progress and machine events come about every 250 ms of the daemon's clock.
+  bool wait_events(const std::string& type, int count, std::chrono::milliseconds limit = std::chrono::seconds(60)) {
+    int target = 0;
+    {
+      std::lock_guard lock(events_mutex_);
+      target = seen_[type] + count;
     }
-    return j;
+    return wait_for_event([&] { return seen_[type] >= target; }, limit);
+  }
+  // Waits until `machine` streams no job (its runner publishes a machine event when it lets go).
+  bool wait_machine_free(const std::string& machine) {
+    return wait_for_event([&] { return !daemon->jobs().machine_current_job(machine).has_value(); });
   }
 
   TempDir dir;
   DaemonConfig config;
   std::unique_ptr<Daemon> daemon;
   std::unique_ptr<HttpClient> client;
+
+ private:
+  void note(const Event& e) {
+    std::lock_guard lock(events_mutex_);
+    ++seen_[e.type];
+    if (e.type == "job") {
+      auto j = nlohmann::json::parse(e.data, nullptr, false);
+      if (j.is_object() && j.contains("id") && j.contains("state")) states_[j["id"].get<std::int64_t>()] = j["state"];
+    } else if (e.type == "progress") {
+      auto j = nlohmann::json::parse(e.data, nullptr, false);
+      if (j.is_object() && j.contains("id")) acked_[j["id"].get<std::int64_t>()] = j.value("lines_acked", 0);
+    }
+    events_cv_.notify_all();
+  }
+
+  std::uint64_t subscription = 0;
+  std::mutex events_mutex_;
+  std::condition_variable events_cv_;
+  std::map<std::int64_t, std::string> states_;  // latest state per job, from the job events
+  std::map<std::int64_t, std::int64_t> acked_;  // latest lines_acked per job, from progress events
+  std::map<std::string, int> seen_;             // events seen per type
 };
 
 // A short GRBL-friendly program: a square pocket outline at two depths.

@@ -70,7 +70,7 @@ TEST_F(FaultPause, ControllerErrorPausesWithCodeAndLineAndResumeContinuesWithThe
   ASSERT_FALSE(paused["warnings"].empty());
   EXPECT_NE(paused["warnings"].back().get<std::string>().find("controller error"), std::string::npos);
   // It stays paused (the streamer never resumes on its own) and the daemon keeps serving.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  wait_events("progress", 2);  // the runner keeps reporting while the machine holds
   EXPECT_EQ(job(id)["state"], "paused");
   expect_serving();
   auto transitions = json_of(call("GET", "/api/jobs/" + std::to_string(id) + "/transitions"));
@@ -98,8 +98,7 @@ TEST_F(FaultPause, CancelDuringAnErrorPauseResetsAndTheMachineTakesTheNextJob) {
   EXPECT_EQ(paused["error"]["code"], "controller_error");
   EXPECT_EQ(paused["error"]["line"], static_cast<int>(wire(test::square_program(4))[4].source_line));
   EXPECT_EQ(action(id, "cancel")["state"], "cancelled");
-  for (int i = 0; i < 300 && daemon->jobs().machine_current_job("router1"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_machine_free("router1");
   EXPECT_FALSE(daemon->jobs().machine_current_job("router1").has_value());
   auto j = job(id);
   EXPECT_EQ(j["state"], "cancelled");

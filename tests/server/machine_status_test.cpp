@@ -2,6 +2,7 @@
 // a job streams to a simulated GRBL (position from its `<..|MPos:..|FS:..|WCO:..|Ov:..>` reports,
 // controller state, feed, overrides), and the last known status after the job.
 #include <atomic>
+#include <future>
 #include <cmath>
 #include <thread>
 
@@ -39,7 +40,7 @@ class MachineStatusTest : public DaemonFixture {
 
 TEST_F(MachineStatusTest, PositionAndStateFollowTheControllerDuringAndAfterAStream) {
   // The SSE follower collects `machine` events that show the machine streaming away from zero.
-  std::atomic<bool> open{false};
+  std::promise<void> open;
   std::vector<json> live_events;
   std::thread follower([&] {
     HttpClient sse(ServerUrl{"127.0.0.1", daemon->port()});
@@ -51,11 +52,13 @@ TEST_F(MachineStatusTest, PositionAndStateFollowTheControllerDuringAndAfterAStre
           if (j["link"] == "streaming" && nonzero(j["position_mm"])) live_events.push_back(j);
           return live_events.size() < 3;
         },
-        std::chrono::seconds(30), [&] { return open = true; });
+        std::chrono::seconds(30), [&] {
+          open.set_value();  // subscribed: nothing published later is missed
+          return true;
+        });
     EXPECT_TRUE(r) << r.error().to_string();
   });
-  for (int i = 0; i < 500 && !open; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(open);
+  ASSERT_EQ(open.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
 
   const std::string program = square_then_park(120);  // ~2.4 s at 25x
   auto r = submit(program, "text/x-gcode", "p.nc", R"({"machine": "router2"})");
@@ -80,7 +83,8 @@ TEST_F(MachineStatusTest, PositionAndStateFollowTheControllerDuringAndAfterAStre
       EXPECT_GE(during["feed_mm_per_min"].get<double>(), 0.0);
       if (std::abs(during["position_mm"]["z"].get<double>() + 1) < 1e-9) ++moving;  // at cutting depth
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    // The next live status (about every 250 ms while streaming); none once the job has ended.
+    if (!wait_events("machine", 1, std::chrono::seconds(5))) break;
   }
   EXPECT_GE(samples, 5) << during.dump();
   EXPECT_GE(moving, 1);

@@ -73,8 +73,7 @@ class ModbusMachine : public DaemonFixture {
   }
   json machine() { return json_of(call("GET", "/api/machines/mb1")); }
   void wait_machine_free() {
-    for (int i = 0; i < 500 && daemon->jobs().machine_current_job("mb1"); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    DaemonFixture::wait_machine_free("mb1");
     EXPECT_FALSE(daemon->jobs().machine_current_job("mb1").has_value());
   }
   json run_to_done(const std::string& program) {
@@ -121,12 +120,14 @@ TEST_F(ModbusMachine, PauseHoldsTheControllerAndResumeLosesNoLine) {
   wait_state(id, "waiting");
   action(id, "start");
   EXPECT_EQ(wait_state(id, "streaming")["state"], "streaming");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_acked(id, 10));
   EXPECT_EQ(action(id, "pause")["state"], "paused");
-  std::this_thread::sleep_for(std::chrono::milliseconds(250));  // the hold command is taken
+  // The hold command is taken (the master's next transaction), then nothing executes.
+  EXPECT_TRUE(wait_for_event([&] { return simulator->status().state == protocol::modbus::ControllerState::hold; }));
+  wait_events("progress", 1);
   const auto held = simulator->executed_lines().size();
   EXPECT_EQ(simulator->status().state, protocol::modbus::ControllerState::hold);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  wait_events("progress", 2);
   EXPECT_EQ(simulator->executed_lines().size(), held);  // nothing executes while held
   EXPECT_LT(held, texts(program).size());
   EXPECT_GT(held, 0u);
@@ -154,7 +155,7 @@ TEST_F(ModbusMachine, CancelMidStreamHoldsAndResetsThenTakesTheNextJob) {
   wait_state(id, "waiting");
   action(id, "start");
   wait_state(id, "streaming");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_acked(id, 10));
   EXPECT_EQ(action(id, "cancel")["state"], "cancelled");
   wait_machine_free();
   auto j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));

@@ -65,14 +65,21 @@ TEST_F(Streaming, GcodeJobStreamsToTheSimulatorLineForLine) {
   const std::string program = test::square_program(3);
   const auto id = submit_program(program, "router1");
   EXPECT_EQ(wait_state(id, "waiting")["state"], "waiting");
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(json_of(call("GET", "/api/jobs/" + std::to_string(id)))["state"], "waiting");  // needs start
+  // It needs a start: a later job that is started streams first, this one stays waiting.
+  const std::string other = test::square_program(1);
+  const auto started = submit_program(other, "router1");
+  wait_state(started, "waiting");
+  action(started, "start");
+  ASSERT_EQ(wait_state(started, "done")["state"], "done");
+  EXPECT_EQ(json_of(call("GET", "/api/jobs/" + std::to_string(id)))["state"], "waiting");
   action(id, "start");
   auto done = wait_state(id, "done");
   ASSERT_EQ(done["state"], "done") << done.dump();
   EXPECT_EQ(done["lines_acked"], done["lines_total"]);
   EXPECT_EQ(done["progress_percent"], 100.0);
-  EXPECT_EQ(executed("router1"), streamed(program));
+  auto both = streamed(other);
+  for (const auto& l : streamed(program)) both.push_back(l);
+  EXPECT_EQ(executed("router1"), both);
 }
 
 TEST_F(Streaming, PauseAndResumeMidStreamLosesNoLine) {
@@ -81,11 +88,11 @@ TEST_F(Streaming, PauseAndResumeMidStreamLosesNoLine) {
   wait_state(id, "waiting");
   action(id, "start");
   EXPECT_EQ(wait_state(id, "streaming")["state"], "streaming");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_acked(id, 10));
   EXPECT_EQ(action(id, "pause")["state"], "paused");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  wait_events("progress", 2);  // the runner keeps reporting while the machine holds
   const auto held = daemon->jobs().link("router2")->executed_lines().size();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  wait_events("progress", 2);
   // Feed hold: the controller may still take lines into its buffer, but motion stops; nothing is
   // lost or repeated when it resumes.
   EXPECT_LT(held, wire_lines(program).size());
@@ -102,9 +109,9 @@ TEST_F(Streaming, CancelMidStreamHoldsThenResets) {
   wait_state(id, "waiting");
   action(id, "start");
   wait_state(id, "streaming");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_acked(id, 10));
   EXPECT_EQ(action(id, "cancel")["state"], "cancelled");
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // abort: hold, wait stop, reset
+  EXPECT_TRUE(wait_machine_free("router2"));  // abort: hold, wait for the stop, soft reset
   auto j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
   EXPECT_EQ(j["state"], "cancelled");
   EXPECT_EQ(j["error"]["code"], "cancelled");

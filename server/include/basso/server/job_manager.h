@@ -1,9 +1,13 @@
 #pragma once
 // The job manager: turns submissions and operator actions into committed transitions and then
 // acts on them. Generation runs on a worker pool (config.workers threads, separate from the HTTP
-// I/O threads); each machine has one runner thread and its own queue (waiting jobs for that
-// machine, oldest first, streamed only after start_requested — the operator's start or the
-// machine's auto_start).
+// I/O threads); each machine has a MachineRunner (machine_runner.h: one thread, its link, its
+// queue — waiting jobs for that machine, oldest first, streamed only after start_requested: the
+// operator's start or the machine's auto_start).
+//
+// Seams: the pipeline (generation), the link factory (machines), the clock (progress throttling
+// and timings) and the event sink (typed events, job_events.h) are injected, so the manager runs
+// in tests without a socket and without waiting on wall-clock time.
 //
 // Ordering contract: every state change is committed to the JobStore before it is acted on (a
 // cancel is stored as `cancelled`, then the worker's cancel flag is set or feed hold + soft reset
@@ -17,10 +21,9 @@
 // The generation workers do not take it: their moves are check-and-set transitions in the store,
 // and the store re-checks each action's refusal under its own write lock.
 //
-// Lock order: actions_mutex_ → mutex_ → JobStore's locks; EventBus and link locks are leaves
-// (never held while calling back into the manager).
+// Lock order: actions_mutex_ → mutex_ or a runner's mutex → JobStore's locks. The event sink and
+// the links' own locks are leaves: nothing calls back into the manager while holding them.
 
-#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -33,14 +36,18 @@
 #include <thread>
 #include <vector>
 
+#include "basso/base/cancel.h"
+#include "basso/base/clock.h"
 #include "basso/server/config.h"
-#include "basso/server/event_bus.h"
+#include "basso/server/job_events.h"
 #include "basso/server/job_store.h"
 #include "basso/server/machine_link.h"
 #include "basso/server/metrics.h"
 #include "basso/server/pipeline.h"
 
 namespace basso::server {
+
+class MachineRunner;
 
 struct SubmitRequest {
   InputKind kind = InputKind::image;
@@ -51,16 +58,11 @@ struct SubmitRequest {
   bool dry_run = false;
 };
 
-// Live, not persisted: what the streamer last said.
-struct LiveStatus {
-  std::optional<double> remaining_seconds;
-  std::string machine_state;
-};
-
 class JobManager {
  public:
+  // `clock` must outlive the manager (default: the steady clock).
   JobManager(const DaemonConfig& config, JobStore& store, Pipeline& pipeline, LinkFactory links,
-             EventBus& events, Metrics& metrics);
+             JobEventSink events, Metrics& metrics, const Clock& clock = steady_clock());
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
@@ -92,56 +94,36 @@ class JobManager {
   // Test access to a machine's link (simulated controllers record executed lines).
   const MachineLink* link(const std::string& name) const;
 
- private:
-  // A job a runner has claimed (committed streaming), ready to hand to its link.
-  struct Claim {
-    Job job;
-    std::string text;             // what the link streams: resume preamble + program lines
-    std::int64_t preamble = 0;    // streamable preamble lines before the program's own
-    std::int64_t base_acked = 0;  // streamable program lines before the resume line
-    std::shared_ptr<StreamCommands> commands;
-  };
-  struct Runner {
-    const MachineConfig* config = nullptr;
-    std::unique_ptr<MachineLink> link;
-    std::string link_error;           // why the link could not be created
-    std::thread thread;
-    std::shared_ptr<StreamCommands> commands;  // of the job streaming now
-    std::optional<std::int64_t> current_job;
-  };
+  static const Clock& steady_clock();
 
+ private:
   void worker_loop();
   void generate(std::int64_t id);
-  void runner_loop(Runner& runner);
-  std::optional<std::int64_t> next_for(const std::string& machine) const;
-  // Under actions_mutex_: the oldest started waiting job → streaming, prepared; nullopt if none.
-  std::optional<Claim> claim_next(Runner& runner);
-  void stream_job(Runner& runner, const Claim& claim);
-  void finish_stream(const Job& job, const StreamOutcome& outcome);
   void after_generated(const Job& job);
   void enqueue_generation(std::int64_t id);
-  void notify_runners();
-  void publish_job(const Job& job, const std::string& reason);
-  void publish_machine(const Runner& runner);
+  void notify_runner(const std::string& machine);
+  void publish(JobEvent event) const;
   Result<Job> do_act(const Job& job, JobAction action, std::optional<std::int64_t> from_line);
   Result<Job> retry(const Job& job, std::optional<std::int64_t> from_line);
+  std::shared_ptr<StreamCommands> commands_for(std::int64_t id) const;  // under actions_mutex_
 
   DaemonConfig config_;
   JobStore& store_;
   Pipeline& pipeline_;
   LinkFactory link_factory_;
-  EventBus& events_;
+  JobEventSink events_;
   Metrics& metrics_;
+  const Clock& clock_;
   std::vector<Recovered> recovered_;
+  // One per configured machine, made in start() and never changed after (read without a lock).
+  std::map<std::string, std::unique_ptr<MachineRunner>> runners_;
 
   std::mutex actions_mutex_;  // an action's check-and-act; a runner's claim and release
 
-  mutable std::mutex mutex_;  // guards everything below
-  std::condition_variable work_cv_, runner_cv_;
+  mutable std::mutex mutex_;  // guards the generation side below
+  std::condition_variable work_cv_;
   std::deque<std::int64_t> generation_queue_;
   std::map<std::int64_t, CancelToken> cancel_flags_;  // jobs generating now
-  std::map<std::int64_t, LiveStatus> live_;
-  std::map<std::string, std::unique_ptr<Runner>> runners_;
   std::vector<std::thread> workers_;
   bool stopping_ = false;
   bool started_ = false;

@@ -1,0 +1,98 @@
+// JobManager without a socket and without sleeps: a real store (SQLite in a temp dir), the real
+// pipeline and the real simulated machine, with the injected seams — a ManualClock that never
+// moves unless told and a recording event sink the test waits on (condition variable). The
+// manager's events are values (job_events.h), not JSON.
+#include <barrier>
+#include <thread>
+
+#include "server/manager_fixture.h"
+
+namespace basso::server {
+namespace {
+
+using test::JobManagerTest;
+
+TEST_F(JobManagerTest, AJobGoesThroughEveryStateAsTypedEvents) {
+  const auto id = submit_program(test::square_program(1));
+  ASSERT_TRUE(log.wait_state(id, JobState::waiting));
+  EXPECT_FALSE(jobs->machine_current_job("router1")) << "waits for the operator's start";
+  ASSERT_TRUE(jobs->act(id, JobAction::start));
+  const auto done = log.wait_state(id, JobState::done);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->state, JobState::done);
+  EXPECT_EQ(done->lines_acked, done->lines_total);
+  using S = JobState;
+  EXPECT_EQ(log.states_of(id), (std::vector<S>{S::queued, S::generating, S::ready, S::waiting,
+                                               S::streaming, S::done}));
+  EXPECT_FALSE(log.all<MachineChanged>().empty());
+  EXPECT_EQ(log.all<MachineChanged>().back().machine->name, "router1");
+}
+
+TEST_F(JobManagerTest, TheInjectedClockThrottlesProgress) {
+  // The ManualClock never moves: the first progress report is published (the throttle starts
+  // "a second ago"), every later one is held back — however long the stream takes in real time.
+  const auto id = submit_program(test::square_program(6));
+  ASSERT_TRUE(log.wait_state(id, JobState::waiting));
+  ASSERT_TRUE(jobs->act(id, JobAction::start));
+  ASSERT_EQ(log.wait_state(id, JobState::done)->state, JobState::done);
+  EXPECT_EQ(log.all<JobProgress>().size(), 1u);
+  EXPECT_EQ(store->get(id)->lines_acked, store->get(id)->lines_total)
+      << "the final counters are committed";
+}
+
+TEST_F(JobManagerTest, ActionsRefusedByStateNameTheState) {
+  const auto id = submit_program(test::square_program(1), /*dry_run=*/true);
+  ASSERT_EQ(log.wait_state(id, JobState::ready)->state, JobState::ready);
+  auto pause = jobs->act(id, JobAction::pause);
+  ASSERT_FALSE(pause);
+  EXPECT_EQ(pause.error().code, ErrorCode::conflict);
+  EXPECT_NE(pause.error().message.find("ready"), std::string::npos);
+  EXPECT_EQ(jobs->act(id, JobAction::start).error().code, ErrorCode::conflict);  // dry run
+  EXPECT_EQ(jobs->act(999, JobAction::cancel).error().code, ErrorCode::not_found);
+  ASSERT_TRUE(jobs->act(id, JobAction::remove));
+  EXPECT_FALSE(store->get(id));
+  EXPECT_EQ(log.all<JobDeleted>().size(), 1u);
+}
+
+// Issue #10 at the manager: start and delete from two threads at once, many times. Whatever
+// order they take, the machine never streams a job the store no longer has.
+TEST_F(JobManagerTest, ConcurrentStartAndDeleteNeverStreamADeletedJob) {
+  std::vector<std::int64_t> deleted;
+  for (int round = 0; round < 25; ++round) {
+    const auto id = submit_program("G21 G90\nG0 X" + std::to_string(round + 1) + ".25 Y0\nG0 Z5\n");
+    ASSERT_TRUE(log.wait_state(id, JobState::waiting));
+    std::barrier both(2);
+    Result<Job> started = fail(ErrorCode::internal, "not run");
+    std::thread starter([&] {
+      both.arrive_and_wait();
+      started = jobs->act(id, JobAction::start);
+    });
+    both.arrive_and_wait();
+    auto removed = jobs->act(id, JobAction::remove);
+    starter.join();
+    if (auto current = jobs->machine_current_job("router1")) {
+      EXPECT_TRUE(store->get(*current)) << "streaming job " << *current << " that the store no longer has";
+    }
+    if (removed) {
+      deleted.push_back(round + 1);
+      EXPECT_FALSE(store->get(id));
+    } else {
+      EXPECT_EQ(removed.error().code, ErrorCode::conflict) << removed.error().message;
+      EXPECT_EQ(log.wait_state(id, JobState::done)->state, JobState::done);
+    }
+  }
+  // A last job, started after all of them: once it is done the runner has passed every deleted one.
+  const auto last = submit_program("G21 G90\nG0 X99.25 Y0\n");
+  ASSERT_TRUE(log.wait_state(last, JobState::waiting));
+  ASSERT_TRUE(jobs->act(last, JobAction::start));
+  ASSERT_EQ(log.wait_state(last, JobState::done)->state, JobState::done);
+  const auto lines = executed();
+  for (int marker : deleted) {
+    EXPECT_EQ(std::count(lines.begin(), lines.end(), "G0X" + std::to_string(marker) + ".25Y0"), 0)
+        << "deleted job " << marker << " was streamed";
+  }
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), "G0X99.25Y0"), 1);
+}
+
+}  // namespace
+}  // namespace basso::server
