@@ -4,6 +4,7 @@
 
 #include "api_json.h"
 #include "http_api.h"
+#include "json_depth.h"
 
 namespace basso::server {
 
@@ -11,6 +12,7 @@ using nlohmann::json;
 
 ApiResponse Api::machine_override(const std::string& name, const ApiRequest& req) {
   using Kind = StreamCommands::Kind;
+  if (auto deep = check_json_depth(req.body, "body"); !deep) return error(deep.error());
   const json body = json::parse(req.body, nullptr, false);
   auto bad = [](const char* field, const char* message) {
     Error e{ErrorCode::invalid_argument, message};

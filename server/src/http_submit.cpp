@@ -14,6 +14,7 @@
 #include "basso/server/multipart.h"
 #include "http_api.h"
 #include "json_text.h"
+#include "json_depth.h"
 
 namespace basso::server {
 
@@ -163,6 +164,7 @@ Result<JobKeys> take_job_keys(json& spec) {
 
 Result<json> parse_spec_text(std::string_view text, const std::string& where) {
   if (text.empty()) return json::object();
+  if (auto deep = check_json_depth(text, where); !deep) return std::unexpected(deep.error());
   auto j = parse_client_json(text, where);  // 400 malformed, 422 number out of range (json_text.h)
   if (j && !j->is_object())
     return std::unexpected(field_error(ErrorCode::invalid_spec, where, "must be a JSON object"));

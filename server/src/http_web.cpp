@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "http_api.h"
+#include "json_depth.h"
 #include "web_assets.h"
 
 namespace basso::server {
@@ -108,6 +109,7 @@ std::optional<ApiResponse> Api::route_web(const ApiRequest& req, const std::stri
   }
   if (path == "/api/login") {
     if (req.method != "POST") return only("POST");
+    if (auto deep = check_json_depth(req.body, "body"); !deep) return error(deep.error());
     json body = json::parse(req.body, nullptr, false);
     if (body.is_discarded() || !body.is_object() || !body.contains("token") ||
         !body["token"].is_string()) {

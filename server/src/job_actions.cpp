@@ -8,6 +8,8 @@
 namespace basso::server {
 
 Result<Job> JobManager::act(std::int64_t id, JobAction action, std::optional<std::int64_t> from_line) {
+  // The whole check-and-act against the runners' claims and releases (see job_manager.h).
+  std::lock_guard act_lock(actions_mutex_);
   auto job = store_.get(id);
   if (!job) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
   if (std::string why = action_refusal(action, job->state, job->dry_run); !why.empty())
@@ -21,10 +23,12 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
   const std::int64_t id = job.id;
   switch (action) {
     case JobAction::start: {
-      auto r = store_.update(id, [](Job& j) { j.start_requested = true; });
+      auto r = store_.update_if(
+          id, [&](const Job& j) { return action_refusal(action, j.state, j.dry_run); },
+          [](Job& j) { j.start_requested = true; });
       if (r) {
-        publish_job(*r, "start requested");
-        notify_runners();
+        publish(JobChanged{*r, "start requested"});
+        notify_runner(r->machine);
       }
       return r;
     }
@@ -35,14 +39,9 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
                                       pause ? JobState::paused : JobState::streaming,
                                       pause ? "operator paused (feed hold)" : "operator resumed (cycle start)");
       if (!r) return r;
-      std::shared_ptr<StreamCommands> commands;
-      {
-        std::lock_guard lock(mutex_);
-        for (auto& [name, runner] : runners_)
-          if (runner->current_job == id) commands = runner->commands;
-      }
-      if (commands) commands->post(pause ? StreamCommands::Kind::hold : StreamCommands::Kind::resume);
-      publish_job(*r, pause ? "paused" : "resumed");
+      if (auto commands = commands_for(id))
+        commands->post(pause ? StreamCommands::Kind::hold : StreamCommands::Kind::resume);
+      publish(JobChanged{*r, pause ? "paused" : "resumed"});
       return r;
     }
     case JobAction::cancel: {
@@ -50,27 +49,25 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
         j.error = Error{ErrorCode::cancelled, "cancelled by the operator"};
       });
       if (!r) return r;
-      std::shared_ptr<StreamCommands> commands;
       {
         std::lock_guard lock(mutex_);
         if (auto it = cancel_flags_.find(id); it != cancel_flags_.end()) it->second.cancel();
-        for (auto& [name, runner] : runners_)
-          if (runner->current_job == id) commands = runner->commands;
       }
       // Like cncjs's force stop: feed hold, then soft reset once the motion has stopped.
-      if (commands) commands->post(StreamCommands::Kind::abort);
-      publish_job(*r, "cancelled");
+      if (auto commands = commands_for(id)) commands->post(StreamCommands::Kind::abort);
+      publish(JobChanged{*r, "cancelled"});
       return r;
     }
     case JobAction::retry: return retry(job, from_line);
     case JobAction::remove: {
-      auto r = store_.remove(id);
-      if (!r) return std::unexpected(r.error());
+      // Re-checked under the store's write lock: a worker may have taken a queued job up since.
+      auto r = store_.remove(
+          id, [&](const Job& j) { return action_refusal(action, j.state, j.dry_run); });
+      if (!r) return r;
       std::error_code ec;
       std::filesystem::remove_all(job_dir(id), ec);
-      Job gone = job;
-      events_.publish("job", "{\"id\":" + std::to_string(id) + ",\"state\":\"deleted\"}");
-      return gone;
+      publish(JobDeleted{id});
+      return r;
     }
   }
   return fail(ErrorCode::internal, "unknown action");
@@ -86,7 +83,7 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
       j.resume_from_line = 1;
     });
     if (r) {
-      publish_job(*r, "retry");
+      publish(JobChanged{*r, "retry"});
       enqueue_generation(job.id);
     }
     return r;
@@ -118,8 +115,8 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
                                j.finished_ms = 0;
                              });
   if (r) {
-    publish_job(*r, "retry");
-    notify_runners();
+    publish(JobChanged{*r, "retry"});
+    notify_runner(r->machine);
   }
   return r;
 }
