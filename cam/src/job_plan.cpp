@@ -8,6 +8,7 @@
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/strategy/roughing.h"
 #include "basso/cam/strategy/waterline.h"
+#include "basso/cam/vcarve.h"
 #include "spec_problems.h"
 
 namespace basso::cam {
@@ -33,6 +34,33 @@ BorderMode border_of(const JobSpec& job, const Heightfield& relief) {
   return covers ? BorderMode::open_air : BorderMode::stock_top;
 }
 
+// The vcarve operations: the spec's outline placed at the relief's corner, or the mask's edge.
+Result<std::vector<Operation>> plan_vcarve(const Heightfield& relief, const OperationSpec& s, const JobSpec& job,
+                                           double tolerance) {
+  Outline outline;
+  if (s.outline) {
+    outline = *s.outline;
+    double lo_x = 1e300, lo_y = 1e300;
+    for (const auto& loop : outline.loops)
+      for (const auto& p : loop) lo_x = std::min(lo_x, p.x), lo_y = std::min(lo_y, p.y);
+    for (auto& loop : outline.loops)
+      for (auto& p : loop) p = {p.x - lo_x + relief.origin_x_mm, p.y - lo_y + relief.origin_y_mm};
+  } else {
+    auto traced = outline_of_mask(relief);
+    if (!traced) return std::unexpected(traced.error());
+    outline = std::move(*traced);
+  }
+  VcarveOptions o;
+  o.method = s.vcarve_method;
+  o.max_depth_mm = s.max_depth_mm;
+  o.clearing_tool = s.clearing_tool;
+  o.pitch_mm = relief.pitch_mm;
+  o.tolerance_mm = tolerance;
+  o.safe_z_mm = job.safe_z_mm;
+  o.cancel = job.cancel;
+  return vcarve(outline, s.tool, o);
+}
+
 }  // namespace
 
 std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield& relief) {
@@ -52,7 +80,7 @@ std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     const auto& op = job.operations[i];
     const std::string path = "operations[" + std::to_string(i) + "]";
-    if (op.tool.diameter_mm > std::min(stock.width, stock.height))
+    if (op.tool.diameter_mm > std::min(stock.width, stock.height) && op.strategy != Strategy::vcarve)
       p.add(path + ".tool", "is wider (" + mm(op.tool.diameter_mm) + ") than the stock (" +
                                 mm(std::min(stock.width, stock.height)) + ")");
     if (depth > op.tool.flute_length_mm)
@@ -139,6 +167,24 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         o.safe_z_mm = job.safe_z_mm;
         o.progress = report;
         op = waterline_finish(relief, s.tool, o);
+        break;
+      }
+      case Strategy::vcarve: {
+        auto ops = plan_vcarve(relief, s, job, tol);
+        if (!ops) {
+          op = std::unexpected(ops.error());
+          break;
+        }
+        // The clearing pass (if any) goes first as its own operation with its own tool number.
+        for (std::size_t k = 0; k + 1 < ops->size(); ++k) {
+          Operation& c = (*ops)[k];
+          auto [it, fresh] = numbers.try_emplace(c.tool.name, next_number);
+          if (fresh) ++next_number;
+          c.tool_number = it->second;
+          c.name = s.name + " clearing";
+          tp.operations.push_back(std::move(c));
+        }
+        op = std::move(ops->back());
         break;
       }
     }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "basso/cam/svg_path.h"
 #include "json_fields.h"
 #include "spec_problems.h"
 #include "tool_json.h"
@@ -19,17 +20,18 @@ std::string_view to_string(Strategy s) {
     case Strategy::raster_xy: return "raster-xy";
     case Strategy::rough: return "rough";
     case Strategy::waterline: return "waterline";
+    case Strategy::vcarve: return "vcarve";
   }
   return "raster-x";
 }
 
 Result<Strategy> strategy_from_string(std::string_view name) {
   for (auto s : {Strategy::raster_x, Strategy::raster_y, Strategy::raster_xy, Strategy::rough,
-                 Strategy::waterline})
+                 Strategy::waterline, Strategy::vcarve})
     if (name == to_string(s)) return s;
   return fail(ErrorCode::invalid_argument,
               "unknown strategy '" + std::string(name) +
-                  "' (expected raster-x, raster-y, raster-xy, rough or waterline)");
+                  "' (expected raster-x, raster-y, raster-xy, rough, waterline or vcarve)");
 }
 
 namespace {
@@ -65,21 +67,50 @@ void choice(const json& j, const char* key, const std::string& path, T& out, Pro
   out = found->second;
 }
 
-Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& lib, Problems& p) {
-  auto it = op.find("tool");
+Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& lib, Problems& p,
+                  const char* key = "tool") {
+  auto it = op.find(key);
+  const std::string field = field_path(path, key);
   if (it == op.end()) {
-    p.add(path + ".tool", "is required (a library tool name or a tool object)");
+    p.add(field, "is required (a library tool name or a tool object)");
     return Tool{};
   }
   if (it->is_string()) {
     const std::string name = it->get<std::string>();
     if (const Tool* t = lib.find(name)) return *t;
-    p.add(path + ".tool", "'" + name + "' is not in the tool library (" + lib.names() + ")");
+    p.add(field, "'" + name + "' is not in the tool library (" + lib.names() + ")");
     return Tool{};
   }
-  Tool t = detail::tool_from_json(*it, path + ".tool", Tool{}, p);
+  Tool t = detail::tool_from_json(*it, field, Tool{}, p);
   if (t.name.empty()) t.name = "inline";
   return t;
+}
+
+// The vcarve keys (job_spec.h); they belong to that strategy only.
+void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& lib, OperationSpec& s, Problems& p) {
+  const bool vcarve = s.strategy == Strategy::vcarve;
+  for (const char* key : {"outline", "method", "max_depth_mm", "clearing_tool"})
+    if (op.contains(key) && !vcarve) p.add(field_path(path, key), "applies to the vcarve strategy only");
+  if (!vcarve) return;
+  if (op.contains("tool") && s.tool.kind != ToolKind::vbit) p.add(path + ".tool", "vcarve needs a V-bit (kind vbit)");
+  choice<VcarveMethod>(op, "method", path, s.vcarve_method, p,
+                       {{"vector", VcarveMethod::vector}, {"raster", VcarveMethod::raster}});
+  number(op, "max_depth_mm", path, s.max_depth_mm, p, non_negative, ">= 0 (0 = as deep as the V-bit allows)");
+  if (op.contains("clearing_tool")) {
+    s.clearing_tool = resolve_tool(op, path, lib, p, "clearing_tool");
+    if (s.clearing_tool->kind != ToolKind::flat) p.add(path + ".clearing_tool", "must be a flat end mill");
+  }
+  std::string d;
+  if (!detail::read_string(op, "outline", path, d, p)) return;
+  const auto problem = [&](const Error& e) {
+    p.add(path + ".outline", (e.column > 0 ? "column " + std::to_string(e.column) + ": " : "") + e.message);
+  };
+  auto sub = parse_svg_path(d);
+  if (!sub) return problem(sub.error());
+  auto outline = outline_of_subpaths(*sub);
+  if (!outline) return problem(outline.error());
+  if (auto ok = check_outline(*outline); !ok) return problem(ok.error());
+  s.outline = std::move(*outline);
 }
 
 OperationSpec parse_operation(const json& op, const std::string& path, const ToolLibrary& lib,
@@ -92,13 +123,14 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   unknown_keys(op, path,
                {"name", "strategy", "tool", "tool_number", "stepover_mm", "scallop_mm", "stepdown_mm",
                 "stock_to_leave_mm", "cut", "entry", "ramp_angle_deg", "tolerance_mm", "clear", "pattern", "boundary",
-                "feed_mm_per_min", "plunge_mm_per_min", "spindle_rpm"},
+                "feed_mm_per_min", "plunge_mm_per_min", "spindle_rpm", "outline", "method", "max_depth_mm",
+                "clearing_tool"},
                p);
   if (!op.contains("strategy")) p.add(path + ".strategy", "is required");
   choice<Strategy>(op, "strategy", path, s.strategy, p,
                    {{"raster-x", Strategy::raster_x}, {"raster-y", Strategy::raster_y},
                     {"raster-xy", Strategy::raster_xy}, {"rough", Strategy::rough},
-                    {"waterline", Strategy::waterline}});
+                    {"waterline", Strategy::waterline}, {"vcarve", Strategy::vcarve}});
   if (s.strategy == Strategy::waterline) s.cut = CutDirection::climb;
   if (s.strategy == Strategy::rough) s.stock_to_leave_mm = 0.3;
   s.tool = resolve_tool(op, path, lib, p);
@@ -139,6 +171,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
     p.add(path + ".boundary", "applies to the raster strategies only (roughing and waterline clear the background)");
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
+  parse_vcarve(op, path, lib, s, p);
   return s;
 }
 
@@ -215,7 +248,8 @@ Result<JobSpec> parse_job_spec(std::string_view text, const ToolLibrary& library
                               ? std::min(job.stock_width_mm, job.stock_height_mm)
                               : (job.stock_width_mm > 0 ? job.stock_width_mm : job.stock_height_mm);
     for (std::size_t i = 0; i < job.operations.size(); ++i)
-      if (narrow > 0 && job.operations[i].tool.diameter_mm > narrow)
+      // A V-carving bit cuts only with its tip's cone inside the outline: any width will do.
+      if (narrow > 0 && job.operations[i].tool.diameter_mm > narrow && job.operations[i].strategy != Strategy::vcarve)
         p.add("operations[" + std::to_string(i) + "].tool",
               "is wider (" + detail::mm(job.operations[i].tool.diameter_mm) + ") than the stock (" +
                   detail::mm(narrow) + ")");

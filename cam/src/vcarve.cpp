@@ -10,6 +10,7 @@
 #include "basso/cam/roughing.h"
 #include "basso/cam/waterline.h"
 #include "medial_axis.h"
+#include "vcarve_order.h"
 
 namespace basso::cam {
 namespace {
@@ -66,17 +67,14 @@ Result<Operation> clear_floor(const Heightfield& target, const Tool& flat, doubl
   return op;
 }
 
-// Centreline sections from the medial axis, plus the loops at d = r_max around the floor.
-Result<std::vector<Section>> vector_sections(const Outline& outline, const Heightfield* target,
-                                             double r_max, double t, const VcarveOptions& o) {
-  auto chains = detail::medial_axis(detail::oriented_segments(outline), o.tolerance_mm * t);
-  if (!chains) return std::unexpected(chains.error());
+// Centreline sections from the medial axis (depth clipped at r_max, with the crossing points).
+std::vector<Section> centreline_sections(const std::vector<detail::MedialChain>& chains,
+                                         double r_max, double t) {
   std::vector<Section> out;
-  for (const auto& chain : *chains) {
+  for (const auto& chain : chains) {
     Section s;
     for (std::size_t k = 0; k < chain.size(); ++k) {
       const auto& m = chain[k];
-      // Depth is clipped at r_max: a chord crossing it gets its crossing point as a vertex.
       if (k > 0 && (chain[k - 1].clearance - r_max) * (m.clearance - r_max) < 0) {
         const auto& p = chain[k - 1];
         const double f = (r_max - p.clearance) / (m.clearance - p.clearance);
@@ -86,18 +84,47 @@ Result<std::vector<Section>> vector_sections(const Outline& outline, const Heigh
     }
     out.push_back(std::move(s));
   }
-  if (target) {
-    // The distance field (r_max where clipped) and its contour just inside r_max.
-    Heightfield d = *target;
-    for (std::size_t i = 0; i < d.size(); ++i)
-      d.heights[i] = d.mask[i] ? static_cast<float>(-target->heights[i] * t) : -1.0f;
-    for (auto& loop : iso_contours(d, r_max * (1 - 1e-6), -1.0)) {
-      Section s{.closed = true};
-      for (const auto& p : loop) s.points.push_back({p.x, p.y, -r_max / t});
-      out.push_back(std::move(s));
-    }
-  }
   return out;
+}
+
+// The loops at d = r_max around the floor, from the target's distance field, at floor depth.
+void add_floor_loops(const Heightfield& target, double r_max, double t, std::vector<Section>& out) {
+  Heightfield d = target;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d.heights[i] = d.mask[i] ? static_cast<float>(-target.heights[i] * t) : -1.0f;
+  for (auto& loop : iso_contours(d, r_max * (1 - 1e-6), -1.0)) {
+    Section s{.closed = true};
+    for (const auto& p : loop) s.points.push_back({p.x, p.y, -r_max / t});
+    out.push_back(std::move(s));
+  }
+}
+
+Result<Operation> vbit_raster(const Heightfield& target, const Tool& vbit, const VcarveOptions& o) {
+  RasterOptions r;
+  r.stepover_mm = o.pitch_mm;
+  r.tolerance_mm = std::min(o.tolerance_mm, 0.01);
+  r.border = BorderMode::stock_top;
+  r.boundary = MachiningBoundary::relief;
+  r.safe_z_mm = o.safe_z_mm;
+  r.cancel = o.cancel;
+  auto op = raster_finish(target, vbit, r);
+  if (op) op->name = "vcarve raster";
+  return op;
+}
+
+Operation vbit_centreline(std::vector<Section> sections, const Outline& outline, const Tool& vbit,
+                          const VcarveOptions& o) {
+  detail::order_sections_by_grid(sections,
+                                 {outline.loops[0][0].x, outline.loops[0][0].y, o.safe_z_mm});
+  // Chains meet at medial vertices: a next section starting where the last ended is joined at
+  // depth.
+  LinkOptions link{.safe_z_mm = o.safe_z_mm,
+                   .max_stay_down_mm = 1e-6,
+                   .feed_mm_per_min = vbit.feed_mm_per_min,
+                   .plunge_mm_per_min = vbit.plunge_mm_per_min};
+  auto moves = link_sections(
+      sections, link, [](const Point3& a, const Point3& b) { return std::abs(a.z - b.z) < 1e-9; });
+  return operation("vcarve centreline", vbit, std::move(moves));
 }
 
 }  // namespace
@@ -108,49 +135,44 @@ Result<std::vector<Operation>> vcarve(const Outline& outline, const Tool& vbit,
   if (auto ok = check_outline(outline); !ok) return std::unexpected(ok.error());
   const double t = std::tan(vbit.included_angle_deg * std::numbers::pi / 360.0);
   const double r_max = vcarve_max_half_width_mm(vbit, o);
-  auto target = vcarve_target(outline, vbit, o);
-  if (!target) return std::unexpected(target.error());
-  if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "V-carving cancelled");
-  bool floor = false;
-  for (float h : target->heights) floor |= h <= static_cast<float>(-r_max / t) * (1 - 1e-6f);
-
+  const auto cancelled = [&] { return fail(ErrorCode::cancelled, "V-carving cancelled"); };
+  // The vector method needs the grid only when a floor exists (deepest clearance > r_max).
+  std::vector<detail::MedialChain> chains;
+  bool floor = o.method == VcarveMethod::raster;
+  if (o.method == VcarveMethod::vector) {
+    auto axis = detail::medial_axis(detail::oriented_segments(outline), o.tolerance_mm * t);
+    if (!axis) return std::unexpected(axis.error());
+    chains = std::move(*axis);
+    for (const auto& c : chains)
+      for (const auto& m : c) floor |= m.clearance > r_max * (1 + 1e-9);
+    if (floor && !o.clearing_tool)
+      return bad(
+          "the outline is wider than the V-bit can carve (2 r_max = " + std::to_string(2 * r_max) +
+          " mm): give a clearing tool (a flat end mill) or use the raster method");
+  }
+  if (o.cancel.cancelled()) return cancelled();
+  std::optional<Heightfield> target;
+  if (floor) {
+    auto grid = vcarve_target(outline, vbit, o);
+    if (!grid) return std::unexpected(grid.error());
+    target = std::move(*grid);
+  }
   std::vector<Operation> ops;
   if (floor && o.clearing_tool) {
     auto op = clear_floor(*target, *o.clearing_tool, r_max / t, o);
     if (!op) return std::unexpected(op.error());
     ops.push_back(std::move(*op));
   }
+  if (o.cancel.cancelled()) return cancelled();
   if (o.method == VcarveMethod::raster) {
-    RasterOptions r;
-    r.stepover_mm = o.pitch_mm;
-    r.tolerance_mm = std::min(o.tolerance_mm, 0.01);
-    r.border = BorderMode::stock_top;
-    r.boundary = MachiningBoundary::relief;
-    r.safe_z_mm = o.safe_z_mm;
-    r.cancel = o.cancel;
-    auto op = raster_finish(*target, vbit, r);
+    auto op = vbit_raster(*target, vbit, o);
     if (!op) return std::unexpected(op.error());
-    op->name = "vcarve raster";
     ops.push_back(std::move(*op));
     return ops;
   }
-  if (floor && !o.clearing_tool)
-    return bad(
-        "the outline is wider than the V-bit can carve (2 r_max = " + std::to_string(2 * r_max) +
-        " mm): give a clearing tool (a flat end mill) or use the raster method");
-  auto sections = vector_sections(outline, floor ? &*target : nullptr, r_max, t, o);
-  if (!sections) return std::unexpected(sections.error());
-  if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "V-carving cancelled");
-  order_sections(*sections, {outline.loops[0][0].x, outline.loops[0][0].y, o.safe_z_mm});
-  // Chains meet at medial vertices: a next section starting where the last ended is joined at
-  // depth.
-  LinkOptions link{.safe_z_mm = o.safe_z_mm,
-                   .max_stay_down_mm = 1e-6,
-                   .feed_mm_per_min = vbit.feed_mm_per_min,
-                   .plunge_mm_per_min = vbit.plunge_mm_per_min};
-  auto moves = link_sections(
-      *sections, link, [](const Point3& a, const Point3& b) { return std::abs(a.z - b.z) < 1e-9; });
-  ops.push_back(operation("vcarve centreline", vbit, std::move(moves)));
+  auto sections = centreline_sections(chains, r_max, t);
+  if (floor) add_floor_loops(*target, r_max, t, sections);
+  ops.push_back(vbit_centreline(std::move(sections), outline, vbit, o));
   return ops;
 }
 

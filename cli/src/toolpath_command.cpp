@@ -19,6 +19,7 @@
 
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
+#include "basso/cam/svg_path.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
@@ -31,9 +32,10 @@ namespace {
 constexpr const char* kName = "toolpath";
 
 ArgParser toolpath_parser() {
-  ArgParser p("basso toolpath RELIEF.png [--spec JOB.json] -o OUT.nc [options]",
+  ArgParser p("basso toolpath RELIEF.png|OUTLINE.svg [--spec JOB.json] -o OUT.nc [options]",
               "Turns a relief heightmap (a 16-bit PNG with its .json sidecar, as `basso relief`\n"
               "writes; or any picture as a depth map with --depth-mm and --pitch-mm) into G-code.\n"
+              "An SVG file (closed <path>s, mm) is an outline for --strategy vcarve.\n"
               "The job comes from --spec (docs/job-spec.md) or, for one operation, from the flags\n"
               "below. Writes OUT.nc and prints a summary.");
   p.positionals(1, 1)
@@ -42,7 +44,10 @@ ArgParser toolpath_parser() {
       .option("spec", "JOB.json", "job spec (stock, operations, dialect); see docs/job-spec.md")
       .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
       .option("tool", "NAME", "library tool for the single operation (default ball3.175)")
-      .option("strategy", "S", "raster-x (default), raster-y, raster-xy, rough or waterline")
+      .option("strategy", "S", "raster-x (default), raster-y, raster-xy, rough, waterline or vcarve")
+      .option("max-depth-mm", "D", "vcarve: deepest cut (default: as deep as the V-bit allows)")
+      .option("clearing-tool", "NAME", "vcarve: flat end mill that clears the floor below max depth")
+      .option("vcarve-method", "M", "vcarve: vector (default, along the medial axis) or raster")
       .option("stepover-mm", "S", "distance between passes (default: the tool's)")
       .option("scallop-mm", "H", "raster: stepover from a target scallop height")
       .option("stepdown-mm", "D", "rough/waterline: distance between levels (default 1)")
@@ -91,6 +96,42 @@ Result<Heightfield> load_relief(const std::string& path, const ParsedArgs& a) {
   return load_depth_image(path, o);
 }
 
+bool is_svg(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".svg";
+}
+
+// An SVG outline: its closed paths become the outline of every vcarve operation without one, and
+// the "relief" is a flat field over the outline's bounding box at --pitch-mm (stock top, no mask).
+Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs& a, cam::JobSpec& job) {
+  auto text = read_text(path);
+  if (!text) return std::unexpected(text.error());
+  auto sub = cam::parse_svg_document(*text, path);
+  if (!sub) return std::unexpected(sub.error());
+  auto outline = cam::outline_of_subpaths(*sub, path);
+  if (!outline) return std::unexpected(outline.error());
+  if (auto ok = cam::check_outline(*outline); !ok) {
+    Error e = ok.error();
+    e.file = path;
+    return std::unexpected(std::move(e));
+  }
+  bool any = false;
+  for (auto& op : job.operations)
+    if (op.strategy == cam::Strategy::vcarve) any = true, op.outline = op.outline.value_or(*outline);
+  if (!any) return bad_option("strategy", "an SVG outline is for --strategy vcarve (or vcarve operations in --spec)");
+  auto pitch = a.number("pitch-mm", 0.1);
+  if (!pitch) return std::unexpected(pitch.error());
+  if (!(*pitch > 0)) return bad_option("pitch-mm", "must be > 0");
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  for (const auto& loop : outline->loops)
+    for (const auto& p : loop)
+      lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  const int cols = static_cast<int>(std::ceil((hi_x - lo_x) / *pitch)) + 1;
+  const int rows = static_cast<int>(std::ceil((hi_y - lo_y) / *pitch)) + 1;
+  return Heightfield(rows, cols, *pitch, 0.0f);
+}
+
 // The single-operation spec the flags describe, as JSON text for parse_job_spec.
 Result<std::string> spec_from_flags(const ParsedArgs& a) {
   nlohmann::json op = {{"strategy", a.get("strategy").value_or("raster-x")},
@@ -104,6 +145,13 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
       if (!v) return std::unexpected(v.error());
       op[key] = *v;
     }
+  if (a.has("max-depth-mm")) {
+    auto v = a.number("max-depth-mm", 0);
+    if (!v) return std::unexpected(v.error());
+    op["max_depth_mm"] = *v;
+  }
+  if (auto t = a.get("clearing-tool")) op["clearing_tool"] = *t;
+  if (auto m = a.get("vcarve-method")) op["method"] = *m;
   if (auto c = a.get("cut")) op["cut"] = *c;
   if (auto b = a.get("boundary")) op["boundary"] = *b;
   nlohmann::json spec = {{"operations", nlohmann::json::array({op})}};
@@ -219,7 +267,7 @@ Result<void> run(const ParsedArgs& a) {
   if (auto spec_path = a.get("spec")) {
     for (const char* single : {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm",
                                "stock-to-leave-mm", "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin",
-                               "z-zero", "stock-thickness-mm"})
+                               "z-zero", "stock-thickness-mm", "max-depth-mm", "clearing-tool", "vcarve-method"})
       if (a.has(single))
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
     auto text = read_text(*spec_path);
@@ -240,7 +288,7 @@ Result<void> run(const ParsedArgs& a) {
     job->dialect = *dialect;
   }
 
-  auto relief = load_relief(input, a);
+  auto relief = is_svg(input) ? svg_outline_relief(input, a, *job) : load_relief(input, a);
   if (!relief) return std::unexpected(relief.error());
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -21,12 +21,14 @@
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath.h"
 #include "basso/base/cancel.h"
+#include "basso/cam/vcarve.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
 
-enum class Strategy { raster_x, raster_y, raster_xy, rough, waterline };
-std::string_view to_string(Strategy s);  // "raster-x", "raster-y", "raster-xy", "rough", "waterline"
+enum class Strategy { raster_x, raster_y, raster_xy, rough, waterline, vcarve };
+// "raster-x", "raster-y", "raster-xy", "rough", "waterline", "vcarve"
+std::string_view to_string(Strategy s);
 Result<Strategy> strategy_from_string(std::string_view name);
 
 enum class XyOrigin { lower_left, center };  // G-code X/Y zero: the stock's lower-left or centre
@@ -49,6 +51,14 @@ struct OperationSpec {
   bool clear_levels = false;     // waterline: contour-parallel clearing at each level (spacing:
                                  // stepover_mm or the tool's default)
   std::optional<double> tolerance_mm;       // overrides the job's tolerance
+  // vcarve (vcarve.h): the closed outline from "outline" (SVG path data in mm, y up after the
+  // flip, placed with its bounding box's lower-left at the relief's corner); none = the relief's
+  // mask edge. "method": "vector" (default) or "raster"; "max_depth_mm" (0 = the V-bit's cone);
+  // "clearing_tool" (a flat end mill, library name or object) for the floor.
+  std::optional<Outline> outline;
+  VcarveMethod vcarve_method = VcarveMethod::vector;
+  double max_depth_mm = 0.0;
+  std::optional<Tool> clearing_tool;
 };
 
 struct JobSpec {
