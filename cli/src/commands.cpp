@@ -5,6 +5,7 @@ namespace basso::cli {
 // One line per subcommand; each run_* is defined in its own <name>_command.cpp.
 int run_version(std::span<const std::string> args);
 int run_relief(std::span<const std::string> args);
+int run_lines(std::span<const std::string> args);
 int run_stream(std::span<const std::string> args);
 int run_sim(std::span<const std::string> args);
 int run_toolpath(std::span<const std::string> args);
@@ -21,6 +22,7 @@ std::span<const Command> commands() {
   static const Command table[] = {
       {"version", "print the version", run_version},
       {"relief", "picture or depth map to bas relief heightmap, STL and preview", run_relief},
+      {"lines", "picture to line drawing (PNG) and stroke outlines (SVG)", run_lines},
       {"stream", "stream a G-code program to a machine (GRBL serial/TCP, Modbus)", run_stream},
       {"sim", "run a simulated machine controller (GRBL on a pty/TCP, Modbus)", run_sim},
       {"toolpath", "relief heightmap to toolpath and G-code (GRBL, LinuxCNC)", run_toolpath},

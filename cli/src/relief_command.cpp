@@ -19,6 +19,7 @@
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "args.h"
+#include "relief_sunken.h"
 
 namespace basso::cli {
 namespace {
@@ -38,6 +39,8 @@ ArgParser relief_parser() {
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
       .option("mode", "MODE",
               "gradient (default), linear (gray level to depth) or depth (depth map)")
+      .option("kind", "K",
+              "bas (default), sunken-lines (lines engraved -depth deep) or sunken (--mode depth)")
       .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
       .option("height-mm", "H", "relief height in mm (instead of --width-mm)")
       .option("pitch-mm", "P", "distance between samples in mm (default 0.1)")
@@ -98,6 +101,7 @@ struct ReliefJob {
   StlOptions stl;
   ShadeOptions shade;
   bool write_stl = false, write_preview = false;
+  ReliefKind kind = ReliefKind::bas;  // sunken kinds: background 0, figure below (relief_sunken.h)
 };
 
 Result<ReliefMode> parse_mode(const ParsedArgs& a) {
@@ -143,6 +147,9 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
   if (!mode) return std::unexpected(mode.error());
   if (a.has("thesis")) job.relief = wang2011_options(*mode);
   job.relief.mode = *mode;
+  auto kind = relief_kind_from(a.get("kind").value_or("bas"));
+  if (!kind) return std::unexpected(kind.error());
+  job.kind = *kind;
   job.relief.invert = a.has("invert");
   job.relief.bilateral = a.has("bilateral");
   if (a.has("min-max")) job.relief.scaling = DepthScaling::min_max;
@@ -229,7 +236,7 @@ int run_job(const ReliefJob& job) {
   if (!valid) return report_error(kName, as_cli_error(valid.error()));
   auto samples = resample(*picture, grid->rows, grid->cols);
   if (!samples) return report_error(kName, samples.error());
-  auto relief = make_bas_relief(*samples, *valid);
+  auto relief = job.kind == ReliefKind::bas ? make_bas_relief(*samples, *valid) : make_sunken(job.kind, *samples, *valid);
   if (!relief) return report_error(kName, as_cli_error(relief.error()));
 
   const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();

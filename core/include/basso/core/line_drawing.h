@@ -16,6 +16,7 @@
 // of connected components smaller than min_area_px, and anti-aliasing by a Gaussian of
 // antialias_sigma_px (0 = binary).
 
+#include <string>
 #include <vector>
 
 #include "basso/core/error.h"
@@ -62,5 +63,19 @@ struct PixelPoint {
 // tolerance_px. Closed by construction, so they V-carve directly. Empty when there is no stroke.
 std::vector<std::vector<PixelPoint>> stroke_outlines(const GrayImage& lines,
                                                      double tolerance_px = 0.5);
+
+}  // namespace basso
+
+namespace basso {
+
+// Writes the line image as an 8-bit gray PNG in picture orientation (ink black on white:
+// 255·(1 − L)). Errors: io_error naming the file, invalid_argument for an empty image.
+Result<void> save_line_image(const GrayImage& lines, const std::string& png_path);
+
+// The stroke outlines as an SVG document in mm (pitch_mm per pixel, picture orientation: y down
+// as SVG wants it), one <path> of closed subpaths with fill-rule evenodd — readable back by
+// cam's SVG outline reader for V-carving.
+std::string stroke_outlines_svg(const std::vector<std::vector<PixelPoint>>& outlines, int rows,
+                                int cols, double pitch_mm);
 
 }  // namespace basso
