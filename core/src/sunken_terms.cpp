@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include "dct_poisson.h"
 #include "dct_rows.h"
@@ -105,7 +106,8 @@ SunkenEnergies energies(const SunkenProblem& p, const Field& h) {
 
 void hessian_apply(const SunkenProblem& p, double rho, const Field& v, Field& out) {
   const std::size_t n = p.size();
-  Field gx(n), gy(n), y(n), tmp(n), t2(n);
+  for (Field* f : {&p.w0, &p.w1, &p.w2, &p.w3, &p.w4}) f->resize(n);
+  Field &gx = p.w0, &gy = p.w1, &y = p.w2, &tmp = p.w3, &t2 = p.w4;
   forward_x(p, v.data(), gx.data());
   forward_y(p, v.data(), gy.data());
   for (std::size_t i = 0; i < n; ++i) {
@@ -156,23 +158,35 @@ Field gradient_rhs(const SunkenProblem& p) {
 
 namespace {
 
-// z = P⁻¹ r in the DCT basis: P̂ = c1 μ + c2 μ² + c0, μ = μ_row(k) + μ_col(l).
-void precondition(const SunkenProblem& p, double c0, double c1, double c2, const Field& r, Field& z,
+// 1 / (rows·cols·P̂) per DCT coefficient, in the transposed (l, k) layout of the passes below:
+// P̂ = c0 + c1 μ + c2 μ², μ = μ_row(k) + μ_col(l) the eigenvalues of −Δ.
+std::vector<float> preconditioner_diagonal(int rows, int cols, double c0, double c1, double c2) {
+  std::vector<double> mu_r(static_cast<std::size_t>(rows)), mu_c(static_cast<std::size_t>(cols));
+  for (int k = 0; k < rows; ++k)
+    mu_r[static_cast<std::size_t>(k)] = 2 - 2 * std::cos(std::numbers::pi * k / rows);
+  for (int l = 0; l < cols; ++l)
+    mu_c[static_cast<std::size_t>(l)] = 2 - 2 * std::cos(std::numbers::pi * l / cols);
+  const double scale = 1.0 / (static_cast<double>(rows) * cols);
+  std::vector<float> d(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
+  for (int l = 0; l < cols; ++l)
+    for (int k = 0; k < rows; ++k) {
+      const double mu = mu_c[static_cast<std::size_t>(l)] + mu_r[static_cast<std::size_t>(k)];
+      d[static_cast<std::size_t>(l) * rows + k] =
+          static_cast<float>(scale / (c0 + c1 * mu + c2 * mu * mu));
+    }
+  return d;
+}
+
+void precondition(const SunkenProblem& p, const std::vector<float>& diag, const Field& r, Field& z,
                   int threads) {
-  const int rows = p.rows, cols = p.cols, workers = std::max(1, threads);
+  const int rows = p.rows, cols = p.cols;
+  const int workers =
+      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   Scratch a(p.size()), t(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) a.data()[i] = static_cast<float>(r[i]);
   dct2_rows(a.data(), t.data(), rows, cols, true, workers);   // t[l][r]
   dct2_rows(t.data(), t.data(), cols, rows, false, workers);  // t[l][k]
-  const double scale = 1.0 / (static_cast<double>(rows) * cols);
-  for (int l = 0; l < cols; ++l) {
-    const double mu_l = 2 - 2 * std::cos(std::numbers::pi * l / cols);
-    for (int k = 0; k < rows; ++k) {
-      const double mu = mu_l + 2 - 2 * std::cos(std::numbers::pi * k / rows);
-      float& v = t.data()[static_cast<std::size_t>(l) * rows + k];
-      v = static_cast<float>(v * scale / (c0 + c1 * mu + c2 * mu * mu));
-    }
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) t.data()[i] *= diag[i];
   dct3_rows(t.data(), a.data(), cols, rows, true, workers);
   dct3_rows(a.data(), a.data(), rows, cols, false, workers);
   for (std::size_t i = 0; i < p.size(); ++i) z[i] = a.data()[i];
@@ -193,10 +207,11 @@ void pcg(const SunkenProblem& p, double rho, const Field& rhs, Field& h, int ste
   mean_s2 /= static_cast<double>(n);
   const double c1 = 2 * (p.c_d + p.c_w * 0.1);
   const double c2 = 2 * p.c_l * (p.lx * p.lx + p.ly * p.ly) * mean_s2 / 2;
-  Field r(n), z(n), q(n), Ap(n);
+  const std::vector<float> diag = preconditioner_diagonal(p.rows, p.cols, rho + 2 * p.c_h, c1, c2);
+  Field r(n), z(n), Ap(n);
   hessian_apply(p, rho, h, Ap);
   for (std::size_t i = 0; i < n; ++i) r[i] = rhs[i] - Ap[i];
-  precondition(p, rho + 2 * p.c_h, c1, c2, r, z, threads);
+  precondition(p, diag, r, z, threads);
   Field dir = z;
   double rz = dot(r, z);
   for (int it = 0; it < steps && rz > 0; ++it) {
@@ -205,7 +220,7 @@ void pcg(const SunkenProblem& p, double rho, const Field& rhs, Field& h, int ste
     if (!(den > 0)) break;
     const double alpha = rz / den;
     for (std::size_t i = 0; i < n; ++i) h[i] += alpha * dir[i], r[i] -= alpha * Ap[i];
-    precondition(p, rho + 2 * p.c_h, c1, c2, r, z, threads);
+    precondition(p, diag, r, z, threads);
     const double rz_next = dot(r, z);
     const double beta = rz_next / rz;
     rz = rz_next;

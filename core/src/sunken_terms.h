@@ -29,6 +29,8 @@ struct SunkenProblem {
   // Linearisation of the shading at the previous iterate: I ≈ a + B h, per sample
   // a = lz·inv_s·pitch, B h = −inv_s·(lx Dx h + ly Dy h), inv_s = 1 / (pitch·√(1 + |∇h/pitch|²)).
   Field inv_s;
+  // Work buffers of size() for the operators (reused across calls; not shared between threads).
+  mutable Field w0, w1, w2, w3, w4;
   std::size_t size() const {
     return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   }
