@@ -8,7 +8,7 @@
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/strategy/roughing.h"
 #include "basso/cam/strategy/waterline.h"
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 #include "spec_problems.h"
 
 namespace basso::cam {

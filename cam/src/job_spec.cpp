@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/cam/svg_path.h"
+#include "basso/cam/strategy/svg_path.h"
 #include "json_fields.h"
 #include "spec_problems.h"
 #include "tool_json.h"

@@ -19,7 +19,7 @@
 
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/svg_path.h"
+#include "basso/cam/strategy/svg_path.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"

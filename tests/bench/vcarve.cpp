@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 #include "basso/core/image_io.h"
 
 using namespace basso;

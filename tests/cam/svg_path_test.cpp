@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "basso/cam/svg_path.h"
+#include "basso/cam/strategy/svg_path.h"
 
 namespace basso::cam {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "basso/cam/dry_run.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/job_spec.h"
 
 namespace basso::cam {

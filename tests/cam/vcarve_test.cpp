@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "basso/cam/dry_run.h"
-#include "basso/cam/vcarve.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/strategy/vcarve.h"
 
 namespace basso::cam {
 namespace {

@@ -21,7 +21,7 @@
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath.h"
 #include "basso/base/cancel.h"
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {

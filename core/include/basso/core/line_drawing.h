@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "basso/core/gray_image.h"
 
 namespace basso {

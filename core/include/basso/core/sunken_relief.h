@@ -32,8 +32,8 @@
 #include <functional>
 #include <vector>
 
-#include "basso/core/cancel.h"
-#include "basso/core/error.h"
+#include "basso/base/cancel.h"
+#include "basso/base/error.h"
 #include "basso/core/gray_image.h"
 #include "basso/core/heightfield.h"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 
 namespace basso::cam::detail {
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "basso/cam/linking.h"
+#include "basso/cam/strategy/linking.h"
 
 namespace basso::cam::detail {
 

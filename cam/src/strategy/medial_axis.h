@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "basso/core/error.h"
+#include "basso/base/error.h"
 #include "vcarve_geometry.h"
 
 namespace basso::cam::detail {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <numbers>
 
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 #include "vcarve_geometry.h"
 
 namespace basso::cam {

@@ -1,14 +1,14 @@
 // V-carving (vcarve.h): clearing, then the V-bit by raster passes or along the medial axis.
-#include "basso/cam/vcarve.h"
+#include "basso/cam/strategy/vcarve.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "basso/cam/linking.h"
-#include "basso/cam/raster.h"
-#include "basso/cam/roughing.h"
-#include "basso/cam/waterline.h"
+#include "basso/cam/strategy/linking.h"
+#include "basso/cam/strategy/raster.h"
+#include "basso/cam/strategy/roughing.h"
+#include "basso/cam/strategy/waterline.h"
 #include "medial_axis.h"
 #include "vcarve_order.h"
 

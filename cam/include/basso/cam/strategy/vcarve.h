@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "basso/cam/toolpath.h"
-#include "basso/core/cancel.h"
+#include "basso/base/cancel.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/vcarve.h"
-#include "basso/core/error.h"
+#include "basso/cam/strategy/vcarve.h"
+#include "basso/base/error.h"
 
 namespace basso::cam {
 

@@ -1,13 +1,13 @@
 // SVG path data → polylines (svg_path.h). Grammar: SVG 1.1 §8.3.9 (path data BNF); arcs:
 // implementation notes F.6.5 (endpoint → centre parameterisation) and F.6.6 (radii correction).
-#include "basso/cam/svg_path.h"
+#include "basso/cam/strategy/svg_path.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
 
-#include "basso/core/text_position.h"
+#include "basso/base/text_position.h"
 
 namespace basso::cam {
 namespace {

@@ -4,8 +4,8 @@
 #include <numeric>
 #include <string>
 
-#include "basso/cam/vcarve.h"
-#include "basso/cam/waterline.h"
+#include "basso/cam/strategy/vcarve.h"
+#include "basso/cam/strategy/waterline.h"
 #include "vcarve_geometry.h"
 
 namespace basso::cam {
