@@ -11,9 +11,13 @@ find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_package(nlohmann_json 3 REQUIRED)
+# OpenCV's core + imgproc only (no imgcodecs, which is what pulls in GDAL, HDF5, ...): the line
+# drawings' Gaussian, Canny, morphology, components and contours (src/line_drawing.cpp).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_link_libraries(basso_core PUBLIC basso_base Eigen3::Eigen Threads::Threads
                                  PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF PkgConfig::FFTW3F
-                                         nlohmann_json::nlohmann_json)
+                                         nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+target_include_directories(basso_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 basso_warnings(basso_core)
 # The relief pipeline's per-sample loops (sqrt, selects, fast pow) vectorise only when sqrt need
 # not set errno and FP selects may be if-converted; results are unchanged (no -ffast-math).
