@@ -6,6 +6,7 @@ namespace basso::cli {
 int run_version(std::span<const std::string> args);
 int run_relief(std::span<const std::string> args);
 int run_mesh_info(std::span<const std::string> args);
+int run_lines(std::span<const std::string> args);
 int run_stream(std::span<const std::string> args);
 int run_sim(std::span<const std::string> args);
 int run_toolpath(std::span<const std::string> args);
@@ -23,6 +24,7 @@ std::span<const Command> commands() {
       {"version", "print the version", run_version},
       {"relief", "picture, depth map or 3D model to relief heightmap, STL and preview", run_relief},
       {"mesh-info", "load a 3D model and report triangles, welding, boundaries, non-manifold edges", run_mesh_info},
+      {"lines", "picture to line drawing (PNG) and stroke outlines (SVG)", run_lines},
       {"stream", "stream a G-code program to a machine (GRBL serial/TCP, Modbus)", run_stream},
       {"sim", "run a simulated machine controller (GRBL on a pty/TCP, Modbus)", run_sim},
       {"toolpath", "relief heightmap to toolpath and G-code (GRBL, LinuxCNC)", run_toolpath},
