@@ -1,6 +1,6 @@
 # basso_core: Heightfield, Mesh, image/heightmap/mesh IO, relief algorithms, Poisson solver,
 # shaded previews. Builds on basso_base. The picture codecs (libpng, libjpeg-turbo, libtiff) and
-# FFTW are private: only .cpp adapters see them. No OpenCV: its image codecs pull in ~140 shared
+# FFTW are private: only .cpp adapters see them. No OpenCV imgcodecs: they pull in ~140 shared
 # libraries (GDAL, HDF5, …) and cost 0.2 s at every start of `basso` (issue 12, item 6).
 file(GLOB BASSO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(basso_core ${BASSO_CORE_SOURCES})
