@@ -36,7 +36,9 @@ void ModbusStreamSession::run(StreamProgram program, std::chrono::milliseconds s
       if (auto s = master_.read_status()) status = *s;  // between transactions, this thread
     }
     std::lock_guard lock(mutex_);
-    progress_ = p;
+    // A terminal state is published only with the report, below: whoever sees `done` may
+    // read report() at once.
+    if (!is_terminal(p.state)) progress_ = p;
     if (status) last_status_ = status;
     changed_.notify_all();
   });
