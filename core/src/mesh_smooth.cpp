@@ -1,18 +1,18 @@
 // Implicit cotangent-Laplacian smoothing (mesh_smooth.h): assembly of A = M + t·L_c straight into
 // compressed row storage (rows are vertices; per-row sort and merge of the triangle
-// contributions), then one Eigen conjugate-gradient solve per coordinate, on its own thread.
+// contributions), then one block-IC(0)-preconditioned CG solve for x, y and z together
+// (sparse_pcg.h).
 #include "basso/core/mesh_smooth.h"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
-#include <thread>
+
+#include "parallel_rows.h"
+#include "sparse_pcg.h"
 
 namespace basso {
 namespace {
 
-using SpMat = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 constexpr double kMaxCot = 1e4;
 
 struct Entry {
@@ -39,7 +39,7 @@ Result<void> check(const MeshSmoothOptions& o) {
 }
 
 // A = M + t·L_c and the lumped masses; `mean_edge` gets ē.
-SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge,
+detail::CsrMatrix assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge,
                double& t) {
   const std::size_t n = mesh.vertices.size();
   auto p = [&](std::uint32_t i, int k) { return double(mesh.vertices[i][k]); };
@@ -81,18 +81,19 @@ SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& me
       entries[static_cast<std::size_t>(fill[b]++)] = {a, 0.5 * cot};
     }
   }
-  SpMat A(static_cast<int>(n), static_cast<int>(n));
-  A.resizeNonZeros(static_cast<Eigen::Index>(entries.size() + n));
-  int* outer = A.outerIndexPtr();
-  int* inner = A.innerIndexPtr();
-  double* value = A.valuePtr();
-  int nz = 0;
+  detail::CsrMatrix A;
+  A.n = static_cast<int>(n);
+  A.start.resize(n + 1);
+  A.col.resize(entries.size() + n);
+  A.value.resize(entries.size() + n);
+  std::size_t nz = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    outer[i] = nz;
+    A.start[i] = static_cast<int>(nz);
     Entry* first = entries.data() + start[i];
     Entry* last = entries.data() + start[i + 1];
     std::sort(first, last, [](const Entry& x, const Entry& y) { return x.col < y.col; });
     double diagonal = mass[i];
+    std::size_t diagonal_at = 0;
     bool diagonal_written = false;
     for (Entry* q = first; q != last;) {
       double w = 0;
@@ -100,22 +101,22 @@ SpMat assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& me
       for (; q != last && q->col == col; ++q) w += q->w;
       diagonal += t * w;
       if (!diagonal_written && col > i) {
-        inner[nz] = static_cast<int>(i);
-        value[nz++] = 0;  // patched below
+        A.col[nz] = static_cast<std::uint32_t>(i);
+        diagonal_at = nz++;
         diagonal_written = true;
       }
-      inner[nz] = static_cast<int>(col);
-      value[nz++] = -t * w;
+      A.col[nz] = col;
+      A.value[nz++] = -t * w;
     }
     if (!diagonal_written) {
-      inner[nz] = static_cast<int>(i);
-      value[nz++] = 0;
+      A.col[nz] = static_cast<std::uint32_t>(i);
+      diagonal_at = nz++;
     }
-    for (int q = outer[i]; q < nz; ++q)
-      if (inner[q] == static_cast<int>(i)) value[q] = diagonal;
+    A.value[diagonal_at] = diagonal;
   }
-  outer[n] = nz;
-  A.resizeNonZeros(nz);
+  A.start[n] = static_cast<int>(nz);
+  A.col.resize(nz);
+  A.value.resize(nz);
   return A;
 }
 
@@ -132,45 +133,39 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
   if (mesh.triangles.empty()) return mesh.vertices;
   std::vector<double> mass;
   MeshSmoothStats local;
-  const SpMat A = assemble(mesh, options.s, mass, local.mean_edge, local.t);
+  const detail::CsrMatrix A = assemble(mesh, options.s, mass, local.mean_edge, local.t);
   const Box3 box = bounding_box(mesh);
-  const auto n = static_cast<Eigen::Index>(mesh.vertices.size());
-  Eigen::MatrixX3d x(n, 3), b(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      x(i, k) = double(mesh.vertices[static_cast<std::size_t>(i)][k]) -
-                0.5 * (double(box.min[k]) + box.max[k]);
-      b(i, k) = mass[static_cast<std::size_t>(i)] * x(i, k);
-    }
+  const std::size_t n = mesh.vertices.size();
   // Warm start at X, written as a solve for the detail layer D = X − X_s from 0:
   // A D = A X − M X = t·L_c X, so the stopping rule measures D's own accuracy (not that of X_s,
-  // whose norm is the whole model's).
-  const Eigen::MatrixX3d detail_rhs = A * x - b;
-  Eigen::MatrixX3d detail(n, 3);
-  auto solve = [&](int k) {
-    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
-    cg.setTolerance(options.tolerance);
-    cg.setMaxIterations(options.max_iterations);
-    cg.compute(A);
-    detail.col(k) = cg.solve(detail_rhs.col(k));
-    local.iterations[static_cast<std::size_t>(k)] = static_cast<int>(cg.iterations());
-    local.residual[static_cast<std::size_t>(k)] = cg.error();
-  };
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int workers = std::min(3, options.threads > 0 ? options.threads : static_cast<int>(hw));
-  {
-    std::vector<std::jthread> pool;
-    for (int k = 1; k < 3; ++k)
-      if (k < workers) pool.emplace_back(solve, k);
-    solve(0);
-    for (int k = workers; k < 3; ++k) solve(k);
-  }
-  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled while smoothing");
-  std::vector<Vec3f> out(mesh.vertices.size());
-  for (Eigen::Index i = 0; i < n; ++i)
+  // whose norm is the whole model's). X is centred on the bounding box first.
+  std::vector<double> x(3 * n), rhs(3 * n), detail(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)
-      out[static_cast<std::size_t>(i)][k] =
-          static_cast<float>(x(i, k) - detail(i, k) + 0.5 * (double(box.min[k]) + box.max[k]));
+      x[3 * i + std::size_t(k)] =
+          double(mesh.vertices[i][k]) - 0.5 * (double(box.min[k]) + box.max[k]);
+  for (std::size_t i = 0; i < n; ++i) {
+    double lx[3] = {0, 0, 0};
+    for (int q = A.start[i]; q < A.start[i + 1]; ++q) {
+      const std::size_t j = 3 * std::size_t{A.col[static_cast<std::size_t>(q)]};
+      const double v = A.value[static_cast<std::size_t>(q)];
+      for (int k = 0; k < 3; ++k) lx[k] += v * x[j + std::size_t(k)];
+    }
+    for (int k = 0; k < 3; ++k) rhs[3 * i + std::size_t(k)] = lx[k] - mass[i] * x[3 * i + std::size_t(k)];
+  }
+  const int blocks = detail::pcg_blocks(A.n);
+  const int workers = detail::worker_count(options.threads, blocks, A.value.size());
+  const detail::IncompleteCholesky ic = detail::incomplete_cholesky(A, blocks);
+  const detail::Pcg3Stats solved = detail::solve_pcg3(A, ic, rhs, detail, options.tolerance,
+                                                      options.max_iterations, workers);
+  local.iterations = solved.iterations;
+  local.residual = solved.residual;
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled while smoothing");
+  std::vector<Vec3f> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      out[i][k] = static_cast<float>(x[3 * i + std::size_t(k)] - detail[3 * i + std::size_t(k)] +
+                                     0.5 * (double(box.min[k]) + box.max[k]));
   if (stats) *stats = local;
   return out;
 }

@@ -1,6 +1,8 @@
-// New job: drop a picture, depth map or G-code file; pick a machine and a preset (plaque, sign,
-// coin); the common fields; the raw job spec (docs/job-spec.md) under "Advanced". The server
-// validates the spec: its field-path errors are shown next to the field they name.
+// New job: drop a picture, depth map, 3D model (STL, OBJ, PLY, OFF) or G-code file; pick a machine
+// and a preset (plaque, sign, coin); the common fields (for a model also the relief kind, the view
+// and the up direction: the daemon's mesh_relief keys, docs/api.md); the raw job spec
+// (docs/job-spec.md) under "Advanced". The server validates the spec: its field-path errors are
+// shown next to the field they name.
 import {api} from './api.js';
 import {errorText, h, toast} from './ui.js';
 
@@ -19,11 +21,23 @@ function field(id, label, input, hint) {
 }
 
 export function mount(root, store) {
-  const file = h('input', {type: 'file', name: 'file', accept: 'image/*,.nc,.gcode,.ngc,.tap', required: true});
+  const file = h('input', {type: 'file', name: 'file', required: true,
+                           accept: 'image/*,.nc,.gcode,.ngc,.tap,.stl,.obj,.ply,.off'});
   const drop = h('div', {class: 'drop', tabindex: 0, role: 'button', 'aria-label': 'choose or drop a file'},
-                 h('strong', {}, 'Drop a picture, depth map or G-code file here'), h('span', {}, ' or choose one: '), file);
+                 h('strong', {}, 'Drop a picture, depth map, 3D model or G-code file here'),
+                 h('span', {}, ' or choose one: '), file);
   const kind = h('select', {}, h('option', {value: 'image'}, 'picture (bas relief)'),
-                 h('option', {value: 'heightmap'}, 'depth map (bright = near)'), h('option', {value: 'gcode'}, 'G-code'));
+                 h('option', {value: 'heightmap'}, 'depth map (bright = near)'),
+                 h('option', {value: 'mesh'}, '3D model (STL, OBJ, PLY, OFF)'), h('option', {value: 'gcode'}, 'G-code'));
+  // Mesh jobs only (mesh_relief): bas relief (SF 0.02) or high relief (SF 0.6: empty depth = SF × the
+  // model's depth along the view), the view direction and the optional up direction.
+  const meshKind = h('select', {}, h('option', {value: 'bas'}, 'bas relief'), h('option', {value: 'high'}, 'high relief'));
+  const view = h('input', {type: 'text', list: 'views', value: '+z', placeholder: '+z, -x, … or AZ,EL'});
+  const up = h('input', {type: 'text', list: 'views', placeholder: 'automatic'});
+  const views = h('datalist', {id: 'views'}, ['+z', '-z', '+x', '-x', '+y', '-y', '0,45'].map((v) => h('option', {value: v})));
+  const meshFields = h('div', {class: 'grid mesh-only', hidden: true},
+    field('mesh-kind', 'Relief kind', meshKind), field('view', 'View along', view, 'the camera looks along this direction'),
+    field('up', 'Up', up, 'image up; empty: +y, or +z for side views'));
   const machine = h('select', {}, h('option', {value: ''}, '— none (dry run only) —'),
                     [...store.machines.keys()].map((m) => h('option', {value: m}, m)));
   const preset = h('select', {});
@@ -48,7 +62,7 @@ export function mount(root, store) {
       field('name', 'Name', name), field('width', 'Width (mm)', width), field('depth', 'Relief depth (mm)', depth),
       field('tool', 'Finishing tool', tool), field('stepover', 'Stepover (mm)', stepover),
       h('div', {class: 'field check'}, h('label', {}, dryRun, ' Dry run only (generate and simulate, never stream)'))),
-    tools, advanced, formError, submit);
+    meshFields, tools, views, advanced, formError, submit);
   root.append(form);
 
   let edited = false;
@@ -58,7 +72,16 @@ export function mount(root, store) {
   function buildSpec() {
     if (kind.value === 'gcode') return {};
     const spec = structuredClone(currentPreset().spec);
-    spec.bas_relief = {...spec.bas_relief, width_mm: Number(width.value), depth_mm: Number(depth.value)};
+    if (kind.value === 'mesh') {
+      const {pitch_mm} = spec.bas_relief || {};
+      delete spec.bas_relief;
+      spec.mesh_relief = {kind: meshKind.value, view: view.value.trim(), width_mm: Number(width.value)};
+      if (pitch_mm) spec.mesh_relief.pitch_mm = pitch_mm;
+      if (depth.value !== '') spec.mesh_relief.depth_mm = Number(depth.value);
+      if (up.value.trim()) spec.mesh_relief.up = up.value.trim();
+    } else {
+      spec.bas_relief = {...spec.bas_relief, width_mm: Number(width.value), depth_mm: Number(depth.value)};
+    }
     const op = spec.operations[lastOp()];
     op.tool = tool.value;
     op.stepover_mm = Number(stepover.value);
@@ -72,7 +95,16 @@ export function mount(root, store) {
     width.value = f.width_mm; depth.value = f.depth_mm; tool.value = f.tool; stepover.value = f.stepover_mm;
     regenerate();
   }
-  for (const el of [width, depth, tool, stepover, kind]) el.addEventListener('input', regenerate);
+  function showKind() {
+    meshFields.hidden = kind.value !== 'mesh';
+    regenerate();
+  }
+  for (const el of [width, depth, tool, stepover, view, up]) el.addEventListener('input', regenerate);
+  kind.addEventListener('input', showKind);
+  meshKind.addEventListener('input', () => {
+    depth.value = meshKind.value === 'high' ? '' : currentPreset().fields.depth_mm;
+    regenerate();
+  });
   preset.addEventListener('change', applyPreset);
   machine.addEventListener('change', () => { if (!machine.value) dryRun.checked = true; });
   dryRun.checked = machine.options.length === 1;
@@ -81,8 +113,9 @@ export function mount(root, store) {
     if (!f) return;
     drop.querySelector('strong').textContent = f.name;
     if (/\.(nc|gcode|ngc|tap)$/i.test(f.name)) kind.value = 'gcode';
-    else if (kind.value === 'gcode') kind.value = 'image';
-    regenerate();
+    else if (/\.(stl|obj|ply|off)$/i.test(f.name)) kind.value = 'mesh';
+    else if (kind.value === 'gcode' || kind.value === 'mesh') kind.value = 'image';
+    showKind();
   }
   drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
   drop.addEventListener('dragleave', () => drop.classList.remove('over'));
@@ -99,7 +132,9 @@ export function mount(root, store) {
   // A server field path → the input it belongs to (else the raw spec).
   function inputFor(path) {
     const last = lastOp();
-    const map = {'bas_relief.width_mm': 'width', 'bas_relief.depth_mm': 'depth', [`operations[${last}].tool`]: 'tool',
+    const map = {'bas_relief.width_mm': 'width', 'bas_relief.depth_mm': 'depth', 'mesh_relief.width_mm': 'width',
+                 'mesh_relief.depth_mm': 'depth', 'mesh_relief.kind': 'mesh-kind', 'mesh_relief.view': 'view',
+                 'mesh_relief.up': 'up', [`operations[${last}].tool`]: 'tool',
                  [`operations[${last}].stepover_mm`]: 'stepover', machine: 'machine', name: 'name', file: 'file',
                  input_kind: 'kind'};
     if (edited || !map[path]) return path === 'file' ? null : 'spec';

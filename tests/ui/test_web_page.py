@@ -25,6 +25,24 @@ RUN_SPEC = {"bas_relief": {"width_mm": 30, "pitch_mm": 0.3, "depth_mm": 1.5},
             "operations": [{"strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 1.0}]}
 
 
+def write_dome_stl(path, n=16):
+    """A small binary STL: a bumpy dome over a square (2·n² triangles, 20 mm wide), open at the rim."""
+    import math
+    import struct
+    def z(i, j):
+        x, y = i / n - 0.5, j / n - 0.5
+        return 6 * max(0.0, 0.36 - x * x - y * y) + 0.4 * math.sin(9 * x) * math.sin(9 * y)
+    p = lambda i, j: (20.0 * i / n, 20.0 * j / n, z(i, j))
+    tris = []
+    for i in range(n):
+        for j in range(n):
+            tris += [(p(i, j), p(i + 1, j), p(i + 1, j + 1)), (p(i, j), p(i + 1, j + 1), p(i, j + 1))]
+    with open(path, "wb") as f:
+        f.write(b"ui test dome".ljust(80, b" ") + struct.pack("<I", len(tris)))
+        for t in tris:
+            f.write(struct.pack("<12fH", 0, 0, 0, *t[0], *t[1], *t[2], 0))
+
+
 def browser():
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
@@ -161,6 +179,67 @@ class WebPageTest(PageTest):
         self.wait(lambda: self.driver.execute_script(
             "const i = document.querySelector('img.thumb'); return i && i.complete && i.naturalWidth > 0"), message="thumbnail loads")
         self.__class__.dry_job = job_id
+
+    def test_1b_mesh_upload_dry_run_reaches_ready(self):
+        import tempfile
+        model = os.path.join(tempfile.mkdtemp(prefix="basso-ui-"), "dome.stl")
+        write_dome_stl(model)
+        self.open("#/new")
+        self.live()
+        self.wait(lambda: len(self.css("#preset option")) == 3, message="presets")
+        self.assertFalse(self.css("#view")[0].is_displayed(), "mesh fields hidden for a picture")
+        self.css("input[type=file]")[0].send_keys(model)
+        self.assertEqual(self.css("#kind")[0].get_property("value"), "mesh", "a .stl file is a 3D model")
+        self.assertTrue(self.css("#view")[0].is_displayed(), "mesh fields shown for a model")
+        from selenium.webdriver.support.ui import Select
+        Select(self.css("#mesh-kind")[0]).select_by_value("high")
+        self.assertEqual(self.css("#depth")[0].get_property("value"), "", "high relief: depth from SF")
+        for field, value in (("width", "24"), ("stepover", "1.2"), ("view", "0,80")):
+            el = self.css("#" + field)[0]
+            el.clear()
+            el.send_keys(value)
+        self.css("#name")[0].send_keys("ui mesh")
+        spec = json.loads(self.css("#spec")[0].get_property("value"))
+        self.assertNotIn("bas_relief", spec)
+        self.assertEqual(spec["mesh_relief"]["kind"], "high")
+        self.assertEqual(spec["mesh_relief"]["view"], "0,80")
+        self.assertEqual(spec["mesh_relief"]["width_mm"], 24)
+        self.assertNotIn("depth_mm", spec["mesh_relief"])
+        self.shot("new-job-mesh")
+        self.css("button[type=submit]")[0].click()
+        self.wait(lambda: self.driver.execute_script("return location.hash") == "#/", message="back to the queue")
+        find = "const c = [...document.querySelectorAll('article.card')].find(c => c.textContent.includes('ui mesh'));" \
+               " return c && c.dataset.job"
+        self.wait(lambda: self.driver.execute_script(find), message="the mesh job's card")
+        job_id = int(self.driver.execute_script(find))
+        self.wait(lambda: self.card_state(job_id) == "ready", timeout=90, message="mesh card ready")
+        job = self.daemon.job(job_id)
+        self.assertEqual(job["input_kind"], "mesh")
+        status, report, _ = self.daemon.request("GET", "/api/jobs/%d/files/report.json" % job_id)
+        self.assertEqual(status, 200)
+        if isinstance(report, bytes):
+            report = json.loads(report)
+        self.assertEqual(report["mesh"]["triangles"], 2 * 16 * 16)
+        self.assertEqual(report["mesh"]["boundary_loops"], 1)
+        # High relief: the range is SF (0.6) × the model's depth along the view.
+        relief = report["relief"]
+        self.assertAlmostEqual(relief["sf"], 0.6, places=6)
+        self.assertGreater(relief["model_depth_mm"], 1)
+        self.assertAlmostEqual(relief["depth_mm"], 0.6 * relief["model_depth_mm"], places=4)
+        self.assertAlmostEqual(relief["z_max_mm"] - relief["z_min_mm"], relief["depth_mm"], places=3)
+
+    def test_1c_bad_mesh_shows_the_servers_error(self):
+        import tempfile
+        self.allowed_console = ("status of 4",)
+        model = os.path.join(tempfile.mkdtemp(prefix="basso-ui-"), "empty.stl")
+        with open(model, "wb") as f:
+            f.write(b"solid empty\nendsolid empty\n")
+        self.open("#/new")
+        self.wait(lambda: len(self.css("#preset option")) == 3, message="presets")
+        self.css("input[type=file]")[0].send_keys(model)
+        self.css("button[type=submit]")[0].click()
+        self.wait(lambda: "no triangles" in self.text(".form-error"), message="the reader's error on the page")
+        self.assertEqual(self.driver.execute_script("return location.hash"), "#/new")
 
     def test_2_job_page_draws_the_3d_view(self):
         job_id = self.__class__.dry_job
