@@ -15,9 +15,9 @@ namespace {
 
 constexpr double kMaxCot = 1e4;
 
-struct Entry {
+struct Entry {  // half of a cotangent weight, ½·cot γ, filed under one end of its edge
   std::uint32_t col;
-  double w;
+  float w;
 };
 
 Error bad(const char* field, std::string message) {
@@ -77,8 +77,8 @@ detail::CsrMatrix assemble(const Mesh& mesh, double s, std::vector<double>& mass
       const double dot = -(u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
       const double cot = twice_area > 0 ? std::clamp(dot / twice_area, 0.0, kMaxCot) : 0.0;
       const std::uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
-      entries[static_cast<std::size_t>(fill[a]++)] = {b, 0.5 * cot};
-      entries[static_cast<std::size_t>(fill[b]++)] = {a, 0.5 * cot};
+      entries[static_cast<std::size_t>(fill[a]++)] = {b, static_cast<float>(0.5 * cot)};
+      entries[static_cast<std::size_t>(fill[b]++)] = {a, static_cast<float>(0.5 * cot)};
     }
   }
   detail::CsrMatrix A;

@@ -1,12 +1,12 @@
 // Edge counts of a mesh (mesh_clean.h, count_topology): every undirected edge with the number of
-// triangles using it, from an open-addressing table keyed by (min, max) vertex index; boundary
+// triangles using it, from the edges filed under their smaller vertex (a counting sort); boundary
 // loops are the connected components of the boundary edges (union–find over their vertices).
+#include <algorithm>
 #include <cstdio>
 #include <numeric>
 #include <string>
 
 #include "basso/core/mesh_clean.h"
-#include "mesh_hash.h"
 
 namespace basso {
 namespace {
@@ -30,37 +30,45 @@ struct DisjointSets {
 }  // namespace
 
 void count_topology(const Mesh& mesh, MeshReport& report) {
-  constexpr std::uint64_t kEmpty = ~0ull;
-  const std::size_t size = mesh_detail::table_size_for(mesh.triangles.size() * 3 / 2 + 1);
-  std::vector<std::uint64_t> keys(size, kEmpty);
-  std::vector<std::uint32_t> uses(size, 0);
+  const std::size_t n = mesh.vertices.size();
+  // Every triangle edge (a < b) filed under a by a counting sort, then each vertex's list sorted:
+  // a run of equal b is one edge, its length the triangles using it.
+  std::vector<std::size_t> start(n + 1, 0);
+  auto edge = [](const Triangle& t, int k) { return std::minmax(t[k], t[(k + 1) % 3]); };
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++start[edge(t, k).first + 1];
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::uint32_t> other(start[n]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
   for (const Triangle& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
-      std::size_t s = mesh_detail::mix64(key) & (size - 1);
-      while (keys[s] != kEmpty && keys[s] != key) s = (s + 1) & (size - 1);
-      keys[s] = key;
-      ++uses[s];
+      const auto [a, b] = edge(t, k);
+      other[fill[a]++] = b;
     }
   report.edges = report.boundary_edges = report.non_manifold_edges = report.boundary_loops = 0;
-  DisjointSets sets(mesh.vertices.size());
-  std::vector<std::uint8_t> on_boundary(mesh.vertices.size(), 0);
+  DisjointSets sets(n);
+  std::vector<std::uint8_t> on_boundary(n, 0);
   std::uint64_t boundary_vertices = 0, unions = 0;
-  for (std::size_t s = 0; s < size; ++s) {
-    if (keys[s] == kEmpty) continue;
-    ++report.edges;
-    if (uses[s] > 2) ++report.non_manifold_edges;
-    if (uses[s] != 1) continue;
-    ++report.boundary_edges;
-    const auto a = static_cast<std::uint32_t>(keys[s] >> 32),
-               b = static_cast<std::uint32_t>(keys[s]);
-    for (std::uint32_t v : {a, b})
-      if (!on_boundary[v]) {
-        on_boundary[v] = 1;
-        ++boundary_vertices;
-      }
-    unions += sets.unite(a, b);
+  for (std::uint32_t a = 0; a < n; ++a) {
+    const auto first = other.begin() + static_cast<std::ptrdiff_t>(start[a]);
+    const auto last = other.begin() + static_cast<std::ptrdiff_t>(start[a + 1]);
+    std::sort(first, last);
+    for (auto run = first; run != last;) {
+      const std::uint32_t b = *run;
+      const auto end = std::find_if(run, last, [b](std::uint32_t x) { return x != b; });
+      const auto uses = end - run;
+      run = end;
+      ++report.edges;
+      if (uses > 2) ++report.non_manifold_edges;
+      if (uses != 1) continue;
+      ++report.boundary_edges;
+      for (std::uint32_t v : {a, b})
+        if (!on_boundary[v]) {
+          on_boundary[v] = 1;
+          ++boundary_vertices;
+        }
+      unions += sets.unite(a, b);
+    }
   }
   report.boundary_loops = boundary_vertices - unions;  // components of the boundary-edge graph
 }

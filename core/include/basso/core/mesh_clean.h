@@ -50,6 +50,7 @@ Result<CleanMesh> clean_mesh(const Mesh& mesh, const std::string& name,
                              const MeshCleanOptions& options = {});
 
 // Fills the edge counts of `report` (edges, boundary_edges, boundary_loops, non_manifold_edges).
+// Every vertex index must be < mesh.vertices.size() (as clean_mesh leaves them).
 void count_topology(const Mesh& mesh, MeshReport& report);
 
 }  // namespace basso
