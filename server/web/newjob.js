@@ -29,15 +29,15 @@ export function mount(root, store) {
   const kind = h('select', {}, h('option', {value: 'image'}, 'picture (bas relief)'),
                  h('option', {value: 'heightmap'}, 'depth map (bright = near)'),
                  h('option', {value: 'mesh'}, '3D model (STL, OBJ, PLY, OFF)'), h('option', {value: 'gcode'}, 'G-code'));
-  // Mesh jobs only (mesh_relief): bas relief (SF 0.02) or high relief (SF 0.6: empty depth = SF × the
+  // Mesh jobs only (mesh_relief): the view points from the model to the viewer; bas relief (SF 0.02) or high relief (SF 0.6: empty depth = SF × the
   // model's depth along the view), the view direction and the optional up direction.
   const meshKind = h('select', {}, h('option', {value: 'bas'}, 'bas relief'), h('option', {value: 'high'}, 'high relief'));
   const view = h('input', {type: 'text', list: 'views', value: '+z', placeholder: '+z, -x, … or AZ,EL'});
   const up = h('input', {type: 'text', list: 'views', placeholder: 'automatic'});
   const views = h('datalist', {id: 'views'}, ['+z', '-z', '+x', '-x', '+y', '-y', '0,45'].map((v) => h('option', {value: v})));
   const meshFields = h('div', {class: 'grid mesh-only', hidden: true},
-    field('mesh-kind', 'Relief kind', meshKind), field('view', 'View along', view, 'the camera looks along this direction'),
-    field('up', 'Up', up, 'image up; empty: +y, or +z for side views'));
+    field('mesh-kind', 'Relief kind', meshKind), field('mesh-view', 'View from', view, 'from the model toward the viewer: +z looks down'),
+    field('mesh-up', 'Up', up, 'image up; empty: +y, or +z for side views'));
   const machine = h('select', {}, h('option', {value: ''}, '— none (dry run only) —'),
                     [...store.machines.keys()].map((m) => h('option', {value: m}, m)));
   const preset = h('select', {});
@@ -100,8 +100,8 @@ export function mount(root, store) {
     regenerate();
   }
   for (const el of [width, depth, tool, stepover, view, up]) el.addEventListener('input', regenerate);
-  kind.addEventListener('input', showKind);
-  meshKind.addEventListener('input', () => {
+  kind.addEventListener('change', showKind);
+  meshKind.addEventListener('change', () => {
     depth.value = meshKind.value === 'high' ? '' : currentPreset().fields.depth_mm;
     regenerate();
   });
@@ -133,8 +133,8 @@ export function mount(root, store) {
   function inputFor(path) {
     const last = lastOp();
     const map = {'bas_relief.width_mm': 'width', 'bas_relief.depth_mm': 'depth', 'mesh_relief.width_mm': 'width',
-                 'mesh_relief.depth_mm': 'depth', 'mesh_relief.kind': 'mesh-kind', 'mesh_relief.view': 'view',
-                 'mesh_relief.up': 'up', [`operations[${last}].tool`]: 'tool',
+                 'mesh_relief.depth_mm': 'depth', 'mesh_relief.kind': 'mesh-kind', 'mesh_relief.view': 'mesh-view',
+                 'mesh_relief.up': 'mesh-up', [`operations[${last}].tool`]: 'tool',
                  [`operations[${last}].stepover_mm`]: 'stepover', machine: 'machine', name: 'name', file: 'file',
                  input_kind: 'kind'};
     if (edited || !map[path]) return path === 'file' ? null : 'spec';

@@ -187,18 +187,20 @@ class WebPageTest(PageTest):
         self.open("#/new")
         self.live()
         self.wait(lambda: len(self.css("#preset option")) == 3, message="presets")
-        self.assertFalse(self.css("#view")[0].is_displayed(), "mesh fields hidden for a picture")
+        self.assertFalse(self.css("#mesh-view")[0].is_displayed(), "mesh fields hidden for a picture")
         self.css("input[type=file]")[0].send_keys(model)
         self.assertEqual(self.css("#kind")[0].get_property("value"), "mesh", "a .stl file is a 3D model")
-        self.assertTrue(self.css("#view")[0].is_displayed(), "mesh fields shown for a model")
+        self.assertTrue(self.css("#mesh-view")[0].is_displayed(), "mesh fields shown for a model")
         from selenium.webdriver.support.ui import Select
         Select(self.css("#mesh-kind")[0]).select_by_value("high")
         self.assertEqual(self.css("#depth")[0].get_property("value"), "", "high relief: depth from SF")
-        for field, value in (("width", "24"), ("stepover", "1.2"), ("view", "0,80")):
+        for field, value in (("width", "24"), ("stepover", "1.2"), ("mesh-view", "0,80")):
             el = self.css("#" + field)[0]
             el.clear()
             el.send_keys(value)
         self.css("#name")[0].send_keys("ui mesh")
+        if not self.css("input[type=checkbox]")[0].is_selected():
+            self.css("input[type=checkbox]")[0].click()  # dry run
         spec = json.loads(self.css("#spec")[0].get_property("value"))
         self.assertNotIn("bas_relief", spec)
         self.assertEqual(spec["mesh_relief"]["kind"], "high")
@@ -207,7 +209,9 @@ class WebPageTest(PageTest):
         self.assertNotIn("depth_mm", spec["mesh_relief"])
         self.shot("new-job-mesh")
         self.css("button[type=submit]")[0].click()
-        self.wait(lambda: self.driver.execute_script("return location.hash") == "#/", message="back to the queue")
+        self.wait(lambda: self.driver.execute_script("return location.hash") == "#/" or self.text(".form-error"),
+                  message="back to the queue")
+        self.assertEqual(self.text(".form-error"), "", "the server took the mesh job")
         find = "const c = [...document.querySelectorAll('article.card')].find(c => c.textContent.includes('ui mesh'));" \
                " return c && c.dataset.job"
         self.wait(lambda: self.driver.execute_script(find), message="the mesh job's card")
