@@ -29,8 +29,8 @@ export function mount(root, store) {
   const kind = h('select', {}, h('option', {value: 'image'}, 'picture (bas relief)'),
                  h('option', {value: 'heightmap'}, 'depth map (bright = near)'),
                  h('option', {value: 'mesh'}, '3D model (STL, OBJ, PLY, OFF)'), h('option', {value: 'gcode'}, 'G-code'));
-  // Mesh jobs only (mesh_relief): the view points from the model to the viewer; bas relief (SF 0.02) or high relief (SF 0.6: empty depth = SF × the
-  // model's depth along the view), the view direction and the optional up direction.
+  // Mesh jobs only (mesh_relief): the view points from the model to the viewer; bas relief
+  // (SF 0.02) or high relief (SF 0.6: empty depth = SF × the model's depth along the view).
   const meshKind = h('select', {}, h('option', {value: 'bas'}, 'bas relief'), h('option', {value: 'high'}, 'high relief'));
   const view = h('input', {type: 'text', list: 'views', value: '+z', placeholder: '+z, -x, … or AZ,EL'});
   const up = h('input', {type: 'text', list: 'views', placeholder: 'automatic'});
