@@ -40,7 +40,7 @@ Result<void> check(const MeshSmoothOptions& o) {
 
 // A = M + t·L_c and the lumped masses; `mean_edge` gets ē.
 detail::CsrMatrix assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge,
-               double& t) {
+                           double& t) {
   const std::size_t n = mesh.vertices.size();
   auto p = [&](std::uint32_t i, int k) { return double(mesh.vertices[i][k]); };
   double edge_sum = 0;
@@ -151,13 +151,14 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
       const double v = A.value[static_cast<std::size_t>(q)];
       for (int k = 0; k < 3; ++k) lx[k] += v * x[j + std::size_t(k)];
     }
-    for (int k = 0; k < 3; ++k) rhs[3 * i + std::size_t(k)] = lx[k] - mass[i] * x[3 * i + std::size_t(k)];
+    for (int k = 0; k < 3; ++k)
+      rhs[3 * i + std::size_t(k)] = lx[k] - mass[i] * x[3 * i + std::size_t(k)];
   }
   const int blocks = detail::pcg_blocks(A.n);
   const int workers = detail::worker_count(options.threads, blocks, A.value.size());
   const detail::IncompleteCholesky ic = detail::incomplete_cholesky(A, blocks);
-  const detail::Pcg3Stats solved = detail::solve_pcg3(A, ic, rhs, detail, options.tolerance,
-                                                      options.max_iterations, workers);
+  const detail::Pcg3Stats solved =
+      detail::solve_pcg3(A, ic, rhs, detail, options.tolerance, options.max_iterations, workers);
   local.iterations = solved.iterations;
   local.residual = solved.residual;
   if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled while smoothing");

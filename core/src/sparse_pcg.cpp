@@ -49,9 +49,12 @@ double shared_sum(const std::uint32_t* ci, const double* vi, int ni, const std::
                   const double* vj, int nj) {
   double s = 0;
   for (int p = 0, q = 0; p < ni && q < nj;) {
-    if (ci[p] < cj[q]) ++p;
-    else if (cj[q] < ci[p]) ++q;
-    else s += vi[p++] * vj[q++];
+    if (ci[p] < cj[q])
+      ++p;
+    else if (cj[q] < ci[p])
+      ++q;
+    else
+      s += vi[p++] * vj[q++];
   }
   return s;
 }
@@ -80,7 +83,8 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
       const auto j = static_cast<int>(a.col[static_cast<std::size_t>(p)]);
       count += j < i && j >= first[static_cast<std::size_t>(i)];
     }
-    ic.lower_start[static_cast<std::size_t>(i) + 1] = ic.lower_start[static_cast<std::size_t>(i)] + count;
+    ic.lower_start[static_cast<std::size_t>(i) + 1] =
+        ic.lower_start[static_cast<std::size_t>(i)] + count;
   }
   const auto nnz = static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(n)]);
   ic.lower_col.resize(nnz);
@@ -97,7 +101,8 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
       if (j < i && j >= first[static_cast<std::size_t>(i)]) {
         // L_ij = (a_ij − Σ_{k<j} L_ik L_jk) / L_jj
         const auto rj = static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(j)]);
-        const auto dj = static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(j) + 1]) - 1;
+        const auto dj =
+            static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(j) + 1]) - 1;
         const double s = shared_sum(&ic.lower_col[row], &l[row], static_cast<int>(at - row),
                                     &ic.lower_col[rj], &l[rj], static_cast<int>(dj - rj));
         ic.lower_col[at] = static_cast<std::uint32_t>(j);
@@ -113,7 +118,8 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
   ic.lower_value.assign(l.begin(), l.end());
   for (int i = 0; i < n; ++i)  // the diagonal as its reciprocal: the solves multiply
     ic.lower_value[static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(i) + 1]) - 1] =
-        static_cast<float>(1.0 / l[static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(i) + 1]) - 1]);
+        static_cast<float>(
+            1.0 / l[static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(i) + 1]) - 1]);
   // Lᵀ by rows: row j holds L_ij for i >= j, the diagonal first.
   ic.upper_start.assign(static_cast<std::size_t>(n) + 1, 0);
   for (std::size_t q = 0; q < nnz; ++q) ++ic.upper_start[ic.lower_col[q] + 1];
@@ -128,9 +134,10 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
       const auto j = ic.lower_col[static_cast<std::size_t>(q)];
       const auto to = static_cast<std::size_t>(fill[j]++);
       ic.upper_col[to] = static_cast<std::uint32_t>(i);
-      ic.upper_value[to] = ic.lower_col[static_cast<std::size_t>(q)] == static_cast<std::uint32_t>(i)
-                               ? ic.lower_value[static_cast<std::size_t>(q)]
-                               : static_cast<float>(l[static_cast<std::size_t>(q)]);
+      ic.upper_value[to] =
+          ic.lower_col[static_cast<std::size_t>(q)] == static_cast<std::uint32_t>(i)
+              ? ic.lower_value[static_cast<std::size_t>(q)]
+              : static_cast<float>(l[static_cast<std::size_t>(q)]);
     }
   return ic;
 }

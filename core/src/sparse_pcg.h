@@ -40,7 +40,7 @@ int pcg_blocks(int n);
 IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks);
 
 struct Pcg3Stats {
-  std::array<int, 3> iterations{};   // iterations until each column met the tolerance
+  std::array<int, 3> iterations{};  // iterations until each column met the tolerance
   std::array<double, 3> residual{};  // final ‖r‖ / ‖b‖ per column (0 for a zero right-hand side)
 };
 

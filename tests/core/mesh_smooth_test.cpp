@@ -49,7 +49,8 @@ std::vector<Vec3f> direct_smooth(const Mesh& m, double s) {
   std::vector<Vec3f> out(m.vertices.size());
   for (int k = 0; k < 3; ++k) {
     Eigen::VectorXd b(n);
-    for (int i = 0; i < n; ++i) b[i] = (mass[i] > 0 ? mass[i] : 1.0) * m.vertices[std::size_t(i)][k];
+    for (int i = 0; i < n; ++i)
+      b[i] = (mass[i] > 0 ? mass[i] : 1.0) * m.vertices[std::size_t(i)][k];
     const Eigen::VectorXd x = ldlt.solve(b);
     for (int i = 0; i < n; ++i) out[std::size_t(i)][k] = static_cast<float>(x[i]);
   }
@@ -66,7 +67,8 @@ Mesh random_mesh(std::mt19937& rng) {
   std::normal_distribution<float> jitter(0, 0.01f);
   for (Vec3f& v : m.vertices)
     for (float& x : v) x += jitter(rng);
-  if (rng() % 2) std::erase_if(m.triangles, [&](const Triangle& t) { return m.vertices[t[0]][2] > 0.4f; });
+  if (rng() % 2)
+    std::erase_if(m.triangles, [&](const Triangle& t) { return m.vertices[t[0]][2] > 0.4f; });
   const auto a = m.triangles[0][0], b = m.triangles[0][1];
   m.vertices.push_back({m.vertices[a][0] * 0.5f + m.vertices[b][0] * 0.5f + 1e-4f,
                         m.vertices[a][1] * 0.5f + m.vertices[b][1] * 0.5f,

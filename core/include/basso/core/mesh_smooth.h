@@ -2,8 +2,9 @@
 // Implicit cotangent-Laplacian smoothing of a mesh (Desbrun, Meyer, Schröder and Barr 1999), the
 // M_smooth of Wang 2011, §4.2: one backward-Euler step of the heat flow,
 //     (I + t·L) X_s = X,   L = M⁻¹ L_c,   t = s · ē²,
-// solved in the symmetric form (M + t·L_c) X_s = M X by conjugate gradients (Eigen, Jacobi
-// preconditioner) warm-started at X (as a solve for X − X_s from 0, see tolerance). L_c is the cotangent Laplacian with weights
+// solved in the symmetric form (M + t·L_c) X_s = M X by conjugate gradients on x, y and z at once,
+// preconditioned by a block-Jacobi incomplete Cholesky IC(0) (core/src/sparse_pcg.h), warm-started
+// at X (as a solve for X − X_s from 0, see tolerance). L_c is the cotangent Laplacian with weights
 // w_ij = ½ Σ max(cot γ, 0) over the triangles sharing edge ij (γ the angle opposite the edge;
 // clamped at 0 so obtuse triangles never give negative weights, and at 1e4 for needle
 // triangles); M is the lumped (barycentric) mass, a third of each incident triangle's area; ē is
@@ -28,9 +29,10 @@ struct MeshSmoothOptions {
   // D = X − X_s (A D = t·L_c X, from D = 0, which is the warm start at X), stopped at
   // ‖r‖ / ‖t·L_c X‖ <= tolerance. Default 1e-3 (D to about 0.1 % of itself), range [1e-12, 0.1].
   double tolerance = 1e-3;
-  // Conjugate-gradient iteration cap per coordinate. Default 500, range [1, 100000].
+  // Conjugate-gradient iteration cap. Default 500, range [1, 100000].
   int max_iterations = 500;
-  // Worker threads (one per coordinate, at most 3); 0 = hardware threads. Range [0, 256].
+  // Worker threads sharing the preconditioner's blocks (the result does not depend on them);
+  // 0 = the current executor's share. Range [0, 256].
   int threads = 0;
   // Polled before and after the solve: cancelled → ErrorCode::cancelled.
   CancelToken cancel;
