@@ -144,19 +144,21 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
     for (int k = 0; k < 3; ++k)
       x[3 * i + std::size_t(k)] =
           double(mesh.vertices[i][k]) - 0.5 * (double(box.min[k]) + box.max[k]);
-  for (std::size_t i = 0; i < n; ++i) {
-    double lx[3] = {0, 0, 0};
-    for (int q = A.start[i]; q < A.start[i + 1]; ++q) {
-      const std::size_t j = 3 * std::size_t{A.col[static_cast<std::size_t>(q)]};
-      const double v = A.value[static_cast<std::size_t>(q)];
-      for (int k = 0; k < 3; ++k) lx[k] += v * x[j + std::size_t(k)];
-    }
-    for (int k = 0; k < 3; ++k)
-      rhs[3 * i + std::size_t(k)] = lx[k] - mass[i] * x[3 * i + std::size_t(k)];
-  }
   const int blocks = detail::pcg_blocks(A.n);
   const int workers = detail::worker_count(options.threads, blocks, A.value.size());
-  const detail::IncompleteCholesky ic = detail::incomplete_cholesky(A, blocks);
+  detail::parallel_rows(A.n, workers, [&](int begin, int end, int) {
+    for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+      double lx[3] = {0, 0, 0};
+      for (int q = A.start[i]; q < A.start[i + 1]; ++q) {
+        const std::size_t j = 3 * std::size_t{A.col[static_cast<std::size_t>(q)]};
+        const double v = A.value[static_cast<std::size_t>(q)];
+        for (int k = 0; k < 3; ++k) lx[k] += v * x[j + std::size_t(k)];
+      }
+      for (int k = 0; k < 3; ++k)
+        rhs[3 * i + std::size_t(k)] = lx[k] - mass[i] * x[3 * i + std::size_t(k)];
+    }
+  });
+  const detail::IncompleteCholesky ic = detail::incomplete_cholesky(A, blocks, workers);
   const detail::Pcg3Stats solved =
       detail::solve_pcg3(A, ic, rhs, detail, options.tolerance, options.max_iterations, workers);
   local.iterations = solved.iterations;

@@ -63,7 +63,7 @@ double shared_sum(const std::uint32_t* ci, const double* vi, int ni, const std::
 
 int pcg_blocks(int n) { return std::clamp(n / 32768, 1, 16); }
 
-IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
+IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks, int workers) {
   IncompleteCholesky ic;
   const int n = a.n;
   blocks = std::clamp(blocks, 1, std::max(1, n));
@@ -89,7 +89,8 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
   const auto nnz = static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(n)]);
   ic.lower_col.resize(nnz);
   std::vector<double> l(nnz);
-  for (int i = 0; i < n; ++i) {
+  // Each block's rows refer only to rows of the same block: the blocks factor in parallel.
+  auto factor_row = [&](int i) {
     const auto row = static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(i)]);
     std::size_t at = row;
     double diagonal = 0;
@@ -114,7 +115,12 @@ IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks) {
     if (!(pivot > 0)) pivot = diagonal > 0 ? diagonal : 1.0;
     ic.lower_col[at] = static_cast<std::uint32_t>(i);
     l[at] = std::sqrt(pivot);
-  }
+  };
+  parallel_rows(blocks, workers, [&](int b0, int b1, int) {
+    for (int i = ic.block_start[static_cast<std::size_t>(b0)];
+         i < ic.block_start[static_cast<std::size_t>(b1)]; ++i)
+      factor_row(i);
+  });
   ic.lower_value.assign(l.begin(), l.end());
   for (int i = 0; i < n; ++i)  // the diagonal as its reciprocal: the solves multiply
     ic.lower_value[static_cast<std::size_t>(ic.lower_start[static_cast<std::size_t>(i) + 1]) - 1] =

@@ -37,7 +37,8 @@ int pcg_blocks(int n);
 // IC(0) of `a` in `blocks` row blocks. A pivot that is not positive (a vertex no triangle area
 // reaches: an all-zero row, or rounding on a badly conditioned row) is replaced by the diagonal,
 // or by 1 where that is not positive either, so the preconditioner stays positive definite.
-IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks);
+// `workers` threads (>= 1) factor the blocks.
+IncompleteCholesky incomplete_cholesky(const CsrMatrix& a, int blocks, int workers);
 
 struct Pcg3Stats {
   std::array<int, 3> iterations{};  // iterations until each column met the tolerance
