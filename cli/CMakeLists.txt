@@ -8,13 +8,9 @@ target_include_directories(basso_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(basso_cli PUBLIC basso_base
-                                PRIVATE basso_core basso_cam basso_protocol basso_sim
+                                PRIVATE basso_core basso_cam basso_pipeline basso_protocol basso_sim
                                         Boost::boost Boost::system nlohmann_json::nlohmann_json
                                         Threads::Threads)
-# TEMPORARY (until pipeline/): `basso toolpath` reads the daemon's relief section with the
-# daemon's parser.
-target_link_libraries(basso_cli PRIVATE basso_server)
-target_include_directories(basso_cli PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 basso_warnings(basso_cli)
 
 add_executable(basso src/main_basso.cpp)

@@ -21,8 +21,9 @@ basso_test_binary(basso_base_tests base basso_base)
 basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
+basso_test_binary(basso_pipeline_tests pipeline basso_pipeline)
 basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json)
-basso_test_binary(basso_cli_tests cli basso_cli basso_server nlohmann_json::nlohmann_json)
+basso_test_binary(basso_cli_tests cli basso_cli nlohmann_json::nlohmann_json)
 basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json)
 
 # The include rules of docs/architecture.md (layers, and cam's folders: gcode/ and simulate/ never

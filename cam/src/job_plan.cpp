@@ -5,6 +5,7 @@
 #include <map>
 
 #include "basso/cam/job_spec.h"
+#include "basso/cam/placement.h"
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/strategy/roughing.h"
 #include "basso/cam/strategy/waterline.h"
@@ -20,8 +21,8 @@ struct Stock {
 };
 
 Stock stock_of(const JobSpec& job, const Heightfield& relief) {
-  return {job.stock_width_mm > 0 ? job.stock_width_mm : job.relief_x_mm + relief.width_mm(),
-          job.stock_height_mm > 0 ? job.stock_height_mm : job.relief_y_mm + relief.height_mm()};
+  const Placement placed = place(job, relief);
+  return {placed.stock_width_mm, placed.stock_height_mm};
 }
 
 BorderMode border_of(const JobSpec& job, const Heightfield& relief) {
@@ -160,10 +161,8 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
   }
   if (job.cancel.cancelled()) return fail(ErrorCode::cancelled, "toolpath planning cancelled");
   // Work coordinates.
-  const Stock stock = stock_of(job, relief);
-  const double dx = job.xy_origin == XyOrigin::center ? -stock.width / 2 : 0.0;
-  const double dy = job.xy_origin == XyOrigin::center ? -stock.height / 2 : 0.0;
-  const double dz = job.z_origin == ZOrigin::table ? job.stock_thickness_mm : 0.0;
+  const Placement placed = place(job, relief);
+  const double dx = placed.work_dx_mm, dy = placed.work_dy_mm, dz = placed.work_dz_mm;
   for (auto& op : tp.operations)
     for (auto& m : op.moves) {
       m.end = {m.end.x + dx, m.end.y + dy, m.end.z + dz};

@@ -1,11 +1,13 @@
 #include "basso/cam/job_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
+#include "basso/cam/job_spec_json.h"
 #include "json_fields.h"
 #include "spec_problems.h"
 #include "tool_json.h"
@@ -193,16 +195,17 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
 
 }  // namespace
 
-Result<JobSpec> parse_job_spec(std::string_view text, const ToolLibrary& library,
-                               const std::string& source, std::vector<Error>* problems_out) {
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return fail(ErrorCode::parse_error, "job spec is not valid JSON", source);
+Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library, const std::string& source,
+                               std::vector<Error>* problems_out, std::span<const std::string_view> set_aside) {
   Problems p;
   JobSpec job;
   if (!doc.is_object()) {
     p.add("", "the job spec must be a JSON object");
   } else {
     parse_top(doc, job, p);
+    std::erase_if(p.list, [&](const Error& e) {  // the wrapping document's own keys
+      return std::find(set_aside.begin(), set_aside.end(), e.field) != set_aside.end() && doc.contains(e.field);
+    });
     auto it = doc.find("operations");
     if (it == doc.end() || !it->is_array() || it->empty()) {
       p.add("operations", "must be a non-empty array of operations");
@@ -223,6 +226,13 @@ Result<JobSpec> parse_job_spec(std::string_view text, const ToolLibrary& library
   if (problems_out) *problems_out = p.list;
   if (!p.empty()) return std::unexpected(detail::combine(p.list, source, "job spec"));
   return job;
+}
+
+Result<JobSpec> parse_job_spec(std::string_view text, const ToolLibrary& library,
+                               const std::string& source, std::vector<Error>* problems_out) {
+  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) return fail(ErrorCode::parse_error, "job spec is not valid JSON", source);
+  return parse_job_spec(doc, library, source, problems_out, {});
 }
 
 GcodeOptions gcode_options(const JobSpec& job) {

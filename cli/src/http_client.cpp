@@ -1,5 +1,7 @@
 #include "basso/cli/http_client.h"
 
+#include "basso/base/version.h"
+
 #include <random>
 #include <utility>  // before Boost 1.74 asio (awaitable.hpp uses std::exchange)
 #include <algorithm>
@@ -121,7 +123,7 @@ Result<HttpResponse> HttpClient::request(const std::string& method, const std::s
                                          const std::vector<std::pair<std::string, std::string>>& headers) {
   http::request<http::string_body> req(http::string_to_verb(method), target, 11);
   req.set(http::field::host, impl_->url.host);
-  req.set(http::field::user_agent, "basso/0.1.0");
+  req.set(http::field::user_agent, "basso/" + std::string(version));
   if (!impl_->token.empty()) req.set(http::field::authorization, "Bearer " + impl_->token);
   if (!content_type.empty()) req.set(http::field::content_type, content_type);
   for (const auto& [k, v] : headers) req.set(k, v);

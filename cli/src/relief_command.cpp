@@ -13,6 +13,7 @@
 #include "basso/core/bas_relief.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
+#include "basso/core/relief_from_picture.h"
 #include "basso/core/resample.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
@@ -164,15 +165,7 @@ int run_job(const ReliefJob& job) {
   const auto start = std::chrono::steady_clock::now();
   auto picture = load_gray_image(job.input, job.image);
   if (!picture) return report_error(kName, picture.error());
-  auto grid = grid_for_picture(picture->rows, picture->cols, job.grid);
-  if (!grid) return report_error(kName, as_cli_error(grid.error()));
-  BasReliefOptions relief_options = job.relief;
-  relief_options.pitch_mm = grid->pitch_mm;
-  auto valid = validate(relief_options);
-  if (!valid) return report_error(kName, as_cli_error(valid.error()));
-  auto samples = resample(*picture, grid->rows, grid->cols);
-  if (!samples) return report_error(kName, samples.error());
-  auto relief = make_bas_relief(*samples, *valid);
+  auto relief = relief_from_picture(*picture, job.grid, job.relief);
   if (!relief) return report_error(kName, as_cli_error(relief.error()));
 
   const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();

@@ -17,13 +17,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "args.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
-#include "args.h"
-#include "pipeline_stages.h"
+#include "basso/pipeline/job_document.h"
+#include "basso/pipeline/stages.h"
 
 namespace basso::cli {
 namespace {
@@ -133,47 +134,29 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
   return spec.dump();
 }
 
-// The daemon's job document wraps the toolpath spec: the same top-level keys plus its own
-// (machine, name, dry_run, input_kind, bas_relief). When `text` is such a document, checks the
-// daemon keys' types as bassod does (bas_relief in full, by the daemon's own parser), returns the
-// toolpath part and says so on stderr; any other text (a plain spec, or not JSON: parse_job_spec
-// reports that) comes back unchanged.
-Result<std::string> toolpath_part(std::string text, const std::string& path, bool quiet) {
-  const auto doc = nlohmann::json::parse(text, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object()) return text;
-  std::vector<std::string> keys;
-  for (const char* key : {"machine", "name", "dry_run", "input_kind", "bas_relief"})
-    if (doc.contains(key)) keys.push_back(key);
-  if (keys.empty()) return text;
-  auto bad = [&](const std::string& key, const std::string& what) {
-    Error e{ErrorCode::invalid_spec, what + " (a key of the daemon's job document, docs/api.md)"};
+// The job for --spec: a plain toolpath spec (docs/job-spec.md) or the daemon's job document, whose
+// daemon-only keys (machine, name, dry_run, input_kind, bas_relief) are checked as bassod checks
+// them and set aside with a note on stderr. Read once, every problem reported.
+Result<cam::JobSpec> job_from_document(std::string_view text, const std::string& path, const cam::ToolLibrary& library,
+                                       bool quiet) {
+  auto doc = pipeline::parse_job_document(text, {.tools = &library, .source = path});
+  if (!doc) return std::unexpected(doc.error());
+  if (doc->input_kind == pipeline::InputKind::gcode) {
+    Error e{ErrorCode::invalid_spec, "is gcode: that job streams a ready program; there is no toolpath to plan"
+                                     " (a key of the daemon's job document, docs/api.md)"};
     e.file = path;
-    e.field = key;
+    e.field = "input_kind";
     return std::unexpected(e);
-  };
-  for (const char* key : {"machine", "name"})
-    if (doc.contains(key) && !doc[key].is_string()) return bad(key, "must be a string");
-  if (doc.contains("dry_run") && !doc["dry_run"].is_boolean()) return bad("dry_run", "must be true or false");
-  if (doc.contains("input_kind")) {
-    const std::string kind = doc["input_kind"].is_string() ? doc["input_kind"].get<std::string>() : "";
-    if (kind != "image" && kind != "heightmap" && kind != "gcode")
-      return bad("input_kind", "must be image, heightmap or gcode");
-    if (kind == "gcode") return bad("input_kind", "is gcode: that job streams a ready program; there is no toolpath to plan");
   }
-  if (auto relief = server::parse_relief_spec(doc); !relief) {
-    Error e = relief.error();
-    e.file = path;
-    return std::unexpected(std::move(e));
-  }
-  if (!quiet) {
+  if (!quiet && !doc->present_daemon_keys.empty()) {
     std::string list;
-    for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+    for (const auto& k : doc->present_daemon_keys) list += (list.empty() ? "" : ", ") + k;
     std::fprintf(stderr,
                  "basso toolpath: note: %s is a bassod job document; using its toolpath spec and setting aside %s "
                  "(docs/job-spec.md)\n",
                  path.c_str(), list.c_str());
   }
-  return server::cam_spec_text(doc);
+  return std::move(*doc->toolpath);
 }
 
 std::string clock_text(double seconds) {
@@ -187,15 +170,14 @@ std::string clock_text(double seconds) {
 struct ProgressBar {
   bool on = false;
   int last = -1;
-  void operator()(double f, std::size_t op, const cam::JobSpec& job) {
+  void operator()(double f, std::string_view operation) {
     if (!on) return;
     const int pct = static_cast<int>(std::floor(f * 100));
     if (pct == last) return;
     last = pct;
     const int width = 30, fill = pct * width / 100;
     std::fprintf(stderr, "\r[%s%s] %3d%% %s   ", std::string(fill, '#').c_str(),
-                 std::string(width - fill, ' ').c_str(), pct,
-                 op < job.operations.size() ? job.operations[op].name.c_str() : "");
+                 std::string(width - fill, ' ').c_str(), pct, std::string(operation).c_str());
     if (pct >= 100) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -215,7 +197,7 @@ Result<void> run(const ParsedArgs& a) {
     return std::unexpected(std::move(e));
   }
 
-  std::string spec_text, spec_source = "command line";
+  Result<cam::JobSpec> job = fail(ErrorCode::internal, "no job");
   if (auto spec_path = a.get("spec")) {
     for (const char* single : {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm",
                                "stock-to-leave-mm", "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin",
@@ -224,15 +206,12 @@ Result<void> run(const ParsedArgs& a) {
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
     auto text = read_text(*spec_path);
     if (!text) return std::unexpected(text.error());
-    auto cam_text = toolpath_part(std::move(*text), *spec_path, quiet);
-    if (!cam_text) return std::unexpected(cam_text.error());
-    spec_text = std::move(*cam_text), spec_source = *spec_path;
+    job = job_from_document(*text, *spec_path, *library, quiet);
   } else {
     auto text = spec_from_flags(a);
     if (!text) return std::unexpected(text.error());
-    spec_text = std::move(*text);
+    job = cam::parse_job_spec(*text, *library, "command line");
   }
-  auto job = cam::parse_job_spec(spec_text, *library, spec_source);
   if (!job) return std::unexpected(job.error());
   if (auto d = a.get("dialect"); d && a.has("spec")) {
     auto dialect = cam::dialect_from_string(*d);
@@ -245,10 +224,12 @@ Result<void> run(const ParsedArgs& a) {
 
   const auto t0 = std::chrono::steady_clock::now();
   ProgressBar bar{.on = !quiet && ::isatty(STDERR_FILENO) != 0};
-  auto toolpath = cam::plan_job(*relief, *job, [&](double f, std::size_t op) { bar(f, op, *job); });
-  if (!toolpath) return std::unexpected(toolpath.error());
-  auto gcode = cam::write_gcode(*toolpath, cam::gcode_options(*job));
-  if (!gcode) return std::unexpected(gcode.error());
+  pipeline::StageControl control;
+  control.progress = [&](double f, std::string_view operation) { bar(f, operation); };
+  auto planned = pipeline::toolpath_stage(*relief, *job, control);
+  if (!planned) return std::unexpected(planned.error());
+  const cam::Toolpath* toolpath = &planned->toolpath;
+  const std::string* gcode = &planned->gcode;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::error_code ec;

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "args.h"
+#include "basso/base/version.h"
 
 namespace basso::cli {
 
@@ -9,7 +10,7 @@ int run_version(std::span<const std::string> args) {
   parser.positionals(0, 0);
   auto parsed = parser.parse_or_help(args, "version");
   if (!parsed) return parsed.error();
-  std::cout << "basso 0.1.0\n";
+  std::cout << "basso " << version << "\n";
   return 0;
 }
 

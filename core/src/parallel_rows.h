@@ -1,20 +1,20 @@
 #pragma once
-// Split a loop over rows into contiguous bands, one per worker thread (std::jthread), the caller
+// Split a loop over rows into contiguous bands, one per worker (base's parallel_for), the caller
 // working on the first band. Small jobs run on the calling thread only: starting a thread costs
 // tens of microseconds, more than a few thousand samples of work.
 
 #include <algorithm>
 #include <cstddef>
-#include <thread>
-#include <vector>
+
+#include "basso/base/parallel.h"
 
 namespace basso::detail {
 
-// Worker count for `threads` (0 = hardware threads), never more than one per `min_samples` of
+// Worker count for `threads` (0 = the current executor's share), never more than one per `min_samples` of
 // work and never more than `rows`.
 inline int worker_count(int threads, int rows, std::size_t samples,
                         std::size_t min_samples = 1u << 15) {
-  int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int n = threads > 0 ? threads : current_executor().concurrency();
   n = std::min<std::size_t>(static_cast<std::size_t>(n), std::max<std::size_t>(1, samples / min_samples));
   return std::clamp(n, 1, std::max(1, rows));
 }
@@ -27,14 +27,8 @@ void parallel_rows(int rows, int workers, Body&& body) {
     body(0, rows, 0);
     return;
   }
-  auto band_begin = [&](int w) {
-    return static_cast<int>(static_cast<long long>(rows) * w / workers);
-  };
-  std::vector<std::jthread> pool;
-  pool.reserve(static_cast<std::size_t>(workers - 1));
-  for (int w = 1; w < workers; ++w)
-    pool.emplace_back([&, w] { body(band_begin(w), band_begin(w + 1), w); });
-  body(0, band_begin(1), 0);
-}  // jthreads join here
+  const ThreadExecutor threads(workers);  // the count was chosen from the caller's share
+  parallel_for(rows, body, {.executor = &threads});
+}
 
 }  // namespace basso::detail

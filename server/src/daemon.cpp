@@ -1,12 +1,17 @@
 #include "basso/server/daemon.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <thread>
 
 namespace basso::server {
 
 Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFactory links) {
   std::unique_ptr<Daemon> d(new Daemon());
   d->config_ = config;
+  // Each generation worker's share of the cores (base/parallel.h).
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  d->pipeline_ = LibraryPipeline(std::max(1, cores / std::max(1, config.workers)));
   std::error_code ec;
   for (const char* sub : {"", "uploads", "jobs"}) {
     std::filesystem::create_directories(config.data_dir / sub, ec);

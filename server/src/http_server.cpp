@@ -1,5 +1,7 @@
 #include "basso/server/http_server.h"
 
+#include "basso/base/version.h"
+
 #include <chrono>
 #include <deque>
 #include <limits>
@@ -138,7 +140,7 @@ class Session : public std::enable_shared_from_this<Session> {
   template <class Body>
   void finish(http::response<Body>& res, const ApiResponse& r, bool keep_alive) {
     res.version(version_ ? version_ : 11);
-    res.set(http::field::server, "bassod/0.1.0");
+    res.set(http::field::server, "bassod/" + std::string(version));
     if (!r.content_type.empty()) res.set(http::field::content_type, r.content_type);
     for (const auto& [k, v] : r.headers) res.set(k, v);
     res.keep_alive(keep_alive);

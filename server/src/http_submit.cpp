@@ -8,8 +8,10 @@
 #include "api_json.h"
 #include "basso/core/image_io.h"
 #include "basso/base/text_position.h"
+#include "basso/pipeline/job_document_json.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
+#include "pipeline_stages.h"
 
 namespace basso::server {
 
@@ -134,6 +136,17 @@ Result<JobKeys> take_job_keys(json& spec) {
   return k;
 }
 
+// The spec read as the job document it will be generated from, without writing it out again:
+// the relief section and the cam job spec, every problem at once (daemon keys already taken).
+Result<void> check_job_document(const json& spec, InputKind kind, const std::filesystem::path& tools_file) {
+  if (kind == InputKind::gcode) return {};
+  auto library = daemon_tool_library(tools_file);
+  if (!library) return std::unexpected(library.error());
+  auto doc = pipeline::job_document_from_json(spec, {.kind = kind, .tools = &*library, .source = "spec"});
+  if (!doc) return std::unexpected(doc.error());
+  return {};
+}
+
 Result<json> parse_spec_text(std::string_view text, const std::string& where) {
   if (text.empty()) return json::object();
   try {
@@ -217,7 +230,7 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
   if (!keys) return error(keys.error());
   auto detected = detect_input(file->content_type, file->body, file->filename, keys->input_kind);
   if (!detected) return error(detected.error());
-  if (auto ok = validate_job_spec(spec->dump(), detected->kind, jobs_.config().tools_file); !ok) return error(ok.error());
+  if (auto ok = check_job_document(*spec, detected->kind, jobs_.config().tools_file); !ok) return error(ok.error());
   if (auto ok = check_input(*detected, file->body, jobs_.config().limits); !ok) return error(ok.error());
   auto stored = store_bytes(jobs_.config().data_dir, random_id(), detected->extension, file->body);
   if (!stored) return error(stored.error());
@@ -256,7 +269,7 @@ ApiResponse Api::submit_json(const ApiRequest& req) {
       return error(field_error(ErrorCode::invalid_spec, "input_kind", "does not match the uploaded file"));
     kind = *keys->input_kind;
   }
-  if (auto ok = validate_job_spec(spec.dump(), kind, jobs_.config().tools_file); !ok) return error(ok.error());
+  if (auto ok = check_job_document(spec, kind, jobs_.config().tools_file); !ok) return error(ok.error());
   SubmitRequest s{kind, upload->path, spec.dump(), keys->name.empty() ? "upload " + id.substr(0, 8) : keys->name,
                   keys->machine, keys->dry_run};
   auto job = jobs_.submit(s);

@@ -44,22 +44,6 @@ bool allowed_transition(JobState from, JobState to) {
   return false;
 }
 
-std::string_view to_string(InputKind kind) {
-  switch (kind) {
-    case InputKind::image: return "image";
-    case InputKind::heightmap: return "heightmap";
-    case InputKind::gcode: return "gcode";
-  }
-  return "image";
-}
-
-std::optional<InputKind> input_kind_from(std::string_view text) {
-  if (text == "image") return InputKind::image;
-  if (text == "heightmap") return InputKind::heightmap;
-  if (text == "gcode") return InputKind::gcode;
-  return std::nullopt;
-}
-
 std::string_view to_string(JobAction action) {
   switch (action) {
     case JobAction::start: return "start";

@@ -1,9 +1,11 @@
+// LibraryPipeline: one job document, pipeline/'s stages in order, the artifacts in the job's
+// directory.
 #include <chrono>
 #include <fstream>
 #include <future>
 #include <sstream>
 
-#include "basso/core/heightmap_io.h"
+#include "basso/base/parallel.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -36,29 +38,6 @@ Result<void> write_all(const std::filesystem::path& p, const std::string& text) 
   return {};
 }
 
-}  // namespace
-
-Result<void> validate_job_spec(const std::string& spec_json, InputKind kind,
-                               const std::filesystem::path& tools_file) {
-  json spec = json::parse(spec_json, nullptr, false);
-  if (spec.is_discarded() || !spec.is_object()) {
-    Error e{ErrorCode::invalid_spec, "the job spec must be a JSON object"};
-    e.field = "spec";
-    return std::unexpected(e);
-  }
-  if (kind != InputKind::gcode) {
-    auto relief = parse_relief_spec(spec);
-    if (!relief) return std::unexpected(relief.error());
-    auto library = daemon_tool_library(tools_file);
-    if (!library) return std::unexpected(library.error());
-    auto job = cam::parse_job_spec(cam_spec_text(spec), *library, "spec");
-    if (!job) return std::unexpected(job.error());
-  }
-  return {};
-}
-
-namespace {
-
 // The relief files written on a thread of their own while the toolpath and the dry run run; the
 // destructor waits, so no path out of generate() leaves it writing.
 class BackgroundFiles {
@@ -80,39 +59,58 @@ class BackgroundFiles {
   std::future<std::pair<Result<void>, double>> done_;
 };
 
+// Picture → relief → toolpath → G-code → dry run, with the relief files written beside them.
+Result<std::string> generate_program(const GenerationRequest& request, json& report, GenerationResult& out) {
+  auto library = daemon_tool_library(request.tools_file);
+  if (!library) return std::unexpected(library.error());
+  auto doc = pipeline::parse_job_document(request.job.spec_json,
+                                          {.kind = request.job.input_kind, .tools = &*library, .source = "spec"});
+  if (!doc) return std::unexpected(doc.error());
+  const pipeline::StageControl control{.cancel = request.cancel};
+  auto relief = pipeline::relief_stage({.picture = request.input.string(),
+                                        .kind = request.job.input_kind,
+                                        .spec = doc->relief,
+                                        .max_megapixels = request.limits.max_megapixels},
+                                       control);
+  if (!relief) return std::unexpected(relief.error());
+  out.timings.push_back({"decode", relief->decode_s});
+  out.timings.push_back({"relief", relief->relief_s});
+  report["relief"] = relief_report(*relief);
+  if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled after the relief stage");
+  BackgroundFiles files(relief->relief, request.out_dir, request.cancel);
+  auto planned = pipeline::toolpath_stage(relief->relief, *doc->toolpath, control);
+  if (!planned) return std::unexpected(planned.error());
+  out.timings.push_back({"toolpath", planned->toolpath_s});
+  out.timings.push_back({"gcode", planned->gcode_s});
+  if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the dry run");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto dry = pipeline::dry_run_stage(relief->relief, *doc->toolpath, planned->toolpath, control);
+  if (!dry) return std::unexpected(dry.error());
+  if (auto w = write_dry_run_files(*dry, request.out_dir, report); !w) return std::unexpected(w.error());
+  out.warnings.insert(out.warnings.end(), dry->warnings.begin(), dry->warnings.end());
+  out.timings.push_back({"dry_run", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+  if (auto written = files.wait(out.timings); !written) return std::unexpected(written.error());
+  return std::move(planned->gcode);
+}
+
 }  // namespace
+
+LibraryPipeline::LibraryPipeline(int threads_per_job) : threads_per_job_(threads_per_job) {}
 
 Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& request) {
   using clock = std::chrono::steady_clock;
+  // This job's share of the cores: every parallel loop of the libraries below runs on it.
+  const ThreadExecutor share(threads_per_job_);
+  const ExecutorScope scope(share);
   GenerationResult out;
   json report{{"job", request.job.id}, {"input_kind", std::string(to_string(request.job.input_kind))}};
-  json spec = json::parse(request.job.spec_json, nullptr, false);
-  if (spec.is_discarded()) spec = json::object();
-  std::string program;
-  if (request.job.input_kind == InputKind::gcode) {
-    auto text = read_all(request.input);
-    if (!text) return std::unexpected(text.error());
-    program = std::move(*text);
-  } else {
-    auto relief_spec = parse_relief_spec(spec);
-    if (!relief_spec) return std::unexpected(relief_spec.error());
-    auto relief = relief_stage(request, *relief_spec, report, out.timings);
-    if (!relief) return std::unexpected(relief.error());
-    if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled after the relief stage");
-    BackgroundFiles files(*relief, request.out_dir, request.cancel);
-    auto planned = toolpath_stage(request, *relief, spec, out.timings);
-    if (!planned) return std::unexpected(planned.error());
-    program = std::move(planned->gcode);
-    if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the dry run");
-    auto t2 = clock::now();
-    if (auto d = dry_run_stage(request, *planned, *relief, report, out.warnings); !d) return std::unexpected(d.error());
-    out.timings.push_back({"dry_run", std::chrono::duration<double>(clock::now() - t2).count()});
-    if (auto written = files.wait(out.timings); !written) return std::unexpected(written.error());
-  }
+  auto program = request.job.input_kind == InputKind::gcode ? read_all(request.input)
+                                                            : generate_program(request, report, out);
+  if (!program) return std::unexpected(program.error());
   if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the program was written");
-  if (auto w = write_all(request.out_dir / "program.nc", program); !w) return std::unexpected(w.error());
+  if (auto w = write_all(request.out_dir / "program.nc", *program); !w) return std::unexpected(w.error());
   auto t1 = clock::now();
-  auto checked = program_stage(request, program, report, out.warnings);
+  auto checked = check_program(request, *program, report, out.warnings);
   if (!checked) return std::unexpected(checked.error());
   out.timings.push_back({"check", std::chrono::duration<double>(clock::now() - t1).count()});
   out.lines_total = checked->first;

@@ -1,6 +1,5 @@
-// The relief stage: job spec "relief" section, picture → bas relief → relief artifacts.
+// The relief artifacts of LibraryPipeline: report["relief"] and the relief files.
 #include "basso/core/heightmap_io.h"
-#include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "pipeline_stages.h"
@@ -9,102 +8,14 @@ namespace basso::server {
 
 using nlohmann::json;
 
-namespace {
-
-Error spec_error(const std::string& field, std::string message) {
-  Error e{ErrorCode::invalid_spec, std::move(message)};
-  e.field = "bas_relief." + field;
-  return e;
-}
-
-}  // namespace
-
-Result<ReliefSpec> parse_relief_spec(const json& spec) {
-  ReliefSpec out;
-  if (!spec.contains("bas_relief")) return out;
-  const json& r = spec["bas_relief"];
-  if (!r.is_object()) {
-    Error e{ErrorCode::invalid_spec, "must be an object"};
-    e.field = "bas_relief";
-    return std::unexpected(e);
-  }
-  BasReliefOptions& o = out.options;
-  struct Number {
-    const char* key;
-    double* out;
-  };
-  double width = 0, height = 0;
-  const Number numbers[] = {
-      {"alpha_ratio", &o.alpha_ratio}, {"beta", &o.beta}, {"noise_threshold", &o.noise_threshold},
-      {"sigma_px", &o.sigma_px}, {"lambda", &o.lambda}, {"gamma", &o.gamma}, {"depth_mm", &o.depth_mm},
-      {"silhouette_threshold", &o.silhouette_threshold}, {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
-      {"bilateral_sigma_gray", &o.bilateral_sigma_gray}, {"pitch_mm", &out.grid.pitch_mm},
-      {"width_mm", &width}, {"height_mm", &height}};
-  for (auto it = r.begin(); it != r.end(); ++it) {
-    const std::string& key = it.key();
-    bool known = false;
-    for (const auto& n : numbers)
-      if (key == n.key) {
-        known = true;
-        if (!it->is_number()) return std::unexpected(spec_error(key, "must be a number"));
-        *n.out = it->get<double>();
-      }
-    if (key == "invert" || key == "bilateral") {
-      known = true;
-      if (!it->is_boolean()) return std::unexpected(spec_error(key, "must be true or false"));
-      (key == "invert" ? o.invert : o.bilateral) = it->get<bool>();
-    }
-    if (key == "mode") {
-      known = true;
-      const std::string m = it->is_string() ? it->get<std::string>() : "";
-      if (m == "gradient") o.mode = ReliefMode::gradient;
-      else if (m == "linear") o.mode = ReliefMode::linear;
-      else if (m == "depth") o.mode = ReliefMode::depth;
-      else return std::unexpected(spec_error(key, "must be gradient, linear or depth"));
-    }
-    if (!known) return std::unexpected(spec_error(key, "unknown relief option (see docs/api.md)"));
-  }
-  if (width > 0 && height > 0) return std::unexpected(spec_error("height_mm", "give width_mm or height_mm, not both"));
-  if (width < 0 || height < 0) return std::unexpected(spec_error(width < 0 ? "width_mm" : "height_mm", "must be > 0"));
-  if (height > 0) out.grid = GridRequest{.width_mm = 0, .height_mm = height, .pitch_mm = out.grid.pitch_mm};
-  else if (width > 0) out.grid.width_mm = width;
-  BasReliefOptions probe = o;
-  probe.pitch_mm = out.grid.pitch_mm;
-  if (auto v = validate(probe); !v) {
-    Error e = v.error();
-    e.field = "bas_relief." + e.field;
-    return std::unexpected(e);
-  }
-  return out;
-}
-
-Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec, json& report,
-                                 std::vector<StageTiming>& timings) {
-  StageClock clock(timings);
-  ImageLoadOptions load{.max_megapixels = request.limits.max_megapixels};
-  auto picture = load_gray_image(request.input.string(), load);
-  if (!picture) return std::unexpected(picture.error());
-  GridRequest grid_request = spec.grid;
-  grid_request.max_megasamples = request.limits.max_megapixels;
-  auto grid = grid_for_picture(picture->rows, picture->cols, grid_request);
-  if (!grid) return std::unexpected(grid.error());
-  BasReliefOptions options = spec.options;
-  options.pitch_mm = grid->pitch_mm;
-  if (request.job.input_kind == InputKind::heightmap) options.mode = ReliefMode::depth;
-  auto samples = resample(*picture, grid->rows, grid->cols);
-  if (!samples) return std::unexpected(samples.error());
-  clock.lap("decode");
-  options.cancel = request.cancel;
-  auto relief = make_bas_relief(*samples, options);
-  if (!relief) return std::unexpected(relief.error());
-  clock.lap("relief");
-  const HeightRange range = height_range(*relief);
-  report["relief"] = {{"rows", relief->rows},          {"cols", relief->cols},
-                      {"pitch_mm", relief->pitch_mm},  {"width_mm", relief->width_mm()},
-                      {"height_mm", relief->height_mm()}, {"z_min_mm", range.min},
-                      {"z_max_mm", range.max},
-                      {"picture", {{"rows", picture->rows}, {"cols", picture->cols}}}};
-  return relief;
+json relief_report(const pipeline::ReliefStage& stage) {
+  const Heightfield& relief = stage.relief;
+  const HeightRange range = height_range(relief);
+  return {{"rows", relief.rows},          {"cols", relief.cols},
+          {"pitch_mm", relief.pitch_mm},  {"width_mm", relief.width_mm()},
+          {"height_mm", relief.height_mm()}, {"z_min_mm", range.min},
+          {"z_max_mm", range.max},
+          {"picture", {{"rows", stage.picture_rows}, {"cols", stage.picture_cols}}}};
 }
 
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,

@@ -71,9 +71,7 @@ Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& to
   const detail::ClKernel& k = **kernel;
   if (auto finite = check_finite(field, 0, field.rows); !finite)
     return std::unexpected(finite.error());
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = options.threads > 0 ? options.threads : current_executor().concurrency();
   const detail::PaddedField padded = detail::pad_field(field.heights.data(), field.rows, field.cols,
                                                        k.reach, 0, field.rows,
                                                        border_value(options), threads);

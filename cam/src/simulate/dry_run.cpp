@@ -7,6 +7,7 @@
 #include <map>
 #include <thread>
 
+#include "basso/base/parallel.h"
 #include "basso/cam/arc_geometry.h"
 #include "simulate/dry_run_setup.h"
 #include "simulate/swept_cutter.h"
@@ -304,23 +305,19 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
   }
 
   // Carve, in row bands.
-  const int hw = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int hw = options.threads > 0 ? options.threads : current_executor().concurrency();
   const int bands = std::clamp(hw * 4, 1, std::max(1, stock.rows));
   std::vector<BandResult> results(static_cast<std::size_t>(bands));
-  std::atomic<int> next_band{0};
   const double floor_z = -options.stock.thickness_mm;
-  auto worker = [&] {
-    for (int b; (b = next_band.fetch_add(1)) < bands;) {
+  const ThreadExecutor workers(hw);
+  parallel_for(bands, [&](int b0, int b1, int) {
+    for (int b = b0; b < b1; ++b) {
       const int r0 = static_cast<int>(static_cast<long long>(stock.rows) * b / bands);
       const int r1 = static_cast<int>(static_cast<long long>(stock.rows) * (b + 1) / bands);
       if (r1 > r0) results[static_cast<std::size_t>(b)] =
           carve_band(stock, cutters->shapes, segments, r0, r1, floor_z, options.rapid_clearance_mm, options.cancel);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(hw, bands); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  }, {.chunk = 1, .executor = &workers});
   // Every band polls the token (a cancelled one stops each band at its next poll): no partial
   // report.
   if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "dry run cancelled");

@@ -8,6 +8,7 @@
 #include <span>
 #include <thread>
 
+#include "basso/base/parallel.h"
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/path_simplify.h"
 #include "strategy/distance_transform.h"
@@ -221,7 +222,7 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const Heightfield& w = o.along_y ? work : field;
   const auto lines = pass_lines(w.rows, o.step_samples);
   const int threads = std::max(
-      1, std::min<int>(o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
+      1, std::min<int>(o.threads > 0 ? o.threads : current_executor().concurrency(),
                        static_cast<int>(lines.size())));
   PassGroup group;
   std::vector<std::vector<Section>> line_sections(lines.size());

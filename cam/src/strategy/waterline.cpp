@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "basso/base/parallel.h"
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/linking.h"
 #include "strategy/waterline_repair.h"
@@ -60,15 +61,11 @@ namespace {
 
 // fn(0), ..., fn(n - 1) on up to `threads` threads (the caller's included), in any order.
 template <class Fn>
-void parallel_for(std::size_t n, int threads, const Fn& fn) {
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
-  };
-  const int count = static_cast<int>(std::min<std::size_t>(std::max(1, threads), std::max<std::size_t>(1, n)));
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < count; ++t) pool.emplace_back(work);
-  work();
+void each_in_parallel(std::size_t n, int threads, const Fn& fn) {
+  const ThreadExecutor executor(threads);
+  parallel_for(static_cast<int>(n), [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) fn(static_cast<std::size_t>(i));
+  }, {.chunk = 1, .executor = &executor});
 }
 
 // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
@@ -113,15 +110,14 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
                                       .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
   detail::RepairOptions offset = contour;
   offset.free_on_right = false;  // offset loops keep the blocked side on their right
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = o.threads > 0 ? o.threads : hardware;
+  const int threads = o.threads > 0 ? o.threads : current_executor().concurrency();
   // 1. Each level's raw loops (marching squares, offset loop candidates), levels in parallel.
   struct RawLevel {
     std::vector<detail::VertexLoop> contours;
     std::vector<std::vector<Point3>> offsets;
   };
   std::vector<RawLevel> raw(levels.size());
-  parallel_for(levels.size(), threads, [&](std::size_t i) {
+  each_in_parallel(levels.size(), threads, [&](std::size_t i) {
     if (o.cancel.cancelled()) return;
     raw[i].contours = detail::iso_contour_vertices(map, levels[i], outside);
     if (o.clear_levels)
@@ -143,7 +139,7 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   std::vector<std::vector<Point3>> repaired(tasks.size());
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  parallel_for(tasks.size(), threads, [&](std::size_t t) {
+  each_in_parallel(tasks.size(), threads, [&](std::size_t t) {
     if (o.cancel.cancelled()) return;
     const Task& task = tasks[t];
     repaired[t] = task.offset ? detail::repair_loop(raw[task.level].offsets[task.index], gouge, offset)

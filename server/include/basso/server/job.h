@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "basso/base/error.h"
+#include "basso/pipeline/job_document.h"
 
 namespace basso::server {
 
@@ -29,10 +30,10 @@ std::optional<JobState> job_state_from(std::string_view text);
 bool is_terminal(JobState state);  // done, failed, cancelled, interrupted (and ready for dry runs)
 bool allowed_transition(JobState from, JobState to);
 
-// What the job was made from.
-enum class InputKind { image, heightmap, gcode };
-std::string_view to_string(InputKind kind);
-std::optional<InputKind> input_kind_from(std::string_view text);
+// What the job was made from (the job document's input kind).
+using pipeline::InputKind;
+using pipeline::input_kind_from;
+using pipeline::to_string;
 
 // Operator actions and whether the state allows them; the reason names the state.
 enum class JobAction { start, pause, resume, cancel, retry, remove };

@@ -54,17 +54,16 @@ class Pipeline {
   virtual Result<GenerationResult> generate(const GenerationRequest& request) = 0;
 };
 
-// The real pipeline over basso_core and basso_cam.
+// The real pipeline: pipeline/'s stages over basso_core and basso_cam.
 class LibraryPipeline final : public Pipeline {
  public:
+  // Each job's parallel loops run on `threads_per_job` threads (0 = every hardware thread); the
+  // daemon gives each generation worker its share of the cores.
+  explicit LibraryPipeline(int threads_per_job = 0);
   Result<GenerationResult> generate(const GenerationRequest& request) override;
-};
 
-// Validates the parts of a job spec the daemon can check at submission (JSON object, known
-// bas_relief options, the cam job spec of docs/job-spec.md) so a bad spec is 422 at POST time,
-// with the field path.
-// `tools_file` "" = cam's default tool library path.
-Result<void> validate_job_spec(const std::string& spec_json, InputKind kind,
-                               const std::filesystem::path& tools_file);
+ private:
+  int threads_per_job_;
+};
 
 }  // namespace basso::server

@@ -1,0 +1,20 @@
+#include "basso/core/relief_from_picture.h"
+
+namespace basso {
+
+Result<Heightfield> relief_from_picture(const GrayImage& picture, const GridRequest& grid_request,
+                                        BasReliefOptions options, const ReliefStageDone& done) {
+  auto grid = grid_for_picture(picture.rows, picture.cols, grid_request);
+  if (!grid) return std::unexpected(grid.error());
+  options.pitch_mm = grid->pitch_mm;
+  auto valid = validate(std::move(options));
+  if (!valid) return std::unexpected(valid.error());
+  auto samples = resample(picture, grid->rows, grid->cols);
+  if (!samples) return std::unexpected(samples.error());
+  if (done) done("resampled");
+  auto relief = make_bas_relief(*samples, *valid);
+  if (relief && done) done("relief");
+  return relief;
+}
+
+}  // namespace basso

@@ -1,0 +1,86 @@
+#pragma once
+// The stages of a job: picture or depth map → relief → toolpath and G-code → dry run, and a G-code
+// program → checks and run time. Each is a function of typed inputs that polls a cancel token
+// where stopping is cheap (returning ErrorCode::cancelled, never a partial result) and reports its
+// progress. They write no files: the front ends decide the artifacts (bassod's job directory,
+// `basso toolpath -o`).
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "basso/base/cancel.h"
+#include "basso/base/error.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/job_spec.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/machine_profile.h"
+#include "basso/cam/simulate/run_time_planner.h"
+#include "basso/cam/toolpath.h"
+#include "basso/core/heightfield.h"
+#include "basso/pipeline/job_document.h"
+
+namespace basso::pipeline {
+
+// How a stage runs. Default: nobody cancels, nobody listens.
+struct StageControl {
+  CancelToken cancel;
+  // The stage's fraction done (0..1) and what it is working on ("relief", an operation's name).
+  std::function<void(double fraction, std::string_view what)> progress;
+};
+
+struct ReliefInput {
+  std::string picture;                 // path of the picture or depth map
+  InputKind kind = InputKind::image;   // heightmap: the picture is a depth map (ReliefMode::depth)
+  ReliefSpec spec;
+  double max_megapixels = 64.0;        // picture and grid size limit (ImageLoadOptions, GridRequest)
+};
+
+struct ReliefStage {
+  Heightfield relief;
+  int picture_rows = 0, picture_cols = 0;
+  double decode_s = 0.0;  // read, decode and resample, wall seconds
+  double relief_s = 0.0;  // the relief itself
+};
+
+// Loads the picture and makes its relief with core's relief_from_picture.
+Result<ReliefStage> relief_stage(const ReliefInput& input, const StageControl& control = {});
+
+struct PlannedProgram {
+  cam::Toolpath toolpath;
+  std::string gcode;
+  double toolpath_s = 0.0, gcode_s = 0.0;  // wall seconds
+};
+
+// The toolpath for `job` on `relief` (cam's plan_job) and its G-code (the job's dialect).
+// Progress: the fraction of the whole job, with the name of the operation being planned.
+Result<PlannedProgram> toolpath_stage(const Heightfield& relief, const cam::JobSpec& job,
+                                      const StageControl& control = {});
+
+struct DryRunStage {
+  cam::DryRunOptions options;   // the stock as the job places it
+  Heightfield target;           // the relief in work coordinates, as plan_job placed it
+  cam::DryRunReport report;
+  std::vector<std::string> warnings;  // rapids into material, deep plunges, gouges
+};
+
+// Carves `toolpath` (each operation with its own tool) into the stock the job places and
+// compares it with the placed relief.
+Result<DryRunStage> dry_run_stage(const Heightfield& relief, const cam::JobSpec& job,
+                                  const cam::Toolpath& toolpath, const StageControl& control = {});
+
+struct ProgramStage {
+  cam::Toolpath toolpath;          // the program read back
+  cam::RunTimeEstimate estimate;   // planned on the machine profile
+  std::vector<std::string> warnings;
+};
+
+// A G-code program read back with the interpreter of its dialect and timed with `profile`.
+Result<ProgramStage> program_stage(std::string_view program, cam::GcodeDialect dialect,
+                                   const cam::MachineProfile& profile, const std::string& file);
+
+// "1", "0.25", "0.013": a length for messages (at most 3 decimals, no trailing zeros).
+std::string mm_text(double mm);
+
+}  // namespace basso::pipeline

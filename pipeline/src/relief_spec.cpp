@@ -1,0 +1,76 @@
+#include "relief_spec.h"
+
+namespace basso::pipeline::detail {
+
+using nlohmann::json;
+
+namespace {
+
+void add(std::vector<Error>& problems, const std::string& field, std::string message) {
+  Error e{ErrorCode::invalid_spec, std::move(message)};
+  e.field = "bas_relief" + (field.empty() ? std::string() : "." + field);
+  problems.push_back(std::move(e));
+}
+
+Result<ReliefMode> mode_from(const json& value) {
+  const std::string m = value.is_string() ? value.get<std::string>() : "";
+  if (m == "gradient") return ReliefMode::gradient;
+  if (m == "linear") return ReliefMode::linear;
+  if (m == "depth") return ReliefMode::depth;
+  return fail(ErrorCode::invalid_spec, "must be gradient, linear or depth");
+}
+
+}  // namespace
+
+std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& problems) {
+  ReliefSpec out;
+  auto section = doc.find("bas_relief");
+  if (section == doc.end()) return out;
+  if (!section->is_object()) {
+    add(problems, "", "must be an object");
+    return std::nullopt;
+  }
+  const std::size_t before = problems.size();
+  BasReliefOptions& o = out.options;
+  double width = 0, height = 0;
+  const std::pair<const char*, double*> numbers[] = {
+      {"alpha_ratio", &o.alpha_ratio}, {"beta", &o.beta}, {"noise_threshold", &o.noise_threshold},
+      {"sigma_px", &o.sigma_px}, {"lambda", &o.lambda}, {"gamma", &o.gamma}, {"depth_mm", &o.depth_mm},
+      {"silhouette_threshold", &o.silhouette_threshold}, {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
+      {"bilateral_sigma_gray", &o.bilateral_sigma_gray}, {"pitch_mm", &out.grid.pitch_mm},
+      {"width_mm", &width}, {"height_mm", &height}};
+  for (const auto& [key, value] : section->items()) {
+    bool known = false;
+    for (const auto& [name, target] : numbers)
+      if (key == name) {
+        known = true;
+        if (!value.is_number()) add(problems, key, "must be a number");
+        else *target = value.get<double>();
+      }
+    if (key == "invert" || key == "bilateral") {
+      known = true;
+      if (!value.is_boolean()) add(problems, key, "must be true or false");
+      else (key == "invert" ? o.invert : o.bilateral) = value.get<bool>();
+    }
+    if (key == "mode") {
+      known = true;
+      if (auto m = mode_from(value)) o.mode = *m;
+      else add(problems, key, m.error().message);
+    }
+    if (!known) add(problems, key, "unknown relief option (see docs/api.md)");
+  }
+  if (width > 0 && height > 0) add(problems, "height_mm", "give width_mm or height_mm, not both");
+  if (width < 0 || height < 0) add(problems, width < 0 ? "width_mm" : "height_mm", "must be > 0");
+  if (problems.size() > before) return std::nullopt;
+  if (height > 0) out.grid = GridRequest{.width_mm = 0, .height_mm = height, .pitch_mm = out.grid.pitch_mm};
+  else if (width > 0) out.grid.width_mm = width;
+  BasReliefOptions probe = o;
+  probe.pitch_mm = out.grid.pitch_mm;
+  if (auto v = validate(probe); !v) {
+    add(problems, v.error().field, v.error().message);
+    return std::nullopt;
+  }
+  return out;
+}
+
+}  // namespace basso::pipeline::detail

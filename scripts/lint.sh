@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Style and static checks, not part of scripts/test.sh (yet):
+#   scripts/lint.sh format            clang-format --dry-run --Werror over every C++ file
+#   scripts/lint.sh tidy [BASE]       clang-tidy (.clang-tidy) on the .cpp files changed since BASE
+#                                     (a git revision), or on every .cpp file without BASE
+#   scripts/lint.sh [BASE]            both
+# clang-tidy reads build/release/compile_commands.json (scripts/build.sh release makes it).
+# Debian 12's clang-tidy is clang 14, which does not know -std=c++23 and whose concepts macro
+# hides libstdc++ 12's <expected>; the extra arguments below bridge that (GCC still builds).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what=${1:-all}
+base=${2:-}
+case "$what" in format | tidy | all) ;; *) base=$what; what=all ;; esac
+
+sources() { git ls-files '*.cpp' '*.h' | grep -v '^build/'; }
+
+run_format() {
+  echo "lint: clang-format over $(sources | wc -l) files"
+  sources | xargs clang-format --dry-run --Werror
+}
+
+run_tidy() {
+  local db=build/release
+  [[ -f $db/compile_commands.json ]] || { echo "lint: no $db/compile_commands.json (run scripts/build.sh release)" >&2; exit 2; }
+  local files
+  if [[ -n $base ]]; then
+    files=$(git diff --name-only --diff-filter=d "$base" -- '*.cpp' | grep -v '^tests/bench/' || true)
+  else
+    files=$(git ls-files '*.cpp' | grep -v '^tests/bench/')
+  fi
+  [[ -z $files ]] && { echo "lint: no C++ files changed since $base"; return 0; }
+  echo "lint: clang-tidy on $(echo "$files" | wc -l) files"
+  echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy -p "$db" --quiet \
+    --extra-arg=-std=c++2b --extra-arg=-Wno-unknown-warning-option \
+    --extra-arg=-Wno-macro-redefined --extra-arg=-D__cpp_concepts=202002L
+}
+
+[[ $what == format || $what == all ]] && run_format
+[[ $what == tidy || $what == all ]] && run_tidy
+echo "lint: clean"
