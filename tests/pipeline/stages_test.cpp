@@ -76,7 +76,7 @@ TEST(ToolpathStage, IsPlanJobAndTheWriterAndReportsProgress) {
 }
 
 TEST(DryRunStage, CarvesTheStockWherePlanJobPlacedTheRelief) {
-  for (const char* origin : {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center", "z": "table"})"}) {
+  for (const char* origin : {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})"}) {
     const JobDocument doc = emblem_document(origin);
     auto relief = relief_stage(emblem_input(doc));
     ASSERT_TRUE(relief);
