@@ -95,7 +95,7 @@ TEST(JobDocument, EveryProblemAtOnceWithItsFieldPath) {
   const Error& e = doc.error();
   EXPECT_EQ(e.code, ErrorCode::invalid_spec);
   EXPECT_EQ(e.file, "job.json");
-  for (const char* line : {"\n  machine must be a string", "\n  input_kind must be image, heightmap or gcode",
+  for (const char* line : {"\n  machine must be a string", "\n  input_kind must be image, heightmap, gcode or mesh",
                            "\n  bas_relief.gamma must be a number", "\n  bas_relief.colour unknown relief option",
                            "\n  stok is not a known field", "\n  operations[0].stepover_mm must be > 0"})
     EXPECT_NE(e.message.find(line), std::string::npos) << line << " in " << e.message;

@@ -60,7 +60,10 @@ TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
   auto r = submit("G0 X1\n", "text/x-gcode", "a.nc", "{\n  \"machine\": \"router1\",\n  oops\n}");
   expect_error(r, 400, "parse_error");
   EXPECT_EQ(json_of(r)["error"]["line"], 3);
-  auto bad = submit("\x89PNG\r\n\x1a\n", "image/png", "a.png", R"({"machine": "router1", "bas_relief": {"gamma": "high"}})");
+  // One problem is answered as itself, with its field (several are listed in the message).
+  const std::string operations = R"("operations": [{"strategy": "raster-x", "tool": "ball3.175"}])";
+  auto bad = submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
+                    R"({"machine": "router1", )" + operations + R"(, "bas_relief": {"gamma": "high"}})");
   expect_error(bad, 422, "invalid_spec");
   EXPECT_EQ(json_of(bad)["error"]["field"], "bas_relief.gamma");
   struct Case {
@@ -74,7 +77,7 @@ TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
     const auto& [option, field, code] = c;
     auto rejected =
         submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
-               std::string(R"({"machine": "router1", "bas_relief": {)") + option + "}}");
+               std::string(R"({"machine": "router1", )") + operations + R"(, "bas_relief": {)" + option + "}}");
     expect_error(rejected, 422, code);
     EXPECT_EQ(json_of(rejected)["error"]["field"], field) << option;
   }
