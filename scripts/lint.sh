@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Style and static checks, not part of scripts/test.sh (yet):
+# Style and static checks (scripts/test.sh runs the format check first):
 #   scripts/lint.sh format            clang-format --dry-run --Werror over every C++ file
 #   scripts/lint.sh tidy [BASE]       clang-tidy (.clang-tidy) on the .cpp files changed since BASE
 #                                     (a git revision), or on every .cpp file without BASE

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds basso with AddressSanitizer + UndefinedBehaviorSanitizer and
-# runs every test with ctest. The exit status is ctest's.
+# Installs what is missing, checks that every C++ file is formatted (.clang-format), builds basso
+# with AddressSanitizer + UndefinedBehaviorSanitizer and runs every test with ctest. The exit status
+# is the format check's when it fails, else ctest's.
 # BASSO_TEST_BUILD=release runs the tests on the optimised build instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh
+scripts/lint.sh format
 kind=${BASSO_TEST_BUILD:-sanitize}
 scripts/build.sh "$kind"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}

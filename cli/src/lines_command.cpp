@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "args.h"
 #include "basso/core/image_io.h"
 #include "basso/core/line_drawing.h"
-#include "args.h"
 
 namespace basso::cli {
 namespace {
