@@ -257,8 +257,8 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
                        {{"open_air", BorderMode::open_air}, {"stock_top", BorderMode::stock_top}});
     job.border = b;
   }
-  choice<Dialect>(doc, "dialect", "", job.dialect, p,
-                  {{"grbl", Dialect::grbl}, {"linuxcnc", Dialect::linuxcnc}});
+  choice<GcodeDialect>(doc, "dialect", "", job.dialect, p,
+                       {{"grbl", GcodeDialect::grbl}, {"linuxcnc", GcodeDialect::linuxcnc}});
   number(doc, "safe_z_mm", "", job.safe_z_mm, p, positive, "> 0");
   number(doc, "tolerance_mm", "", job.tolerance_mm, p, positive, "> 0");
   number(doc, "spindle_dwell_s", "", job.spindle_dwell_s, p, non_negative, ">= 0");

@@ -58,7 +58,7 @@ ArgParser simulate_parser() {
               "machine profile for time and travel (default GRBL defaults)")
       .option("work-origin-mm", "X,Y,Z",
               "machine position of program zero (default: front-left, stock on the table)")
-      .option("dialect", "D", "reader rules: rs274 (default) or grbl")
+      .option("dialect", "D", "reader rules: linuxcnc (default; rs274 is the same) or grbl")
       .option("preview", "PNG", "write a shaded picture of the carved stock")
       .option("error-map", "PNG", "write the carved-vs-target error map (needs --target)")
       .option("report", "JSON", "write the report as JSON")
@@ -336,10 +336,11 @@ int run_simulate(std::span<const std::string> args) {
 
   cam::ReaderOptions reader;
   if (auto d = a.get("dialect")) {
-    if (*d == "grbl")
-      reader.dialect = cam::GcodeDialect::grbl;
-    else if (*d != "rs274")
-      return report_error(kName, bad_option("dialect", "must be rs274 or grbl").error());
+    // "rs274", the name this option had before the dialects were one, still reads as linuxcnc.
+    auto dialect = cam::dialect_from_string(*d == "rs274" ? "linuxcnc" : *d);
+    if (!dialect)
+      return report_error(kName, bad_option("dialect", dialect.error().message).error());
+    reader.dialect = *dialect;
   }
   auto toolpath = cam::read_gcode_file(program_path, reader);
   if (!toolpath) return report_error(kName, toolpath.error());

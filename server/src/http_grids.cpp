@@ -118,7 +118,7 @@ ApiResponse Api::job_3d(std::int64_t id, const std::string& what, const std::str
   }
   cam::ReaderOptions reader;
   const MachineConfig* machine = job->machine.empty() ? nullptr : jobs_.machine(job->machine);
-  reader.dialect = machine && machine->dialect == "linuxcnc" ? cam::GcodeDialect::rs274
+  reader.dialect = machine && machine->dialect == "linuxcnc" ? cam::GcodeDialect::linuxcnc
                                                              : cam::GcodeDialect::grbl;
   auto toolpath = cam::read_gcode_file(file, reader);
   if (!toolpath) return error(toolpath.error());

@@ -16,7 +16,7 @@ Result<std::pair<std::int64_t, double>> check_program(const GenerationRequest& r
   if (lines == 0)
     return fail(ErrorCode::bad_format, "the program has no G-code lines", "program.nc");
   const auto dialect = request.machine && request.machine->dialect == "linuxcnc"
-                           ? cam::GcodeDialect::rs274
+                           ? cam::GcodeDialect::linuxcnc
                            : cam::GcodeDialect::grbl;
   cam::MachineProfile profile;
   if (request.machine && !request.machine->time_profile_file.empty()) {

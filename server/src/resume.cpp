@@ -13,7 +13,7 @@ Result<ResumePlan> plan_resume(std::string_view program, std::int64_t from_line,
                 "from_line " + std::to_string(from_line) + " is outside the program");
   cam::ResumeOptions options;
   options.dialect =
-      machine.dialect == "linuxcnc" ? cam::GcodeDialect::rs274 : cam::GcodeDialect::grbl;
+      machine.dialect == "linuxcnc" ? cam::GcodeDialect::linuxcnc : cam::GcodeDialect::grbl;
   options.safe_z_mm = machine.safe_z_mm;
   options.spindle_dwell_s = spindle_dwell_s;
   auto preamble = cam::resume_preamble(program, static_cast<int>(from_line), options);

@@ -72,7 +72,7 @@ const Heightfield& relief() {
   return field;
 }
 
-JobSpec peer_job(Dialect dialect) {
+JobSpec peer_job(GcodeDialect dialect) {
   JobSpec job;
   job.dialect = dialect;
   job.tolerance_mm = 0.01;
@@ -117,7 +117,7 @@ double max_gouge_mm(const Toolpath& tp, const Heightfield& field) {
 }
 
 void BM_PeerJob(benchmark::State& state) {
-  const Dialect dialect = state.range(0) == 0 ? Dialect::grbl : Dialect::linuxcnc;
+  const GcodeDialect dialect = state.range(0) == 0 ? GcodeDialect::grbl : GcodeDialect::linuxcnc;
   const Heightfield& field = relief();
   const JobSpec job = peer_job(dialect);
   std::string gcode;
@@ -152,7 +152,7 @@ BENCHMARK(BM_PeerJob)
 // The CL rows the raster needs (201 of 1000), without simplification or G-code.
 void BM_PeerJobClRowsOnly(benchmark::State& state) {
   const Heightfield& field = relief();
-  const Tool tool = peer_job(Dialect::grbl).operations[0].tool;
+  const Tool tool = peer_job(GcodeDialect::grbl).operations[0].tool;
   for (auto _ : state) {
     for (int r = 0; r < field.rows; r += 5) {
       auto row = cutter_location_row(field, tool, r);
@@ -277,7 +277,7 @@ void program_counters(benchmark::State& state, const std::string& text, const st
 
 void BM_PhotoJob(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
-  const Dialect dialect = state.range(1) == 0 ? Dialect::grbl : Dialect::linuxcnc;
+  const GcodeDialect dialect = state.range(1) == 0 ? GcodeDialect::grbl : GcodeDialect::linuxcnc;
   const Heightfield& field = photo(which);
   const JobSpec job = peer_job(dialect);
   std::string gcode;

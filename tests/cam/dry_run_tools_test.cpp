@@ -192,14 +192,14 @@ TEST(DryRunTools, GcodeReadBackAtToolChangesCarvesLikeTheIr) {
   const Toolpath tp = two_tool_job(5);
   auto ir = dry_run(tp, job_stock());
   ASSERT_TRUE(ir);
-  for (Dialect dialect : {Dialect::grbl, Dialect::linuxcnc}) {
+  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::linuxcnc}) {
     SCOPED_TRACE(std::string(to_string(dialect)));
     GcodeOptions g;
     g.dialect = dialect;
     auto text = write_gcode(tp, g);
     ASSERT_TRUE(text) << text.error().to_string();
     ReaderOptions reader;
-    reader.dialect = dialect == Dialect::grbl ? GcodeDialect::grbl : GcodeDialect::rs274;
+    reader.dialect = dialect == GcodeDialect::grbl ? GcodeDialect::grbl : GcodeDialect::linuxcnc;
     auto back = read_gcode(*text, reader);
     ASSERT_TRUE(back) << back.error().to_string();
     std::vector<int> numbers;

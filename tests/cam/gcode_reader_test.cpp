@@ -160,7 +160,7 @@ TEST(GcodeReader, ToolChangesAndSpindleMakeOperations) {
 // the M0 are the commented tool's; a plain M0, or a comment whose M0 never comes before the next
 // move, changes nothing.
 TEST(GcodeReader, GrblToolChangeCommentAndM0MakeOperations) {
-  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::rs274}) {
+  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::linuxcnc}) {
     ReaderOptions options;
     options.dialect = dialect;
     auto tp = read_gcode(
@@ -206,7 +206,7 @@ TEST(GcodeReader, WrittenMultiToolProgramsSplitAtTheirToolChanges) {
                 Move{MoveKind::rapid, {4.0 * n, 2, 5}}};
     ir.operations.push_back(op);
   }
-  for (Dialect dialect : {Dialect::grbl, Dialect::linuxcnc})
+  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::linuxcnc})
     for (bool comments : {false, true}) {
       GcodeOptions g;
       g.dialect = dialect;
@@ -393,9 +393,9 @@ std::vector<Move> motion_moves(const Toolpath& tp) {
 
 // `tol`: the arcs' resolution; G0/G1 axis words are written at 3 decimals (1 um) in every
 // dialect, so lines come back to within 1.01e-3 mm.
-void expect_round_trip(Dialect dialect, GcodeDialect reader_dialect, double tol) {
+void expect_round_trip(GcodeDialect dialect, GcodeDialect reader_dialect, double tol) {
   constexpr double kLinearTol = 1.01e-3;
-  std::mt19937 rng(dialect == Dialect::grbl ? 1 : 2);
+  std::mt19937 rng(dialect == GcodeDialect::grbl ? 1 : 2);
   for (int trial = 0; trial < 10; ++trial) {
     const Toolpath ir = random_toolpath(rng);
     GcodeOptions options;
@@ -432,11 +432,11 @@ void expect_round_trip(Dialect dialect, GcodeDialect reader_dialect, double tol)
 }
 
 TEST(GcodeRoundTrip, WriterThenReaderGivesTheIrBackGrbl) {
-  expect_round_trip(Dialect::grbl, GcodeDialect::grbl, 1.01e-3);
+  expect_round_trip(GcodeDialect::grbl, GcodeDialect::grbl, 1.01e-3);
 }
 
 TEST(GcodeRoundTrip, WriterThenReaderGivesTheIrBackLinuxcnc) {
-  expect_round_trip(Dialect::linuxcnc, GcodeDialect::rs274, 1.01e-4);
+  expect_round_trip(GcodeDialect::linuxcnc, GcodeDialect::linuxcnc, 1.01e-4);
 }
 
 }  // namespace

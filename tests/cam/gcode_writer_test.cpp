@@ -44,7 +44,7 @@ Toolpath small_job() {
 }
 
 TEST(GcodeWriter, GrblExactText) {
-  auto text = write_gcode(small_job(), {.dialect = Dialect::grbl});
+  auto text = write_gcode(small_job(), {.dialect = GcodeDialect::grbl});
   ASSERT_TRUE(text) << text.error().to_string();
   EXPECT_EQ(*text,
             "G21 G90 G17 G94\n"
@@ -72,7 +72,7 @@ TEST(GcodeWriter, LinuxcncExactTextWithToolChanges) {
   rough.spindle_rpm = 16000;
   rough.moves = {rapid(1, 1, 5), feed(1, 1, -1.23456, 300), rapid(1, 1, 5)};
   tp.operations.insert(tp.operations.begin(), rough);
-  auto text = write_gcode(tp, {.dialect = Dialect::linuxcnc,
+  auto text = write_gcode(tp, {.dialect = GcodeDialect::linuxcnc,
                                .blend_tolerance_mm = 0.01,
                                .spindle_dwell_s = 1.5,
                                .comments = true});
@@ -111,7 +111,7 @@ TEST(GcodeWriter, GrblToolChangePausesAndNeverUsesM6) {
   second.tool.diameter_mm = 6;
   second.tool_number = 2;
   tp.operations.push_back(second);
-  auto text = write_gcode(tp, {.dialect = Dialect::grbl, .spindle_dwell_s = 0});
+  auto text = write_gcode(tp, {.dialect = GcodeDialect::grbl, .spindle_dwell_s = 0});
   ASSERT_TRUE(text);
   EXPECT_EQ(text->find("M6"), std::string::npos);
   EXPECT_EQ(text->find("G64"), std::string::npos);
@@ -124,7 +124,7 @@ TEST(GcodeWriter, GrblLinesFitTheLineBuffer) {
   Toolpath tp = small_job();
   tp.operations[0].name = std::string(200, 'x');
   tp.operations[0].moves.push_back(feed(-12345.678, -23456.789, -345.678, 12345.6));
-  auto text = write_gcode(tp, {.dialect = Dialect::grbl, .comments = true});
+  auto text = write_gcode(tp, {.dialect = GcodeDialect::grbl, .comments = true});
   ASSERT_TRUE(text);
   std::istringstream in(*text);
   for (std::string line; std::getline(in, line);) EXPECT_LE(line.size(), 79u) << line;
@@ -146,7 +146,7 @@ TEST(GcodeWriter, ArcsAndDwellsAndPlanes) {
       {.kind = MoveKind::pause, .end = {2, 0, 0}}};
   Toolpath tp;
   tp.operations.push_back(op);
-  auto text = write_gcode(tp, {.dialect = Dialect::grbl});
+  auto text = write_gcode(tp, {.dialect = GcodeDialect::grbl});
   ASSERT_TRUE(text) << text.error().to_string();
   EXPECT_EQ(*text,
             "G21 G90 G17 G94\n"
@@ -179,12 +179,12 @@ TEST(GcodeWriter, RejectsWhatItCannotSay) {
                                        .center = {1, 0.5, 5},
                                        .turns = 3,
                                        .feed_mm_per_min = 100});
-  auto grbl = write_gcode(turns, {.dialect = Dialect::grbl});
+  auto grbl = write_gcode(turns, {.dialect = GcodeDialect::grbl});
   ASSERT_FALSE(grbl);
   EXPECT_EQ(grbl.error().code, ErrorCode::unsupported);
-  EXPECT_TRUE(write_gcode(turns, {.dialect = Dialect::linuxcnc}));
+  EXPECT_TRUE(write_gcode(turns, {.dialect = GcodeDialect::linuxcnc}));
   EXPECT_FALSE(dialect_from_string("fanuc"));
-  EXPECT_EQ(dialect_from_string("linuxcnc").value(), Dialect::linuxcnc);
+  EXPECT_EQ(dialect_from_string("linuxcnc").value(), GcodeDialect::linuxcnc);
 }
 
 // Every word of a real multi-operation GRBL program is one GRBL 1.1 accepts (its g-code support

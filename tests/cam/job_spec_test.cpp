@@ -41,7 +41,7 @@ TEST(JobSpec, ParsesTheFullExample) {
   EXPECT_EQ(job->stock_width_mm, 20);
   EXPECT_EQ(job->stock_thickness_mm, 12);
   EXPECT_EQ(job->relief_x_mm, 1);
-  EXPECT_EQ(job->dialect, Dialect::linuxcnc);
+  EXPECT_EQ(job->dialect, GcodeDialect::linuxcnc);
   ASSERT_EQ(job->operations.size(), 3u);
   EXPECT_EQ(job->operations[0].strategy, Strategy::rough);
   EXPECT_EQ(job->operations[0].tool.name, "flat3.175");

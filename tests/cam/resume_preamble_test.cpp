@@ -257,9 +257,9 @@ TEST(ResumePreamble, ArcsAndPlanesAndToolChangeOnLinuxcnc) {
   const std::string program =
       "T2 M6\nG18\nM4 S8000\nG0 X10 Y10 Z5\nG1 Z-1 F300\nG17\nG2 X20 Y10 I5 J0 F600\nG3 X10 Y10 "
       "R5\n";
-  expect_resume(program, 8, 300, {}, GcodeDialect::rs274);
+  expect_resume(program, 8, 300, {}, GcodeDialect::linuxcnc);
   ResumeOptions o;
-  o.dialect = GcodeDialect::rs274;
+  o.dialect = GcodeDialect::linuxcnc;
   auto p = resume_preamble(program, 8, o);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->lines.at(2), "T2 M6");  // after the retract, before the spindle

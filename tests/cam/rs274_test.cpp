@@ -56,7 +56,7 @@ int count(const std::string& text, const std::string& what) {
   return n;
 }
 
-Toolpath three_operation_job(Dialect dialect) {
+Toolpath three_operation_job(GcodeDialect dialect) {
   auto lib = load_tool_library(std::string(BASSO_SOURCE_DIR) + "/config/tools.json");
   EXPECT_TRUE(lib);
   const std::string spec = std::string(R"({"dialect": ")") + std::string(to_string(dialect)) + R"(",
@@ -87,7 +87,7 @@ TEST(Rs274, DetectsABrokenProgram) {
 
 TEST(Rs274, AcceptsEveryDialectsProgram) {
   ASSERT_FALSE(rs274_path().empty()) << "rs274 missing: run scripts/deps.sh";
-  for (Dialect d : {Dialect::linuxcnc, Dialect::grbl}) {
+  for (GcodeDialect d : {GcodeDialect::linuxcnc, GcodeDialect::grbl}) {
     SCOPED_TRACE(std::string(to_string(d)));
     const Toolpath tp = three_operation_job(d);
     auto text = write_gcode(tp, {.dialect = d, .comments = true});
@@ -101,7 +101,7 @@ TEST(Rs274, AcceptsEveryDialectsProgram) {
     for (const auto& op : tp.operations)
       for (std::size_t i = 0; i < op.moves.size(); ++i) feeds += op.moves[i].kind == MoveKind::feed;
     EXPECT_EQ(static_cast<std::size_t>(count(r.output, "STRAIGHT_FEED(")), feeds);
-    if (d == Dialect::linuxcnc) {
+    if (d == GcodeDialect::linuxcnc) {
       EXPECT_EQ(count(r.output, "CHANGE_TOOL("), 2);  // flat, then ball3 (shared by two operations)
       EXPECT_NE(r.output.find("SET_MOTION_CONTROL_MODE(CANON_CONTINUOUS, 0.010000)"),
                 std::string::npos);

@@ -202,6 +202,13 @@ TEST(SimulateCliErrors, BadOptionsNameTheOption) {
   expect_cli_failure(
       run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--dialect", "fanuc"}), 2,
       "--dialect");
+  // One name per dialect, as the writer's; "rs274" (this option's old name) still reads as
+  // linuxcnc.
+  for (const char* dialect : {"grbl", "linuxcnc", "rs274"}) {
+    CliResult r = run_basso(
+        {"simulate", ok, "--tools", kTools, "--tool", "ball3", "--dialect", dialect, "--quiet"});
+    EXPECT_EQ(r.exit_status, 0) << dialect << ": " << r.output;
+  }
   expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--target",
                                 dir.file("none.png")}),
                      2, dir.file("none.png"));

@@ -6,7 +6,7 @@
 #include "basso/base/grbl_codes.h"
 
 // Word classification follows GRBL 1.1 gc_execute_line step 2 (gcode.c) so that the grbl dialect
-// fails on the same word with the same number; the rs274 dialect adds what LinuxCNC accepts and
+// fails on the same word with the same number; the linuxcnc dialect adds what LinuxCNC accepts and
 // routers use (G90.1, G61.1, G64, M6, M7).
 
 namespace basso::cam::detail {

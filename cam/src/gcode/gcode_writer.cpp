@@ -6,22 +6,13 @@
 
 namespace basso::cam {
 
-std::string_view to_string(Dialect d) { return d == Dialect::grbl ? "grbl" : "linuxcnc"; }
-
-Result<Dialect> dialect_from_string(std::string_view name) {
-  if (name == "grbl") return Dialect::grbl;
-  if (name == "linuxcnc") return Dialect::linuxcnc;
-  return fail(ErrorCode::unsupported,
-              "unknown G-code dialect '" + std::string(name) + "' (expected grbl or linuxcnc)");
-}
-
 namespace {
 
 constexpr std::size_t kGrblMaxLine = 79;  // characters before '\n'
 
 class Writer {
  public:
-  Writer(const GcodeOptions& o) : o_(o), decimals_(o.dialect == Dialect::grbl ? 3 : 4) {
+  Writer(const GcodeOptions& o) : o_(o), decimals_(o.dialect == GcodeDialect::grbl ? 3 : 4) {
     scale_ = decimals_ == 3 ? 1000.0 : 10000.0;
   }
 
@@ -52,7 +43,7 @@ class Writer {
   std::string plain(double v) const { return number(fixed(v, false)); }
 
   void line(std::string text) {
-    if (o_.dialect == Dialect::grbl && text.size() > kGrblMaxLine) text.resize(kGrblMaxLine);
+    if (o_.dialect == GcodeDialect::grbl && text.size() > kGrblMaxLine) text.resize(kGrblMaxLine);
     out_ += text;
     out_ += '\n';
   }
@@ -144,7 +135,7 @@ Result<void> Writer::move(const Move& m) {
       if (!(m.feed_mm_per_min > 0))
         return fail(ErrorCode::invalid_argument, "arc without a feed rate");
       if (!have_) return fail(ErrorCode::invalid_argument, "arc from an unknown position");
-      if (m.turns != 1 && o_.dialect == Dialect::grbl)
+      if (m.turns != 1 && o_.dialect == GcodeDialect::grbl)
         return fail(ErrorCode::unsupported, "GRBL has no multi-turn arcs (G2/G3 P)");
       set_plane(m.plane);
       const double start[3] = {pos_[0] / scale_, pos_[1] / scale_, pos_[2] / scale_};
@@ -206,12 +197,12 @@ bool multi_tool(const Toolpath& tp) {
 }  // namespace
 
 Result<std::string> write_gcode(const Toolpath& tp, const GcodeOptions& o) {
-  if (o.dialect == Dialect::linuxcnc && !(o.blend_tolerance_mm > 0))
+  if (o.dialect == GcodeDialect::linuxcnc && !(o.blend_tolerance_mm > 0))
     return fail(ErrorCode::invalid_argument, "blend_tolerance_mm must be > 0");
   if (!(o.spindle_dwell_s >= 0))
     return fail(ErrorCode::invalid_argument, "spindle_dwell_s must be >= 0");
   Writer w(o);
-  const bool lcnc = o.dialect == Dialect::linuxcnc;
+  const bool lcnc = o.dialect == GcodeDialect::linuxcnc;
   w.line(lcnc ? "G21 G90 G17 G94 G64 P" + w.plain(o.blend_tolerance_mm) : "G21 G90 G17 G94");
   const bool change_tools = multi_tool(tp);
   double rpm = 0;

@@ -72,7 +72,7 @@ struct JobSpec {
   ZOrigin z_origin = ZOrigin::stock_top;
   std::optional<BorderMode> border;  // default: stock_top when the stock is larger than the
                                      // relief, open_air when the relief covers it
-  Dialect dialect = Dialect::grbl;
+  GcodeDialect dialect = GcodeDialect::grbl;
   double safe_z_mm = 5.0;                 // retract height above the stock top, mm (> 0)
   double tolerance_mm = 0.01;             // path simplification chord tolerance, mm (> 0)
   double spindle_dwell_s = 2.0;           // G4 after spindle start, s (>= 0)

@@ -26,7 +26,7 @@
 //
 // GRBL check (dialect = grbl): the interpreter accepts exactly what GRBL 1.1's gc_execute_line
 // accepts and rejects the rest; last_grbl_error() gives GRBL's error number (grbl_codes.h) for
-// the last failed line. In the rs274 dialect last_grbl_error() is also set, to the number GRBL
+// the last failed line. In the linuxcnc dialect last_grbl_error() is also set, to the number GRBL
 // would most likely answer, so a caller can always report "error:N".
 
 #include <array>
@@ -36,24 +36,20 @@
 #include <vector>
 
 #include "basso/base/error.h"
+#include "basso/cam/gcode/dialect.h"
 #include "basso/cam/toolpath.h"
 
 namespace basso::cam {
 
-enum class GcodeDialect {
-  rs274,  // LinuxCNC-like RS274/NGC: lines up to 255 characters, G90.1/G64/M6 accepted
-  grbl,   // GRBL 1.1: lines up to 79 characters after dropping spaces/comments, GRBL's subset
-};
-
 struct ReaderOptions {
-  GcodeDialect dialect = GcodeDialect::rs274;  // which controller's rules to apply
-  // Longest accepted line, characters. 0 = the dialect's limit (rs274: 255 raw characters;
+  GcodeDialect dialect = GcodeDialect::linuxcnc;  // which controller's rules to apply
+  // Longest accepted line, characters. 0 = the dialect's limit (linuxcnc: 255 raw characters;
   // grbl: 79 characters after dropping whitespace and comments, GRBL's LINE_BUFFER_SIZE - 1).
   int max_line_length = 0;
   Point3 start{};  // tool position before the first line, mm (machine coordinates)
   Point3 home{};   // where G28 goes (GRBL's stored G28 position; default machine zero), mm
-  bool block_delete = true;  // rs274: a line starting with "/" is skipped (GRBL ignores the "/")
-  // Arc end point checks (rs274 dialect; LinuxCNC interp_arc.cc, interp_internal.hh): a centre
+  bool block_delete = true;  // linuxcnc: a line starting with "/" is skipped (GRBL ignores the "/")
+  // Arc end point checks (linuxcnc dialect; LinuxCNC interp_arc.cc, interp_internal.hh): a centre
   // format arc fails when its start and end radii differ by more than arc_radius_tolerance_mm OR
   // by more than arc_relative_tolerance of the larger radius; an R format arc fails when half the
   // chord exceeds |R| by more than arc_r_tolerance_mm. The grbl dialect uses GRBL's own rules

@@ -19,17 +19,13 @@
 #include <string_view>
 
 #include "basso/base/error.h"
+#include "basso/cam/gcode/dialect.h"
 #include "basso/cam/toolpath.h"
 
 namespace basso::cam {
 
-enum class Dialect { grbl, linuxcnc };
-std::string_view to_string(Dialect dialect);
-// "grbl" or "linuxcnc".
-Result<Dialect> dialect_from_string(std::string_view name);
-
 struct GcodeOptions {
-  Dialect dialect = Dialect::grbl;
+  GcodeDialect dialect = GcodeDialect::grbl;
   double blend_tolerance_mm = 0.01;  // linuxcnc G64 P value, mm (> 0)
   double spindle_dwell_s = 2.0;      // G4 after M3, seconds (>= 0; 0 = no dwell)
   bool comments = false;             // "(op name)" comments; they cost serial bytes on GRBL

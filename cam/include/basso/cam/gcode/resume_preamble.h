@@ -43,7 +43,7 @@ namespace basso::cam {
 
 struct ResumeOptions {
   GcodeDialect dialect =
-      GcodeDialect::grbl;        // the controller's rules (grbl: G54..G59; rs274: G54, M6)
+      GcodeDialect::grbl;        // the controller's rules (grbl: G54..G59; linuxcnc: G54, M6)
   double safe_z_mm = 5.0;        // retract height above work Z 0 at the resume line, mm, > 0
   double spindle_dwell_s = 2.0;  // spin-up dwell after M3/M4, s, >= 0 (0 = none)
   double default_plunge_feed_mm_per_min = 100.0;  // when the program has no plunge, mm/min, > 0
