@@ -1,15 +1,18 @@
-// `basso lines PICTURE -o OUT [options]`: a picture → its cleaned line drawing (thesis §5.3) as
-// OUT.png (ink black on white) and the strokes' closed outlines as OUT.svg (mm at --pitch-mm,
-// readable by `basso toolpath OUT.svg --strategy vcarve`). Exit 0, 2 for bad input, 3 when an
-// output cannot be written. Mesh input (a model and a view) is not built yet: it is refused.
+// `basso lines PICTURE|MODEL -o OUT [options]`: a picture → its cleaned line drawing (thesis
+// §5.3), or a 3D model and a view → its visible occluding contours, creases and suggestive contours
+// (mesh_lines.h), as OUT.png (ink black on white) and the strokes' closed outlines as OUT.svg (mm
+// at the pitch, readable by `basso toolpath OUT.svg --strategy vcarve`). Exit 0, 2 for bad input,
+// 3 when an output cannot be written.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "args.h"
 #include "basso/core/image_io.h"
 #include "basso/core/line_drawing.h"
-#include "args.h"
+#include "lines_mesh.h"
+#include "mesh_cli.h"
 
 namespace basso::cli {
 namespace {
@@ -18,7 +21,7 @@ constexpr const char* kName = "lines";
 
 ArgParser lines_parser() {
   ArgParser p(
-      "basso lines PICTURE -o OUT [options]",
+      "basso lines PICTURE -o OUT [options]   (a 3D model: see basso lines MODEL.stl --help)",
       "Makes a line drawing of a picture (XDoG or Canny with hysteresis, then the clean-up\n"
       "of Wang 2011 §5.3.3: strokes at least --stroke-width-px wide, erosion then dilation,\n"
       "small components removed) and writes OUT.png and the strokes' outlines as OUT.svg.");
@@ -78,19 +81,71 @@ Result<LineDrawingOptions> options_from(const ParsedArgs& a) {
   return o;
 }
 
-Result<void> run(const ParsedArgs& a) {
-  const std::string input = a.positional.front();
+// Writes PREFIX.png and PREFIX.svg and prints what they hold.
+Result<void> write_outputs(const std::string& prefix, const GrayImage& lines, double pitch_mm) {
+  const auto outlines = stroke_outlines(lines);
+  std::error_code ec;
+  if (const auto dir = std::filesystem::path(prefix).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir, ec);
+  if (auto ok = save_line_image(lines, prefix + ".png"); !ok) return ok;
+  const std::string svg = stroke_outlines_svg(outlines, lines.rows, lines.cols, pitch_mm);
+  std::ofstream out(prefix + ".svg", std::ios::binary);
+  if (!out || !out.write(svg.data(), static_cast<std::streamsize>(svg.size())) || !out.flush())
+    return fail(ErrorCode::io_error, "cannot write the SVG", prefix + ".svg");
+  std::size_t points = 0;
+  for (const auto& l : outlines) points += l.size();
+  std::printf(
+      "basso lines: wrote %s.png (%d x %d, strokes on %.1f %% of the picture) and %s.svg (%zu "
+      "closed outlines, %zu points)\n",
+      prefix.c_str(), lines.cols, lines.rows, 100.0 * stroke_fraction(lines), prefix.c_str(),
+      outlines.size(), points);
+  if (outlines.empty())
+    std::fprintf(stderr, "basso lines: note: the drawing is empty (no stroke found)\n");
+  return {};
+}
+
+std::string output_prefix(const ParsedArgs& a) {
   std::string prefix = a.get("output").value_or("");
-  if (prefix.empty()) return bad_option("output", "give the output prefix with -o OUT");
   for (const char* ext : {".png", ".svg"})
     if (prefix.ends_with(ext)) prefix.resize(prefix.size() - 4);
-  std::string ext = std::filesystem::path(input).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".off")
-    return fail(ErrorCode::unsupported,
-                "line drawings from a mesh (contours, suggestive contours, creases) are not built "
-                "yet; give a picture",
-                input);
+  return prefix;
+}
+
+ArgParser mesh_lines_parser() {
+  ArgParser p("basso lines MODEL -o OUT [options]   (MODEL: .stl, .obj, .ply or .off)",
+              "Draws a 3D model seen along --view (orthographic, as `basso relief MODEL`): its\n"
+              "visible occluding contours and boundaries, creases (dihedral angle over\n"
+              "--crease-deg) and suggestive contours (DeCarlo et al. 2003), hidden lines removed\n"
+              "with a z-buffer. Writes OUT.png and the strokes' outlines as OUT.svg.");
+  p.positionals(1, 1).alias("-o", "output").option("output", "OUT", "output prefix (also -o)");
+  add_mesh_line_options(p).option("max-megapixels", "N",
+                                  "refuse drawings over N megapixels (default 64)");
+  return p;
+}
+
+Result<void> run_mesh(const ParsedArgs& a) {
+  const std::string prefix = output_prefix(a);
+  if (prefix.empty()) return bad_option("output", "give the output prefix with -o OUT");
+  auto job = mesh_line_job(a);
+  if (!job) return std::unexpected(job.error());
+  auto mp = a.number("max-megapixels", job->lines.max_megasamples);
+  if (!mp) return std::unexpected(mp.error());
+  if (!(*mp > 0)) return bad_option("max-megapixels", "must be > 0");
+  job->lines.max_megasamples = *mp;
+  auto drawing = draw_mesh_lines(*job);
+  if (!drawing) return std::unexpected(drawing.error());
+  const MeshLineDrawing& d = *drawing;
+  std::printf(
+      "model lines: %zu contour, %zu boundary, %zu crease, %zu suggestive found; %zu visible "
+      "pieces drawn\n",
+      d.found[0], d.found[1], d.found[2], d.found[3], d.segments.size());
+  return write_outputs(prefix, d.lines, d.depth.pitch_mm);
+}
+
+Result<void> run(const ParsedArgs& a) {
+  const std::string input = a.positional.front();
+  const std::string prefix = output_prefix(a);
+  if (prefix.empty()) return bad_option("output", "give the output prefix with -o OUT");
   auto options = options_from(a);
   if (!options) return std::unexpected(options.error());
   auto pitch = a.number("pitch-mm", 0.1);
@@ -104,31 +159,19 @@ Result<void> run(const ParsedArgs& a) {
   if (!picture) return std::unexpected(picture.error());
   auto lines = line_drawing(*picture, *options);
   if (!lines) return std::unexpected(lines.error());
-  const auto outlines = stroke_outlines(*lines);
-  std::error_code ec;
-  if (const auto dir = std::filesystem::path(prefix).parent_path(); !dir.empty())
-    std::filesystem::create_directories(dir, ec);
-  if (auto ok = save_line_image(*lines, prefix + ".png"); !ok) return ok;
-  const std::string svg = stroke_outlines_svg(outlines, lines->rows, lines->cols, *pitch);
-  std::ofstream out(prefix + ".svg", std::ios::binary);
-  if (!out || !out.write(svg.data(), static_cast<std::streamsize>(svg.size())) || !out.flush())
-    return fail(ErrorCode::io_error, "cannot write the SVG", prefix + ".svg");
-  std::size_t points = 0;
-  for (const auto& l : outlines) points += l.size();
-  std::printf(
-      "basso lines: wrote %s.png (%d x %d, strokes on %.1f %% of the picture) and %s.svg (%zu "
-      "closed "
-      "outlines, %zu points)\n",
-      prefix.c_str(), lines->cols, lines->rows, 100.0 * stroke_fraction(*lines), prefix.c_str(),
-      outlines.size(), points);
-  if (outlines.empty())
-    std::fprintf(stderr, "basso lines: note: the drawing is empty (no stroke found)\n");
+  return write_outputs(prefix, *lines, *pitch);
   return {};
 }
 
 }  // namespace
 
 int run_lines(std::span<const std::string> args) {
+  if (is_mesh_input(args)) {
+    auto parsed = mesh_lines_parser().parse_or_help(args, kName);
+    if (!parsed) return parsed.error();
+    if (auto done = run_mesh(*parsed); !done) return report_error(kName, done.error());
+    return 0;
+  }
   auto parsed = lines_parser().parse_or_help(args, kName);
   if (!parsed) return parsed.error();
   if (auto done = run(*parsed); !done) return report_error(kName, done.error());

@@ -1,6 +1,7 @@
 #pragma once
 // The sunken kinds of `basso relief` (thesis ch. 5): --kind sunken-lines and --kind sunken.
 
+#include <span>
 #include <string>
 
 #include "basso/core/bas_relief.h"
@@ -19,5 +20,10 @@ Result<ReliefKind> relief_kind_from(const std::string& name);
 // map with its own line drawing (Canny) as the line term. Background exactly 0, all <= 0.
 Result<Heightfield> make_sunken(ReliefKind kind, const GrayImage& samples,
                                 const BasReliefOptions& options);
+
+// True when the arguments ask for --kind sunken or sunken-lines (either spelling).
+bool asks_sunken_kind(std::span<const std::string> args);
+// The sunken kinds of a 3D model (relief_sunken_mesh.cpp): its line drawing through the view.
+int run_mesh_sunken(std::span<const std::string> args);
 
 }  // namespace basso::cli

@@ -194,9 +194,12 @@ Result<SunkenRelief> smooth_sunken_relief(const Heightfield& depth, const GrayIm
     rho = p.c_d + p.c_l * (p.lx * p.lx + p.ly * p.ly) * mean_s2 / static_cast<double>(n) + p.c_w;
   }
   SunkenEnergies best = out.initial;
+  // The scaled ADMM dual u is kept from one outer step to the next (warm start): the box and its
+  // active set change little when the shading is re-linearised.
+  Field u(n, 0.0), rhs(n);
   for (int step = 1; step <= o.outer_steps; ++step) {
     const Field b = detail::gradient_rhs(p);
-    Field x = h, z = h, u(n, 0.0), rhs(n);
+    Field x = h, z = h;
     for (int k = 0; k < o.admm_steps; ++k) {
       if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "sunken relief cancelled");
       for (std::size_t i = 0; i < n; ++i) rhs[i] = b[i] + rho * (z[i] - u[i]);

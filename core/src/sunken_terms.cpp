@@ -1,13 +1,9 @@
-// The smooth sunken relief's operators, energies and preconditioned CG (sunken_terms.h).
+// The smooth sunken relief's operators and energies (sunken_terms.h); the PCG is sunken_pcg.cpp.
 #include "sunken_terms.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <thread>
-
-#include "dct_poisson.h"
-#include "dct_rows.h"
 
 namespace basso::detail {
 
@@ -154,78 +150,6 @@ Field gradient_rhs(const SunkenProblem& p) {
   adjoint_y_add(p, ty.data(), y.data());
   shade_adjoint_add(p, y, out, tmp);
   return out;
-}
-
-namespace {
-
-// 1 / (rows·cols·P̂) per DCT coefficient, in the transposed (l, k) layout of the passes below:
-// P̂ = c0 + c1 μ + c2 μ², μ = μ_row(k) + μ_col(l) the eigenvalues of −Δ.
-std::vector<float> preconditioner_diagonal(int rows, int cols, double c0, double c1, double c2) {
-  std::vector<double> mu_r(static_cast<std::size_t>(rows)), mu_c(static_cast<std::size_t>(cols));
-  for (int k = 0; k < rows; ++k)
-    mu_r[static_cast<std::size_t>(k)] = 2 - 2 * std::cos(std::numbers::pi * k / rows);
-  for (int l = 0; l < cols; ++l)
-    mu_c[static_cast<std::size_t>(l)] = 2 - 2 * std::cos(std::numbers::pi * l / cols);
-  const double scale = 1.0 / (static_cast<double>(rows) * cols);
-  std::vector<float> d(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
-  for (int l = 0; l < cols; ++l)
-    for (int k = 0; k < rows; ++k) {
-      const double mu = mu_c[static_cast<std::size_t>(l)] + mu_r[static_cast<std::size_t>(k)];
-      d[static_cast<std::size_t>(l) * rows + k] =
-          static_cast<float>(scale / (c0 + c1 * mu + c2 * mu * mu));
-    }
-  return d;
-}
-
-void precondition(const SunkenProblem& p, const std::vector<float>& diag, const Field& r, Field& z,
-                  int threads) {
-  const int rows = p.rows, cols = p.cols;
-  const int workers =
-      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  Scratch a(p.size()), t(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) a.data()[i] = static_cast<float>(r[i]);
-  dct2_rows(a.data(), t.data(), rows, cols, true, workers);   // t[l][r]
-  dct2_rows(t.data(), t.data(), cols, rows, false, workers);  // t[l][k]
-  for (std::size_t i = 0; i < p.size(); ++i) t.data()[i] *= diag[i];
-  dct3_rows(t.data(), a.data(), cols, rows, true, workers);
-  dct3_rows(a.data(), a.data(), rows, cols, false, workers);
-  for (std::size_t i = 0; i < p.size(); ++i) z[i] = a.data()[i];
-}
-
-double dot(const Field& a, const Field& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
-}
-
-}  // namespace
-
-void pcg(const SunkenProblem& p, double rho, const Field& rhs, Field& h, int steps, int threads) {
-  const std::size_t n = p.size();
-  double mean_s2 = 0;
-  for (double v : p.inv_s) mean_s2 += v * v;
-  mean_s2 /= static_cast<double>(n);
-  const double c1 = 2 * (p.c_d + p.c_w * 0.1);
-  const double c2 = 2 * p.c_l * (p.lx * p.lx + p.ly * p.ly) * mean_s2 / 2;
-  const std::vector<float> diag = preconditioner_diagonal(p.rows, p.cols, rho + 2 * p.c_h, c1, c2);
-  Field r(n), z(n), Ap(n);
-  hessian_apply(p, rho, h, Ap);
-  for (std::size_t i = 0; i < n; ++i) r[i] = rhs[i] - Ap[i];
-  precondition(p, diag, r, z, threads);
-  Field dir = z;
-  double rz = dot(r, z);
-  for (int it = 0; it < steps && rz > 0; ++it) {
-    hessian_apply(p, rho, dir, Ap);
-    const double den = dot(dir, Ap);
-    if (!(den > 0)) break;
-    const double alpha = rz / den;
-    for (std::size_t i = 0; i < n; ++i) h[i] += alpha * dir[i], r[i] -= alpha * Ap[i];
-    precondition(p, diag, r, z, threads);
-    const double rz_next = dot(r, z);
-    const double beta = rz_next / rz;
-    rz = rz_next;
-    for (std::size_t i = 0; i < n; ++i) dir[i] = z[i] + beta * dir[i];
-  }
 }
 
 }  // namespace basso::detail

@@ -1,7 +1,7 @@
 // End to end: `basso lines` writes a PNG and an SVG whose closed outlines V-carve with `basso
 // toolpath`; `basso relief --kind sunken-lines` and `--kind sunken --mode depth` write heightmaps
 // with the background exactly at 0 and nothing above it; bad kinds, a sunken relief of a picture
-// without --mode depth and mesh input are clear errors (exit 2).
+// without --mode depth and a model without triangles are clear errors (exit 2).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -69,7 +69,7 @@ TEST(SunkenCli, BadKindsAndInputsAreClearErrors) {
                      "--mode depth");
   const std::string stl = dir.file("model.stl");
   std::ofstream(stl) << "solid x\nendsolid x\n";
-  expect_cli_failure(run_basso({"lines", stl, "-o", out}), 2, "from a mesh");
+  expect_cli_failure(run_basso({"lines", stl, "-o", out}), 2, "model.stl");
   expect_cli_failure(run_basso({"lines", kEmblem, "-o", out, "--erode-px", "4"}), 2, "erode");
   expect_cli_failure(run_basso({"lines", kEmblem, "-o", out, "--detector", "sobel"}), 2,
                      "xdog or canny");
