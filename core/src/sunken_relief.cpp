@@ -197,13 +197,15 @@ Result<SunkenRelief> smooth_sunken_relief(const Heightfield& depth, const GrayIm
   // The scaled ADMM dual u is kept from one outer step to the next (warm start): the box and its
   // active set change little when the shading is re-linearised.
   Field u(n, 0.0), rhs(n);
+  detail::SunkenPcg solver(p.rows, p.cols, o.threads);
   for (int step = 1; step <= o.outer_steps; ++step) {
     const Field b = detail::gradient_rhs(p);
+    solver.linearise(p, rho);
     Field x = h, z = h;
     for (int k = 0; k < o.admm_steps; ++k) {
       if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "sunken relief cancelled");
       for (std::size_t i = 0; i < n; ++i) rhs[i] = b[i] + rho * (z[i] - u[i]);
-      detail::pcg(p, rho, rhs, x, o.cg_steps, o.threads);
+      solver.solve(rhs, x, o.cg_steps);
       for (std::size_t i = 0; i < n; ++i) z[i] = x[i] + u[i];
       project(p, z);
       for (std::size_t i = 0; i < n; ++i) u[i] += x[i] - z[i];

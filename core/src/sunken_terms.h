@@ -4,6 +4,7 @@
 // DᵀD is the Neumann Laplacian the DCT diagonalises.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "basso/core/sunken_relief.h"
@@ -55,8 +56,23 @@ void hessian_apply(const SunkenProblem& p, double rho, const Field& v, Field& ou
 // 2 Σ c_t A_tᵀ b_t.
 Field gradient_rhs(const SunkenProblem& p);
 
-// Approximately solves H h = rhs by PCG from h (warm start), `steps` iterations, preconditioned
-// with the DCT-diagonal c₁μ + c₂μ² + rho (μ the eigenvalues of −Δ).
-void pcg(const SunkenProblem& p, double rho, const Field& rhs, Field& h, int steps, int threads);
+// Approximately solves H h = rhs by PCG from h (warm start), preconditioned with the
+// DCT-diagonal c₁μ + c₂μ² + rho (μ the eigenvalues of −Δ); sunken_pcg.cpp. One solver serves a
+// whole relief: its buffers are allocated once, its operator re-read at every linearisation.
+class SunkenPcg {
+ public:
+  SunkenPcg(int rows, int cols, int threads);
+  ~SunkenPcg();
+  SunkenPcg(const SunkenPcg&) = delete;
+  SunkenPcg& operator=(const SunkenPcg&) = delete;
+  // Takes H's coefficients from p (after linearise_shading) and the ADMM penalty rho.
+  void linearise(const SunkenProblem& p, double rho);
+  // `steps` iterations on H h = rhs from h.
+  void solve(const Field& rhs, Field& h, int steps);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace basso::detail

@@ -141,6 +141,8 @@ BENCHMARK_CAPTURE(BM_MeshLines, wuson, "/usr/share/assimp/models/STL/Wuson.stl")
 BENCHMARK_CAPTURE(BM_MeshSmoothSunken, bunny,
                   "/usr/share/doc/opencv-doc/examples/viz/data/bunny.ply")
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly();
@@ -156,8 +158,11 @@ BENCHMARK(BM_EngravedLineRelief)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly();
+// CPU = the process's, all threads (the PCG's stencil passes and DCTs run on every core).
 BENCHMARK(BM_SmoothSunken1024x768)
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly();
