@@ -1,6 +1,6 @@
 // The smooth sunken relief's h-update (sunken_terms.h, pcg): preconditioned conjugate gradients on
 // the linearised quadratic H h = rhs, in float, with the Hessian as three fused stencil passes and
-// every pass split in row bands over the worker threads. H (the same operator as hessian_apply):
+// every pass split in row bands over the worker threads. H, the Hessian of the linearised energy:
 //   H v = (ρ + 2c_h F) v + Dxᵀ Kx Dx v + Dyᵀ Ky Dy v + Bᵀ Dᵀ Ẽ D B v,
 //   Kx = 2(c_d ex + c_w wx), Ẽ = 2 c_L ex (resp. y), B v = bx Dx v + by Dy v, b = −inv_s·l,
 // computed as y = B v (pass 1), t = Dᵀ Ẽ D y (pass 2), and

@@ -61,13 +61,6 @@ Field shading(const SunkenProblem& p, const Field& h) {
 
 namespace {
 
-// y = B v = −inv_s (lx Dx v + ly Dy v).
-void shade_apply(const SunkenProblem& p, const Field& v, Field& y, Field& tmp) {
-  forward_x(p, v.data(), y.data());
-  forward_y(p, v.data(), tmp.data());
-  for (std::size_t i = 0; i < p.size(); ++i) y[i] = -p.inv_s[i] * (p.lx * y[i] + p.ly * tmp[i]);
-}
-
 // out += Bᵀ y.
 void shade_adjoint_add(const SunkenProblem& p, const Field& y, Field& out, Field& tmp) {
   for (std::size_t i = 0; i < p.size(); ++i) tmp[i] = -p.inv_s[i] * p.lx * y[i];
@@ -98,33 +91,6 @@ SunkenEnergies energies(const SunkenProblem& p, const Field& h) {
   e.total = p.c_d * e.depth + p.c_l * e.shading + p.c_w * e.line + p.c_h * e.height;
   e.depth /= p.n_d, e.shading /= p.n_d, e.line /= p.n_w, e.height /= p.n_h;
   return e;
-}
-
-void hessian_apply(const SunkenProblem& p, double rho, const Field& v, Field& out) {
-  const std::size_t n = p.size();
-  for (Field* f : {&p.w0, &p.w1, &p.w2, &p.w3, &p.w4}) f->resize(n);
-  Field &gx = p.w0, &gy = p.w1, &y = p.w2, &tmp = p.w3, &t2 = p.w4;
-  forward_x(p, v.data(), gx.data());
-  forward_y(p, v.data(), gy.data());
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i] = (rho + 2 * p.c_h * p.figure[i]) * v[i];
-    const double kx = 2 * (p.c_d * p.ex[i] + p.c_w * p.wx[i]),
-                 ky = 2 * (p.c_d * p.ey[i] + p.c_w * p.wy[i]);
-    tmp[i] = kx * gx[i];
-    t2[i] = ky * gy[i];
-  }
-  adjoint_x_add(p, tmp.data(), out.data());
-  adjoint_y_add(p, t2.data(), out.data());
-  if (p.c_l <= 0) return;
-  // Shading: A_L = E D B, A_Lᵀ A_L = Bᵀ Dᵀ E D B.
-  shade_apply(p, v, y, tmp);
-  forward_x(p, y.data(), gx.data());
-  forward_y(p, y.data(), gy.data());
-  std::fill(y.begin(), y.end(), 0.0);
-  for (std::size_t i = 0; i < n; ++i) gx[i] *= 2 * p.c_l * p.ex[i], gy[i] *= 2 * p.c_l * p.ey[i];
-  adjoint_x_add(p, gx.data(), y.data());
-  adjoint_y_add(p, gy.data(), y.data());
-  shade_adjoint_add(p, y, out, tmp);
 }
 
 Field gradient_rhs(const SunkenProblem& p) {

@@ -30,8 +30,6 @@ struct SunkenProblem {
   // Linearisation of the shading at the previous iterate: I ≈ a + B h, per sample
   // a = lz·inv_s·pitch, B h = −inv_s·(lx Dx h + ly Dy h), inv_s = 1 / (pitch·√(1 + |∇h/pitch|²)).
   Field inv_s;
-  // Work buffers of size() for the operators (reused across calls; not shared between threads).
-  mutable Field w0, w1, w2, w3, w4;
   std::size_t size() const {
     return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   }
@@ -51,8 +49,6 @@ Field shading(const SunkenProblem& p, const Field& h);
 // The true energies at h (unweighted terms and the weighted total).
 SunkenEnergies energies(const SunkenProblem& p, const Field& h);
 
-// out = H v for the linearised quadratic, H = 2 Σ c_t A_tᵀA_t + rho I.
-void hessian_apply(const SunkenProblem& p, double rho, const Field& v, Field& out);
 // 2 Σ c_t A_tᵀ b_t.
 Field gradient_rhs(const SunkenProblem& p);
 
