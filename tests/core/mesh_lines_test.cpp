@@ -209,6 +209,46 @@ TEST(MeshLines, DrawingFeedsTheSunkenReliefs) {
   }
 }
 
+double pearson(const std::vector<float>& a, const std::vector<float>& b,
+               const std::vector<std::uint8_t>& keep) {
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (keep[i]) {
+      sa += a[i], sb += b[i], saa += a[i] * a[i], sbb += b[i] * b[i], sab += a[i] * b[i], ++n;
+    }
+  const double cov = sab / n - sa / n * sb / n;
+  return cov / std::sqrt((saa / n - sa / n * sa / n) * (sbb / n - sb / n * sb / n));
+}
+
+// The smooth sunken relief of a model's drawing on a grid of prime size (211 × 211: the PCG's DCT
+// preconditioner runs on a zero-padded 216 × 216 grid): in the box, energies non-increasing, and
+// shaded like the model.
+TEST(MeshLines, SmoothSunkenOfASphereOnAPrimeSizedGrid) {
+  MeshLineOptions o;
+  o.width_mm = 20.2, o.pitch_mm = 0.1;
+  const MeshLineDrawing d = draw(test::icosphere(4), o);
+  ASSERT_EQ(d.depth.cols, 211);
+  ASSERT_EQ(d.depth.rows, 211);
+  SunkenReliefOptions so;
+  so.depth_mm = 2;
+  std::vector<double> logged;
+  so.log = [&](int, const SunkenEnergies& e) { logged.push_back(e.total); };
+  auto out = smooth_sunken_relief(d.depth, d.lines, so);
+  ASSERT_TRUE(out) << out.error().to_string();
+  double previous = out->initial.total;
+  for (double e : logged) EXPECT_LE(e, previous), previous = e;
+  EXPECT_LT(logged.back(), 0.9 * out->initial.total);
+  const Heightfield& h = out->relief;
+  std::vector<std::uint8_t> core(h.size(), 0);
+  for (int r = 0; r < h.rows; ++r)
+    for (int c = 0; c < h.cols; ++c) {
+      EXPECT_LE(h.at(r, c), 0.0f);
+      EXPECT_GE(h.at(r, c), -2.0f - 1e-6f);
+      core[h.index(r, c)] = std::hypot(c - 105.0, r - 105.0) < 80;
+    }
+  EXPECT_GE(pearson(lambert_shading(h, 315, 45), lambert_shading(d.depth, 315, 45), core), 0.8);
+}
+
 TEST(MeshLines, BadInputIsAClearError) {
   const Mesh cube = test::box({0, 0, 0}, {1, 1, 1});
   EXPECT_EQ(mesh_line_drawing(Mesh{}).error().code, ErrorCode::bad_format);
