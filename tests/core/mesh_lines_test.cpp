@@ -249,6 +249,25 @@ TEST(MeshLines, SmoothSunkenOfASphereOnAPrimeSizedGrid) {
   EXPECT_GE(pearson(lambert_shading(h, 315, 45), lambert_shading(d.depth, 315, 45), core), 0.8);
 }
 
+// §5.3.4: Laplacian smoothing before extraction removes the suggestive contours that noise makes.
+TEST(MeshLines, SmoothingRemovesNoiseSuggestiveContours) {
+  Mesh noisy = test::icosphere(4);
+  std::uint32_t seed = 12345;
+  for (Vec3f& p : noisy.vertices) {
+    seed = seed * 1664525u + 1013904223u;
+    const float s = 1.0f + 0.05f * (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f);
+    for (float& x : p) x *= s;
+  }
+  MeshLineOptions o;
+  o.width_mm = 30, o.contours = false, o.creases = false;
+  o.suggestive_threshold = 0;  // every zero crossing with D_w κ_r > 0
+  const std::size_t raw = draw(noisy, o).found[kind(MeshLineKind::suggestive)];
+  o.smoothing_passes = 10;
+  const std::size_t smoothed = draw(noisy, o).found[kind(MeshLineKind::suggestive)];
+  EXPECT_GT(raw, 20u);
+  EXPECT_LT(smoothed, raw / 4) << raw;
+}
+
 TEST(MeshLines, BadInputIsAClearError) {
   const Mesh cube = test::box({0, 0, 0}, {1, 1, 1});
   EXPECT_EQ(mesh_line_drawing(Mesh{}).error().code, ErrorCode::bad_format);
