@@ -278,7 +278,8 @@ int run_job(const ReliefJob& job) {
 }  // namespace
 
 int run_relief(std::span<const std::string> args) {
-  if (is_mesh_input(args)) return asks_sunken_kind(args) ? run_mesh_sunken(args) : run_mesh_relief(args);
+  if (is_mesh_input(args))
+    return asks_sunken_kind(args) ? run_mesh_sunken(args) : run_mesh_relief(args);
   auto parsed = relief_parser().parse_or_help(args, kName);
   if (!parsed) return parsed.error();
   auto job = job_from_args(*parsed);
