@@ -64,7 +64,7 @@ struct SunkenReliefOptions {
   int line_radius_px = 2;           // stroke neighbourhood: L >= 0.5 dilated by this, pixels (>= 0)
   int outer_steps = 3;              // re-linearisations of the shading (>= 1)
   int admm_steps = 3;               // ADMM iterations per outer step (>= 1)
-  int cg_steps = 5;                 // PCG iterations per ADMM h-update (>= 1)
+  int cg_steps = 4;                 // PCG iterations per ADMM h-update (>= 1)
   double rho = 0.0;                 // ADMM penalty; 0 = from the terms' scale
   int threads = 0;                  // DCT threads (0 = all)
   // Called after every outer step with its number (1-based) and the energies; may be empty.
