@@ -10,11 +10,14 @@ namespace {
 
 thread_local const Executor* current = nullptr;
 
-int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+int hardware_threads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 }  // namespace
 
-ThreadExecutor::ThreadExecutor(int threads) : threads_(threads > 0 ? threads : hardware_threads()) {}
+ThreadExecutor::ThreadExecutor(int threads)
+    : threads_(threads > 0 ? threads : hardware_threads()) {}
 
 void ThreadExecutor::run(int workers, const std::function<void(int)>& work) const {
   static const SerialExecutor serial;
@@ -47,7 +50,8 @@ int parallel_workers(int n, const ParallelOptions& o) {
   if (o.max_workers > 0) workers = std::min(workers, o.max_workers);
   const std::size_t items = static_cast<std::size_t>(std::max(0, n));
   const std::size_t per = std::max<std::size_t>(1, o.min_items_per_worker);
-  workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(workers), std::max<std::size_t>(1, items / per)));
+  workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(workers),
+                                                   std::max<std::size_t>(1, items / per)));
   const int units = o.chunk > 0 ? (n + o.chunk - 1) / o.chunk : n;
   return std::clamp(workers, 1, std::max(1, units));
 }
@@ -57,7 +61,9 @@ void parallel_for(int n, const std::function<void(int, int, int)>& body, const P
   const Executor& ex = o.executor ? *o.executor : current_executor();
   const int workers = parallel_workers(n, o);
   if (o.chunk <= 0) {
-    const auto band = [&](int w) { return static_cast<int>(static_cast<long long>(n) * w / workers); };
+    const auto band = [&](int w) {
+      return static_cast<int>(static_cast<long long>(n) * w / workers);
+    };
     if (workers == 1) return body(0, n, 0);
     ex.run(workers, [&](int w) { body(band(w), band(w + 1), w); });
     return;

@@ -12,11 +12,11 @@ constexpr double kAngularEpsilon = 5e-7;  // GRBL ARC_ANGULAR_TRAVEL_EPSILON
 
 struct ArcFrame {
   PlaneAxes axes;
-  double cu, cv;        // centre
-  double r0, r1;        // start and end radius
-  double a0;            // start angle
-  double sweep;         // signed
-  double z0, z1;        // linear axis at start and end
+  double cu, cv;  // centre
+  double r0, r1;  // start and end radius
+  double a0;      // start angle
+  double sweep;   // signed
+  double z0, z1;  // linear axis at start and end
 };
 
 ArcFrame frame(const Point3& start, const Move& move) {
@@ -25,7 +25,8 @@ ArcFrame frame(const Point3& start, const Move& move) {
   f.cu = coordinate(move.center, f.axes.u);
   f.cv = coordinate(move.center, f.axes.v);
   const double su = coordinate(start, f.axes.u) - f.cu, sv = coordinate(start, f.axes.v) - f.cv;
-  const double eu = coordinate(move.end, f.axes.u) - f.cu, ev = coordinate(move.end, f.axes.v) - f.cv;
+  const double eu = coordinate(move.end, f.axes.u) - f.cu,
+               ev = coordinate(move.end, f.axes.v) - f.cv;
   f.r0 = std::hypot(su, sv);
   f.r1 = std::hypot(eu, ev);
   f.a0 = std::atan2(sv, su);
@@ -39,9 +40,12 @@ ArcFrame frame(const Point3& start, const Move& move) {
 
 PlaneAxes plane_axes(Plane plane) {
   switch (plane) {
-    case Plane::xy: return {0, 1, 2};
-    case Plane::xz: return {2, 0, 1};
-    case Plane::yz: return {1, 2, 0};
+    case Plane::xy:
+      return {0, 1, 2};
+    case Plane::xz:
+      return {2, 0, 1};
+    case Plane::yz:
+      return {1, 2, 0};
   }
   return {};
 }
@@ -101,7 +105,8 @@ std::vector<Point3> arc_chords(const Point3& start, const Move& move, double tol
   n = std::clamp<std::size_t>(n, 1, 1'000'000);
   std::vector<Point3> points;
   points.reserve(n);
-  for (std::size_t i = 1; i <= n; ++i) points.push_back(arc_point(start, move, double(i) / double(n)));
+  for (std::size_t i = 1; i <= n; ++i)
+    points.push_back(arc_point(start, move, double(i) / double(n)));
   return points;
 }
 

@@ -1,15 +1,15 @@
 // plan_job: a validated JobSpec on a relief → the Toolpath in work coordinates.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "basso/cam/job_spec.h"
 #include "basso/cam/placement.h"
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/strategy/roughing.h"
-#include "basso/cam/strategy/waterline.h"
 #include "basso/cam/strategy/vcarve.h"
+#include "basso/cam/strategy/waterline.h"
 #include "spec_problems.h"
 
 namespace basso::cam {
@@ -31,13 +31,14 @@ BorderMode border_of(const JobSpec& job, const Heightfield& relief) {
   const Stock s = stock_of(job, relief);
   const double slack = relief.pitch_mm / 2;
   const bool covers = job.relief_x_mm <= slack && job.relief_y_mm <= slack &&
-                      relief.width_mm() >= s.width - slack && relief.height_mm() >= s.height - slack;
+                      relief.width_mm() >= s.width - slack &&
+                      relief.height_mm() >= s.height - slack;
   return covers ? BorderMode::open_air : BorderMode::stock_top;
 }
 
 // The vcarve operations: the spec's outline placed at the relief's corner, or the mask's edge.
-Result<std::vector<Operation>> plan_vcarve(const Heightfield& relief, const OperationSpec& s, const JobSpec& job,
-                                           double tolerance) {
+Result<std::vector<Operation>> plan_vcarve(const Heightfield& relief, const OperationSpec& s,
+                                           const JobSpec& job, double tolerance) {
   Outline outline;
   if (s.outline) {
     outline = *s.outline;
@@ -69,11 +70,13 @@ std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield
   const Stock stock = stock_of(job, relief);
   const double slack = 1e-6;
   if (job.relief_x_mm + relief.width_mm() > stock.width + slack)
-    p.add("relief.x_mm", "the relief (" + mm(relief.width_mm()) + " wide at x " + mm(job.relief_x_mm) +
-                             ") does not fit the stock width " + mm(stock.width));
+    p.add("relief.x_mm", "the relief (" + mm(relief.width_mm()) + " wide at x " +
+                             mm(job.relief_x_mm) + ") does not fit the stock width " +
+                             mm(stock.width));
   if (job.relief_y_mm + relief.height_mm() > stock.height + slack)
     p.add("relief.y_mm", "the relief (" + mm(relief.height_mm()) + " high at y " +
-                             mm(job.relief_y_mm) + ") does not fit the stock height " + mm(stock.height));
+                             mm(job.relief_y_mm) + ") does not fit the stock height " +
+                             mm(stock.height));
   const double depth = job.relief_top_offset_mm - static_cast<double>(height_range(relief).min);
   if (job.stock_thickness_mm > 0 && depth >= job.stock_thickness_mm)
     p.add("stock.thickness_mm", "the relief is " + mm(depth) + " deep, deeper than the stock (" +
@@ -81,7 +84,8 @@ std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     const auto& op = job.operations[i];
     const std::string path = "operations[" + std::to_string(i) + "]";
-    if (op.tool.diameter_mm > std::min(stock.width, stock.height) && op.strategy != Strategy::vcarve)
+    if (op.tool.diameter_mm > std::min(stock.width, stock.height) &&
+        op.strategy != Strategy::vcarve)
       p.add(path + ".tool", "is wider (" + mm(op.tool.diameter_mm) + ") than the stock (" +
                                 mm(std::min(stock.width, stock.height)) + ")");
     if (depth > op.tool.flute_length_mm)
@@ -124,8 +128,9 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
       case Strategy::raster_y:
       case Strategy::raster_xy: {
         RasterOptions o;
-        o.axis = s.strategy == Strategy::raster_x ? RasterAxis::x
-                 : s.strategy == Strategy::raster_y ? RasterAxis::y : RasterAxis::xy;
+        o.axis = s.strategy == Strategy::raster_x   ? RasterAxis::x
+                 : s.strategy == Strategy::raster_y ? RasterAxis::y
+                                                    : RasterAxis::xy;
         o.cut = s.cut;
         o.stepover_mm = s.stepover_mm;
         o.scallop_height_mm = s.scallop_mm;
@@ -196,7 +201,8 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
       return std::unexpected(std::move(e));
     }
     op->name = s.name;
-    if (s.tool_number > 0) op->tool_number = s.tool_number;
+    if (s.tool_number > 0)
+      op->tool_number = s.tool_number;
     else {
       auto [it, fresh] = numbers.try_emplace(s.tool.name, next_number);
       if (fresh) ++next_number;

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/cam/strategy/svg_path.h"
 #include "basso/cam/job_spec_json.h"
+#include "basso/cam/strategy/svg_path.h"
 #include "json_fields.h"
 #include "spec_problems.h"
 #include "tool_json.h"
@@ -17,12 +17,18 @@ namespace basso::cam {
 
 std::string_view to_string(Strategy s) {
   switch (s) {
-    case Strategy::raster_x: return "raster-x";
-    case Strategy::raster_y: return "raster-y";
-    case Strategy::raster_xy: return "raster-xy";
-    case Strategy::rough: return "rough";
-    case Strategy::waterline: return "waterline";
-    case Strategy::vcarve: return "vcarve";
+    case Strategy::raster_x:
+      return "raster-x";
+    case Strategy::raster_y:
+      return "raster-y";
+    case Strategy::raster_xy:
+      return "raster-xy";
+    case Strategy::rough:
+      return "rough";
+    case Strategy::waterline:
+      return "waterline";
+    case Strategy::vcarve:
+      return "vcarve";
   }
   return "raster-x";
 }
@@ -38,10 +44,10 @@ Result<Strategy> strategy_from_string(std::string_view name) {
 
 namespace {
 
-using nlohmann::json;
 using detail::field_path;
 using detail::Problems;
 using detail::unknown_keys;
+using nlohmann::json;
 
 // Number field with a range check; `ok` says whether the value is acceptable.
 void number(const json& j, const char* key, const std::string& path, double& out, Problems& p,
@@ -89,23 +95,29 @@ Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& li
 }
 
 // The vcarve keys (job_spec.h); they belong to that strategy only.
-void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& lib, OperationSpec& s, Problems& p) {
+void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& lib, OperationSpec& s,
+                  Problems& p) {
   const bool vcarve = s.strategy == Strategy::vcarve;
   for (const char* key : {"outline", "method", "max_depth_mm", "clearing_tool"})
-    if (op.contains(key) && !vcarve) p.add(field_path(path, key), "applies to the vcarve strategy only");
+    if (op.contains(key) && !vcarve)
+      p.add(field_path(path, key), "applies to the vcarve strategy only");
   if (!vcarve) return;
-  if (op.contains("tool") && s.tool.kind != ToolKind::vbit) p.add(path + ".tool", "vcarve needs a V-bit (kind vbit)");
+  if (op.contains("tool") && s.tool.kind != ToolKind::vbit)
+    p.add(path + ".tool", "vcarve needs a V-bit (kind vbit)");
   choice<VcarveMethod>(op, "method", path, s.vcarve_method, p,
                        {{"vector", VcarveMethod::vector}, {"raster", VcarveMethod::raster}});
-  number(op, "max_depth_mm", path, s.max_depth_mm, p, non_negative, ">= 0 (0 = as deep as the V-bit allows)");
+  number(op, "max_depth_mm", path, s.max_depth_mm, p, non_negative,
+         ">= 0 (0 = as deep as the V-bit allows)");
   if (op.contains("clearing_tool")) {
     s.clearing_tool = resolve_tool(op, path, lib, p, "clearing_tool");
-    if (s.clearing_tool->kind != ToolKind::flat) p.add(path + ".clearing_tool", "must be a flat end mill");
+    if (s.clearing_tool->kind != ToolKind::flat)
+      p.add(path + ".clearing_tool", "must be a flat end mill");
   }
   std::string d;
   if (!detail::read_string(op, "outline", path, d, p)) return;
   const auto problem = [&](const Error& e) {
-    p.add(path + ".outline", (e.column > 0 ? "column " + std::to_string(e.column) + ": " : "") + e.message);
+    p.add(path + ".outline",
+          (e.column > 0 ? "column " + std::to_string(e.column) + ": " : "") + e.message);
   };
   auto sub = parse_svg_path(d);
   if (!sub) return problem(sub.error());
@@ -123,16 +135,37 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
     return s;
   }
   unknown_keys(op, path,
-               {"name", "strategy", "tool", "tool_number", "stepover_mm", "scallop_mm", "stepdown_mm",
-                "stock_to_leave_mm", "cut", "entry", "ramp_angle_deg", "tolerance_mm", "clear", "pattern", "boundary",
-                "feed_mm_per_min", "plunge_mm_per_min", "spindle_rpm", "outline", "method", "max_depth_mm",
+               {"name",
+                "strategy",
+                "tool",
+                "tool_number",
+                "stepover_mm",
+                "scallop_mm",
+                "stepdown_mm",
+                "stock_to_leave_mm",
+                "cut",
+                "entry",
+                "ramp_angle_deg",
+                "tolerance_mm",
+                "clear",
+                "pattern",
+                "boundary",
+                "feed_mm_per_min",
+                "plunge_mm_per_min",
+                "spindle_rpm",
+                "outline",
+                "method",
+                "max_depth_mm",
                 "clearing_tool"},
                p);
   if (!op.contains("strategy")) p.add(path + ".strategy", "is required");
   choice<Strategy>(op, "strategy", path, s.strategy, p,
-                   {{"raster-x", Strategy::raster_x}, {"raster-y", Strategy::raster_y},
-                    {"raster-xy", Strategy::raster_xy}, {"rough", Strategy::rough},
-                    {"waterline", Strategy::waterline}, {"vcarve", Strategy::vcarve}});
+                   {{"raster-x", Strategy::raster_x},
+                    {"raster-y", Strategy::raster_y},
+                    {"raster-xy", Strategy::raster_xy},
+                    {"rough", Strategy::rough},
+                    {"waterline", Strategy::waterline},
+                    {"vcarve", Strategy::vcarve}});
   if (s.strategy == Strategy::waterline) s.cut = CutDirection::climb;
   if (s.strategy == Strategy::rough) s.stock_to_leave_mm = 0.3;
   s.tool = resolve_tool(op, path, lib, p);
@@ -145,9 +178,11 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   if (auto it = op.find("tool_number"); it != op.end()) {
     if (!it->is_number_integer() || it->get<long long>() < 1 || it->get<long long>() > 99)
       p.add(path + ".tool_number", "must be an integer from 1 to 99");
-    else s.tool_number = static_cast<int>(it->get<long long>());
+    else
+      s.tool_number = static_cast<int>(it->get<long long>());
   }
-  number(op, "stepover_mm", path, s.stepover_mm, p, positive, "> 0 (omit it for the tool's default)");
+  number(op, "stepover_mm", path, s.stepover_mm, p, positive,
+         "> 0 (omit it for the tool's default)");
   if (s.stepover_mm > s.tool.diameter_mm && s.tool.diameter_mm > 0)
     p.add(path + ".stepover_mm",
           "must not exceed the tool diameter (" + detail::mm(s.tool.diameter_mm) + ")");
@@ -161,16 +196,19 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
     s.tolerance_mm = tol;
   }
   choice<CutDirection>(op, "cut", path, s.cut, p,
-                       {{"zigzag", CutDirection::zigzag}, {"climb", CutDirection::climb},
+                       {{"zigzag", CutDirection::zigzag},
+                        {"climb", CutDirection::climb},
                         {"conventional", CutDirection::conventional}});
   detail::read_bool(op, "clear", path, s.clear_levels, p);
   choice<bool>(op, "pattern", path, s.offset_loops, p, {{"raster", false}, {"offset", true}});
-  choice<MachiningBoundary>(op, "boundary", path, s.boundary, p,
-                            {{"stock", MachiningBoundary::stock}, {"relief", MachiningBoundary::relief}});
+  choice<MachiningBoundary>(
+      op, "boundary", path, s.boundary, p,
+      {{"stock", MachiningBoundary::stock}, {"relief", MachiningBoundary::relief}});
   const bool raster = s.strategy == Strategy::raster_x || s.strategy == Strategy::raster_y ||
                       s.strategy == Strategy::raster_xy;
   if (op.contains("boundary") && !raster)
-    p.add(path + ".boundary", "applies to the raster strategies only (roughing and waterline clear the background)");
+    p.add(path + ".boundary",
+          "applies to the raster strategies only (roughing and waterline clear the background)");
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
   parse_vcarve(op, path, lib, s, p);
@@ -183,7 +221,8 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
                 "spindle_dwell_s", "comments", "operations"},
                p);
   if (auto it = doc.find("stock"); it != doc.end()) {
-    if (!it->is_object()) p.add("stock", "must be an object");
+    if (!it->is_object())
+      p.add("stock", "must be an object");
     else {
       unknown_keys(*it, "stock", {"width_mm", "height_mm", "thickness_mm"}, p);
       number(*it, "width_mm", "stock", job.stock_width_mm, p, positive, "> 0");
@@ -192,7 +231,8 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
     }
   }
   if (auto it = doc.find("relief"); it != doc.end()) {
-    if (!it->is_object()) p.add("relief", "must be an object");
+    if (!it->is_object())
+      p.add("relief", "must be an object");
     else {
       unknown_keys(*it, "relief", {"x_mm", "y_mm", "top_offset_mm"}, p);
       number(*it, "x_mm", "relief", job.relief_x_mm, p, non_negative, ">= 0");
@@ -201,7 +241,8 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
     }
   }
   if (auto it = doc.find("origin"); it != doc.end()) {
-    if (!it->is_object()) p.add("origin", "must be an object");
+    if (!it->is_object())
+      p.add("origin", "must be an object");
     else {
       unknown_keys(*it, "origin", {"xy", "z"}, p);
       choice<XyOrigin>(*it, "xy", "origin", job.xy_origin, p,
@@ -228,8 +269,9 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
 
 }  // namespace
 
-Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library, const std::string& source,
-                               std::vector<Error>* problems_out, std::span<const std::string_view> set_aside) {
+Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library,
+                               const std::string& source, std::vector<Error>* problems_out,
+                               std::span<const std::string_view> set_aside) {
   Problems p;
   JobSpec job;
   if (!doc.is_object()) {
@@ -237,7 +279,8 @@ Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library, cons
   } else {
     parse_top(doc, job, p);
     std::erase_if(p.list, [&](const Error& e) {  // the wrapping document's own keys
-      return std::find(set_aside.begin(), set_aside.end(), e.field) != set_aside.end() && doc.contains(e.field);
+      return std::find(set_aside.begin(), set_aside.end(), e.field) != set_aside.end() &&
+             doc.contains(e.field);
     });
     auto it = doc.find("operations");
     if (it == doc.end() || !it->is_array() || it->empty()) {
@@ -252,7 +295,8 @@ Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library, cons
                               : (job.stock_width_mm > 0 ? job.stock_width_mm : job.stock_height_mm);
     for (std::size_t i = 0; i < job.operations.size(); ++i)
       // A V-carving bit cuts only with its tip's cone inside the outline: any width will do.
-      if (narrow > 0 && job.operations[i].tool.diameter_mm > narrow && job.operations[i].strategy != Strategy::vcarve)
+      if (narrow > 0 && job.operations[i].tool.diameter_mm > narrow &&
+          job.operations[i].strategy != Strategy::vcarve)
         p.add("operations[" + std::to_string(i) + "].tool",
               "is wider (" + detail::mm(job.operations[i].tool.diameter_mm) + ") than the stock (" +
                   detail::mm(narrow) + ")");
@@ -270,8 +314,10 @@ Result<JobSpec> parse_job_spec(std::string_view text, const ToolLibrary& library
 }
 
 GcodeOptions gcode_options(const JobSpec& job) {
-  return {.dialect = job.dialect, .blend_tolerance_mm = job.tolerance_mm,
-          .spindle_dwell_s = job.spindle_dwell_s, .comments = job.comments};
+  return {.dialect = job.dialect,
+          .blend_tolerance_mm = job.tolerance_mm,
+          .spindle_dwell_s = job.spindle_dwell_s,
+          .comments = job.comments};
 }
 
 }  // namespace basso::cam

@@ -29,8 +29,8 @@ bool read_number(const nlohmann::json& j, const char* key, const std::string& pa
                  Problems& problems);
 bool read_int(const nlohmann::json& j, const char* key, const std::string& path, int& out,
               Problems& problems);
-bool read_string(const nlohmann::json& j, const char* key, const std::string& path, std::string& out,
-                 Problems& problems);
+bool read_string(const nlohmann::json& j, const char* key, const std::string& path,
+                 std::string& out, Problems& problems);
 bool read_bool(const nlohmann::json& j, const char* key, const std::string& path, bool& out,
                Problems& problems);
 // An array of exactly 3 numbers [x, y, z]; a wrong element is a problem at "<key>[i]" and leaves

@@ -4,8 +4,10 @@ namespace basso::cam {
 
 Placement place(const JobSpec& job, const Heightfield& relief) {
   Placement p;
-  p.stock_width_mm = job.stock_width_mm > 0 ? job.stock_width_mm : job.relief_x_mm + relief.width_mm();
-  p.stock_height_mm = job.stock_height_mm > 0 ? job.stock_height_mm : job.relief_y_mm + relief.height_mm();
+  p.stock_width_mm =
+      job.stock_width_mm > 0 ? job.stock_width_mm : job.relief_x_mm + relief.width_mm();
+  p.stock_height_mm =
+      job.stock_height_mm > 0 ? job.stock_height_mm : job.relief_y_mm + relief.height_mm();
   p.relief_x_mm = job.relief_x_mm;
   p.relief_y_mm = job.relief_y_mm;
   p.relief_top_offset_mm = job.relief_top_offset_mm;

@@ -18,8 +18,10 @@ double Tool::profile(double r) const {
   const double R = radius_mm();
   r = std::clamp(r, 0.0, R);
   switch (kind) {
-    case ToolKind::flat: return 0.0;
-    case ToolKind::ball: return R - std::sqrt(std::max(0.0, R * R - r * r));
+    case ToolKind::flat:
+      return 0.0;
+    case ToolKind::ball:
+      return R - std::sqrt(std::max(0.0, R * R - r * r));
     case ToolKind::bull: {
       const double rc = corner_radius_mm;
       const double flat_r = R - rc;  // radius of the flat bottom
@@ -65,7 +67,8 @@ std::vector<Error> tool_problems(const Tool& tool) {
   const double R = tool.radius_mm();
   switch (tool.kind) {
     case ToolKind::flat:
-    case ToolKind::ball: break;
+    case ToolKind::ball:
+      break;
     case ToolKind::bull:
       if (!positive(tool.corner_radius_mm) || tool.corner_radius_mm > R)
         bad("corner_radius_mm", "must be > 0 and at most diameter_mm / 2");
@@ -98,18 +101,23 @@ Result<Tool> validate(Tool tool) {
 
 std::string_view to_string(ToolKind kind) {
   switch (kind) {
-    case ToolKind::flat: return "flat";
-    case ToolKind::ball: return "ball";
-    case ToolKind::bull: return "bull";
-    case ToolKind::vbit: return "vbit";
-    case ToolKind::tapered_ball: return "tapered_ball";
+    case ToolKind::flat:
+      return "flat";
+    case ToolKind::ball:
+      return "ball";
+    case ToolKind::bull:
+      return "bull";
+    case ToolKind::vbit:
+      return "vbit";
+    case ToolKind::tapered_ball:
+      return "tapered_ball";
   }
   return "flat";
 }
 
 Result<ToolKind> tool_kind_from_string(std::string_view name) {
-  for (ToolKind k : {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit,
-                     ToolKind::tapered_ball})
+  for (ToolKind k :
+       {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit, ToolKind::tapered_ball})
     if (name == to_string(k)) return k;
   return fail(ErrorCode::invalid_argument,
               "unknown tool kind '" + std::string(name) +

@@ -13,9 +13,9 @@ Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool
     return tool;
   }
   unknown_keys(j, path,
-               {"name", "kind", "diameter_mm", "corner_radius_mm", "included_angle_deg", "tip_diameter_mm",
-                "taper_half_angle_deg", "flute_length_mm", "feed_mm_per_min", "plunge_mm_per_min",
-                "spindle_rpm", "stepover_mm"},
+               {"name", "kind", "diameter_mm", "corner_radius_mm", "included_angle_deg",
+                "tip_diameter_mm", "taper_half_angle_deg", "flute_length_mm", "feed_mm_per_min",
+                "plunge_mm_per_min", "spindle_rpm", "stepover_mm"},
                problems, "is not a tool field");
   read_string(j, "name", path, tool.name, problems);
   if (auto it = j.find("kind"); it != j.end()) {

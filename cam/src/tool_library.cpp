@@ -44,7 +44,8 @@ Result<ToolLibrary> parse_tool_library(std::string_view json, const std::string&
     }
   }
   if (problems_out) *problems_out = problems.list;
-  if (!problems.empty()) return std::unexpected(detail::combine(problems.list, source, "tool library"));
+  if (!problems.empty())
+    return std::unexpected(detail::combine(problems.list, source, "tool library"));
   return library;
 }
 

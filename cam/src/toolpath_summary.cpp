@@ -10,9 +10,15 @@ namespace {
 // Plane coordinates (u, v) and the axis normal to the plane (w).
 void split(const Point3& p, Plane plane, double& u, double& v, double& w) {
   switch (plane) {
-    case Plane::xy: u = p.x, v = p.y, w = p.z; return;
-    case Plane::xz: u = p.z, v = p.x, w = p.y; return;  // G18: the ZX plane
-    case Plane::yz: u = p.y, v = p.z, w = p.x; return;
+    case Plane::xy:
+      u = p.x, v = p.y, w = p.z;
+      return;
+    case Plane::xz:
+      u = p.z, v = p.x, w = p.y;
+      return;  // G18: the ZX plane
+    case Plane::yz:
+      u = p.y, v = p.z, w = p.x;
+      return;
   }
 }
 
@@ -42,12 +48,14 @@ ToolpathSummary summarize(const Toolpath& tp) {
     for (const auto& m : op.moves) {
       ++s.moves;
       if (have) {
-        const double line = std::sqrt((m.end.x - at.x) * (m.end.x - at.x) +
-                                      (m.end.y - at.y) * (m.end.y - at.y) +
-                                      (m.end.z - at.z) * (m.end.z - at.z));
+        const double line =
+            std::sqrt((m.end.x - at.x) * (m.end.x - at.x) + (m.end.y - at.y) * (m.end.y - at.y) +
+                      (m.end.z - at.z) * (m.end.z - at.z));
         switch (m.kind) {
           case MoveKind::rapid:
-          case MoveKind::home: s.rapid_length_mm += line; break;
+          case MoveKind::home:
+            s.rapid_length_mm += line;
+            break;
           case MoveKind::feed:
             s.cutting_length_mm += line;
             if (m.feed_mm_per_min > 0) s.feed_time_s += line / m.feed_mm_per_min * 60.0;
@@ -59,15 +67,18 @@ ToolpathSummary summarize(const Toolpath& tp) {
             if (m.feed_mm_per_min > 0) s.feed_time_s += len / m.feed_mm_per_min * 60.0;
             break;
           }
-          case MoveKind::dwell: s.feed_time_s += m.dwell_s; break;
-          case MoveKind::pause: break;
+          case MoveKind::dwell:
+            s.feed_time_s += m.dwell_s;
+            break;
+          case MoveKind::pause:
+            break;
         }
       }
       s.rapid_moves += m.kind == MoveKind::rapid;
       s.retracts += have && m.kind == MoveKind::rapid && m.end.z >= tp.safe_z_mm - 1e-9 &&
                     at.z < tp.safe_z_mm - 1e-9;
-      s.cutting_moves += m.kind == MoveKind::feed || m.kind == MoveKind::arc_cw ||
-                         m.kind == MoveKind::arc_ccw;
+      s.cutting_moves +=
+          m.kind == MoveKind::feed || m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw;
       if (!have) s.min = s.max = m.end;
       s.min = {std::min(s.min.x, m.end.x), std::min(s.min.y, m.end.y), std::min(s.min.z, m.end.z)};
       s.max = {std::max(s.max.x, m.end.x), std::max(s.max.y, m.end.y), std::max(s.max.z, m.end.z)};

@@ -90,7 +90,8 @@ Result<ParsedArgs> ArgParser::parse(std::span<const std::string> args) const {
       name.resize(eq);
     }
     const Spec* spec = find(name);
-    if (!spec) return fail(ErrorCode::invalid_argument, "unknown option --" + name + " (see --help)");
+    if (!spec)
+      return fail(ErrorCode::invalid_argument, "unknown option --" + name + " (see --help)");
     if (!spec->takes_value) {
       if (inline_value) return fail(ErrorCode::invalid_argument, "--" + name + " takes no value");
       out.flags.insert(name);
@@ -99,7 +100,8 @@ Result<ParsedArgs> ArgParser::parse(std::span<const std::string> args) const {
     } else if (i + 1 < args.size()) {
       out.values[name] = args[++i];
     } else {
-      return fail(ErrorCode::invalid_argument, "--" + name + " needs a value <" + spec->value_name + ">");
+      return fail(ErrorCode::invalid_argument,
+                  "--" + name + " needs a value <" + spec->value_name + ">");
     }
   }
   const int n = static_cast<int>(out.positional.size());
@@ -112,8 +114,10 @@ std::string ArgParser::help() const {
   std::string out = "usage: " + usage_ + "\n\n" + description_ + "\n\noptions:\n";
   for (const auto& s : specs_) {
     std::string left = "  --" + s.name + (s.takes_value ? " <" + s.value_name + ">" : "");
-    if (left.size() < 30) left.resize(30, ' ');
-    else left += "\n" + std::string(30, ' ');
+    if (left.size() < 30)
+      left.resize(30, ' ');
+    else
+      left += "\n" + std::string(30, ' ');
     out += left + s.help + "\n";
   }
   out += "  --help                      show this help\n";
@@ -125,12 +129,14 @@ bool ArgParser::asks_help(std::span<const std::string> args) const {
     const std::string a = expand(args[i]);
     if (a == "--help" || a == "-h") return true;
     if (a.size() < 3 || a.rfind("--", 0) != 0 || a.find('=') != std::string::npos) continue;
-    if (const Spec* spec = find(std::string_view(a).substr(2)); spec && spec->takes_value) ++i;  // skip its value
+    if (const Spec* spec = find(std::string_view(a).substr(2)); spec && spec->takes_value)
+      ++i;  // skip its value
   }
   return false;
 }
 
-ParsedOrExit ArgParser::parse_or_help(std::span<const std::string> args, std::string_view command) const {
+ParsedOrExit ArgParser::parse_or_help(std::span<const std::string> args,
+                                      std::string_view command) const {
   return parse_or_help(args, command, std::cout, std::cerr);
 }
 

@@ -51,7 +51,8 @@ class ArgParser {
 
   // The preamble of every command: on --help/-h prints help() to `out` and returns 0; on a parse
   // error prints "basso <command>: error: ..." to `err` and returns its exit status; otherwise the
-  // parsed arguments. Use: `auto a = parser.parse_or_help(args, "relief"); if (!a) return a.error();`
+  // parsed arguments. Use: `auto a = parser.parse_or_help(args, "relief"); if (!a) return
+  // a.error();`
   ParsedOrExit parse_or_help(std::span<const std::string> args, std::string_view command) const;
   ParsedOrExit parse_or_help(std::span<const std::string> args, std::string_view command,
                              std::ostream& out, std::ostream& err) const;

@@ -2,9 +2,9 @@
 
 #include "basso/base/version.h"
 
+#include <algorithm>
 #include <random>
 #include <utility>  // before Boost 1.74 asio (awaitable.hpp uses std::exchange)
-#include <algorithm>
 
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
@@ -19,7 +19,8 @@ using tcp = net::ip::tcp;
 
 Result<ServerUrl> parse_server_url(const std::string& url) {
   auto bad = [&] {
-    return fail(ErrorCode::invalid_argument, "'" + url + "' is not a server URL like http://127.0.0.1:8080");
+    return fail(ErrorCode::invalid_argument,
+                "'" + url + "' is not a server URL like http://127.0.0.1:8080");
   };
   if (url.rfind("http://", 0) != 0) return bad();
   std::string rest = url.substr(7);
@@ -42,12 +43,15 @@ Result<ServerUrl> parse_server_url(const std::string& url) {
   }
   if (out.host.empty()) return bad();
   for (char c : out.host)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != ':') return bad();
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != ':')
+      return bad();
   if (!port_text.empty()) {
-    if (port_text.size() > 5 || !std::all_of(port_text.begin(), port_text.end(), ::isdigit)) return bad();
+    if (port_text.size() > 5 || !std::all_of(port_text.begin(), port_text.end(), ::isdigit))
+      return bad();
     out.port = std::stoi(port_text);
   }
-  if (out.port < 1 || out.port > 65535) return fail(ErrorCode::invalid_argument, "bad port in " + url);
+  if (out.port < 1 || out.port > 65535)
+    return fail(ErrorCode::invalid_argument, "bad port in " + url);
   return out;
 }
 
@@ -82,8 +86,9 @@ struct HttpClient::Impl {
     stream->expires_after(timeout);
     stream->connect(results, ec);
     if (ec)
-      return fail(ErrorCode::connection_lost, "cannot connect to http://" + url.host + ":" + std::to_string(url.port) +
-                                                  ": " + ec.message() + " (is bassod running?)");
+      return fail(ErrorCode::connection_lost, "cannot connect to http://" + url.host + ":" +
+                                                  std::to_string(url.port) + ": " + ec.message() +
+                                                  " (is bassod running?)");
     buffer.clear();
     return {};
   }
@@ -118,9 +123,10 @@ HttpClient::HttpClient(ServerUrl url, std::string api_token) : impl_(std::make_u
 HttpClient::~HttpClient() = default;
 HttpClient::HttpClient(HttpClient&&) noexcept = default;
 
-Result<HttpResponse> HttpClient::request(const std::string& method, const std::string& target, const std::string& body,
-                                         const std::string& content_type,
-                                         const std::vector<std::pair<std::string, std::string>>& headers) {
+Result<HttpResponse> HttpClient::request(
+    const std::string& method, const std::string& target, const std::string& body,
+    const std::string& content_type,
+    const std::vector<std::pair<std::string, std::string>>& headers) {
   http::request<http::string_body> req(http::string_to_verb(method), target, 11);
   req.set(http::field::host, impl_->url.host);
   req.set(http::field::user_agent, "basso/" + std::string(version));
@@ -158,14 +164,15 @@ Result<std::string> HttpClient::raw(const std::string& bytes, std::chrono::milli
   return out;
 }
 
-Result<void> HttpClient::follow_events(const std::string& target,
-                                       const std::function<bool(const std::string&, const std::string&)>& on_event,
-                                       std::chrono::milliseconds timeout,
-                                       const std::function<bool()>& on_open) {
+Result<void> HttpClient::follow_events(
+    const std::string& target,
+    const std::function<bool(const std::string&, const std::string&)>& on_event,
+    std::chrono::milliseconds timeout, const std::function<bool()>& on_open) {
   Impl s;
   s.url = impl_->url;
   if (auto c = s.connect(std::chrono::seconds(5)); !c) return std::unexpected(c.error());
-  std::string req = "GET " + target + " HTTP/1.1\r\nHost: " + s.url.host + "\r\nAccept: text/event-stream\r\n";
+  std::string req =
+      "GET " + target + " HTTP/1.1\r\nHost: " + s.url.host + "\r\nAccept: text/event-stream\r\n";
   if (!impl_->token.empty()) req += "Authorization: Bearer " + impl_->token + "\r\n";
   req += "\r\n";
   beast::error_code ec;
@@ -178,14 +185,16 @@ Result<void> HttpClient::follow_events(const std::string& target,
   char buf[4096];
   for (;;) {
     std::size_t n = s.stream->read_some(net::buffer(buf), ec);
-    if (ec == beast::error::timeout) return fail(ErrorCode::timeout, "no end of the event stream in time");
+    if (ec == beast::error::timeout)
+      return fail(ErrorCode::timeout, "no end of the event stream in time");
     if (ec) return fail(ErrorCode::connection_lost, "event stream closed: " + ec.message());
     pending.append(buf, n);
     if (!header_done) {
       auto end = pending.find("\r\n\r\n");
       if (end == std::string::npos) continue;
       if (pending.rfind("HTTP/1.1 200", 0) != 0)
-        return fail(ErrorCode::protocol_error, "event stream refused: " + pending.substr(0, pending.find("\r\n")));
+        return fail(ErrorCode::protocol_error,
+                    "event stream refused: " + pending.substr(0, pending.find("\r\n")));
       pending.erase(0, end + 4);
       header_done = true;
       if (on_open && !on_open()) return {};

@@ -14,12 +14,13 @@ extern "C" void on_hold(int) { g_hold = 1; }
 extern "C" void on_resume(int) { g_resume = 1; }
 
 struct Saved {
-  struct sigaction stop_int{}, stop_term{}, hold{}, resume{};
+  struct sigaction stop_int {
+  }, stop_term{}, hold{}, resume{};
 };
 Saved g_saved;
 
 void install(int signal_number, void (*handler)(int), struct sigaction* previous) {
-  struct sigaction action{};
+  struct sigaction action {};
   action.sa_handler = handler;
   sigemptyset(&action.sa_mask);
   ::sigaction(signal_number, &action, previous);

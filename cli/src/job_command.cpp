@@ -1,8 +1,8 @@
 // `basso job ID` — one job's details; and the shared body of `basso start|pause|resume|cancel ID`.
 #include <iostream>
 
-#include "basso/cli/api_client.h"
 #include "args.h"
+#include "basso/cli/api_client.h"
 
 namespace basso::cli {
 
@@ -20,8 +20,10 @@ int fetch_and_print(const std::string& command, cli::HttpClient& client, const s
 }  // namespace
 
 int run_job(std::span<const std::string> args) {
-  ArgParser parser("basso job ID [--server URL]", "Shows one job of bassod: state, progress, timings, errors.");
-  parser.positionals(1, 1).option("server", "URL", "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
+  ArgParser parser("basso job ID [--server URL]",
+                   "Shows one job of bassod: state, progress, timings, errors.");
+  parser.positionals(1, 1).option("server", "URL",
+                                  "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
   auto a = parser.parse_or_help(args, "job");
   if (!a) return a.error();
   auto client = cli::api_client(a->get("server"));
@@ -33,7 +35,8 @@ int run_job(std::span<const std::string> args) {
 int run_job_action(const std::string& action, std::span<const std::string> args) {
   ArgParser parser("basso " + action + " ID [--server URL]",
                    "Asks bassod to " + action + " a job (POST /api/jobs/ID/" + action + ").");
-  parser.positionals(1, 1).option("server", "URL", "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
+  parser.positionals(1, 1).option("server", "URL",
+                                  "bassod URL (default $BASSO_SERVER or http://127.0.0.1:8080)");
   auto a = parser.parse_or_help(args, action);
   if (!a) return a.error();
   auto client = cli::api_client(a->get("server"));

@@ -5,10 +5,10 @@
 // Exit 0, or 2 for a bad model.
 #include <iostream>
 
+#include "args.h"
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_io.h"
 #include "basso/core/mesh_repair.h"
-#include "args.h"
 
 namespace basso::cli {
 

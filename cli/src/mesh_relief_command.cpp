@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <iostream>
 
+#include "args.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/mesh_io.h"
 #include "basso/core/mesh_relief.h"
 #include "basso/core/mesh_repair.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
-#include "args.h"
 #include "mesh_cli.h"
 
 namespace basso::cli {

@@ -16,10 +16,12 @@ std::string stream_progress_line(const protocol::StreamProgress& p) {
   std::string state(to_string(p.state));
   if (!p.machine_state.empty()) state += " " + p.machine_state;
   return cli::progress_bar(p.percent, static_cast<long long>(p.lines_acked),
-                              static_cast<long long>(p.lines_total), p.remaining_seconds.value_or(-1.0), state);
+                           static_cast<long long>(p.lines_total),
+                           p.remaining_seconds.value_or(-1.0), state);
 }
 
-ProgressBar::ProgressBar(bool on, std::chrono::milliseconds min_interval) : on_(on), min_interval_(min_interval) {}
+ProgressBar::ProgressBar(bool on, std::chrono::milliseconds min_interval)
+    : on_(on), min_interval_(min_interval) {}
 
 void ProgressBar::draw(const std::string& line) {
   if (!on_) return;

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <string>
 
-#include "basso/protocol/stream_progress.h"
 #include "args.h"
+#include "basso/protocol/stream_progress.h"
 
 namespace basso::cli {
 
@@ -22,12 +22,15 @@ std::string stream_progress_line(const protocol::StreamProgress& p);
 class ProgressBar {
  public:
   // `on` false: every call does nothing. Redraws at most once per `min_interval` (0 = every draw).
-  explicit ProgressBar(bool on, std::chrono::milliseconds min_interval = std::chrono::milliseconds(100));
+  explicit ProgressBar(bool on,
+                       std::chrono::milliseconds min_interval = std::chrono::milliseconds(100));
   bool on() const { return on_; }
 
   // "\r" + line on stderr, flushed; skipped when the last draw was less than min_interval ago.
   void draw(const std::string& line);
-  void draw(const protocol::StreamProgress& p) { if (on_) draw(stream_progress_line(p)); }
+  void draw(const protocol::StreamProgress& p) {
+    if (on_) draw(stream_progress_line(p));
+  }
   // A message on a line of its own on stderr, not run into the bar.
   void note(const std::string& text) const;
   // Ends the bar's line (a newline) so what follows starts on its own line.

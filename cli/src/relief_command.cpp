@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "args.h"
 #include "basso/cam/relief_tool.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
@@ -19,7 +20,6 @@
 #include "basso/core/resample.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
-#include "args.h"
 #include "mesh_cli.h"
 #include "relief_sunken.h"
 
@@ -30,13 +30,14 @@ constexpr const char* kName = "relief";
 constexpr double kDefaultWidthMm = 100.0;
 
 ArgParser relief_parser() {
-  ArgParser p("basso relief INPUT -o OUT_PREFIX [options]",
-              "Turns a picture (PNG, JPEG, TIFF, BMP; 8/16-bit; alpha = background) or a depth map\n"
-              "into a bas relief with the gradient-domain method of Wang 2011, ch. 3. Writes the\n"
-              "heightmap OUT_PREFIX.png (16-bit) with its scale in OUT_PREFIX.json, and with --stl\n"
-              "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
-              "Heights: 0 = stock top, the relief spans [-depth, 0] mm. A 3D model (.stl, .obj, .ply,\n"
-              ".off) takes the mesh options instead: see `basso relief MODEL.stl --help`.");
+  ArgParser p(
+      "basso relief INPUT -o OUT_PREFIX [options]",
+      "Turns a picture (PNG, JPEG, TIFF, BMP; 8/16-bit; alpha = background) or a depth map\n"
+      "into a bas relief with the gradient-domain method of Wang 2011, ch. 3. Writes the\n"
+      "heightmap OUT_PREFIX.png (16-bit) with its scale in OUT_PREFIX.json, and with --stl\n"
+      "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
+      "Heights: 0 = stock top, the relief spans [-depth, 0] mm. A 3D model (.stl, .obj, .ply,\n"
+      ".off) takes the mesh options instead: see `basso relief MODEL.stl --help`.");
   p.positionals(1, 1)
       .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
@@ -86,7 +87,8 @@ std::unexpected<Error> bad_option(const std::string& option, const std::string& 
 }
 
 // A number option that must be finite and > 0 (or >= 0 with allow_zero).
-Result<double> positive(const ParsedArgs& a, const std::string& name, double fallback, bool allow_zero = false) {
+Result<double> positive(const ParsedArgs& a, const std::string& name, double fallback,
+                        bool allow_zero = false) {
   if (!a.has(name)) return fallback;
   auto v = a.number(name, fallback);
   if (!v) return v;
@@ -186,7 +188,8 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
     *n.out = *v;
   }
   // Checked here too so that a bad value fails before any output is written.
-  if (job.shade.elevation_deg > 90) return bad_option("light-elevation-deg", "must be in (0, 90] degrees");
+  if (job.shade.elevation_deg > 90)
+    return bad_option("light-elevation-deg", "must be in (0, 90] degrees");
   if (job.stl.base_thickness_mm > 10000) return bad_option("base-mm", "must be in (0, 10000] mm");
   auto azimuth = a.number("light-azimuth-deg", job.shade.azimuth_deg);
   if (!azimuth) return std::unexpected(azimuth.error());
@@ -233,31 +236,38 @@ int run_job(const ReliefJob& job) {
   if (!picture) return report_error(kName, picture.error());
   ReliefMaker maker;
   if (job.kind != ReliefKind::bas)
-    maker = [&job](const GrayImage& samples, const BasReliefOptions& options) { return make_sunken(job.kind, samples, options); };
+    maker = [&job](const GrayImage& samples, const BasReliefOptions& options) {
+      return make_sunken(job.kind, samples, options);
+    };
   auto relief = relief_from_picture(*picture, job.grid, job.relief, {}, maker);
   if (!relief) return report_error(kName, as_cli_error(relief.error()));
 
   const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  if (ec) return report_error(kName, Error{ErrorCode::io_error, "cannot create the folder: " + ec.message(), parent.string()});
+  if (ec)
+    return report_error(kName, Error{ErrorCode::io_error,
+                                     "cannot create the folder: " + ec.message(), parent.string()});
 
   std::vector<std::pair<std::string, std::string>> written;
   const std::string heightmap = job.prefix + ".png";
   if (auto ok = save_heightmap(*relief, heightmap); !ok) return report_error(kName, ok.error());
   written.emplace_back(heightmap, "heightmap, 16-bit PNG");
-  written.emplace_back(heightmap_sidecar_path(heightmap), "heightmap scale (pitch, z range, origin)");
+  written.emplace_back(heightmap_sidecar_path(heightmap),
+                       "heightmap scale (pitch, z range, origin)");
   if (job.write_stl) {
     auto stl = write_stl(*relief, job.prefix + ".stl", job.stl);
     if (!stl) return report_error(kName, as_cli_error(stl.error()));
-    written.emplace_back(job.prefix + ".stl", "binary STL solid, " + std::to_string(stl->triangles) + " triangles");
+    written.emplace_back(job.prefix + ".stl",
+                         "binary STL solid, " + std::to_string(stl->triangles) + " triangles");
   }
   if (job.write_preview) {
     auto preview = write_shaded_preview(*relief, job.prefix + "-preview.png", job.shade);
     if (!preview) return report_error(kName, as_cli_error(preview.error()));
     written.emplace_back(job.prefix + "-preview.png", "shaded preview, 8-bit PNG");
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::cout << "basso relief: wrote\n";
   for (const auto& [path, what] : written) {
@@ -268,9 +278,10 @@ int run_job(const ReliefJob& job) {
   const HeightRange range = height_range(*relief);
   char line[256];
   std::snprintf(line, sizeof line,
-                "relief %.2f x %.2f mm, depth %.3f mm (z %.3f .. %.3f), %d x %d samples at %.4f mm pitch, %.2f s\n",
-                relief->width_mm(), relief->height_mm(), range.max - range.min, range.min, range.max,
-                relief->cols, relief->rows, relief->pitch_mm, seconds);
+                "relief %.2f x %.2f mm, depth %.3f mm (z %.3f .. %.3f), %d x %d samples at %.4f mm "
+                "pitch, %.2f s\n",
+                relief->width_mm(), relief->height_mm(), range.max - range.min, range.min,
+                range.max, relief->cols, relief->rows, relief->pitch_mm, seconds);
   std::cout << line;
   return 0;
 }

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "basso/sim/grbl_simulator.h"
 #include "args.h"
+#include "basso/sim/grbl_simulator.h"
 #include "interrupt.h"
 #include "modbus_cli.h"
 
@@ -14,16 +14,18 @@ namespace basso::cli {
 namespace {
 
 ArgParser sim_grbl_parser() {
-  ArgParser p("basso sim grbl [--pty | --tcp HOST:PORT] [options]",
-              "Runs a simulated GRBL 1.1 controller on a pseudo-terminal (default; open the printed\n"
-              "path like a serial port) or a TCP port. 128-byte RX buffer that drops bytes on\n"
-              "overflow, 15-block planner, motion timed by basso's GRBL planner model.\n"
-              "Faults (--fault, comma-separated): error@K:N alarm@K:N alarm-at-s@T:N reset@K\n"
-              "disconnect@K silent@K slow@MS split garble@K (K = G-code line since the link opened).");
+  ArgParser p(
+      "basso sim grbl [--pty | --tcp HOST:PORT] [options]",
+      "Runs a simulated GRBL 1.1 controller on a pseudo-terminal (default; open the printed\n"
+      "path like a serial port) or a TCP port. 128-byte RX buffer that drops bytes on\n"
+      "overflow, 15-block planner, motion timed by basso's GRBL planner model.\n"
+      "Faults (--fault, comma-separated): error@K:N alarm@K:N alarm-at-s@T:N reset@K\n"
+      "disconnect@K silent@K slow@MS split garble@K (K = G-code line since the link opened).");
   p.positionals(0, 0)
       .flag("pty", "listen on a new pseudo-terminal (the default)")
       .option("tcp", "HOST:PORT", "listen on TCP instead (port 0 = any free port)")
-      .option("speed", "FACTOR", "motion time scale: 10x = ten times faster; 0 = instant (default 1x)")
+      .option("speed", "FACTOR",
+              "motion time scale: 10x = ten times faster; 0 = instant (default 1x)")
       .option("baud", "B", "emulated wire rate, bit/s, 10 bits per byte; 0 = off (default 115200)")
       .option("fault", "SPECS", "faults to commit, comma-separated (see above)")
       .option("latency-ms", "MS", "reply latency of a USB-serial adapter, ms (default 0)")
@@ -54,7 +56,8 @@ Result<sim::GrblSimulatorOptions> sim_options(const ParsedArgs& a) {
     port.values["tcp"] = colon == std::string::npos ? "" : text.substr(colon + 1);
     auto number = port.integer("tcp", -1);
     if (colon == std::string::npos || !number || *number < 0 || *number > 65535)
-      return fail(ErrorCode::invalid_argument, "--tcp wants HOST:PORT (PORT 0..65535), got '" + text + "'");
+      return fail(ErrorCode::invalid_argument,
+                  "--tcp wants HOST:PORT (PORT 0..65535), got '" + text + "'");
     o.link = sim::SimLink::tcp;
     o.tcp_host = text.substr(0, colon);
     o.tcp_port = static_cast<std::uint16_t>(*number);
@@ -83,7 +86,8 @@ Result<sim::GrblSimulatorOptions> sim_options(const ParsedArgs& a) {
   std::string specs = a.get("fault").value_or("");
   for (std::size_t start = 0; start < specs.size();) {
     auto comma = specs.find(',', start);
-    std::string spec = specs.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::string spec =
+        specs.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!spec.empty())
       if (auto ok = sim::apply_fault_spec(spec, o.faults); !ok) return std::unexpected(ok.error());
     if (comma == std::string::npos) break;
@@ -107,21 +111,22 @@ int run_sim_grbl(std::span<const std::string> args) {
   if (auto ok = simulator.start(); !ok) return report_error("sim grbl", ok.error());
   std::printf("%s\n", simulator.endpoint().c_str());
   std::fflush(stdout);
-  std::fprintf(stderr, "GRBL 1.1 simulator on %s: %s baud emulated, speed %s; Ctrl-C stops it\n",
-               simulator.endpoint().c_str(),
-               options->baud ? std::to_string(options->baud).c_str() : "no",
-               options->controller.speed > 0 ? speed_text(options->controller.speed).c_str() : "instant");
+  std::fprintf(
+      stderr, "GRBL 1.1 simulator on %s: %s baud emulated, speed %s; Ctrl-C stops it\n",
+      simulator.endpoint().c_str(), options->baud ? std::to_string(options->baud).c_str() : "no",
+      options->controller.speed > 0 ? speed_text(options->controller.speed).c_str() : "instant");
   OperatorSignals signals(/*hold_and_resume=*/false);  // kept until the simulator stopped
   signals.wait_for_stop();
   auto stats = simulator.stats();
   simulator.stop();
-  std::printf("lines executed %llu, errors %llu, RX overflow bytes %llu, bytes in %llu, out %llu, "
-              "connections %d\n",
-              static_cast<unsigned long long>(stats.controller.lines_executed),
-              static_cast<unsigned long long>(stats.controller.errors_sent),
-              static_cast<unsigned long long>(stats.controller.rx_overflow_bytes),
-              static_cast<unsigned long long>(stats.wire_bytes_in),
-              static_cast<unsigned long long>(stats.wire_bytes_out), stats.connections);
+  std::printf(
+      "lines executed %llu, errors %llu, RX overflow bytes %llu, bytes in %llu, out %llu, "
+      "connections %d\n",
+      static_cast<unsigned long long>(stats.controller.lines_executed),
+      static_cast<unsigned long long>(stats.controller.errors_sent),
+      static_cast<unsigned long long>(stats.controller.rx_overflow_bytes),
+      static_cast<unsigned long long>(stats.wire_bytes_in),
+      static_cast<unsigned long long>(stats.wire_bytes_out), stats.connections);
   return 0;
 }
 

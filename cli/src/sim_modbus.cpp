@@ -5,9 +5,9 @@
 #include <iostream>
 #include <string>
 
+#include "args.h"
 #include "basso/protocol/modbus_master.h"
 #include "basso/sim/modbus_simulator.h"
-#include "args.h"
 #include "interrupt.h"
 #include "modbus_cli.h"
 
@@ -27,8 +27,9 @@ ArgParser sim_modbus_parser() {
       .flag("rtu", "serve Modbus RTU on a new pty (its path is printed)")
       .option("unit", "N", "unit id, 1..247 (default 1)")
       .option("slots", "N", "slot ring size, power of two 1..64 (default 16)")
-      .option("speed", "F", "motion speed factor (10 or 10x = ten times real time, 0 = instant; "
-                            "default 1)")
+      .option("speed", "F",
+              "motion speed factor (10 or 10x = ten times real time, 0 = instant; "
+              "default 1)")
       .option("drop", "RATIO", "fraction of responses dropped after applying, 0..1 (default 0)")
       .option("busy", "RATIO", "fraction answered SERVER BUSY (0x06), 0..1 (default 0)")
       .option("delay-ms", "MS", "delay before every reply, ms (default 0)")

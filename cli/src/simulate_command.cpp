@@ -8,24 +8,24 @@
 // --grbl-check lists every line GRBL 1.1 would reject (exit 2 when there is one).
 
 #include <cmath>
-#include <filesystem>
-#include <optional>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 
-#include "basso/cam/simulate/dry_run.h"
-#include "basso/cam/simulate/dry_run_output.h"
+#include "args.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/grbl_check.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/simulate/machine_profile.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
-#include "args.h"
 
 namespace basso::cli {
 namespace {
@@ -39,19 +39,25 @@ ArgParser simulate_parser() {
               "planner and compares the result with a target relief when one is given.");
   p.positionals(1, 1)
       .option("stock-mm", "WxHxT", "stock width x depth x thickness in mm (default 100x100x20)")
-      .option("stock-origin-mm", "X,Y", "program X,Y of the stock's lower-left corner (default 0,0)")
+      .option("stock-origin-mm", "X,Y",
+              "program X,Y of the stock's lower-left corner (default 0,0)")
       .option("pitch-mm", "P", "Z-map sample spacing (default 0.1, or the target's)")
-      .option("tool", "NAME|Tn=NAME", "tool from the library (e.g. ball3); for a multi-tool program one per\n"
-              "                              T number, repeated or comma-separated: T1=flat6,T2=ball3")
+      .option(
+          "tool", "NAME|Tn=NAME",
+          "tool from the library (e.g. ball3); for a multi-tool program one per\n"
+          "                              T number, repeated or comma-separated: T1=flat6,T2=ball3")
       .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
       .option("tool-kind", "K", "inline tool: flat, ball, bull, vbit or tapered_ball")
       .option("tool-diameter-mm", "D", "inline tool: diameter")
-      .option("target", "RELIEF.png", "relief heightmap to compare with (sidecar .json, or a depth picture)")
+      .option("target", "RELIEF.png",
+              "relief heightmap to compare with (sidecar .json, or a depth picture)")
       .option("target-depth-mm", "D", "target picture without sidecar: relief depth (default 5)")
       .option("tolerance-mm", "T", "on-target band for the comparison (default 0.05)")
       .option("plunge-limit-mm", "D", "warn about feed plunges deeper than this (default 1)")
-      .option("machine", "MACHINE.json", "machine profile for time and travel (default GRBL defaults)")
-      .option("work-origin-mm", "X,Y,Z", "machine position of program zero (default: front-left, stock on the table)")
+      .option("machine", "MACHINE.json",
+              "machine profile for time and travel (default GRBL defaults)")
+      .option("work-origin-mm", "X,Y,Z",
+              "machine position of program zero (default: front-left, stock on the table)")
       .option("dialect", "D", "reader rules: rs274 (default) or grbl")
       .option("preview", "PNG", "write a shaded picture of the carved stock")
       .option("error-map", "PNG", "write the carved-vs-target error map (needs --target)")
@@ -67,14 +73,16 @@ std::unexpected<Error> bad_option(const std::string& option, const std::string& 
   return std::unexpected(e);
 }
 
-Result<std::vector<double>> numbers(const ParsedArgs& a, const std::string& name, char sep, std::size_t n) {
+Result<std::vector<double>> numbers(const ParsedArgs& a, const std::string& name, char sep,
+                                    std::size_t n) {
   std::vector<double> out;
   std::stringstream s(*a.get(name));
   std::string part;
   while (std::getline(s, part, sep)) {
     char* end = nullptr;
     const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(v)) return bad_option(name, "'" + part + "' is not a number");
+    if (part.empty() || *end != '\0' || !std::isfinite(v))
+      return bad_option(name, "'" + part + "' is not a number");
     out.push_back(v);
   }
   if (out.size() != n) return bad_option(name, "needs " + std::to_string(n) + " numbers");
@@ -88,9 +96,12 @@ std::vector<std::string> tool_values(std::span<const std::string> args) {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& t = args[i];
-    if (t == "--tool" && i + 1 < args.size()) out.push_back(args[++i]);
-    else if (t.rfind("--tool=", 0) == 0) out.push_back(t.substr(7));
-    else if (t.rfind("--", 0) == 0 && t.find('=') == std::string::npos && !kFlags.count(t)) ++i;
+    if (t == "--tool" && i + 1 < args.size())
+      out.push_back(args[++i]);
+    else if (t.rfind("--tool=", 0) == 0)
+      out.push_back(t.substr(7));
+    else if (t.rfind("--", 0) == 0 && t.find('=') == std::string::npos && !kFlags.count(t))
+      ++i;
   }
   return out;
 }
@@ -114,7 +125,8 @@ Result<cam::Tool> inline_tool(const ParsedArgs& a) {
   std::snprintf(name, sizeof name, "%s%g", std::string(cam::to_string(t.kind)).c_str(), *d);
   t.name = name;
   if (t.kind == cam::ToolKind::bull) t.corner_radius_mm = t.diameter_mm / 4;
-  if (t.kind == cam::ToolKind::tapered_ball) t.tip_diameter_mm = t.diameter_mm / 3, t.taper_half_angle_deg = 10;
+  if (t.kind == cam::ToolKind::tapered_ball)
+    t.tip_diameter_mm = t.diameter_mm / 3, t.taper_half_angle_deg = 10;
   return cam::validate(t);
 }
 
@@ -137,7 +149,8 @@ Result<ToolTable> tool_table(const ParsedArgs& a, const std::vector<std::string>
     table.every = *t;
   }
   if (values.empty()) {
-    if (!table.every) return bad_option("tool", "give --tool NAME (or --tool-kind and --tool-diameter-mm)");
+    if (!table.every)
+      return bad_option("tool", "give --tool NAME (or --tool-kind and --tool-diameter-mm)");
     return table;
   }
   auto library = cam::load_tool_library(a.get("tools").value_or(cam::default_tool_library_path()));
@@ -148,15 +161,20 @@ Result<ToolTable> tool_table(const ParsedArgs& a, const std::vector<std::string>
       const auto eq = entry.find('=');
       const std::string name = eq == std::string::npos ? entry : entry.substr(eq + 1);
       const cam::Tool* t = library->find(name);
-      if (!t) return bad_option("tool", "unknown tool '" + name + "' (library has " + library->names() + ")");
+      if (!t)
+        return bad_option("tool",
+                          "unknown tool '" + name + "' (library has " + library->names() + ")");
       if (eq == std::string::npos) {
-        if (table.every) return bad_option("tool", "one tool for the whole program at most ('" + name + "' is a second)");
+        if (table.every)
+          return bad_option("tool",
+                            "one tool for the whole program at most ('" + name + "' is a second)");
         table.every = *t;
         continue;
       }
       const auto n = tool_number(std::string_view(entry).substr(0, eq));
       if (!n) return bad_option("tool", "'" + entry + "': expected T<number>=NAME, e.g. T2=ball3");
-      if (!table.by_number.emplace(*n, *t).second) return bad_option("tool", "T" + std::to_string(*n) + " is named twice");
+      if (!table.by_number.emplace(*n, *t).second)
+        return bad_option("tool", "T" + std::to_string(*n) + " is named twice");
     }
   }
   return table;
@@ -172,20 +190,25 @@ Result<void> assign_tools(cam::Toolpath& toolpath, const ToolTable& table) {
   std::string list;
   for (int n : used) list += (list.empty() ? "T" : ", T") + std::to_string(n);
   if (table.by_number.empty() && used.size() > 1)
-    return bad_option("tool", "the program changes tools (" + list + "): name each one, e.g. --tool T" +
-                                  std::to_string(*used.begin()) + "=flat6 --tool T" + std::to_string(*used.rbegin()) +
-                                  "=ball3");
+    return bad_option("tool", "the program changes tools (" + list +
+                                  "): name each one, e.g. --tool T" +
+                                  std::to_string(*used.begin()) + "=flat6 --tool T" +
+                                  std::to_string(*used.rbegin()) + "=ball3");
   for (auto& op : toolpath.operations) {
     auto it = table.by_number.find(op.tool_number);
-    if (it != table.by_number.end()) op.tool = it->second;
-    else if (table.every) op.tool = *table.every;
+    if (it != table.by_number.end())
+      op.tool = it->second;
+    else if (table.every)
+      op.tool = *table.every;
     else if (!op.moves.empty())
-      return bad_option("tool", "no tool for T" + std::to_string(op.tool_number) + " (the program uses " + list +
-                                    "): add --tool T" + std::to_string(op.tool_number) + "=NAME");
+      return bad_option("tool", "no tool for T" + std::to_string(op.tool_number) +
+                                    " (the program uses " + list + "): add --tool T" +
+                                    std::to_string(op.tool_number) + "=NAME");
   }
   for (const auto& [n, tool] : table.by_number)
     if (!used.count(n))
-      std::fprintf(stderr, "basso simulate: note: T%d (%s) is not used by the program (it uses %s)\n", n,
+      std::fprintf(stderr,
+                   "basso simulate: note: T%d (%s) is not used by the program (it uses %s)\n", n,
                    tool.name.c_str(), list.empty() ? "no tool" : list.c_str());
   return {};
 }
@@ -199,7 +222,8 @@ std::string tools_used(const cam::DryRunReport& r) {
   for (const auto& [n, name] : by_number) names.insert(name);
   if (names.size() <= 1) return "tool " + (names.empty() ? std::string("none") : *names.begin());
   std::string out = "tools ";
-  for (const auto& [n, name] : by_number) out += (out.size() > 6 ? ", T" : "T") + std::to_string(n) + "=" + name;
+  for (const auto& [n, name] : by_number)
+    out += (out.size() > 6 ? ", T" : "T") + std::to_string(n) + "=" + name;
   return out;
 }
 
@@ -234,7 +258,8 @@ Result<cam::DryRunOptions> dry_run_options(const ParsedArgs& a, bool has_target)
   auto pitch = a.number("pitch-mm", 0.1);
   auto tol = a.number("tolerance-mm", 0.05);
   auto plunge = a.number("plunge-limit-mm", 1.0);
-  if (!pitch || !tol || !plunge) return std::unexpected(!pitch ? pitch.error() : !tol ? tol.error() : plunge.error());
+  if (!pitch || !tol || !plunge)
+    return std::unexpected(!pitch ? pitch.error() : !tol ? tol.error() : plunge.error());
   o.stock.pitch_mm = *pitch, o.tolerance_mm = *tol, o.plunge_limit_mm = *plunge;
   o.use_target_grid = has_target && o.use_target_grid;
   if (a.has("machine")) {
@@ -249,7 +274,8 @@ Result<cam::DryRunOptions> dry_run_options(const ParsedArgs& a, bool has_target)
     }
     // GRBL machine space after homing is [-travel, 0] per axis; program = machine - origin.
     o.check_travel = true;
-    o.travel_min_mm = {-m->travel_mm[0] - origin.x, -m->travel_mm[1] - origin.y, -m->travel_mm[2] - origin.z};
+    o.travel_min_mm = {-m->travel_mm[0] - origin.x, -m->travel_mm[1] - origin.y,
+                       -m->travel_mm[2] - origin.z};
     o.travel_max_mm = {-origin.x, -origin.y, -origin.z};
   }
   return o;
@@ -263,23 +289,29 @@ std::string clock_time(double s) {
 }
 
 void print_summary(const cam::DryRunReport& r) {
-  std::printf("moves: %zu (%zu rapid, %zu feed, %zu arc)\n", r.moves, r.rapid_moves, r.feed_moves, r.arc_moves);
-  std::printf("cutting length: %.1f mm, rapid length: %.1f mm\n", r.cutting_length_mm, r.rapid_length_mm);
-  std::printf("run time: %s planned (%.1f s, with acceleration and corner speeds), %s feed-only (%.1f s)\n",
-              clock_time(r.time.planned_s).c_str(), r.time.planned_s, clock_time(r.time.feed_only_s).c_str(),
-              r.time.feed_only_s);
-  std::printf("removed volume: %.1f cm^3 on a %d x %d Z-map at %.3f mm\n", r.removed_volume_mm3 / 1000.0, r.stock.cols,
-              r.stock.rows, r.stock.pitch_mm);
+  std::printf("moves: %zu (%zu rapid, %zu feed, %zu arc)\n", r.moves, r.rapid_moves, r.feed_moves,
+              r.arc_moves);
+  std::printf("cutting length: %.1f mm, rapid length: %.1f mm\n", r.cutting_length_mm,
+              r.rapid_length_mm);
+  std::printf(
+      "run time: %s planned (%.1f s, with acceleration and corner speeds), %s feed-only (%.1f s)\n",
+      clock_time(r.time.planned_s).c_str(), r.time.planned_s,
+      clock_time(r.time.feed_only_s).c_str(), r.time.feed_only_s);
+  std::printf("removed volume: %.1f cm^3 on a %d x %d Z-map at %.3f mm\n",
+              r.removed_volume_mm3 / 1000.0, r.stock.cols, r.stock.rows, r.stock.pitch_mm);
   if (r.target) {
     const auto& t = *r.target;
-    std::printf("vs target: max gouge %.3f mm at X%.2f Y%.2f; stock left mean %.3f, p95 %.3f, max %.3f mm; "
-                "%.1f %% within +-%.3f mm\n",
-                t.max_gouge_mm, t.max_gouge_at.x, t.max_gouge_at.y, t.residual_mean_mm, t.residual_p95_mm,
-                t.residual_max_mm, 100.0 * t.within_tolerance_share, t.tolerance_mm);
+    std::printf(
+        "vs target: max gouge %.3f mm at X%.2f Y%.2f; stock left mean %.3f, p95 %.3f, max %.3f mm; "
+        "%.1f %% within +-%.3f mm\n",
+        t.max_gouge_mm, t.max_gouge_at.x, t.max_gouge_at.y, t.residual_mean_mm, t.residual_p95_mm,
+        t.residual_max_mm, 100.0 * t.within_tolerance_share, t.tolerance_mm);
   }
   std::printf("warnings: %zu rapids into material, %zu deep plunges, %zu outside travel\n",
               r.rapid_into_material_count, r.deep_plunge_count, r.outside_travel_count);
-  for (const auto& w : r.warnings) std::printf("  line %d: %s: %s\n", w.source_line, std::string(cam::to_string(w.kind)).c_str(), w.message.c_str());
+  for (const auto& w : r.warnings)
+    std::printf("  line %d: %s: %s\n", w.source_line, std::string(cam::to_string(w.kind)).c_str(),
+                w.message.c_str());
 }
 
 int run_grbl_check(const std::string& path, bool quiet) {
@@ -287,10 +319,9 @@ int run_grbl_check(const std::string& path, bool quiet) {
   if (!text) return report_error(kName, text.error());
   const auto result = cam::check_grbl(*text, 1000);
   for (const auto& r : result.rejections)
-    std::printf("%s:%d:%d: error:%d (%s): %s\n", path.c_str(), r.line, r.column, r.grbl_error, r.grbl_text.c_str(),
-                r.message.c_str());
-  if (!quiet)
-    std::printf("%d lines, %zu GRBL would reject\n", result.lines, result.rejected);
+    std::printf("%s:%d:%d: error:%d (%s): %s\n", path.c_str(), r.line, r.column, r.grbl_error,
+                r.grbl_text.c_str(), r.message.c_str());
+  if (!quiet) std::printf("%d lines, %zu GRBL would reject\n", result.lines, result.rejected);
   return result.rejected ? 2 : 0;
 }
 
@@ -305,8 +336,10 @@ int run_simulate(std::span<const std::string> args) {
 
   cam::ReaderOptions reader;
   if (auto d = a.get("dialect")) {
-    if (*d == "grbl") reader.dialect = cam::GcodeDialect::grbl;
-    else if (*d != "rs274") return report_error(kName, bad_option("dialect", "must be rs274 or grbl").error());
+    if (*d == "grbl")
+      reader.dialect = cam::GcodeDialect::grbl;
+    else if (*d != "rs274")
+      return report_error(kName, bad_option("dialect", "must be rs274 or grbl").error());
   }
   auto toolpath = cam::read_gcode_file(program_path, reader);
   if (!toolpath) return report_error(kName, toolpath.error());
@@ -319,14 +352,16 @@ int run_simulate(std::span<const std::string> args) {
     if (!t) return report_error(kName, t.error());
     target = std::move(*t);
   }
-  if (a.has("error-map") && !target) return report_error(kName, bad_option("error-map", "needs --target").error());
+  if (a.has("error-map") && !target)
+    return report_error(kName, bad_option("error-map", "needs --target").error());
   auto options = dry_run_options(a, target.has_value());
   if (!options) return report_error(kName, options.error());
   auto report = cam::dry_run(*toolpath, *options, target ? &*target : nullptr);
   if (!report) return report_error(kName, report.error());
 
   if (auto p = a.get("preview"))
-    if (auto w = cam::write_carved_preview(report->stock, *p); !w) return report_error(kName, w.error());
+    if (auto w = cam::write_carved_preview(report->stock, *p); !w)
+      return report_error(kName, w.error());
   if (auto p = a.get("error-map")) {
     auto img = cam::error_map_image(report->stock, *target, options->tolerance_mm);
     if (!img) return report_error(kName, img.error());

@@ -7,13 +7,13 @@
 #include <map>
 #include <thread>
 
+#include "args.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/simulate/machine_profile.h"
 #include "basso/cam/simulate/run_time_planner.h"
 #include "basso/protocol/serial_port_stream.h"
 #include "basso/protocol/stream_session.h"
 #include "basso/protocol/tcp_stream.h"
-#include "args.h"
 #include "line_time_estimate.h"
 #include "modbus_cli.h"
 #include "progress_bar.h"
@@ -102,8 +102,10 @@ void print_report(const pr::StreamProgress& p, const std::string& link, unsigned
               link.c_str());
   if (baud > 0 && p.streaming_seconds > 0 && p.bytes_sent > 2048)  // small jobs fit the buffer
     std::printf("link use while streaming: %.1f %% of %u baud\n",
-                100.0 * static_cast<double>(p.bytes_sent) / (p.streaming_seconds * baud / 10.0), baud);
-  for (const auto& e : p.controller_errors) std::printf("controller: %s\n", e.error.message.c_str());
+                100.0 * static_cast<double>(p.bytes_sent) / (p.streaming_seconds * baud / 10.0),
+                baud);
+  for (const auto& e : p.controller_errors)
+    std::printf("controller: %s\n", e.error.message.c_str());
   if (p.fault) std::printf("%s\n", p.fault->error.to_string().c_str());
 }
 
@@ -137,7 +139,8 @@ int run_stream(std::span<const std::string> args) {
   if (!link) return report_error("stream", link.error());
   unsigned baud = parsed->has("port") ? static_cast<unsigned>(*parsed->integer("baud", 115200)) : 0;
   const bool show_bar = progress_bar_wanted(*parsed);
-  pr::GrblStreamSession session(std::move(*link), pr::grbl::Streamer(std::move(*program), *options));
+  pr::GrblStreamSession session(std::move(*link),
+                                pr::grbl::Streamer(std::move(*program), *options));
   ProgressBar bar(show_bar, 0ms);  // the driver's job.wait() already paces the loop
   const DriveResult result = drive_stream(session, bar, *on_error);
   print_report(reported_progress(result), session.link_description(), baud);

@@ -8,13 +8,13 @@
 #include <map>
 #include <string>
 
+#include "args.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/simulate/machine_profile.h"
 #include "basso/cam/simulate/run_time_planner.h"
 #include "basso/protocol/modbus_master.h"
 #include "basso/protocol/modbus_stream_session.h"
 #include "basso/protocol/stream_program.h"
-#include "args.h"
 #include "line_time_estimate.h"
 #include "modbus_cli.h"
 #include "progress_bar.h"

@@ -1,6 +1,7 @@
-// `basso submit INPUT [--spec job.json] [--machine NAME] [--dry-run] [--start] [--follow]` — sends a
-// picture, heightmap or G-code program to bassod as a job; --follow shows its progress (SSE) until it
-// ends. Exit 0 when the job ends done (or ready, for dry runs), else the job error's exit status.
+// `basso submit INPUT [--spec job.json] [--machine NAME] [--dry-run] [--start] [--follow]` — sends
+// a picture, heightmap or G-code program to bassod as a job; --follow shows its progress (SSE)
+// until it ends. Exit 0 when the job ends done (or ready, for dry runs), else the job error's exit
+// status.
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/cli/api_client.h"
 #include "args.h"
+#include "basso/cli/api_client.h"
 #include "progress_bar.h"
 
 namespace basso::cli {
@@ -29,7 +30,8 @@ Result<std::string> read_input(const std::string& path) {
 }
 
 bool final_state(const std::string& s, bool dry_run) {
-  return s == "done" || s == "failed" || s == "cancelled" || s == "interrupted" || (dry_run && s == "ready");
+  return s == "done" || s == "failed" || s == "cancelled" || s == "interrupted" ||
+         (dry_run && s == "ready");
 }
 
 int exit_for(const json& job) {
@@ -39,8 +41,10 @@ int exit_for(const json& job) {
   if (job["error"].is_object()) {
     Error e{ErrorCode::internal, job["error"].value("message", "")};
     for (int i = 0; i <= static_cast<int>(ErrorCode::internal); ++i)
-      if (to_string(static_cast<ErrorCode>(i)) == job["error"].value("code", "")) e.code = static_cast<ErrorCode>(i);
-    std::cerr << "basso submit: job " << job.value("id", 0) << " " << s << ": " << e.message << "\n";
+      if (to_string(static_cast<ErrorCode>(i)) == job["error"].value("code", ""))
+        e.code = static_cast<ErrorCode>(i);
+    std::cerr << "basso submit: job " << job.value("id", 0) << " " << s << ": " << e.message
+              << "\n";
     return exit_status(e.code);
   }
   return 3;
@@ -55,10 +59,13 @@ int follow(cli::HttpClient& client, std::int64_t id, bool dry_run, bool start) {
   auto show = [&](const json& j) {
     const std::string state = j.value("state", "");
     const double eta = j["eta_seconds"].is_number() ? j["eta_seconds"].get<double>() : -1.0;
-    const std::string line = cli::progress_bar(j.value("progress_percent", 0.0), j.value("lines_acked", 0LL),
-                                                  j.value("lines_total", 0LL), eta, state);
-    if (bar.on()) bar.draw(line);
-    else if (state != shown_state) std::cerr << line << "\n";
+    const std::string line =
+        cli::progress_bar(j.value("progress_percent", 0.0), j.value("lines_acked", 0LL),
+                          j.value("lines_total", 0LL), eta, state);
+    if (bar.on())
+      bar.draw(line);
+    else if (state != shown_state)
+      std::cerr << line << "\n";
     shown_state = state;
   };
   auto refresh = [&]() -> bool {  // false = stop following
@@ -80,7 +87,9 @@ int follow(cli::HttpClient& client, std::int64_t id, bool dry_run, bool start) {
         json e = json::parse(data, nullptr, false);
         if (!e.is_object() || e.value("id", 0LL) != id) return true;
         if (type == "progress") {
-          for (const char* k : {"state", "progress_percent", "lines_acked", "lines_total", "eta_seconds"}) last[k] = e[k];
+          for (const char* k :
+               {"state", "progress_percent", "lines_acked", "lines_total", "eta_seconds"})
+            last[k] = e[k];
           show(last);
           return true;
         }
@@ -95,9 +104,10 @@ int follow(cli::HttpClient& client, std::int64_t id, bool dry_run, bool start) {
 }  // namespace
 
 int run_submit(std::span<const std::string> args) {
-  ArgParser parser("basso submit INPUT [--spec job.json] [--machine NAME] [--follow] [--server URL]",
-                   "Sends a picture, depth map (--heightmap) or G-code program to bassod as a job. The\n"
-                   "spec is the job spec of docs/job-spec.md plus \"bas_relief\" options (docs/api.md).");
+  ArgParser parser(
+      "basso submit INPUT [--spec job.json] [--machine NAME] [--follow] [--server URL]",
+      "Sends a picture, depth map (--heightmap) or G-code program to bassod as a job. The\n"
+      "spec is the job spec of docs/job-spec.md plus \"bas_relief\" options (docs/api.md).");
   parser.positionals(1, 1)
       .option("spec", "FILE", "job spec JSON (required for pictures; optional for G-code)")
       .option("machine", "NAME", "machine to carve on (overrides the spec's \"machine\")")
@@ -123,7 +133,8 @@ int run_submit(std::span<const std::string> args) {
   if (auto n = a->get("name")) fields.push_back({"name", *n});
   if (a->has("dry-run")) fields.push_back({"dry_run", "true"});
   if (a->has("heightmap")) fields.push_back({"input_kind", "heightmap"});
-  const std::string filename = input.substr(input.find_last_of('/') == std::string::npos ? 0 : input.find_last_of('/') + 1);
+  const std::string filename =
+      input.substr(input.find_last_of('/') == std::string::npos ? 0 : input.find_last_of('/') + 1);
   fields.push_back({"file", *bytes, filename, cli::input_content_type(input)});
   auto client = cli::api_client(a->get("server"));
   if (!client) return report_error(kName, client.error());
@@ -135,7 +146,8 @@ int run_submit(std::span<const std::string> args) {
   const std::int64_t id = job.value("id", 0LL);
   std::cout << "job " << id << " submitted: " << r->header("location") << "\n" << std::flush;
   if (!a->has("follow")) {
-    if (a->has("start")) (void)client->request("POST", "/api/jobs/" + std::to_string(id) + "/start");
+    if (a->has("start"))
+      (void)client->request("POST", "/api/jobs/" + std::to_string(id) + "/start");
     return 0;
   }
   return follow(*client, id, job.value("dry_run", false), a->has("start"));

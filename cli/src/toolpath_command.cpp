@@ -1,6 +1,6 @@
 // `basso toolpath RELIEF.png --spec job.json -o out.nc`: a relief heightmap → toolpath → G-code.
-// Without --spec, the single-operation flags (--tool, --strategy, --stepover-mm, ...) make the spec;
-// either way it goes through the same validation as the daemon's (cam/job_spec.h). Prints a
+// Without --spec, the single-operation flags (--tool, --strategy, --stepover-mm, ...) make the
+// spec; either way it goes through the same validation as the daemon's (cam/job_spec.h). Prints a
 // summary: operations, moves, cutting length, feed-only time, G-code bytes and lines. Exit 0 on
 // success, 2 for bad input or an impossible job, 3 when the output cannot be written.
 // --spec also takes the daemon's job document (docs/job-spec.md, "The daemon's document"): its
@@ -45,16 +45,19 @@ ArgParser toolpath_parser() {
       .option("spec", "JOB.json", "job spec (stock, operations, dialect); see docs/job-spec.md")
       .option("tools", "TOOLS.json", "tool library (default: $BASSO_TOOLS, ./config/tools.json)")
       .option("tool", "NAME", "library tool for the single operation (default ball3.175)")
-      .option("strategy", "S", "raster-x (default), raster-y, raster-xy, rough, waterline or vcarve")
+      .option("strategy", "S",
+              "raster-x (default), raster-y, raster-xy, rough, waterline or vcarve")
       .option("max-depth-mm", "D", "vcarve: deepest cut (default: as deep as the V-bit allows)")
-      .option("clearing-tool", "NAME", "vcarve: flat end mill that clears the floor below max depth")
+      .option("clearing-tool", "NAME",
+              "vcarve: flat end mill that clears the floor below max depth")
       .option("vcarve-method", "M", "vcarve: vector (default, along the medial axis) or raster")
       .option("stepover-mm", "S", "distance between passes (default: the tool's)")
       .option("scallop-mm", "H", "raster: stepover from a target scallop height")
       .option("stepdown-mm", "D", "rough/waterline: distance between levels (default 1)")
       .option("stock-to-leave-mm", "S", "allowance (default 0; 0.3 for rough)")
       .option("cut", "C", "zigzag (default), climb or conventional")
-      .option("boundary", "B", "raster: stock (default, whole field) or relief (only near the mask's part)")
+      .option("boundary", "B",
+              "raster: stock (default, whole field) or relief (only near the mask's part)")
       .option("dialect", "D", "grbl (default) or linuxcnc; overrides the spec's")
       .option("tolerance-mm", "T", "chord tolerance (default 0.01)")
       .option("safe-z-mm", "Z", "retract height above the stock top (default 5)")
@@ -77,7 +80,8 @@ std::unexpected<Error> bad_option(const std::string& option, const std::string& 
 
 Result<std::string> read_text(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return fail(ErrorCode::file_not_found, "file not found", path);
+  if (!std::filesystem::exists(path, ec))
+    return fail(ErrorCode::file_not_found, "file not found", path);
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
   if (!in || std::filesystem::is_directory(path, ec) || (s << in.rdbuf(), in.bad()))
@@ -105,7 +109,8 @@ bool is_svg(const std::string& path) {
 
 // An SVG outline: its closed paths become the outline of every vcarve operation without one, and
 // the "relief" is a flat field over the outline's bounding box at --pitch-mm (stock top, no mask).
-Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs& a, cam::JobSpec& job) {
+Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs& a,
+                                       cam::JobSpec& job) {
   auto text = read_text(path);
   if (!text) return std::unexpected(text.error());
   auto sub = cam::parse_svg_document(*text, path);
@@ -119,15 +124,19 @@ Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs
   }
   bool any = false;
   for (auto& op : job.operations)
-    if (op.strategy == cam::Strategy::vcarve) any = true, op.outline = op.outline.value_or(*outline);
-  if (!any) return bad_option("strategy", "an SVG outline is for --strategy vcarve (or vcarve operations in --spec)");
+    if (op.strategy == cam::Strategy::vcarve)
+      any = true, op.outline = op.outline.value_or(*outline);
+  if (!any)
+    return bad_option("strategy",
+                      "an SVG outline is for --strategy vcarve (or vcarve operations in --spec)");
   auto pitch = a.number("pitch-mm", 0.1);
   if (!pitch) return std::unexpected(pitch.error());
   if (!(*pitch > 0)) return bad_option("pitch-mm", "must be > 0");
   double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
   for (const auto& loop : outline->loops)
     for (const auto& p : loop)
-      lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+      lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y),
+      hi_y = std::max(hi_y, p.y);
   const int cols = static_cast<int>(std::ceil((hi_x - lo_x) / *pitch)) + 1;
   const int rows = static_cast<int>(std::ceil((hi_y - lo_y) / *pitch)) + 1;
   return Heightfield(rows, cols, *pitch, 0.0f);
@@ -138,8 +147,10 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
   nlohmann::json op = {{"strategy", a.get("strategy").value_or("raster-x")},
                        {"tool", a.get("tool").value_or("ball3.175")}};
   const std::pair<const char*, const char*> numbers[] = {
-      {"stepover-mm", "stepover_mm"}, {"scallop-mm", "scallop_mm"},
-      {"stepdown-mm", "stepdown_mm"}, {"stock-to-leave-mm", "stock_to_leave_mm"}};
+      {"stepover-mm", "stepover_mm"},
+      {"scallop-mm", "scallop_mm"},
+      {"stepdown-mm", "stepdown_mm"},
+      {"stock-to-leave-mm", "stock_to_leave_mm"}};
   for (auto [flag, key] : numbers)
     if (a.has(flag)) {
       auto v = a.number(flag, 0);
@@ -157,7 +168,8 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
   if (auto b = a.get("boundary")) op["boundary"] = *b;
   nlohmann::json spec = {{"operations", nlohmann::json::array({op})}};
   if (auto d = a.get("dialect")) spec["dialect"] = *d;
-  for (auto [flag, key] : {std::pair{"tolerance-mm", "tolerance_mm"}, std::pair{"safe-z-mm", "safe_z_mm"}})
+  for (auto [flag, key] :
+       {std::pair{"tolerance-mm", "tolerance_mm"}, std::pair{"safe-z-mm", "safe_z_mm"}})
     if (a.has(flag)) {
       auto v = a.number(flag, 0);
       if (!v) return std::unexpected(v.error());
@@ -170,11 +182,13 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
   }
   nlohmann::json origin = nlohmann::json::object();
   if (auto o = a.get("origin")) {
-    if (*o != "lower-left" && *o != "center") return bad_option("origin", "must be lower-left or center");
+    if (*o != "lower-left" && *o != "center")
+      return bad_option("origin", "must be lower-left or center");
     origin["xy"] = *o == "center" ? "center" : "lower_left";
   }
   if (auto z = a.get("z-zero")) {
-    if (*z != "stock-top" && *z != "table") return bad_option("z-zero", "must be stock-top or table");
+    if (*z != "stock-top" && *z != "table")
+      return bad_option("z-zero", "must be stock-top or table");
     origin["z"] = *z == "table" ? "table" : "stock_top";
   }
   if (!origin.empty()) spec["origin"] = origin;
@@ -183,15 +197,16 @@ Result<std::string> spec_from_flags(const ParsedArgs& a) {
 }
 
 // The job for --spec: a plain toolpath spec (docs/job-spec.md) or the daemon's job document, whose
-// daemon-only keys (machine, name, dry_run, input_kind, bas_relief, mesh_relief) are checked as bassod checks
-// them and set aside with a note on stderr. Read once, every problem reported.
-Result<cam::JobSpec> job_from_document(std::string_view text, const std::string& path, const cam::ToolLibrary& library,
-                                       bool quiet) {
+// daemon-only keys (machine, name, dry_run, input_kind, bas_relief, mesh_relief) are checked as
+// bassod checks them and set aside with a note on stderr. Read once, every problem reported.
+Result<cam::JobSpec> job_from_document(std::string_view text, const std::string& path,
+                                       const cam::ToolLibrary& library, bool quiet) {
   auto doc = pipeline::parse_job_document(text, {.tools = &library, .source = path});
   if (!doc) return std::unexpected(doc.error());
   if (doc->input_kind == pipeline::InputKind::gcode) {
-    Error e{ErrorCode::invalid_spec, "is gcode: that job streams a ready program; there is no toolpath to plan"
-                                     " (a key of the daemon's job document, docs/api.md)"};
+    Error e{ErrorCode::invalid_spec,
+            "is gcode: that job streams a ready program; there is no toolpath to plan"
+            " (a key of the daemon's job document, docs/api.md)"};
     e.file = path;
     e.field = "input_kind";
     return std::unexpected(e);
@@ -200,7 +215,8 @@ Result<cam::JobSpec> job_from_document(std::string_view text, const std::string&
     std::string list;
     for (const auto& k : doc->present_daemon_keys) list += (list.empty() ? "" : ", ") + k;
     std::fprintf(stderr,
-                 "basso toolpath: note: %s is a bassod job document; using its toolpath spec and setting aside %s "
+                 "basso toolpath: note: %s is a bassod job document; using its toolpath spec and "
+                 "setting aside %s "
                  "(docs/job-spec.md)\n",
                  path.c_str(), list.c_str());
   }
@@ -247,9 +263,10 @@ Result<void> run(const ParsedArgs& a) {
 
   Result<cam::JobSpec> job = fail(ErrorCode::internal, "no job");
   if (auto spec_path = a.get("spec")) {
-    for (const char* single : {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm",
-                               "stock-to-leave-mm", "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin",
-                               "z-zero", "stock-thickness-mm", "max-depth-mm", "clearing-tool", "vcarve-method"})
+    for (const char* single :
+         {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm", "stock-to-leave-mm",
+          "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin", "z-zero", "stock-thickness-mm",
+          "max-depth-mm", "clearing-tool", "vcarve-method"})
       if (a.has(single))
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
     auto text = read_text(*spec_path);
@@ -278,13 +295,15 @@ Result<void> run(const ParsedArgs& a) {
   if (!planned) return std::unexpected(planned.error());
   const cam::Toolpath* toolpath = &planned->toolpath;
   const std::string* gcode = &planned->gcode;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::error_code ec;
   if (const auto dir = std::filesystem::path(*output).parent_path(); !dir.empty())
     std::filesystem::create_directories(dir, ec);
   std::ofstream out(*output, std::ios::binary);
-  if (!out || !out.write(gcode->data(), static_cast<std::streamsize>(gcode->size())) || !out.flush())
+  if (!out || !out.write(gcode->data(), static_cast<std::streamsize>(gcode->size())) ||
+      !out.flush())
     return fail(ErrorCode::io_error, "cannot write the G-code", *output);
 
   if (quiet) return {};

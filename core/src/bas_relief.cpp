@@ -85,7 +85,8 @@ std::optional<std::unexpected<Error>> check(const BasReliefOptions& o) {
                       "robust or min_max");
   if (o.threads < 0 || o.threads > 256) return bad_option("threads", o.threads, "in [0, 256]");
   if (o.mode != ReliefMode::gradient && o.mode != ReliefMode::linear && o.mode != ReliefMode::depth)
-    return bad_option("mode", static_cast<double>(static_cast<int>(o.mode)), "gradient, linear or depth");
+    return bad_option("mode", static_cast<double>(static_cast<int>(o.mode)),
+                      "gradient, linear or depth");
   return std::nullopt;
 }
 
@@ -97,14 +98,16 @@ std::optional<std::unexpected<Error>> check(const GrayImage& image) {
   };
   if (image.rows < 1 || image.cols < 1)
     return bad(text("image is ", image.rows, " x ", image.cols, ", must have at least one pixel"));
-  const std::size_t samples = static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.cols);
+  const std::size_t samples =
+      static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.cols);
   if (image.values.size() != samples)
     return bad(text("image holds ", image.values.size(), " values for ", image.rows, " x ",
                     image.cols, " pixels"));
   if (!image.mask.empty() && image.mask.size() != samples)
     return bad(text("image mask holds ", image.mask.size(), " values for ", image.rows, " x ",
                     image.cols, " pixels"));
-  if (!std::all_of(image.values.begin(), image.values.end(), [](float v) { return std::isfinite(v); }))
+  if (!std::all_of(image.values.begin(), image.values.end(),
+                   [](float v) { return std::isfinite(v); }))
     return bad("image holds NaN or infinite gray values");
   return std::nullopt;
 }
@@ -145,8 +148,8 @@ Range span_range(const float* u, const std::uint8_t* mask, std::size_t begin, st
 Range part_range(const float* u, const std::uint8_t* mask, int rows, int cols, int workers) {
   std::vector<Range> ranges(static_cast<std::size_t>(workers));
   detail::parallel_rows(rows, workers, [&](int r0, int r1, int w) {
-    ranges[static_cast<std::size_t>(w)] = span_range(
-        u, mask, static_cast<std::size_t>(r0) * cols, static_cast<std::size_t>(r1) * cols);
+    ranges[static_cast<std::size_t>(w)] = span_range(u, mask, static_cast<std::size_t>(r0) * cols,
+                                                     static_cast<std::size_t>(r1) * cols);
   });
   Range all;
   for (const Range& r : ranges) all = {std::min(all.min, r.min), std::max(all.max, r.max)};

@@ -37,6 +37,7 @@ class Scratch {
 // (Neumann Laplacian, see basso/core/poisson.h) on return. threads: workers (>= 1). Thread-safe.
 // Returns false, `data` left half-transformed, when `cancel` was cancelled (polled between the
 // four DCT passes).
-bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel = {});
+bool solve_poisson_in_place(float* data, int rows, int cols, int threads,
+                            const CancelToken& cancel = {});
 
 }  // namespace basso::detail

@@ -96,13 +96,14 @@ std::shared_ptr<LengthPlans> make_plans(int n, unsigned flags) {
 std::atomic<FftPlanning> planning_mode{FftPlanning::estimate};
 
 std::shared_ptr<const LengthPlans> plans_for(int n) {
-  const unsigned flags =
-      planning_mode.load() == FftPlanning::measure ? unsigned{FFTW_MEASURE} : unsigned{FFTW_ESTIMATE};
+  const unsigned flags = planning_mode.load() == FftPlanning::measure ? unsigned{FFTW_MEASURE}
+                                                                      : unsigned{FFTW_ESTIMATE};
   static std::mutex cache_mutex;
   static std::vector<std::shared_ptr<LengthPlans>> cache;
   constexpr std::size_t kMaxCached = 12;
   std::lock_guard lock(cache_mutex);
-  auto hit = std::find_if(cache.begin(), cache.end(), [&](const auto& p) { return p->n == n && p->flags == flags; });
+  auto hit = std::find_if(cache.begin(), cache.end(),
+                          [&](const auto& p) { return p->n == n && p->flags == flags; });
   if (hit != cache.end()) {
     std::rotate(cache.begin(), hit, hit + 1);
     return cache.front();
@@ -118,7 +119,8 @@ void store_block(const float* staged, int count, int n, int first_row, int rows,
                  float* out) {
   if (!transpose) {
     for (int i = 0; i < count; ++i)
-      std::memcpy(out + static_cast<std::size_t>(first_row + i) * n, staged + static_cast<std::size_t>(i) * n,
+      std::memcpy(out + static_cast<std::size_t>(first_row + i) * n,
+                  staged + static_cast<std::size_t>(i) * n,
                   sizeof(float) * static_cast<std::size_t>(n));
     return;
   }

@@ -11,7 +11,8 @@
 // Hot per-row loops are compiled twice, for x86-64-v3 (AVX2 + FMA: twice the vector width) and
 // for the baseline, and picked at load time (GCC function multiversioning). Off under the
 // sanitizers, whose start-up runs after ifunc resolution.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
 #define BASSO_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define BASSO_VECTOR_CLONES
@@ -54,7 +55,8 @@ inline float fast_log2(float x) {
   const float t = (m - 1.0f) / (m + 1.0f);
   const float t2 = t * t;
   const float series =
-      2.88539008f + t2 * (0.961796694f + t2 * (0.577078016f + t2 * (0.412198583f + t2 * 0.320598898f)));
+      2.88539008f +
+      t2 * (0.961796694f + t2 * (0.577078016f + t2 * (0.412198583f + t2 * 0.320598898f)));
   return static_cast<float>(exponent) + t * series;
 }
 
@@ -62,12 +64,14 @@ inline float fast_log2(float x) {
 inline float fast_exp2(float y) {
   y = y < -126.0f ? -126.0f : (y > 126.0f ? 126.0f : y);
   const int n = static_cast<int>(y + 127.5f) - 127;  // round(y); y + 127.5 > 0 so truncation floors
-  const float f = y - static_cast<float>(n);          // in [−0.5, 0.5]
+  const float f = y - static_cast<float>(n);         // in [−0.5, 0.5]
   // 2^f = e^(f ln 2), Taylor to degree 7 (error < 2e-9 on [−0.5, 0.5]).
   const float z = f * 0.693147181f;
   const float p =
-      1.0f + z * (1.0f + z * (0.5f + z * (0.166666667f + z * (0.0416666667f +
-                 z * (0.00833333333f + z * (0.00138888889f + z * 0.000198412698f))))));
+      1.0f + z * (1.0f + z * (0.5f + z * (0.166666667f +
+                                          z * (0.0416666667f +
+                                               z * (0.00833333333f +
+                                                    z * (0.00138888889f + z * 0.000198412698f))))));
   return p * std::bit_cast<float>(static_cast<std::uint32_t>(n + 127) << 23);
 }
 

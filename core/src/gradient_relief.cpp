@@ -32,9 +32,9 @@ struct Grid {
   const std::uint8_t* mask;  // null = all part
   int rows;
   int cols;
-  float sign;                // −1 when inverted (h = 1 − I has gradient −∇I)
-  float silhouette;          // depth mode: edges with |ΔI| above this are silhouettes; else +inf
-  float noise_squared;       // |G|² below this → G = 0 (noise guard)
+  float sign;           // −1 when inverted (h = 1 − I has gradient −∇I)
+  float silhouette;     // depth mode: edges with |ΔI| above this are silhouettes; else +inf
+  float noise_squared;  // |G|² below this → G = 0 (noise guard)
   const float* row(int r) const { return values + static_cast<size_t>(r) * cols; }
   const std::uint8_t* mask_row(int r) const {
     return mask ? mask + static_cast<size_t>(r) * cols : nullptr;
@@ -216,12 +216,15 @@ void divergence_row(const float* sx, const float* sy, const float* py, int cols,
 // Per-thread row buffers for pass 3.
 struct RowScratch {
   std::vector<float> vertical, padded, sharp_x, sharp_y, previous_y;
-  std::vector<int> pad_index;           // padded position → source column (reflect-101)
-  std::vector<const float*> tap_rows;   // source rows of the vertical taps
+  std::vector<int> pad_index;          // padded position → source column (reflect-101)
+  std::vector<const float*> tap_rows;  // source rows of the vertical taps
   RowScratch(int cols, int radius)
-      : vertical(static_cast<size_t>(cols)), padded(static_cast<size_t>(cols + 2 * radius)),
-        sharp_x(static_cast<size_t>(cols)), sharp_y(static_cast<size_t>(cols)),
-        previous_y(static_cast<size_t>(cols), 0.0f), pad_index(static_cast<size_t>(cols + 2 * radius)),
+      : vertical(static_cast<size_t>(cols)),
+        padded(static_cast<size_t>(cols + 2 * radius)),
+        sharp_x(static_cast<size_t>(cols)),
+        sharp_y(static_cast<size_t>(cols)),
+        previous_y(static_cast<size_t>(cols), 0.0f),
+        pad_index(static_cast<size_t>(cols + 2 * radius)),
         tap_rows(static_cast<size_t>(2 * radius + 1)) {
     for (int p = 0; p < cols + 2 * radius; ++p)
       pad_index[static_cast<size_t>(p)] = reflect101(p - radius, cols);
@@ -234,7 +237,8 @@ void sharpen_row(const float* field, int rows, int cols, int r, const std::vecto
   const int taps = static_cast<int>(weights.size());
   const int radius = taps / 2;
   for (int k = 0; k < taps; ++k)
-    s.tap_rows[static_cast<size_t>(k)] = field + static_cast<size_t>(reflect101(r + k - radius, rows)) * cols;
+    s.tap_rows[static_cast<size_t>(k)] =
+        field + static_cast<size_t>(reflect101(r + k - radius, rows)) * cols;
   weighted_rows(s.tap_rows.data(), weights.data(), taps, cols, s.vertical.data());
   const int padded_size = cols + 2 * radius;
   for (int p = 0; p < padded_size; ++p) s.padded[p] = s.vertical[s.pad_index[p]];
@@ -263,7 +267,8 @@ void sharpened_divergence(const Grid& g, const float* gx, const float* gy, doubl
   parallel_rows(g.rows, workers, [&](int r0, int r1, int) {
     RowScratch s(g.cols, radius);
     if (r0 > 0)
-      sharp_gradients_row(g, gx, gy, r0 - 1, weights, lam, s, s.sharp_x.data(), s.previous_y.data());
+      sharp_gradients_row(g, gx, gy, r0 - 1, weights, lam, s, s.sharp_x.data(),
+                          s.previous_y.data());
     for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       sharp_gradients_row(g, gx, gy, r, weights, lam, s, s.sharp_x.data(), s.sharp_y.data());
       divergence_row(s.sharp_x.data(), s.sharp_y.data(), s.previous_y.data(), g.cols,
@@ -279,11 +284,7 @@ bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int r
                             const BasReliefOptions& o, double noise_floor, int workers,
                             float* out) {
   const CancelToken& cancel = o.cancel;
-  const Grid grid{values,
-                  mask,
-                  rows,
-                  cols,
-                  o.invert ? -1.0f : 1.0f,
+  const Grid grid{values, mask, rows, cols, o.invert ? -1.0f : 1.0f,
                   o.mode == ReliefMode::depth ? static_cast<float>(o.silhouette_threshold)
                                               : std::numeric_limits<float>::infinity(),
                   // floored at a normal float, as fast_log2 needs

@@ -16,6 +16,7 @@ namespace basso::detail {
 // `out` (rows × cols floats) receives Ir. Options must be valid. Returns false
 // (out unusable) when options.cancel was cancelled: polled between passes and once per row.
 bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int rows, int cols,
-                            const BasReliefOptions& options, double noise_floor, int workers, float* out);
+                            const BasReliefOptions& options, double noise_floor, int workers,
+                            float* out);
 
 }  // namespace basso::detail

@@ -30,7 +30,8 @@ std::unexpected<Error> field_error(ErrorCode code, std::string file, std::string
 
 Result<Scale> check_field(const Heightfield& f, const std::string& path) {
   if (f.rows < 1 || f.cols < 1 || f.size() != static_cast<std::size_t>(f.rows) * f.cols)
-    return fail(ErrorCode::invalid_argument, "cannot save an empty or inconsistent heightfield", path);
+    return fail(ErrorCode::invalid_argument, "cannot save an empty or inconsistent heightfield",
+                path);
   if (f.has_mask() && f.mask.size() != f.size())
     return fail(ErrorCode::invalid_argument, "mask size does not match the heightfield", path);
   if (!std::isfinite(f.pitch_mm) || f.pitch_mm <= 0)
@@ -55,7 +56,8 @@ Result<Scale> check_field(const Heightfield& f, const std::string& path) {
 std::uint16_t encode(float z, const Scale& s) {
   const double range = s.z_max - s.z_min;
   if (range <= 0) return 0;
-  return static_cast<std::uint16_t>(std::lround(std::clamp((z - s.z_min) / range, 0.0, 1.0) * kLevels));
+  return static_cast<std::uint16_t>(
+      std::lround(std::clamp((z - s.z_min) / range, 0.0, 1.0) * kLevels));
 }
 
 // 16-bit gray, or RGBA with R = G = B = v and alpha from the mask; PNG top = field's highest row.
@@ -107,8 +109,9 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
   if (!text) {
     Error e = text.error();
     if (e.code == ErrorCode::file_not_found)
-      e.message = "no sidecar file: a heightmap PNG needs its scale in this JSON file "
-                  "(or load the picture as a depth image with a given depth)";
+      e.message =
+          "no sidecar file: a heightmap PNG needs its scale in this JSON file "
+          "(or load the picture as a depth image with a given depth)";
     return std::unexpected(e);
   }
   nlohmann::json j;
@@ -127,24 +130,32 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
     return {};
   };
   if (!j.contains("format") || j["format"] != kFormatName)
-    return field_error(ErrorCode::invalid_spec, path, "format", std::string("must be \"") + kFormatName + "\"");
+    return field_error(ErrorCode::invalid_spec, path, "format",
+                       std::string("must be \"") + kFormatName + "\"");
   if (!j.contains("version") || j["version"] != 1)
     return field_error(ErrorCode::unsupported, path, "version", "only version 1 is known");
   Sidecar s;
   double rows = 0, cols = 0;
-  for (auto [key, out] : {std::pair{"rows", &rows}, {"cols", &cols}, {"pitch_mm", &s.pitch_mm},
-                          {"origin_x_mm", &s.origin_x_mm}, {"origin_y_mm", &s.origin_y_mm},
-                          {"z_min_mm", &s.scale.z_min}, {"z_max_mm", &s.scale.z_max}})
+  for (auto [key, out] : {std::pair{"rows", &rows},
+                          {"cols", &cols},
+                          {"pitch_mm", &s.pitch_mm},
+                          {"origin_x_mm", &s.origin_x_mm},
+                          {"origin_y_mm", &s.origin_y_mm},
+                          {"z_min_mm", &s.scale.z_min},
+                          {"z_max_mm", &s.scale.z_max}})
     if (auto ok = number(key, *out); !ok) return std::unexpected(ok.error());
-  if (rows < 1 || cols < 1 || rows != std::floor(rows) || cols != std::floor(cols) || rows > 1e6 || cols > 1e6)
-    return field_error(ErrorCode::invalid_spec, path, "rows", "rows and cols must be whole numbers >= 1");
+  if (rows < 1 || cols < 1 || rows != std::floor(rows) || cols != std::floor(cols) || rows > 1e6 ||
+      cols > 1e6)
+    return field_error(ErrorCode::invalid_spec, path, "rows",
+                       "rows and cols must be whole numbers >= 1");
   s.rows = static_cast<int>(rows);
   s.cols = static_cast<int>(cols);
   if (s.pitch_mm <= 0) return field_error(ErrorCode::invalid_spec, path, "pitch_mm", "must be > 0");
   if (s.scale.z_max < s.scale.z_min)
     return field_error(ErrorCode::invalid_spec, path, "z_max_mm", "must be >= z_min_mm");
   if (j.contains("mask")) {
-    if (!j["mask"].is_boolean()) return field_error(ErrorCode::invalid_spec, path, "mask", "must be true or false");
+    if (!j["mask"].is_boolean())
+      return field_error(ErrorCode::invalid_spec, path, "mask", "must be true or false");
     s.mask = j["mask"].get<bool>();
   }
   return s;
@@ -190,7 +201,8 @@ Result<void> save_heightmap(const Heightfield& field, const std::string& png_pat
   return {};
 }
 
-Result<Heightfield> load_heightmap(const std::string& png_path, const ImageLoadOptions& image_options) {
+Result<Heightfield> load_heightmap(const std::string& png_path,
+                                   const ImageLoadOptions& image_options) {
   const std::string json_path = heightmap_sidecar_path(png_path);
   auto bytes = detail::read_image_file(png_path, image_options);
   if (!bytes) return std::unexpected(bytes.error());
@@ -206,7 +218,8 @@ Result<Heightfield> load_heightmap(const std::string& png_path, const ImageLoadO
                     std::to_string(sidecar->rows),
                 png_path);
   if (sidecar->mask && m.channels != 2 && m.channels != 4)
-    return fail(ErrorCode::bad_format, "the sidecar says the heightmap has a mask but the PNG has no alpha channel",
+    return fail(ErrorCode::bad_format,
+                "the sidecar says the heightmap has a mask but the PNG has no alpha channel",
                 png_path);
   Heightfield f(sidecar->rows, sidecar->cols, sidecar->pitch_mm);
   f.origin_x_mm = sidecar->origin_x_mm;
@@ -220,9 +233,11 @@ Result<Heightfield> load_heightmap(const std::string& png_path, const ImageLoadO
 
 Result<Heightfield> load_depth_image(const std::string& path, const DepthImageOptions& o) {
   if (!std::isfinite(o.depth_mm) || o.depth_mm <= 0)
-    return field_error(ErrorCode::invalid_argument, path, "depth_mm", "must be a finite number > 0 mm");
+    return field_error(ErrorCode::invalid_argument, path, "depth_mm",
+                       "must be a finite number > 0 mm");
   if (!std::isfinite(o.pitch_mm) || o.pitch_mm <= 0)
-    return field_error(ErrorCode::invalid_argument, path, "pitch_mm", "must be a finite number > 0 mm");
+    return field_error(ErrorCode::invalid_argument, path, "pitch_mm",
+                       "must be a finite number > 0 mm");
   auto image = load_gray_image(path, o.image);
   if (!image) return std::unexpected(image.error());
   Heightfield f(image->rows, image->cols, o.pitch_mm);

@@ -76,8 +76,8 @@ Result<ImageHeader> jpeg_header(const Bytes& b, std::string_view name) {
     const std::size_t length = b.be16(pos + 2);
     if (length < 2 || !b.has(pos + 2, length))
       return bad(name, "truncated JPEG: a header segment runs past the end of the file");
-    const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-                     marker != 0xCC;
+    const bool sof =
+        marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
     if (sof) {
       if (length < 7) return bad(name, "corrupt JPEG: frame header too short");
       h = ImageHeader{ImageFormat::jpeg, static_cast<int>(b.be16(pos + 7)),
@@ -169,20 +169,27 @@ std::string describe_start(const Bytes& b) {
 
 std::string_view to_string(ImageFormat format) {
   switch (format) {
-    case ImageFormat::png: return "PNG";
-    case ImageFormat::jpeg: return "JPEG";
-    case ImageFormat::tiff: return "TIFF";
-    case ImageFormat::bmp: return "BMP";
-    case ImageFormat::unknown: break;
+    case ImageFormat::png:
+      return "PNG";
+    case ImageFormat::jpeg:
+      return "JPEG";
+    case ImageFormat::tiff:
+      return "TIFF";
+    case ImageFormat::bmp:
+      return "BMP";
+    case ImageFormat::unknown:
+      break;
   }
   return "unknown";
 }
 
 Result<ImageHeader> read_image_header(std::span<const std::byte> bytes, std::string_view name) {
   const Bytes b{bytes};
-  if (b.size() == 0) return bad(name, "the file is empty (0 bytes); expected a PNG, JPEG, TIFF or BMP image");
+  if (b.size() == 0)
+    return bad(name, "the file is empty (0 bytes); expected a PNG, JPEG, TIFF or BMP image");
   if (b.starts_with("\x89PNG\r\n\x1a\n", 8)) return png_header(b, name);
-  if (b.has(0, 3) && b.u8(0) == 0xFF && b.u8(1) == 0xD8 && b.u8(2) == 0xFF) return jpeg_header(b, name);
+  if (b.has(0, 3) && b.u8(0) == 0xFF && b.u8(1) == 0xD8 && b.u8(2) == 0xFF)
+    return jpeg_header(b, name);
   if (b.starts_with("BM", 2)) return bmp_header(b, name);
   if (b.starts_with("II*\0", 4) || b.starts_with("MM\0*", 4)) {
     if (!b.has(0, 8)) return bad(name, "truncated TIFF: the header is cut short");

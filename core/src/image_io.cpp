@@ -51,7 +51,8 @@ Result<void> check_options(const ImageLoadOptions& o, std::string_view name) {
   };
   if (!std::isfinite(o.max_megapixels) || o.max_megapixels <= 0)
     return bad("max_megapixels", o.max_megapixels);
-  if (!std::isfinite(o.max_file_mib) || o.max_file_mib <= 0) return bad("max_file_mib", o.max_file_mib);
+  if (!std::isfinite(o.max_file_mib) || o.max_file_mib <= 0)
+    return bad("max_file_mib", o.max_file_mib);
   return {};
 }
 
@@ -67,7 +68,9 @@ Result<std::string> read_file_bytes(const std::string& path, std::size_t max_byt
   if (fs::is_directory(status))
     return fail(ErrorCode::file_unreadable, "is a directory, not a file", path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(ErrorCode::file_unreadable, "cannot open the file for reading (permissions?)", path);
+  if (!in)
+    return fail(ErrorCode::file_unreadable, "cannot open the file for reading (permissions?)",
+                path);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) return fail(ErrorCode::file_unreadable, "cannot determine the file size", path);
@@ -134,7 +137,8 @@ Result<DecodedPicture> decode_checked(std::span<const std::byte> bytes, std::str
 Result<std::string> read_image_file(const std::string& path, const ImageLoadOptions& options) {
   if (auto ok = check_options(options, path); !ok) return std::unexpected(ok.error());
   const double max_bytes = options.max_file_mib * 1024.0 * 1024.0;
-  return read_file_bytes(path, max_bytes >= 1.8e19 ? SIZE_MAX : static_cast<std::size_t>(max_bytes));
+  return read_file_bytes(path,
+                         max_bytes >= 1.8e19 ? SIZE_MAX : static_cast<std::size_t>(max_bytes));
 }
 
 }  // namespace detail
@@ -144,7 +148,8 @@ Result<GrayImage> decode_gray_image(std::span<const std::byte> bytes, std::strin
   auto decoded = detail::decode_checked(bytes, name, options);
   if (!decoded) return std::unexpected(decoded.error());
   GrayImage image = to_gray(*decoded);
-  if (!image.mask.empty() && std::ranges::none_of(image.mask, [](std::uint8_t v) { return v != 0; }))
+  if (!image.mask.empty() &&
+      std::ranges::none_of(image.mask, [](std::uint8_t v) { return v != 0; }))
     return fail(ErrorCode::bad_format,
                 "every pixel is transparent (alpha < 50 %): there is nothing to carve",
                 std::string(name));

@@ -11,12 +11,14 @@ namespace basso {
 Result<void> save_line_image(const GrayImage& lines, const std::string& png_path) {
   if (lines.rows < 1 || lines.cols < 1 || lines.values.size() != lines.size())
     return fail(ErrorCode::invalid_argument, "cannot save an empty line image", png_path);
-  PngImage img{.width = lines.cols, .height = lines.rows, .channels = 1, .bit_depth = 8, .samples = {}};
+  PngImage img{
+      .width = lines.cols, .height = lines.rows, .channels = 1, .bit_depth = 8, .samples = {}};
   img.samples.resize(lines.size());
   for (int r = 0; r < lines.rows; ++r)  // row 0 of the image is the picture's bottom
     for (int c = 0; c < lines.cols; ++c)
       img.samples[static_cast<std::size_t>(lines.rows - 1 - r) * lines.cols + c] =
-          static_cast<std::uint16_t>(std::lround(255.0 * (1.0 - std::clamp(lines.at(r, c), 0.0f, 1.0f))));
+          static_cast<std::uint16_t>(
+              std::lround(255.0 * (1.0 - std::clamp(lines.at(r, c), 0.0f, 1.0f))));
   if (auto ok = write_png(img, png_path); !ok) return ok;
   return {};
 }

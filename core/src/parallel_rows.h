@@ -10,12 +10,13 @@
 
 namespace basso::detail {
 
-// Worker count for `threads` (0 = the current executor's share), never more than one per `min_samples` of
-// work and never more than `rows`.
+// Worker count for `threads` (0 = the current executor's share), never more than one per
+// `min_samples` of work and never more than `rows`.
 inline int worker_count(int threads, int rows, std::size_t samples,
                         std::size_t min_samples = 1u << 15) {
   int n = threads > 0 ? threads : current_executor().concurrency();
-  n = std::min<std::size_t>(static_cast<std::size_t>(n), std::max<std::size_t>(1, samples / min_samples));
+  n = std::min<std::size_t>(static_cast<std::size_t>(n),
+                            std::max<std::size_t>(1, samples / min_samples));
   return std::clamp(n, 1, std::max(1, rows));
 }
 

@@ -35,15 +35,16 @@ std::vector<float> laplacian_eigenvalues(int n) {
 
 }  // namespace
 
-bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel) {
+bool solve_poisson_in_place(float* data, int rows, int cols, int threads,
+                            const CancelToken& cancel) {
   const std::vector<float> eigen_row = laplacian_eigenvalues(rows);
   const std::vector<float> eigen_col = laplacian_eigenvalues(cols);
   Scratch transposed(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
-  float* a = data;  // rows × cols
+  float* a = data;               // rows × cols
   float* t = transposed.data();  // cols × rows
   const int workers = std::max(1, threads);
   if (cancel.cancelled()) return false;
-  dct2_rows(a, t, rows, cols, /*transpose=*/true, workers);   // along x, into t[l][r]
+  dct2_rows(a, t, rows, cols, /*transpose=*/true, workers);  // along x, into t[l][r]
   if (cancel.cancelled()) return false;
   dct2_rows(t, t, cols, rows, /*transpose=*/false, workers);  // along y: t[l][k] = DCT(div)
   if (cancel.cancelled()) return false;
@@ -78,12 +79,13 @@ bool grid_ok(int rows, int cols, std::size_t size) {
 Result<GradientField> forward_gradient(int rows, int cols, std::span<const float> u) {
   if (!grid_ok(rows, cols, u.size()))
     return size_error(std::to_string(u.size()) + " samples given", rows, cols);
-  GradientField g{rows, cols, std::vector<float>(u.size(), 0.0f), std::vector<float>(u.size(), 0.0f)};
+  GradientField g{rows, cols, std::vector<float>(u.size(), 0.0f),
+                  std::vector<float>(u.size(), 0.0f)};
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-      if (c + 1 < cols) g.gx[i] = u[i + 1] - u[i];          // Wang 2011, eq. 3.1
-      if (r + 1 < rows) g.gy[i] = u[i + cols] - u[i];       // Wang 2011, eq. 3.2
+      if (c + 1 < cols) g.gx[i] = u[i + 1] - u[i];     // Wang 2011, eq. 3.1
+      if (r + 1 < rows) g.gy[i] = u[i + cols] - u[i];  // Wang 2011, eq. 3.2
     }
   }
   return g;

@@ -28,7 +28,8 @@ Scratch::Scratch(std::size_t count) : count_(count) {
   // The smallest pooled buffer that is large enough, else a new one.
   auto best = buffers.end();
   for (auto it = buffers.begin(); it != buffers.end(); ++it)
-    if (it->capacity >= count && (best == buffers.end() || it->capacity < best->capacity)) best = it;
+    if (it->capacity >= count && (best == buffers.end() || it->capacity < best->capacity))
+      best = it;
   if (best != buffers.end()) {
     storage_ = std::move(best->storage);
     capacity_ = best->capacity;
@@ -43,8 +44,9 @@ Scratch::~Scratch() {
   if (!storage_ || capacity_ > kMaxRetainedFloats) return;
   auto& buffers = pool();
   if (buffers.size() >= kPoolSize) {  // drop the smallest to keep the most useful ones
-    auto smallest = std::min_element(buffers.begin(), buffers.end(),
-                                     [](const auto& a, const auto& b) { return a.capacity < b.capacity; });
+    auto smallest =
+        std::min_element(buffers.begin(), buffers.end(),
+                         [](const auto& a, const auto& b) { return a.capacity < b.capacity; });
     if (smallest->capacity >= capacity_) return;
     buffers.erase(smallest);
   }

@@ -20,12 +20,14 @@ std::unexpected<Error> bad(const char* field, std::string message) {
 Result<void> check(const Heightfield& f, const ShadeOptions& o) {
   if (f.rows < 1 || f.cols < 1 || f.size() != static_cast<std::size_t>(f.rows) * f.cols)
     return bad("heightfield", "cannot shade an empty or inconsistent heightfield");
-  if (f.has_mask() && f.mask.size() != f.size()) return bad("mask", "size does not match the heightfield");
+  if (f.has_mask() && f.mask.size() != f.size())
+    return bad("mask", "size does not match the heightfield");
   if (!std::isfinite(f.pitch_mm) || f.pitch_mm <= 0) return bad("pitch_mm", "must be > 0");
   if (std::ranges::any_of(f.heights, [](float z) { return !std::isfinite(z); }))
     return bad("heights", "the heightfield holds a non-finite height");
   if (!std::isfinite(o.azimuth_deg)) return bad("azimuth_deg", "must be finite");
-  if (!(o.elevation_deg > 0 && o.elevation_deg <= 90)) return bad("elevation_deg", "must be in (0, 90] degrees");
+  if (!(o.elevation_deg > 0 && o.elevation_deg <= 90))
+    return bad("elevation_deg", "must be in (0, 90] degrees");
   if (!(o.ambient >= 0 && o.ambient < 1)) return bad("ambient", "must be in [0, 1)");
   if (!(o.z_scale > 0 && o.z_scale <= 1000)) return bad("z_scale", "must be in (0, 1000]");
   if (!(o.background >= 0 && o.background <= 1)) return bad("background", "must be in [0, 1]");
@@ -56,9 +58,12 @@ Result<ShadedImage> shade_heightfield(const Heightfield& f, const ShadeOptions& 
         continue;
       }
       const int c0 = std::max(c - 1, 0), c1 = std::min(c + 1, f.cols - 1);
-      const double dzdx = c1 > c0 ? (f.at(r, c1) - f.at(r, c0)) * o.z_scale / ((c1 - c0) * f.pitch_mm) : 0.0;
-      const double dzdy = r1 > r0 ? (f.at(r1, c) - f.at(r0, c)) * o.z_scale / ((r1 - r0) * f.pitch_mm) : 0.0;
-      const double lambert = std::max(0.0, (-dzdx * lx - dzdy * ly + lz) / std::sqrt(dzdx * dzdx + dzdy * dzdy + 1));
+      const double dzdx =
+          c1 > c0 ? (f.at(r, c1) - f.at(r, c0)) * o.z_scale / ((c1 - c0) * f.pitch_mm) : 0.0;
+      const double dzdy =
+          r1 > r0 ? (f.at(r1, c) - f.at(r0, c)) * o.z_scale / ((r1 - r0) * f.pitch_mm) : 0.0;
+      const double lambert =
+          std::max(0.0, (-dzdx * lx - dzdy * ly + lz) / std::sqrt(dzdx * dzdx + dzdy * dzdy + 1));
       dst[c] = to_byte(o.ambient + (1 - o.ambient) * lambert);
     }
   }

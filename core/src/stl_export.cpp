@@ -17,7 +17,8 @@
 namespace basso {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "binary STL writer assumes little-endian");
+static_assert(std::endian::native == std::endian::little,
+              "binary STL writer assumes little-endian");
 
 struct Vec3 {
   float x, y, z;
@@ -55,7 +56,7 @@ class TriangleWriter {
   std::uint64_t count() const { return count_; }
 
  private:
-  static constexpr std::size_t kRecord = 50;                  // bytes per triangle
+  static constexpr std::size_t kRecord = 50;                      // bytes per triangle
   static constexpr std::size_t kTriangles = (1 << 20) / kRecord;  // ~1 MiB blocks
   std::FILE* file_;
   std::vector<char> buffer_;
@@ -74,10 +75,12 @@ Result<void> check(const Heightfield& f, const StlOptions& o, const std::string&
     return bad("heightfield", "an STL solid needs at least 2 x 2 samples (got " +
                                   std::to_string(f.cols) + " x " + std::to_string(f.rows) + ")");
   if (!std::isfinite(f.pitch_mm) || f.pitch_mm <= 0) return bad("pitch_mm", "must be > 0");
-  if (!std::isfinite(f.origin_x_mm) || !std::isfinite(f.origin_y_mm)) return bad("origin", "must be finite");
-  if (!std::isfinite(o.base_thickness_mm) || o.base_thickness_mm <= 0 || o.base_thickness_mm > 10000)
-    return bad("base_thickness_mm",
-               "must be a number in (0, 10000] mm (got " + std::to_string(o.base_thickness_mm) + ")");
+  if (!std::isfinite(f.origin_x_mm) || !std::isfinite(f.origin_y_mm))
+    return bad("origin", "must be finite");
+  if (!std::isfinite(o.base_thickness_mm) || o.base_thickness_mm <= 0 ||
+      o.base_thickness_mm > 10000)
+    return bad("base_thickness_mm", "must be a number in (0, 10000] mm (got " +
+                                        std::to_string(o.base_thickness_mm) + ")");
   if (std::ranges::any_of(f.heights, [](float z) { return !std::isfinite(z); }))
     return bad("heights", "the heightfield holds a non-finite height");
   if (stl_triangle_count(f.rows, f.cols) > std::numeric_limits<std::uint32_t>::max())
@@ -110,10 +113,10 @@ void write_solid(const Heightfield& f, float base_z, TriangleWriter& out) {
     out.triangle(centre, b_bot, a_bot);
   };
   const int last_r = f.rows - 1, last_c = f.cols - 1;
-  for (int c = 0; c < last_c; ++c) segment(0, c, 0, c + 1);                 // front, +x
-  for (int r = 0; r < last_r; ++r) segment(r, last_c, r + 1, last_c);       // right, +y
-  for (int c = last_c; c > 0; --c) segment(last_r, c, last_r, c - 1);       // back, -x
-  for (int r = last_r; r > 0; --r) segment(r, 0, r - 1, 0);                 // left, -y
+  for (int c = 0; c < last_c; ++c) segment(0, c, 0, c + 1);            // front, +x
+  for (int r = 0; r < last_r; ++r) segment(r, last_c, r + 1, last_c);  // right, +y
+  for (int c = last_c; c > 0; --c) segment(last_r, c, last_r, c - 1);  // back, -x
+  for (int r = last_r; r > 0; --r) segment(r, 0, r - 1, 0);            // left, -y
 }
 
 }  // namespace
@@ -124,18 +127,22 @@ std::uint64_t stl_triangle_count(int rows, int cols) {
   return 2 * r * c + 6 * r + 6 * c;
 }
 
-Result<StlSummary> write_stl(const Heightfield& field, const std::string& path, const StlOptions& options) {
+Result<StlSummary> write_stl(const Heightfield& field, const std::string& path,
+                             const StlOptions& options) {
   if (auto ok = check(field, options, path); !ok) return std::unexpected(ok.error());
   const auto [lo, hi] = std::ranges::minmax(field.heights);
   const float base_z = static_cast<float>(lo - options.base_thickness_mm);
 
   std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) return fail(ErrorCode::io_error, std::string("cannot create the STL file: ") + std::strerror(errno), path);
+  if (!file)
+    return fail(ErrorCode::io_error,
+                std::string("cannot create the STL file: ") + std::strerror(errno), path);
   std::array<char, 80> header{};
   std::string text = options.header;
   if (text.rfind("solid", 0) == 0) text = "basso " + text;
   std::memcpy(header.data(), text.data(), std::min<std::size_t>(text.size(), header.size()));
-  const std::uint32_t count = static_cast<std::uint32_t>(stl_triangle_count(field.rows, field.cols));
+  const std::uint32_t count =
+      static_cast<std::uint32_t>(stl_triangle_count(field.rows, field.cols));
   bool ok = std::fwrite(header.data(), 1, header.size(), file) == header.size() &&
             std::fwrite(&count, sizeof count, 1, file) == 1;
   TriangleWriter writer(file);

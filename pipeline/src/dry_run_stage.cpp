@@ -16,14 +16,16 @@ std::string mm_text(double mm) {
 
 Result<DryRunStage> dry_run_stage(const Heightfield& relief, const cam::JobSpec& job,
                                   const cam::Toolpath& toolpath, const StageControl& control) {
-  if (toolpath.operations.empty()) return fail(ErrorCode::impossible_job, "the toolpath has no operations");
+  if (toolpath.operations.empty())
+    return fail(ErrorCode::impossible_job, "the toolpath has no operations");
   DryRunStage out;
   const cam::Placement placed = cam::place(job, relief);
   out.target = cam::placed_relief(placed, relief);
   cam::DryRunOptions& o = out.options;
   o.stock.size_x_mm = placed.stock_width_mm;
   o.stock.size_y_mm = placed.stock_height_mm;
-  o.stock.thickness_mm = job.stock_thickness_mm > 0 ? job.stock_thickness_mm : -height_range(out.target).min + 5.0;
+  o.stock.thickness_mm =
+      job.stock_thickness_mm > 0 ? job.stock_thickness_mm : -height_range(out.target).min + 5.0;
   o.stock.origin_x_mm = placed.work_dx_mm;
   o.stock.origin_y_mm = placed.work_dy_mm;
   o.stock.top_z_mm = placed.work_dz_mm;
@@ -35,12 +37,14 @@ Result<DryRunStage> dry_run_stage(const Heightfield& relief, const cam::JobSpec&
   out.report = std::move(*report);
   const auto& r = out.report;
   if (r.rapid_into_material_count > 0)
-    out.warnings.push_back(std::to_string(r.rapid_into_material_count) + " rapid moves touch material");
+    out.warnings.push_back(std::to_string(r.rapid_into_material_count) +
+                           " rapid moves touch material");
   if (r.deep_plunge_count > 0)
     out.warnings.push_back(std::to_string(r.deep_plunge_count) + " feed plunges deeper than " +
                            mm_text(o.plunge_limit_mm) + " mm");
   if (r.target && r.target->max_gouge_mm > o.tolerance_mm)
-    out.warnings.push_back("the dry run gouges the relief by up to " + mm_text(r.target->max_gouge_mm) + " mm");
+    out.warnings.push_back("the dry run gouges the relief by up to " +
+                           mm_text(r.target->max_gouge_mm) + " mm");
   if (control.progress) control.progress(1.0, "dry run");
   return out;
 }

@@ -14,10 +14,14 @@ using nlohmann::json;
 
 std::string_view to_string(InputKind kind) {
   switch (kind) {
-    case InputKind::image: return "image";
-    case InputKind::heightmap: return "heightmap";
-    case InputKind::gcode: return "gcode";
-    case InputKind::mesh: return "mesh";
+    case InputKind::image:
+      return "image";
+    case InputKind::heightmap:
+      return "heightmap";
+    case InputKind::gcode:
+      return "gcode";
+    case InputKind::mesh:
+      return "mesh";
   }
   return "image";
 }
@@ -52,18 +56,22 @@ void read_daemon_keys(const json& doc, JobDocument& out, std::vector<Error>& pro
   text("machine", out.machine);
   text("name", out.name);
   if (auto it = doc.find("dry_run"); it != doc.end()) {
-    if (!it->is_boolean()) add(problems, "dry_run", std::string("must be true or false") + kDaemonKey);
-    else out.dry_run = it->get<bool>();
+    if (!it->is_boolean())
+      add(problems, "dry_run", std::string("must be true or false") + kDaemonKey);
+    else
+      out.dry_run = it->get<bool>();
   }
   if (auto it = doc.find("input_kind"); it != doc.end()) {
     out.input_kind = it->is_string() ? input_kind_from(it->get<std::string>()) : std::nullopt;
-    if (!out.input_kind) add(problems, "input_kind", std::string("must be image, heightmap, gcode or mesh") + kDaemonKey);
+    if (!out.input_kind)
+      add(problems, "input_kind",
+          std::string("must be image, heightmap, gcode or mesh") + kDaemonKey);
   }
 }
 
 // One problem as itself, cam's own problems as cam combined them, else every problem listed.
-Error report(std::vector<Error> own, std::optional<Error> cam_error, std::vector<Error> cam_problems,
-             const std::string& source) {
+Error report(std::vector<Error> own, std::optional<Error> cam_error,
+             std::vector<Error> cam_problems, const std::string& source) {
   Error e;
   if (own.empty() && cam_error) {
     e = std::move(*cam_error);
@@ -72,7 +80,8 @@ Error report(std::vector<Error> own, std::optional<Error> cam_error, std::vector
   } else {
     own.insert(own.end(), cam_problems.begin(), cam_problems.end());
     e = Error{ErrorCode::invalid_spec, "job document: " + std::to_string(own.size()) + " problems"};
-    for (const auto& p : own) e.message += "\n  " + (p.field.empty() ? std::string() : p.field + " ") + p.message;
+    for (const auto& p : own)
+      e.message += "\n  " + (p.field.empty() ? std::string() : p.field + " ") + p.message;
   }
   if (e.file.empty()) e.file = source;
   return e;
@@ -97,16 +106,21 @@ Result<JobDocument> job_document_from_json(const json& doc, const DocumentOption
     if (auto mesh = detail::read_mesh_relief_spec(doc, own)) out.mesh_relief = *mesh;
     if (!options.tools) return fail(ErrorCode::internal, "parse_job_document needs a tool library");
     auto job = cam::parse_job_spec(doc, *options.tools, options.source, &cam_problems, daemon_keys);
-    if (job) out.toolpath = std::move(*job);
-    else cam_error = job.error();
+    if (job)
+      out.toolpath = std::move(*job);
+    else
+      cam_error = job.error();
   }
-  if (!own.empty() || cam_error) return std::unexpected(report(std::move(own), std::move(cam_error), std::move(cam_problems), options.source));
+  if (!own.empty() || cam_error)
+    return std::unexpected(
+        report(std::move(own), std::move(cam_error), std::move(cam_problems), options.source));
   return out;
 }
 
 Result<JobDocument> parse_job_document(std::string_view text, const DocumentOptions& options) {
   const json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return fail(ErrorCode::parse_error, "job spec is not valid JSON", options.source);
+  if (doc.is_discarded())
+    return fail(ErrorCode::parse_error, "job spec is not valid JSON", options.source);
   return job_document_from_json(doc, options);
 }
 

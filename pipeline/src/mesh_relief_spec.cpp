@@ -21,12 +21,15 @@ void add(std::vector<Error>& problems, const std::string& field, std::string mes
 void read_choice(const std::string& key, const std::string& v, MeshReliefOptions& o,
                  std::vector<Error>& problems) {
   if (key == "kind") {
-    if (v == "bas" || v == "high") o.kind = v == "bas" ? MeshReliefKind::bas : MeshReliefKind::high;
-    else add(problems, key, "must be bas or high");
+    if (v == "bas" || v == "high")
+      o.kind = v == "bas" ? MeshReliefKind::bas : MeshReliefKind::high;
+    else
+      add(problems, key, "must be bas or high");
   } else if (key == "method") {
     if (v == "unsharp" || v == "gradient")
       o.method = v == "unsharp" ? MeshReliefMethod::unsharp : MeshReliefMethod::gradient;
-    else add(problems, key, "must be unsharp or gradient");
+    else
+      add(problems, key, "must be unsharp or gradient");
   } else if (auto d = parse_view_direction(v, key.c_str())) {
     (key == "view" ? o.view : o.up.emplace()) = *d;
   } else {
@@ -36,7 +39,8 @@ void read_choice(const std::string& key, const std::string& v, MeshReliefOptions
 
 }  // namespace
 
-std::optional<MeshReliefOptions> read_mesh_relief_spec(const json& doc, std::vector<Error>& problems) {
+std::optional<MeshReliefOptions> read_mesh_relief_spec(const json& doc,
+                                                       std::vector<Error>& problems) {
   MeshReliefOptions o;
   auto section = doc.find("mesh_relief");
   if (section == doc.end()) return o;
@@ -45,24 +49,33 @@ std::optional<MeshReliefOptions> read_mesh_relief_spec(const json& doc, std::vec
     return std::nullopt;
   }
   const std::size_t before = problems.size();
-  const std::pair<const char*, double*> numbers[] = {
-      {"width_mm", &o.width_mm}, {"height_mm", &o.height_mm}, {"pitch_mm", &o.pitch_mm},
-      {"depth_mm", &o.depth_mm}, {"sf", &o.sf},               {"lambda", &o.lambda},
-      {"smoothing", &o.smoothing}, {"beta", &o.beta},         {"a", &o.a},
-      {"weld_tolerance", &o.clean.weld_tolerance}};
+  const std::pair<const char*, double*> numbers[] = {{"width_mm", &o.width_mm},
+                                                     {"height_mm", &o.height_mm},
+                                                     {"pitch_mm", &o.pitch_mm},
+                                                     {"depth_mm", &o.depth_mm},
+                                                     {"sf", &o.sf},
+                                                     {"lambda", &o.lambda},
+                                                     {"smoothing", &o.smoothing},
+                                                     {"beta", &o.beta},
+                                                     {"a", &o.a},
+                                                     {"weld_tolerance", &o.clean.weld_tolerance}};
   if (section->contains("height_mm") && !section->contains("width_mm")) o.width_mm = 0;
   for (const auto& [key, value] : section->items()) {
     bool known = false;
     for (const auto& [name, target] : numbers)
       if (key == name) {
         known = true;
-        if (!value.is_number()) add(problems, key, "must be a number");
-        else *target = value.get<double>();
+        if (!value.is_number())
+          add(problems, key, "must be a number");
+        else
+          *target = value.get<double>();
       }
     if (key == "kind" || key == "method" || key == "view" || key == "up") {
       known = true;
-      if (!value.is_string()) add(problems, key, "must be a string");
-      else read_choice(key, value.get<std::string>(), o, problems);
+      if (!value.is_string())
+        add(problems, key, "must be a string");
+      else
+        read_choice(key, value.get<std::string>(), o, problems);
     }
     if (!known) add(problems, key, "unknown mesh relief option (see docs/api.md)");
   }

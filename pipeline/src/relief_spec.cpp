@@ -44,12 +44,22 @@ std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& 
   BasReliefOptions& o = out.options;
   double width = 0, height = 0;
   const std::pair<const char*, double*> numbers[] = {
-      {"alpha_ratio", &o.alpha_ratio}, {"beta", &o.beta}, {"noise_threshold", &o.noise_threshold},
-      {"sigma_px", &o.sigma_px}, {"lambda", &o.lambda}, {"gamma", &o.gamma}, {"depth_mm", &o.depth_mm},
-      {"silhouette_threshold", &o.silhouette_threshold}, {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
-      {"bilateral_sigma_gray", &o.bilateral_sigma_gray}, {"pitch_mm", &out.grid.pitch_mm},
-      {"width_mm", &width}, {"height_mm", &height}, {"tail_percent", &o.tail_percent},
-      {"presmooth_sigma_px", &o.presmooth_sigma_px}, {"noise_floor_factor", &o.noise_floor_factor},
+      {"alpha_ratio", &o.alpha_ratio},
+      {"beta", &o.beta},
+      {"noise_threshold", &o.noise_threshold},
+      {"sigma_px", &o.sigma_px},
+      {"lambda", &o.lambda},
+      {"gamma", &o.gamma},
+      {"depth_mm", &o.depth_mm},
+      {"silhouette_threshold", &o.silhouette_threshold},
+      {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
+      {"bilateral_sigma_gray", &o.bilateral_sigma_gray},
+      {"pitch_mm", &out.grid.pitch_mm},
+      {"width_mm", &width},
+      {"height_mm", &height},
+      {"tail_percent", &o.tail_percent},
+      {"presmooth_sigma_px", &o.presmooth_sigma_px},
+      {"noise_floor_factor", &o.noise_floor_factor},
       {"tool_radius_mm", &o.tool_radius_mm}};
   const std::pair<const char*, bool*> flags[] = {{"invert", &o.invert},
                                                  {"bilateral", &o.bilateral},
@@ -60,32 +70,42 @@ std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& 
     for (const auto& [name, target] : numbers)
       if (key == name) {
         known = true;
-        if (!value.is_number()) add(problems, key, "must be a number");
-        else *target = value.get<double>();
+        if (!value.is_number())
+          add(problems, key, "must be a number");
+        else
+          *target = value.get<double>();
       }
     for (const auto& [name, target] : flags)
       if (key == name) {
         known = true;
-        if (!value.is_boolean()) add(problems, key, "must be true or false");
-        else *target = value.get<bool>();
+        if (!value.is_boolean())
+          add(problems, key, "must be true or false");
+        else
+          *target = value.get<bool>();
       }
     if (key == "scaling") {
       known = true;
-      if (auto m = scaling_from(value)) o.scaling = *m;
-      else add(problems, key, m.error().message);
+      if (auto m = scaling_from(value))
+        o.scaling = *m;
+      else
+        add(problems, key, m.error().message);
     }
     if (key == "mode") {
       known = true;
-      if (auto m = mode_from(value)) o.mode = *m;
-      else add(problems, key, m.error().message);
+      if (auto m = mode_from(value))
+        o.mode = *m;
+      else
+        add(problems, key, m.error().message);
     }
     if (!known) add(problems, key, "unknown relief option (see docs/api.md)");
   }
   if (width > 0 && height > 0) add(problems, "height_mm", "give width_mm or height_mm, not both");
   if (width < 0 || height < 0) add(problems, width < 0 ? "width_mm" : "height_mm", "must be > 0");
   if (problems.size() > before) return std::nullopt;
-  if (height > 0) out.grid = GridRequest{.width_mm = 0, .height_mm = height, .pitch_mm = out.grid.pitch_mm};
-  else if (width > 0) out.grid.width_mm = width;
+  if (height > 0)
+    out.grid = GridRequest{.width_mm = 0, .height_mm = height, .pitch_mm = out.grid.pitch_mm};
+  else if (width > 0)
+    out.grid.width_mm = width;
   BasReliefOptions probe = o;
   probe.pitch_mm = out.grid.pitch_mm;
   if (auto v = validate(probe); !v) {

@@ -16,6 +16,7 @@ std::optional<ReliefSpec> read_relief_spec(const nlohmann::json& doc, std::vecto
 
 // Reads doc["mesh_relief"] (absent = defaults) onto MeshReliefOptions, likewise (field
 // "mesh_relief.<name>"; view and up as "+z", "-x", ... or "AZ,EL" in degrees).
-std::optional<MeshReliefOptions> read_mesh_relief_spec(const nlohmann::json& doc, std::vector<Error>& problems);
+std::optional<MeshReliefOptions> read_mesh_relief_spec(const nlohmann::json& doc,
+                                                       std::vector<Error>& problems);
 
 }  // namespace basso::pipeline::detail

@@ -17,7 +17,8 @@ Result<ReliefStage> relief_stage(const ReliefInput& input, const StageControl& c
     return s;
   };
   ReliefStage out;
-  auto picture = load_gray_image(input.picture, ImageLoadOptions{.max_megapixels = input.max_megapixels});
+  auto picture =
+      load_gray_image(input.picture, ImageLoadOptions{.max_megapixels = input.max_megapixels});
   if (!picture) return std::unexpected(picture.error());
   out.picture_rows = picture->rows;
   out.picture_cols = picture->cols;

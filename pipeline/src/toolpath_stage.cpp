@@ -14,7 +14,8 @@ Result<PlannedProgram> toolpath_stage(const Heightfield& relief, const cam::JobS
   cam::PlanProgress progress;
   if (control.progress)
     progress = [&](double f, std::size_t op) {
-      control.progress(f, op < job.operations.size() ? std::string_view(job.operations[op].name) : "");
+      control.progress(f,
+                       op < job.operations.size() ? std::string_view(job.operations[op].name) : "");
     };
   auto toolpath = cam::plan_job(relief, job, progress);
   if (!toolpath) return std::unexpected(toolpath.error());
@@ -22,7 +23,8 @@ Result<PlannedProgram> toolpath_stage(const Heightfield& relief, const cam::JobS
   if (control.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after planning");
   auto gcode = cam::write_gcode(*toolpath, cam::gcode_options(job));
   if (!gcode) return std::unexpected(gcode.error());
-  return PlannedProgram{std::move(*toolpath), std::move(*gcode), std::chrono::duration<double>(t1 - t0).count(),
+  return PlannedProgram{std::move(*toolpath), std::move(*gcode),
+                        std::chrono::duration<double>(t1 - t0).count(),
                         std::chrono::duration<double>(clock::now() - t1).count()};
 }
 

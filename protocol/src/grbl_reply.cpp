@@ -11,7 +11,8 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   std::size_t start = 0;
   while (true) {
     std::size_t at = s.find(sep, start);
-    parts.push_back(s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    parts.push_back(
+        s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
     if (at == std::string_view::npos) break;
     start = at + 1;
   }
@@ -43,9 +44,11 @@ std::optional<std::array<T, N>> numbers(std::string_view s) {
 
 MachineState parse_state(std::string_view s) {
   static constexpr std::pair<std::string_view, MachineState> names[] = {
-      {"Idle", MachineState::idle},   {"Run", MachineState::run},     {"Hold", MachineState::hold},
-      {"Jog", MachineState::jog},     {"Alarm", MachineState::alarm}, {"Door", MachineState::door},
-      {"Check", MachineState::check}, {"Home", MachineState::home},   {"Sleep", MachineState::sleep}};
+      {"Idle", MachineState::idle},   {"Run", MachineState::run},
+      {"Hold", MachineState::hold},   {"Jog", MachineState::jog},
+      {"Alarm", MachineState::alarm}, {"Door", MachineState::door},
+      {"Check", MachineState::check}, {"Home", MachineState::home},
+      {"Sleep", MachineState::sleep}};
   for (auto [name, state] : names)
     if (s == name) return state;
   return MachineState::unknown;
@@ -101,16 +104,26 @@ StatusReport parse_status(std::string_view body) {
 
 std::string_view to_string(MachineState state) {
   switch (state) {
-    case MachineState::unknown: return "Unknown";
-    case MachineState::idle: return "Idle";
-    case MachineState::run: return "Run";
-    case MachineState::hold: return "Hold";
-    case MachineState::jog: return "Jog";
-    case MachineState::alarm: return "Alarm";
-    case MachineState::door: return "Door";
-    case MachineState::check: return "Check";
-    case MachineState::home: return "Home";
-    case MachineState::sleep: return "Sleep";
+    case MachineState::unknown:
+      return "Unknown";
+    case MachineState::idle:
+      return "Idle";
+    case MachineState::run:
+      return "Run";
+    case MachineState::hold:
+      return "Hold";
+    case MachineState::jog:
+      return "Jog";
+    case MachineState::alarm:
+      return "Alarm";
+    case MachineState::door:
+      return "Door";
+    case MachineState::check:
+      return "Check";
+    case MachineState::home:
+      return "Home";
+    case MachineState::sleep:
+      return "Sleep";
   }
   return "Unknown";
 }

@@ -20,9 +20,11 @@ bool needs_send_and_wait(std::string_view line) {
   if (line.starts_with("$")) return !line.starts_with("$J=");
   // EEPROM writes by G-code: G10 L2/L20 (coordinate systems), G28.1 / G30.1 (stored positions).
   auto has_word = [&](std::string_view word) {
-    for (std::size_t at = line.find(word); at != std::string_view::npos; at = line.find(word, at + 1)) {
+    for (std::size_t at = line.find(word); at != std::string_view::npos;
+         at = line.find(word, at + 1)) {
       std::size_t end = at + word.size();
-      if (end == line.size() || !(std::isdigit(static_cast<unsigned char>(line[end])) || line[end] == '.'))
+      if (end == line.size() ||
+          !(std::isdigit(static_cast<unsigned char>(line[end])) || line[end] == '.'))
         return true;
     }
     return false;
@@ -65,9 +67,10 @@ void Streamer::on_disconnected(const Error& why, Clock::time_point now) {
   now_ = now;
   if (is_terminal(state_)) return;
   if (state_ == StreamState::aborting) {
-    fail_with(StreamState::aborted, ErrorCode::cancelled,
-              "aborted by the operator; the link dropped before the soft reset (" + why.message + ")",
-              false);
+    fail_with(
+        StreamState::aborted, ErrorCode::cancelled,
+        "aborted by the operator; the link dropped before the soft reset (" + why.message + ")",
+        false);
     return;
   }
   fail_with(StreamState::interrupted, ErrorCode::connection_lost,
@@ -153,7 +156,8 @@ void Streamer::handle_line(std::string_view line, Clock::time_point now) {
       handle_answer(reply, now);
       return;
     case ReplyKind::alarm:
-      messages_.push_back(reply.text + " (" + std::string(basso::grbl::alarm_message(reply.code)) + ")");
+      messages_.push_back(reply.text + " (" + std::string(basso::grbl::alarm_message(reply.code)) +
+                          ")");
       if (state_ == StreamState::aborting) return;
       fail_with(StreamState::failed, ErrorCode::controller_alarm,
                 "ALARM:" + std::to_string(reply.code) + " (" +
@@ -183,7 +187,8 @@ void Streamer::handle_line(std::string_view line, Clock::time_point now) {
       return;
     case ReplyKind::unknown:
       if (state_ == StreamState::connecting) {
-        if (foreign_text_.size() < 120) foreign_text_ += (foreign_text_.empty() ? "" : " | ") + reply.text;
+        if (foreign_text_.size() < 120)
+          foreign_text_ += (foreign_text_.empty() ? "" : " | ") + reply.text;
         return;
       }
       fail_with(StreamState::failed, ErrorCode::protocol_error,

@@ -53,16 +53,18 @@ void Streamer::handle_job_answer(const InFlight& entry, const Reply& reply, Cloc
   acked_seconds_ += program_.lines[entry.index].estimated_seconds;
   if (reply.kind == ReplyKind::error) {
     const auto& line = program_.lines[entry.index];
-    StreamFault f = fault_for_line(
-        ErrorCode::controller_error,
-        "error:" + std::to_string(reply.code) + " (" + std::string(basso::grbl::error_message(reply.code)) +
-            ") on line " + std::to_string(line.source_line) + ": '" + line.text + "'",
-        entry.index);
+    StreamFault f =
+        fault_for_line(ErrorCode::controller_error,
+                       "error:" + std::to_string(reply.code) + " (" +
+                           std::string(basso::grbl::error_message(reply.code)) + ") on line " +
+                           std::to_string(line.source_line) + ": '" + line.text + "'",
+                       entry.index);
     f.controller_code = reply.code;
     controller_errors_.push_back(f);
     // Check mode moves nothing: collect every error of the program instead of stopping.
-    if (!options_.check_mode && (state_ == StreamState::streaming || state_ == StreamState::holding ||
-        state_ == StreamState::finishing)) {
+    if (!options_.check_mode &&
+        (state_ == StreamState::streaming || state_ == StreamState::holding ||
+         state_ == StreamState::finishing)) {
       send_feed_hold();
       state_ = StreamState::paused_error;
       fault_ = f;
@@ -107,12 +109,16 @@ void Streamer::handle_status(const StatusReport& status, Clock::time_point now) 
   const bool idle = status.state == MachineState::idle;
   if (status.state == MachineState::hold) hold_complete_ = status.sub_state == 0;
   if (resume_pending_) {
-    if (hold_complete_) send_cycle_start();
-    else if (status.state != MachineState::hold) resume_pending_ = false;  // resumed otherwise
-    else if (options_.status_poll_interval.count() == 0) request_status(now);  // no poll: ask again
+    if (hold_complete_)
+      send_cycle_start();
+    else if (status.state != MachineState::hold)
+      resume_pending_ = false;  // resumed otherwise
+    else if (options_.status_poll_interval.count() == 0)
+      request_status(now);  // no poll: ask again
   }
   if (state_ == StreamState::aborting) {
-    bool stopped = idle || status.state == MachineState::alarm || status.state == MachineState::door ||
+    bool stopped = idle || status.state == MachineState::alarm ||
+                   status.state == MachineState::door ||
                    (status.state == MachineState::hold && status.sub_state == 0);
     if (stopped) soft_reset_now();
     return;
@@ -148,8 +154,7 @@ void Streamer::handle_status(const StatusReport& status, Clock::time_point now) 
 bool Streamer::try_send(std::string_view text, Origin origin, std::size_t index,
                         Clock::time_point now) {
   const std::size_t bytes = text.size() + 1;
-  const bool blocking =
-      needs_send_and_wait(text) || options_.method == StreamMethod::send_and_wait;
+  const bool blocking = needs_send_and_wait(text) || options_.method == StreamMethod::send_and_wait;
   if (blocking ? !inflight_.empty()
                : inflight_bytes_ + bytes > static_cast<std::size_t>(rx_capacity()))
     return false;
@@ -216,8 +221,8 @@ void Streamer::finish_if_complete(Clock::time_point now) {
 Result<void> Streamer::hold(Clock::time_point now) {
   now_ = now;
   if (state_ != StreamState::streaming && state_ != StreamState::finishing)
-    return fail(ErrorCode::conflict, "hold: the job is " + std::string(to_string(state_)) +
-                                         ", not streaming");
+    return fail(ErrorCode::conflict,
+                "hold: the job is " + std::string(to_string(state_)) + ", not streaming");
   send_feed_hold();
   state_ = StreamState::holding;
   return {};
@@ -292,8 +297,9 @@ Result<void> Streamer::send_command(std::string_view line, Clock::time_point now
 Result<void> Streamer::send_realtime(char byte) {
   if (!(realtime::is_override(byte) || byte == realtime::jog_cancel ||
         byte == realtime::spindle_stop_toggle || byte == realtime::safety_door))
-    return fail(ErrorCode::invalid_argument,
-                "not an override or jog-cancel byte; use hold(), resume() and abort() for the rest");
+    return fail(
+        ErrorCode::invalid_argument,
+        "not an override or jog-cancel byte; use hold(), resume() and abort() for the rest");
   if (is_terminal(state_)) return fail(ErrorCode::conflict, "the job has ended");
   output_.push_back(byte);
   ++link_sent_;
@@ -302,7 +308,9 @@ Result<void> Streamer::send_realtime(char byte) {
 
 std::string Streamer::take_output() { return std::exchange(output_, {}); }
 
-std::vector<ManualReply> Streamer::take_manual_replies() { return std::exchange(manual_replies_, {}); }
+std::vector<ManualReply> Streamer::take_manual_replies() {
+  return std::exchange(manual_replies_, {});
+}
 
 std::vector<std::string> Streamer::take_messages() { return std::exchange(messages_, {}); }
 
@@ -335,7 +343,8 @@ StreamProgress Streamer::progress(Clock::time_point now) const {
   }
   if (last_status_) {
     p.machine_state = std::string(to_string(last_status_->state));
-    if (last_status_->sub_state >= 0) p.machine_state += ":" + std::to_string(last_status_->sub_state);
+    if (last_status_->sub_state >= 0)
+      p.machine_state += ":" + std::to_string(last_status_->sub_state);
   }
   p.fault = fault_;
   p.controller_errors = controller_errors_;

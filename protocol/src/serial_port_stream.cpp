@@ -43,7 +43,8 @@ class SerialPortStream final : public ByteStream {
     if (ec) {
       close();
       return fail(ErrorCode::io_error,
-                  "cannot set " + std::to_string(options_.baud) + " baud 8N1: " + ec.message(), path_);
+                  "cannot set " + std::to_string(options_.baud) + " baud 8N1: " + ec.message(),
+                  path_);
     }
     ::tcflush(fd, TCIFLUSH);  // drop bytes from before we opened
     return {};
@@ -54,18 +55,22 @@ class SerialPortStream final : public ByteStream {
     auto r = detail::run_with_timeout(io_, port_, timeout, [&](auto handler) {
       asio::async_write(port_, asio::buffer(bytes.data(), bytes.size()), handler);
     });
-    if (r.timed_out) return fail(ErrorCode::timeout, "serial write did not complete in time", path_);
-    if (r.ec) return fail(ErrorCode::connection_lost, "serial write failed: " + r.ec.message(), path_);
+    if (r.timed_out)
+      return fail(ErrorCode::timeout, "serial write did not complete in time", path_);
+    if (r.ec)
+      return fail(ErrorCode::connection_lost, "serial write failed: " + r.ec.message(), path_);
     return {};
   }
 
-  Result<std::size_t> read(std::span<std::byte> buffer, std::chrono::milliseconds timeout) override {
+  Result<std::size_t> read(std::span<std::byte> buffer,
+                           std::chrono::milliseconds timeout) override {
     if (!port_.is_open()) return fail(ErrorCode::connection_lost, "serial port is closed", path_);
     auto r = detail::run_with_timeout(io_, port_, timeout, [&](auto handler) {
       port_.async_read_some(asio::buffer(buffer.data(), buffer.size()), handler);
     });
     if (r.timed_out) return std::size_t{0};
-    if (r.ec) return fail(ErrorCode::connection_lost, "serial read failed: " + r.ec.message(), path_);
+    if (r.ec)
+      return fail(ErrorCode::connection_lost, "serial read failed: " + r.ec.message(), path_);
     return r.bytes;
   }
 
@@ -92,7 +97,8 @@ class SerialPortStream final : public ByteStream {
 
 }  // namespace
 
-Result<std::unique_ptr<ByteStream>> open_serial_port(const std::string& path, SerialOptions options) {
+Result<std::unique_ptr<ByteStream>> open_serial_port(const std::string& path,
+                                                     SerialOptions options) {
   if (options.baud == 0) return fail(ErrorCode::invalid_argument, "baud rate must be positive");
   auto stream = std::make_unique<SerialPortStream>(path, options);
   if (auto ok = stream->open(); !ok) return std::unexpected(ok.error());

@@ -53,9 +53,10 @@ Result<StreamProgram> prepare_program(std::string_view text, std::string name,
     if (cleaned.empty()) continue;
     if (cleaned.size() + 1 > max_line_bytes) {
       return fail(ErrorCode::too_large,
-                  "line is " + std::to_string(cleaned.size() + 1) + " bytes after removing comments "
-                      "and spaces; the controller takes at most " + std::to_string(max_line_bytes) +
-                      " — split it",
+                  "line is " + std::to_string(cleaned.size() + 1) +
+                      " bytes after removing comments "
+                      "and spaces; the controller takes at most " +
+                      std::to_string(max_line_bytes) + " — split it",
                   program.name, static_cast<int>(line_number));
     }
     program.lines.push_back({line_number, std::move(cleaned), 0.0});
@@ -71,7 +72,8 @@ Result<StreamProgram> load_program_file(const std::filesystem::path& path,
   if (std::filesystem::is_directory(path, ec))
     return fail(ErrorCode::file_unreadable, "is a directory, not a G-code file", path.string());
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(ErrorCode::file_unreadable, "cannot open the file for reading", path.string());
+  if (!in)
+    return fail(ErrorCode::file_unreadable, "cannot open the file for reading", path.string());
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) return fail(ErrorCode::file_unreadable, "read failed", path.string());

@@ -4,17 +4,28 @@ namespace basso::protocol {
 
 std::string_view to_string(StreamState state) {
   switch (state) {
-    case StreamState::connecting: return "connecting";
-    case StreamState::preparing: return "preparing";
-    case StreamState::streaming: return "streaming";
-    case StreamState::holding: return "holding";
-    case StreamState::paused_error: return "paused_error";
-    case StreamState::finishing: return "finishing";
-    case StreamState::aborting: return "aborting";
-    case StreamState::done: return "done";
-    case StreamState::failed: return "failed";
-    case StreamState::interrupted: return "interrupted";
-    case StreamState::aborted: return "aborted";
+    case StreamState::connecting:
+      return "connecting";
+    case StreamState::preparing:
+      return "preparing";
+    case StreamState::streaming:
+      return "streaming";
+    case StreamState::holding:
+      return "holding";
+    case StreamState::paused_error:
+      return "paused_error";
+    case StreamState::finishing:
+      return "finishing";
+    case StreamState::aborting:
+      return "aborting";
+    case StreamState::done:
+      return "done";
+    case StreamState::failed:
+      return "failed";
+    case StreamState::interrupted:
+      return "interrupted";
+    case StreamState::aborted:
+      return "aborted";
   }
   return "unknown";
 }

@@ -19,7 +19,9 @@ const Clock& GrblStreamSession::default_clock() {
 
 GrblStreamSession::GrblStreamSession(std::unique_ptr<ByteStream> link, grbl::Streamer streamer,
                                      const Clock& clock)
-    : link_(std::move(link)), description_(link_->describe()), clock_(clock),
+    : link_(std::move(link)),
+      description_(link_->describe()),
+      clock_(clock),
       streamer_(std::move(streamer)) {
   streamer_.on_open(clock_.now());
   thread_ = std::thread([this] { run(); });

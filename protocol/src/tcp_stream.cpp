@@ -20,12 +20,12 @@ class TcpStream final : public ByteStream {
     boost::system::error_code ec;
     tcp::resolver resolver(io_);
     auto endpoints = resolver.resolve(address_.host, std::to_string(address_.port), ec);
-    if (ec) return fail(ErrorCode::io_error, "cannot resolve " + address_.host + ": " + ec.message());
+    if (ec)
+      return fail(ErrorCode::io_error, "cannot resolve " + address_.host + ": " + ec.message());
     auto r = detail::run_with_timeout(io_, socket_, connect_timeout_, [&](auto handler) {
-      asio::async_connect(socket_, endpoints,
-                          [handler](const boost::system::error_code& e, const tcp::endpoint&) {
-                            handler(e, 0);
-                          });
+      asio::async_connect(
+          socket_, endpoints,
+          [handler](const boost::system::error_code& e, const tcp::endpoint&) { handler(e, 0); });
     });
     if (r.timed_out) {
       close();
@@ -49,13 +49,15 @@ class TcpStream final : public ByteStream {
     return {};
   }
 
-  Result<std::size_t> read(std::span<std::byte> buffer, std::chrono::milliseconds timeout) override {
+  Result<std::size_t> read(std::span<std::byte> buffer,
+                           std::chrono::milliseconds timeout) override {
     if (!socket_.is_open()) return fail(ErrorCode::connection_lost, describe() + " is closed");
     auto r = detail::run_with_timeout(io_, socket_, timeout, [&](auto handler) {
       socket_.async_read_some(asio::buffer(buffer.data(), buffer.size()), handler);
     });
     if (r.timed_out) return std::size_t{0};
-    if (r.ec == asio::error::eof) return fail(ErrorCode::connection_lost, describe() + ": peer closed");
+    if (r.ec == asio::error::eof)
+      return fail(ErrorCode::connection_lost, describe() + ": peer closed");
     if (r.ec) return fail(ErrorCode::connection_lost, describe() + ": " + r.ec.message());
     return r.bytes;
   }
@@ -93,12 +95,14 @@ Result<HostPort> parse_host_port(std::string_view text) {
   if (colon == std::string_view::npos || colon == 0 || colon + 1 == text.size())
     return fail(ErrorCode::invalid_argument, "'" + std::string(text) + "' is not HOST:PORT");
   std::string_view host = text.substr(0, colon), port_text = text.substr(colon + 1);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
   unsigned port = 0;
   auto [ptr, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
   if (ec != std::errc{} || ptr != port_text.data() + port_text.size() || port == 0 || port > 65535)
-    return fail(ErrorCode::invalid_argument,
-                "'" + std::string(port_text) + "' is not a TCP port (1–65535) in '" + std::string(text) + "'");
+    return fail(ErrorCode::invalid_argument, "'" + std::string(port_text) +
+                                                 "' is not a TCP port (1–65535) in '" +
+                                                 std::string(text) + "'");
   return HostPort{std::string(host), static_cast<std::uint16_t>(port)};
 }
 

@@ -67,7 +67,8 @@ json job_json(const Job& j, const std::optional<LiveStatus>& live) {
   if (live) {
     if (live->remaining_seconds) out["eta_seconds"] = *live->remaining_seconds;
     out["machine_state"] = live->machine_state;
-  } else if (j.estimated_seconds > 0 && (j.state == JobState::streaming || j.state == JobState::paused)) {
+  } else if (j.estimated_seconds > 0 &&
+             (j.state == JobState::streaming || j.state == JobState::paused)) {
     out["eta_seconds"] = j.estimated_seconds * (1.0 - j.progress_percent() / 100.0);
   }
   return out;
@@ -119,7 +120,9 @@ json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& st
                   std::optional<std::int64_t> current_job) {
   json transport{{"kind", std::string(to_string(m.transport.kind))}};
   switch (m.transport.kind) {
-    case TransportKind::sim: transport["sim_speedup"] = m.transport.sim_speedup; break;
+    case TransportKind::sim:
+      transport["sim_speedup"] = m.transport.sim_speedup;
+      break;
     case TransportKind::serial:
     case TransportKind::modbus_rtu:
       transport["device"] = m.transport.device;
@@ -131,7 +134,8 @@ json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& st
       transport["port"] = m.transport.port;
       break;
   }
-  if (m.transport.kind == TransportKind::modbus_tcp || m.transport.kind == TransportKind::modbus_rtu)
+  if (m.transport.kind == TransportKind::modbus_tcp ||
+      m.transport.kind == TransportKind::modbus_rtu)
     transport["unit_id"] = m.transport.unit_id;
   if (!m.transport.sim_faults.empty()) transport["faults"] = m.transport.sim_faults;
   json out{{"name", m.name},
@@ -144,17 +148,20 @@ json machine_json(const MachineConfig& m, const std::optional<MachineStatus>& st
            {"current_job", current_job ? json(*current_job) : json(nullptr)}};
   if (status) {
     out["link"] = status->link;
-    out["controller_state"] = status->controller_state.empty() ? json(nullptr) : json(status->controller_state);
+    out["controller_state"] =
+        status->controller_state.empty() ? json(nullptr) : json(status->controller_state);
     out["position_mm"] = {{"x", status->x_mm}, {"y", status->y_mm}, {"z", status->z_mm}};
     auto xyz = [](const std::optional<std::array<double, 3>>& p) {
       return p ? json{{"x", (*p)[0]}, {"y", (*p)[1]}, {"z", (*p)[2]}} : json(nullptr);
     };
     out["machine_position_mm"] = xyz(status->machine_position_mm);
     out["work_position_mm"] = xyz(status->work_position_mm);
-    out["feed_mm_per_min"] = status->feed_mm_per_min ? json(*status->feed_mm_per_min) : json(nullptr);
+    out["feed_mm_per_min"] =
+        status->feed_mm_per_min ? json(*status->feed_mm_per_min) : json(nullptr);
     out["spindle_rpm"] = status->spindle_rpm ? json(*status->spindle_rpm) : json(nullptr);
     const auto& ov = status->overrides_percent;
-    out["overrides_percent"] = ov ? json{{"feed", (*ov)[0]}, {"rapid", (*ov)[1]}, {"spindle", (*ov)[2]}} : json(nullptr);
+    out["overrides_percent"] =
+        ov ? json{{"feed", (*ov)[0]}, {"rapid", (*ov)[1]}, {"spindle", (*ov)[2]}} : json(nullptr);
     if (!status->last_error.empty()) out["last_error"] = status->last_error;
   }
   return out;

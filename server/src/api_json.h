@@ -20,7 +20,8 @@ std::string job_event_json(const Job& job, const std::string& reason);
 std::string progress_event_json(const Job& job, const LinkProgress& progress);
 // The SSE event of a job manager event: its type ("job", "progress", "machine") and JSON data.
 std::pair<std::string, std::string> sse_event(const JobEvent& event);
-nlohmann::json machine_json(const MachineConfig& machine, const std::optional<MachineStatus>& status,
+nlohmann::json machine_json(const MachineConfig& machine,
+                            const std::optional<MachineStatus>& status,
                             std::optional<std::int64_t> current_job);
 
 }  // namespace basso::server

@@ -64,7 +64,8 @@ class FieldReader {
     if (!it->is_array()) return wrong(key, "an array of strings");
     out.clear();
     for (std::size_t i = 0; i < it->size(); ++i) {
-      if (!(*it)[i].is_string()) return error(std::string(key) + "[" + std::to_string(i) + "]", "must be a string");
+      if (!(*it)[i].is_string())
+        return error(std::string(key) + "[" + std::to_string(i) + "]", "must be a string");
       out.push_back((*it)[i].get<std::string>());
     }
   }
@@ -74,7 +75,9 @@ class FieldReader {
       if (std::find(seen_.begin(), seen_.end(), it.key()) == seen_.end())
         errors_.push_back(config_error(file_, path(it.key()), "unknown field"));
   }
-  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string path(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   void error(const std::string& key, std::string message) {
     errors_.push_back(config_error(file_, path(key), std::move(message)));
   }
@@ -140,7 +143,8 @@ void read_transport(const json& j, const std::string& file, std::vector<Error>& 
   r.read_strings("faults", t.sim_faults);
   r.reject_unknown();
   auto k = transport_from(kind);
-  if (!k) return r.error("kind", "'" + kind + "' is not one of sim, serial, tcp, modbus-tcp, modbus-rtu");
+  if (!k)
+    return r.error("kind", "'" + kind + "' is not one of sim, serial, tcp, modbus-tcp, modbus-rtu");
   t.kind = *k;
   const bool needs_device = t.kind == TransportKind::serial || t.kind == TransportKind::modbus_rtu;
   const bool needs_host = t.kind == TransportKind::tcp || t.kind == TransportKind::modbus_tcp;
@@ -163,11 +167,16 @@ void read_transport(const json& j, const std::string& file, std::vector<Error>& 
 
 std::string_view to_string(TransportKind kind) {
   switch (kind) {
-    case TransportKind::sim: return "sim";
-    case TransportKind::serial: return "serial";
-    case TransportKind::tcp: return "tcp";
-    case TransportKind::modbus_tcp: return "modbus-tcp";
-    case TransportKind::modbus_rtu: return "modbus-rtu";
+    case TransportKind::sim:
+      return "sim";
+    case TransportKind::serial:
+      return "serial";
+    case TransportKind::tcp:
+      return "tcp";
+    case TransportKind::modbus_tcp:
+      return "modbus-tcp";
+    case TransportKind::modbus_rtu:
+      return "modbus-rtu";
   }
   return "sim";
 }
@@ -219,16 +228,20 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
   const std::string& f = c.source_file;
   boost::system::error_code ec;
   boost::asio::ip::make_address(c.listen_host, ec);
-  if (ec) errors.push_back(config_error(f, "listen", "'" + c.listen_host + "' is not a numeric IP address"));
+  if (ec)
+    errors.push_back(
+        config_error(f, "listen", "'" + c.listen_host + "' is not a numeric IP address"));
   else if (!c.is_loopback() && c.api_token.empty())
-    errors.push_back(config_error(f, "api_token",
-        "listening on non-loopback address " + c.listen_host +
-        " needs an API token (set \"api_token\" or BASSO_API_TOKEN)"));
+    errors.push_back(
+        config_error(f, "api_token",
+                     "listening on non-loopback address " + c.listen_host +
+                         " needs an API token (set \"api_token\" or BASSO_API_TOKEN)"));
   if (!c.api_token.empty() && c.api_token.size() < 16)
     errors.push_back(config_error(f, "api_token", "must be at least 16 characters"));
   if (c.listen_port < 0 || c.listen_port > 65535)
     errors.push_back(config_error(f, "listen", "port must be in 0..65535"));
-  if (c.workers < 1 || c.workers > 64) errors.push_back(config_error(f, "workers", "must be in 1..64"));
+  if (c.workers < 1 || c.workers > 64)
+    errors.push_back(config_error(f, "workers", "must be in 1..64"));
   if (c.io_threads < 1 || c.io_threads > 64)
     errors.push_back(config_error(f, "io_threads", "must be in 1..64"));
   if (c.limits.max_upload_bytes < 1024)
@@ -248,7 +261,8 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
     for (std::size_t k = 0; k < i; ++k)
       if (c.machines[i].name == c.machines[k].name)
         errors.push_back(config_error(c.machines[i].source_file, "name",
-                                      "machine '" + c.machines[i].name + "' is defined twice (also in " +
+                                      "machine '" + c.machines[i].name +
+                                          "' is defined twice (also in " +
                                           c.machines[k].source_file + ")"));
 }
 
@@ -272,7 +286,8 @@ bool split_listen(const std::string& s, std::string& host, int& port) {
     host = s;
   }
   if (port_text.empty()) return !host.empty();
-  if (port_text.size() > 5 || !std::all_of(port_text.begin(), port_text.end(), ::isdigit)) return false;
+  if (port_text.size() > 5 || !std::all_of(port_text.begin(), port_text.end(), ::isdigit))
+    return false;
   port = std::stoi(port_text);
   return !host.empty();
 }
@@ -292,12 +307,14 @@ void load_machines(DaemonConfig& c, std::vector<Error>& errors) {
   }
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(c.machines_dir, ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   for (const auto& file : files) {
     auto text = read_text(file);
     if (!text) {
-      errors.push_back(Error{ErrorCode::file_unreadable, "cannot read machine file", file.string()});
+      errors.push_back(
+          Error{ErrorCode::file_unreadable, "cannot read machine file", file.string()});
       continue;
     }
     std::vector<Error> local;
@@ -306,8 +323,9 @@ void load_machines(DaemonConfig& c, std::vector<Error>& errors) {
     if (!m.time_profile.empty()) {
       m.time_profile_file = c.profiles_dir / (m.time_profile + ".json");
       if (!valid_name(m.time_profile) || !fs::is_regular_file(m.time_profile_file))
-        local.push_back(config_error(file.string(), "time_profile",
-                                     "no profile '" + m.time_profile + "' in " + c.profiles_dir.string()));
+        local.push_back(
+            config_error(file.string(), "time_profile",
+                         "no profile '" + m.time_profile + "' in " + c.profiles_dir.string()));
     }
     errors.insert(errors.end(), local.begin(), local.end());
     c.machines.push_back(std::move(m));
@@ -361,7 +379,8 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
 std::expected<DaemonConfig, ConfigErrors> load_config(const std::filesystem::path& path) {
   auto text = read_text(path);
   if (!text)
-    return std::unexpected(ConfigErrors{{Error{ErrorCode::file_not_found, "cannot read config file", path.string()}}});
+    return std::unexpected(
+        ConfigErrors{{Error{ErrorCode::file_not_found, "cannot read config file", path.string()}}});
   return parse_config(*text, path.parent_path(), path.string());
 }
 

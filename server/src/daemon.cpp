@@ -17,8 +17,9 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
   std::error_code ec;
   for (const char* sub : {"", "uploads", "jobs"}) {
     std::filesystem::create_directories(config.data_dir / sub, ec);
-    if (ec) return fail(ErrorCode::io_error, "cannot create the data directory: " + ec.message(),
-                        (config.data_dir / sub).string());
+    if (ec)
+      return fail(ErrorCode::io_error, "cannot create the data directory: " + ec.message(),
+                  (config.data_dir / sub).string());
   }
   auto store = JobStore::open(config.data_dir / "basso.db");
   if (!store) return std::unexpected(store.error());
@@ -28,8 +29,8 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
     auto [type, data] = sse_event(e);
     bus->publish(std::move(type), std::move(data));
   };
-  d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links), to_bus,
-                                          d->metrics_);
+  d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links),
+                                          to_bus, d->metrics_);
   d->http_ = std::make_unique<HttpServer>(*d->jobs_, d->events_, d->metrics_);
   return d;
 }

@@ -53,10 +53,13 @@ std::vector<std::string> split_path(const std::string& path) {
   return out;
 }
 
-ApiResponse not_found(const std::string& what) { return Api::error(Error{ErrorCode::not_found, what}); }
+ApiResponse not_found(const std::string& what) {
+  return Api::error(Error{ErrorCode::not_found, what});
+}
 
 ApiResponse method_not_allowed(const std::string& allow) {
-  auto r = Api::error(Error{ErrorCode::conflict, "method not allowed here; allowed: " + allow}, 405);
+  auto r =
+      Api::error(Error{ErrorCode::conflict, "method not allowed here; allowed: " + allow}, 405);
   r.headers.emplace_back("Allow", allow);
   return r;
 }
@@ -98,18 +101,20 @@ std::optional<ApiResponse> Api::precheck(const ApiRequest& req,
   if (auto refused = access_check(req, path)) return refused;
   const std::uint64_t limit = body_limit(req.method, req.target);
   if (content_length && *content_length > limit) {
-    auto r = error(Error{ErrorCode::too_large, "request body of " + std::to_string(*content_length) +
-                                                   " bytes is over the limit of " + std::to_string(limit) +
-                                                   " bytes (limits.max_upload_bytes)"});
+    auto r = error(
+        Error{ErrorCode::too_large, "request body of " + std::to_string(*content_length) +
+                                        " bytes is over the limit of " + std::to_string(limit) +
+                                        " bytes (limits.max_upload_bytes)"});
     r.close = true;  // the body is never read
     return r;
   }
   if (req.method == "POST" && path == "/api/jobs") {
     const std::string type = media_type(req.content_type);
     if (type != "multipart/form-data" && type != "application/json") {
-      auto r = error(Error{ErrorCode::unsupported_media_type,
-                           "POST /api/jobs takes multipart/form-data (file + spec) or application/json, not '" +
-                               req.content_type + "'"});
+      auto r = error(Error{
+          ErrorCode::unsupported_media_type,
+          "POST /api/jobs takes multipart/form-data (file + spec) or application/json, not '" +
+              req.content_type + "'"});
       r.close = true;
       return r;
     }
@@ -173,21 +178,25 @@ ApiResponse Api::route(const ApiRequest& req, const std::string& path, const std
       if (!jobs_.store().get(*id)) return not_found("no job " + parts[2]);
       json out = json::array();
       for (const auto& t : jobs_.store().transitions(*id))
-        out.push_back({{"from", t.from.empty() ? json(nullptr) : json(t.from)}, {"to", t.to},
-                       {"at_ms", t.at_ms}, {"reason", t.reason}});
+        out.push_back({{"from", t.from.empty() ? json(nullptr) : json(t.from)},
+                       {"to", t.to},
+                       {"at_ms", t.at_ms},
+                       {"reason", t.reason}});
       return json_response(200, {{"transitions", out}});
     }
     if (parts.size() == 5 && parts[3] == "3d")
       return m == "GET" ? job_3d(*id, parts[4], query, req) : method_not_allowed("GET");
     if (parts.size() == 5 && parts[3] == "files")
       return m == "GET" ? job_file(*id, parts[4], req) : method_not_allowed("GET");
-    if (parts.size() == 4) return m == "POST" ? job_action(*id, parts[3], req) : method_not_allowed("POST");
+    if (parts.size() == 4)
+      return m == "POST" ? job_action(*id, parts[3], req) : method_not_allowed("POST");
   }
   return not_found("no route " + m + " " + path + " (see docs/api.md)");
 }
 
 ApiResponse Api::health() {
-  const double up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  const double up =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return json_response(200, {{"status", "ok"},
                              {"version", "0.1.0"},
                              {"uptime_seconds", up},
@@ -215,8 +224,8 @@ ApiResponse Api::list_jobs(const std::string& query) {
     int v = -1;
     auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (ec != std::errc{} || p != text.data() + text.size() || v < lo || v > hi) {
-      Error e{ErrorCode::invalid_argument,
-              std::string(key) + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi)};
+      Error e{ErrorCode::invalid_argument, std::string(key) + " must be an integer in " +
+                                               std::to_string(lo) + ".." + std::to_string(hi)};
       e.field = key;
       return error(e);
     }
@@ -236,14 +245,16 @@ ApiResponse Api::get_job(std::int64_t id) {
 ApiResponse Api::machines() {
   json list = json::array();
   for (const auto& m : jobs_.config().machines)
-    list.push_back(machine_json(m, jobs_.machine_status(m.name), jobs_.machine_current_job(m.name)));
+    list.push_back(
+        machine_json(m, jobs_.machine_status(m.name), jobs_.machine_current_job(m.name)));
   return json_response(200, {{"machines", list}});
 }
 
 ApiResponse Api::machine(const std::string& name) {
   const MachineConfig* m = jobs_.machine(name);
   if (!m) return not_found("no machine '" + name + "'");
-  return json_response(200, machine_json(*m, jobs_.machine_status(name), jobs_.machine_current_job(name)));
+  return json_response(
+      200, machine_json(*m, jobs_.machine_status(name), jobs_.machine_current_job(name)));
 }
 
 }  // namespace basso::server

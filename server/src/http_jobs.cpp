@@ -34,7 +34,8 @@ ApiResponse Api::job_file(std::int64_t id, const std::string& name, const ApiReq
   for (const auto& a : artifacts)
     if (name == a.file) info = &a;
   // Only the fixed artifact names are served: a request name is never joined into a path.
-  if (!info) return error(Error{ErrorCode::not_found, "no artifact '" + name + "' (see docs/api.md)"});
+  if (!info)
+    return error(Error{ErrorCode::not_found, "no artifact '" + name + "' (see docs/api.md)"});
   const fs::path file = jobs_.job_dir(id) / info->file;
   std::error_code ec;
   // On demand, from relief.png + sidecar, once generation has written them (and not while a
@@ -45,8 +46,10 @@ ApiResponse Api::job_file(std::int64_t id, const std::string& name, const ApiReq
         !made && made.error().code != ErrorCode::file_not_found)
       return error(made.error());
   const auto size = fs::file_size(file, ec);
-  if (ec) return error(Error{ErrorCode::not_found, std::string(info->file) + " is not (yet) made for job " +
-                                                       std::to_string(id)});
+  if (ec)
+    return error(
+        Error{ErrorCode::not_found,
+              std::string(info->file) + " is not (yet) made for job " + std::to_string(id)});
   const auto mtime = fs::last_write_time(file, ec);
   const auto ns = mtime.time_since_epoch().count();
   const std::string etag = "\"" + std::to_string(size) + "-" + std::to_string(ns) + "\"";
@@ -74,13 +77,16 @@ ApiResponse Api::job_action(std::int64_t id, const std::string& action, const Ap
   std::optional<JobAction> a;
   for (const auto& [n, v] : names)
     if (action == n && !(v == JobAction::remove && req.method != "DELETE")) a = v;
-  if (!a) return error(Error{ErrorCode::not_found, "no action '" + action + "' (start, pause, resume, cancel, retry)"});
+  if (!a)
+    return error(Error{ErrorCode::not_found,
+                       "no action '" + action + "' (start, pause, resume, cancel, retry)"});
   std::optional<std::int64_t> from_line;
   if (*a == JobAction::retry && !req.body.empty()) {
     if (auto deep = check_json_depth(req.body, "body"); !deep) return error(deep.error());
     json body = json::parse(req.body, nullptr, false);
     if (body.is_discarded() || !body.is_object())
-      return error(Error{ErrorCode::parse_error, "retry body must be a JSON object like {\"from_line\": 120}"});
+      return error(Error{ErrorCode::parse_error,
+                         "retry body must be a JSON object like {\"from_line\": 120}"});
     if (body.contains("from_line")) {
       if (!body["from_line"].is_number_integer()) {
         Error e{ErrorCode::invalid_argument, "must be an integer line number of program.nc"};

@@ -43,8 +43,10 @@ class SseHub {
     {
       std::lock_guard lock(mutex_);
       for (auto it = sinks_.begin(); it != sinks_.end();) {
-        if (it->first.expired()) it = sinks_.erase(it);
-        else live.push_back((it++)->second);
+        if (it->first.expired())
+          it = sinks_.erase(it);
+        else
+          live.push_back((it++)->second);
       }
     }
     for (auto& s : live) s(e);
@@ -118,8 +120,9 @@ class Session : public std::enable_shared_from_this<Session> {
     // precheck() could answer it with a JSON 413. The real limit is set after the header.
     parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
     stream_.expires_after(60s);  // idle keep-alive connections are closed after a minute
-    http::async_read_header(stream_, buffer_, *parser_,
-                            [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+    http::async_read_header(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
   }
 
   ApiRequest request_of(const http::request<http::string_body>& h) const {
@@ -149,26 +152,31 @@ class Session : public std::enable_shared_from_this<Session> {
     parser_->body_limit(api_.body_limit(request_.method, request_.target));
     stream_.expires_after(120s);  // a slow upload gets two minutes
     if (beast::iequals(h[http::field::expect], "100-continue")) {
-      auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_, h.version());
-      http::async_write(stream_, *cont, [self = shared_from_this(), cont](beast::error_code e, std::size_t) {
-        if (e) return self->close_quietly(e);
-        self->read_body();
-      });
+      auto cont =
+          std::make_shared<http::response<http::empty_body>>(http::status::continue_, h.version());
+      http::async_write(stream_, *cont,
+                        [self = shared_from_this(), cont](beast::error_code e, std::size_t) {
+                          if (e) return self->close_quietly(e);
+                          self->read_body();
+                        });
       return;
     }
     read_body();
   }
 
   void read_body() {
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
+    http::async_read(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
   }
 
   void on_body(beast::error_code ec) {
     if (ec == http::error::body_limit) {
-      auto r = Api::error(Error{ErrorCode::too_large, "request body over the limit of " +
-                                                          std::to_string(api_.body_limit(request_.method, request_.target)) +
-                                                          " bytes (limits.max_upload_bytes)"});
+      auto r =
+          Api::error(Error{ErrorCode::too_large,
+                           "request body over the limit of " +
+                               std::to_string(api_.body_limit(request_.method, request_.target)) +
+                               " bytes (limits.max_upload_bytes)"});
       r.close = true;
       api_.metrics().count_request(413);
       return send(std::move(r), false);
@@ -209,14 +217,16 @@ class Session : public std::enable_shared_from_this<Session> {
       beast::error_code ec;
       body.open(r.file.c_str(), beast::file_mode::scan, ec);
       if (!ec) {
-        auto res = std::make_shared<http::response<http::file_body>>(static_cast<http::status>(r.status), version_);
+        auto res = std::make_shared<http::response<http::file_body>>(
+            static_cast<http::status>(r.status), version_);
         res->body() = std::move(body);
         finish(*res, r, keep_alive);
         return write(res, keep_alive);
       }
       r = Api::error(Error{ErrorCode::not_found, "artifact vanished"});
     }
-    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(r.status), version_);
+    auto res = std::make_shared<http::response<http::string_body>>(
+        static_cast<http::status>(r.status), version_);
     res->body() = std::move(r.body);
     finish(*res, r, keep_alive);
     write(res, keep_alive);
@@ -224,11 +234,13 @@ class Session : public std::enable_shared_from_this<Session> {
 
   template <class Response>
   void write(std::shared_ptr<Response> res, bool keep_alive) {
-    http::async_write(stream_, *res, [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_quietly(ec);
-      if (keep_alive) return self->read_header();
-      self->linger_close();
-    });
+    http::async_write(
+        stream_, *res,
+        [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
+          if (ec) return self->close_quietly(ec);
+          if (keep_alive) return self->read_header();
+          self->linger_close();
+        });
   }
 
   // After an early refusal the client may still be sending its body: stop sending, drain what
@@ -241,10 +253,11 @@ class Session : public std::enable_shared_from_this<Session> {
     drain();
   }
   void drain() {
-    stream_.async_read_some(net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_quietly(ec);
-      self->drain();
-    });
+    stream_.async_read_some(net::buffer(*drain_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (ec) return self->close_quietly(ec);
+                              self->drain();
+                            });
   }
 
   void close_quietly(beast::error_code) {
@@ -263,10 +276,12 @@ class Session : public std::enable_shared_from_this<Session> {
     auto executor = stream_.get_executor();
     hub_.add(weak, [weak, executor](const Event& e) {
       if (auto self = weak.lock())
-        net::post(executor, [self, frame = sse_frame(e)]() mutable { self->queue_frame(std::move(frame)); });
+        net::post(executor,
+                  [self, frame = sse_frame(e)]() mutable { self->queue_frame(std::move(frame)); });
     });
-    queue_frame("HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
-                "Connection: close\r\nX-Accel-Buffering: no\r\n\r\n: bassod events\nretry: 2000\n\n");
+    queue_frame(
+        "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
+        "Connection: close\r\nX-Accel-Buffering: no\r\n\r\n: bassod events\nretry: 2000\n\n");
     watch_peer();
     heartbeat();
   }
@@ -286,10 +301,11 @@ class Session : public std::enable_shared_from_this<Session> {
   }
   void watch_peer() {  // the client closing its end is how an event stream ends
     drain_ = std::make_shared<std::array<char, 16384>>();
-    stream_.socket().async_read_some(net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_stream();
-      self->watch_peer();
-    });
+    stream_.socket().async_read_some(
+        net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+          if (ec) return self->close_stream();
+          self->watch_peer();
+        });
   }
   void heartbeat() {
     timer_ = std::make_shared<net::steady_timer>(stream_.get_executor(), 15s);
@@ -370,8 +386,8 @@ Result<void> HttpServer::start() {
   if (!ec) d.acceptor.bind(endpoint, ec);
   if (!ec) d.acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec)
-    return fail(ErrorCode::io_error, "cannot listen on " + c.listen_host + ":" + std::to_string(c.listen_port) +
-                                         ": " + ec.message());
+    return fail(ErrorCode::io_error, "cannot listen on " + c.listen_host + ":" +
+                                         std::to_string(c.listen_port) + ": " + ec.message());
   d.port = d.acceptor.local_endpoint().port();
   d.subscription = d.events.subscribe([&hub = d.hub](const Event& e) { hub.publish(e); });
   d.accept();

@@ -6,8 +6,8 @@ namespace basso::server {
 
 namespace {
 constexpr std::array<std::string_view, job_state_count> state_names = {
-    "queued", "generating", "ready", "waiting", "streaming",
-    "paused", "done", "failed", "cancelled", "interrupted"};
+    "queued", "generating", "ready",  "waiting",   "streaming",
+    "paused", "done",       "failed", "cancelled", "interrupted"};
 }
 
 std::string_view to_string(JobState state) { return state_names[static_cast<int>(state)]; }
@@ -26,11 +26,14 @@ bool is_terminal(JobState s) {
 bool allowed_transition(JobState from, JobState to) {
   using S = JobState;
   switch (from) {
-    case S::queued: return to == S::generating || to == S::cancelled || to == S::failed;
+    case S::queued:
+      return to == S::generating || to == S::cancelled || to == S::failed;
     case S::generating:
       return to == S::ready || to == S::failed || to == S::cancelled || to == S::queued;
-    case S::ready: return to == S::waiting || to == S::cancelled;
-    case S::waiting: return to == S::streaming || to == S::cancelled || to == S::failed;
+    case S::ready:
+      return to == S::waiting || to == S::cancelled;
+    case S::waiting:
+      return to == S::streaming || to == S::cancelled || to == S::failed;
     case S::streaming:
       return to == S::paused || to == S::done || to == S::failed || to == S::cancelled ||
              to == S::interrupted;
@@ -39,19 +42,26 @@ bool allowed_transition(JobState from, JobState to) {
     case S::done:
     case S::failed:
     case S::cancelled:
-    case S::interrupted: return to == S::queued || to == S::waiting;
+    case S::interrupted:
+      return to == S::queued || to == S::waiting;
   }
   return false;
 }
 
 std::string_view to_string(JobAction action) {
   switch (action) {
-    case JobAction::start: return "start";
-    case JobAction::pause: return "pause";
-    case JobAction::resume: return "resume";
-    case JobAction::cancel: return "cancel";
-    case JobAction::retry: return "retry";
-    case JobAction::remove: return "delete";
+    case JobAction::start:
+      return "start";
+    case JobAction::pause:
+      return "pause";
+    case JobAction::resume:
+      return "resume";
+    case JobAction::cancel:
+      return "cancel";
+    case JobAction::retry:
+      return "retry";
+    case JobAction::remove:
+      return "delete";
   }
   return "start";
 }
@@ -69,11 +79,13 @@ std::string action_refusal(JobAction action, JobState s, bool dry_run) {
     case JobAction::resume:
       return s == S::paused ? std::string{} : "cannot resume" + in + " (only paused jobs)";
     case JobAction::cancel:
-      return is_terminal(s) || (dry_run && s == S::ready) ? "cannot cancel" + in + ": it is finished"
-                                                          : std::string{};
+      return is_terminal(s) || (dry_run && s == S::ready)
+                 ? "cannot cancel" + in + ": it is finished"
+                 : std::string{};
     case JobAction::retry:
-      return is_terminal(s) ? std::string{}
-                            : "cannot retry" + in + " (only done, failed, cancelled or interrupted jobs)";
+      return is_terminal(s)
+                 ? std::string{}
+                 : "cannot retry" + in + " (only done, failed, cancelled or interrupted jobs)";
     case JobAction::remove:
       return s == S::generating || s == S::streaming || s == S::paused
                  ? "cannot delete" + in + ": cancel it first"

@@ -7,7 +7,8 @@
 
 namespace basso::server {
 
-Result<Job> JobManager::act(std::int64_t id, JobAction action, std::optional<std::int64_t> from_line) {
+Result<Job> JobManager::act(std::int64_t id, JobAction action,
+                            std::optional<std::int64_t> from_line) {
   // The whole check-and-act against the runners' claims and releases (see job_manager.h).
   std::lock_guard act_lock(actions_mutex_);
   auto job = store_.get(id);
@@ -19,7 +20,8 @@ Result<Job> JobManager::act(std::int64_t id, JobAction action, std::optional<std
   return do_act(*job, action, from_line);
 }
 
-Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<std::int64_t> from_line) {
+Result<Job> JobManager::do_act(const Job& job, JobAction action,
+                               std::optional<std::int64_t> from_line) {
   const std::int64_t id = job.id;
   switch (action) {
     case JobAction::start: {
@@ -35,9 +37,10 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
     case JobAction::pause:
     case JobAction::resume: {
       const bool pause = action == JobAction::pause;
-      auto r = store_.transition_from(id, {pause ? JobState::streaming : JobState::paused},
-                                      pause ? JobState::paused : JobState::streaming,
-                                      pause ? "operator paused (feed hold)" : "operator resumed (cycle start)");
+      auto r = store_.transition_from(
+          id, {pause ? JobState::streaming : JobState::paused},
+          pause ? JobState::paused : JobState::streaming,
+          pause ? "operator paused (feed hold)" : "operator resumed (cycle start)");
       if (!r) return r;
       if (auto commands = commands_for(id))
         commands->post(pause ? StreamCommands::Kind::hold : StreamCommands::Kind::resume);
@@ -58,7 +61,8 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
       publish(JobChanged{*r, "cancelled"});
       return r;
     }
-    case JobAction::retry: return retry(job, from_line);
+    case JobAction::retry:
+      return retry(job, from_line);
     case JobAction::remove: {
       // Re-checked under the store's write lock: a worker may have taken a queued job up since.
       auto r = store_.remove(
@@ -76,12 +80,14 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action, std::optional<s
 Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_line) {
   const bool have_program = std::filesystem::is_regular_file(job_dir(job.id) / "program.nc");
   if (job.dry_run || !have_program) {
-    if (from_line) return fail(ErrorCode::conflict, "this job has no program to resume from a line");
-    auto r = store_.transition(job.id, JobState::queued, "operator retried: regenerating", [](Job& j) {
-      j.error.reset();
-      j.lines_sent = j.lines_acked = j.last_acked_line = 0;
-      j.resume_from_line = 1;
-    });
+    if (from_line)
+      return fail(ErrorCode::conflict, "this job has no program to resume from a line");
+    auto r =
+        store_.transition(job.id, JobState::queued, "operator retried: regenerating", [](Job& j) {
+          j.error.reset();
+          j.lines_sent = j.lines_acked = j.last_acked_line = 0;
+          j.resume_from_line = 1;
+        });
     if (r) {
       publish(JobChanged{*r, "retry"});
       enqueue_generation(job.id);
@@ -99,7 +105,8 @@ Result<Job> JobManager::retry(const Job& job, std::optional<std::int64_t> from_l
     }
     if (*from_line < 1 || *from_line > lines)
       return fail(ErrorCode::invalid_argument, "from_line " + std::to_string(*from_line) +
-                                                   " is outside program.nc (1.." + std::to_string(lines) + ")");
+                                                   " is outside program.nc (1.." +
+                                                   std::to_string(lines) + ")");
     // A resume the preamble cannot make safe is refused now, not when the stream starts.
     if (m)
       if (auto plan = plan_resume(program, *from_line, *m); !plan)

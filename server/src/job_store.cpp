@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include <nlohmann/json.hpp>
 #include <sqlite3.h>
+#include <nlohmann/json.hpp>
 
 namespace basso::server {
 namespace {
@@ -32,14 +32,17 @@ CREATE TABLE IF NOT EXISTS uploads (
 
 constexpr const char* job_columns =
     "id, name, machine, state, input_kind, input_file, spec_json, dry_run, start_requested, "
-    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, last_acked_line, "
+    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, "
+    "last_acked_line, "
     "resume_from_line, estimated_seconds, stage_timings, warnings, error_code, error_message, "
     "error_field";
 
 // RAII prepared statement.
 class Statement {
  public:
-  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); }
+  Statement(sqlite3* db, const char* sql) {
+    rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr);
+  }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
@@ -119,7 +122,8 @@ JobStore::~JobStore() { sqlite3_close(db_); }
 
 Result<std::unique_ptr<JobStore>> JobStore::open(const std::filesystem::path& db_path) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+  if (sqlite3_open_v2(db_path.c_str(), &db,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
     std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
@@ -162,8 +166,10 @@ Result<void> JobStore::write_job(const Job& j, bool insert) {
                     ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
   Statement s(db_, sql.c_str());
   if (!s.ok()) return db_error(db_, "prepare job write");
-  if (insert) s.bind_null(1);
-  else s.bind(1, j.id);
+  if (insert)
+    s.bind_null(1);
+  else
+    s.bind(1, j.id);
   s.bind(2, j.name);
   s.bind(3, j.machine);
   s.bind(4, std::string(to_string(j.state)));
@@ -183,7 +189,8 @@ Result<void> JobStore::write_job(const Job& j, bool insert) {
   s.bind(18, j.resume_from_line);
   s.bind(19, j.estimated_seconds);
   json timings = json::array(), warnings = json::array();
-  for (const auto& t : j.stage_timings) timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+  for (const auto& t : j.stage_timings)
+    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
   for (const auto& w : j.warnings) warnings.push_back(w);
   s.bind(20, timings.dump());
   s.bind(21, warnings.dump());
@@ -201,7 +208,9 @@ Result<void> JobStore::write_job(const Job& j, bool insert) {
 }
 
 Result<void> JobStore::write_transition(const Transition& t) {
-  Statement s(db_, "INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) VALUES(?,?,?,?,?)");
+  Statement s(
+      db_,
+      "INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) VALUES(?,?,?,?,?)");
   s.bind(1, t.job_id);
   s.bind(2, t.from);
   s.bind(3, t.to);
@@ -240,7 +249,8 @@ std::vector<Job> JobStore::list(const JobQuery& q) const {
   std::vector<Job> out;
   std::shared_lock lock(cache_mutex_);
   int skipped = 0;
-  for (auto it = jobs_.rbegin(); it != jobs_.rend() && static_cast<int>(out.size()) < q.limit; ++it) {
+  for (auto it = jobs_.rbegin(); it != jobs_.rend() && static_cast<int>(out.size()) < q.limit;
+       ++it) {
     const Job& j = it->second;
     if (q.state && j.state != *q.state) continue;
     if (!q.machine.empty() && j.machine != q.machine) continue;
@@ -263,7 +273,8 @@ Result<Job> JobStore::commit_change(std::int64_t id, std::optional<JobState> to,
   job.updated_ms = unix_ms_now();
   if (to) {
     job.state = *to;
-    if (is_terminal(*to) || (*to == JobState::ready && job.dry_run)) job.finished_ms = job.updated_ms;
+    if (is_terminal(*to) || (*to == JobState::ready && job.dry_run))
+      job.finished_ms = job.updated_ms;
   }
   if (auto r = exec("BEGIN IMMEDIATE"); !r) return std::unexpected(r.error());
   auto r = write_job(job, false);
@@ -350,9 +361,12 @@ Result<Job> JobStore::remove(std::int64_t id, const Refusal& refusal) {
 std::vector<Transition> JobStore::transitions(std::int64_t id) const {
   std::lock_guard lock(write_mutex_);
   std::vector<Transition> out;
-  Statement s(db_, "SELECT job_id, from_state, to_state, at_ms, reason FROM transitions WHERE job_id = ? ORDER BY seq");
+  Statement s(db_,
+              "SELECT job_id, from_state, to_state, at_ms, reason FROM transitions WHERE job_id = "
+              "? ORDER BY seq");
   s.bind(1, id);
-  while (s.step() == SQLITE_ROW) out.push_back({s.int64(0), s.text(1), s.text(2), s.int64(3), s.text(4)});
+  while (s.step() == SQLITE_ROW)
+    out.push_back({s.int64(0), s.text(1), s.text(2), s.int64(3), s.text(4)});
   return out;
 }
 
@@ -383,13 +397,13 @@ Result<std::vector<Recovered>> JobStore::recover() {
       reason = "daemon restarted during generation: regenerating";
     } else if (j.state == JobState::streaming || j.state == JobState::paused) {
       to = JobState::interrupted;
-      reason = "daemon stopped while " + std::string(to_string(j.state)) + " at acknowledged line " +
-               std::to_string(j.lines_acked) + "; machine position may be lost";
+      reason = "daemon stopped while " + std::string(to_string(j.state)) +
+               " at acknowledged line " + std::to_string(j.lines_acked) +
+               "; machine position may be lost";
     }
     if (!to) continue;
     auto r = transition(j.id, *to, reason, [&](Job& job) {
-      if (*to == JobState::interrupted)
-        job.error = Error{ErrorCode::connection_lost, reason};
+      if (*to == JobState::interrupted) job.error = Error{ErrorCode::connection_lost, reason};
     });
     if (!r) return std::unexpected(r.error());
     out.push_back({j.id, j.state, *to});
@@ -414,8 +428,8 @@ std::optional<Upload> JobStore::find_upload(const std::string& id) const {
   Statement s(db_, "SELECT id, path, kind, extension, bytes FROM uploads WHERE id = ?");
   s.bind(1, id);
   if (s.step() != SQLITE_ROW) return std::nullopt;
-  return Upload{s.text(0), s.text(1), input_kind_from(s.text(2)).value_or(InputKind::image), s.text(3),
-                s.int64(4)};
+  return Upload{s.text(0), s.text(1), input_kind_from(s.text(2)).value_or(InputKind::image),
+                s.text(3), s.int64(4)};
 }
 
 }  // namespace basso::server

@@ -26,15 +26,16 @@ void JobManager::generate(std::int64_t id) {
   const auto forget_token = [&] {
     std::lock_guard lock(mutex_);
     // A retry may already run a newer generation of this job with its own token: keep that one.
-    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel)
+      cancel_flags_.erase(it);
   };
   {
     std::lock_guard lock(mutex_);
     cancel_flags_[id] = cancel;
     if (stopping_) cancel.cancel();
   }
-  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating, "worker picked it up",
-                                    [](Job& j) {
+  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating,
+                                    "worker picked it up", [](Job& j) {
                                       j.error.reset();
                                       j.warnings.clear();
                                       j.stage_timings.clear();
@@ -57,12 +58,8 @@ void JobManager::generate(std::int64_t id) {
   }
   publish(JobChanged{*job, "generating"});
   const auto t0 = clock_.now();
-  GenerationRequest request{*job,
-                            data_path(job->input_file),
-                            job_dir(id),
-                            config_.limits,
-                            machine(job->machine),
-                            config_.tools_file,
+  GenerationRequest request{*job,           data_path(job->input_file), job_dir(id),
+                            config_.limits, machine(job->machine),      config_.tools_file,
                             cancel};
   Result<GenerationResult> result = fail(ErrorCode::internal, "generation did not run");
   try {
@@ -81,12 +78,14 @@ void JobManager::generate(std::int64_t id) {
       stopping = stopping_;
     }
     // Shutdown: back to queued so the next start regenerates. Cancel: already committed.
-    if (stopping) (void)store_.transition(id, JobState::queued, "daemon shutting down: will regenerate");
+    if (stopping)
+      (void)store_.transition(id, JobState::queued, "daemon shutting down: will regenerate");
     return;
   }
   if (!result) {
-    auto failed = store_.transition(id, JobState::failed, "generation failed: " + result.error().message,
-                                    [&](Job& j) { j.error = result.error(); });
+    auto failed =
+        store_.transition(id, JobState::failed, "generation failed: " + result.error().message,
+                          [&](Job& j) { j.error = result.error(); });
     if (failed) publish(JobChanged{*failed, "generation failed"});
     return;
   }

@@ -19,12 +19,18 @@ namespace {
 char override_byte(StreamCommands::Kind k) {
   namespace rt = protocol::grbl::realtime;
   switch (k) {
-    case StreamCommands::Kind::feed_plus_10: return rt::feed_override_plus_10;
-    case StreamCommands::Kind::feed_minus_10: return rt::feed_override_minus_10;
-    case StreamCommands::Kind::rapid_50: return rt::rapid_override_50;
-    case StreamCommands::Kind::rapid_25: return rt::rapid_override_25;
-    case StreamCommands::Kind::rapid_100: return rt::rapid_override_100;
-    default: return rt::feed_override_reset;
+    case StreamCommands::Kind::feed_plus_10:
+      return rt::feed_override_plus_10;
+    case StreamCommands::Kind::feed_minus_10:
+      return rt::feed_override_minus_10;
+    case StreamCommands::Kind::rapid_50:
+      return rt::rapid_override_50;
+    case StreamCommands::Kind::rapid_25:
+      return rt::rapid_override_25;
+    case StreamCommands::Kind::rapid_100:
+      return rt::rapid_override_100;
+    default:
+      return rt::feed_override_reset;
   }
 }
 }  // namespace
@@ -46,10 +52,14 @@ LinkProgress to_link_progress(const protocol::StreamProgress& p) {
 
 StreamEnd stream_end_of(protocol::StreamState state) {
   switch (state) {
-    case protocol::StreamState::done: return StreamEnd::done;
-    case protocol::StreamState::aborted: return StreamEnd::aborted;
-    case protocol::StreamState::interrupted: return StreamEnd::interrupted;
-    default: return StreamEnd::failed;
+    case protocol::StreamState::done:
+      return StreamEnd::done;
+    case protocol::StreamState::aborted:
+      return StreamEnd::aborted;
+    case protocol::StreamState::interrupted:
+      return StreamEnd::interrupted;
+    default:
+      return StreamEnd::failed;
   }
 }
 
@@ -74,7 +84,7 @@ StreamOutcome MachineLink::stream(const std::string& program_text, StreamCommand
       Result<void> r = c == StreamCommands::Kind::hold     ? (*job)->hold()
                        : c == StreamCommands::Kind::resume ? (*job)->resume()
                        : c == StreamCommands::Kind::abort  ? (*job)->abort()
-                                                           : (*job)->send_realtime(override_byte(c));
+                                                          : (*job)->send_realtime(override_byte(c));
       (void)r;  // a hold on a finishing stream is a no-op conflict
     }
     p = (*job)->wait(50ms);
@@ -108,7 +118,8 @@ void GrblLink::note_status(const protocol::grbl::StatusReport& r) {
     status_.machine_position_mm.reset();
     if (last_wco_mm_) status_.machine_position_mm = shifted(*r.wpos, *last_wco_mm_, +1);
   }
-  const auto& shown = status_.work_position_mm ? status_.work_position_mm : status_.machine_position_mm;
+  const auto& shown =
+      status_.work_position_mm ? status_.work_position_mm : status_.machine_position_mm;
   if (shown) {
     status_.x_mm = (*shown)[0];
     status_.y_mm = (*shown)[1];
@@ -133,7 +144,8 @@ Error GrblLink::note_failure(const Error& e) {
 
 Result<std::unique_ptr<protocol::StreamJob>> GrblLink::open_stream(
     const std::string& program_text) {
-  auto program = protocol::prepare_program(program_text, name_ + " program", options_.max_line_bytes);
+  auto program =
+      protocol::prepare_program(program_text, name_ + " program", options_.max_line_bytes);
   if (!program) return std::unexpected(note_failure(program.error()));
   auto link = opener_();
   if (!link) return std::unexpected(note_failure(link.error()));
@@ -163,16 +175,20 @@ Result<std::unique_ptr<MachineLink>> make_machine_link(const MachineConfig& m) {
       auto device = m.transport.device;
       protocol::SerialOptions serial;
       serial.baud = static_cast<unsigned>(m.transport.baud);
-      return std::make_unique<GrblLink>(m.name, [device, serial]() { return protocol::open_serial_port(device, serial); },
-                                        options);
+      return std::make_unique<GrblLink>(
+          m.name, [device, serial]() { return protocol::open_serial_port(device, serial); },
+          options);
     }
     case TransportKind::tcp: {
       protocol::HostPort address{m.transport.host, static_cast<unsigned short>(m.transport.port)};
-      return std::make_unique<GrblLink>(m.name, [address]() { return protocol::connect_tcp(address); }, options);
+      return std::make_unique<GrblLink>(
+          m.name, [address]() { return protocol::connect_tcp(address); }, options);
     }
-    case TransportKind::sim: return make_sim_link(m);
+    case TransportKind::sim:
+      return make_sim_link(m);
     case TransportKind::modbus_tcp:
-    case TransportKind::modbus_rtu: return make_modbus_link(m);
+    case TransportKind::modbus_rtu:
+      return make_modbus_link(m);
   }
   return fail(ErrorCode::internal, "unknown transport");
 }

@@ -15,7 +15,8 @@
 namespace {
 
 void usage() {
-  std::cout << "usage: bassod [--config FILE] [--listen ADDR:PORT] [--data-dir DIR] [--port-file FILE]\n\n"
+  std::cout << "usage: bassod [--config FILE] [--listen ADDR:PORT] [--data-dir DIR] [--port-file "
+               "FILE]\n\n"
                "Runs the basso job daemon. Defaults: --config config/bassod.json.\n"
                "--listen and --data-dir override the config file; --port-file receives the bound\n"
                "port (useful with --listen 127.0.0.1:0). SIGINT/SIGTERM stop it gracefully.\n";
@@ -36,10 +37,14 @@ int main(int argc, char** argv) {
       out = argv[++i];
     };
     if (a == "--help" || a == "-h") return usage(), 0;
-    if (a == "--config") value(config_path);
-    else if (a == "--listen") value(listen);
-    else if (a == "--data-dir") value(data_dir);
-    else if (a == "--port-file") value(port_file);
+    if (a == "--config")
+      value(config_path);
+    else if (a == "--listen")
+      value(listen);
+    else if (a == "--data-dir")
+      value(data_dir);
+    else if (a == "--port-file")
+      value(port_file);
     else {
       std::cerr << "bassod: unknown option " << a << " (see --help)\n";
       return 2;
@@ -53,7 +58,8 @@ int main(int argc, char** argv) {
       config->listen_host = listen.substr(0, colon);
       if (!config->listen_host.empty() && config->listen_host.front() == '[')
         config->listen_host = config->listen_host.substr(1, config->listen_host.size() - 2);
-      config->listen_port = colon == std::string::npos ? 8080 : std::atoi(listen.c_str() + colon + 1);
+      config->listen_port =
+          colon == std::string::npos ? 8080 : std::atoi(listen.c_str() + colon + 1);
     }
     if (!data_dir.empty()) config->data_dir = data_dir;
     std::vector<basso::Error> errors;
@@ -61,7 +67,8 @@ int main(int argc, char** argv) {
     if (!errors.empty()) config = std::unexpected(ConfigErrors{errors});
   }
   if (!config) {
-    std::cerr << "bassod: refusing to start, the configuration has problems:\n" << config.error().to_string();
+    std::cerr << "bassod: refusing to start, the configuration has problems:\n"
+              << config.error().to_string();
     return 2;
   }
   // Block the stop signals in every thread; the main thread waits for them with sigwait.
@@ -84,10 +91,12 @@ int main(int argc, char** argv) {
   for (const auto& rec : (*daemon)->jobs().recovered())
     std::cout << "bassod: recovered job " << rec.job_id << ": " << to_string(rec.from) << " -> "
               << to_string(rec.to) << "\n";
-  const std::string host = config->listen_host.find(':') != std::string::npos ? "[" + config->listen_host + "]"
-                                                                              : config->listen_host;
-  std::cout << "bassod: listening on http://" << host << ":" << (*daemon)->port() << "/api  (data in "
-            << config->data_dir.string() << ", " << config->machines.size() << " machines)" << std::endl;
+  const std::string host = config->listen_host.find(':') != std::string::npos
+                               ? "[" + config->listen_host + "]"
+                               : config->listen_host;
+  std::cout << "bassod: listening on http://" << host << ":" << (*daemon)->port()
+            << "/api  (data in " << config->data_dir.string() << ", " << config->machines.size()
+            << " machines)" << std::endl;
   if (!port_file.empty()) {
     std::ofstream tmp(port_file + ".tmp");
     tmp << (*daemon)->port() << "\n";
@@ -96,7 +105,8 @@ int main(int argc, char** argv) {
   }
   int sig = 0;
   sigwait(&stop_signals, &sig);
-  std::cout << "bassod: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", shutting down" << std::endl;
+  std::cout << "bassod: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", shutting down"
+            << std::endl;
   (*daemon)->stop();
   std::cout << "bassod: stopped" << std::endl;
   return 0;

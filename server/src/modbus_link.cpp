@@ -36,7 +36,8 @@ void ModbusMachineLink::note_status(const mb::ModbusStatus& s) {
 
 Result<std::unique_ptr<protocol::StreamJob>> ModbusMachineLink::open_stream(
     const std::string& program_text) {
-  auto program = protocol::prepare_program(program_text, name_ + " program", mb::kSlotPayloadChars + 1);
+  auto program =
+      protocol::prepare_program(program_text, name_ + " program", mb::kSlotPayloadChars + 1);
   if (!program) {
     std::lock_guard lock(mutex_);
     status_.link = "error";
@@ -69,7 +70,8 @@ Result<std::unique_ptr<MachineLink>> make_modbus_link(const MachineConfig& m) {
     options.endpoint.port = m.transport.port;
     options.endpoint.unit_id = m.transport.unit_id;
   } else if (m.transport.kind == TransportKind::modbus_rtu) {
-    options.endpoint = mb::modbus_rtu_endpoint(m.transport.device, m.transport.baud, m.transport.unit_id);
+    options.endpoint =
+        mb::modbus_rtu_endpoint(m.transport.device, m.transport.baud, m.transport.unit_id);
     // A full FC23 frame (~260 bytes, 10 bits each) must fit twice in the response timeout.
     const auto frame_ms = 2 * 260 * 10 * 1000 / std::max(m.transport.baud, 1);
     options.response_timeout = std::chrono::milliseconds(std::max(100, frame_ms));

@@ -8,7 +8,8 @@ namespace {
 
 std::string lower(std::string_view s) {
   std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return out;
 }
 
@@ -24,7 +25,8 @@ std::string parameter(std::string_view header, std::string_view key, bool& found
   std::size_t pos = 0;
   while (pos < header.size()) {
     auto semi = header.find(';', pos);
-    std::string_view item = trim(header.substr(pos, semi == std::string_view::npos ? std::string_view::npos : semi - pos));
+    std::string_view item = trim(
+        header.substr(pos, semi == std::string_view::npos ? std::string_view::npos : semi - pos));
     pos = semi == std::string_view::npos ? header.size() : semi + 1;
     auto eq = item.find('=');
     if (eq == std::string_view::npos || lower(trim(item.substr(0, eq))) != key) continue;
@@ -51,10 +53,12 @@ std::string media_type(std::string_view content_type) {
 
 Result<std::string> multipart_boundary(std::string_view content_type) {
   bool found = false;
-  std::string b = parameter(content_type.substr(std::min(content_type.size(), content_type.find(';'))),
-                            "boundary", found);
+  std::string b =
+      parameter(content_type.substr(std::min(content_type.size(), content_type.find(';'))),
+                "boundary", found);
   if (!found || b.empty() || b.size() > 70)
-    return fail(ErrorCode::bad_format, "multipart/form-data needs a boundary parameter of 1-70 characters");
+    return fail(ErrorCode::bad_format,
+                "multipart/form-data needs a boundary parameter of 1-70 characters");
   return b;
 }
 
@@ -67,7 +71,8 @@ Result<std::vector<FormPart>> parse_multipart(std::string_view body, std::string
   for (;;) {
     pos += delimiter.size();
     if (body.substr(pos, 2) == "--") return parts;  // closing delimiter
-    if (body.substr(pos, 2) != "\r\n") return fail(ErrorCode::bad_format, "malformed multipart boundary line");
+    if (body.substr(pos, 2) != "\r\n")
+      return fail(ErrorCode::bad_format, "malformed multipart boundary line");
     pos += 2;
     auto headers_end = body.find("\r\n\r\n", pos);
     if (headers_end == std::string_view::npos)
@@ -76,7 +81,8 @@ Result<std::vector<FormPart>> parse_multipart(std::string_view body, std::string
     std::string_view headers = body.substr(pos, headers_end - pos);
     for (std::size_t h = 0; h <= headers.size();) {
       auto eol = headers.find("\r\n", h);
-      std::string_view line = headers.substr(h, eol == std::string_view::npos ? std::string_view::npos : eol - h);
+      std::string_view line =
+          headers.substr(h, eol == std::string_view::npos ? std::string_view::npos : eol - h);
       h = eol == std::string_view::npos ? headers.size() + 1 : eol + 2;
       auto colon = line.find(':');
       if (colon == std::string_view::npos) continue;
@@ -92,7 +98,8 @@ Result<std::vector<FormPart>> parse_multipart(std::string_view body, std::string
     const std::size_t data = headers_end + 4;
     auto next = body.find("\r\n" + delimiter, data);
     if (next == std::string_view::npos)
-      return fail(ErrorCode::bad_format, "truncated multipart body: the closing boundary is missing");
+      return fail(ErrorCode::bad_format,
+                  "truncated multipart body: the closing boundary is missing");
     part.body = body.substr(data, next - data);
     parts.push_back(part);
     pos = next + 2;

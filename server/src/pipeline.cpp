@@ -29,11 +29,14 @@ Result<std::string> read_all(const std::filesystem::path& p) {
 // destructor waits, so no path out of generate() leaves it writing.
 class BackgroundFiles {
  public:
-  BackgroundFiles(const Heightfield& relief, const std::filesystem::path& dir, const CancelToken& cancel)
+  BackgroundFiles(const Heightfield& relief, const std::filesystem::path& dir,
+                  const CancelToken& cancel)
       : done_(std::async(std::launch::async, [&relief, dir, cancel] {
           const auto t0 = std::chrono::steady_clock::now();
           auto written = write_relief_files(relief, dir, cancel);
-          return std::pair{std::move(written), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+          return std::pair{
+              std::move(written),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
         })) {}
   // Waits; the files' result, its time appended to `timings` as "relief_files".
   Result<void> wait(std::vector<StageTiming>& timings) {
@@ -48,14 +51,16 @@ class BackgroundFiles {
 
 // The relief of a picture, depth map or 3D model, its timings and report entries.
 Result<Heightfield> make_relief(const GenerationRequest& request, const pipeline::JobDocument& doc,
-                                const pipeline::StageControl& control, json& report, GenerationResult& out) {
+                                const pipeline::StageControl& control, json& report,
+                                GenerationResult& out) {
   if (request.job.input_kind == InputKind::mesh) {
-    auto relief = pipeline::mesh_relief_stage({.model = request.input.string(),
-                                               .options = doc.mesh_relief,
-                                               .load = {.max_bytes = request.limits.max_mesh_bytes,
-                                                        .max_triangles = request.limits.max_mesh_triangles},
-                                               .max_megapixels = request.limits.max_megapixels},
-                                              control);
+    auto relief =
+        pipeline::mesh_relief_stage({.model = request.input.string(),
+                                     .options = doc.mesh_relief,
+                                     .load = {.max_bytes = request.limits.max_mesh_bytes,
+                                              .max_triangles = request.limits.max_mesh_triangles},
+                                     .max_megapixels = request.limits.max_megapixels},
+                                    control);
     if (!relief) return std::unexpected(relief.error());
     out.timings.push_back({"decode", relief->decode_s});
     out.timings.push_back({"relief", relief->relief_s});
@@ -75,12 +80,15 @@ Result<Heightfield> make_relief(const GenerationRequest& request, const pipeline
   return std::move(relief->relief);
 }
 
-// Picture or model → relief → toolpath → G-code → dry run, with the relief files written beside them.
-Result<std::string> generate_program(const GenerationRequest& request, json& report, GenerationResult& out) {
+// Picture or model → relief → toolpath → G-code → dry run, with the relief files written beside
+// them.
+Result<std::string> generate_program(const GenerationRequest& request, json& report,
+                                     GenerationResult& out) {
   auto library = daemon_tool_library(request.tools_file);
   if (!library) return std::unexpected(library.error());
-  auto doc = pipeline::parse_job_document(request.job.spec_json,
-                                          {.kind = request.job.input_kind, .tools = &*library, .source = "spec"});
+  auto doc = pipeline::parse_job_document(
+      request.job.spec_json,
+      {.kind = request.job.input_kind, .tools = &*library, .source = "spec"});
   if (!doc) return std::unexpected(doc.error());
   const pipeline::StageControl control{.cancel = request.cancel};
   auto relief = make_relief(request, *doc, control, report, out);
@@ -98,7 +106,8 @@ Result<std::string> generate_program(const GenerationRequest& request, json& rep
   if (auto w = write_dry_run_files(*dry, planned->toolpath, request.out_dir, report); !w)
     return std::unexpected(w.error());
   out.warnings.insert(out.warnings.end(), dry->warnings.begin(), dry->warnings.end());
-  out.timings.push_back({"dry_run", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+  out.timings.push_back(
+      {"dry_run", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
   if (auto written = files.wait(out.timings); !written) return std::unexpected(written.error());
   return std::move(planned->gcode);
 }
@@ -113,12 +122,16 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
   const ThreadExecutor share(threads_per_job_);
   const ExecutorScope scope(share);
   GenerationResult out;
-  json report{{"job", request.job.id}, {"input_kind", std::string(to_string(request.job.input_kind))}};
-  auto program = request.job.input_kind == InputKind::gcode ? read_all(request.input)
-                                                            : generate_program(request, report, out);
+  json report{{"job", request.job.id},
+              {"input_kind", std::string(to_string(request.job.input_kind))}};
+  auto program = request.job.input_kind == InputKind::gcode
+                     ? read_all(request.input)
+                     : generate_program(request, report, out);
   if (!program) return std::unexpected(program.error());
-  if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the program was written");
-  if (auto w = write_durably(request.out_dir / "program.nc", *program); !w) return std::unexpected(w.error());
+  if (cancelled(request))
+    return fail(ErrorCode::cancelled, "cancelled before the program was written");
+  if (auto w = write_durably(request.out_dir / "program.nc", *program); !w)
+    return std::unexpected(w.error());
   auto t1 = clock::now();
   auto checked = check_program(request, *program, report, out.warnings);
   if (!checked) return std::unexpected(checked.error());

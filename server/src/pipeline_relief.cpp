@@ -18,9 +18,12 @@ namespace {
 
 json grid_report(const Heightfield& relief) {
   const HeightRange range = height_range(relief);
-  return {{"rows", relief.rows},          {"cols", relief.cols},
-          {"pitch_mm", relief.pitch_mm},  {"width_mm", relief.width_mm()},
-          {"height_mm", relief.height_mm()}, {"z_min_mm", range.min},
+  return {{"rows", relief.rows},
+          {"cols", relief.cols},
+          {"pitch_mm", relief.pitch_mm},
+          {"width_mm", relief.width_mm()},
+          {"height_mm", relief.height_mm()},
+          {"z_min_mm", range.min},
           {"z_max_mm", range.max}};
 }
 
@@ -57,7 +60,9 @@ void mesh_relief_report(const pipeline::MeshReliefStage& stage, json& report) {
 
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
                                 const CancelToken& cancel) {
-  auto stopped = [&] { return fail(ErrorCode::cancelled, "cancelled while writing the relief files"); };
+  auto stopped = [&] {
+    return fail(ErrorCode::cancelled, "cancelled while writing the relief files");
+  };
   using Temps = std::vector<std::filesystem::path>;
   // relief.stl is made on its first GET (make_relief_stl); one from an earlier run is stale.
   std::error_code ec;

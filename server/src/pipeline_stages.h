@@ -35,7 +35,8 @@ Result<void> write_dry_run_files(const pipeline::DryRunStage& dry_run, const cam
 // program text → the streamer's line checks, the program read back and its planned run time
 // (report["program"], report["run_time"]). Returns the streamable line count and planned seconds.
 Result<std::pair<std::int64_t, double>> check_program(const GenerationRequest& request,
-                                                      const std::string& program, nlohmann::json& report,
+                                                      const std::string& program,
+                                                      nlohmann::json& report,
                                                       std::vector<std::string>& warnings);
 
 }  // namespace basso::server

@@ -10,25 +10,29 @@ namespace basso::server {
 using nlohmann::json;
 
 Result<cam::ToolLibrary> daemon_tool_library(const std::filesystem::path& tools_file) {
-  return cam::load_tool_library(tools_file.empty() ? cam::default_tool_library_path() : tools_file.string());
+  return cam::load_tool_library(tools_file.empty() ? cam::default_tool_library_path()
+                                                   : tools_file.string());
 }
 
 Result<void> write_dry_run_files(const pipeline::DryRunStage& dry_run, const cam::Toolpath& planned,
                                  const std::filesystem::path& dir, json& report) {
   using Temps = std::vector<std::filesystem::path>;
   const auto& result = dry_run.report;
-  if (auto ok = write_durably({dir / "carved.png"},
-                              [&](const Temps& t) { return cam::write_carved_preview(result.stock, t[0].string()); });
+  if (auto ok = write_durably(
+          {dir / "carved.png"},
+          [&](const Temps& t) { return cam::write_carved_preview(result.stock, t[0].string()); });
       !ok)
     return std::unexpected(ok.error());
   // The carved stock's heights, for the web page's 3D view (GET /api/jobs/{id}/3d/carved).
-  if (auto ok = write_durably({dir / "carved-stock.png", dir / "carved-stock.json"},
-                              [&](const Temps& t) { return save_heightmap(result.stock, t[0].string()); });
+  if (auto ok = write_durably(
+          {dir / "carved-stock.png", dir / "carved-stock.json"},
+          [&](const Temps& t) { return save_heightmap(result.stock, t[0].string()); });
       !ok)
     return std::unexpected(ok.error());
   auto map = cam::error_map_image(result.stock, dry_run.target, dry_run.options.tolerance_mm);
   if (!map) return std::unexpected(map.error());
-  if (auto ok = write_durably({dir / "error-map.png"}, [&](const Temps& t) { return cam::write_png(*map, t[0].string()); });
+  if (auto ok = write_durably({dir / "error-map.png"},
+                              [&](const Temps& t) { return cam::write_png(*map, t[0].string()); });
       !ok)
     return std::unexpected(ok.error());
   report["dry_run"] = json::parse(cam::dry_run_report_json(result), nullptr, false);

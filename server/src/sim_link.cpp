@@ -13,7 +13,8 @@ namespace {
 
 class SimLink final : public GrblLink {
  public:
-  SimLink(std::string name, std::unique_ptr<sim::GrblSimulator> simulator, protocol::HostPort address)
+  SimLink(std::string name, std::unique_ptr<sim::GrblSimulator> simulator,
+          protocol::HostPort address)
       : GrblLink(std::move(name), [address] { return protocol::connect_tcp(address); }, {}),
         simulator_(std::move(simulator)) {}
   ~SimLink() override { simulator_->stop(); }

@@ -36,13 +36,17 @@ TEST(ParallelFor, CoversEveryItemOnceInBandsAndInChunks) {
     for (int n : {1, 2, 5, 100, 1001}) {
       ThreadExecutor four(4);
       std::vector<std::atomic<int>> hits(static_cast<std::size_t>(n));
-      parallel_for(n, [&](int b, int e, int) {
-        ASSERT_LE(0, b);
-        ASSERT_LT(b, e);
-        ASSERT_LE(e, n);
-        for (int i = b; i < e; ++i) ++hits[static_cast<std::size_t>(i)];
-      }, {.chunk = chunk, .executor = &four});
-      for (int i = 0; i < n; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)], 1) << "n " << n << " chunk " << chunk << " item " << i;
+      parallel_for(n,
+                   [&](int b, int e, int) {
+                     ASSERT_LE(0, b);
+                     ASSERT_LT(b, e);
+                     ASSERT_LE(e, n);
+                     for (int i = b; i < e; ++i) ++hits[static_cast<std::size_t>(i)];
+                   },
+                   {.chunk = chunk, .executor = &four});
+      for (int i = 0; i < n; ++i)
+        ASSERT_EQ(hits[static_cast<std::size_t>(i)], 1)
+            << "n " << n << " chunk " << chunk << " item " << i;
     }
 }
 
@@ -50,17 +54,20 @@ TEST(ParallelFor, BandsAreTheSameWhateverTheTiming) {
   ThreadExecutor three(3);
   std::mutex m;
   std::set<std::pair<int, int>> bands;
-  parallel_for(10, [&](int b, int e, int) {
-    std::lock_guard lock(m);
-    bands.insert({b, e});
-  }, {.executor = &three});
+  parallel_for(10,
+               [&](int b, int e, int) {
+                 std::lock_guard lock(m);
+                 bands.insert({b, e});
+               },
+               {.executor = &three});
   EXPECT_EQ(bands, (std::set<std::pair<int, int>>{{0, 3}, {3, 6}, {6, 10}}));
 }
 
 TEST(ParallelFor, UsesTheInjectedExecutorAndItsShare) {
   CountingExecutor two(2);
   std::atomic<int> max_worker{-1};
-  parallel_for(1000, [&](int, int, int w) { max_worker = std::max(max_worker.load(), w); }, {.executor = &two});
+  parallel_for(1000, [&](int, int, int w) { max_worker = std::max(max_worker.load(), w); },
+               {.executor = &two});
   EXPECT_EQ(two.runs, 1);
   EXPECT_EQ(two.most, 2);
   EXPECT_EQ(max_worker, 1);
@@ -79,11 +86,13 @@ TEST(ParallelFor, UsesTheInjectedExecutorAndItsShare) {
 TEST(ParallelFor, LittleWorkStaysOnTheCallingThread) {
   CountingExecutor four(4);
   const auto caller = std::this_thread::get_id();
-  parallel_for(100, [&](int b, int e, int) {
-    EXPECT_EQ(std::this_thread::get_id(), caller);
-    EXPECT_EQ(b, 0);
-    EXPECT_EQ(e, 100);
-  }, {.min_items_per_worker = 1000, .executor = &four});
+  parallel_for(100,
+               [&](int b, int e, int) {
+                 EXPECT_EQ(std::this_thread::get_id(), caller);
+                 EXPECT_EQ(b, 0);
+                 EXPECT_EQ(e, 100);
+               },
+               {.min_items_per_worker = 1000, .executor = &four});
   EXPECT_EQ(four.runs, 0);
   EXPECT_EQ(parallel_workers(100, {.max_workers = 2, .executor = &four}), 2);
   EXPECT_EQ(parallel_workers(3, {.chunk = 2, .executor = &four}), 2);
@@ -92,13 +101,15 @@ TEST(ParallelFor, LittleWorkStaysOnTheCallingThread) {
 TEST(ParallelFor, NestedLoopsRunOnTheirTasksThread) {
   ThreadExecutor four(4);
   std::atomic<int> nested_on_other_thread{0};
-  parallel_for(4, [&](int, int, int) {
-    EXPECT_EQ(current_executor().concurrency(), 1);
-    const auto me = std::this_thread::get_id();
-    parallel_for(100, [&](int, int, int) {
-      if (std::this_thread::get_id() != me) ++nested_on_other_thread;
-    });
-  }, {.executor = &four});
+  parallel_for(4,
+               [&](int, int, int) {
+                 EXPECT_EQ(current_executor().concurrency(), 1);
+                 const auto me = std::this_thread::get_id();
+                 parallel_for(100, [&](int, int, int) {
+                   if (std::this_thread::get_id() != me) ++nested_on_other_thread;
+                 });
+               },
+               {.executor = &four});
   EXPECT_EQ(nested_on_other_thread, 0);
 }
 
@@ -107,7 +118,8 @@ TEST(SerialExecutor, RunsWorkersInOrderOnTheCaller) {
   std::vector<int> order;
   serial.run(3, [&](int w) { order.push_back(w); });
   EXPECT_EQ(order, (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(ThreadExecutor(0).concurrency(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EXPECT_EQ(ThreadExecutor(0).concurrency(),
+            static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 }  // namespace

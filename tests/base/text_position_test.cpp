@@ -38,8 +38,8 @@ TEST(TextPosition, MatchesACountOfTheLinesBeforeTheByte) {
       int line = 1;
       for (char c : before) line += c == '\n';
       const std::size_t last_newline = before.rfind('\n');
-      const int column = static_cast<int>(last_newline == std::string::npos ? before.size() + 1
-                                                                             : before.size() - last_newline);
+      const int column = static_cast<int>(
+          last_newline == std::string::npos ? before.size() + 1 : before.size() - last_newline);
       const TextPosition at = text_position(text, byte);
       ASSERT_EQ(at.line, line) << "byte " << byte << " of '" << text << "'";
       ASSERT_EQ(at.column, column) << "byte " << byte << " of '" << text << "'";

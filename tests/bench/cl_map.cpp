@@ -159,8 +159,7 @@ void brute_force(const Heightfield& f, const Tool& t, std::vector<float>& out) {
   for (int dr = -P; dr <= P; ++dr)
     for (int dc = -P; dc <= P; ++dc) {
       const double d = f.pitch_mm * std::sqrt(double(dr * dr + dc * dc));
-      if (d <= t.radius_mm() + 1e-9)
-        disc.push_back({dr, dc, static_cast<float>(t.profile(d))});
+      if (d <= t.radius_mm() + 1e-9) disc.push_back({dr, dc, static_cast<float>(t.profile(d))});
     }
   out.assign(f.size(), 0.0f);
   for (int r = 0; r < f.rows; ++r)

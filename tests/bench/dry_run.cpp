@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <string>
 
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/simulate/run_time_planner.h"
 
 namespace {
@@ -44,8 +44,11 @@ std::string as_gcode(const Toolpath& tp) {
   std::string text = "G21 G90 G17\nM3 S18000\n";
   char buf[96];
   for (const Move& m : tp.operations[0].moves) {
-    if (m.kind == MoveKind::rapid) std::snprintf(buf, sizeof buf, "G0 X%.4f Y%.4f Z%.4f\n", m.end.x, m.end.y, m.end.z);
-    else std::snprintf(buf, sizeof buf, "G1 X%.4f Y%.4f Z%.4f F%.0f\n", m.end.x, m.end.y, m.end.z, m.feed_mm_per_min);
+    if (m.kind == MoveKind::rapid)
+      std::snprintf(buf, sizeof buf, "G0 X%.4f Y%.4f Z%.4f\n", m.end.x, m.end.y, m.end.z);
+    else
+      std::snprintf(buf, sizeof buf, "G1 X%.4f Y%.4f Z%.4f F%.0f\n", m.end.x, m.end.y, m.end.z,
+                    m.feed_mm_per_min);
     text += buf;
   }
   return text + "M5\nM30\n";
@@ -80,7 +83,12 @@ void BM_DryRun_Raster1000(benchmark::State& state) {
   }
   state.counters["moves"] = static_cast<double>(tp.move_count());
 }
-BENCHMARK(BM_DryRun_Raster1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_DryRun_Raster1000)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 // 200 x 200 mm (2001 x 2001 samples), stepover 0.2 mm, 0.2 mm segments: ~1M moves.
 void BM_DryRun_2000_1M(benchmark::State& state) {
@@ -93,7 +101,13 @@ void BM_DryRun_2000_1M(benchmark::State& state) {
   }
   state.counters["moves"] = static_cast<double>(tp.move_count());
 }
-BENCHMARK(BM_DryRun_2000_1M)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_DryRun_2000_1M)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
 
 void BM_ReadGcode_Raster1000(benchmark::State& state) {
   const std::string text = as_gcode(raster(100.0, 0.3, 0.75));

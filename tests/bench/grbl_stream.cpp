@@ -32,8 +32,8 @@ protocol::StreamProgram program_of(int n, std::size_t bytes) {
   return *protocol::prepare_program(text, "bench.nc");
 }
 
-void stream_once(benchmark::State& state, protocol::grbl::StreamMethod method, std::size_t line_bytes,
-                 int lines, int poll_ms, double latency_ms) {
+void stream_once(benchmark::State& state, protocol::grbl::StreamMethod method,
+                 std::size_t line_bytes, int lines, int poll_ms, double latency_ms) {
   double total_bytes = 0, total_lines = 0, total_s = 0;
   for (auto _ : state) {
     sim::GrblSimulatorOptions so;
@@ -57,7 +57,8 @@ void stream_once(benchmark::State& state, protocol::grbl::StreamMethod method, s
     protocol::GrblStreamSession session(std::move(*link),
                                         protocol::grbl::Streamer(program_of(lines, line_bytes), o));
     auto p = session.wait(600s);
-    if (p.state != protocol::StreamState::done || simulator.stats().controller.rx_overflow_bytes != 0) {
+    if (p.state != protocol::StreamState::done ||
+        simulator.stats().controller.rx_overflow_bytes != 0) {
       state.SkipWithError("stream did not complete cleanly");
       return;
     }
@@ -76,7 +77,8 @@ void stream_once(benchmark::State& state, protocol::grbl::StreamMethod method, s
 void BM_CharacterCounting(benchmark::State& state) {
   auto bytes = static_cast<std::size_t>(state.range(0));
   stream_once(state, protocol::grbl::StreamMethod::character_counting, bytes,
-              static_cast<int>(36000 / bytes), static_cast<int>(state.range(1)), static_cast<double>(state.range(2)));  // ~3 s of wire
+              static_cast<int>(36000 / bytes), static_cast<int>(state.range(1)),
+              static_cast<double>(state.range(2)));  // ~3 s of wire
 }
 
 void BM_SendAndWait(benchmark::State& state) {
@@ -88,11 +90,24 @@ void BM_SendAndWait(benchmark::State& state) {
 
 // Args: line bytes, status poll period ms (200 = the default 5 Hz; 0 = no polling), simulated
 // USB-serial adapter latency ms (0 = a bare pty; 4 = a typical CH340/16U2 board).
-BENCHMARK(BM_CharacterCounting)->Args({20, 200, 0})->Args({60, 200, 0})->Args({60, 0, 0})
-    ->Args({20, 200, 4})->Args({60, 200, 4})->UseManualTime()->Iterations(1)->Repetitions(3)
+BENCHMARK(BM_CharacterCounting)
+    ->Args({20, 200, 0})
+    ->Args({60, 200, 0})
+    ->Args({60, 0, 0})
+    ->Args({20, 200, 4})
+    ->Args({60, 200, 4})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Repetitions(3)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SendAndWait)->Args({20, 200, 0})->Args({60, 200, 0})->Args({20, 200, 4})
-    ->Args({60, 200, 4})->UseManualTime()->Iterations(1)->Repetitions(3)
+BENCHMARK(BM_SendAndWait)
+    ->Args({20, 200, 0})
+    ->Args({60, 200, 0})
+    ->Args({20, 200, 4})
+    ->Args({60, 200, 4})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Repetitions(3)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

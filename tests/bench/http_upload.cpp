@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "basso/cam/simulate/dry_run_output.h"
-#include "basso/server/daemon.h"
 #include "basso/cli/http_client.h"
+#include "basso/server/daemon.h"
 
 #include <nlohmann/json.hpp>
 
@@ -33,7 +33,8 @@ std::string picture_png(const std::filesystem::path& dir, int n) {
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) {
       const double x = (c - n / 2.0) / n, y = (r - n / 2.0) / n;
-      const double v = 0.5 + 0.25 * std::sin(12 * std::hypot(x, y)) + 0.2 * std::cos(9 * x) * std::sin(7 * y);
+      const double v =
+          0.5 + 0.25 * std::sin(12 * std::hypot(x, y)) + 0.2 * std::cos(9 * x) * std::sin(7 * y);
       const auto g = static_cast<std::uint8_t>(std::clamp(v, 0.0, 1.0) * 255);
       auto* p = img.at(r, c);
       p[0] = p[1] = p[2] = g;
@@ -50,9 +51,11 @@ struct Bench {
   std::filesystem::path dir;
   std::unique_ptr<Daemon> daemon;
   Bench() {
-    dir = std::filesystem::temp_directory_path() / ("basso-bench-" + std::to_string(std::random_device{}()));
+    dir = std::filesystem::temp_directory_path() /
+          ("basso-bench-" + std::to_string(std::random_device{}()));
     std::filesystem::create_directories(dir / "machines");
-    std::ofstream(dir / "bassod.json") << R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
+    std::ofstream(dir / "bassod.json")
+        << R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
       "tools_file": ")" BASSO_SOURCE_DIR R"(/config/tools.json", "workers": 2})";
     auto c = load_config(dir / "bassod.json");
     if (!c) throw std::runtime_error(c.error().to_string());
@@ -95,8 +98,8 @@ void BM_UploadToProgramReady_1MP(benchmark::State& state) {
   Bench& bench = shared_bench();
   HttpClient client(ServerUrl{"127.0.0.1", bench.daemon->port()});
   static const std::string png = picture_png(bench.dir, 1000);
-  auto [body, type] =
-      multipart_form({{"spec", kEmblem1MpSpec, "", "application/json"}, {"file", png, "p.png", "image/png"}});
+  auto [body, type] = multipart_form(
+      {{"spec", kEmblem1MpSpec, "", "application/json"}, {"file", png, "p.png", "image/png"}});
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
     auto r = client.request("POST", "/api/jobs", body, type);
@@ -123,7 +126,8 @@ void BM_UploadToProgramReady_1MP(benchmark::State& state) {
     state.ResumeTiming();
   }
   for (const auto& [stage, ms] : stage_ms)
-    state.counters[stage + "_ms"] = benchmark::Counter(ms / static_cast<double>(state.iterations()));
+    state.counters[stage + "_ms"] =
+        benchmark::Counter(ms / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_UploadToProgramReady_1MP)
     ->Unit(benchmark::kMillisecond)
@@ -134,8 +138,9 @@ BENCHMARK(BM_UploadToProgramReady_1MP)
 void BM_GetJob_KeepAlive(benchmark::State& state) {
   Bench bench;
   HttpClient client(ServerUrl{"127.0.0.1", bench.daemon->port()});
-  auto [body, type] = multipart_form({{"spec", R"({"dry_run": true})", "", "application/json"},
-                                      {"file", "G21 G90\nG0 X1 Y1\nG1 X2 F100\n", "a.nc", "text/x-gcode"}});
+  auto [body, type] =
+      multipart_form({{"spec", R"({"dry_run": true})", "", "application/json"},
+                      {"file", "G21 G90\nG0 X1 Y1\nG1 X2 F100\n", "a.nc", "text/x-gcode"}});
   auto r = client.request("POST", "/api/jobs", body, type);
   if (!r || r->status != 201) {
     state.SkipWithError("submit failed");

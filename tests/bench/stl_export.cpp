@@ -35,10 +35,16 @@ void BM_WriteStl(benchmark::State& state) {
     benchmark::DoNotOptimize(summary);
   }
   state.counters["triangles"] = static_cast<double>(basso::stl_triangle_count(f.rows, f.cols));
-  state.SetBytesProcessed(state.iterations() * 50 * static_cast<std::int64_t>(basso::stl_triangle_count(f.rows, f.cols)));
+  state.SetBytesProcessed(state.iterations() * 50 *
+                          static_cast<std::int64_t>(basso::stl_triangle_count(f.rows, f.cols)));
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_WriteStl)->Arg(512)->Arg(1000)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WriteStl)
+    ->Arg(512)
+    ->Arg(1000)
+    ->Arg(2048)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_SaveHeightmap(benchmark::State& state) {
   const basso::Heightfield f = wavy_field(static_cast<int>(state.range(0)));

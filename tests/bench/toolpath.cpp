@@ -28,13 +28,13 @@
 #include <string>
 
 #include "basso/cam/cl/cl_map.h"
+#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
-#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/job_spec.h"
 #include "basso/cam/simulate/machine_profile.h"
-#include "basso/cam/strategy/raster.h"
 #include "basso/cam/simulate/run_time_planner.h"
+#include "basso/cam/strategy/raster.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
 
@@ -51,7 +51,8 @@ std::string relief_png() {
   static const std::string path = [] {
     const fs::path p = fs::temp_directory_path() / "basso_bench_relief.png";
     if (!fs::exists(p)) {
-      const std::string cmd = "/usr/bin/python3 " + kScript + " make-relief " + p.string() + " 1000";
+      const std::string cmd =
+          "/usr/bin/python3 " + kScript + " make-relief " + p.string() + " 1000";
       if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "cannot make %s\n", p.c_str());
     }
     return p.string();
@@ -141,7 +142,12 @@ void BM_PeerJob(benchmark::State& state) {
   // Zero gouge, checked outside the timing with the exact swept envelope of every move.
   state.counters["max_gouge_um"] = max_gouge_mm(tp, field) * 1000.0;
 }
-BENCHMARK(BM_PeerJob)->Arg(0)->Arg(1)->ArgName("linuxcnc")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PeerJob)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("linuxcnc")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The CL rows the raster needs (201 of 1000), without simplification or G-code.
 void BM_PeerJobClRowsOnly(benchmark::State& state) {
@@ -156,15 +162,17 @@ void BM_PeerJobClRowsOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_PeerJobClRowsOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// LinuxCNC's image-to-gcode on the same picture and job, through tests/bench/image_to_gcode_peer.py.
+// LinuxCNC's image-to-gcode on the same picture and job, through
+// tests/bench/image_to_gcode_peer.py.
 void BM_ImageToGcode(benchmark::State& state) {
   const fs::path out = fs::temp_directory_path() / "basso_bench_peer.ngc";
   const fs::path json = fs::temp_directory_path() / "basso_bench_peer.json";
-  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + relief_png() + " " + out.string() +
-                          " > " + json.string();
+  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + relief_png() + " " +
+                          out.string() + " > " + json.string();
   for (auto _ : state) {
     if (std::system(cmd.c_str()) != 0) {
-      state.SkipWithError("image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
+      state.SkipWithError(
+          "image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
       return;
     }
     std::ifstream in(json);

@@ -26,8 +26,10 @@ double expected_offset_profile(const Tool& t, double s, double r) {
   const double R = t.radius_mm();
   r = std::clamp(r, 0.0, R + s);
   switch (t.kind) {
-    case ToolKind::flat: return r <= R ? 0.0 : arc(s, r - R);
-    case ToolKind::ball: return arc(R + s, r);
+    case ToolKind::flat:
+      return r <= R ? 0.0 : arc(s, r - R);
+    case ToolKind::ball:
+      return arc(R + s, r);
     case ToolKind::bull: {
       const double flat_r = R - t.corner_radius_mm;
       return r <= flat_r ? 0.0 : arc(t.corner_radius_mm + s, r - flat_r);
@@ -121,9 +123,9 @@ void expect_exact(const Heightfield& f, const Tool& t, const ClMapOptions& o) {
   for (int r = 0; r < f.rows; ++r)
     for (int c = 0; c < f.cols; ++c)
       ASSERT_NEAR(cl->at(r, c), brute_cl(f, t, o, r, c), 1e-5)
-          << t.name << " d=" << t.diameter_mm << " s=" << o.stock_to_leave_mm << " field "
-          << f.rows << "x" << f.cols << " pitch " << f.pitch_mm << " at (" << r << ", " << c
-          << ") border " << (o.border == BorderMode::open_air ? "open_air" : "stock_top");
+          << t.name << " d=" << t.diameter_mm << " s=" << o.stock_to_leave_mm << " field " << f.rows
+          << "x" << f.cols << " pitch " << f.pitch_mm << " at (" << r << ", " << c << ") border "
+          << (o.border == BorderMode::open_air ? "open_air" : "stock_top");
 }
 
 constexpr ToolKind kAllKinds[] = {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit,
@@ -172,7 +174,8 @@ TEST(ClMap, ExactVsBruteForceEveryShapeAndBorder) {
       const Heightfield f = random_field(rows, cols, pitch, rng);
       for (BorderMode border : {BorderMode::open_air, BorderMode::stock_top})
         for (bool simd : {true, false})
-          expect_exact(f, t, {.border = border, .stock_to_leave_mm = 0.0, .threads = 2, .simd = simd});
+          expect_exact(f, t,
+                       {.border = border, .stock_to_leave_mm = 0.0, .threads = 2, .simd = simd});
     }
 }
 
@@ -310,8 +313,8 @@ TEST(ClMap, RejectsBadInput) {
   EXPECT_NE(nan_result.error().message.find("row 2, col 3"), std::string::npos);
   EXPECT_EQ(code(cutter_location_row(nan_height, ball, 1)), ErrorCode::invalid_argument);
 
-  for (double s : {-0.1, std::numeric_limits<double>::quiet_NaN(),
-                   std::numeric_limits<double>::infinity()}) {
+  for (double s :
+       {-0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     EXPECT_EQ(code(cutter_location_map(f, ball, {.stock_to_leave_mm = s})),
               ErrorCode::invalid_argument);
     EXPECT_EQ(code(cutter_location_row(f, ball, 0, {.stock_to_leave_mm = s})),

@@ -24,9 +24,12 @@ TEST(DistanceTransform, ExactAgainstBruteForce) {
         double best = 1e15;
         for (int rr = 0; rr < rows; ++rr)
           for (int cc = 0; cc < cols; ++cc)
-            if (feature[static_cast<std::size_t>(rr) * cols + cc]) best = std::min(best, std::hypot(rr - r, cc - c));
-        if (!any) EXPECT_GE(d[static_cast<std::size_t>(r) * cols + c], 1e14);
-        else EXPECT_NEAR(d[static_cast<std::size_t>(r) * cols + c], best, 1e-9) << r << " " << c;
+            if (feature[static_cast<std::size_t>(rr) * cols + cc])
+              best = std::min(best, std::hypot(rr - r, cc - c));
+        if (!any)
+          EXPECT_GE(d[static_cast<std::size_t>(r) * cols + c], 1e14);
+        else
+          EXPECT_NEAR(d[static_cast<std::size_t>(r) * cols + c], best, 1e-9) << r << " " << c;
       }
   }
 }

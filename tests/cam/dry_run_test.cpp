@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <random>
 
+#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/simulate/dry_run_output.h"
-#include "basso/cam/gcode/gcode_interpreter.h"
 
 namespace basso::cam {
 namespace {
@@ -23,7 +23,9 @@ Tool make_tool(ToolKind kind) {
   t.kind = kind;
   t.diameter_mm = 3.0;
   switch (kind) {
-    case ToolKind::bull: t.corner_radius_mm = 0.5; break;
+    case ToolKind::bull:
+      t.corner_radius_mm = 0.5;
+      break;
     case ToolKind::vbit:
       t.included_angle_deg = 60;
       t.tip_diameter_mm = 0.4;
@@ -32,7 +34,8 @@ Tool make_tool(ToolKind kind) {
       t.tip_diameter_mm = 1.0;
       t.taper_half_angle_deg = 15;
       break;
-    default: break;
+    default:
+      break;
   }
   return t;
 }
@@ -42,7 +45,8 @@ Tool make_tool(ToolKind kind) {
 double brute_swept(const Tool& tool, const Point3& p0, const Point3& p1, double qx, double qy) {
   const double R = tool.radius_mm();
   auto f = [&](double t) {
-    const double x = p0.x + t * (p1.x - p0.x), y = p0.y + t * (p1.y - p0.y), z = p0.z + t * (p1.z - p0.z);
+    const double x = p0.x + t * (p1.x - p0.x), y = p0.y + t * (p1.y - p0.y),
+                 z = p0.z + t * (p1.z - p0.z);
     const double d = std::hypot(qx - x, qy - y);
     return d <= R ? z + tool.profile(d) : kInf;
   };
@@ -67,8 +71,10 @@ double brute_swept(const Tool& tool, const Point3& p0, const Point3& p1, double 
   double a = std::max(0.0, (best_i - 1.0) / n), b = std::min(1.0, (best_i + 1.0) / n);
   for (int it = 0; it < 200; ++it) {
     const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
-    if (f(m1) <= f(m2)) b = m2;
-    else a = m1;
+    if (f(m1) <= f(m2))
+      b = m2;
+    else
+      a = m1;
   }
   return std::min(best, f(0.5 * (a + b)));
 }
@@ -76,14 +82,15 @@ double brute_swept(const Tool& tool, const Point3& p0, const Point3& p1, double 
 TEST(SweptCutter, MatchesBruteForceForEveryToolKind) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pos(-3, 3), z(-2, 0.5), off(-2, 2);
-  for (ToolKind kind : {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit, ToolKind::tapered_ball}) {
+  for (ToolKind kind :
+       {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit, ToolKind::tapered_ball}) {
     const Tool tool = make_tool(kind);
     int compared = 0;
     for (int trial = 0; trial < 400; ++trial) {
       Point3 p0{pos(rng), pos(rng), z(rng)}, p1{pos(rng), pos(rng), z(rng)};
-      if (trial % 5 == 0) p1.z = p0.z;                  // horizontal
-      if (trial % 7 == 0) p1.x = p0.x, p1.y = p0.y;     // vertical
-      if (trial % 11 == 0) p1.y = p0.y;                 // along X
+      if (trial % 5 == 0) p1.z = p0.z;               // horizontal
+      if (trial % 7 == 0) p1.x = p0.x, p1.y = p0.y;  // vertical
+      if (trial % 11 == 0) p1.y = p0.y;              // along X
       const double qx = 0.5 * (p0.x + p1.x) + off(rng), qy = 0.5 * (p0.y + p1.y) + off(rng);
       const double exact = swept_cutter_height(tool, p0, p1, qx, qy);
       const double brute = brute_swept(tool, p0, p1, qx, qy);
@@ -133,8 +140,8 @@ DryRunOptions small_stock(double size = 6.0, double pitch = 0.1) {
 
 TEST(DryRun, BallGrooveHasTheToolProfileAcrossIt) {
   const Tool ball = make_tool(ToolKind::ball);
-  auto tp = program({mv(MoveKind::rapid, -2, 3, 1), mv(MoveKind::feed, -2, 3, -1), mv(MoveKind::feed, 8, 3, -1),
-                     mv(MoveKind::rapid, 8, 3, 1)});
+  auto tp = program({mv(MoveKind::rapid, -2, 3, 1), mv(MoveKind::feed, -2, 3, -1),
+                     mv(MoveKind::feed, 8, 3, -1), mv(MoveKind::rapid, 8, 3, 1)});
   auto r = dry_run(tp, ball, small_stock());
   ASSERT_TRUE(r) << r.error().to_string();
   const Heightfield& s = r->stock;
@@ -195,7 +202,9 @@ TEST(DryRun, ThreadCountDoesNotChangeTheResult) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> pos(0, 6), z(-1, 0.2);
   std::vector<Move> moves;
-  for (int i = 0; i < 60; ++i) moves.push_back(mv(i % 9 == 0 ? MoveKind::rapid : MoveKind::feed, pos(rng), pos(rng), z(rng), 600, i + 1));
+  for (int i = 0; i < 60; ++i)
+    moves.push_back(
+        mv(i % 9 == 0 ? MoveKind::rapid : MoveKind::feed, pos(rng), pos(rng), z(rng), 600, i + 1));
   auto one = small_stock();
   one.threads = 1;
   auto four = small_stock();
@@ -206,7 +215,8 @@ TEST(DryRun, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(a->stock, b->stock);
   EXPECT_EQ(a->rapid_into_material_count, b->rapid_into_material_count);
   ASSERT_EQ(a->warnings.size(), b->warnings.size());
-  for (std::size_t i = 0; i < a->warnings.size(); ++i) EXPECT_EQ(a->warnings[i].source_line, b->warnings[i].source_line);
+  for (std::size_t i = 0; i < a->warnings.size(); ++i)
+    EXPECT_EQ(a->warnings[i].source_line, b->warnings[i].source_line);
 }
 
 TEST(DryRun, RemovedVolumeOfAFlatPlungeIsTheSampledCylinder) {
@@ -217,7 +227,9 @@ TEST(DryRun, RemovedVolumeOfAFlatPlungeIsTheSampledCylinder) {
   std::size_t inside = 0;
   for (int row = 0; row < r->stock.rows; ++row)
     for (int col = 0; col < r->stock.cols; ++col)
-      if (std::pow(r->stock.x_mm(col) - 3, 2) + std::pow(r->stock.y_mm(row) - 3, 2) <= 1.5 * 1.5 + 1e-9) ++inside;  // rim included
+      if (std::pow(r->stock.x_mm(col) - 3, 2) + std::pow(r->stock.y_mm(row) - 3, 2) <=
+          1.5 * 1.5 + 1e-9)
+        ++inside;  // rim included
   EXPECT_NEAR(r->removed_volume_mm3, inside * 2.0 * 0.01, 1e-6);
   // The sampled cylinder approaches pi r^2 h.
   EXPECT_NEAR(r->removed_volume_mm3, std::numbers::pi * 1.5 * 1.5 * 2.0, 0.3);
@@ -225,15 +237,15 @@ TEST(DryRun, RemovedVolumeOfAFlatPlungeIsTheSampledCylinder) {
 
 TEST(DryRun, WarnsAboutRapidsIntoMaterialDeepPlungesAndTravel) {
   auto tp = read_gcode(
-      "G0 X1 Y1 Z2\n"        // 1
-      "G1 Z-0.5 F100\n"      // 2 shallow plunge: fine
-      "G1 X5 F600\n"         // 3
-      "G0 Z2\n"              // 4 retract from the cut: fine
-      "G0 X3 Y4\n"           // 5
-      "G1 Z-2.5 F100\n"      // 6 plunge 2.5 mm: over the 1 mm limit
-      "G0 X5 Y4\n"           // 7 rapid through the stock: crash
-      "G0 Z2\n"              // 8
-      "G0 X50\n");           // 9 outside the travel
+      "G0 X1 Y1 Z2\n"    // 1
+      "G1 Z-0.5 F100\n"  // 2 shallow plunge: fine
+      "G1 X5 F600\n"     // 3
+      "G0 Z2\n"          // 4 retract from the cut: fine
+      "G0 X3 Y4\n"       // 5
+      "G1 Z-2.5 F100\n"  // 6 plunge 2.5 mm: over the 1 mm limit
+      "G0 X5 Y4\n"       // 7 rapid through the stock: crash
+      "G0 Z2\n"          // 8
+      "G0 X50\n");       // 9 outside the travel
   ASSERT_TRUE(tp) << tp.error().to_string();
   auto options = small_stock();
   options.check_travel = true;
@@ -259,7 +271,8 @@ TEST(DryRun, WarnsAboutRapidsIntoMaterialDeepPlungesAndTravel) {
 
 TEST(DryRun, ComparesWithATarget) {
   const Tool ball = make_tool(ToolKind::ball);
-  auto tp = program({mv(MoveKind::rapid, -2, 3, 1), mv(MoveKind::feed, -2, 3, -1), mv(MoveKind::feed, 8, 3, -1)});
+  auto tp = program(
+      {mv(MoveKind::rapid, -2, 3, 1), mv(MoveKind::feed, -2, 3, -1), mv(MoveKind::feed, 8, 3, -1)});
   auto first = dry_run(tp, ball, small_stock());
   ASSERT_TRUE(first);
   // Against itself: no gouge, nothing left, everything on target.
@@ -284,7 +297,8 @@ TEST(DryRun, ComparesWithATarget) {
 }
 
 TEST(DryRun, FarAwayMovesAreHarmless) {
-  auto tp = program({mv(MoveKind::rapid, 1e9, -1e9, 1), mv(MoveKind::feed, -1e9, 1e9, -1), mv(MoveKind::feed, 3, 3, -1)});
+  auto tp = program({mv(MoveKind::rapid, 1e9, -1e9, 1), mv(MoveKind::feed, -1e9, 1e9, -1),
+                     mv(MoveKind::feed, 3, 3, -1)});
   auto r = dry_run(tp, make_tool(ToolKind::ball), small_stock());
   ASSERT_TRUE(r) << r.error().to_string();
   EXPECT_GT(r->removed_volume_mm3, 0.0);
@@ -302,7 +316,8 @@ TEST(DryRun, RejectsBadOptions) {
   options = small_stock();
   options.stock.size_x_mm = 1e6;
   options.stock.size_y_mm = 1e6;
-  EXPECT_EQ(dry_run(program({}), make_tool(ToolKind::ball), options).error().code, ErrorCode::too_large);
+  EXPECT_EQ(dry_run(program({}), make_tool(ToolKind::ball), options).error().code,
+            ErrorCode::too_large);
 }
 
 TEST(DryRunOutput, ErrorColoursAndMapLayout) {
@@ -312,11 +327,11 @@ TEST(DryRunOutput, ErrorColoursAndMapLayout) {
   const auto gouge = error_colour(-1.0, 0.05, 1.0), left = error_colour(1.0, 0.05, 1.0);
   EXPECT_GT(gouge[0], 150);  // red
   EXPECT_LT(gouge[2], 50);
-  EXPECT_GT(left[2], 150);   // blue
+  EXPECT_GT(left[2], 150);  // blue
   EXPECT_LT(left[0], 50);
   Heightfield carved(20, 30, 0.1, 0.0f), target(20, 30, 0.1, 0.0f);
-  carved.at(0, 0) = -0.5f;  // a gouge at the lowest row: the picture's bottom-left pixel
-  carved.at(19, 29) = 0.5f; // stock left at the top-right
+  carved.at(0, 0) = -0.5f;   // a gouge at the lowest row: the picture's bottom-left pixel
+  carved.at(19, 29) = 0.5f;  // stock left at the top-right
   auto img = error_map_image(carved, target, 0.05);
   ASSERT_TRUE(img) << img.error().to_string();
   EXPECT_EQ(img->cols, 240);  // widened for the legend

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <random>
 
-#include "basso/cam/simulate/dry_run.h"
-#include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
+#include "basso/cam/simulate/dry_run.h"
+#include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/tool_library.h"
 
 namespace basso::cam {
@@ -55,9 +55,11 @@ Toolpath two_tool_job(unsigned seed) {
       const double x = row % 2 ? 19 - 3 * k : 1 + 3 * k;
       finish.moves.push_back(mv(MoveKind::feed, x, y, k == 6 && row < 11 ? -1.0 : depth(rng)));
     }
-    if (row < 11) finish.moves.push_back(mv(MoveKind::feed, finish.moves.back().end.x, y + 1.6, -1.0));
+    if (row < 11)
+      finish.moves.push_back(mv(MoveKind::feed, finish.moves.back().end.x, y + 1.6, -1.0));
   }
-  finish.moves.push_back(mv(MoveKind::rapid, finish.moves.back().end.x, finish.moves.back().end.y, 5));
+  finish.moves.push_back(
+      mv(MoveKind::rapid, finish.moves.back().end.x, finish.moves.back().end.y, 5));
   tp.operations = {rough, finish};
   return tp;
 }
@@ -105,7 +107,8 @@ TEST(DryRunTools, TwoToolJobEqualsEachOperationCarvedInTurnWithItsTool) {
     const Heightfield& s = both->stock;
     ASSERT_EQ(s.size(), rough->stock.size());
     for (std::size_t i = 0; i < s.size(); ++i)
-      ASSERT_EQ(s.heights[i], std::min(rough->stock.heights[i], finish->stock.heights[i])) << "sample " << i;
+      ASSERT_EQ(s.heights[i], std::min(rough->stock.heights[i], finish->stock.heights[i]))
+          << "sample " << i;
     // And against brute force: every sample lowered by every straight move in program order,
     // each with its own operation's tool (dry_run.h's swept envelope, evaluated directly).
     for (int row = 0; row < s.rows; row += 2)
@@ -121,7 +124,8 @@ TEST(DryRunTools, TwoToolJobEqualsEachOperationCarvedInTurnWithItsTool) {
         ASSERT_NEAR(s.at(row, col), low, 1e-5) << "row " << row << " col " << col;
       }
     // Both tools left their mark, and the report says which tool carved which operation.
-    EXPECT_GT(samples_differing(s, finish->stock, 0.05), 100u) << "the rough cleared where the finish never went";
+    EXPECT_GT(samples_differing(s, finish->stock, 0.05), 100u)
+        << "the rough cleared where the finish never went";
     EXPECT_GT(samples_differing(s, rough->stock, 0.05), 100u) << "the finish went below the rough";
     ASSERT_EQ(both->operations.size(), 2u);
     EXPECT_EQ(both->operations[0].tool, "flat6");
@@ -167,7 +171,8 @@ TEST(DryRunTools, ABadToolNamesItsOperation) {
   auto r = dry_run(tp, job_stock());
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::invalid_argument);
-  EXPECT_NE(r.error().message.find("operations[1] ('finish raster-x')"), std::string::npos) << r.error().to_string();
+  EXPECT_NE(r.error().message.find("operations[1] ('finish raster-x')"), std::string::npos)
+      << r.error().to_string();
   EXPECT_NE(r.error().field.find("diameter_mm"), std::string::npos) << r.error().field;
 }
 
@@ -219,7 +224,8 @@ TEST(DryRunCancel, ACancelledTokenStopsTheDryRun) {
   Toolpath tp = two_tool_job(2);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> pos(0, 20), z(-2, 0.5);
-  for (int i = 0; i < 6000; ++i) tp.operations[1].moves.push_back(mv(MoveKind::feed, pos(rng), pos(rng), z(rng)));
+  for (int i = 0; i < 6000; ++i)
+    tp.operations[1].moves.push_back(mv(MoveKind::feed, pos(rng), pos(rng), z(rng)));
   for (int threads : {1, 2}) {
     DryRunOptions options = job_stock(threads);
     const CancelToken holder = options.cancel;  // the caller's copy

@@ -60,7 +60,9 @@ TEST(GcodeReader, InchesAndIncrementalAreResolvedToAbsoluteMillimetres) {
 }
 
 TEST(GcodeReader, CommentsCaseWhitespaceBlockDeleteAndPercent) {
-  auto tp = read_gcode("%\n(header comment)\nn10 g0 x 1 0 ( inline ) y2 ; trailing\n/G0 X99\n  G 1 X-1.5Z.5 f100\n%\n");
+  auto tp = read_gcode(
+      "%\n(header comment)\nn10 g0 x 1 0 ( inline ) y2 ; trailing\n/G0 X99\n  G 1 X-1.5Z.5 "
+      "f100\n%\n");
   ASSERT_TRUE(tp) << tp.error().to_string();
   auto moves = all_moves(*tp);
   ASSERT_EQ(moves.size(), 2u);
@@ -106,7 +108,8 @@ TEST(GcodeReader, FullCircleHelixAndTurns) {
 
 TEST(GcodeReader, ArcsInXzAndYzPlanes) {
   // G18: (u, v) = (z, x). From (x=10, z=0) around the origin counter-clockwise in (z, x).
-  auto tp = read_gcode("G0 X10 Y0 Z0\nG18 G3 X0 Z10 I-10 K0 F100\nG19 G0 Y10 Z0\nG2 Y0 Z10 J-10 K0\n");
+  auto tp =
+      read_gcode("G0 X10 Y0 Z0\nG18 G3 X0 Z10 I-10 K0 F100\nG19 G0 Y10 Z0\nG2 Y0 Z10 J-10 K0\n");
   ASSERT_TRUE(tp) << tp.error().to_string();
   auto moves = all_moves(*tp);
   EXPECT_EQ(moves[1].plane, Plane::xz);
@@ -168,7 +171,8 @@ TEST(GcodeReader, GrblToolChangeCommentAndM0MakeOperations) {
     ASSERT_TRUE(tp) << tp.error().to_string();
     std::vector<int> numbers;
     std::vector<std::size_t> sizes;
-    for (const auto& op : tp->operations) numbers.push_back(op.tool_number), sizes.push_back(op.moves.size());
+    for (const auto& op : tp->operations)
+      numbers.push_back(op.tool_number), sizes.push_back(op.moves.size());
     // T1 (M5 starts a spindle-off operation that keeps the change's M0); T2 through the plain M0
     // and the comment that a move cancelled; T3 from the M0 with the comment on its line.
     ASSERT_EQ(numbers, (std::vector<int>{1, 1, 2, 3})) << "dialect " << int(dialect);
@@ -196,8 +200,10 @@ TEST(GcodeReader, WrittenMultiToolProgramsSplitAtTheirToolChanges) {
     op.tool.kind = n == 1 ? ToolKind::flat : ToolKind::ball;
     op.tool_number = n;
     op.spindle_rpm = 18000;
-    op.moves = {Move{MoveKind::rapid, {1.0 * n, 1, 5}}, Move{MoveKind::feed, {1.0 * n, 1, -1}, {}, Plane::xy, 1, 300},
-                Move{MoveKind::feed, {4.0 * n, 2, -1}, {}, Plane::xy, 1, 900}, Move{MoveKind::rapid, {4.0 * n, 2, 5}}};
+    op.moves = {Move{MoveKind::rapid, {1.0 * n, 1, 5}},
+                Move{MoveKind::feed, {1.0 * n, 1, -1}, {}, Plane::xy, 1, 300},
+                Move{MoveKind::feed, {4.0 * n, 2, -1}, {}, Plane::xy, 1, 900},
+                Move{MoveKind::rapid, {4.0 * n, 2, 5}}};
     ir.operations.push_back(op);
   }
   for (Dialect dialect : {Dialect::grbl, Dialect::linuxcnc})
@@ -222,7 +228,8 @@ TEST(GcodeReader, WrittenMultiToolProgramsSplitAtTheirToolChanges) {
         ASSERT_GE(got.size(), want.size()) << *text;
         // The moves of the tool's operation, in order (the writer may add a Z-only rapid first).
         for (std::size_t i = 0; i < want.size(); ++i)
-          expect_point(got[got.size() - want.size() + i].end, want[i].end.x, want[i].end.y, want[i].end.z);
+          expect_point(got[got.size() - want.size() + i].end, want[i].end.x, want[i].end.y,
+                       want[i].end.z);
       }
     }
 }
@@ -341,7 +348,8 @@ TEST(GcodeReaderFile, ErrorsNameTheFile) {
 
 // A random program of rapids, feeds and arcs (ends exactly on their circles) in the XY plane.
 Toolpath random_toolpath(std::mt19937& rng) {
-  std::uniform_real_distribution<double> pos(-40, 40), depth(-3, 0), feed(200, 3000), angle(0.3, 5.5);
+  std::uniform_real_distribution<double> pos(-40, 40), depth(-3, 0), feed(200, 3000),
+      angle(0.3, 5.5);
   Toolpath tp;
   tp.operations.emplace_back();
   Operation& op = tp.operations[0];
@@ -364,7 +372,8 @@ Toolpath random_toolpath(std::mt19937& rng) {
       const double r = 2 + std::abs(pos(rng)) / 4, a0 = angle(rng), sweep = angle(rng);
       m.center = {p.x - r * std::cos(a0), p.y - r * std::sin(a0), p.z};
       const double a1 = a0 + (m.kind == MoveKind::arc_ccw ? sweep : -sweep);
-      m.end = {m.center.x + r * std::cos(a1), m.center.y + r * std::sin(a1), p.z + (i % 2 ? -0.5 : 0.0)};
+      m.end = {m.center.x + r * std::cos(a1), m.center.y + r * std::sin(a1),
+               p.z + (i % 2 ? -0.5 : 0.0)};
       m.feed_mm_per_min = std::round(feed(rng));
     }
     moves.push_back(m);
@@ -408,7 +417,8 @@ void expect_round_trip(Dialect dialect, GcodeDialect reader_dialect, double tol)
       const bool arc = want[i].kind == MoveKind::arc_cw || want[i].kind == MoveKind::arc_ccw;
       const double end_tol = arc ? tol : kLinearTol;
       expect_point(got[i].end, want[i].end.x, want[i].end.y, want[i].end.z, end_tol);
-      if (want[i].kind == MoveKind::feed || want[i].kind == MoveKind::arc_cw || want[i].kind == MoveKind::arc_ccw) {
+      if (want[i].kind == MoveKind::feed || want[i].kind == MoveKind::arc_cw ||
+          want[i].kind == MoveKind::arc_ccw) {
         EXPECT_NEAR(got[i].feed_mm_per_min, want[i].feed_mm_per_min, 1e-9);
       }
       if (want[i].kind == MoveKind::arc_cw || want[i].kind == MoveKind::arc_ccw) {

@@ -30,9 +30,14 @@ Toolpath small_job() {
   op.name = "finish raster-x";
   op.tool = ball3();
   op.spindle_rpm = 18000;
-  op.moves = {rapid(0, 0, 5),        rapid(0, 0, 1),         feed(0, 0, -0.5, 400),
-              feed(1.25, 0, -0.5, 1500), feed(2.5, 0, -0.7501, 1500), feed(2.5, 0.5, -0.7501, 1500),
-              feed(0, 0.5, -0.25, 1500), rapid(0, 0.5, 5)};
+  op.moves = {rapid(0, 0, 5),
+              rapid(0, 0, 1),
+              feed(0, 0, -0.5, 400),
+              feed(1.25, 0, -0.5, 1500),
+              feed(2.5, 0, -0.7501, 1500),
+              feed(2.5, 0.5, -0.7501, 1500),
+              feed(0, 0.5, -0.25, 1500),
+              rapid(0, 0.5, 5)};
   Toolpath tp;
   tp.operations.push_back(op);
   return tp;
@@ -67,8 +72,10 @@ TEST(GcodeWriter, LinuxcncExactTextWithToolChanges) {
   rough.spindle_rpm = 16000;
   rough.moves = {rapid(1, 1, 5), feed(1, 1, -1.23456, 300), rapid(1, 1, 5)};
   tp.operations.insert(tp.operations.begin(), rough);
-  auto text = write_gcode(tp, {.dialect = Dialect::linuxcnc, .blend_tolerance_mm = 0.01,
-                               .spindle_dwell_s = 1.5, .comments = true});
+  auto text = write_gcode(tp, {.dialect = Dialect::linuxcnc,
+                               .blend_tolerance_mm = 0.01,
+                               .spindle_dwell_s = 1.5,
+                               .comments = true});
   ASSERT_TRUE(text) << text.error().to_string();
   EXPECT_EQ(*text,
             "G21 G90 G17 G94 G64 P0.01\n"
@@ -127,12 +134,16 @@ TEST(GcodeWriter, ArcsAndDwellsAndPlanes) {
   Operation op;
   op.tool = ball3();
   op.spindle_rpm = 0;
-  op.moves = {rapid(0, 0, 1),
-              {.kind = MoveKind::arc_ccw, .end = {2, 0, 1}, .center = {1, 0, 1}, .feed_mm_per_min = 600},
-              {.kind = MoveKind::arc_cw, .end = {2, 0, 0}, .center = {2, 0, 0.5}, .plane = Plane::xz,
-               .feed_mm_per_min = 600},
-              {.kind = MoveKind::dwell, .end = {2, 0, 0}, .dwell_s = 0.25},
-              {.kind = MoveKind::pause, .end = {2, 0, 0}}};
+  op.moves = {
+      rapid(0, 0, 1),
+      {.kind = MoveKind::arc_ccw, .end = {2, 0, 1}, .center = {1, 0, 1}, .feed_mm_per_min = 600},
+      {.kind = MoveKind::arc_cw,
+       .end = {2, 0, 0},
+       .center = {2, 0, 0.5},
+       .plane = Plane::xz,
+       .feed_mm_per_min = 600},
+      {.kind = MoveKind::dwell, .end = {2, 0, 0}, .dwell_s = 0.25},
+      {.kind = MoveKind::pause, .end = {2, 0, 0}}};
   Toolpath tp;
   tp.operations.push_back(op);
   auto text = write_gcode(tp, {.dialect = Dialect::grbl});
@@ -163,8 +174,11 @@ TEST(GcodeWriter, RejectsWhatItCannotSay) {
   huge.operations[0].moves[2].end.z = -1e300;
   EXPECT_FALSE(write_gcode(huge));
   Toolpath turns = small_job();
-  turns.operations[0].moves.push_back({.kind = MoveKind::arc_cw, .end = {0, 0.5, 5}, .center = {1, 0.5, 5},
-                                       .turns = 3, .feed_mm_per_min = 100});
+  turns.operations[0].moves.push_back({.kind = MoveKind::arc_cw,
+                                       .end = {0, 0.5, 5},
+                                       .center = {1, 0.5, 5},
+                                       .turns = 3,
+                                       .feed_mm_per_min = 100});
   auto grbl = write_gcode(turns, {.dialect = Dialect::grbl});
   ASSERT_FALSE(grbl);
   EXPECT_EQ(grbl.error().code, ErrorCode::unsupported);
@@ -182,14 +196,15 @@ TEST(GcodeWriter, GrblProgramUsesOnlyGrblWords) {
   auto job = parse_job_spec(R"({"comments": true, "operations": [
       {"strategy": "rough", "tool": "flat3.175", "entry": "ramp"},
       {"strategy": "raster-xy", "tool": "ball3", "stepover_mm": 0.8},
-      {"strategy": "waterline", "tool": "taper1-10", "stepdown_mm": 0.7}]})", *lib);
+      {"strategy": "waterline", "tool": "taper1-10", "stepdown_mm": 0.7}]})",
+                            *lib);
   ASSERT_TRUE(job) << job.error().to_string();
   auto tp = plan_job(test::random_relief(40, 50, 0.2, 3, 2.0), *job);
   ASSERT_TRUE(tp) << tp.error().to_string();
   auto text = write_gcode(*tp, gcode_options(*job));
   ASSERT_TRUE(text);
-  const std::set<std::string> g_ok = {"0", "1", "2", "3", "4", "17", "18", "19", "20", "21", "28",
-                                      "30", "40", "54", "80", "90", "91", "92", "93", "94"};
+  const std::set<std::string> g_ok = {"0",  "1",  "2",  "3",  "4",  "17", "18", "19", "20", "21",
+                                      "28", "30", "40", "54", "80", "90", "91", "92", "93", "94"};
   const std::set<std::string> m_ok = {"0", "1", "2", "3", "4", "5", "7", "8", "9", "30"};
   std::istringstream in(*text);
   int lines = 0;

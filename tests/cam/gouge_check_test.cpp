@@ -7,8 +7,8 @@
 #include <random>
 
 #include "basso/cam/cl/cl_map.h"
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "toolpath_checks.h"
 
 namespace basso::cam {
@@ -19,8 +19,8 @@ using test::random_relief;
 
 // Deepest cut below `field` (+ allowance) of the single feed move a -> b, from the dry run's carved
 // Z-map: the stock starts far above the field, so every carved sample is the swept envelope.
-double dry_run_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a, const Point3& b,
-                        double stock_to_leave_mm) {
+double dry_run_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a,
+                        const Point3& b, double stock_to_leave_mm) {
   Toolpath tp;
   Operation op;
   op.tool = tool;
@@ -56,13 +56,16 @@ TEST(GougeChecker, BallAlongXAndOtherMovesMatchTheDryRunsSweptEnvelope) {
         const double allowance = trial % 4 == 0 ? 0.2 : 0.0;
         const GougeChecker check(field, tool, {.stock_to_leave_mm = allowance});
         // Along X (on a row or between rows) for most trials; any direction for some.
-        const double y = field.origin_y_mm + (trial % 3 == 0 ? 10 + 20 * u(rng) : std::round(10 + 20 * u(rng))) * 0.1;
+        const double y = field.origin_y_mm +
+                         (trial % 3 == 0 ? 10 + 20 * u(rng) : std::round(10 + 20 * u(rng))) * 0.1;
         const double x0 = field.origin_x_mm + 0.5 + 6.0 * u(rng), len = 0.05 + 3.0 * u(rng);
-        const double x1 = std::clamp(x0 + (u(rng) < 0.5 ? -len : len), field.origin_x_mm, field.origin_x_mm + 6.9);
+        const double x1 = std::clamp(x0 + (u(rng) < 0.5 ? -len : len), field.origin_x_mm,
+                                     field.origin_x_mm + 6.9);
         const double y1 = trial % 5 == 4 ? y + 1.0 * (u(rng) - 0.5) : y;
         const Point3 a{x0, y, -2.5 + 2.5 * u(rng)}, b{x1, y1, -2.5 + 2.5 * u(rng)};
         const double expected = dry_run_gouge_mm(field, tool, a, b, allowance);
-        EXPECT_NEAR(check.gouge_mm(a, b), expected, 2e-5) << "tool " << tool.name << " trial " << trial;
+        EXPECT_NEAR(check.gouge_mm(a, b), expected, 2e-5)
+            << "tool " << tool.name << " trial " << trial;
         gouging += expected > 1e-3;
       }
     }
@@ -82,7 +85,8 @@ TEST(GougeChecker, ClearEndsVariantEqualsTheFullScanOnRasterRows) {
       const int row = 5 + static_cast<int>(u(rng) * 40);
       auto cl = cutter_location_row(field, tool, row);
       ASSERT_TRUE(cl.has_value());
-      const int c0 = static_cast<int>(u(rng) * 70), c1 = std::min(79, c0 + 1 + static_cast<int>(u(rng) * 30));
+      const int c0 = static_cast<int>(u(rng) * 70),
+                c1 = std::min(79, c0 + 1 + static_cast<int>(u(rng) * 30));
       const Point3 a{field.x_mm(c0), field.y_mm(row), (*cl)[c0] + 0.01 * u(rng)};
       const Point3 b{field.x_mm(c1), field.y_mm(row), (*cl)[c1] + 0.01 * u(rng)};
       for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, a}})

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "basso/cam/gcode/grbl_check.h"
 #include "basso/base/grbl_codes.h"
+#include "basso/cam/gcode/grbl_check.h"
 
 namespace basso::cam {
 namespace {
@@ -25,10 +25,35 @@ int grbl_answer(const std::string& line, const std::string& setup = "") {
 }
 
 TEST(GrblCheck, AcceptsWhatGrblAccepts) {
-  for (const char* ok : {"G0 X1", "g0x1y2", "G21 G90 G17 G94", "G1 X1 F100 ; comment", "(only a comment)", "",
-                         "G55", "G61", "G91.1", "G40 G49 G80", "M3 S1000", "M5", "M8", "M9", "T5", "N100 G0 X1",
-                         "G28", "G28.1", "G30", "G92 X0", "G92.1", "G53 G0 X1", "G4 P0.5", "M0", "M1", "M2", "M30",
-                         "G93", "G20 G0 X1"})
+  for (const char* ok : {"G0 X1",
+                         "g0x1y2",
+                         "G21 G90 G17 G94",
+                         "G1 X1 F100 ; comment",
+                         "(only a comment)",
+                         "",
+                         "G55",
+                         "G61",
+                         "G91.1",
+                         "G40 G49 G80",
+                         "M3 S1000",
+                         "M5",
+                         "M8",
+                         "M9",
+                         "T5",
+                         "N100 G0 X1",
+                         "G28",
+                         "G28.1",
+                         "G30",
+                         "G92 X0",
+                         "G92.1",
+                         "G53 G0 X1",
+                         "G4 P0.5",
+                         "M0",
+                         "M1",
+                         "M2",
+                         "M30",
+                         "G93",
+                         "G20 G0 X1"})
     EXPECT_EQ(grbl_answer(ok), 0) << ok;
 }
 

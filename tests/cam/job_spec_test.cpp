@@ -48,7 +48,7 @@ TEST(JobSpec, ParsesTheFullExample) {
   EXPECT_EQ(job->operations[0].entry, RoughEntry::ramp);
   EXPECT_TRUE(job->operations[0].offset_loops);
   EXPECT_EQ(job->operations[1].name, "raster-x ball3");
-  EXPECT_EQ(job->operations[1].tool.feed_mm_per_min, 1200);  // override
+  EXPECT_EQ(job->operations[1].tool.feed_mm_per_min, 1200);   // override
   EXPECT_EQ(job->operations[1].tool.plunge_mm_per_min, 400);  // library default
   EXPECT_EQ(job->operations[2].tool.name, "ball1");
   EXPECT_EQ(job->operations[2].cut, CutDirection::conventional);
@@ -74,14 +74,15 @@ TEST(JobSpec, ListsEveryProblemAtOnce) {
   EXPECT_EQ(job.error().code, ErrorCode::invalid_spec);
   EXPECT_EQ(job.error().file, "bad.json");
   const std::string& msg = job.error().message;
-  for (const char* line : {"stock.width_mm must be > 0", "stock.thickness_mm must be a number",
-                           "dialect 'fanuc' is not one of grbl, linuxcnc", "colour is not a known field",
-                           "origin.xy 'middle' is not one of", "origin.z 'table' needs stock.thickness_mm",
-                           "operations[0].stepover_mm must be > 0", "operations[1].stepover_mm must be > 0",
-                           "operations[1].cut 'sideways'", "operations[2].strategy 'spiral'",
-                           "operations[2].tool 'nonexistent' is not in the tool library (",
-                           "operations[3].tool.diameter_mm", "operations[3].stepdown_mm must be > 0",
-                           "operations[4].strategy is required", "operations[4].feed_mm_per_min must be > 0"})
+  for (const char* line :
+       {"stock.width_mm must be > 0", "stock.thickness_mm must be a number",
+        "dialect 'fanuc' is not one of grbl, linuxcnc", "colour is not a known field",
+        "origin.xy 'middle' is not one of", "origin.z 'table' needs stock.thickness_mm",
+        "operations[0].stepover_mm must be > 0", "operations[1].stepover_mm must be > 0",
+        "operations[1].cut 'sideways'", "operations[2].strategy 'spiral'",
+        "operations[2].tool 'nonexistent' is not in the tool library (",
+        "operations[3].tool.diameter_mm", "operations[3].stepdown_mm must be > 0",
+        "operations[4].strategy is required", "operations[4].feed_mm_per_min must be > 0"})
     EXPECT_NE(msg.find(line), std::string::npos) << "missing: " << line << "\n" << msg;
   EXPECT_GE(problems.size(), 15u);
   EXPECT_TRUE(std::any_of(problems.begin(), problems.end(),
@@ -102,22 +103,29 @@ TEST(JobSpec, ImpossibleJobsAreClearErrors) {
   auto lib = library();
   // Tool wider than the stock is known from the spec alone.
   auto wide = parse_job_spec(R"({"stock": {"width_mm": 5, "height_mm": 40},
-      "operations": [{"strategy": "raster-x", "tool": "flat6"}]})", lib);
+      "operations": [{"strategy": "raster-x", "tool": "flat6"}]})",
+                             lib);
   ASSERT_FALSE(wide);
   EXPECT_NE(wide.error().message.find("operations[0].tool is wider (6 mm) than the stock (5 mm)"),
-            std::string::npos) << wide.error().message;
+            std::string::npos)
+      << wide.error().message;
   // Deeper than the stock and than the flutes: needs the relief.
   auto job = parse_job_spec(R"({"stock": {"width_mm": 30, "height_mm": 30, "thickness_mm": 5},
-      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})", lib);
+      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})",
+                            lib);
   ASSERT_TRUE(job) << job.error().to_string();
   Heightfield deep(50, 50, 0.2, -14.0f);
   auto plan = plan_job(deep, *job);
   ASSERT_FALSE(plan);
   EXPECT_EQ(plan.error().code, ErrorCode::impossible_job);
-  EXPECT_NE(plan.error().message.find("stock.thickness_mm the relief is 14 mm deep, deeper than the stock (5 mm)"),
-            std::string::npos) << plan.error().message;
-  EXPECT_NE(plan.error().message.find("operations[0].tool cuts 14 mm deep but its flute_length_mm is 12 mm"),
-            std::string::npos) << plan.error().message;
+  EXPECT_NE(plan.error().message.find(
+                "stock.thickness_mm the relief is 14 mm deep, deeper than the stock (5 mm)"),
+            std::string::npos)
+      << plan.error().message;
+  EXPECT_NE(plan.error().message.find(
+                "operations[0].tool cuts 14 mm deep but its flute_length_mm is 12 mm"),
+            std::string::npos)
+      << plan.error().message;
   // A relief that does not fit its stock.
   Heightfield big(400, 50, 0.2, -1.0f);
   auto fit = plan_job(big, *job);
@@ -140,8 +148,8 @@ TEST(JobSpec, PlansEveryOperationWithToolNumbersAndNoGouge) {
   ASSERT_FALSE(fractions.empty());
   EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
   EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
-  // The finishing raster does not gouge the relief placed at (1, 1) in the stock; the stock is larger
-  // than the relief, so its border is the stock top.
+  // The finishing raster does not gouge the relief placed at (1, 1) in the stock; the stock is
+  // larger than the relief, so its border is the stock top.
   Heightfield placed = relief;
   placed.origin_x_mm = 1, placed.origin_y_mm = 1;
   const auto brute = test::brute_map(placed, job->operations[1].tool, BorderMode::stock_top);
@@ -158,10 +166,12 @@ TEST(JobSpec, WorkOriginShiftsEveryMove) {
   auto lib = library();
   const Heightfield relief = test::random_relief(30, 40, 0.25, 2, 2.0);  // 9.75 x 7.25 mm
   auto base = parse_job_spec(R"({"stock": {"width_mm": 20, "height_mm": 10, "thickness_mm": 8},
-      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})", lib);
+      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})",
+                             lib);
   auto moved = parse_job_spec(R"({"stock": {"width_mm": 20, "height_mm": 10, "thickness_mm": 8},
       "origin": {"xy": "center", "z": "table"},
-      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})", lib);
+      "operations": [{"strategy": "raster-x", "tool": "ball3"}]})",
+                              lib);
   ASSERT_TRUE(base && moved);
   auto a = plan_job(relief, *base), b = plan_job(relief, *moved);
   ASSERT_TRUE(a && b);

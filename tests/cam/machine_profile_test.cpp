@@ -10,7 +10,8 @@
 namespace basso::cam {
 namespace {
 
-const std::filesystem::path kMachines = std::filesystem::path(BASSO_SOURCE_DIR) / "config" / "machines";
+const std::filesystem::path kMachines =
+    std::filesystem::path(BASSO_SOURCE_DIR) / "config" / "machines";
 
 TEST(MachineProfile, ShippedProfilesLoadAndValidate) {
   auto grbl = load_machine_profile(kMachines / "grbl-defaults.json");
@@ -38,21 +39,23 @@ TEST(MachineProfile, JsonRoundTrip) {
 }
 
 TEST(MachineProfile, ListsEveryProblemAtOnce) {
-  auto r = parse_machine_profile(R"({"name": "bad", "accel_mm_per_s2": [10, -1, 0], "planner_blocks": 0,
+  auto r =
+      parse_machine_profile(R"({"name": "bad", "accel_mm_per_s2": [10, -1, 0], "planner_blocks": 0,
                                      "junction_deviation_mm": "x", "speed": 3})",
-                                 "bad.json");
+                            "bad.json");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::invalid_spec);
   EXPECT_EQ(r.error().file, "bad.json");
   const std::string& m = r.error().message;
-  for (const char* part : {"accel_mm_per_s2[1]", "accel_mm_per_s2[2]", "planner_blocks", "junction_deviation_mm",
-                           "speed is not a machine profile field"})
+  for (const char* part : {"accel_mm_per_s2[1]", "accel_mm_per_s2[2]", "planner_blocks",
+                           "junction_deviation_mm", "speed is not a machine profile field"})
     EXPECT_NE(m.find(part), std::string::npos) << part << " in " << m;
   EXPECT_EQ(m.find("accel_mm_per_s2[0]"), std::string::npos);
 }
 
 TEST(MachineProfile, BadFilesAndShapes) {
-  EXPECT_EQ(load_machine_profile("/nonexistent/machine.json").error().code, ErrorCode::file_not_found);
+  EXPECT_EQ(load_machine_profile("/nonexistent/machine.json").error().code,
+            ErrorCode::file_not_found);
   EXPECT_EQ(parse_machine_profile("{ not json").error().code, ErrorCode::parse_error);
   EXPECT_EQ(parse_machine_profile("[1, 2]").error().code, ErrorCode::invalid_spec);
   auto wrong = parse_machine_profile(R"({"travel_mm": [1, 2]})");

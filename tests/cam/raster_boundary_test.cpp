@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/job_spec.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/toolpath_summary.h"
 #include "toolpath_checks.h"
@@ -81,7 +81,8 @@ TEST(RasterBoundary, ReliefCutsOnlyNearThePartAndCutsThePartAsStockDoes) {
     double worst = 0;
     for (int r = 0; r < f.rows; ++r)
       for (int c = 0; c < f.cols; ++c)
-        if (f.mask[f.index(r, c)]) worst = std::max<double>(worst, std::abs(a->stock.at(r, c) - b->stock.at(r, c)));
+        if (f.mask[f.index(r, c)])
+          worst = std::max<double>(worst, std::abs(a->stock.at(r, c) - b->stock.at(r, c)));
     EXPECT_LE(worst, 0.0101) << to_string(axis);
   }
 }
@@ -102,13 +103,15 @@ TEST(RasterBoundary, WithoutAMaskReliefIsStock) {
 TEST(RasterBoundary, JobSpecField) {
   auto lib = load_tool_library(std::string(BASSO_SOURCE_DIR) + "/config/tools.json");
   ASSERT_TRUE(lib);
-  auto ok = parse_job_spec(R"({"operations": [{"strategy": "raster-x", "tool": "ball3", "boundary": "relief"}]})", *lib);
+  auto ok = parse_job_spec(
+      R"({"operations": [{"strategy": "raster-x", "tool": "ball3", "boundary": "relief"}]})", *lib);
   ASSERT_TRUE(ok) << ok.error().to_string();
   EXPECT_EQ(ok->operations[0].boundary, MachiningBoundary::relief);
   std::vector<Error> problems;
-  auto bad = parse_job_spec(R"({"operations": [{"strategy": "raster-x", "tool": "ball3", "boundary": "part"},
+  auto bad = parse_job_spec(
+      R"({"operations": [{"strategy": "raster-x", "tool": "ball3", "boundary": "part"},
                                               {"strategy": "rough", "tool": "flat6", "boundary": "relief"}]})",
-                            *lib, "job.json", &problems);
+      *lib, "job.json", &problems);
   ASSERT_FALSE(bad);
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_EQ(problems[0].field, "operations[0].boundary");

@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/strategy/raster.h"
 #include "basso/core/heightmap_io.h"
 #include "toolpath_checks.h"
@@ -19,7 +19,8 @@ namespace {
 using test::make_tool;
 
 // Dry run of one raster of `field` against `field` itself: the deepest gouge, mm.
-double raster_gouge_mm(const Heightfield& field, const Tool& tool, RasterAxis axis, double stepover_mm) {
+double raster_gouge_mm(const Heightfield& field, const Tool& tool, RasterAxis axis,
+                       double stepover_mm) {
   RasterOptions o;
   o.axis = axis;
   o.stepover_mm = stepover_mm;
@@ -46,7 +47,7 @@ TEST(RasterGouge, SteepWallBetweenAdjacentSamplesAndThinPostAreNotCutInto) {
   for (int r = 0; r < f.rows; ++r)
     for (int c = 40; c < f.cols; ++c) f.at(r, c) = -2.0f;  // 3 mm step between columns 39 and 40
   for (int r = 28; r <= 30; ++r)
-    for (int c = 15; c <= 16; ++c) f.at(r, c) = -0.5f;      // tall thin post, 0.2 x 0.3 mm
+    for (int c = 15; c <= 16; ++c) f.at(r, c) = -0.5f;  // tall thin post, 0.2 x 0.3 mm
   const Tool ball = make_tool(ToolKind::ball, 3.0);
   // The straight move across the wall, from the CL at one sample to the CL at the next, gouges;
   // the repaired raster does not.
@@ -64,13 +65,15 @@ Heightfield random_steps(int rows, int cols, unsigned seed) {
   f.origin_y_mm = -2.0 * u(rng);
   for (int k = 0; k < 14; ++k) {  // random boxes at random heights
     const int r0 = static_cast<int>(u(rng) * rows), c0 = static_cast<int>(u(rng) * cols);
-    const int h = 1 + static_cast<int>(u(rng) * rows / 3), w = 1 + static_cast<int>(u(rng) * cols / 3);
+    const int h = 1 + static_cast<int>(u(rng) * rows / 3),
+              w = 1 + static_cast<int>(u(rng) * cols / 3);
     const float z = static_cast<float>(-3.0 * u(rng));
     for (int r = r0; r < std::min(rows, r0 + h); ++r)
       for (int c = c0; c < std::min(cols, c0 + w); ++c) f.at(r, c) = z;
   }
   for (int k = 0; k < 6; ++k)  // single-sample spikes
-    f.at(static_cast<int>(u(rng) * rows), static_cast<int>(u(rng) * cols)) = static_cast<float>(-u(rng));
+    f.at(static_cast<int>(u(rng) * rows), static_cast<int>(u(rng) * cols)) =
+        static_cast<float>(-u(rng));
   return f;
 }
 
@@ -112,7 +115,8 @@ TEST(RasterGouge, GougeCheckAgreesWithTheSweptEnvelopeBruteForce) {
       double brute = 0;
       for (int r = 0; r < f.rows; ++r)
         for (int c = 0; c < f.cols; ++c)
-          brute = std::max(brute, f.at(r, c) - swept_cutter_height(tool, a, b, f.x_mm(c), f.y_mm(r)));
+          brute =
+              std::max(brute, f.at(r, c) - swept_cutter_height(tool, a, b, f.x_mm(c), f.y_mm(r)));
       EXPECT_NEAR(segment_gouge_mm(f, tool, a, b), brute, 1e-9) << tool.name << " move " << i;
     }
 }
@@ -136,7 +140,8 @@ TEST(RasterGouge, ClearEndsFastPathAgreesWithFullScan) {
       const double full = check.gouge_mm(a, b);
       gouging += full > 1e-6;
       // (1e-7: the ends are on the float CL, clear only up to its rounding.)
-      EXPECT_NEAR(check.gouge_between_clear_ends_mm(a, b), full, 1e-7) << tool.name << " move " << i;
+      EXPECT_NEAR(check.gouge_between_clear_ends_mm(a, b), full, 1e-7)
+          << tool.name << " move " << i;
     }
     EXPECT_GT(gouging, 0) << tool.name;  // the straight CL-to-CL moves do gouge on steps
   }

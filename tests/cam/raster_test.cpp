@@ -15,7 +15,8 @@ using test::make_tool;
 
 double segment_distance(double px, double py, const Point3& a, const Point3& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-  const double u = len2 > 0 ? std::clamp(((px - a.x) * dx + (py - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+  const double u =
+      len2 > 0 ? std::clamp(((px - a.x) * dx + (py - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
   return std::hypot(px - a.x - u * dx, py - a.y - u * dy);
 }
 
@@ -27,7 +28,8 @@ double worst_coverage(const Heightfield& f, const Operation& op) {
       double best = 1e30;
       for (std::size_t i = 1; i < op.moves.size() && best > 0; ++i)
         if (op.moves[i].kind == MoveKind::feed)
-          best = std::min(best, segment_distance(f.x_mm(c), f.y_mm(r), op.moves[i - 1].end, op.moves[i].end));
+          best = std::min(
+              best, segment_distance(f.x_mm(c), f.y_mm(r), op.moves[i - 1].end, op.moves[i].end));
       worst = std::max(worst, best);
     }
   return worst;
@@ -73,7 +75,8 @@ TEST(Raster, NoGougeOnTheCLAndFullCoverageForEveryShape) {
     std::map<std::pair<long, long>, double> lowest_at_sample;
     for (std::size_t i = 1; i < op->moves.size(); ++i) {
       const auto &a = op->moves[i - 1].end, &b = op->moves[i].end;
-      if (op->moves[i].kind != MoveKind::feed || op->moves[i].feed_mm_per_min != t.feed_mm_per_min) continue;
+      if (op->moves[i].kind != MoveKind::feed || op->moves[i].feed_mm_per_min != t.feed_mm_per_min)
+        continue;
       const bool along_x = std::abs(a.y - b.y) < 1e-9, along_y = std::abs(a.x - b.x) < 1e-9;
       const bool vertical = along_x && along_y;
       if (!vertical && !(along_x && !along_y && (k.axis != RasterAxis::y)) &&
@@ -83,7 +86,8 @@ TEST(Raster, NoGougeOnTheCLAndFullCoverageForEveryShape) {
       for (int s = 0; s <= n; ++s) {
         const double u = static_cast<double>(s) / n;
         const Point3 p{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), a.z + u * (b.z - a.z)};
-        const double cx = (p.x - f.origin_x_mm) / f.pitch_mm, cy = (p.y - f.origin_y_mm) / f.pitch_mm;
+        const double cx = (p.x - f.origin_x_mm) / f.pitch_mm,
+                     cy = (p.y - f.origin_y_mm) / f.pitch_mm;
         if (std::abs(cx - std::round(cx)) > 1e-6 || std::abs(cy - std::round(cy)) > 1e-6) continue;
         const auto key = std::pair{std::lround(cy), std::lround(cx)};
         auto [it, inserted] = lowest_at_sample.try_emplace(key, p.z);
@@ -92,7 +96,8 @@ TEST(Raster, NoGougeOnTheCLAndFullCoverageForEveryShape) {
     }
     double worst_high = 0;
     for (const auto& [rc, z] : lowest_at_sample)
-      worst_high = std::max(worst_high, z - brute.cl.at(static_cast<int>(rc.first), static_cast<int>(rc.second)));
+      worst_high = std::max(
+          worst_high, z - brute.cl.at(static_cast<int>(rc.first), static_cast<int>(rc.second)));
     EXPECT_LE(worst_high, o.tolerance_mm + 1e-5);
     EXPECT_LE(worst_coverage(f, *op), o.stepover_mm / 2 + 1e-9);
   }
@@ -138,9 +143,11 @@ TEST(Raster, ZigzagStaysDownBetweenPassesOnAFlatField) {
 
 TEST(Raster, ScallopStepoverFormula) {
   // Ball: s = 2 sqrt(2 R h - h^2).
-  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::ball, 3), 0.01), 2 * std::sqrt(2 * 1.5 * 0.01 - 1e-4), 1e-12);
+  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::ball, 3), 0.01),
+              2 * std::sqrt(2 * 1.5 * 0.01 - 1e-4), 1e-12);
   // A 60-degree V-bit: s = 2 h tan(30°).
-  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::vbit, 6), 0.1), 2 * 0.1 * std::tan(M_PI / 6), 1e-12);
+  EXPECT_NEAR(stepover_for_scallop_mm(make_tool(ToolKind::vbit, 6), 0.1),
+              2 * 0.1 * std::tan(M_PI / 6), 1e-12);
   RasterOptions o{.scallop_height_mm = 0.01};
   EXPECT_NEAR(resolved_stepover_mm(make_tool(ToolKind::ball, 3), o), 0.34583, 1e-5);
   Tool t = make_tool(ToolKind::ball, 3);

@@ -29,7 +29,8 @@ Heightfield simulate_flat(const Heightfield& f, const Tool& t, const Operation& 
   const double R = t.radius_mm(), p = f.pitch_mm;
   for (std::size_t i = 1; i < op.moves.size(); ++i) {
     const Point3 a = op.moves[i - 1].end, b = op.moves[i].end;
-    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / (0.25 * p))));
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / (0.25 * p))));
     for (int s = 0; s <= n; ++s) {
       const double u = static_cast<double>(s) / n;
       const double x = a.x + u * (b.x - a.x), y = a.y + u * (b.y - a.y), zz = a.z + u * (b.z - a.z);
@@ -59,8 +60,11 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
                    (border == BorderMode::open_air ? " open air" : " stock top"));
       const Heightfield f = test::random_relief(50, 64, 0.2, 11, 4.0);
       const Tool t = flat(2.0);
-      RoughingOptions o{.stepdown_mm = 1.0, .stepover_mm = 0.8, .stock_to_leave_mm = 0.3,
-                        .entry = entry, .border = border};
+      RoughingOptions o{.stepdown_mm = 1.0,
+                        .stepover_mm = 0.8,
+                        .stock_to_leave_mm = 0.3,
+                        .entry = entry,
+                        .border = border};
       auto op = rough_z_level(f, t, o);
       ASSERT_TRUE(op) << op.error().to_string();
       // No gouge: the path stays the stock to leave above the plain CL wherever it passes.
@@ -76,7 +80,8 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
       // Every sample of a pass line where the tool fits at a level is cut down to that level.
       auto cls = cutter_location_map(f, t, {.border = border, .stock_to_leave_mm = 0.3});
       ASSERT_TRUE(cls);
-      const auto levels = roughing_levels(*std::min_element(cls->heights.begin(), cls->heights.end()), 1.0);
+      const auto levels =
+          roughing_levels(*std::min_element(cls->heights.begin(), cls->heights.end()), 1.0);
       ASSERT_FALSE(levels.empty());
       const int step = 4;  // 0.8 mm at 0.2 mm pitch
       int checked = 0;
@@ -91,12 +96,15 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
       // Cutting happens only at the levels (ramps excepted), entries and ramps at plunge feed.
       std::set<long> zs;
       for (const auto& m : op->moves)
-        if (m.kind == MoveKind::feed && m.feed_mm_per_min == t.feed_mm_per_min) zs.insert(std::lround(m.end.z * 1e6));
+        if (m.kind == MoveKind::feed && m.feed_mm_per_min == t.feed_mm_per_min)
+          zs.insert(std::lround(m.end.z * 1e6));
       for (long z : zs)
-        EXPECT_TRUE(std::any_of(levels.begin(), levels.end(), [&](double l) { return std::lround(l * 1e6) == z; }))
-            << z * 1e-6;
+        EXPECT_TRUE(std::any_of(levels.begin(), levels.end(), [&](double l) {
+          return std::lround(l * 1e6) == z;
+        })) << z * 1e-6;
       for (std::size_t i = 1; i < op->moves.size(); ++i) {
-        if (op->moves[i].kind == MoveKind::feed && op->moves[i].end.z < op->moves[i - 1].end.z - 1e-9) {
+        if (op->moves[i].kind == MoveKind::feed &&
+            op->moves[i].end.z < op->moves[i - 1].end.z - 1e-9) {
           EXPECT_EQ(op->moves[i].feed_mm_per_min, t.plunge_mm_per_min);
         }
       }
@@ -107,7 +115,8 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
 TEST(Roughing, OffsetLoopsNeverCutIntoTheSkinAndClearEveryReachableSample) {
   const Heightfield f = test::random_relief(44, 56, 0.2, 12, 3.0);
   const Tool t = flat(2.0);
-  RoughingOptions o{.stepdown_mm = 1.0, .stepover_mm = 0.8, .stock_to_leave_mm = 0.3, .offset_loops = true};
+  RoughingOptions o{
+      .stepdown_mm = 1.0, .stepover_mm = 0.8, .stock_to_leave_mm = 0.3, .offset_loops = true};
   auto op = rough_z_level(f, t, o);
   ASSERT_TRUE(op) << op.error().to_string();
   const auto cl0 = test::brute_map(f, t, BorderMode::open_air);
@@ -115,7 +124,8 @@ TEST(Roughing, OffsetLoopsNeverCutIntoTheSkinAndClearEveryReachableSample) {
   const Heightfield stock = simulate_flat(f, t, *op);
   auto cls = cutter_location_map(f, t, {.stock_to_leave_mm = 0.3});
   ASSERT_TRUE(cls);
-  const auto levels = roughing_levels(*std::min_element(cls->heights.begin(), cls->heights.end()), 1.0);
+  const auto levels =
+      roughing_levels(*std::min_element(cls->heights.begin(), cls->heights.end()), 1.0);
   int checked = 0;
   for (int r = 0; r < f.rows; ++r)
     for (int c = 0; c < f.cols; ++c) {
@@ -133,8 +143,11 @@ TEST(Roughing, OffsetLoopsNeverCutIntoTheSkinAndClearEveryReachableSample) {
 
 TEST(Roughing, RampEntriesDescendAtTheRampAngle) {
   Heightfield f(20, 60, 0.25, -2.0f);
-  RoughingOptions o{.stepdown_mm = 1.0, .stepover_mm = 1.0, .stock_to_leave_mm = 0.0,
-                    .entry = RoughEntry::ramp, .ramp_angle_deg = 5.0};
+  RoughingOptions o{.stepdown_mm = 1.0,
+                    .stepover_mm = 1.0,
+                    .stock_to_leave_mm = 0.0,
+                    .entry = RoughEntry::ramp,
+                    .ramp_angle_deg = 5.0};
   auto op = rough_z_level(f, flat(3.0), o);
   ASSERT_TRUE(op) << op.error().to_string();
   int ramps = 0;

@@ -36,9 +36,10 @@ Rs274Run rs274(const std::string& program) {
   fs::create_directories(dir);
   const fs::path nc = dir / "program.ngc", tbl = dir / "tool.tbl", out = dir / "out.txt";
   std::ofstream(nc) << program;
-  std::ofstream(tbl) << "T1 P1 D3.175 Z0 ;ball\nT2 P2 D3 Z0 ;ball\nT3 P3 D1 Z0 ;ball\nT4 P4 D6 Z0 ;flat\n";
-  const std::string cmd = rs274_path() + " -t " + tbl.string() + " -g " + nc.string() + " < /dev/null > " +
-                          out.string() + " 2>&1";
+  std::ofstream(tbl)
+      << "T1 P1 D3.175 Z0 ;ball\nT2 P2 D3 Z0 ;ball\nT3 P3 D1 Z0 ;ball\nT4 P4 D6 Z0 ;flat\n";
+  const std::string cmd = rs274_path() + " -t " + tbl.string() + " -g " + nc.string() +
+                          " < /dev/null > " + out.string() + " 2>&1";
   Rs274Run r;
   r.status = std::system(cmd.c_str());
   std::ifstream in(out);
@@ -102,7 +103,8 @@ TEST(Rs274, AcceptsEveryDialectsProgram) {
     EXPECT_EQ(static_cast<std::size_t>(count(r.output, "STRAIGHT_FEED(")), feeds);
     if (d == Dialect::linuxcnc) {
       EXPECT_EQ(count(r.output, "CHANGE_TOOL("), 2);  // flat, then ball3 (shared by two operations)
-      EXPECT_NE(r.output.find("SET_MOTION_CONTROL_MODE(CANON_CONTINUOUS, 0.010000)"), std::string::npos);
+      EXPECT_NE(r.output.find("SET_MOTION_CONTROL_MODE(CANON_CONTINUOUS, 0.010000)"),
+                std::string::npos);
     }
   }
 }

@@ -74,7 +74,8 @@ TEST(RunTimePlanner, ArcIsSplitByArcToleranceAndRunsAtFeed) {
   circle.feed_mm_per_min = v * 60;
   // GRBL mc_arc: segments = floor(0.5 * angle * r / sqrt(tol (2r - tol))).
   const std::size_t n = grbl_arc_segments({r, 0, 0}, circle, m.arc_tolerance_mm);
-  EXPECT_EQ(n, static_cast<std::size_t>(std::floor(std::numbers::pi * r / std::sqrt(0.002 * (2 * r - 0.002)))));
+  EXPECT_EQ(n, static_cast<std::size_t>(
+                   std::floor(std::numbers::pi * r / std::sqrt(0.002 * (2 * r - 0.002)))));
   const double chords = n * 2 * r * std::sin(std::numbers::pi / n);
   // Junctions between chords allow more than v, so: the polygon at feed plus one ramp up and down.
   // (The ramps run over the first and last chords, which point almost along Y; their axis-limited
@@ -188,7 +189,8 @@ TEST(RunTimePlannerIncremental, DwellsStopTheMachineAndWaitUntilLeavesAGap) {
 }
 
 TEST(RunTimePlanner, FeedOnlyTimeIsLengthOverFeed) {
-  auto est = estimate_run_time(program({feed_to(30, 40, 0, 600), feed_to(30, 40, -5, 300)}), profile(100));
+  auto est =
+      estimate_run_time(program({feed_to(30, 40, 0, 600), feed_to(30, 40, -5, 300)}), profile(100));
   ASSERT_TRUE(est);
   EXPECT_NEAR(est->feed_only_s, 50.0 / 10.0 + 5.0 / 5.0, 1e-12);
   EXPECT_NEAR(est->length_mm, 55.0, 1e-12);

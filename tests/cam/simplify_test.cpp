@@ -10,8 +10,8 @@ namespace basso::cam {
 namespace {
 
 // z of the simplified polyline at sample k.
-double line_z(const std::vector<double>& s, const std::vector<double>& z, const std::vector<int>& kept,
-              int k) {
+double line_z(const std::vector<double>& s, const std::vector<double>& z,
+              const std::vector<int>& kept, int k) {
   for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
     const int a = kept[i], b = kept[i + 1];
     if (k >= a && k <= b) return z[a] + (z[b] - z[a]) * (s[k] - s[a]) / (s[b] - s[a]);
@@ -43,8 +43,10 @@ TEST(SimplifyAboveFloor, RandomProfilesStayBetweenFloorAndTolerance) {
     for (int k = 0; k < n; ++k) {
       s[k] = 0.1 * k;
       slope += 0.05 * u(rng);
-      if (trial % 3 == 0) zz = 0.3 * u(rng);  // rough noise
-      else zz += 0.1 * slope;                  // smooth relief
+      if (trial % 3 == 0)
+        zz = 0.3 * u(rng);  // rough noise
+      else
+        zz += 0.1 * slope;  // smooth relief
       z[k] = zz;
     }
     for (double tol : {0.0, 0.001, 0.01, 0.1}) expect_valid(s, z, tol);
@@ -79,8 +81,10 @@ TEST(SimplifyInBand, RandomProfilesStayInTheBandAndBeatTheFloorVersion) {
     for (int k = 0; k < n; ++k) {
       s[k] = 0.1 * k;
       slope += 0.05 * u(rng);
-      if (trial % 3 == 0) zz = 0.3 * u(rng);
-      else zz += 0.1 * slope;
+      if (trial % 3 == 0)
+        zz = 0.3 * u(rng);
+      else
+        zz += 0.1 * slope;
       z[k] = zz;
     }
     for (double tol : {0.0, 0.001, 0.01, 0.1}) expect_in_band(s, z, tol);
@@ -92,7 +96,8 @@ TEST(SimplifyInBand, RandomProfilesStayInTheBandAndBeatTheFloorVersion) {
 
 TEST(SimplifyInBand, BridgesAHillThatTheFloorVersionMustSampleEverywhere) {
   std::vector<double> s, z;
-  for (int k = 0; k <= 40; ++k) s.push_back(0.1 * k), z.push_back(-0.02 * (k - 20) * (k - 20) * 0.01);
+  for (int k = 0; k <= 40; ++k)
+    s.push_back(0.1 * k), z.push_back(-0.02 * (k - 20) * (k - 20) * 0.01);
   EXPECT_EQ(simplify_above_floor(s, z, 0.01).size(), 41u);  // every chord of a hill dips below it
   EXPECT_LT(simplify_in_band(s, z, 0.01).size(), 12u);
   expect_in_band(s, z, 0.01);
@@ -107,7 +112,8 @@ TEST(SimplifyAboveFloor, StraightLineKeepsOnlyItsEnds) {
 TEST(SimplifyAboveFloor, KeepsTheTipOfAPeakButCutsAcrossAValley) {
   // A peak must be kept (any chord across it dips below the CL); a shallow valley within the
   // tolerance is bridged (the chord passes above the CL there, never below).
-  std::vector<double> s{0, 1, 2, 3, 4}, peak{0, 0.5, 1, 0.5, 0}, valley{0, -0.004, -0.008, -0.004, 0};
+  std::vector<double> s{0, 1, 2, 3, 4}, peak{0, 0.5, 1, 0.5, 0},
+      valley{0, -0.004, -0.008, -0.004, 0};
   const auto kp = simplify_above_floor(s, peak, 0.01);
   EXPECT_NE(std::find(kp.begin(), kp.end(), 2), kp.end());
   EXPECT_EQ(simplify_above_floor(s, valley, 0.01), (std::vector<int>{0, 4}));
@@ -125,7 +131,8 @@ TEST(SimplifyAboveFloor, TinyInputs) {
 // with free vertex heights (at samples only) uses at most one more.
 TEST(SimplifyInBand, NearlyTheLeastSegmentsOnAParabola) {
   std::vector<double> s, z;
-  for (int k = 0; k <= 1000; ++k) s.push_back(0.1 * k), z.push_back(-0.01 * (0.1 * k - 50) * (0.1 * k - 50));
+  for (int k = 0; k <= 1000; ++k)
+    s.push_back(0.1 * k), z.push_back(-0.01 * (0.1 * k - 50) * (0.1 * k - 50));
   const auto v = simplify_in_band(s, z, 0.01);
   EXPECT_GE(v.size() - 1, 50u);
   EXPECT_LE(v.size() - 1, 51u);

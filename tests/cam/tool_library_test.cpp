@@ -13,7 +13,8 @@ namespace {
 TEST(ToolLibrary, ShippedLibraryHasTheCommonRouterBits) {
   auto lib = load_tool_library(std::string(BASSO_SOURCE_DIR) + "/config/tools.json");
   ASSERT_TRUE(lib) << lib.error().to_string();
-  for (const char* name : {"flat6", "flat6.35", "ball3.175", "ball6", "taper1-10", "vbit60", "vbit90"})
+  for (const char* name :
+       {"flat6", "flat6.35", "ball3.175", "ball6", "taper1-10", "vbit60", "vbit90"})
     EXPECT_NE(lib->find(name), nullptr) << name;
   const Tool* v60 = lib->find("vbit60");
   ASSERT_NE(v60, nullptr);
@@ -62,7 +63,8 @@ TEST(ToolLibrary, ListsEveryProblemWithItsField) {
   EXPECT_TRUE(has("tools[3].name"));  // missing
   EXPECT_TRUE(has("tools[4].diameter_mm"));
   // The one error's message carries every problem, one per line.
-  EXPECT_NE(lib.error().message.find("tools[0].diameter_mm must be a number > 0"), std::string::npos)
+  EXPECT_NE(lib.error().message.find("tools[0].diameter_mm must be a number > 0"),
+            std::string::npos)
       << lib.error().message;
   EXPECT_NE(lib.error().message.find("spoon"), std::string::npos);
 }

@@ -154,7 +154,8 @@ TEST(ToolValidate, NamesTheFieldAndListsEveryProblem) {
 }
 
 TEST(ToolKindNames, RoundTripAndRejectUnknown) {
-  for (auto k : {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit, ToolKind::tapered_ball})
+  for (auto k :
+       {ToolKind::flat, ToolKind::ball, ToolKind::bull, ToolKind::vbit, ToolKind::tapered_ball})
     EXPECT_EQ(tool_kind_from_string(to_string(k)).value(), k);
   auto bad = tool_kind_from_string("spoon");
   ASSERT_FALSE(bad);

@@ -31,13 +31,16 @@ inline Tool make_tool(ToolKind kind, double d) {
 }
 
 // A smooth random relief in [-depth, 0] with a little noise: bumps of random size and height.
-inline Heightfield random_relief(int rows, int cols, double pitch, unsigned seed, double depth = 3.0) {
+inline Heightfield random_relief(int rows, int cols, double pitch, unsigned seed,
+                                 double depth = 3.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   Heightfield f(rows, cols, pitch, 0.0f);
   f.origin_x_mm = 10.0 * u(rng);
   f.origin_y_mm = -5.0 * u(rng);
-  struct Bump { double x, y, s, a; };
+  struct Bump {
+    double x, y, s, a;
+  };
   std::vector<Bump> bumps;
   for (int i = 0; i < 6; ++i)
     bumps.push_back({u(rng) * cols, u(rng) * rows, 3 + u(rng) * rows / 3.0, u(rng)});
@@ -58,8 +61,10 @@ inline double brute_cl(const Heightfield& f, const Tool& t, double x, double y, 
   const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
   const int reach = static_cast<int>(std::ceil(R / p)) + 1;
   double best = -std::numeric_limits<double>::infinity();
-  for (int r = static_cast<int>(std::floor(cy)) - reach; r <= static_cast<int>(std::ceil(cy)) + reach; ++r)
-    for (int c = static_cast<int>(std::floor(cx)) - reach; c <= static_cast<int>(std::ceil(cx)) + reach; ++c) {
+  for (int r = static_cast<int>(std::floor(cy)) - reach;
+       r <= static_cast<int>(std::ceil(cy)) + reach; ++r)
+    for (int c = static_cast<int>(std::floor(cx)) - reach;
+         c <= static_cast<int>(std::ceil(cx)) + reach; ++c) {
       const double d = std::hypot((c - cx) * p, (r - cy) * p);
       if (d > R + 1e-12) continue;
       const bool in = r >= 0 && c >= 0 && r < f.rows && c < f.cols;
@@ -81,8 +86,8 @@ inline BruteMap brute_map(const Heightfield& f, const Tool& t, BorderMode border
   m.cl.origin_y_mm = f.origin_y_mm - ring * f.pitch_mm;
   for (int r = 0; r < m.cl.rows; ++r)
     for (int c = 0; c < m.cl.cols; ++c)
-      m.cl.at(r, c) = static_cast<float>(
-          std::max(-1e30, brute_cl(f, t, m.cl.x_mm(c), m.cl.y_mm(r), border)));
+      m.cl.at(r, c) =
+          static_cast<float>(std::max(-1e30, brute_cl(f, t, m.cl.x_mm(c), m.cl.y_mm(r), border)));
   return m;
 }
 
@@ -93,7 +98,8 @@ inline double min_clearance(const Heightfield& cl, const Point3& a, const Point3
   const double ax = (a.x - cl.origin_x_mm) / p, ay = (a.y - cl.origin_y_mm) / p;
   const double bx = (b.x - cl.origin_x_mm) / p, by = (b.y - cl.origin_y_mm) / p;
   auto at = [&](int r, int c) {
-    return (r < 0 || c < 0 || r >= cl.rows || c >= cl.cols) ? -1e30 : static_cast<double>(cl.at(r, c));
+    return (r < 0 || c < 0 || r >= cl.rows || c >= cl.cols) ? -1e30
+                                                            : static_cast<double>(cl.at(r, c));
   };
   double worst = std::numeric_limits<double>::infinity();
   for (int pass = 0; pass < 2; ++pass) {

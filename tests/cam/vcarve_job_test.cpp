@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/cam/job_spec.h"
+#include "basso/cam/simulate/dry_run.h"
 
 namespace basso::cam {
 namespace {

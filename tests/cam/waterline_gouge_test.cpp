@@ -99,7 +99,8 @@ bool on_contour(const Heightfield& f, const Tool& t, BorderMode border, const te
     }
     if (reach >= z - 1e-5) return ++on_line, true;
     // Linear along the edge of the brute-force map (its origin is shifted by the ring).
-    const double mx = (p.x - map.cl.origin_x_mm) / f.pitch_mm, my = (p.y - map.cl.origin_y_mm) / f.pitch_mm;
+    const double mx = (p.x - map.cl.origin_x_mm) / f.pitch_mm,
+                 my = (p.y - map.cl.origin_y_mm) / f.pitch_mm;
     const int c = vertical ? static_cast<int>(std::lround(mx)) : static_cast<int>(std::floor(mx));
     const int r = vertical ? static_cast<int>(std::floor(my)) : static_cast<int>(std::lround(my));
     const int r1 = vertical ? r + 1 : r, c1 = vertical ? c : c + 1;
@@ -147,7 +148,9 @@ void expect_good_loops(const Heightfield& f, const Tool& t, const WaterlineOptio
   EXPECT_GT(checked, 50) << to_string(t.kind) << " border " << static_cast<int>(o.border);
   // Not vacuous: many are marching-squares vertices (the others are midpoints of segments split
   // round a convex wall or a cliff's rim, pushed off it).
-  EXPECT_GT(on_line, 50) << to_string(t.kind) << " border " << static_cast<int>(o.border);  // most loop vertices are marching-squares vertices
+  EXPECT_GT(on_line, 50) << to_string(t.kind) << " border "
+                         << static_cast<int>(
+                                o.border);  // most loop vertices are marching-squares vertices
 }
 
 TEST(WaterlineGouge, PointClIsTheBruteForceClAndTheCheckersStandingGouge) {
@@ -164,8 +167,10 @@ TEST(WaterlineGouge, PointClIsTheBruteForceClAndTheCheckersStandingGouge) {
       for (int i = 0; i < 300; ++i) {
         const double x = ux(rng), y = uy(rng), z = uz(rng);
         const double exact = points.at(x, y), brute = test::brute_cl(f, t, x, y, border);
-        if (std::isinf(brute)) EXPECT_LT(exact, -1e200);
-        else EXPECT_NEAR(exact, brute, 1e-6) << x << ", " << y;
+        if (std::isinf(brute))
+          EXPECT_LT(exact, -1e200);
+        else
+          EXPECT_NEAR(exact, brute, 1e-6) << x << ", " << y;
         EXPECT_NEAR(std::max(0.0, exact - z), check.gouge_mm({x, y, z}, {x, y, z}), 1e-9);
         // The padded rim only adds material to cut: never lower.
         EXPECT_GE(points.at(x, y, 0.05), exact);
@@ -254,10 +259,10 @@ TEST(WaterlineGouge, LoopsAtTheBorderAndCornersInBothBorderModes) {
     // one (a loop vertex at the cliff would cut up to 1.5 mm here); what rounding leaves is its
     // 0.5 um times the slope of a steep but smooth wall.
     const Worst rounded = worst_gouge(check, *op, 1e-3);
-    EXPECT_LE(rounded.gouge_mm, 0.02) << "border " << static_cast<int>(border) << " move "
-                                      << rounded.move << " to " << op->moves[rounded.move].end.x
-                                      << ", " << op->moves[rounded.move].end.y << ", "
-                                      << op->moves[rounded.move].end.z;
+    EXPECT_LE(rounded.gouge_mm, 0.02)
+        << "border " << static_cast<int>(border) << " move " << rounded.move << " to "
+        << op->moves[rounded.move].end.x << ", " << op->moves[rounded.move].end.y << ", "
+        << op->moves[rounded.move].end.z;
     expect_good_loops(f, t, o);
   }
 }
@@ -265,7 +270,8 @@ TEST(WaterlineGouge, LoopsAtTheBorderAndCornersInBothBorderModes) {
 TEST(WaterlineGouge, ClearingLoopsAreExactlyGougeFree) {
   const Heightfield f = walled_relief(40, 40, 0.25, 21);
   for (const Tool& t : {make_tool(ToolKind::ball, 2.0), make_tool(ToolKind::vbit, 3.0)}) {
-    auto op = waterline_finish(f, t, {.stepdown_mm = 0.7, .clear_levels = true, .stepover_mm = 0.5});
+    auto op =
+        waterline_finish(f, t, {.stepdown_mm = 0.7, .clear_levels = true, .stepover_mm = 0.5});
     ASSERT_TRUE(op) << op.error().to_string();
     const GougeChecker check(f, t);
     const Worst w = worst_gouge(check, *op);

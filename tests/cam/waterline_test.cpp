@@ -85,7 +85,8 @@ TEST(IsoContours, OrientationKeepsTheHighSideOnTheLeft) {
   // A single round island: CL > z inside, the loop runs counter-clockwise around it.
   Heightfield cl(21, 21, 1.0, -3.0f);
   for (int r = 0; r < 21; ++r)
-    for (int c = 0; c < 21; ++c) cl.at(r, c) = static_cast<float>(-std::hypot(r - 10, c - 10) * 0.2);
+    for (int c = 0; c < 21; ++c)
+      cl.at(r, c) = static_cast<float>(-std::hypot(r - 10, c - 10) * 0.2);
   auto loops = iso_contours(cl, -1.0, -10.0);
   ASSERT_EQ(loops.size(), 1u);
   EXPECT_GT(signed_area(loops[0]), 0);
@@ -113,8 +114,8 @@ TEST(Waterline, ConventionalReversesTheLoops) {
   for (int r = 10; r < 20; ++r)
     for (int c = 10; c < 20; ++c) f.at(r, c) = 0.0f;  // a square island
   auto climb = waterline_finish(f, ball(1.0), {.stepdown_mm = 1.0, .tolerance_mm = 0.0});
-  auto conv = waterline_finish(f, ball(1.0), {.stepdown_mm = 1.0, .cut = CutDirection::conventional,
-                                              .tolerance_mm = 0.0});
+  auto conv = waterline_finish(
+      f, ball(1.0), {.stepdown_mm = 1.0, .cut = CutDirection::conventional, .tolerance_mm = 0.0});
   ASSERT_TRUE(climb && conv);
   auto area = [](const Operation& op) {
     ContourLoop pts;
@@ -131,13 +132,16 @@ TEST(Waterline, ClearingLoopsNeverGougeAndFillTheLevel) {
   const Heightfield f = test::random_relief(40, 48, 0.25, 6);
   const Tool t = ball(2.0);
   auto plain = waterline_finish(f, t, {.stepdown_mm = 0.8});
-  auto cleared = waterline_finish(f, t, {.stepdown_mm = 0.8, .clear_levels = true, .stepover_mm = 0.6});
-  ASSERT_TRUE(plain && cleared) << (plain ? cleared.error().to_string() : plain.error().to_string());
+  auto cleared =
+      waterline_finish(f, t, {.stepdown_mm = 0.8, .clear_levels = true, .stepover_mm = 0.6});
+  ASSERT_TRUE(plain && cleared) << (plain ? cleared.error().to_string()
+                                          : plain.error().to_string());
   EXPECT_GT(cleared->moves.size(), plain->moves.size() + 50);
   // Every move, by the exact swept criterion (the dry run's kernel), up to float rounding.
   const GougeChecker check(f, t);
   for (std::size_t i = 1; i < cleared->moves.size(); ++i)
-    ASSERT_LE(check.gouge_mm(cleared->moves[i - 1].end, cleared->moves[i].end), 3e-7) << "move " << i;
+    ASSERT_LE(check.gouge_mm(cleared->moves[i - 1].end, cleared->moves[i].end), 3e-7)
+        << "move " << i;
   // Every relief sample where the tool fits at a level lies within stepover (plus a pitch for the
   // contour interpolation) of a cutting move at that level.
   auto cl = cutter_location_map(f, t);
@@ -145,7 +149,8 @@ TEST(Waterline, ClearingLoopsNeverGougeAndFillTheLevel) {
   for (double z : {-0.8, -1.6}) {
     std::vector<std::pair<Point3, Point3>> segs;
     for (std::size_t i = 1; i < cleared->moves.size(); ++i)
-      if (cleared->moves[i].kind == MoveKind::feed && std::abs(cleared->moves[i].end.z - z) < 1e-9 &&
+      if (cleared->moves[i].kind == MoveKind::feed &&
+          std::abs(cleared->moves[i].end.z - z) < 1e-9 &&
           std::abs(cleared->moves[i - 1].end.z - z) < 1e-9)
         segs.push_back({cleared->moves[i - 1].end, cleared->moves[i].end});
     for (int r = 0; r < f.rows; r += 3)
@@ -154,7 +159,9 @@ TEST(Waterline, ClearingLoopsNeverGougeAndFillTheLevel) {
         double best = 1e9;
         for (const auto& [a, b] : segs) {
           const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-          const double u = l2 > 0 ? std::clamp(((f.x_mm(c) - a.x) * dx + (f.y_mm(r) - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+          const double u =
+              l2 > 0 ? std::clamp(((f.x_mm(c) - a.x) * dx + (f.y_mm(r) - a.y) * dy) / l2, 0.0, 1.0)
+                     : 0.0;
           best = std::min(best, std::hypot(f.x_mm(c) - a.x - u * dx, f.y_mm(r) - a.y - u * dy));
         }
         EXPECT_LE(best, 0.6 + f.pitch_mm) << "z " << z << " row " << r << " col " << c;

@@ -17,12 +17,14 @@ TEST(ServerUrl, ParsesHostPortAndRefusesTheRest) {
   auto c = parse_server_url("http://workshop-pi");
   ASSERT_TRUE(c);
   EXPECT_EQ(c->port, 80);
-  for (const char* bad : {"https://x:1", "127.0.0.1:8080", "http://:80", "http://a:99999", "http://a:8o", "http://a b"})
+  for (const char* bad : {"https://x:1", "127.0.0.1:8080", "http://:80", "http://a:99999",
+                          "http://a:8o", "http://a b"})
     EXPECT_FALSE(parse_server_url(bad)) << bad;
 }
 
 TEST(MultipartForm, BuildsABodyWithItsBoundary) {
-  auto [body, type] = multipart_form({{"spec", "{}", "", "application/json"}, {"file", "G0", "a.nc", "text/x-gcode"}});
+  auto [body, type] = multipart_form(
+      {{"spec", "{}", "", "application/json"}, {"file", "G0", "a.nc", "text/x-gcode"}});
   const std::string boundary = type.substr(type.find("boundary=") + 9);
   EXPECT_EQ(body.rfind("--" + boundary + "\r\n", 0), 0u);
   EXPECT_NE(body.find("filename=\"a.nc\""), std::string::npos);

@@ -25,7 +25,8 @@ inline GrayImage dome_with_bumps(int rows, int cols, bool with_block) {
       const bool on_block = r >= rows / 5 && r < 4 * rows / 5 && c >= cols / 5 && c < 4 * cols / 5;
       double v = with_block && on_block ? 0.6 : 0.0;
       const double d = std::hypot(r - rows / 2.0, c - cols / 2.0);
-      if (d < dome_radius) v += dome_height * std::pow(std::cos(std::numbers::pi / 2 * d / dome_radius), 2);
+      if (d < dome_radius)
+        v += dome_height * std::pow(std::cos(std::numbers::pi / 2 * d / dome_radius), 2);
       if (!with_block || on_block) {
         const double br = std::remainder(r, 10.0), bc = std::remainder(c, 10.0);
         v += 0.006 * std::exp(-(br * br + bc * bc) / (2 * 1.5 * 1.5));
@@ -50,16 +51,19 @@ inline std::vector<double> gaussian_blur(const std::vector<double>& f, int rows,
   std::vector<double> w;
   double total = 0;
   for (int k = -radius; k <= radius; ++k) total += std::exp(-0.5 * k * k / (sigma * sigma));
-  for (int k = -radius; k <= radius; ++k) w.push_back(std::exp(-0.5 * k * k / (sigma * sigma)) / total);
+  for (int k = -radius; k <= radius; ++k)
+    w.push_back(std::exp(-0.5 * k * k / (sigma * sigma)) / total);
   std::vector<double> vertical(f.size(), 0.0), out(f.size(), 0.0);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c)
       for (int k = -radius; k <= radius; ++k)
-        vertical[std::size_t(r) * cols + c] += w[k + radius] * f[std::size_t(reflect101(r + k, rows)) * cols + c];
+        vertical[std::size_t(r) * cols + c] +=
+            w[k + radius] * f[std::size_t(reflect101(r + k, rows)) * cols + c];
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c)
       for (int k = -radius; k <= radius; ++k)
-        out[std::size_t(r) * cols + c] += w[k + radius] * vertical[std::size_t(r) * cols + reflect101(c + k, cols)];
+        out[std::size_t(r) * cols + c] +=
+            w[k + radius] * vertical[std::size_t(r) * cols + reflect101(c + k, cols)];
   return out;
 }
 
@@ -102,8 +106,10 @@ inline std::vector<float> reference_relief(const GrayImage& image, const BasReli
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) {
         const std::size_t i = std::size_t(r) * cols + c;
-        if (c + 1 < cols && in(i) && in(i + 1)) gx[i] = sign * (image.values[i + 1] - image.values[i]);
-        if (r + 1 < rows && in(i) && in(i + cols)) gy[i] = sign * (image.values[i + cols] - image.values[i]);
+        if (c + 1 < cols && in(i) && in(i + 1))
+          gx[i] = sign * (image.values[i + 1] - image.values[i]);
+        if (r + 1 < rows && in(i) && in(i + cols))
+          gy[i] = sign * (image.values[i + cols] - image.values[i]);
         if (std::abs(gx[i]) > silhouette) gx[i] = 0;
         if (std::abs(gy[i]) > silhouette) gy[i] = 0;
         if (std::hypot(gx[i], gy[i]) < o.noise_threshold) gx[i] = gy[i] = 0;

@@ -277,7 +277,8 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
                         {"tail_percent", &BasReliefOptions::tail_percent}};
   const GrayImage image(4, 4, 0.5f);
   for (const Case& c : cases) {
-    for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), c.field == std::string("lambda") ? -0.1 : 0.0}) {
+    for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(),
+                             c.field == std::string("lambda") ? -0.1 : 0.0}) {
       BasReliefOptions options;
       options.*c.member = bad;
       const auto checked = validate(options);

@@ -27,8 +27,9 @@ TEST(CoreCancel, BasReliefReturnsCancelledInEveryMode) {
     ReliefMode mode;
     bool bilateral;
   };
-  for (const Case& c : {Case{"gradient", ReliefMode::gradient, false}, Case{"linear", ReliefMode::linear, false},
-                        Case{"depth", ReliefMode::depth, false}, Case{"bilateral", ReliefMode::gradient, true}}) {
+  for (const Case& c :
+       {Case{"gradient", ReliefMode::gradient, false}, Case{"linear", ReliefMode::linear, false},
+        Case{"depth", ReliefMode::depth, false}, Case{"bilateral", ReliefMode::gradient, true}}) {
     SCOPED_TRACE(c.name);
     BasReliefOptions o;
     o.mode = c.mode;

@@ -20,8 +20,11 @@ using test::TempDir;
 
 Heightfield random_field(int rows, int cols, bool with_mask, unsigned seed) {
   return test::random_heightfield(rows, cols, seed,
-                                  {.pitch_mm = 0.25, .origin_x_mm = 12.5, .origin_y_mm = -3.0,
-                                   .depth_mm = 7.5f, .mask = with_mask});
+                                  {.pitch_mm = 0.25,
+                                   .origin_x_mm = 12.5,
+                                   .origin_y_mm = -3.0,
+                                   .depth_mm = 7.5f,
+                                   .mask = with_mask});
 }
 
 TEST(HeightmapIo, SidecarPathReplacesTheExtension) {

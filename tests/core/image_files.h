@@ -18,7 +18,11 @@ struct RawPicture {
   int width = 0, height = 0, channels = 1, bits = 8;
   std::vector<std::uint16_t> samples;
   RawPicture(int w, int h, int ch, int b)
-      : width(w), height(h), channels(ch), bits(b), samples(static_cast<std::size_t>(w) * h * ch, 0) {}
+      : width(w),
+        height(h),
+        channels(ch),
+        bits(b),
+        samples(static_cast<std::size_t>(w) * h * ch, 0) {}
   std::uint16_t& at(int row_from_top, int col, int channel = 0) {
     return samples[(static_cast<std::size_t>(row_from_top) * width + col) * channels + channel];
   }
@@ -133,25 +137,29 @@ inline std::string encode_tiff(const RawPicture& p) {
     put_le16(s, tag);
     put_le16(s, type);
     put_le32(s, count);
-    if (type == 3 && count == 1) put_le16(s, value), put_le16(s, 0);
-    else put_le32(s, value);
+    if (type == 3 && count == 1)
+      put_le16(s, value), put_le16(s, 0);
+    else
+      put_le32(s, value);
   };
   const bool rgb = p.channels == 3;
   entry(256, 4, 1, p.width);
   entry(257, 4, 1, p.height);
   entry(258, 3, p.channels, rgb ? bits_offset : p.bits);
-  entry(259, 3, 1, 1);               // no compression
-  entry(262, 3, 1, rgb ? 2 : 1);     // RGB or BlackIsZero
-  entry(273, 4, 1, data_offset);     // strip offset
-  entry(277, 3, 1, p.channels);      // samples per pixel
-  entry(278, 4, 1, p.height);        // rows per strip
-  entry(279, 4, 1, data_bytes);      // strip byte count
-  entry(284, 3, 1, 1);               // chunky
-  put_le32(s, 0);                    // no next IFD
+  entry(259, 3, 1, 1);            // no compression
+  entry(262, 3, 1, rgb ? 2 : 1);  // RGB or BlackIsZero
+  entry(273, 4, 1, data_offset);  // strip offset
+  entry(277, 3, 1, p.channels);   // samples per pixel
+  entry(278, 4, 1, p.height);     // rows per strip
+  entry(279, 4, 1, data_bytes);   // strip byte count
+  entry(284, 3, 1, 1);            // chunky
+  put_le32(s, 0);                 // no next IFD
   for (int i = 0; i < 4; ++i) put_le16(s, i < 3 ? p.bits : 0);
   for (std::uint16_t v : p.samples) {
-    if (p.bits == 16) put_le16(s, v);
-    else s += static_cast<char>(v);
+    if (p.bits == 16)
+      put_le16(s, v);
+    else
+      s += static_cast<char>(v);
   }
   return s;
 }

@@ -82,7 +82,8 @@ TEST(ImageIo, Rgb16BitPngAndTiffUseSixteenBitScale) {
   TempDir dir;
   RawPicture p(2, 1, 3, 16);
   for (int ch = 0; ch < 3; ++ch) p.at(0, 0, ch) = 65535, p.at(0, 1, ch) = 32768;
-  for (const auto& [name, bytes] : {std::pair{"rgb16.png", test::encode_png(p)}, {"rgb16.tif", test::encode_tiff(p)}}) {
+  for (const auto& [name, bytes] :
+       {std::pair{"rgb16.png", test::encode_png(p)}, {"rgb16.tif", test::encode_tiff(p)}}) {
     auto image = load_bytes(dir, name, bytes);
     ASSERT_TRUE(image) << image.error().to_string();
     EXPECT_NEAR(image->at(0, 0), 1.0, 1e-6) << name;
@@ -170,25 +171,27 @@ TEST(ImageIo, DecodesFromMemoryNamingTheGivenName) {
 
 TEST(ImageIoErrors, MissingFile) {
   TempDir dir;
-  expect_error(load_gray_image(dir.file("nope.png")), ErrorCode::file_not_found, dir.file("nope.png"),
-               "no such file");
+  expect_error(load_gray_image(dir.file("nope.png")), ErrorCode::file_not_found,
+               dir.file("nope.png"), "no such file");
 }
 
 TEST(ImageIoErrors, DirectoryIsUnreadable) {
   TempDir dir;
-  expect_error(load_gray_image(dir.path().string()), ErrorCode::file_unreadable, dir.path().string(),
-               "directory");
+  expect_error(load_gray_image(dir.path().string()), ErrorCode::file_unreadable,
+               dir.path().string(), "directory");
 }
 
 TEST(ImageIoErrors, EmptyFile) {
   TempDir dir;
-  expect_error(load_bytes(dir, "empty.png", ""), ErrorCode::bad_format, dir.file("empty.png"), "empty");
+  expect_error(load_bytes(dir, "empty.png", ""), ErrorCode::bad_format, dir.file("empty.png"),
+               "empty");
 }
 
 TEST(ImageIoErrors, TextNamedPng) {
   TempDir dir;
   expect_error(load_bytes(dir, "notes.png", "this is not a picture\n"), ErrorCode::bad_format,
-               dir.file("notes.png"), "not a PNG, JPEG, TIFF or BMP image (the file starts with \"this is ");
+               dir.file("notes.png"),
+               "not a PNG, JPEG, TIFF or BMP image (the file starts with \"this is ");
 }
 
 TEST(ImageIoErrors, TruncatedPngAtEveryLength) {
@@ -208,14 +211,15 @@ TEST(ImageIoErrors, CorruptPngDataIsReportedNotDecoded) {
   TempDir dir;
   std::string png = test::encode_png(numbered_gray(8));
   png[png.size() - 20] ^= 0x5A;  // inside IDAT: the CRC no longer matches
-  expect_error(load_bytes(dir, "bad.png", png), ErrorCode::bad_format, dir.file("bad.png"), "corrupt PNG");
+  expect_error(load_bytes(dir, "bad.png", png), ErrorCode::bad_format, dir.file("bad.png"),
+               "corrupt PNG");
 }
 
 TEST(ImageIoErrors, TruncatedJpegBmpTiff) {
   TempDir dir;
   const std::string jpeg = test::read_file(kJpegFixture);
-  expect_error(load_bytes(dir, "cut.jpg", jpeg.substr(0, jpeg.size() * 2 / 3)), ErrorCode::bad_format,
-               dir.file("cut.jpg"), "truncated JPEG");
+  expect_error(load_bytes(dir, "cut.jpg", jpeg.substr(0, jpeg.size() * 2 / 3)),
+               ErrorCode::bad_format, dir.file("cut.jpg"), "truncated JPEG");
   RawPicture rgb(8, 8, 3, 8);
   const std::string bmp = test::encode_bmp(rgb);
   expect_error(load_bytes(dir, "cut.bmp", bmp.substr(0, bmp.size() - 10)), ErrorCode::bad_format,

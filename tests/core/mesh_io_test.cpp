@@ -230,14 +230,14 @@ TEST(MeshIo, LoadMeshByExtensionAndByContent) {
   EXPECT_EQ(many.error().code, ErrorCode::too_large);
 }
 
-
 // Regression: Blender 2.47's PLY exporter writes a header line without "comment" (assimp's
 // models/PLY/Wuson.ply); it is skipped like a comment.
 TEST(MeshIo, PlyHeaderWithABareCommentLine) {
-  auto m = parse("ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: \n"
-                 "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
-                 "property list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-                 MeshFormat::ply);
+  auto m = parse(
+      "ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: \n"
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      MeshFormat::ply);
   ASSERT_TRUE(m.has_value()) << m.error().to_string();
   EXPECT_EQ(m->triangles.size(), 1u);
 }

@@ -20,16 +20,20 @@ std::vector<float> smooth_field(int rows, int cols, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<float> u(static_cast<std::size_t>(rows) * cols);
-  struct Wave { double amplitude, fx, fy, phase; };
+  struct Wave {
+    double amplitude, fx, fy, phase;
+  };
   std::vector<Wave> waves;
   for (int k = 0; k < 6; ++k)
-    waves.push_back({uniform(rng) * 2.0 - 1.0, uniform(rng) * 3.0, uniform(rng) * 3.0,
-                     uniform(rng) * 6.28});
+    waves.push_back(
+        {uniform(rng) * 2.0 - 1.0, uniform(rng) * 3.0, uniform(rng) * 3.0, uniform(rng) * 6.28});
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       double v = 0.0;
       for (const Wave& w : waves)
-        v += w.amplitude * std::sin(6.28318 * (w.fx * c / std::max(cols, 2) + w.fy * r / std::max(rows, 2)) + w.phase);
+        v += w.amplitude *
+             std::sin(6.28318 * (w.fx * c / std::max(cols, 2) + w.fy * r / std::max(rows, 2)) +
+                      w.phase);
       u[static_cast<std::size_t>(r) * cols + c] = static_cast<float>(v);
     }
   return u;
@@ -61,8 +65,8 @@ void expect_recovers(int rows, int cols, unsigned seed, int threads) {
 }
 
 TEST(PoissonNeumann, RecoversSmoothFieldUpToConstantOnOddEvenAndDegenerateSizes) {
-  const int sizes[][2] = {{1, 64}, {64, 1}, {1, 97}, {97, 1}, {7, 5}, {5, 7}, {2, 2}, {13, 31},
-                          {64, 48}, {640, 480}};
+  const int sizes[][2] = {{1, 64}, {64, 1}, {1, 97},  {97, 1},  {7, 5},
+                          {5, 7},  {2, 2},  {13, 31}, {64, 48}, {640, 480}};
   unsigned seed = 1;
   for (const auto& s : sizes)
     for (int threads : {1, 2}) expect_recovers(s[0], s[1], seed++, threads);
@@ -100,7 +104,8 @@ TEST(PoissonNeumann, RepeatedAndConcurrentSolvesAgree) {
   {
     std::vector<std::jthread> pool;
     for (int t = 0; t < 4; ++t)
-      pool.emplace_back([&, t] { results[t] = *solve_poisson_neumann(rows, cols, *div, {.threads = 1}); });
+      pool.emplace_back(
+          [&, t] { results[t] = *solve_poisson_neumann(rows, cols, *div, {.threads = 1}); });
   }
   for (const auto& r : results) EXPECT_EQ(r, *first);
 }

@@ -57,7 +57,8 @@ TEST(Resample, ShrinkingByWholeFactorsAveragesBlocks) {
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 3; ++c) {
       const float mean = (image.at(2 * r, 2 * c) + image.at(2 * r, 2 * c + 1) +
-                          image.at(2 * r + 1, 2 * c) + image.at(2 * r + 1, 2 * c + 1)) / 4;
+                          image.at(2 * r + 1, 2 * c) + image.at(2 * r + 1, 2 * c + 1)) /
+                         4;
       EXPECT_NEAR(small->at(r, c), mean, 1e-6);
     }
 }

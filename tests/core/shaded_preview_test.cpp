@@ -28,7 +28,8 @@ TEST(ShadedPreview, FlatFieldIsUniformAtSineOfElevation) {
   ASSERT_TRUE(image);
   EXPECT_EQ(image->rows, 6);
   EXPECT_EQ(image->cols, 9);
-  const auto expected = static_cast<std::uint8_t>(std::lround(255 * std::sin(std::numbers::pi / 4)));
+  const auto expected =
+      static_cast<std::uint8_t>(std::lround(255 * std::sin(std::numbers::pi / 4)));
   for (std::uint8_t v : image->pixels) EXPECT_EQ(v, expected);
 }
 

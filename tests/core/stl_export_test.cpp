@@ -56,7 +56,8 @@ double dot(const Vertex& u, const Vertex& v) {
 
 Heightfield random_field(int rows, int cols, unsigned seed) {
   Heightfield f = test::random_heightfield(
-      rows, cols, seed, {.pitch_mm = 0.5, .origin_x_mm = 10.0, .origin_y_mm = -4.0, .depth_mm = 3.0f});
+      rows, cols, seed,
+      {.pitch_mm = 0.5, .origin_x_mm = 10.0, .origin_y_mm = -4.0, .depth_mm = 3.0f});
   f.at(0, 0) = 0.0f;  // depth exactly 3 mm
   f.at(rows - 1, cols - 1) = -3.0f;
   return f;
@@ -96,7 +97,8 @@ void check_solid(const Heightfield& f, const StlOptions& options) {
     const Vertex* v[3] = {&t.a, &t.b, &t.c};
     for (int i = 0; i < 3; ++i) {
       ++directed[{*v[i], *v[(i + 1) % 3]}];
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], (*v[i])[k]), hi[k] = std::max(hi[k], (*v[i])[k]);
+      for (int k = 0; k < 3; ++k)
+        lo[k] = std::min(lo[k], (*v[i])[k]), hi[k] = std::max(hi[k], (*v[i])[k]);
     }
     const Vertex n = cross(sub(t.b, t.a), sub(t.c, t.a));
     const double len = std::sqrt(dot(n, n));

@@ -20,8 +20,9 @@ void expect_help(const std::vector<std::string>& args, const std::string& usage)
 
 TEST(CliHelp, EveryCommandAnswersHelpAndShortH) {
   const std::vector<std::pair<std::string, std::string>> commands = {
-      {"version", "basso version"},  {"job", "basso job ID"},       {"jobs", "basso jobs"},
-      {"start", "basso start ID"},   {"cancel", "basso cancel ID"}, {"submit", "basso submit INPUT"},
+      {"version", "basso version"},     {"job", "basso job ID"},
+      {"jobs", "basso jobs"},           {"start", "basso start ID"},
+      {"cancel", "basso cancel ID"},    {"submit", "basso submit INPUT"},
       {"relief", "basso relief INPUT"}, {"stream", "basso stream PROGRAM"}};
   for (const auto& [command, usage] : commands) {
     SCOPED_TRACE(command);
@@ -30,7 +31,8 @@ TEST(CliHelp, EveryCommandAnswersHelpAndShortH) {
   }
   expect_help({"sim", "grbl", "--help"}, "basso sim grbl");
   expect_help({"sim", "modbus", "-h"}, "basso sim modbus");
-  expect_help({"stream", "--modbus-tcp", "127.0.0.1:1", "--help"}, "basso stream PROGRAM --modbus-tcp");
+  expect_help({"stream", "--modbus-tcp", "127.0.0.1:1", "--help"},
+              "basso stream PROGRAM --modbus-tcp");
 }
 
 TEST(CliHelp, HelpAfterOtherArgumentsStillShowsHelp) {
@@ -42,21 +44,25 @@ TEST(CliHelp, HelpAfterOtherArgumentsStillShowsHelp) {
 
 TEST(CliHelp, HelpAsAnOptionValueIsAValueNotARequest) {
   // `--output --help` gives the prefix "--help"; the missing INPUT is then the error.
-  expect_cli_failure(run_basso({"relief", "--output", "--help"}), 2, "basso relief: error: usage: basso relief");
+  expect_cli_failure(run_basso({"relief", "--output", "--help"}), 2,
+                     "basso relief: error: usage: basso relief");
 }
 
 TEST(CliHelp, ParseErrorsNameTheCommandAndExitTwo) {
-  expect_cli_failure(run_basso({"version", "--bogus"}), 2, "basso version: error: unknown option --bogus");
-  expect_cli_failure(run_basso({"relief", "-o"}), 2, "basso relief: error: --output needs a value <OUT_PREFIX>");
+  expect_cli_failure(run_basso({"version", "--bogus"}), 2,
+                     "basso version: error: unknown option --bogus");
+  expect_cli_failure(run_basso({"relief", "-o"}), 2,
+                     "basso relief: error: --output needs a value <OUT_PREFIX>");
   expect_cli_failure(run_basso({"job"}), 2, "basso job: error: usage: basso job ID");
   expect_cli_failure(run_basso({"sim", "grbl", "--baud=x"}), 2, "basso sim grbl: error:");
-  expect_cli_failure(run_basso({"version", "--help=yes"}), 2, "basso version: error: unknown option --help");
+  expect_cli_failure(run_basso({"version", "--help=yes"}), 2,
+                     "basso version: error: unknown option --help");
 }
 
 TEST(CliHelp, ShortAliasMeansTheLongOption) {
   // -o is --output for relief: with it the missing input file is the error, not the prefix.
-  expect_cli_failure(run_basso({"relief", "missing-input.png", "-o", "/tmp/basso-never-written"}), 2,
-                     "missing-input.png");
+  expect_cli_failure(run_basso({"relief", "missing-input.png", "-o", "/tmp/basso-never-written"}),
+                     2, "missing-input.png");
 }
 
 }  // namespace

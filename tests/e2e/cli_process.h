@@ -64,7 +64,9 @@ inline pid_t spawn_basso(const std::vector<std::string>& args, int& read_fd, boo
 }
 
 inline int decode_status(int status) {
-  return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+  return WIFEXITED(status)     ? WEXITSTATUS(status)
+         : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
+                               : -1;
 }
 
 }  // namespace detail
@@ -79,7 +81,8 @@ inline CliResult run_basso(const std::vector<std::string>& args,
   const auto deadline = std::chrono::steady_clock::now() + limit;
   char buffer[4096];
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       ::kill(pid, SIGKILL);
       break;
@@ -125,7 +128,8 @@ class BackgroundBasso {
   std::optional<std::string> read_line(std::chrono::milliseconds limit = std::chrono::seconds(15)) {
     const auto deadline = std::chrono::steady_clock::now() + limit;
     while (pending_.find('\n') == std::string::npos) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
       if (fd_ < 0 || left.count() <= 0) return std::nullopt;
       pollfd p{fd_, POLLIN, 0};
       if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
@@ -147,7 +151,8 @@ class BackgroundBasso {
     const auto deadline = std::chrono::steady_clock::now() + grace;
     int status = 0;
     pid_t done = 0;
-    while ((done = ::waitpid(pid_, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline)
+    while ((done = ::waitpid(pid_, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (done == 0) {
       ::kill(pid_, SIGKILL);
@@ -157,7 +162,8 @@ class BackgroundBasso {
     pid_ = -1;
     // The rest of stdout (the simulator's closing statistics), for the caller to inspect.
     char buffer[1024];
-    for (ssize_t n; fd_ >= 0 && (n = ::read(fd_, buffer, sizeof buffer)) > 0;) pending_.append(buffer, static_cast<std::size_t>(n));
+    for (ssize_t n; fd_ >= 0 && (n = ::read(fd_, buffer, sizeof buffer)) > 0;)
+      pending_.append(buffer, static_cast<std::size_t>(n));
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
     return exit_status_;
@@ -203,7 +209,8 @@ class BackgroundBasso {
 // The run failed with `status` and said `words`, without an "internal" error.
 inline void expect_cli_failure(const CliResult& run, int status, const std::string& words) {
   EXPECT_EQ(run.exit_status, status) << run.output;
-  EXPECT_NE(run.output.find(words), std::string::npos) << "wanted '" << words << "' in: " << run.output;
+  EXPECT_NE(run.output.find(words), std::string::npos)
+      << "wanted '" << words << "' in: " << run.output;
   EXPECT_EQ(run.output.find("internal"), std::string::npos) << run.output;
 }
 

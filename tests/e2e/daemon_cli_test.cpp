@@ -15,10 +15,14 @@ CliResult basso(const std::string& args) { return run_basso_line(args); }
 
 TEST(DaemonCli, SubmitFollowToDoneThenListShowAndRefusedActions) {
   server::test::TempDir dir;
-  dir.write("machines/router.json", R"({"name": "router", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 500}})");
-  auto config = dir.write("bassod.json", R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
+  dir.write("machines/router.json",
+            R"({"name": "router", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 500}})");
+  auto config = dir.write(
+      "bassod.json", R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
       "tools_file": ")" BASSO_SOURCE_DIR R"(/config/tools.json"})");
-  auto program = dir.write("square.nc", "G21 G90\nM3 S10000\nG0 Z5\nG1 Z-1 F300\nG1 X20 F1200\nY20\nX0\nY0\nG0 Z5\nM5\n");
+  auto program =
+      dir.write("square.nc",
+                "G21 G90\nM3 S10000\nG0 Z5\nG1 Z-1 F300\nG1 X20 F1200\nY20\nX0\nY0\nG0 Z5\nM5\n");
   DaemonProcess d(config, dir.path());
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
@@ -39,7 +43,8 @@ TEST(DaemonCli, SubmitFollowToDoneThenListShowAndRefusedActions) {
 
   auto pause = basso("pause 1" + server);  // done: 409 → bad input exit status
   EXPECT_EQ(pause.exit_status, 2) << pause.output;
-  EXPECT_NE(pause.output.find("cannot pause a job that is done"), std::string::npos) << pause.output;
+  EXPECT_NE(pause.output.find("cannot pause a job that is done"), std::string::npos)
+      << pause.output;
   auto missing = basso("cancel 99" + server);
   EXPECT_EQ(missing.exit_status, 2);
   EXPECT_NE(missing.output.find("no job 99"), std::string::npos) << missing.output;
@@ -47,7 +52,8 @@ TEST(DaemonCli, SubmitFollowToDoneThenListShowAndRefusedActions) {
   EXPECT_EQ(dry.exit_status, 0) << dry.output;
   auto bad_spec = basso("submit " + program.string() + " --machine nowhere" + server);
   EXPECT_EQ(bad_spec.exit_status, 2);
-  EXPECT_NE(bad_spec.output.find("machine: no machine named 'nowhere'"), std::string::npos) << bad_spec.output;
+  EXPECT_NE(bad_spec.output.find("machine: no machine named 'nowhere'"), std::string::npos)
+      << bad_spec.output;
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(), 0);
   auto down = basso("jobs" + server);

@@ -28,7 +28,8 @@ std::string run_basso_shell(const std::string& args, int& status) {
 
 TEST(DaemonDryRun, EachOperationCarvesWithItsOwnTool) {
   server::test::TempDir dir;
-  auto config = dir.write("bassod.json", R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
+  auto config = dir.write(
+      "bassod.json", R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
       "tools_file": ")" BASSO_SOURCE_DIR R"(/config/tools.json"})");
   dir.write("machines/.keep", "");
   auto spec = dir.write("job.json", R"({
@@ -45,10 +46,10 @@ TEST(DaemonDryRun, EachOperationCarvesWithItsOwnTool) {
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   int status = -1;
-  const std::string out = run_basso_shell(std::string("submit ") + BASSO_SOURCE_DIR "/examples/emblem.png --spec " +
-                                              spec.string() + " --dry-run --follow --server http://127.0.0.1:" +
-                                              std::to_string(port),
-                                          status);
+  const std::string out = run_basso_shell(
+      std::string("submit ") + BASSO_SOURCE_DIR "/examples/emblem.png --spec " + spec.string() +
+          " --dry-run --follow --server http://127.0.0.1:" + std::to_string(port),
+      status);
   ASSERT_EQ(status, 0) << out << d.log();
 
   std::ifstream in(dir.path() / "data/jobs/1/report.json");
@@ -56,7 +57,8 @@ TEST(DaemonDryRun, EachOperationCarvesWithItsOwnTool) {
   text << in.rdbuf();
   const auto report = nlohmann::json::parse(text.str(), nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << text.str();
-  EXPECT_EQ(report["dry_run_tools"], nlohmann::json::array({"flat6", "ball3.175"})) << report.dump(2);
+  EXPECT_EQ(report["dry_run_tools"], nlohmann::json::array({"flat6", "ball3.175"}))
+      << report.dump(2);
   // The relief was shaped for the finishing operation's ball (docs/relief.md, tool-aware).
   EXPECT_EQ(report["relief"]["finishing_tool"], "ball3.175") << report["relief"].dump();
   EXPECT_NEAR(report["relief"]["tool_radius_mm"].get<double>(), 3.175 / 2, 1e-9);
@@ -70,7 +72,8 @@ TEST(DaemonDryRun, EachOperationCarvesWithItsOwnTool) {
   EXPECT_EQ(ops[1]["tool"], "ball3.175");
   EXPECT_EQ(ops[1]["tool_number"], 2);
   // The ball finish after the flat rough: no gouge in the carved relief.
-  EXPECT_LT(report["dry_run"]["target"]["max_gouge_mm"].get<double>(), 0.05) << report["dry_run"]["target"].dump();
+  EXPECT_LT(report["dry_run"]["target"]["max_gouge_mm"].get<double>(), 0.05)
+      << report["dry_run"]["target"].dump();
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(), 0) << d.log();
 }

@@ -18,7 +18,8 @@ namespace basso::e2e {
 
 class DaemonProcess {
  public:
-  DaemonProcess(std::filesystem::path config, std::filesystem::path dir) : config_(std::move(config)), dir_(std::move(dir)) {}
+  DaemonProcess(std::filesystem::path config, std::filesystem::path dir)
+      : config_(std::move(config)), dir_(std::move(dir)) {}
   ~DaemonProcess() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);
@@ -30,8 +31,8 @@ class DaemonProcess {
   int start(std::vector<std::string> extra = {}) {
     const auto port_file = dir_ / "port";
     std::filesystem::remove(port_file);
-    std::vector<std::string> args = {BASSO_BINARY_DIR "/server/bassod", "--config", config_.string(), "--port-file",
-                                     port_file.string()};
+    std::vector<std::string> args = {BASSO_BINARY_DIR "/server/bassod", "--config",
+                                     config_.string(), "--port-file", port_file.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {

@@ -12,9 +12,9 @@
 namespace basso::e2e {
 namespace {
 
-using nlohmann::json;
 using cli::HttpClient;
 using cli::ServerUrl;
+using nlohmann::json;
 
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -35,9 +35,11 @@ class DaemonRecovery : public ::testing::Test {
   void SetUp() override {
     dir.write("machines/slow.json",
               R"({"name": "slow", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 40}})");
-    config = dir.write("bassod.json", R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
-        "profiles_dir": ")" BASSO_SOURCE_DIR R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
-                                          R"(/config/tools.json", "workers": 1})");
+    config = dir.write("bassod.json",
+                       R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
+        "profiles_dir": ")" BASSO_SOURCE_DIR
+                       R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
+                       R"(/config/tools.json", "workers": 1})");
   }
   HttpClient connect(int port) { return HttpClient(ServerUrl{"127.0.0.1", port}); }
   json get(HttpClient& c, const std::string& target) {
@@ -50,8 +52,10 @@ class DaemonRecovery : public ::testing::Test {
     EXPECT_TRUE(r && r->status == 200) << (r ? r->body : r.error().to_string());
     return r ? json::parse(r->body, nullptr, false) : json();
   }
-  std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type, const std::string& spec) {
-    auto [body, ctype] = cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
+  std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type,
+                      const std::string& spec) {
+    auto [body, ctype] =
+        cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
     auto r = c.request("POST", "/api/jobs", body, ctype);
     EXPECT_TRUE(r && r->status == 201) << (r ? r->body : r.error().to_string());
     return r ? json::parse(r->body)["id"].get<std::int64_t>() : 0;
@@ -84,12 +88,14 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
     wait_for(c, id, [](const json& j) { return j["state"] == "waiting"; });
     post(c, "/api/jobs/" + std::to_string(id) + "/start");
     // Wait for a progress checkpoint with acknowledged lines, then kill without warning.
-    auto j = wait_for(c, id, [](const json& x) { return x["state"] == "streaming" && x["lines_acked"] > 10; });
+    auto j = wait_for(
+        c, id, [](const json& x) { return x["state"] == "streaming" && x["lines_acked"] > 10; });
     ASSERT_EQ(j["state"], "streaming") << j.dump();
     d.signal(SIGKILL);
     EXPECT_EQ(d.wait(), 128 + SIGKILL);
   }
-  const std::string stored_program = read_file(dir.path() / "data/jobs" / std::to_string(id) / "program.nc");
+  const std::string stored_program =
+      read_file(dir.path() / "data/jobs" / std::to_string(id) / "program.nc");
   EXPECT_EQ(stored_program, program);  // the artifact survived intact
   DaemonProcess d(config, dir.path());
   const int port = d.start();
@@ -100,16 +106,21 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
   const std::int64_t last = j["last_acked_line"];
   EXPECT_GT(last, 10);
   EXPECT_LT(last, 305);
-  EXPECT_NE(j["error"]["message"].get<std::string>().find("line " + std::to_string(j["lines_acked"].get<int>())),
-            std::string::npos) << j.dump();
-  EXPECT_NE(d.log().find("recovered job " + std::to_string(id) + ": streaming -> interrupted"), std::string::npos);
+  EXPECT_NE(j["error"]["message"].get<std::string>().find(
+                "line " + std::to_string(j["lines_acked"].get<int>())),
+            std::string::npos)
+      << j.dump();
+  EXPECT_NE(d.log().find("recovered job " + std::to_string(id) + ": streaming -> interrupted"),
+            std::string::npos);
   // Nothing resumes by itself; the operator retries from the line after the last acknowledged.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(get(c, "/api/jobs/" + std::to_string(id))["state"], "interrupted");
-  auto r = post(c, "/api/jobs/" + std::to_string(id) + "/retry", R"({"from_line": )" + std::to_string(last + 1) + "}");
+  auto r = post(c, "/api/jobs/" + std::to_string(id) + "/retry",
+                R"({"from_line": )" + std::to_string(last + 1) + "}");
   EXPECT_EQ(r["state"], "waiting");
   post(c, "/api/jobs/" + std::to_string(id) + "/start");
-  auto done = wait_for(c, id, [](const json& x) { return x["state"] == "done" || x["state"] == "failed"; }, 50);
+  auto done = wait_for(
+      c, id, [](const json& x) { return x["state"] == "done" || x["state"] == "failed"; }, 50);
   EXPECT_EQ(done["state"], "done") << done.dump();
   EXPECT_EQ(done["lines_acked"], done["lines_total"]);
   d.signal(SIGTERM);
@@ -119,7 +130,8 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
 TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
   const std::string png = read_file(BASSO_SOURCE_DIR "/examples/portrait.png");
   // Fine enough that generation takes a while (relief + raster + dry run at 0.1 mm).
-  const std::string spec = R"({"machine": "slow", "bas_relief": {"width_mm": 60, "pitch_mm": 0.1, "depth_mm": 3},
+  const std::string spec =
+      R"({"machine": "slow", "bas_relief": {"width_mm": 60, "pitch_mm": 0.1, "depth_mm": 3},
       "operations": [{"strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 0.3}]})";
   std::int64_t id = 0;
   {
@@ -128,7 +140,8 @@ TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
     ASSERT_GT(port, 0) << d.log();
     auto c = connect(port);
     id = submit(c, png, "image/png", spec);
-    auto j = wait_for(c, id, [](const json& x) { return x["state"] != "queued"; }, 2);
+    auto j = wait_for(
+        c, id, [](const json& x) { return x["state"] != "queued"; }, 2);
     ASSERT_EQ(j["state"], "generating") << j.dump();
     d.signal(SIGKILL);
     d.wait();
@@ -142,17 +155,21 @@ TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   auto c = connect(port);
-  auto j = wait_for(c, id, [](const json& x) { return x["state"] == "waiting" || x["state"] == "failed"; }, 50);
+  auto j = wait_for(
+      c, id, [](const json& x) { return x["state"] == "waiting" || x["state"] == "failed"; }, 50);
   ASSERT_EQ(j["state"], "waiting") << j.dump();
   auto r = c.request("GET", "/api/jobs/" + std::to_string(id) + "/transitions");
   ASSERT_TRUE(r);
-  EXPECT_NE(r->body.find("daemon restarted during generation: regenerating"), std::string::npos) << r->body;
-  for (const char* f : {"relief.png", "relief.stl", "preview.png", "program.nc", "carved.png", "error-map.png", "report.json"}) {
+  EXPECT_NE(r->body.find("daemon restarted during generation: regenerating"), std::string::npos)
+      << r->body;
+  for (const char* f : {"relief.png", "relief.stl", "preview.png", "program.nc", "carved.png",
+                        "error-map.png", "report.json"}) {
     auto file = c.request("GET", "/api/jobs/" + std::to_string(id) + "/files/" + f);
     ASSERT_TRUE(file);
     EXPECT_EQ(file->status, 200) << f;
   }
-  auto report = json::parse(read_file(dir.path() / "data/jobs" / std::to_string(id) / "report.json"), nullptr, false);
+  auto report = json::parse(
+      read_file(dir.path() / "data/jobs" / std::to_string(id) / "report.json"), nullptr, false);
   EXPECT_FALSE(report.is_discarded());
   d.signal(SIGINT);
   EXPECT_EQ(d.wait(), 0);
@@ -175,11 +192,13 @@ TEST_F(DaemonRecovery, SigtermWhileStreamingHoldsAndMarksTheJobInterrupted) {
   auto job = (*store)->get(id);
   EXPECT_EQ(job->state, server::JobState::interrupted);
   auto ts = (*store)->transitions(id);
-  EXPECT_NE(ts.back().reason.find("daemon shutting down: feed hold"), std::string::npos) << ts.back().reason;
+  EXPECT_NE(ts.back().reason.find("daemon shutting down: feed hold"), std::string::npos)
+      << ts.back().reason;
 }
 
 TEST_F(DaemonRecovery, RefusesToStartOnANonLoopbackBindWithoutTokenListingEveryProblem) {
-  auto bad = dir.write("bad.json", R"({"listen": "0.0.0.0:0", "data_dir": "data", "machines_dir": "machines",
+  auto bad = dir.write("bad.json",
+                       R"({"listen": "0.0.0.0:0", "data_dir": "data", "machines_dir": "machines",
                                         "workers": 0, "limits": {"max_queued_jobs": 0}})");
   ::unsetenv("BASSO_API_TOKEN");
   DaemonProcess d(bad, dir.path());

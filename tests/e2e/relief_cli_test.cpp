@@ -30,12 +30,14 @@ constexpr auto expect_failure = e2e::expect_cli_failure;
 TEST(ReliefCli, PortraitBecomesHeightmapStlAndPreview) {
   test::TempDir dir;
   const std::string prefix = dir.file("out/portrait");
-  const CliRun run = basso("relief " + kPortrait + " -o " + prefix +
-                        " --width-mm 30 --pitch-mm 0.2 --depth-mm 3 --base-mm 1.5 --stl --preview");
+  const CliRun run =
+      basso("relief " + kPortrait + " -o " + prefix +
+            " --width-mm 30 --pitch-mm 0.2 --depth-mm 3 --base-mm 1.5 --stl --preview");
   ASSERT_EQ(run.exit_status, 0) << run.output;
   for (const char* suffix : {".png", ".json", ".stl", "-preview.png"})
     EXPECT_NE(run.output.find(prefix + suffix), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("relief 30.00 x 30.00 mm, depth 3.000 mm"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("relief 30.00 x 30.00 mm, depth 3.000 mm"), std::string::npos)
+      << run.output;
 
   auto field = load_heightmap(prefix + ".png");
   ASSERT_TRUE(field) << field.error().to_string();
@@ -52,10 +54,11 @@ TEST(ReliefCli, PortraitBecomesHeightmapStlAndPreview) {
   for (std::size_t pos = 84; pos < stl.size(); pos += 50) {
     float v[12];
     std::memcpy(v, stl.data() + pos, sizeof v);
-    for (int k = 3; k < 12; ++k) lo[k % 3] = std::min(lo[k % 3], v[k]), hi[k % 3] = std::max(hi[k % 3], v[k]);
+    for (int k = 3; k < 12; ++k)
+      lo[k % 3] = std::min(lo[k % 3], v[k]), hi[k % 3] = std::max(hi[k % 3], v[k]);
   }
-  EXPECT_NEAR(hi[0] - lo[0], 30.0, 1e-4);  // width
-  EXPECT_NEAR(hi[1] - lo[1], 30.0, 1e-4);  // height
+  EXPECT_NEAR(hi[0] - lo[0], 30.0, 1e-4);       // width
+  EXPECT_NEAR(hi[1] - lo[1], 30.0, 1e-4);       // height
   EXPECT_NEAR(hi[2] - lo[2], 3.0 + 1.5, 1e-4);  // depth + base
   auto preview = load_gray_image(prefix + "-preview.png");
   ASSERT_TRUE(preview) << preview.error().to_string();
@@ -67,7 +70,8 @@ TEST(ReliefCli, AlphaBecomesTheHeightmapMaskAndModesRun) {
   test::TempDir dir;
   for (const char* mode : {"gradient", "linear", "depth"}) {
     const std::string prefix = dir.file(std::string("emblem-") + mode);
-    const CliRun run = basso("relief " + kEmblem + " -o " + prefix + " --height-mm 20 --pitch-mm 0.25 --mode " + mode);
+    const CliRun run = basso("relief " + kEmblem + " -o " + prefix +
+                             " --height-mm 20 --pitch-mm 0.25 --mode " + mode);
     ASSERT_EQ(run.exit_status, 0) << run.output;
     auto field = load_heightmap(prefix + ".png");
     ASSERT_TRUE(field) << field.error().to_string();
@@ -81,7 +85,8 @@ TEST(ReliefCli, AlphaBecomesTheHeightmapMaskAndModesRun) {
 TEST(ReliefCli, HelpDescribesTheOptions) {
   const CliRun run = basso("relief --help");
   EXPECT_EQ(run.exit_status, 0);
-  for (const char* words : {"usage: basso relief INPUT -o OUT_PREFIX", "--width-mm", "--depth-mm", "--stl"})
+  for (const char* words :
+       {"usage: basso relief INPUT -o OUT_PREFIX", "--width-mm", "--depth-mm", "--stl"})
     EXPECT_NE(run.output.find(words), std::string::npos) << run.output;
   EXPECT_NE(basso("--help").output.find("relief"), std::string::npos);
 }
@@ -89,7 +94,8 @@ TEST(ReliefCli, HelpDescribesTheOptions) {
 TEST(ReliefCliErrors, BadFilesNameTheFileAndTheProblem) {
   test::TempDir dir;
   const std::string missing = dir.file("missing.png");
-  expect_failure(basso("relief " + missing + " -o " + dir.file("o")), 2, missing + ": no such file");
+  expect_failure(basso("relief " + missing + " -o " + dir.file("o")), 2,
+                 missing + ": no such file");
 
   test::write_file(dir.file("empty.png"), "");
   expect_failure(basso("relief " + dir.file("empty.png") + " -o " + dir.file("o")), 2,
@@ -104,10 +110,11 @@ TEST(ReliefCliErrors, BadFilesNameTheFileAndTheProblem) {
   expect_failure(basso("relief " + dir.file("cut.png") + " -o " + dir.file("o")), 2,
                  dir.file("cut.png") + ": truncated PNG");
 
-  expect_failure(basso("relief " + kPortrait + " -o " + dir.file("o") + " --max-megapixels 0.01"), 2,
-                 "600 x 600 pixels = 0.36 megapixels is over the limit of 0.01 megapixels");
+  expect_failure(basso("relief " + kPortrait + " -o " + dir.file("o") + " --max-megapixels 0.01"),
+                 2, "600 x 600 pixels = 0.36 megapixels is over the limit of 0.01 megapixels");
 
-  expect_failure(basso("relief " + dir.path().string() + " -o " + dir.file("o")), 2, "is a directory");
+  expect_failure(basso("relief " + dir.path().string() + " -o " + dir.file("o")), 2,
+                 "is a directory");
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.png")));
 }
 
@@ -163,8 +170,9 @@ TEST(ReliefCli, ToolAwareReliefForALibraryBall) {
 TEST(ReliefCliErrors, UnwritableOutputIsAnIoFailure) {
   test::TempDir dir;
   test::write_file(dir.file("a-file"), "x");
-  expect_failure(basso("relief " + kPortrait + " --width-mm 10 --pitch-mm 0.5 -o " + dir.file("a-file/out")), 3,
-                 dir.file("a-file"));
+  expect_failure(
+      basso("relief " + kPortrait + " --width-mm 10 --pitch-mm 0.5 -o " + dir.file("a-file/out")),
+      3, dir.file("a-file"));
 }
 
 }  // namespace

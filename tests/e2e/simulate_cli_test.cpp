@@ -31,29 +31,30 @@ bool is_png(const std::string& path) {
 
 // DIR/relief.png (30 x 30 mm, 3 mm deep) and DIR/finish.nc, a ball3.175 raster finish of it.
 void make_program(const test::TempDir& dir) {
-  CliResult r = run_basso({"relief", kPortrait, "-o", dir.file("relief"), "--width-mm", "30", "--pitch-mm", "0.2",
-                           "--depth-mm", "3"});
+  CliResult r = run_basso({"relief", kPortrait, "-o", dir.file("relief"), "--width-mm", "30",
+                           "--pitch-mm", "0.2", "--depth-mm", "3"});
   ASSERT_EQ(r.exit_status, 0) << r.output;
-  r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--tool", "ball3.175", "--stepover-mm",
-                 "0.3", "--quiet", "-o", dir.file("finish.nc")});
+  r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--tool", "ball3.175",
+                 "--stepover-mm", "0.3", "--quiet", "-o", dir.file("finish.nc")});
   ASSERT_EQ(r.exit_status, 0) << r.output;
 }
 
 TEST(SimulateCli, DryRunOfAFinishMatchesItsRelief) {
   test::TempDir dir;
   ASSERT_NO_FATAL_FAILURE(make_program(dir));
-  const CliResult r = run_basso({"simulate", dir.file("finish.nc"), "--stock-mm", "30x30x10", "--tools", kTools,
-                                 "--tool", "ball3.175", "--target", dir.file("relief.png"), "--preview",
-                                 dir.file("carved.png"), "--error-map", dir.file("error.png"), "--report",
-                                 dir.file("report.json")});
+  const CliResult r = run_basso(
+      {"simulate", dir.file("finish.nc"), "--stock-mm", "30x30x10", "--tools", kTools, "--tool",
+       "ball3.175", "--target", dir.file("relief.png"), "--preview", dir.file("carved.png"),
+       "--error-map", dir.file("error.png"), "--report", dir.file("report.json")});
   ASSERT_EQ(r.exit_status, 0) << r.output;
-  for (const char* words : {"tool ball3.175, machine grbl-defaults", "run time: ", "vs target: max gouge",
-                            "warnings: 0 rapids into material"})
+  for (const char* words : {"tool ball3.175, machine grbl-defaults", "run time: ",
+                            "vs target: max gouge", "warnings: 0 rapids into material"})
     EXPECT_NE(r.output.find(words), std::string::npos) << words << " in: " << r.output;
   EXPECT_TRUE(is_png(dir.file("carved.png")));
   EXPECT_TRUE(is_png(dir.file("error.png")));
 
-  const auto report = nlohmann::json::parse(test::read_file(dir.file("report.json")), nullptr, false);
+  const auto report =
+      nlohmann::json::parse(test::read_file(dir.file("report.json")), nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << test::read_file(dir.file("report.json"));
   // Acceleration and corners only ever slow the machine down.
   EXPECT_GT(report["time_s"]["planned"].get<double>(), report["time_s"]["feed_only"].get<double>());
@@ -63,7 +64,8 @@ TEST(SimulateCli, DryRunOfAFinishMatchesItsRelief) {
   EXPECT_EQ(report["stock"]["cols"].get<int>(), 151) << "the target's grid";
   const auto& target = report["target"];
   ASSERT_TRUE(target.is_object());
-  EXPECT_LT(target["max_gouge_mm"].get<double>(), 0.02) << "a ball-nose finish does not gouge its own relief";
+  EXPECT_LT(target["max_gouge_mm"].get<double>(), 0.02)
+      << "a ball-nose finish does not gouge its own relief";
   EXPECT_GT(target["within_tolerance_share"].get<double>(), 0.5);
   EXPECT_EQ(report["warning_counts"]["rapid_into_material"].get<int>(), 0);
   EXPECT_TRUE(report["warnings"].is_array());
@@ -83,13 +85,16 @@ TEST(SimulateCli, MultiToolProgramCarvesEachOperationWithItsTool) {
                    {"name": "finish", "strategy": "raster-x", "tool": "ball3", "stepover_mm": 0.6}]
   })");
   for (const char* dialect : {"grbl", "linuxcnc"}) {
-    CliResult r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--spec", dir.file("two.json"),
-                             "--dialect", dialect, "--quiet", "-o", dir.file(std::string(dialect) + ".nc")});
+    CliResult r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--spec",
+                             dir.file("two.json"), "--dialect", dialect, "--quiet", "-o",
+                             dir.file(std::string(dialect) + ".nc")});
     ASSERT_EQ(r.exit_status, 0) << r.output;
   }
-  auto simulate = [&](const std::string& program, std::vector<std::string> tools, const std::string& report) {
-    std::vector<std::string> args = {"simulate", dir.file(program), "--stock-mm", "30x30x10", "--tools", kTools,
-                                     "--target", dir.file("relief.png"), "--report", dir.file(report)};
+  auto simulate = [&](const std::string& program, std::vector<std::string> tools,
+                      const std::string& report) {
+    std::vector<std::string> args = {
+        "simulate", dir.file(program), "--stock-mm",           "30x30x10", "--tools",
+        kTools,     "--target",        dir.file("relief.png"), "--report", dir.file(report)};
     args.insert(args.end(), tools.begin(), tools.end());
     return run_basso(args);
   };
@@ -105,14 +110,18 @@ TEST(SimulateCli, MultiToolProgramCarvesEachOperationWithItsTool) {
   ASSERT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("tool flat6,"), std::string::npos) << r.output;
 
-  const auto grbl = report_of("grbl.json"), lcnc = report_of("linuxcnc.json"), flat = report_of("flat.json");
+  const auto grbl = report_of("grbl.json"), lcnc = report_of("linuxcnc.json"),
+             flat = report_of("flat.json");
   ASSERT_FALSE(grbl.is_discarded() || lcnc.is_discarded() || flat.is_discarded());
   std::map<std::string, std::set<int>> numbers_by_tool;
   for (const auto& op : grbl["operations"])
-    if (op["moves"].get<int>() > 0) numbers_by_tool[op["tool"].get<std::string>()].insert(op["tool_number"].get<int>());
-  EXPECT_EQ(numbers_by_tool, (std::map<std::string, std::set<int>>{{"flat6", {1}}, {"ball3", {2}}}));
+    if (op["moves"].get<int>() > 0)
+      numbers_by_tool[op["tool"].get<std::string>()].insert(op["tool_number"].get<int>());
+  EXPECT_EQ(numbers_by_tool,
+            (std::map<std::string, std::set<int>>{{"flat6", {1}}, {"ball3", {2}}}));
   const double volume = grbl["removed_volume_mm3"].get<double>();
-  EXPECT_NEAR(lcnc["removed_volume_mm3"].get<double>(), volume, 1e-3 * volume) << "GRBL and LinuxCNC agree";
+  EXPECT_NEAR(lcnc["removed_volume_mm3"].get<double>(), volume, 1e-3 * volume)
+      << "GRBL and LinuxCNC agree";
   // The ball finish after the flat rough does not gouge the relief; the finish's path carved
   // with the flat (the rough's bit) would, and would remove more.
   EXPECT_LT(grbl["target"]["max_gouge_mm"].get<double>(), 0.02);
@@ -122,9 +131,10 @@ TEST(SimulateCli, MultiToolProgramCarvesEachOperationWithItsTool) {
   expect_cli_failure(simulate("grbl.nc", {"--tool", "ball3"}, "x.json"), 2,
                      "--tool: the program changes tools (T1, T2): name each one");
   expect_cli_failure(simulate("grbl.nc", {"--tool", "T1=flat6"}, "x.json"), 2, "no tool for T2");
-  expect_cli_failure(simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "T2=nosuch"}, "x.json"), 2,
-                     "unknown tool 'nosuch'");
-  expect_cli_failure(simulate("grbl.nc", {"--tool", "2=ball3"}, "x.json"), 2, "expected T<number>=NAME");
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "T2=nosuch"}, "x.json"),
+                     2, "unknown tool 'nosuch'");
+  expect_cli_failure(simulate("grbl.nc", {"--tool", "2=ball3"}, "x.json"), 2,
+                     "expected T<number>=NAME");
   // A bare tool fills in the T numbers not named.
   r = simulate("grbl.nc", {"--tool", "T1=flat6", "--tool", "ball3"}, "fill.json");
   ASSERT_EQ(r.exit_status, 0) << r.output;
@@ -134,9 +144,10 @@ TEST(SimulateCli, MultiToolProgramCarvesEachOperationWithItsTool) {
 TEST(SimulateCli, MachineProfileAndGrblCheck) {
   test::TempDir dir;
   ASSERT_NO_FATAL_FAILURE(make_program(dir));
-  CliResult r = run_basso({"simulate", dir.file("finish.nc"), "--stock-mm", "30x30x10", "--pitch-mm", "0.5",
-                           "--tool-kind", "ball", "--tool-diameter-mm", "3.175", "--machine", kMachine, "--quiet",
-                           "--report", dir.file("r.json")});
+  CliResult r =
+      run_basso({"simulate", dir.file("finish.nc"), "--stock-mm", "30x30x10", "--pitch-mm", "0.5",
+                 "--tool-kind", "ball", "--tool-diameter-mm", "3.175", "--machine", kMachine,
+                 "--quiet", "--report", dir.file("r.json")});
   ASSERT_EQ(r.exit_status, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << r.output;
   const auto report = nlohmann::json::parse(test::read_file(dir.file("r.json")), nullptr, false);
@@ -167,30 +178,36 @@ TEST(SimulateCliErrors, BadProgramsNameTheLine) {
                      dir.file("q.nc") + ":3:8: word 'Q' is not used");
   expect_cli_failure(simulate("arc.nc", "G21 G90\nG0 Z5 X0 Y0\nG1 Z0 F100\nG2 X10 Y0 R2\n"), 2,
                      dir.file("arc.nc") + ":4:");
-  expect_cli_failure(simulate("arc.nc", "G21 G90\nG0 Z5 X0 Y0\nG1 Z0 F100\nG2 X10 Y0 R2\n"), 2, "radius");
+  expect_cli_failure(simulate("arc.nc", "G21 G90\nG0 Z5 X0 Y0\nG1 Z0 F100\nG2 X10 Y0 R2\n"), 2,
+                     "radius");
   expect_cli_failure(simulate("nofeed.nc", "G21 G90\nG1 X1\n"), 2, dir.file("nofeed.nc") + ":2:");
-  expect_cli_failure(run_basso({"simulate", dir.file("none.nc"), "--tools", kTools, "--tool", "ball3"}), 2,
-                     dir.file("none.nc"));
+  expect_cli_failure(
+      run_basso({"simulate", dir.file("none.nc"), "--tools", kTools, "--tool", "ball3"}), 2,
+      dir.file("none.nc"));
 }
 
 TEST(SimulateCliErrors, BadOptionsNameTheOption) {
   test::TempDir dir;
   test::write_file(dir.file("ok.nc"), "G21 G90\nG0 Z5\nG0 X1 Y1\nG1 Z-1 F100\nG1 X5\nG0 Z5\nM30\n");
   const std::string ok = dir.file("ok.nc");
-  expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "nosuch"}), 2, "unknown tool 'nosuch'");
+  expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "nosuch"}), 2,
+                     "unknown tool 'nosuch'");
   expect_cli_failure(run_basso({"simulate", ok}), 2, "--tool");
-  expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--stock-mm", "10x10"}), 2,
-                     "--stock-mm");
+  expect_cli_failure(
+      run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--stock-mm", "10x10"}), 2,
+      "--stock-mm");
   expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--error-map",
                                 dir.file("e.png")}),
                      2, "needs --target");
-  expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--dialect", "fanuc"}), 2,
-                     "--dialect");
+  expect_cli_failure(
+      run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--dialect", "fanuc"}), 2,
+      "--dialect");
   expect_cli_failure(run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--target",
                                 dir.file("none.png")}),
                      2, dir.file("none.png"));
   // The good program itself is fine.
-  const CliResult r = run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--stock-mm", "10x10x5"});
+  const CliResult r =
+      run_basso({"simulate", ok, "--tools", kTools, "--tool", "ball3", "--stock-mm", "10x10x5"});
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("moves: "), std::string::npos) << r.output;
 }

@@ -61,17 +61,20 @@ TEST(StreamCli, GrblSimulatorAcknowledgesEveryLine) {
   const int port = port_of(*endpoint);
   ASSERT_GT(port, 0) << *endpoint;
 
-  const CliResult r = run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:" + std::to_string(port)},
-                                std::chrono::seconds(20));
+  const CliResult r =
+      run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:" + std::to_string(port)},
+                std::chrono::seconds(20));
   ASSERT_EQ(r.exit_status, 0) << r.output;
   const std::string all = std::to_string(kRasterLines) + "/" + std::to_string(kRasterLines);
   EXPECT_NE(r.output.find("done: " + all + " lines acknowledged"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("on tcp 127.0.0.1:" + std::to_string(port)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("on tcp 127.0.0.1:" + std::to_string(port)), std::string::npos)
+      << r.output;
   EXPECT_EQ(r.output.find("controller: "), std::string::npos) << r.output;
 
   EXPECT_EQ(sim.stop(), 0) << "the simulator ends cleanly on SIGTERM";
   // Every program line, plus the streamer's closing sync dwell (G4P0.01, grbl_streamer_flow.cpp).
-  EXPECT_NE(sim.rest().find("lines executed " + std::to_string(kRasterLines + 1) + ", errors 0"), std::string::npos)
+  EXPECT_NE(sim.rest().find("lines executed " + std::to_string(kRasterLines + 1) + ", errors 0"),
+            std::string::npos)
       << sim.rest();
 }
 
@@ -82,11 +85,12 @@ TEST(StreamCli, GrblSimulatorOnAPseudoTerminal) {
   const auto device = sim.read_line();
   ASSERT_TRUE(device) << "the simulator printed no pty path";
   ASSERT_TRUE(device->starts_with("/dev/")) << *device;
-  const CliResult r = run_basso({"stream", dir.file("prog.nc"), "--port", *device, "--baud", "115200"},
-                                std::chrono::seconds(20));
+  const CliResult r =
+      run_basso({"stream", dir.file("prog.nc"), "--port", *device, "--baud", "115200"},
+                std::chrono::seconds(20));
   ASSERT_EQ(r.exit_status, 0) << r.output;
-  EXPECT_NE(r.output.find("done: " + std::to_string(kRasterLines) + "/" + std::to_string(kRasterLines) +
-                          " lines acknowledged"),
+  EXPECT_NE(r.output.find("done: " + std::to_string(kRasterLines) + "/" +
+                          std::to_string(kRasterLines) + " lines acknowledged"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(*device + " @ 115200"), std::string::npos) << r.output;
@@ -98,8 +102,9 @@ TEST(StreamCli, CheckModeNamesTheRejectedLine) {
   BackgroundBasso sim({"sim", "grbl", "--tcp", "127.0.0.1:0", "--speed", "0"});
   const auto endpoint = sim.read_line();
   ASSERT_TRUE(endpoint);
-  const CliResult r = run_basso({"stream", dir.file("unsupported.nc"), "--tcp", *endpoint, "--check"},
-                                std::chrono::seconds(20));
+  const CliResult r =
+      run_basso({"stream", dir.file("unsupported.nc"), "--tcp", *endpoint, "--check"},
+                std::chrono::seconds(20));
   EXPECT_EQ(r.exit_status, 2) << "a program GRBL rejects is bad input: " << r.output;
   EXPECT_NE(r.output.find("error:20"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("on line 3"), std::string::npos) << r.output;
@@ -200,25 +205,32 @@ TEST(StreamCliErrors, NothingListeningIsALinkFailure) {
   test::TempDir dir;
   test::write_file(dir.file("prog.nc"), raster_program());
   const std::string where = "127.0.0.1:" + std::to_string(dead_port());
-  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--tcp", where}), 3, "cannot connect");
-  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--modbus-tcp", where, "--retries", "2"}), 3,
+  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--tcp", where}), 3,
                      "cannot connect");
+  expect_cli_failure(
+      run_basso({"stream", dir.file("prog.nc"), "--modbus-tcp", where, "--retries", "2"}), 3,
+      "cannot connect");
 }
 
 TEST(StreamCliErrors, BadInputIsExitTwo) {
   test::TempDir dir;
   test::write_file(dir.file("prog.nc"), raster_program());
-  expect_cli_failure(run_basso({"stream", dir.file("none.nc"), "--tcp", "127.0.0.1:1"}), 2, dir.file("none.nc"));
-  expect_cli_failure(run_basso({"stream", dir.file("prog.nc")}), 2, "give exactly one of --port DEV or --tcp");
-  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:1", "--poll-ms", "10"}), 2,
-                     "--poll-ms");
-  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:1", "--on-error", "skip"}),
+  expect_cli_failure(run_basso({"stream", dir.file("none.nc"), "--tcp", "127.0.0.1:1"}), 2,
+                     dir.file("none.nc"));
+  expect_cli_failure(run_basso({"stream", dir.file("prog.nc")}), 2,
+                     "give exactly one of --port DEV or --tcp");
+  expect_cli_failure(
+      run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:1", "--poll-ms", "10"}), 2,
+      "--poll-ms");
+  expect_cli_failure(run_basso({"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:1",
+                                "--on-error", "skip"}),
                      2, "--on-error");
   expect_cli_failure(
       run_basso({"stream", dir.file("prog.nc"), "--tcp", "127.0.0.1:1", "--on-error", "skip"}), 2,
       "--on-error must be pause or abort");
   expect_cli_failure(run_basso({"sim", "grbl", "--tcp", "nowhere"}), 2, "--tcp wants HOST:PORT");
-  expect_cli_failure(run_basso({"sim", "modbus"}), 2, "give exactly one of --tcp HOST:PORT or --rtu");
+  expect_cli_failure(run_basso({"sim", "modbus"}), 2,
+                     "give exactly one of --tcp HOST:PORT or --rtu");
 }
 
 TEST(StreamCli, ModbusSimulatorExecutesEveryLine) {
@@ -231,11 +243,13 @@ TEST(StreamCli, ModbusSimulatorExecutesEveryLine) {
   ASSERT_GT(port, 0) << *endpoint;
 
   const CliResult r = run_basso(
-      {"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:" + std::to_string(port)}, std::chrono::seconds(20));
+      {"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:" + std::to_string(port)},
+      std::chrono::seconds(20));
   ASSERT_EQ(r.exit_status, 0) << r.output;
   const std::string all = std::to_string(kRasterLines);
   EXPECT_NE(r.output.find("stream done: "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("lines: " + all + "/" + all + " taken, " + all + " executed"), std::string::npos)
+  EXPECT_NE(r.output.find("lines: " + all + "/" + all + " taken, " + all + " executed"),
+            std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("fault: "), std::string::npos) << r.output;
 }
@@ -243,18 +257,22 @@ TEST(StreamCli, ModbusSimulatorExecutesEveryLine) {
 TEST(StreamCli, ModbusControllerErrorStopsTheJob) {
   test::TempDir dir;
   test::write_file(dir.file("prog.nc"), raster_program());
-  BackgroundBasso sim({"sim", "modbus", "--tcp", "127.0.0.1:0", "--speed", "0", "--error-at", "10"});
+  BackgroundBasso sim(
+      {"sim", "modbus", "--tcp", "127.0.0.1:0", "--speed", "0", "--error-at", "10"});
   const auto endpoint = sim.read_line();
   ASSERT_TRUE(endpoint);
   const int port = port_of(endpoint->substr(0, endpoint->rfind(" unit")));
   const CliResult r = run_basso(
-      {"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:" + std::to_string(port)}, std::chrono::seconds(20));
+      {"stream", dir.file("prog.nc"), "--modbus-tcp", "127.0.0.1:" + std::to_string(port)},
+      std::chrono::seconds(20));
   // --on-error abort (the default): the job stops at the rejected line, a machine failure.
   EXPECT_EQ(r.exit_status, 3) << r.output;
-  EXPECT_NE(r.output.find("fault: " + dir.file("prog.nc") + ":10: modbus controller rejected a line with error 3"),
+  EXPECT_NE(r.output.find("fault: " + dir.file("prog.nc") +
+                          ":10: modbus controller rejected a line with error 3"),
             std::string::npos)
       << r.output;
-  EXPECT_EQ(r.output.find(std::to_string(kRasterLines) + " executed"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(std::to_string(kRasterLines) + " executed"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

@@ -26,8 +26,8 @@ const std::string kTools = BASSO_SOURCE_DIR "/config/tools.json";
 // A 30 x 30 mm, 3 mm deep relief of the portrait at 0.2 mm pitch: DIR/relief.png + .json.
 std::string make_relief(const test::TempDir& dir) {
   const std::string prefix = dir.file("tmp/relief");
-  const CliResult r = run_basso({"relief", kPortrait, "-o", prefix, "--width-mm", "30", "--pitch-mm", "0.2",
-                                 "--depth-mm", "3"});
+  const CliResult r = run_basso({"relief", kPortrait, "-o", prefix, "--width-mm", "30",
+                                 "--pitch-mm", "0.2", "--depth-mm", "3"});
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_TRUE(fs::exists(prefix + ".json")) << r.output;
   return prefix + ".png";
@@ -48,14 +48,15 @@ TEST(ToolpathCli, ReliefBecomesGrblGcodeWithASummary) {
   test::TempDir dir;
   const std::string relief = make_relief(dir);
   const std::string out = dir.file("out.nc");
-  const CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--tool", "ball3.175", "--strategy",
-                                 "raster-x", "-o", out});
+  const CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--tool", "ball3.175",
+                                 "--strategy", "raster-x", "-o", out});
   ASSERT_EQ(r.exit_status, 0) << r.output;
   ASSERT_TRUE(fs::exists(out));
   const std::string gcode = test::read_file(out);
   EXPECT_TRUE(gcode.starts_with("G21 G90 G17 G94\n")) << gcode.substr(0, 80);
   EXPECT_TRUE(ends_with_line(gcode, "M30")) << gcode.substr(gcode.size() - 40);
-  EXPECT_NE(gcode.find("M3 S20000"), std::string::npos) << "the library's spindle speed for ball3.175";
+  EXPECT_NE(gcode.find("M3 S20000"), std::string::npos)
+      << "the library's spindle speed for ball3.175";
   // The summary reports the file's true size and line count.
   EXPECT_NE(r.output.find(out + ": 1 operation, "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("G-code " + std::to_string(gcode.size()) + " bytes, " +
@@ -69,8 +70,9 @@ TEST(ToolpathCli, LinuxcncOutputPassesRs274) {
   test::TempDir dir;
   const std::string relief = make_relief(dir);
   const std::string out = dir.file("out.ngc");
-  const CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--tool", "ball3", "--strategy",
-                                 "raster-y", "--stepover-mm", "0.6", "--dialect", "linuxcnc", "--quiet", "-o", out});
+  const CliResult r =
+      run_basso({"toolpath", relief, "--tools", kTools, "--tool", "ball3", "--strategy", "raster-y",
+                 "--stepover-mm", "0.6", "--dialect", "linuxcnc", "--quiet", "-o", out});
   ASSERT_EQ(r.exit_status, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << "--quiet: " << r.output;
   const std::string gcode = test::read_file(out);
@@ -82,8 +84,9 @@ TEST(ToolpathCli, LinuxcncOutputPassesRs274) {
   ASSERT_FALSE(rs274.empty()) << "LinuxCNC's rs274 is missing: run scripts/deps.sh";
   test::write_file(dir.file("tool.tbl"), "T1 P1 D3 Z0 ;ball\n");
   const std::string log = dir.file("rs274.txt");
-  const int status = std::system((rs274 + " -t " + dir.file("tool.tbl") + " -g " + out + " < /dev/null > " + log +
-                                  " 2>&1").c_str());
+  const int status = std::system(
+      (rs274 + " -t " + dir.file("tool.tbl") + " -g " + out + " < /dev/null > " + log + " 2>&1")
+          .c_str());
   const std::string canon = test::read_file(log);
   EXPECT_EQ(status, 0) << canon.substr(canon.size() > 2000 ? canon.size() - 2000 : 0);
   EXPECT_EQ(canon.find("Cannot"), std::string::npos);
@@ -106,7 +109,8 @@ TEST(ToolpathCli, JobSpecWithTwoOperations) {
     ]
   })");
   const std::string out = dir.file("job.nc");
-  const CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("job.json"), "-o", out});
+  const CliResult r =
+      run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("job.json"), "-o", out});
   ASSERT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find(out + ": 2 operations"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1. rough (T1 flat3.175)"), std::string::npos) << r.output;
@@ -118,8 +122,8 @@ TEST(ToolpathCli, JobSpecWithTwoOperations) {
   EXPECT_TRUE(ends_with_line(gcode, "M30"));
 
   // The flags of a single operation do not mix with a spec.
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("job.json"), "--tool",
-                                "ball3", "-o", out}),
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                dir.file("job.json"), "--tool", "ball3", "-o", out}),
                      2, "is for jobs without --spec");
 }
 
@@ -130,9 +134,11 @@ TEST(ToolpathCli, SpecMayBeTheDaemonsJobDocument) {
   test::TempDir dir;
   const std::string relief = make_relief(dir);
   const std::string doc = BASSO_SOURCE_DIR "/examples/emblem-job.json";
-  CliResult r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", doc, "-o", dir.file("doc.nc")});
+  CliResult r =
+      run_basso({"toolpath", relief, "--tools", kTools, "--spec", doc, "-o", dir.file("doc.nc")});
   ASSERT_EQ(r.exit_status, 0) << r.output;
-  EXPECT_NE(r.output.find("note: " + doc + " is a bassod job document; using its toolpath spec and setting aside "
+  EXPECT_NE(r.output.find("note: " + doc +
+                          " is a bassod job document; using its toolpath spec and setting aside "
                           "machine, name, bas_relief"),
             std::string::npos)
       << r.output;
@@ -143,14 +149,16 @@ TEST(ToolpathCli, SpecMayBeTheDaemonsJobDocument) {
     "relief": {"x_mm": 5, "y_mm": 5},
     "operations": [{"name": "finish", "strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 0.8}]
   })");
-  r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("plain.json"), "-o", dir.file("plain.nc")});
+  r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("plain.json"), "-o",
+                 dir.file("plain.nc")});
   ASSERT_EQ(r.exit_status, 0) << r.output;
   EXPECT_EQ(r.output.find("note:"), std::string::npos) << "a plain spec gets no note: " << r.output;
   const std::string gcode = test::read_file(dir.file("doc.nc"));
   EXPECT_GT(gcode.size(), 1000u);
   EXPECT_EQ(gcode, test::read_file(dir.file("plain.nc")));
   // --quiet is quiet about it too.
-  r = run_basso({"toolpath", relief, "--tools", kTools, "--spec", doc, "--quiet", "-o", dir.file("q.nc")});
+  r = run_basso(
+      {"toolpath", relief, "--tools", kTools, "--spec", doc, "--quiet", "-o", dir.file("q.nc")});
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << r.output;
 
@@ -167,14 +175,14 @@ TEST(ToolpathCli, SpecMayBeTheDaemonsJobDocument) {
   };
   for (const auto& [key, words] : bad) {
     test::write_file(dir.file("bad.json"), "{" + key + ", " + ops + "}");
-    expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("bad.json"), "-o",
-                                  dir.file("bad.nc")}),
+    expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                  dir.file("bad.json"), "-o", dir.file("bad.nc")}),
                        2, dir.file("bad.json") + ": " + words);
   }
   // And the toolpath part is still the cam spec, with its own errors.
   test::write_file(dir.file("typo.json"), R"({"machine": "router1", "stok": {}, )" + ops + "}");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("typo.json"), "-o",
-                                dir.file("bad.nc")}),
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                dir.file("typo.json"), "-o", dir.file("bad.nc")}),
                      2, "stok is not a known field");
   EXPECT_FALSE(fs::exists(dir.file("bad.nc")));
 }
@@ -195,10 +203,11 @@ TEST(ToolpathCliErrors, BadOptionsNameTheProblem) {
   expect_cli_failure(toolpath({"--dialect", "fanuc"}), 2, "fanuc");
   expect_cli_failure(toolpath({"--origin", "middle"}), 2, "--origin");
   expect_cli_failure(toolpath({"--boundary", "part"}), 2, "operations[0].boundary");
-  expect_cli_failure(toolpath({"--strategy", "rough", "--boundary", "relief"}), 2, "raster strategies only");
+  expect_cli_failure(toolpath({"--strategy", "rough", "--boundary", "relief"}), 2,
+                     "raster strategies only");
   expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools}), 2, "-o OUT.nc");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", dir.file("none.json"), "-o", out}), 2,
-                     dir.file("none.json"));
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", dir.file("none.json"), "-o", out}),
+                     2, dir.file("none.json"));
   EXPECT_FALSE(fs::exists(out)) << "nothing is written on bad input";
 }
 
@@ -207,22 +216,28 @@ TEST(ToolpathCliErrors, BadFilesNameTheFile) {
   const std::string relief = make_relief(dir);
   const std::string out = dir.file("bad.nc");
   const std::string missing = dir.file("missing.png");
-  expect_cli_failure(run_basso({"toolpath", missing, "--tools", kTools, "-o", out}), 2, missing + ": no such file");
+  expect_cli_failure(run_basso({"toolpath", missing, "--tools", kTools, "-o", out}), 2,
+                     missing + ": no such file");
 
   test::write_file(dir.file("broken.json"), R"({"operations": [)");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("broken.json"), "-o", out}),
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                dir.file("broken.json"), "-o", out}),
                      2, dir.file("broken.json") + ": job spec is not valid JSON");
-  test::write_file(dir.file("typo.json"), R"({"operations": [{"strategy": "raster-x", "tool": "ball3"}], "stok": {}})");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("typo.json"), "-o", out}),
+  test::write_file(dir.file("typo.json"),
+                   R"({"operations": [{"strategy": "raster-x", "tool": "ball3"}], "stok": {}})");
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                dir.file("typo.json"), "-o", out}),
                      2, "stok is not a known field");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec", dir.file("none.json"), "-o", out}),
+  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "--spec",
+                                dir.file("none.json"), "-o", out}),
                      2, dir.file("none.json"));
   EXPECT_FALSE(fs::exists(out));
 
   // An unwritable output is an I/O failure, exit 3.
   test::write_file(dir.file("a-file"), "x");
-  expect_cli_failure(run_basso({"toolpath", relief, "--tools", kTools, "-o", dir.file("a-file/out.nc")}), 3,
-                     dir.file("a-file/out.nc"));
+  expect_cli_failure(
+      run_basso({"toolpath", relief, "--tools", kTools, "-o", dir.file("a-file/out.nc")}), 3,
+      dir.file("a-file/out.nc"));
 }
 
 }  // namespace

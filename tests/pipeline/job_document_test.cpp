@@ -18,7 +18,8 @@ const cam::ToolLibrary& library() {
   return lib;
 }
 
-constexpr const char* kOps = R"("operations": [{"name": "finish", "strategy": "raster-x", "tool": "ball3.175"}])";
+constexpr const char* kOps =
+    R"("operations": [{"name": "finish", "strategy": "raster-x", "tool": "ball3.175"}])";
 
 Result<JobDocument> parse(const std::string& body, DocumentOptions o = {}) {
   o.tools = &library();
@@ -27,9 +28,11 @@ Result<JobDocument> parse(const std::string& body, DocumentOptions o = {}) {
 }
 
 TEST(JobDocument, ReadsTheDaemonKeysTheReliefAndTheToolpathFromOneText) {
-  auto doc = parse(R"("machine": "router1", "name": "lion", "dry_run": true, "input_kind": "heightmap",
+  auto doc =
+      parse(R"("machine": "router1", "name": "lion", "dry_run": true, "input_kind": "heightmap",
                       "bas_relief": {"width_mm": 80, "pitch_mm": 0.2, "gamma": 2, "invert": true, "mode": "linear"},
-                      "stock": {"width_mm": 90, "height_mm": 90, "thickness_mm": 12}, )" + std::string(kOps));
+                      "stock": {"width_mm": 90, "height_mm": 90, "thickness_mm": 12}, )" +
+            std::string(kOps));
   ASSERT_TRUE(doc) << doc.error().to_string();
   EXPECT_EQ(doc->machine, "router1");
   EXPECT_EQ(doc->name, "lion");
@@ -50,8 +53,9 @@ TEST(JobDocument, ReadsTheDaemonKeysTheReliefAndTheToolpathFromOneText) {
 }
 
 TEST(JobDocument, APlainSpecIsTheCamJobSpec) {
-  const std::string text = R"({"stock": {"width_mm": 50, "height_mm": 40}, "dialect": "linuxcnc", )" +
-                           std::string(kOps) + "}";
+  const std::string text =
+      R"({"stock": {"width_mm": 50, "height_mm": 40}, "dialect": "linuxcnc", )" +
+      std::string(kOps) + "}";
   auto doc = parse_job_document(text, {.tools = &library(), .source = "job.json"});
   auto cam_job = cam::parse_job_spec(text, library(), "job.json");
   ASSERT_TRUE(doc) << doc.error().to_string();
@@ -80,7 +84,8 @@ TEST(JobDocument, OneProblemIsThatErrorWithItsField) {
 }
 
 TEST(JobDocument, CamProblemsAloneKeepCamsWords) {
-  const std::string text = R"({"stok": {}, "operations": [{"strategy": "raster-x", "tool": "ball3", "stepover_mm": 0}]})";
+  const std::string text =
+      R"({"stok": {}, "operations": [{"strategy": "raster-x", "tool": "ball3", "stepover_mm": 0}]})";
   auto doc = parse_job_document(text, {.tools = &library(), .source = "job.json"});
   auto cam_job = cam::parse_job_spec(text, library(), "job.json");
   ASSERT_FALSE(doc);
@@ -89,21 +94,24 @@ TEST(JobDocument, CamProblemsAloneKeepCamsWords) {
 }
 
 TEST(JobDocument, EveryProblemAtOnceWithItsFieldPath) {
-  auto doc = parse(R"("machine": 7, "input_kind": "photo", "bas_relief": {"gamma": "high", "colour": 1},
+  auto doc =
+      parse(R"("machine": 7, "input_kind": "photo", "bas_relief": {"gamma": "high", "colour": 1},
                       "stok": {}, "operations": [{"strategy": "raster-x", "tool": "ball3", "stepover_mm": 0}])");
   ASSERT_FALSE(doc);
   const Error& e = doc.error();
   EXPECT_EQ(e.code, ErrorCode::invalid_spec);
   EXPECT_EQ(e.file, "job.json");
-  for (const char* line : {"\n  machine must be a string", "\n  input_kind must be image, heightmap, gcode or mesh",
-                           "\n  bas_relief.gamma must be a number", "\n  bas_relief.colour unknown relief option",
-                           "\n  stok is not a known field", "\n  operations[0].stepover_mm must be > 0"})
+  for (const char* line :
+       {"\n  machine must be a string", "\n  input_kind must be image, heightmap, gcode or mesh",
+        "\n  bas_relief.gamma must be a number", "\n  bas_relief.colour unknown relief option",
+        "\n  stok is not a known field", "\n  operations[0].stepover_mm must be > 0"})
     EXPECT_NE(e.message.find(line), std::string::npos) << line << " in " << e.message;
   EXPECT_EQ(e.message.rfind("job document: 6 problems", 0), 0u) << e.message;
 }
 
 TEST(JobDocument, GcodeJobsHaveNoToolpathPartAndNeedNoTools) {
-  auto doc = parse_job_document(R"({"machine": "router1", "dry_run": false})", {.kind = InputKind::gcode});
+  auto doc =
+      parse_job_document(R"({"machine": "router1", "dry_run": false})", {.kind = InputKind::gcode});
   ASSERT_TRUE(doc) << doc.error().to_string();
   EXPECT_FALSE(doc->toolpath);
   EXPECT_EQ(doc->machine, "router1");
@@ -114,7 +122,8 @@ TEST(JobDocument, GcodeJobsHaveNoToolpathPartAndNeedNoTools) {
 }
 
 TEST(JobDocument, RejectsTextThatIsNotAJsonObject) {
-  auto doc = parse_job_document("{\"operations\": [", {.tools = &library(), .source = "broken.json"});
+  auto doc =
+      parse_job_document("{\"operations\": [", {.tools = &library(), .source = "broken.json"});
   ASSERT_FALSE(doc);
   EXPECT_EQ(doc.error().code, ErrorCode::parse_error);
   EXPECT_EQ(doc.error().to_string(), "broken.json: job spec is not valid JSON");
@@ -125,7 +134,8 @@ TEST(JobDocument, RejectsTextThatIsNotAJsonObject) {
 }
 
 TEST(InputKind, NamesRoundTrip) {
-  for (auto k : {InputKind::image, InputKind::heightmap, InputKind::gcode}) EXPECT_EQ(input_kind_from(to_string(k)), k);
+  for (auto k : {InputKind::image, InputKind::heightmap, InputKind::gcode})
+    EXPECT_EQ(input_kind_from(to_string(k)), k);
   EXPECT_FALSE(input_kind_from("photo"));
 }
 

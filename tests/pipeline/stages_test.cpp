@@ -19,7 +19,8 @@ namespace {
 const std::string kEmblem = std::string(BASSO_SOURCE_DIR) + "/examples/emblem.png";
 
 JobDocument emblem_document(const std::string& extra = "") {
-  static const auto lib = cam::load_tool_library(std::string(BASSO_SOURCE_DIR) + "/config/tools.json");
+  static const auto lib =
+      cam::load_tool_library(std::string(BASSO_SOURCE_DIR) + "/config/tools.json");
   EXPECT_TRUE(lib);
   std::ifstream in(std::string(BASSO_SOURCE_DIR) + "/examples/emblem-job.json");
   std::stringstream s;
@@ -76,7 +77,8 @@ TEST(ToolpathStage, IsPlanJobAndTheWriterAndReportsProgress) {
 }
 
 TEST(DryRunStage, CarvesTheStockWherePlanJobPlacedTheRelief) {
-  for (const char* origin : {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})"}) {
+  for (const char* origin :
+       {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})"}) {
     const JobDocument doc = emblem_document(origin);
     auto relief = relief_stage(emblem_input(doc));
     ASSERT_TRUE(relief);
@@ -121,7 +123,8 @@ TEST(ProgramStage, ReadsTheProgramBackAndTimesIt) {
   ASSERT_TRUE(relief);
   auto planned = toolpath_stage(relief->relief, *doc.toolpath);
   ASSERT_TRUE(planned);
-  auto checked = program_stage(planned->gcode, cam::GcodeDialect::grbl, cam::MachineProfile{}, "program.nc");
+  auto checked =
+      program_stage(planned->gcode, cam::GcodeDialect::grbl, cam::MachineProfile{}, "program.nc");
   ASSERT_TRUE(checked) << checked.error().to_string();
   EXPECT_GT(checked->estimate.planned_s, 0.0);
   EXPECT_GT(checked->toolpath.move_count(), 100u);

@@ -22,13 +22,15 @@ StreamProgram zigzag_program(int n) {
   std::string text = "(zigzag test program)\nG21 G90\nG1 F3000\n";
   for (int i = 0; i < n - 2; ++i) {
     char line[64];
-    std::snprintf(line, sizeof line, "G1 X%.3f Y%.3f ; move %d\n", (i % 200) * 0.25, (i % 7) * 1.5, i);
+    std::snprintf(line, sizeof line, "G1 X%.3f Y%.3f ; move %d\n", (i % 200) * 0.25, (i % 7) * 1.5,
+                  i);
     text += line;
   }
   return *prepare_program(text, "zigzag.nc");
 }
 
-std::unique_ptr<ByteStream> connect(const GrblSimulator& sim, SimLink link, unsigned baud = 115200) {
+std::unique_ptr<ByteStream> connect(const GrblSimulator& sim, SimLink link,
+                                    unsigned baud = 115200) {
   if (link == SimLink::pty) {
     auto s = open_serial_port(sim.endpoint(), {.baud = baud});
     EXPECT_TRUE(s) << s.error().to_string();
@@ -69,7 +71,8 @@ TEST(GrblStreamIntegration, TwentyThousandLinesOverAPtyExactlyOnceInOrder) {
   double utilisation = static_cast<double>(p.bytes_sent) / (p.streaming_seconds * 200'000.0);
   RecordProperty("link_utilisation_percent", std::to_string(100 * utilisation));
   std::printf("20,000 lines, %llu bytes in %.2f s over the pty at 2 Mbaud: %.1f %% of the link\n",
-              static_cast<unsigned long long>(p.bytes_sent), p.streaming_seconds, 100 * utilisation);
+              static_cast<unsigned long long>(p.bytes_sent), p.streaming_seconds,
+              100 * utilisation);
   EXPECT_GT(utilisation, 0.0);
   EXPECT_LE(utilisation, 1.02);  // cannot beat the emulated wire (2 % for timer granularity)
 }

@@ -87,11 +87,13 @@ TEST(GrblStreamer, SplitOkCountsOnlyWhenTheLineIsComplete) {
 TEST(GrblStreamer, StatusReportsAndPushMessagesAreNeverCounted) {
   Harness h(fixed_lines(20, 20));
   h.start();
-  std::string out = h.feed("<Run|MPos:1.000,0.000,0.000|Bf:10,100|FS:1000,0>\r\n[MSG:Pgm End]\r\n"
-                           "<Run|MPos:1.0");
+  std::string out = h.feed(
+      "<Run|MPos:1.000,0.000,0.000|Bf:10,100|FS:1000,0>\r\n[MSG:Pgm End]\r\n"
+      "<Run|MPos:1.0");
   EXPECT_EQ(out, "");
   EXPECT_EQ(h.streamer.progress(h.clock.now()).lines_acked, 0u);
-  out = h.feed("00,0.000,0.000|FS:1000,0>\r\nok\r\n[GC:G1 G54 G17 G21 G90 G94 M5 M9 T0 F1000 S0]\r\nok\r\n");
+  out = h.feed(
+      "00,0.000,0.000|FS:1000,0>\r\nok\r\n[GC:G1 G54 G17 G21 G90 G94 M5 M9 T0 F1000 S0]\r\nok\r\n");
   EXPECT_EQ(count_lines(out), 2u);
   EXPECT_EQ(h.streamer.progress(h.clock.now()).lines_acked, 2u);
   EXPECT_EQ(h.streamer.last_status()->state, MachineState::run);
@@ -132,8 +134,8 @@ TEST(GrblStreamer, ErrorFeedHoldsStopsAndNamesTheLine) {
   EXPECT_EQ(h.tick(1s).find('\n'), std::string::npos);
   EXPECT_EQ(h.streamer.state(), StreamState::paused_error);
   ASSERT_TRUE(h.streamer.resume(h.clock.now()));
-  EXPECT_EQ(h.streamer.take_output(), "G4P0.01\n");  // all lines done: sync (the poll is out)
-  EXPECT_EQ(h.feed("<Hold:0|MPos:1,0,0>\r\n"), "~");   // the cycle start once the hold is complete
+  EXPECT_EQ(h.streamer.take_output(), "G4P0.01\n");   // all lines done: sync (the poll is out)
+  EXPECT_EQ(h.feed("<Hold:0|MPos:1,0,0>\r\n"), "~");  // the cycle start once the hold is complete
 }
 
 TEST(GrblStreamer, ManualCommandOkIsNotCreditedToTheJob) {
@@ -187,7 +189,8 @@ TEST(GrblStreamer, BannerMidJobMeansResetAndFails) {
   h.feed("ok\r\n");
   h.feed(kBanner);
   EXPECT_EQ(h.streamer.state(), StreamState::failed);
-  EXPECT_NE(h.streamer.progress(h.clock.now()).fault->error.message.find("reset"), std::string::npos);
+  EXPECT_NE(h.streamer.progress(h.clock.now()).fault->error.message.find("reset"),
+            std::string::npos);
 }
 
 TEST(GrblStreamer, DisconnectInterruptsWithLastAckedLine) {
@@ -296,8 +299,8 @@ TEST(GrblStreamer, CycleStartWaitsForTheHoldToComplete) {
   EXPECT_EQ(h.streamer.take_output(), "!");
   EXPECT_EQ(h.feed("<Hold:1|MPos:1,0,0>\r\n"), "");
   ASSERT_TRUE(h.streamer.resume(h.clock.now()));
-  EXPECT_EQ(h.streamer.take_output(), "?");                    // still decelerating: ask
-  EXPECT_EQ(h.feed("<Hold:1|MPos:1.5,0,0>\r\n"), "");          // not yet: the next poll asks again
+  EXPECT_EQ(h.streamer.take_output(), "?");            // still decelerating: ask
+  EXPECT_EQ(h.feed("<Hold:1|MPos:1.5,0,0>\r\n"), "");  // not yet: the next poll asks again
   EXPECT_EQ(h.tick(std::chrono::milliseconds(250)), "?");
   EXPECT_EQ(h.feed("<Hold:0|MPos:2,0,0>\r\n"), "~");
   EXPECT_EQ(h.streamer.state(), StreamState::streaming);

@@ -76,7 +76,7 @@ TEST(SimGrblController, PlannerHoldsFifteenBlocksThenWaits) {
   std::string program;
   for (int i = 1; i <= 20; ++i) program += "G1X" + std::to_string(i * 10) + "F600\n";
   std::string out = fw.send(program.substr(0, 120));  // RX-sized chunk
-  out += fw.send(program.substr(120));               // the rest overflows partly; irrelevant here
+  out += fw.send(program.substr(120));                // the rest overflows partly; irrelevant here
   EXPECT_EQ(count(out, "ok"), 15);  // 15 blocks buffered; the 16th waits for the first to finish
   out = fw.run_for(1.2);            // 10 mm at 10 mm/s ≈ 1 s plus acceleration
   EXPECT_GE(count(out, "ok"), 1);

@@ -26,7 +26,9 @@ class Harness {
     c_.power_on(0);
     c_.take_output();
   }
-  void queue(const std::vector<std::string>& lines) { todo_.insert(todo_.end(), lines.begin(), lines.end()); }
+  void queue(const std::vector<std::string>& lines) {
+    todo_.insert(todo_.end(), lines.begin(), lines.end());
+  }
   void realtime(char byte) {
     c_.receive(byte, t_);
     step(t_);
@@ -250,7 +252,8 @@ TEST(SimGrblOverride, PlainRunTimeAgreesWithCamsPlanner) {
     profile.planner_blocks = 14;
     auto estimate = cam::estimate_run_time(*toolpath, profile);
     ASSERT_TRUE(estimate);
-    EXPECT_NEAR(run_time(machine(50), zigzag(code, 1)), estimate->planned_s, 1e-6 * estimate->planned_s);
+    EXPECT_NEAR(run_time(machine(50), zigzag(code, 1)), estimate->planned_s,
+                1e-6 * estimate->planned_s);
   }
 }
 
@@ -263,8 +266,10 @@ TEST(SimGrblOverride, HalfFeedDoublesAFeedOnlyProgram) {
   auto soft = machine(50);
   EXPECT_NEAR(run_time(soft, zigzag('1', 1), half), run_time(soft, zigzag('1', 0.5)), 1e-6);
   // 200 % and 10 % clamp there.
-  EXPECT_NEAR(run_time(stiff, zigzag('1', 1), std::string(15, '\x91')) * 2, run_time(stiff, zigzag('1', 1)), 1e-3);
-  EXPECT_NEAR(run_time(stiff, zigzag('1', 1), std::string(12, '\x92')) / 10, run_time(stiff, zigzag('1', 1)), 1e-2);
+  EXPECT_NEAR(run_time(stiff, zigzag('1', 1), std::string(15, '\x91')) * 2,
+              run_time(stiff, zigzag('1', 1)), 1e-3);
+  EXPECT_NEAR(run_time(stiff, zigzag('1', 1), std::string(12, '\x92')) / 10,
+              run_time(stiff, zigzag('1', 1)), 1e-2);
 }
 
 TEST(SimGrblOverride, QuarterRapidQuadruplesRapids) {
@@ -272,7 +277,8 @@ TEST(SimGrblOverride, QuarterRapidQuadruplesRapids) {
   EXPECT_NEAR(run_time(stiff, zigzag('0', 1), "\x97") / run_time(stiff, zigzag('0', 1)), 4.0, 1e-4);
   EXPECT_NEAR(run_time(stiff, zigzag('0', 1), "\x96") / run_time(stiff, zigzag('0', 1)), 2.0, 1e-4);
   // Same as a machine whose max rate is a quarter, with acceleration.
-  EXPECT_NEAR(run_time(machine(50), zigzag('0', 1), "\x97"), run_time(machine(50, 1250), zigzag('0', 1)), 1e-6);
+  EXPECT_NEAR(run_time(machine(50), zigzag('0', 1), "\x97"),
+              run_time(machine(50, 1250), zigzag('0', 1)), 1e-6);
   // Rapid override leaves feeds alone, feed override leaves rapids alone.
   EXPECT_NEAR(run_time(stiff, zigzag('1', 1), "\x97"), run_time(stiff, zigzag('1', 1)), kExact);
   EXPECT_NEAR(run_time(stiff, zigzag('0', 1), "\x92\x92"), run_time(stiff, zigzag('0', 1)), kExact);
@@ -341,7 +347,8 @@ TEST(SimGrblOverride, SoftResetRestoresOneHundredPercent) {
 // is executed or where the program ends.
 TEST(SimGrblHoldOverride, ExecutedLinesAndEndPointAreTheSameWithAndWithoutThem) {
   std::mt19937 rng(20261214);
-  const char overrides[] = {'\x90', '\x91', '\x92', '\x93', '\x94', '\x95', '\x96', '\x97', '\x9A', '\x9B'};
+  const char overrides[] = {'\x90', '\x91', '\x92', '\x93', '\x94',
+                            '\x95', '\x96', '\x97', '\x9A', '\x9B'};
   int holds = 0, changes = 0;
   for (int trial = 0; trial < 12; ++trial) {
     std::vector<std::string> program;
@@ -358,8 +365,10 @@ TEST(SimGrblHoldOverride, ExecutedLinesAndEndPointAreTheSameWithAndWithoutThem) 
         std::snprintf(text, sizeof text, "G4P0.%d", kind(rng));
       } else {
         x = coord(rng), y = coord(rng);
-        if (k == 0) std::snprintf(text, sizeof text, "G0X%.3fY%.3fZ%.3f", x, y, coord(rng) / 8);
-        else std::snprintf(text, sizeof text, "G1X%.3fY%.3fF%d", x, y, 300 + 200 * k);
+        if (k == 0)
+          std::snprintf(text, sizeof text, "G0X%.3fY%.3fZ%.3f", x, y, coord(rng) / 8);
+        else
+          std::snprintf(text, sizeof text, "G1X%.3fY%.3fF%d", x, y, 300 + 200 * k);
       }
       program.push_back(text);
     }
@@ -372,14 +381,16 @@ TEST(SimGrblHoldOverride, ExecutedLinesAndEndPointAreTheSameWithAndWithoutThem) 
     Harness busy(o);
     busy.queue(program);
     std::uniform_real_distribution<double> gap(0.05, plain_end / 10);
-    while (busy.oks() < static_cast<int>(program.size()) || busy.controller().stats().state != "Idle") {
+    while (busy.oks() < static_cast<int>(program.size()) ||
+           busy.controller().stats().state != "Idle") {
       ASSERT_LT(busy.t(), 100 * plain_end + 100) << "trial " << trial << " never finished";
       busy.run_until(busy.t() + gap(rng));
       if (kind(rng) < 3) {
         ++holds;
         busy.realtime('!');
         busy.run_until(busy.t() + gap(rng));
-        while (busy.controller().stats().state == "Hold:1") busy.run_until(busy.controller().next_event_s());
+        while (busy.controller().stats().state == "Hold:1")
+          busy.run_until(busy.controller().next_event_s());
         busy.realtime('~');
       } else {
         busy.realtime(overrides[kind(rng)]);
@@ -389,7 +400,8 @@ TEST(SimGrblHoldOverride, ExecutedLinesAndEndPointAreTheSameWithAndWithoutThem) 
     EXPECT_EQ(busy.controller().executed_lines(), program) << "trial " << trial;
     auto busy_at = busy.status();
     ASSERT_TRUE(busy_at.mpos && plain_at.mpos);
-    for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR((*busy_at.mpos)[axis], (*plain_at.mpos)[axis], 1e-9);
+    for (int axis = 0; axis < 3; ++axis)
+      EXPECT_NEAR((*busy_at.mpos)[axis], (*plain_at.mpos)[axis], 1e-9);
   }
   EXPECT_GT(holds, 50);
   EXPECT_GT(changes, 100);

@@ -74,7 +74,8 @@ TEST(TransportSerial, MissingDeviceAndBadBaud) {
   EXPECT_EQ(missing.error().code, ErrorCode::file_not_found);
   auto pty = sim::Pty::open();
   ASSERT_TRUE(pty);
-  EXPECT_EQ(open_serial_port(pty->slave_path(), {.baud = 0}).error().code, ErrorCode::invalid_argument);
+  EXPECT_EQ(open_serial_port(pty->slave_path(), {.baud = 0}).error().code,
+            ErrorCode::invalid_argument);
 }
 
 TEST(TransportTcp, LoopbackRoundTripPeerCloseAndRefused) {

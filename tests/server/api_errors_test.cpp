@@ -9,7 +9,9 @@ using test::DaemonFixture;
 
 class ApiErrors : public DaemonFixture {
  protected:
-  void SetUp() override { start(R"("limits": {"max_upload_bytes": 65536, "max_megapixels": 1, "max_queued_jobs": 3})"); }
+  void SetUp() override {
+    start(R"("limits": {"max_upload_bytes": 65536, "max_megapixels": 1, "max_queued_jobs": 3})");
+  }
   void expect_error(const HttpResponse& r, int status, const std::string& code) {
     EXPECT_EQ(r.status, status) << r.body;
     auto j = json_of(r);
@@ -22,8 +24,9 @@ class ApiErrors : public DaemonFixture {
 
 TEST_F(ApiErrors, OversizedUploadIs413BeforeTheBodyIsRead) {
   // Declare 10 MB and send only the header: the answer must come without the body.
-  auto raw = client->raw("POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; boundary=b\r\n"
-                         "Content-Length: 10000000\r\n\r\n");
+  auto raw = client->raw(
+      "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; boundary=b\r\n"
+      "Content-Length: 10000000\r\n\r\n");
   ASSERT_TRUE(raw) << raw.error().to_string();
   EXPECT_EQ(raw->rfind("HTTP/1.1 413", 0), 0u) << *raw;
   EXPECT_NE(raw->find("\"too_large\""), std::string::npos);
@@ -35,8 +38,9 @@ TEST_F(ApiErrors, ChunkedUploadOverTheLimitIs413) {
   std::string chunk(40000, 'a');
   char size[16];
   std::snprintf(size, sizeof size, "%zx", chunk.size());
-  std::string req = "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; boundary=b\r\n"
-                    "Transfer-Encoding: chunked\r\n\r\n";
+  std::string req =
+      "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; boundary=b\r\n"
+      "Transfer-Encoding: chunked\r\n\r\n";
   req += std::string(size) + "\r\n" + chunk + "\r\n" + size + "\r\n" + chunk + "\r\n0\r\n\r\n";
   auto raw = client->raw(req);
   ASSERT_TRUE(raw);
@@ -51,9 +55,12 @@ TEST_F(ApiErrors, WrongContentTypesAre415) {
 }
 
 TEST_F(ApiErrors, TruncatedMultipartIs400) {
-  auto [body, type] = multipart_form({{"spec", "{}", "", ""}, {"file", "G0 X1\n", "a.nc", "text/x-gcode"}});
-  expect_error(call("POST", "/api/jobs", body.substr(0, body.size() - 20), type), 400, "bad_format");
-  expect_error(call("POST", "/api/jobs", body, "multipart/form-data"), 400, "bad_format");  // no boundary
+  auto [body, type] =
+      multipart_form({{"spec", "{}", "", ""}, {"file", "G0 X1\n", "a.nc", "text/x-gcode"}});
+  expect_error(call("POST", "/api/jobs", body.substr(0, body.size() - 20), type), 400,
+               "bad_format");
+  expect_error(call("POST", "/api/jobs", body, "multipart/form-data"), 400,
+               "bad_format");  // no boundary
 }
 
 TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
@@ -62,8 +69,9 @@ TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
   EXPECT_EQ(json_of(r)["error"]["line"], 3);
   // One problem is answered as itself, with its field (several are listed in the message).
   const std::string operations = R"("operations": [{"strategy": "raster-x", "tool": "ball3.175"}])";
-  auto bad = submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
-                    R"({"machine": "router1", )" + operations + R"(, "bas_relief": {"gamma": "high"}})");
+  auto bad =
+      submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
+             R"({"machine": "router1", )" + operations + R"(, "bas_relief": {"gamma": "high"}})");
   expect_error(bad, 422, "invalid_spec");
   EXPECT_EQ(json_of(bad)["error"]["field"], "bas_relief.gamma");
   struct Case {
@@ -75,13 +83,14 @@ TEST_F(ApiErrors, MalformedSpecIs400WithLineAndBadSpecIs422WithField) {
         Case{R"("tail_percent": 40)", "bas_relief.tail_percent", "invalid_argument"},
         Case{R"("tool_radius_mm": -1)", "bas_relief.tool_radius_mm", "invalid_argument"}}) {
     const auto& [option, field, code] = c;
-    auto rejected =
-        submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
-               std::string(R"({"machine": "router1", )") + operations + R"(, "bas_relief": {)" + option + "}}");
+    auto rejected = submit("\x89PNG\r\n\x1a\n", "image/png", "a.png",
+                           std::string(R"({"machine": "router1", )") + operations +
+                               R"(, "bas_relief": {)" + option + "}}");
     expect_error(rejected, 422, code);
     EXPECT_EQ(json_of(rejected)["error"]["field"], field) << option;
   }
-  auto range = submit("G0 X1\n", "text/x-gcode", "a.nc", R"({"machine": "router1", "dry_run": "yes"})");
+  auto range =
+      submit("G0 X1\n", "text/x-gcode", "a.nc", R"({"machine": "router1", "dry_run": "yes"})");
   expect_error(range, 422, "invalid_spec");
   EXPECT_EQ(json_of(range)["error"]["field"], "dry_run");
 }
@@ -101,20 +110,24 @@ TEST_F(ApiErrors, UnknownMachineJobAndRoute) {
 TEST_F(ApiErrors, ImageOverTheMegapixelLimitIs413) {
   // A PNG header claiming 2000 x 2000 (4 MP > 1 MP limit): refused from the header alone.
   std::string png = "\x89PNG\r\n\x1a\n";
-  png += std::string("\0\0\0\x0dIHDR", 8) + std::string("\0\0\x07\xd0\0\0\x07\xd0\x08\0\0\0\0", 13) + "crc!";
+  png += std::string("\0\0\0\x0dIHDR", 8) +
+         std::string("\0\0\x07\xd0\0\0\x07\xd0\x08\0\0\0\0", 13) + "crc!";
   png += std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12);
-  auto r = submit(png, "image/png", "huge.png",
-                  R"({"machine": "router1", "operations": [{"strategy": "raster-x", "tool": "ball3"}]})");
+  auto r = submit(
+      png, "image/png", "huge.png",
+      R"({"machine": "router1", "operations": [{"strategy": "raster-x", "tool": "ball3"}]})");
   expect_error(r, 413, "too_large");
 }
 
 TEST_F(ApiErrors, PathTraversalNamesNeverReachTheFileSystem) {
-  auto job = submit(test::square_program(), "text/x-gcode", "../../../etc/passwd", R"({"dry_run": true})");
+  auto job =
+      submit(test::square_program(), "text/x-gcode", "../../../etc/passwd", R"({"dry_run": true})");
   ASSERT_EQ(job.status, 201) << job.body;
   const auto j = json_of(job);
   const std::string id = std::to_string(j["id"].get<int>());
   EXPECT_EQ(j["name"], "passwd");  // display name only; the stored file has a random name
-  for (const char* name : {"..", "..%2f..%2fbasso.db", "%2e%2e", "program.nc%00", "basso.db", "..%2F..%2Fetc%2Fpasswd"})
+  for (const char* name : {"..", "..%2f..%2fbasso.db", "%2e%2e", "program.nc%00", "basso.db",
+                           "..%2F..%2Fetc%2Fpasswd"})
     expect_error(call("GET", "/api/jobs/" + id + "/files/" + name), 404, "not_found");
   expect_error(call("GET", "/api/jobs/" + id + "/files/../../basso.db"), 404, "not_found");
   for (const auto& e : std::filesystem::recursive_directory_iterator(config.data_dir))
@@ -128,12 +141,15 @@ TEST_F(ApiErrors, ActionInTheWrongStateIs409WithTheReason) {
   wait_state(std::stoll(id), "ready");
   auto r = call("POST", "/api/jobs/" + id + "/pause");
   expect_error(r, 409, "conflict");
-  EXPECT_NE(json_of(r)["error"]["message"].get<std::string>().find("only streaming"), std::string::npos);
-  expect_error(call("POST", "/api/jobs/" + id + "/start"), 409, "conflict");  // dry runs stop at ready
+  EXPECT_NE(json_of(r)["error"]["message"].get<std::string>().find("only streaming"),
+            std::string::npos);
+  expect_error(call("POST", "/api/jobs/" + id + "/start"), 409,
+               "conflict");  // dry runs stop at ready
   expect_error(call("POST", "/api/jobs/" + id + "/resume"), 409, "conflict");
   expect_error(call("POST", "/api/jobs/" + id + "/retry"), 409, "conflict");
-  expect_error(call("POST", "/api/jobs/" + id + "/retry", "{\"from_line\": \"x\"}", "application/json"), 422,
-               "invalid_argument");
+  expect_error(
+      call("POST", "/api/jobs/" + id + "/retry", "{\"from_line\": \"x\"}", "application/json"), 422,
+      "invalid_argument");
   expect_error(call("POST", "/api/jobs/" + id + "/fly"), 404, "not_found");
 }
 

@@ -1,7 +1,7 @@
 // The job API over real HTTP with G-code inputs (generation = program checks + run-time plan).
 #include <atomic>
-#include <future>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <thread>
 
@@ -19,7 +19,8 @@ class ApiJobs : public DaemonFixture {
 
 TEST_F(ApiJobs, DryRunGcodeJobReachesReadyWithProgramAndReport) {
   const std::string program = test::square_program();
-  auto created = submit(program, "text/x-gcode", "square.nc", R"({"dry_run": true, "name": "square"})");
+  auto created =
+      submit(program, "text/x-gcode", "square.nc", R"({"dry_run": true, "name": "square"})");
   ASSERT_EQ(created.status, 201) << created.body;
   auto j = json_of(created);
   EXPECT_EQ(created.header("location"), "/api/jobs/" + std::to_string(j["id"].get<int>()));
@@ -40,8 +41,8 @@ TEST_F(ApiJobs, DryRunGcodeJobReachesReadyWithProgramAndReport) {
   EXPECT_FALSE(nc.header("last-modified").empty());
   const std::string etag = nc.header("etag");
   ASSERT_FALSE(etag.empty());
-  auto again = client->request("GET", "/api/jobs/" + std::to_string(id) + "/files/program.nc", "", "",
-                               {{"If-None-Match", etag}});
+  auto again = client->request("GET", "/api/jobs/" + std::to_string(id) + "/files/program.nc", "",
+                               "", {{"If-None-Match", etag}});
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, 304);
 
@@ -49,8 +50,10 @@ TEST_F(ApiJobs, DryRunGcodeJobReachesReadyWithProgramAndReport) {
   EXPECT_EQ(report.header("content-type"), "application/json");
   auto r = json_of(report);
   EXPECT_EQ(r["program"]["lines"], 16);
-  EXPECT_GT(r["run_time"]["planned_seconds"].get<double>(), r["run_time"]["feed_only_seconds"].get<double>() * 0.5);
-  EXPECT_EQ(call("GET", "/api/jobs/" + std::to_string(id) + "/files/relief.png").status, 404);  // none for G-code
+  EXPECT_GT(r["run_time"]["planned_seconds"].get<double>(),
+            r["run_time"]["feed_only_seconds"].get<double>() * 0.5);
+  EXPECT_EQ(call("GET", "/api/jobs/" + std::to_string(id) + "/files/relief.png").status,
+            404);  // none for G-code
 
   auto transitions = json_of(call("GET", "/api/jobs/" + std::to_string(id) + "/transitions"));
   ASSERT_EQ(transitions["transitions"].size(), 3u);
@@ -58,7 +61,8 @@ TEST_F(ApiJobs, DryRunGcodeJobReachesReadyWithProgramAndReport) {
 }
 
 TEST_F(ApiJobs, BadProgramFailsWithItsLine) {
-  auto created = submit("G21\nG1 X10 F100\nG1 Q7\n", "text/x-gcode", "bad.nc", R"({"dry_run": true})");
+  auto created =
+      submit("G21\nG1 X10 F100\nG1 Q7\n", "text/x-gcode", "bad.nc", R"({"dry_run": true})");
   ASSERT_EQ(created.status, 201);
   auto j = wait_state(json_of(created)["id"], "failed");
   ASSERT_EQ(j["state"], "failed") << j.dump();
@@ -95,11 +99,13 @@ TEST_F(ApiJobs, JsonSubmissionReferencesAnEarlierUpload) {
   auto up = call("POST", "/api/uploads", test::square_program(), "text/x-gcode");
   ASSERT_EQ(up.status, 201) << up.body;
   const std::string upload_id = json_of(up)["upload_id"];
-  auto created = call("POST", "/api/jobs", R"({"upload_id": ")" + upload_id + R"(", "dry_run": true})",
-                      "application/json");
+  auto created =
+      call("POST", "/api/jobs", R"({"upload_id": ")" + upload_id + R"(", "dry_run": true})",
+           "application/json");
   ASSERT_EQ(created.status, 201) << created.body;
   EXPECT_EQ(wait_state(json_of(created)["id"], "ready")["state"], "ready");
-  auto missing = call("POST", "/api/jobs", R"({"upload_id": "0123456789abcdef0123456789abcdef"})", "application/json");
+  auto missing = call("POST", "/api/jobs", R"({"upload_id": "0123456789abcdef0123456789abcdef"})",
+                      "application/json");
   EXPECT_EQ(missing.status, 422);
   EXPECT_EQ(json_of(missing)["error"]["field"], "upload_id");
   EXPECT_EQ(call("POST", "/api/jobs", R"({"upload_id": 5)", "application/json").status, 400);
@@ -116,7 +122,8 @@ TEST_F(ApiJobs, HealthMetricsMachinesAndCancelWhileWaiting) {
   EXPECT_EQ(m["dialect"], "grbl");
   EXPECT_TRUE(m.contains("link"));
 
-  auto created = submit(test::square_program(), "text/x-gcode", "a.nc", R"({"machine": "router1"})");
+  auto created =
+      submit(test::square_program(), "text/x-gcode", "a.nc", R"({"machine": "router1"})");
   const std::int64_t id = json_of(created)["id"];
   EXPECT_EQ(wait_state(id, "waiting")["state"], "waiting");
   auto cancelled = call("POST", "/api/jobs/" + std::to_string(id) + "/cancel");
@@ -124,7 +131,8 @@ TEST_F(ApiJobs, HealthMetricsMachinesAndCancelWhileWaiting) {
   EXPECT_EQ(json_of(cancelled)["state"], "cancelled");
   auto metrics = call("GET", "/metrics");
   EXPECT_EQ(metrics.header("content-type"), "text/plain; version=0.0.4; charset=utf-8");
-  EXPECT_NE(metrics.body.find("basso_jobs{state=\"cancelled\"} 1"), std::string::npos) << metrics.body;
+  EXPECT_NE(metrics.body.find("basso_jobs{state=\"cancelled\"} 1"), std::string::npos)
+      << metrics.body;
   EXPECT_NE(metrics.body.find("basso_generation_seconds_count 1"), std::string::npos);
   auto retried = json_of(call("POST", "/api/jobs/" + std::to_string(id) + "/retry"));
   EXPECT_EQ(retried["state"], "waiting");
@@ -144,7 +152,8 @@ TEST_F(ApiJobs, EventStreamDeliversStateChanges) {
           states.push_back(j["state"]);
           return j["state"] != "ready";
         },
-        std::chrono::seconds(30), [&] {
+        std::chrono::seconds(30),
+        [&] {
           opened.set_value();  // the server has subscribed the stream: nothing later is missed
           return true;
         });
@@ -200,7 +209,8 @@ TEST_F(ApiCancelGenerating, CancelWhileGeneratingStopsAndTheResultIsDiscarded) {
   std::ifstream in(BASSO_SOURCE_DIR "/examples/portrait.png", std::ios::binary);
   std::stringstream png;
   png << in.rdbuf();
-  const std::string spec = R"({"machine": "router1", "bas_relief": {"width_mm": 80, "pitch_mm": 0.1},
+  const std::string spec =
+      R"({"machine": "router1", "bas_relief": {"width_mm": 80, "pitch_mm": 0.1},
       "operations": [{"strategy": "raster-x", "tool": "ball3.175", "stepover_mm": 0.3}]})";
   auto r = submit(png.str(), "image/png", "portrait.png", spec);
   ASSERT_EQ(r.status, 201) << r.body;

@@ -58,10 +58,12 @@ TEST_F(ApiMeshJobs, ObjPlyAndOffByTypeOrExtension) {
   const Mesh model = basso::test::icosphere(3, 1.0);
   const std::tuple<std::string, const char*, const char*> inputs[] = {
       {basso::test::obj_text(model), "model/obj", "ball.obj"},
-      {basso::test::ply_bytes(model, basso::test::PlyEncoding::little), "application/ply", "ball.ply"},
+      {basso::test::ply_bytes(model, basso::test::PlyEncoding::little), "application/ply",
+       "ball.ply"},
       {basso::test::off_text(model), "application/octet-stream", "ball.off"},
       {basso::test::stl_ascii(model, "\tball"), "text/plain", "ball.stl"},
-      {basso::test::ply_bytes(model, basso::test::PlyEncoding::big), "application/octet-stream", "noname"}};
+      {basso::test::ply_bytes(model, basso::test::PlyEncoding::big), "application/octet-stream",
+       "noname"}};
   for (const auto& [bytes, type, name] : inputs) {
     auto r = submit(bytes, type, name,
                     spec(R"({"width_mm": 30, "pitch_mm": 0.5, "kind": "high", "sf": 0.1})"));
@@ -96,23 +98,25 @@ TEST_F(ApiMeshJobs, EveryBadModelIsRefusedWithItsReason) {
       {truncated, "model/stl", "cut.stl", "truncated binary STL"},
       {basso::test::stl_binary(nan), "model/stl", "nan.stl", "NaN or infinite"},
       {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n", "model/obj", "line.obj", "zero area"},
-      {basso::test::stl_binary(basso::test::icosphere(5)), "model/stl", "many.stl", "over the limit of 20000"},
+      {basso::test::stl_binary(basso::test::icosphere(5)), "model/stl", "many.stl",
+       "over the limit of 20000"},
       {"not a mesh", "model/stl", "junk.stl", "not an STL file"}};
   for (const auto& [bytes, type, name, fragment] : bad) {
     SCOPED_TRACE(name);
     expect_refused(submit(bytes, type, name, spec()), fragment);
   }
   // Options: 422 naming the field.
-  auto lambda =
-      submit(basso::test::obj_text(basso::test::icosphere(1)), "model/obj", "a.obj", spec(R"({"lambda": -1})"));
+  auto lambda = submit(basso::test::obj_text(basso::test::icosphere(1)), "model/obj", "a.obj",
+                       spec(R"({"lambda": -1})"));
   expect_refused(lambda, "[0, 10]");
   EXPECT_EQ(json_of(lambda)["error"]["field"], "mesh_relief.lambda");
   auto view = submit(basso::test::obj_text(basso::test::icosphere(1)), "model/obj", "a.obj",
                      spec(R"({"view": "sideways"})"));
   expect_refused(view, "not a direction");
   EXPECT_EQ(json_of(view)["error"]["field"], "mesh_relief.view");
-  expect_refused(submit(basso::test::obj_text(basso::test::icosphere(1)), "image/png", "a.png", spec()),
-                 "not an image");
+  expect_refused(
+      submit(basso::test::obj_text(basso::test::icosphere(1)), "image/png", "a.png", spec()),
+      "not an image");
 }
 
 TEST_F(ApiMeshJobs, AViewThatSeesNothingFailsTheJobAndTheDaemonGoesOn) {

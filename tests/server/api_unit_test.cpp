@@ -19,7 +19,8 @@ class ApiUnit : public test::JobManagerTest {
   }
   ApiResponse handle(const std::string& method, const std::string& target,
                      const std::string& body = {}, const std::string& type = {}) {
-    return api->handle(ApiRequest{.method = method, .target = target, .content_type = type, .body = body});
+    return api->handle(
+        ApiRequest{.method = method, .target = target, .content_type = type, .body = body});
   }
   static json body(const ApiResponse& r) { return json::parse(r.body, nullptr, false); }
 

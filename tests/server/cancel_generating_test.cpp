@@ -23,7 +23,6 @@ class CancelGenerating : public test::DaemonFixture {
     png << in.rdbuf();
     return png.str();
   }
-
 };
 
 TEST_F(CancelGenerating, CancelStopsTheWorkAndWritesNoProgram) {

@@ -36,9 +36,10 @@ TEST(Config, ListsEveryProblemAtOnceWithFieldPaths) {
   TempDir dir;
   dir.write("bassod-machines/bad.json",
             R"({"name": "bad name", "transport": {"kind": "serial"}, "dialect": "fanuc"})");
-  auto c = parse_config(R"({"listen": "nonsense:80", "workers": 0, "limits": {"max_upload_bytes": 5},
+  auto c =
+      parse_config(R"({"listen": "nonsense:80", "workers": 0, "limits": {"max_upload_bytes": 5},
                             "colour": "blue", "tools_file": "missing.json"})",
-                        dir.path(), "bassod.json");
+                   dir.path(), "bassod.json");
   ASSERT_FALSE(c);
   auto has = [&](const std::string& field) {
     for (const auto& e : c.error().errors)

@@ -15,38 +15,41 @@
 
 #include <nlohmann/json.hpp>
 
-#include "basso/server/daemon.h"
 #include "basso/cli/http_client.h"
+#include "basso/server/daemon.h"
 #include "server/test_util.h"
 
 namespace basso::server {
 // The daemon's tests talk to it with the CLI's client.
+using cli::FormField;
 using cli::HttpClient;
 using cli::HttpResponse;
-using cli::ServerUrl;
-using cli::FormField;
 using cli::multipart_form;
+using cli::ServerUrl;
 }  // namespace basso::server
 
 namespace basso::server::test {
 
 inline const char* sim_machine(const char* name, double speedup = 1000.0, bool auto_start = false) {
   static thread_local std::string s;
-  s = std::string(R"({"name": ")") + name + R"(", "transport": {"kind": "sim", "baud": 0, "sim_speedup": )" +
-      std::to_string(speedup) + R"(}, "auto_start": )" + (auto_start ? "true" : "false") + "}";
+  s = std::string(R"({"name": ")") + name +
+      R"(", "transport": {"kind": "sim", "baud": 0, "sim_speedup": )" + std::to_string(speedup) +
+      R"(}, "auto_start": )" + (auto_start ? "true" : "false") + "}";
   return s.c_str();
 }
 
 class DaemonFixture : public ::testing::Test {
  protected:
   // Config JSON without machines_dir / data_dir (the fixture sets them).
-  void start(const std::string& extra_config = "", std::vector<std::pair<std::string, std::string>> machines = {
-                                                       {"router1", sim_machine("router1")}}) {
+  void start(const std::string& extra_config = "",
+             std::vector<std::pair<std::string, std::string>> machines = {
+                 {"router1", sim_machine("router1")}}) {
     for (const auto& [name, text] : machines) dir.write("machines/" + name + ".json", text);
     std::filesystem::create_directories(dir.path() / "machines");
     std::string text = R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
                            "profiles_dir": ")" BASSO_SOURCE_DIR R"(/config/machines",
-                           "tools_file": ")" BASSO_SOURCE_DIR R"(/config/tools.json", "workers": 2)" +
+                           "tools_file": ")" BASSO_SOURCE_DIR
+                       R"(/config/tools.json", "workers": 2)" +
                        (extra_config.empty() ? "" : ", " + extra_config) + "}";
     auto c = parse_config(text, dir.path(), "test-bassod.json");
     ASSERT_TRUE(c) << c.error().to_string();
@@ -67,24 +70,28 @@ class DaemonFixture : public ::testing::Test {
     }
   }
 
-  HttpResponse call(const std::string& method, const std::string& target, const std::string& body = {},
-                    const std::string& type = {}) {
+  HttpResponse call(const std::string& method, const std::string& target,
+                    const std::string& body = {}, const std::string& type = {}) {
     auto r = client->request(method, target, body, type);
     EXPECT_TRUE(r) << r.error().to_string();
     return r ? *r : HttpResponse{};
   }
-  static nlohmann::json json_of(const HttpResponse& r) { return nlohmann::json::parse(r.body, nullptr, false); }
+  static nlohmann::json json_of(const HttpResponse& r) {
+    return nlohmann::json::parse(r.body, nullptr, false);
+  }
 
   // POST /api/jobs as multipart with a file part and a spec part.
-  HttpResponse submit(const std::string& file, const std::string& file_type, const std::string& filename,
-                      const std::string& spec) {
-    auto [body, type] = multipart_form({{"spec", spec, "", "application/json"}, {"file", file, filename, file_type}});
+  HttpResponse submit(const std::string& file, const std::string& file_type,
+                      const std::string& filename, const std::string& spec) {
+    auto [body, type] = multipart_form(
+        {{"spec", spec, "", "application/json"}, {"file", file, filename, file_type}});
     return call("POST", "/api/jobs", body, type);
   }
 
   // Waits until job `id` is in `state` (or any final state) or `limit` passes, on the daemon's
   // job events; then GET /api/jobs/{id}.
-  nlohmann::json wait_state(std::int64_t id, const std::string& state, std::chrono::seconds limit = std::chrono::seconds(60)) {
+  nlohmann::json wait_state(std::int64_t id, const std::string& state,
+                            std::chrono::seconds limit = std::chrono::seconds(60)) {
     auto reached = [&](const std::string& s) {
       return s == state || s == "done" || s == "failed" || s == "cancelled" || s == "interrupted";
     };
@@ -95,12 +102,14 @@ class DaemonFixture : public ::testing::Test {
   }
   // Waits until `done()` (evaluated under the event lock after every daemon event: machine,
   // progress and job events alike) is true or `limit` passes; whether it came true.
-  bool wait_for_event(const std::function<bool()>& done, std::chrono::milliseconds limit = std::chrono::seconds(60)) {
+  bool wait_for_event(const std::function<bool()>& done,
+                      std::chrono::milliseconds limit = std::chrono::seconds(60)) {
     std::unique_lock lock(events_mutex_);
     return events_cv_.wait_for(lock, limit, done);
   }
   // Waits until job `id` is no longer in state `from` (or `limit` passes); GET /api/jobs/{id}.
-  nlohmann::json wait_leaves(std::int64_t id, const std::string& from, std::chrono::seconds limit = std::chrono::seconds(60)) {
+  nlohmann::json wait_leaves(std::int64_t id, const std::string& from,
+                             std::chrono::seconds limit = std::chrono::seconds(60)) {
     nlohmann::json j = json_of(call("GET", "/api/jobs/" + std::to_string(id)));
     if (j.value("state", "") != from) return j;
     wait_for_event([&] { return states_.count(id) && states_[id] != from; }, limit);
@@ -112,7 +121,8 @@ class DaemonFixture : public ::testing::Test {
   }
   // Waits for `count` more events of `type` ("job", "progress", "machine") than seen so far:
   // while a job streams, progress and machine events come about every 250 ms of the daemon's clock.
-  bool wait_events(const std::string& type, int count, std::chrono::milliseconds limit = std::chrono::seconds(60)) {
+  bool wait_events(const std::string& type, int count,
+                   std::chrono::milliseconds limit = std::chrono::seconds(60)) {
     int target = 0;
     {
       std::lock_guard lock(events_mutex_);
@@ -136,10 +146,12 @@ class DaemonFixture : public ::testing::Test {
     ++seen_[e.type];
     if (e.type == "job") {
       auto j = nlohmann::json::parse(e.data, nullptr, false);
-      if (j.is_object() && j.contains("id") && j.contains("state")) states_[j["id"].get<std::int64_t>()] = j["state"];
+      if (j.is_object() && j.contains("id") && j.contains("state"))
+        states_[j["id"].get<std::int64_t>()] = j["state"];
     } else if (e.type == "progress") {
       auto j = nlohmann::json::parse(e.data, nullptr, false);
-      if (j.is_object() && j.contains("id")) acked_[j["id"].get<std::int64_t>()] = j.value("lines_acked", 0);
+      if (j.is_object() && j.contains("id"))
+        acked_[j["id"].get<std::int64_t>()] = j.value("lines_acked", 0);
     }
     events_cv_.notify_all();
   }

@@ -14,7 +14,8 @@ namespace {
 using nlohmann::json;
 using test::DaemonFixture;
 
-std::string sim_with_faults(const std::string& name, const std::string& faults, double speedup = 1000.0) {
+std::string sim_with_faults(const std::string& name, const std::string& faults,
+                            double speedup = 1000.0) {
   return R"({"name": ")" + name + R"(", "transport": {"kind": "sim", "baud": 0, "sim_speedup": )" +
          std::to_string(speedup) + R"(, "faults": )" + faults + "}}";
 }
@@ -66,9 +67,11 @@ TEST_F(FaultPause, ControllerErrorPausesWithCodeAndLineAndResumeContinuesWithThe
   ASSERT_TRUE(paused["error"].is_object()) << paused.dump();
   EXPECT_EQ(paused["error"]["code"], "controller_error");
   EXPECT_EQ(paused["error"]["line"], bad_line);
-  EXPECT_NE(paused["error"]["message"].get<std::string>().find("error:20"), std::string::npos) << paused.dump();
+  EXPECT_NE(paused["error"]["message"].get<std::string>().find("error:20"), std::string::npos)
+      << paused.dump();
   ASSERT_FALSE(paused["warnings"].empty());
-  EXPECT_NE(paused["warnings"].back().get<std::string>().find("controller error"), std::string::npos);
+  EXPECT_NE(paused["warnings"].back().get<std::string>().find("controller error"),
+            std::string::npos);
   // It stays paused (the streamer never resumes on its own) and the daemon keeps serving.
   wait_events("progress", 2);  // the runner keeps reporting while the machine holds
   EXPECT_EQ(job(id)["state"], "paused");
@@ -96,7 +99,8 @@ TEST_F(FaultPause, CancelDuringAnErrorPauseResetsAndTheMachineTakesTheNextJob) {
   auto paused = wait_state(id, "paused");
   ASSERT_EQ(paused["state"], "paused") << paused.dump();
   EXPECT_EQ(paused["error"]["code"], "controller_error");
-  EXPECT_EQ(paused["error"]["line"], static_cast<int>(wire(test::square_program(4))[4].source_line));
+  EXPECT_EQ(paused["error"]["line"],
+            static_cast<int>(wire(test::square_program(4))[4].source_line));
   EXPECT_EQ(action(id, "cancel")["state"], "cancelled");
   wait_machine_free("router1");
   EXPECT_FALSE(daemon->jobs().machine_current_job("router1").has_value());
@@ -130,8 +134,9 @@ TEST_F(FaultPause, AnAlarmFailsTheJobWithTheAlarmCode) {
 
 TEST(FaultConfig, FaultsAreValidatedAndOnlyForSimMachines) {
   std::vector<Error> errors;
-  auto ok = parse_machine(R"({"name": "r", "transport": {"kind": "sim", "faults": ["error@12:20", "split"]}})",
-                          "r.json", errors);
+  auto ok = parse_machine(
+      R"({"name": "r", "transport": {"kind": "sim", "faults": ["error@12:20", "split"]}})",
+      "r.json", errors);
   EXPECT_TRUE(errors.empty());
   EXPECT_EQ(ok.transport.sim_faults, (std::vector<std::string>{"error@12:20", "split"}));
 
@@ -141,19 +146,27 @@ TEST(FaultConfig, FaultsAreValidatedAndOnlyForSimMachines) {
     return e.empty() ? std::string("(none)") : e.front().field + ": " + e.front().message;
   };
   EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "sim", "faults": ["error@0:20"]}})")
-                .rfind("transport.faults[0]: fault 'error@0:20'", 0), 0u);
+                .rfind("transport.faults[0]: fault 'error@0:20'", 0),
+            0u);
   EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "sim", "faults": ["ok", "bogus@3"]}})")
-                .rfind("transport.faults[0]", 0), 0u);
+                .rfind("transport.faults[0]", 0),
+            0u);
   EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "sim", "faults": "error@3"}})"),
             "transport.faults: must be an array of strings");
   EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "sim", "faults": [3]}})"),
             "transport.faults[0]: must be a string");
-  EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "tcp", "host": "h", "port": 23, "faults": ["split"]}})"),
-            "transport.faults: fault injection is only for transport sim");
-  EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "modbus-tcp", "host": "h", "port": 502, "unit_id": 0}})"),
-            "transport.unit_id: must be in 1..247");
-  EXPECT_EQ(field_of(R"({"name": "r", "transport": {"kind": "modbus-rtu", "device": "/dev/ttyUSB0", "unit_id": 7}})"),
-            "(none)");
+  EXPECT_EQ(
+      field_of(
+          R"({"name": "r", "transport": {"kind": "tcp", "host": "h", "port": 23, "faults": ["split"]}})"),
+      "transport.faults: fault injection is only for transport sim");
+  EXPECT_EQ(
+      field_of(
+          R"({"name": "r", "transport": {"kind": "modbus-tcp", "host": "h", "port": 502, "unit_id": 0}})"),
+      "transport.unit_id: must be in 1..247");
+  EXPECT_EQ(
+      field_of(
+          R"({"name": "r", "transport": {"kind": "modbus-rtu", "device": "/dev/ttyUSB0", "unit_id": 7}})"),
+      "(none)");
 }
 
 }  // namespace

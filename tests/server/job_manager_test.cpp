@@ -71,7 +71,8 @@ TEST_F(JobManagerTest, ConcurrentStartAndDeleteNeverStreamADeletedJob) {
     auto removed = jobs->act(id, JobAction::remove);
     starter.join();
     if (auto current = jobs->machine_current_job("router1")) {
-      EXPECT_TRUE(store->get(*current)) << "streaming job " << *current << " that the store no longer has";
+      EXPECT_TRUE(store->get(*current))
+          << "streaming job " << *current << " that the store no longer has";
     }
     if (removed) {
       deleted.push_back(round + 1);

@@ -2,8 +2,8 @@
 // a job streams to a simulated GRBL (position from its `<..|MPos:..|FS:..|WCO:..|Ov:..>` reports,
 // controller state, feed, overrides), and the last known status after the job.
 #include <atomic>
-#include <future>
 #include <cmath>
+#include <future>
 #include <thread>
 
 #include "server/daemon_fixture.h"
@@ -25,11 +25,14 @@ std::string square_then_park(int moves) {
 
 bool on_the_path(const json& pos) {  // inside the program's envelope
   const double x = pos["x"], y = pos["y"], z = pos["z"];
-  return x >= -1e-9 && x <= 10 + 1e-9 && y >= -1e-9 && y <= 10 + 1e-9 && z >= -1 - 1e-9 && z <= 5 + 1e-9;
+  return x >= -1e-9 && x <= 10 + 1e-9 && y >= -1e-9 && y <= 10 + 1e-9 && z >= -1 - 1e-9 &&
+         z <= 5 + 1e-9;
 }
 
 bool nonzero(const json& pos) {
-  return std::abs(pos["x"].get<double>()) + std::abs(pos["y"].get<double>()) + std::abs(pos["z"].get<double>()) > 1e-6;
+  return std::abs(pos["x"].get<double>()) + std::abs(pos["y"].get<double>()) +
+             std::abs(pos["z"].get<double>()) >
+         1e-6;
 }
 
 class MachineStatusTest : public DaemonFixture {
@@ -52,7 +55,8 @@ TEST_F(MachineStatusTest, PositionAndStateFollowTheControllerDuringAndAfterAStre
           if (j["link"] == "streaming" && nonzero(j["position_mm"])) live_events.push_back(j);
           return live_events.size() < 3;
         },
-        std::chrono::seconds(30), [&] {
+        std::chrono::seconds(30),
+        [&] {
           open.set_value();  // subscribed: nothing published later is missed
           return true;
         });
@@ -75,13 +79,15 @@ TEST_F(MachineStatusTest, PositionAndStateFollowTheControllerDuringAndAfterAStre
   int samples = 0, moving = 0;
   for (int i = 0; i < 400 && samples < 5; ++i) {
     during = machine();
-    if (during["link"] == "streaming" && during["controller_state"] == "Run" && nonzero(during["position_mm"])) {
+    if (during["link"] == "streaming" && during["controller_state"] == "Run" &&
+        nonzero(during["position_mm"])) {
       ++samples;
       EXPECT_TRUE(on_the_path(during["position_mm"])) << during.dump();
       EXPECT_EQ(during["current_job"], id);
       EXPECT_TRUE(during["machine_position_mm"].is_object()) << during.dump();
       EXPECT_GE(during["feed_mm_per_min"].get<double>(), 0.0);
-      if (std::abs(during["position_mm"]["z"].get<double>() + 1) < 1e-9) ++moving;  // at cutting depth
+      if (std::abs(during["position_mm"]["z"].get<double>() + 1) < 1e-9)
+        ++moving;  // at cutting depth
     }
     // The next live status (about every 250 ms while streaming); none once the job has ended.
     if (!wait_events("machine", 1, std::chrono::seconds(5))) break;

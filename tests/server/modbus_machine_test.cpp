@@ -52,9 +52,11 @@ class ModbusMachine : public DaemonFixture {
     simulator = std::make_unique<sim::ModbusSimulator>(o);
     auto started = simulator->start();
     ASSERT_TRUE(started) << started.error().to_string();
-    const std::string transport =
-        rtu ? R"({"kind": "modbus-rtu", "device": ")" + simulator->pty_path() + R"(", "baud": 115200, "unit_id": 7})"
-            : R"({"kind": "modbus-tcp", "host": "127.0.0.1", "port": )" + std::to_string(simulator->tcp_port()) + "}";
+    const std::string transport = rtu ? R"({"kind": "modbus-rtu", "device": ")" +
+                                            simulator->pty_path() +
+                                            R"(", "baud": 115200, "unit_id": 7})"
+                                      : R"({"kind": "modbus-tcp", "host": "127.0.0.1", "port": )" +
+                                            std::to_string(simulator->tcp_port()) + "}";
     start("", {{"mb1", R"({"name": "mb1", "transport": )" + transport + "}"}});
   }
   void TearDown() override {
@@ -123,7 +125,8 @@ TEST_F(ModbusMachine, PauseHoldsTheControllerAndResumeLosesNoLine) {
   ASSERT_TRUE(wait_acked(id, 10));
   EXPECT_EQ(action(id, "pause")["state"], "paused");
   // The hold command is taken (the master's next transaction), then nothing executes.
-  EXPECT_TRUE(wait_for_event([&] { return simulator->status().state == protocol::modbus::ControllerState::hold; }));
+  EXPECT_TRUE(wait_for_event(
+      [&] { return simulator->status().state == protocol::modbus::ControllerState::hold; }));
   wait_events("progress", 1);
   const auto held = simulator->executed_lines().size();
   EXPECT_EQ(simulator->status().state, protocol::modbus::ControllerState::hold);
@@ -140,7 +143,9 @@ TEST_F(ModbusMachine, PauseHoldsTheControllerAndResumeLosesNoLine) {
   EXPECT_EQ(m["current_job"], id);
   // Held, the machine stands still: the reported position is the simulator's, and not zero.
   const auto um = simulator->status().position_um;
-  EXPECT_EQ(m["position_mm"], (json{{"x", um[0] / 1000.0}, {"y", um[1] / 1000.0}, {"z", um[2] / 1000.0}})) << m.dump();
+  EXPECT_EQ(m["position_mm"],
+            (json{{"x", um[0] / 1000.0}, {"y", um[1] / 1000.0}, {"z", um[2] / 1000.0}}))
+      << m.dump();
   EXPECT_EQ(um[2], -1000);  // at cutting depth, on the square
   EXPECT_EQ(action(id, "resume")["state"], "streaming");
   auto done = wait_state(id, "done");
@@ -169,7 +174,8 @@ TEST_F(ModbusMachine, CancelMidStreamHoldsAndResetsThenTakesTheNextJob) {
   const std::string next = test::square_program(1);
   ASSERT_EQ(run_to_done(next)["state"], "done");
   auto executed = simulator->executed_lines();
-  EXPECT_EQ(std::vector<std::string>(executed.begin() + static_cast<long>(ran), executed.end()), texts(next));
+  EXPECT_EQ(std::vector<std::string>(executed.begin() + static_cast<long>(ran), executed.end()),
+            texts(next));
 }
 
 TEST_F(ModbusMachine, RejectedLinePausesWithCodeAndLineAndResumeSkipsIt) {

@@ -13,8 +13,8 @@
 namespace basso::server {
 namespace {
 
-using test::DaemonFixture;
 using nlohmann::json;
+using test::DaemonFixture;
 
 // The lines GRBL receives for `program`: cleaned as the streamer cleans them.
 std::vector<std::string> wire_lines(const std::string& program) {
@@ -46,7 +46,8 @@ class Streaming : public DaemonFixture {
  protected:
   void SetUp() override {
     // router1 fast (1000x), router2 slow enough (25x: a 10 mm move at F1200 takes 20 ms) to act on.
-    start("", {{"router1", test::sim_machine("router1", 1000.0)}, {"router2", test::sim_machine("router2", 25.0)}});
+    start("", {{"router1", test::sim_machine("router1", 1000.0)},
+               {"router2", test::sim_machine("router2", 25.0)}});
   }
   std::int64_t submit_program(const std::string& program, const std::string& machine) {
     auto r = submit(program, "text/x-gcode", "p.nc", R"({"machine": ")" + machine + R"("})");
@@ -54,11 +55,14 @@ class Streaming : public DaemonFixture {
     return json_of(r)["id"];
   }
   json action(std::int64_t id, const std::string& what, const std::string& body = {}) {
-    auto r = call("POST", "/api/jobs/" + std::to_string(id) + "/" + what, body, body.empty() ? "" : "application/json");
+    auto r = call("POST", "/api/jobs/" + std::to_string(id) + "/" + what, body,
+                  body.empty() ? "" : "application/json");
     EXPECT_EQ(r.status, 200) << what << ": " << r.body;
     return json_of(r);
   }
-  std::vector<std::string> executed(const std::string& machine) { return daemon->jobs().link(machine)->executed_lines(); }
+  std::vector<std::string> executed(const std::string& machine) {
+    return daemon->jobs().link(machine)->executed_lines();
+  }
 };
 
 TEST_F(Streaming, GcodeJobStreamsToTheSimulatorLineForLine) {
@@ -169,7 +173,8 @@ TEST_F(Streaming, RetryFromALineStreamsThePreambleThenTheRest) {
   EXPECT_EQ(resumed.at(1), "G54G0Z5");  // retract first, then the spindle
   EXPECT_EQ(resumed.at(2), "M3S12000");
   EXPECT_EQ(done["lines_acked"], done["lines_total"]);
-  auto bad = call("POST", "/api/jobs/" + std::to_string(id) + "/retry", R"({"from_line": 999})", "application/json");
+  auto bad = call("POST", "/api/jobs/" + std::to_string(id) + "/retry", R"({"from_line": 999})",
+                  "application/json");
   EXPECT_EQ(bad.status, 422);
 }
 

@@ -13,11 +13,12 @@ struct RandomHeightfieldSpec {
   double pitch_mm = 0.25;    // sample spacing, mm
   double origin_x_mm = 0.0;  // position of sample (0, 0), mm
   double origin_y_mm = 0.0;
-  float depth_mm = 3.0f;     // heights are drawn from [-depth_mm, 0]
-  bool mask = false;         // draw a mask too (inside = 1 with probability 2/3)
+  float depth_mm = 3.0f;  // heights are drawn from [-depth_mm, 0]
+  bool mask = false;      // draw a mask too (inside = 1 with probability 2/3)
 };
 
-inline Heightfield random_heightfield(int rows, int cols, unsigned seed, const RandomHeightfieldSpec& spec) {
+inline Heightfield random_heightfield(int rows, int cols, unsigned seed,
+                                      const RandomHeightfieldSpec& spec) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> z(-spec.depth_mm, 0.0f);
   Heightfield f(rows, cols, spec.pitch_mm);

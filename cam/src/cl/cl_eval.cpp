@@ -20,22 +20,22 @@ static_assert(kClBlock == 16, "the AVX-512 sweep holds one block of outputs in a
 
 // One chord of one output row, flattened to raw pointers (kernel arrays offset to the chord).
 struct Chord {
-  const float* f;               // heights of the chord's source row at output column 0
-  const float* m;               // their sliding kClBlock maxima
-  const float* mg;              // their sliding kClGroup maxima
-  const float* g;               // g[dx], dx in [-w, w]
-  const int* first;             // per block: first dx
-  const int* end;               // per block: one past the last dx
-  const float* g_min;           // per block: least g
-  const unsigned char* flat;    // per block: constant g over a full block
-  const std::size_t* group_block;  // per group: first block (absolute), one extra at the end
-  const int* group_first;          // per group: first dx
-  const float* group_min;          // per group: least g
-  const unsigned char* group_flat; // per group: constant g over a full group
+  const float* f;                   // heights of the chord's source row at output column 0
+  const float* m;                   // their sliding kClBlock maxima
+  const float* mg;                  // their sliding kClGroup maxima
+  const float* g;                   // g[dx], dx in [-w, w]
+  const int* first;                 // per block: first dx
+  const int* end;                   // per block: one past the last dx
+  const float* g_min;               // per block: least g
+  const unsigned char* flat;        // per block: constant g over a full block
+  const std::size_t* group_block;   // per group: first block (absolute), one extra at the end
+  const int* group_first;           // per group: first dx
+  const float* group_min;           // per group: least g
+  const unsigned char* group_flat;  // per group: constant g over a full group
   std::size_t groups;
-  std::size_t block_base;       // absolute index of the chord's first block
-  int vectors;                  // output vectors of kClBlock columns
-  float* acc;                   // running CL of the output row, vectors * kClBlock floats
+  std::size_t block_base;  // absolute index of the chord's first block
+  int vectors;             // output vectors of kClBlock columns
+  float* acc;              // running CL of the output row, vectors * kClBlock floats
 };
 
 // Portable: 16 lanes as plain loops, which the compiler vectorises for the baseline target.
@@ -82,7 +82,7 @@ void sweep_chord_generic(const Chord& ch) {
 // The same with one AVX-512 register per output vector (no library calls inside: target-specific
 // code must not leak into inline functions shared with the generic path).
 __attribute__((target("avx512f"))) inline __m512 sweep_block_avx512(const Chord& ch, std::size_t b,
-                                                                  int c0, __m512 a) {
+                                                                    int c0, __m512 a) {
   const int first = ch.first[b];
   const __m512 bound =
       _mm512_sub_ps(_mm512_loadu_ps(ch.m + c0 + first), _mm512_set1_ps(ch.g_min[b]));

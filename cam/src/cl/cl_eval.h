@@ -12,11 +12,11 @@ namespace basso::cam::detail {
 // Rows [row_begin - reach, row_end + reach) of the field, each padded left by `reach` and right by
 // reach + slack samples of the border value, so the evaluator reads without bounds checks.
 struct PaddedField {
-  int row_begin = 0;     // first output row covered
-  int row_end = 0;       // one past the last output row covered
-  int cols = 0;          // output columns
-  int reach = 0;         // padding, samples
-  int stride = 0;        // floats per padded row
+  int row_begin = 0;           // first output row covered
+  int row_end = 0;             // one past the last output row covered
+  int cols = 0;                // output columns
+  int reach = 0;               // padding, samples
+  int stride = 0;              // floats per padded row
   std::unique_ptr<float[]> f;  // (row_end - row_begin + 2 reach) * stride heights
   // block_max[i] = max of f[i .. i + kClBlock): upper bound of a pruning block for 16 outputs;
   // group_max[i] = max of f[i .. i + kClGroup), the same for a group of blocks.

@@ -19,10 +19,10 @@ inline constexpr int kClGroupBlocks = 4;
 inline constexpr int kClGroup = kClBlock * kClGroupBlocks;
 
 struct ClKernel {
-  int reach = 0;                        // largest |dx|, |dy| inside the disc, samples
-  std::vector<int> half_width;          // w(dy) at index dy + reach; -1 = empty chord
-  std::vector<std::size_t> chord_start; // g of chord dy at chord_start[dy + reach] + dx + w(dy)
-  std::vector<float> g;                 // amounts to subtract, see above
+  int reach = 0;                         // largest |dx|, |dy| inside the disc, samples
+  std::vector<int> half_width;           // w(dy) at index dy + reach; -1 = empty chord
+  std::vector<std::size_t> chord_start;  // g of chord dy at chord_start[dy + reach] + dx + w(dy)
+  std::vector<float> g;                  // amounts to subtract, see above
   // Pruning blocks: chord dy's dx range [-w, w] is cut into blocks of kClBlock samples from -w
   // upward; the last one is moved left to end at w (overlapping its neighbour) so every block is
   // full, unless the chord is shorter than a block. Blocks of chord dy are
@@ -40,8 +40,8 @@ struct ClKernel {
   std::vector<std::size_t> group_start;  // 2 * reach + 2 entries
   std::vector<std::size_t> group_block;  // first block of each group, plus the total at the end
   std::vector<int> group_first_dx;
-  std::vector<float> group_min;            // least g over the group
-  std::vector<unsigned char> group_flat;   // spans exactly kClGroup dx with constant g
+  std::vector<float> group_min;           // least g over the group
+  std::vector<unsigned char> group_flat;  // spans exactly kClGroup dx with constant g
 };
 
 // Builds (or returns a cached copy of) the kernel of `tool` (valid) at `pitch_mm` with stock to

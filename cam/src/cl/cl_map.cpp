@@ -34,7 +34,8 @@ Result<std::shared_ptr<const detail::ClKernel>> checked_kernel(const Heightfield
   if (reach > kMaxReachSamples)
     return fail(ErrorCode::too_large, "the tool spans " + std::to_string(std::lround(reach)) +
                                           " samples of radius (at most " +
-                                          std::to_string(kMaxReachSamples) + "): coarsen the pitch");
+                                          std::to_string(kMaxReachSamples) +
+                                          "): coarsen the pitch");
   return detail::cl_kernel(tool, field.pitch_mm, s);
 }
 
@@ -48,7 +49,8 @@ Result<void> check_finite(const Heightfield& field, int r0, int r1) {
   const float* z = field.heights.data();
   // Branch-free (vectorisable) test first; only a failure looks for the offending sample.
   bool finite = true;
-  for (std::size_t i = begin; i < end; ++i) finite &= std::fabs(z[i]) <= std::numeric_limits<float>::max();
+  for (std::size_t i = begin; i < end; ++i)
+    finite &= std::fabs(z[i]) <= std::numeric_limits<float>::max();
   if (finite) return {};
   std::size_t i = begin;
   while (std::isfinite(z[i])) ++i;
@@ -72,9 +74,9 @@ Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& to
   if (auto finite = check_finite(field, 0, field.rows); !finite)
     return std::unexpected(finite.error());
   const int threads = options.threads > 0 ? options.threads : current_executor().concurrency();
-  const detail::PaddedField padded = detail::pad_field(field.heights.data(), field.rows, field.cols,
-                                                       k.reach, 0, field.rows,
-                                                       border_value(options), threads);
+  const detail::PaddedField padded =
+      detail::pad_field(field.heights.data(), field.rows, field.cols, k.reach, 0, field.rows,
+                        border_value(options), threads);
   Heightfield out = field;
   // The kernel is h_s - s, so the evaluator's maximum already is CL_s (cl_map.h).
   detail::parallel_chunks(field.rows, 8, threads, [&](int r0, int r1) {
@@ -96,9 +98,9 @@ Result<std::vector<float>> cutter_location_row(const Heightfield& field, const T
   const detail::ClKernel& k = **kernel;
   if (auto finite = check_finite(field, row - k.reach, row + k.reach + 1); !finite)
     return std::unexpected(finite.error());
-  const detail::PaddedField padded = detail::pad_field(field.heights.data(), field.rows, field.cols,
-                                                       k.reach, row, row + 1,
-                                                       border_value(options), 1);
+  const detail::PaddedField padded =
+      detail::pad_field(field.heights.data(), field.rows, field.cols, k.reach, row, row + 1,
+                        border_value(options), 1);
   std::vector<float> out(static_cast<std::size_t>(field.cols));
   detail::cl_eval_rows(padded, k, row, row + 1, out.data(), options.simd);
   return out;

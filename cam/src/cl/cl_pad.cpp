@@ -37,7 +37,8 @@ PaddedField pad_field(const float* heights, int rows, int cols, int reach, int r
       float* f = p.f.get() + at;
       std::fill_n(f, p.stride, border);
       const int r = row_begin - reach + i;
-      if (r >= 0 && r < rows) std::copy_n(heights + static_cast<std::size_t>(r) * cols, cols, f + reach);
+      if (r >= 0 && r < rows)
+        std::copy_n(heights + static_cast<std::size_t>(r) * cols, cols, f + reach);
       // Windows 1 -> 2 -> 4 -> 8 -> 16 (block_max) -> 32 -> 64 (group_max).
       float* m = p.block_max.get() + at;
       float* mg = p.group_max.get() + at;

@@ -10,7 +10,8 @@ namespace basso::cam::detail {
 template <class Body>
 void parallel_chunks(int n, int chunk, int threads, const Body& body) {
   const ThreadExecutor executor(threads);
-  parallel_for(n, [&](int begin, int end, int) { body(begin, end); }, {.chunk = chunk, .executor = &executor});
+  parallel_for(n, [&](int begin, int end, int) { body(begin, end); },
+               {.chunk = chunk, .executor = &executor});
 }
 
 }  // namespace basso::cam::detail

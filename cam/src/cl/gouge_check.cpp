@@ -11,15 +11,16 @@ namespace {
 constexpr double kNothing = 0.0;
 
 // Distance between the XY box [ax0, ax1] x [ay0, ay1] and the box [bx0, bx1] x [by0, by1].
-double box_distance(double ax0, double ax1, double ay0, double ay1, double bx0, double bx1, double by0,
-                    double by1) {
+double box_distance(double ax0, double ax1, double ay0, double ay1, double bx0, double bx1,
+                    double by0, double by1) {
   const double dx = std::max({0.0, bx0 - ax1, ax0 - bx1});
   const double dy = std::max({0.0, by0 - ay1, ay0 - by1});
   return std::sqrt(dx * dx + dy * dy);
 }
 }  // namespace
 
-GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options)
+GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
+                           const GougeCheckOptions& options)
     : field_(&field), tool_(tool), options_(options) {
   blocks_per_row_ = (field.cols + kBlock - 1) / kBlock;
   block_max_.assign(static_cast<std::size_t>(field.rows) * blocks_per_row_, -1e30f);
@@ -63,8 +64,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double span = sweep.length + R + 2 * pitch;
     const double xa = a.x + sweep.ux * std::clamp(lo_a, -span, span);
     const double xb = a.x + sweep.ux * std::clamp(hi_a, -span, span);
-    col_lo = std::max(c0, static_cast<int>(std::floor((std::min(xa, xb) - f.origin_x_mm) / pitch)) - 1);
-    col_hi = std::min(c1, static_cast<int>(std::ceil((std::max(xa, xb) - f.origin_x_mm) / pitch)) + 1);
+    col_lo =
+        std::max(c0, static_cast<int>(std::floor((std::min(xa, xb) - f.origin_x_mm) / pitch)) - 1);
+    col_hi =
+        std::min(c1, static_cast<int>(std::ceil((std::max(xa, xb) - f.origin_x_mm) / pitch)) + 1);
   }
   double worst = kNothing;
   const auto visit = [&](int r, int c, double fq) {
@@ -93,7 +96,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double y = f.y_mm(r);
     for (int blk = static_cast<int>(std::floor(static_cast<double>(col_lo) / kBlock));
          blk * kBlock <= col_hi; ++blk) {
-      const int k0 = std::max(col_lo, blk * kBlock), k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
+      const int k0 = std::max(col_lo, blk * kBlock),
+                k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
       const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
       if (d > R + 1e-6) continue;
@@ -117,8 +121,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
   return worst;
 }
 
-double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a, const Point3& b,
-                        const GougeCheckOptions& options) {
+double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a,
+                        const Point3& b, const GougeCheckOptions& options) {
   return GougeChecker(field, tool, options).gouge_mm(a, b);
 }
 

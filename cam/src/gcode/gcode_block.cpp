@@ -14,18 +14,40 @@ namespace {
 
 // Modal groups (NIST RS274/NGC v3 table 4), as bit numbers.
 enum Group : int {
-  g_non_modal, g_motion, g_plane, g_distance, g_arc_distance, g_feed_mode, g_units, g_cutter,
-  g_tool_length, g_coord, g_path, m_stop, m_tool_change, m_spindle, m_coolant, group_count
+  g_non_modal,
+  g_motion,
+  g_plane,
+  g_distance,
+  g_arc_distance,
+  g_feed_mode,
+  g_units,
+  g_cutter,
+  g_tool_length,
+  g_coord,
+  g_path,
+  m_stop,
+  m_tool_change,
+  m_spindle,
+  m_coolant,
+  group_count
 };
 
 const char* group_name(int g) {
-  static const char* names[] = {"non-modal (G4 G28 G30 G53 G92)", "motion (G0 G1 G2 G3 G80)",
-                                "plane (G17 G18 G19)", "distance (G90 G91)",
-                                "arc distance (G90.1 G91.1)", "feed mode (G93 G94)",
-                                "units (G20 G21)", "cutter compensation (G40)",
-                                "tool length (G43.1 G49)", "coordinate system (G54...)",
-                                "path control (G61 G64)", "stopping (M0 M1 M2 M30)",
-                                "tool change (M6)", "spindle (M3 M4 M5)", "coolant (M7 M8 M9)"};
+  static const char* names[] = {"non-modal (G4 G28 G30 G53 G92)",
+                                "motion (G0 G1 G2 G3 G80)",
+                                "plane (G17 G18 G19)",
+                                "distance (G90 G91)",
+                                "arc distance (G90.1 G91.1)",
+                                "feed mode (G93 G94)",
+                                "units (G20 G21)",
+                                "cutter compensation (G40)",
+                                "tool length (G43.1 G49)",
+                                "coordinate system (G54...)",
+                                "path control (G61 G64)",
+                                "stopping (M0 M1 M2 M30)",
+                                "tool change (M6)",
+                                "spindle (M3 M4 M5)",
+                                "coolant (M7 M8 M9)"};
   return names[g];
 }
 
@@ -42,7 +64,8 @@ struct Parser {
   Block block;
   std::array<int, group_count> group_column{};
 
-  std::unexpected<LineError> error(ErrorCode code, int number, std::string message, int column) const {
+  std::unexpected<LineError> error(ErrorCode code, int number, std::string message,
+                                   int column) const {
     return std::unexpected(line_error(code, number, std::move(message), options, line, column));
   }
   std::unexpected<LineError> unsupported(const Word& w, std::string why = {}) const {
@@ -62,9 +85,10 @@ struct Parser {
   }
   std::optional<LineError> axis_command(AxisCommand kind, const Word& w) {
     if (block.axis_command != AxisCommand::none)
-      return line_error(ErrorCode::invalid_argument, grbl::axis_command_conflict,
-                        "two commands that use axis words (" + word_text(w) + " and an earlier one)",
-                        options, line, w.column);
+      return line_error(
+          ErrorCode::invalid_argument, grbl::axis_command_conflict,
+          "two commands that use axis words (" + word_text(w) + " and an earlier one)", options,
+          line, w.column);
     block.axis_command = kind;
     return std::nullopt;
   }
@@ -97,8 +121,12 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
   std::expected<void, LineError> ok;
   if (w.value < 0) return unsupported(w);
   switch (int_value) {
-    case 4: ok = nonmodal(NonModal::dwell, false); break;
-    case 10: ok = nonmodal(NonModal::set_coordinates, true); break;
+    case 4:
+      ok = nonmodal(NonModal::dwell, false);
+      break;
+    case 10:
+      ok = nonmodal(NonModal::set_coordinates, true);
+      break;
     case 28:
     case 30: {
       const bool set = mantissa == 10;
@@ -108,7 +136,9 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
       ok = nonmodal(nm, !set);
       break;
     }
-    case 53: ok = nonmodal(NonModal::machine_coords, false); break;
+    case 53:
+      ok = nonmodal(NonModal::machine_coords, false);
+      break;
     case 92: {
       const bool clear = mantissa == 10;
       if (!sub({0, 10})) return unsupported(w);
@@ -123,7 +153,10 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
       block.motion = MotionMode::probe;
       block.motion_column = w.column;
       break;
-    case 0: case 1: case 2: case 3:
+    case 0:
+    case 1:
+    case 2:
+    case 3:
       if (auto e = axis_command(AxisCommand::motion, w)) return std::unexpected(*e);
       [[fallthrough]];
     case 80:
@@ -135,11 +168,14 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
                                       : MotionMode::none;
       block.motion_column = w.column;
       break;
-    case 17: case 18: case 19:
+    case 17:
+    case 18:
+    case 19:
       group = g_plane;
       block.plane = int_value == 17 ? Plane::xy : int_value == 18 ? Plane::xz : Plane::yz;
       break;
-    case 90: case 91:
+    case 90:
+    case 91:
       if (mantissa == 0) {
         group = g_distance;
         block.absolute = int_value == 90;
@@ -151,22 +187,33 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
         block.arc_center_absolute = int_value == 90;
       }
       break;
-    case 93: case 94:
+    case 93:
+    case 94:
       group = g_feed_mode;
       block.inverse_time = int_value == 93;
       break;
-    case 20: case 21:
+    case 20:
+    case 21:
       group = g_units;
       block.inches = int_value == 20;
       break;
-    case 40: group = g_cutter; break;
-    case 43: case 49:
+    case 40:
+      group = g_cutter;
+      break;
+    case 43:
+    case 49:
       if (auto e = axis_command(AxisCommand::tool_length, w)) return std::unexpected(*e);
-      if (int_value == 43 && !sub({10})) return unsupported(w, "only G43.1 dynamic tool length offsets");
+      if (int_value == 43 && !sub({10}))
+        return unsupported(w, "only G43.1 dynamic tool length offsets");
       group = g_tool_length;
       block.tool_length_dynamic = int_value == 43;
       break;
-    case 54: case 55: case 56: case 57: case 58: case 59:
+    case 54:
+    case 55:
+    case 56:
+    case 57:
+    case 58:
+    case 59:
       if (!grbl && int_value != 54) return unsupported(w, "only G54 is supported");
       group = g_coord;
       block.coord_select = int_value - 54;
@@ -187,7 +234,8 @@ std::expected<void, LineError> Parser::g_word(const Word& w) {
       group = g_path;
       block.path_mode = PathMode::blending;
       break;
-    default: return unsupported(w);
+    default:
+      return unsupported(w);
   }
   if (!ok) return ok;
   if (mantissa > 0)
@@ -205,27 +253,37 @@ std::expected<void, LineError> Parser::m_word(const Word& w) {
                  grbl::command_value_not_integer, "unsupported word " + word_text(w), w.column);
   int group = -1;
   switch (w.value < 0 ? -1 : int_value) {
-    case 0: case 1: case 2: case 30:
+    case 0:
+    case 1:
+    case 2:
+    case 30:
       group = m_stop;
       block.stop = int_value == 0   ? StopCommand::pause
                    : int_value == 1 ? StopCommand::optional_pause
                                     : StopCommand::end;
       break;
-    case 3: case 4: case 5:
+    case 3:
+    case 4:
+    case 5:
       group = m_spindle;
-      block.spindle = int_value == 3 ? SpindleState::cw : int_value == 4 ? SpindleState::ccw : SpindleState::off;
+      block.spindle = int_value == 3   ? SpindleState::cw
+                      : int_value == 4 ? SpindleState::ccw
+                                       : SpindleState::off;
       break;
     case 6:
       if (grbl) return unsupported(w, "GRBL 1.1 has no tool change");
       group = m_tool_change;
       block.tool_change = true;
       break;
-    case 7: case 8: case 9:
+    case 7:
+    case 8:
+    case 9:
       if (grbl && int_value == 7) return unsupported(w, "GRBL 1.1 builds without M7 by default");
       group = m_coolant;
       block.coolant = int_value != 9;
       break;
-    default: return unsupported(w);
+    default:
+      return unsupported(w);
   }
   if (auto e = take_group(group, w)) return std::unexpected(*e);
   return {};
@@ -233,15 +291,35 @@ std::expected<void, LineError> Parser::m_word(const Word& w) {
 
 std::expected<void, LineError> Parser::value_word(const Word& w) {
   switch (w.letter) {
-    case 'F': case 'I': case 'J': case 'K': case 'L': case 'N': case 'P': case 'R': case 'S':
-    case 'T': case 'X': case 'Y': case 'Z': break;
+    case 'F':
+    case 'I':
+    case 'J':
+    case 'K':
+    case 'L':
+    case 'N':
+    case 'P':
+    case 'R':
+    case 'S':
+    case 'T':
+    case 'X':
+    case 'Y':
+    case 'Z':
+      break;
     case 'Q':
       if (grbl) return unsupported(w);
       break;
-    case 'A': case 'B': case 'C': return unsupported(w, "rotary axes are not supported");
-    case 'U': case 'V': case 'W': return unsupported(w, "only X, Y and Z axes are supported");
-    case 'O': return unsupported(w, "subroutines are not supported");
-    default: return unsupported(w);
+    case 'A':
+    case 'B':
+    case 'C':
+      return unsupported(w, "rotary axes are not supported");
+    case 'U':
+    case 'V':
+    case 'W':
+      return unsupported(w, "only X, Y and Z axes are supported");
+    case 'O':
+      return unsupported(w, "subroutines are not supported");
+    default:
+      return unsupported(w);
   }
   if (w.letter == 'T' && grbl && w.value > 255)
     return error(ErrorCode::invalid_argument, grbl::max_value_exceeded,
@@ -252,7 +330,8 @@ std::expected<void, LineError> Parser::value_word(const Word& w) {
                  std::string("word '") + w.letter + "' given twice (first at column " +
                      std::to_string(block.column[i]) + ")",
                  w.column);
-  if ((w.letter == 'F' || w.letter == 'N' || w.letter == 'P' || w.letter == 'T' || w.letter == 'S') &&
+  if ((w.letter == 'F' || w.letter == 'N' || w.letter == 'P' || w.letter == 'T' ||
+       w.letter == 'S') &&
       w.value < 0)
     return error(ErrorCode::invalid_argument, grbl::negative_value,
                  std::string("word '") + w.letter + "' must not be negative", w.column);
@@ -270,9 +349,12 @@ std::expected<Block, LineError> parse_block(const std::vector<Word>& words, int 
   if (!words.empty()) p.block.first_column = words.front().column;
   for (const Word& w : words) {
     std::expected<void, LineError> r;
-    if (w.letter == 'G') r = p.g_word(w);
-    else if (w.letter == 'M') r = p.m_word(w);
-    else r = p.value_word(w);
+    if (w.letter == 'G')
+      r = p.g_word(w);
+    else if (w.letter == 'M')
+      r = p.m_word(w);
+    else
+      r = p.value_word(w);
     if (!r) return std::unexpected(r.error());
   }
   return p.block;

@@ -10,7 +10,18 @@
 
 namespace basso::cam::detail {
 
-enum class NonModal { none, dwell, home28, set_home28, home30, set_home30, machine_coords, set_offset, clear_offset, set_coordinates };
+enum class NonModal {
+  none,
+  dwell,
+  home28,
+  set_home28,
+  home30,
+  set_home30,
+  machine_coords,
+  set_offset,
+  clear_offset,
+  set_coordinates
+};
 enum class AxisCommand { none, non_modal, motion, tool_length };
 enum class StopCommand { none, pause, optional_pause, end };
 
@@ -24,7 +35,7 @@ struct Block {
   StopCommand stop = StopCommand::none;
   std::optional<SpindleState> spindle;
   bool tool_change = false;
-  std::optional<int> coord_select;       // G54..G59 -> 0..5
+  std::optional<int> coord_select;          // G54..G59 -> 0..5
   std::optional<bool> tool_length_dynamic;  // G43.1 (true) / G49 (false)
   std::optional<bool> coolant;
   int motion_column = 0, non_modal_column = 0, first_column = 1;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "basso/cam/arc_geometry.h"
 #include "basso/base/grbl_codes.h"
+#include "basso/cam/arc_geometry.h"
 #include "gcode/gcode_block.h"
 
 // Checks and execution follow GRBL 1.1 gc_execute_line steps 3 and 4 (gcode.c) and the RS274/NGC
@@ -32,8 +32,10 @@ struct Executor {
   std::vector<Move> moves;
   std::array<bool, 26> used{};  // value words some command consumed
 
-  std::unexpected<LineError> error(ErrorCode code, int number, std::string message, int column) const {
-    return std::unexpected(detail::line_error(code, number, std::move(message), options, line, column));
+  std::unexpected<LineError> error(ErrorCode code, int number, std::string message,
+                                   int column) const {
+    return std::unexpected(
+        detail::line_error(code, number, std::move(message), options, line, column));
   }
   std::expected<void, LineError> run(Block& b);
   std::expected<void, LineError> do_motion(Block& b, const Point3& target);
@@ -73,8 +75,8 @@ std::expected<void, LineError> Executor::run(Block& b) {
   if (b.present('T')) next.selected_tool = static_cast<int>(std::lround(b.get('T')));
 
   if (b.non_modal == NonModal::dwell && !b.present('P'))
-    return error(ErrorCode::invalid_argument, grbl::value_word_missing, "G4 needs a P word (seconds)",
-                 b.non_modal_column);
+    return error(ErrorCode::invalid_argument, grbl::value_word_missing,
+                 "G4 needs a P word (seconds)", b.non_modal_column);
   next.plane = b.plane.value_or(before.plane);
   next.inches = inches;
   next.absolute = b.absolute.value_or(before.absolute);
@@ -90,38 +92,46 @@ std::expected<void, LineError> Executor::run(Block& b) {
   // G43.1: exactly one Z word (GRBL gcode.c [14]).
   if (b.axis_command == AxisCommand::tool_length && b.tool_length_dynamic.value_or(false) &&
       (!has_axis(2) || has_axis(0) || has_axis(1)))
-    return error(ErrorCode::invalid_argument, grbl::g43_dynamic_axis_error, "G43.1 needs exactly a Z word",
-                 b.first_column);
+    return error(ErrorCode::invalid_argument, grbl::g43_dynamic_axis_error,
+                 "G43.1 needs exactly a Z word", b.first_column);
   next.coord_system = b.coord_select.value_or(before.coord_system);
   const Point3 wcs = before.work_offsets[static_cast<std::size_t>(next.coord_system)];
   const double tlo = before.tool_length_offset_mm;
-  auto offset = [&](int a) { return coordinate(wcs, a) + coordinate(before.g92_offset, a) + (a == 2 ? tlo : 0.0); };
+  auto offset = [&](int a) {
+    return coordinate(wcs, a) + coordinate(before.g92_offset, a) + (a == 2 ? tlo : 0.0);
+  };
 
   if (b.non_modal == NonModal::set_coordinates) {  // G10 L2 / L20 (GRBL gcode.c [19])
     if (!b.any_axis())
-      return error(ErrorCode::invalid_argument, grbl::no_axis_words, "G10 needs axis words", b.non_modal_column);
-    if (!b.present('P') && !b.present('L'))
-      return error(ErrorCode::invalid_argument, grbl::value_word_missing, "G10 needs L2 or L20 and P",
+      return error(ErrorCode::invalid_argument, grbl::no_axis_words, "G10 needs axis words",
                    b.non_modal_column);
+    if (!b.present('P') && !b.present('L'))
+      return error(ErrorCode::invalid_argument, grbl::value_word_missing,
+                   "G10 needs L2 or L20 and P", b.non_modal_column);
     const int p = static_cast<int>(std::trunc(b.get('P')));
     if (p > 6)
-      return error(ErrorCode::invalid_argument, grbl::unsupported_coord_sys, "G10 P must be 0 to 6", b.col('P'));
+      return error(ErrorCode::invalid_argument, grbl::unsupported_coord_sys, "G10 P must be 0 to 6",
+                   b.col('P'));
     const int l = static_cast<int>(std::trunc(b.get('L')));
     if ((l != 2 && l != 20) || (l == 2 && b.present('R')))
-      return error(ErrorCode::unsupported, grbl::unsupported_command, "G10 supports only L2 and L20 (without R)",
+      return error(ErrorCode::unsupported, grbl::unsupported_command,
+                   "G10 supports only L2 and L20 (without R)",
                    b.present('L') ? b.col('L') : b.non_modal_column);
     use('L');
     use('P');
-    const std::size_t index = p > 0 ? static_cast<std::size_t>(p - 1) : static_cast<std::size_t>(next.coord_system);
+    const std::size_t index =
+        p > 0 ? static_cast<std::size_t>(p - 1) : static_cast<std::size_t>(next.coord_system);
     Point3 data = before.work_offsets[index];
     for (int a = 0; a < 3; ++a)
       if (has_axis(a))
-        set_coordinate(data, a, l == 20 ? coordinate(before.position, a) - coordinate(before.g92_offset, a) -
-                                              coordinate(words, a) - (a == 2 ? tlo : 0.0)
-                                        : coordinate(words, a));
+        set_coordinate(data, a,
+                       l == 20 ? coordinate(before.position, a) - coordinate(before.g92_offset, a) -
+                                     coordinate(words, a) - (a == 2 ? tlo : 0.0)
+                               : coordinate(words, a));
     next.work_offsets[index] = data;
   }
-  if (b.non_modal == NonModal::machine_coords && motion != MotionMode::rapid && motion != MotionMode::feed)
+  if (b.non_modal == NonModal::machine_coords && motion != MotionMode::rapid &&
+      motion != MotionMode::feed)
     return error(ErrorCode::invalid_argument, grbl::g53_invalid_motion_mode,
                  "G53 needs G0 or G1 motion", b.non_modal_column);
   if (b.non_modal == NonModal::set_offset && !b.any_axis())
@@ -136,9 +146,12 @@ std::expected<void, LineError> Executor::run(Block& b) {
       if (!has_axis(a)) continue;
       const double w = coordinate(words, a);
       double t;
-      if (b.non_modal == NonModal::machine_coords) t = w;
-      else if (next.absolute) t = w + offset(a);
-      else t = coordinate(before.position, a) + w;
+      if (b.non_modal == NonModal::machine_coords)
+        t = w;
+      else if (next.absolute)
+        t = w + offset(a);
+      else
+        t = coordinate(before.position, a) + w;
       set_coordinate(target, a, t);
     }
   if ((b.non_modal == NonModal::home28 || b.non_modal == NonModal::home30) && !b.any_axis())
@@ -154,12 +167,15 @@ std::expected<void, LineError> Executor::run(Block& b) {
   bool moving = motion != MotionMode::none && b.axis_command == AxisCommand::motion;
   if (moving && motion != MotionMode::rapid && next.feed_mm_per_min <= 0.0)
     return error(ErrorCode::invalid_argument, grbl::undefined_feed_rate,
-                 std::string(motion == MotionMode::feed ? "G1" : motion == MotionMode::probe ? "G38" : "G2/G3") +
+                 std::string(motion == MotionMode::feed    ? "G1"
+                             : motion == MotionMode::probe ? "G38"
+                                                           : "G2/G3") +
                      " without a feed rate: give an F word",
                  b.motion_column ? b.motion_column : b.first_column);
 
   // G0/G1 without axis words only set the mode (GRBL: axis command none).
-  if (moving && (motion == MotionMode::rapid || motion == MotionMode::feed) && !b.any_axis()) moving = false;
+  if (moving && (motion == MotionMode::rapid || motion == MotionMode::feed) && !b.any_axis())
+    moving = false;
 
   // Words used by something; the rest are unused (GRBL error 36).
   for (char c : {'N', 'F', 'S', 'T'}) use(c);
@@ -194,22 +210,31 @@ std::expected<void, LineError> Executor::run(Block& b) {
         via.source_line = line;
         moves.push_back(via);
       }
-      Move home{MoveKind::home, b.non_modal == NonModal::home28 ? before.g28_home : before.g30_home};
+      Move home{MoveKind::home,
+                b.non_modal == NonModal::home28 ? before.g28_home : before.g30_home};
       home.source_line = line;
       moves.push_back(home);
       next.position = home.end;
       break;
     }
-    case NonModal::set_home28: next.g28_home = before.position; break;
-    case NonModal::set_home30: next.g30_home = before.position; break;
+    case NonModal::set_home28:
+      next.g28_home = before.position;
+      break;
+    case NonModal::set_home30:
+      next.g30_home = before.position;
+      break;
     case NonModal::set_offset:
       for (int a = 0; a < 3; ++a)
         if (has_axis(a))
-          set_coordinate(next.g92_offset, a, coordinate(before.position, a) - coordinate(wcs, a) -
-                                                 coordinate(words, a) - (a == 2 ? tlo : 0.0));
+          set_coordinate(next.g92_offset, a,
+                         coordinate(before.position, a) - coordinate(wcs, a) -
+                             coordinate(words, a) - (a == 2 ? tlo : 0.0));
       break;
-    case NonModal::clear_offset: next.g92_offset = {}; break;
-    default: break;
+    case NonModal::clear_offset:
+      next.g92_offset = {};
+      break;
+    default:
+      break;
   }
   next.motion = motion;
   if (moving) {
@@ -217,9 +242,10 @@ std::expected<void, LineError> Executor::run(Block& b) {
   }
   for (int i = 0; i < 26; ++i)
     if (b.has[static_cast<std::size_t>(i)] && !used[static_cast<std::size_t>(i)])
-      return error(ErrorCode::invalid_argument, grbl::unused_words,
-                   std::string("word '") + char('A' + i) + "' is not used by any command on this line",
-                   b.column[static_cast<std::size_t>(i)]);
+      return error(
+          ErrorCode::invalid_argument, grbl::unused_words,
+          std::string("word '") + char('A' + i) + "' is not used by any command on this line",
+          b.column[static_cast<std::size_t>(i)]);
   if (b.present('N')) next.line_number = static_cast<int>(b.get('N'));
 
   if (b.stop == StopCommand::pause || (b.stop == StopCommand::optional_pause && !grbl)) {
@@ -252,10 +278,12 @@ std::expected<void, LineError> Executor::do_motion(Block& b, const Point3& targe
     m.feed_mm_per_min = next.feed_mm_per_min;
     if (mode == MotionMode::probe) {
       if (!b.any_axis())
-        return error(ErrorCode::invalid_argument, grbl::no_axis_words, "G38 probe without axis words",
+        return error(ErrorCode::invalid_argument, grbl::no_axis_words,
+                     "G38 probe without axis words",
                      b.motion_column ? b.motion_column : b.first_column);
       if (target == before.position)
-        return error(ErrorCode::invalid_argument, grbl::invalid_target, "G38 probe target is the current position",
+        return error(ErrorCode::invalid_argument, grbl::invalid_target,
+                     "G38 probe target is the current position",
                      b.motion_column ? b.motion_column : b.first_column);
       m.kind = MoveKind::feed;  // contact is not modelled: the probe runs to its target
     } else if (mode == MotionMode::feed) {
@@ -268,7 +296,8 @@ std::expected<void, LineError> Executor::do_motion(Block& b, const Point3& targe
     } else {
       m.kind = mode == MotionMode::arc_cw ? MoveKind::arc_cw : MoveKind::arc_ccw;
       if (auto r = arc(b, target, m); !r) return r;
-      if (next.inverse_time) m.feed_mm_per_min = arc_length(before.position, m) * next.feed_mm_per_min;
+      if (next.inverse_time)
+        m.feed_mm_per_min = arc_length(before.position, m) * next.feed_mm_per_min;
     }
   }
   if (m.kind != MoveKind::rapid && !(m.feed_mm_per_min > 0.0) && next.inverse_time) {
@@ -286,7 +315,8 @@ std::expected<void, LineError> Executor::arc(Block& b, const Point3& target, Mov
   const char offset_letter[3] = {'I', 'J', 'K'};
   const int column = b.motion_column ? b.motion_column : b.first_column;
   if (!b.any_axis())
-    return error(ErrorCode::invalid_argument, grbl::no_axis_words, "arc without axis words", column);
+    return error(ErrorCode::invalid_argument, grbl::no_axis_words, "arc without axis words",
+                 column);
   if (!b.present(axis_letter[ax.u]) && !b.present(axis_letter[ax.v]))
     return error(ErrorCode::invalid_argument, grbl::no_axis_words_in_plane,
                  std::string("arc without an end point in its plane (") + axis_letter[ax.u] + "/" +
@@ -334,9 +364,8 @@ std::expected<void, LineError> Executor::arc(Block& b, const Point3& target, Mov
                    b.col(offset_letter[ax.linear]));
     for (int a : {ax.u, ax.v}) {
       const double off = b.present(offset_letter[a]) ? b.get(offset_letter[a]) * scale : 0.0;
-      const double c = next.arc_center_absolute && !grbl
-                           ? off + coordinate(before.g92_offset, a)
-                           : coordinate(start, a) + off;
+      const double c = next.arc_center_absolute && !grbl ? off + coordinate(before.g92_offset, a)
+                                                         : coordinate(start, a) + off;
       set_coordinate(center, a, c);
     }
     const double r0 = std::hypot(su - coordinate(center, ax.u), sv - coordinate(center, ax.v));
@@ -372,7 +401,9 @@ std::expected<void, LineError> Executor::arc(Block& b, const Point3& target, Mov
 
 }  // namespace
 
-GcodeInterpreter::GcodeInterpreter(ReaderOptions options) : options_(std::move(options)) { reset(); }
+GcodeInterpreter::GcodeInterpreter(ReaderOptions options) : options_(std::move(options)) {
+  reset();
+}
 
 void GcodeInterpreter::reset(bool keep_position) {
   const Point3 position = keep_position ? state_.position : options_.start;
@@ -394,7 +425,8 @@ Result<std::vector<Move>> GcodeInterpreter::execute_line(std::string_view text, 
   if (lexed->skipped || lexed->words.empty()) return std::vector<Move>{};
   auto block = detail::parse_block(lexed->words, line_number, options_);
   if (!block) return fail_with(block.error());
-  Executor ex{options_, line_number, options_.dialect == GcodeDialect::grbl, state_, state_, {}, {}};
+  Executor ex{options_, line_number, options_.dialect == GcodeDialect::grbl, state_, state_,
+              {},       {}};
   if (auto r = ex.run(*block); !r) return fail_with(r.error());
   state_ = ex.next;
   return std::move(ex.moves);

@@ -1,8 +1,8 @@
 #include "gcode/gcode_lexer.h"
 
 #include <cctype>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <string>
 
 #include "basso/base/grbl_codes.h"
@@ -62,7 +62,8 @@ std::expected<LexedLine, LineError> lex_line(std::string_view line, int line_num
   const bool grbl = options.dialect == GcodeDialect::grbl;
   const int limit = options.max_line_length > 0 ? options.max_line_length : (grbl ? 79 : 255);
   auto fail_at = [&](ErrorCode code, int grbl_number, std::string message, int column) {
-    return std::unexpected(line_error(code, grbl_number, std::move(message), options, line_number, column));
+    return std::unexpected(
+        line_error(code, grbl_number, std::move(message), options, line_number, column));
   };
   if (!grbl && static_cast<int>(line.size()) > limit)
     return fail_at(ErrorCode::too_large, grbl::line_overflow,
@@ -133,13 +134,13 @@ std::expected<LexedLine, LineError> lex_line(std::string_view line, int line_num
     Word word{letter.c, 0.0, letter.column};
     if (!read_number(chars, i, word.value))
       return fail_at(ErrorCode::parse_error, grbl::bad_number_format,
-                     std::string("word '") + letter.c + "' needs a number after it",
-                     letter.column);
+                     std::string("word '") + letter.c + "' needs a number after it", letter.column);
     // Beyond any machine or line number; keeps every later integer conversion defined.
     if (std::abs(word.value) > 1e9)
-      return fail_at(ErrorCode::parse_error, grbl::bad_number_format,
-                     std::string("the number after '") + letter.c + "' is out of range (|value| <= 1e9)",
-                     letter.column);
+      return fail_at(
+          ErrorCode::parse_error, grbl::bad_number_format,
+          std::string("the number after '") + letter.c + "' is out of range (|value| <= 1e9)",
+          letter.column);
     out.words.push_back(word);
   }
   return out;

@@ -10,9 +10,9 @@
 namespace basso::cam::detail {
 
 struct Word {
-  char letter = 0;    // upper case
-  double value = 0;   // as written (units not applied)
-  int column = 0;     // 1-based column of the letter in the raw line
+  char letter = 0;   // upper case
+  double value = 0;  // as written (units not applied)
+  int column = 0;    // 1-based column of the letter in the raw line
 };
 
 // An error with GRBL's number for it.

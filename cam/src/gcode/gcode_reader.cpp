@@ -22,8 +22,10 @@ std::optional<int> manual_tool_change(std::string_view line) {
   std::string squeezed;  // the comment text, lower case, without spaces
   bool in_comment = false;
   for (char c : line) {
-    if (!in_comment && (c == '(' || c == ';')) in_comment = true, squeezed += '(';
-    else if (in_comment && c == ')') in_comment = false;
+    if (!in_comment && (c == '(' || c == ';'))
+      in_comment = true, squeezed += '(';
+    else if (in_comment && c == ')')
+      in_comment = false;
     else if (in_comment && !std::isspace(static_cast<unsigned char>(c)))
       squeezed += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   }
@@ -31,7 +33,9 @@ std::optional<int> manual_tool_change(std::string_view line) {
   const auto at = squeezed.find(kKey);
   if (at == std::string::npos) return std::nullopt;
   int n = 0, digits = 0;
-  for (std::size_t i = at + kKey.size(); i < squeezed.size() && std::isdigit(static_cast<unsigned char>(squeezed[i])) && digits < 6; ++i, ++digits)
+  for (std::size_t i = at + kKey.size();
+       i < squeezed.size() && std::isdigit(static_cast<unsigned char>(squeezed[i])) && digits < 6;
+       ++i, ++digits)
     n = n * 10 + (squeezed[i] - '0');
   if (digits == 0 || n <= 0) return std::nullopt;
   return n;
@@ -40,29 +44,30 @@ std::optional<int> manual_tool_change(std::string_view line) {
 struct Builder {
   Toolpath toolpath;
   int last_tool_changes = -1;
-  int manual_tool = 0;          // tool of the last manual change (0 = none, or an M6 came later)
-  int manual_changes = 0;       // manual changes so far
+  int manual_tool = 0;     // tool of the last manual change (0 = none, or an M6 came later)
+  int manual_changes = 0;  // manual changes so far
   int last_manual_changes = 0;
-  int seen_tool_changes = 0;    // M6 count the manual tool was set against
-  std::optional<int> pending;   // a tool-change comment waiting for its M0
+  int seen_tool_changes = 0;   // M6 count the manual tool was set against
+  std::optional<int> pending;  // a tool-change comment waiting for its M0
   SpindleState last_spindle = SpindleState::off;
   double last_rpm = -1.0;
   bool any_rapid_z = false;
   double max_rapid_z = 0.0;
 
   void settings(const ModalState& s) {
-    if (s.tool_changes != seen_tool_changes) manual_tool = 0, seen_tool_changes = s.tool_changes;  // M6 wins
+    if (s.tool_changes != seen_tool_changes)
+      manual_tool = 0, seen_tool_changes = s.tool_changes;  // M6 wins
     const int tool = manual_tool > 0 ? manual_tool : s.tool_number;
     const bool changed = toolpath.operations.empty() || s.tool_changes != last_tool_changes ||
-                         manual_changes != last_manual_changes ||
-                         s.spindle != last_spindle ||
+                         manual_changes != last_manual_changes || s.spindle != last_spindle ||
                          (s.spindle != SpindleState::off && s.spindle_rpm != last_rpm);
     if (!changed) return;
     if (toolpath.operations.empty() || !toolpath.operations.back().moves.empty())
       toolpath.operations.emplace_back();
     Operation& op = toolpath.operations.back();
     op.tool_number = tool > 0 ? tool : 1;
-    op.name = s.tool_changes > 0 || manual_changes > 0 ? "T" + std::to_string(op.tool_number) : "program";
+    op.name =
+        s.tool_changes > 0 || manual_changes > 0 ? "T" + std::to_string(op.tool_number) : "program";
     op.tool.name = "T" + std::to_string(op.tool_number);
     op.spindle_rpm = s.spindle == SpindleState::off ? 0.0 : s.spindle_rpm;
     op.spindle_clockwise = s.spindle != SpindleState::ccw;
@@ -113,7 +118,8 @@ Result<Toolpath> read_gcode(std::string_view text, const ReaderOptions& options)
   // Drop a trailing empty operation left by a final spindle/tool change.
   auto& ops = builder.toolpath.operations;
   while (ops.size() > 1 && ops.back().moves.empty()) ops.pop_back();
-  builder.toolpath.safe_z_mm = builder.any_rapid_z && builder.max_rapid_z > 0 ? builder.max_rapid_z : 5.0;
+  builder.toolpath.safe_z_mm =
+      builder.any_rapid_z && builder.max_rapid_z > 0 ? builder.max_rapid_z : 5.0;
   return std::move(builder.toolpath);
 }
 
@@ -130,7 +136,8 @@ Result<Toolpath> read_gcode_file(const std::filesystem::path& path, ReaderOption
   if (!in) return fail(ErrorCode::file_unreadable, "cannot open the G-code file", path.string());
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) return fail(ErrorCode::file_unreadable, "reading the G-code file failed", path.string());
+  if (in.bad())
+    return fail(ErrorCode::file_unreadable, "reading the G-code file failed", path.string());
   if (options.file.empty()) options.file = path.string();
   return read_gcode(buffer.str(), options);
 }

@@ -76,7 +76,7 @@ class Writer {
   std::string last_g_;  // modal motion word in effect ("G0", "G1", ...)
   long long last_f_ = -1;
   long long pos_[3] = {0, 0, 0};
-  bool have_ = false;   // pos_ known
+  bool have_ = false;  // pos_ known
   Plane plane_ = Plane::xy;
 };
 
@@ -126,11 +126,14 @@ Result<void> Writer::move(const Move& m) {
   constexpr double kLimitMm = 1e6;  // 1 km: beyond any machine, and far inside fixed-point range
   const auto sane = [](double v) { return std::isfinite(v) && std::abs(v) < kLimitMm; };
   if (!sane(e.x) || !sane(e.y) || !sane(e.z) || !sane(m.center.x) || !sane(m.center.y) ||
-      !sane(m.center.z) || !(std::abs(m.feed_mm_per_min) < kLimitMm) || !(std::abs(m.dwell_s) < kLimitMm))
+      !sane(m.center.z) || !(std::abs(m.feed_mm_per_min) < kLimitMm) ||
+      !(std::abs(m.dwell_s) < kLimitMm))
     return fail(ErrorCode::invalid_argument,
                 "toolpath move with a non-finite or out-of-range coordinate, feed or dwell");
   switch (m.kind) {
-    case MoveKind::rapid: motion("G0", e, std::nullopt); return {};
+    case MoveKind::rapid:
+      motion("G0", e, std::nullopt);
+      return {};
     case MoveKind::feed:
       if (!(m.feed_mm_per_min > 0) || !std::isfinite(m.feed_mm_per_min))
         return fail(ErrorCode::invalid_argument, "feed move without a positive feed rate");
@@ -138,7 +141,8 @@ Result<void> Writer::move(const Move& m) {
       return {};
     case MoveKind::arc_cw:
     case MoveKind::arc_ccw: {
-      if (!(m.feed_mm_per_min > 0)) return fail(ErrorCode::invalid_argument, "arc without a feed rate");
+      if (!(m.feed_mm_per_min > 0))
+        return fail(ErrorCode::invalid_argument, "arc without a feed rate");
       if (!have_) return fail(ErrorCode::invalid_argument, "arc from an unknown position");
       if (m.turns != 1 && o_.dialect == Dialect::grbl)
         return fail(ErrorCode::unsupported, "GRBL has no multi-turn arcs (G2/G3 P)");
@@ -148,7 +152,9 @@ Result<void> Writer::move(const Move& m) {
       std::string off;
       const char* names = "IJK";
       for (int a = 0; a < 3; ++a) {
-        const bool in_plane = m.plane == Plane::xy ? a != 2 : m.plane == Plane::xz ? a != 1 : a != 0;
+        const bool in_plane = m.plane == Plane::xy   ? a != 2
+                              : m.plane == Plane::xz ? a != 1
+                                                     : a != 0;
         if (in_plane) off += std::string(" ") + names[a] + plain(c[a] - start[a]);
       }
       if (m.turns != 1) off += " P" + std::to_string(m.turns);
@@ -161,22 +167,28 @@ Result<void> Writer::move(const Move& m) {
         if (q[a] != pos_[a]) words += std::string(" ") + kAxis[a] + number(q[a]);
       words += off;
       const long long f = std::llround(m.feed_mm_per_min * 10.0);
-      if (f != last_f_) words += " F" + number(f * static_cast<long long>(scale_) / 10), last_f_ = f;
+      if (f != last_f_)
+        words += " F" + number(f * static_cast<long long>(scale_) / 10), last_f_ = f;
       for (int a = 0; a < 3; ++a) pos_[a] = q[a];
       const std::string g = m.kind == MoveKind::arc_cw ? "G2" : "G3";
-      if (g != last_g_) words.insert(0, g), last_g_ = g;
-      else words.erase(0, 1);
+      if (g != last_g_)
+        words.insert(0, g), last_g_ = g;
+      else
+        words.erase(0, 1);
       line(std::move(words));
       return {};
     }
     case MoveKind::dwell:
       line("G4 P" + plain(std::max(0.0, m.dwell_s)));
       return {};
-    case MoveKind::pause: line("M0"); return {};
+    case MoveKind::pause:
+      line("M0");
+      return {};
     case MoveKind::home:
       line("G28");
       last_g_.clear();
-      for (int a = 0; a < 3; ++a) pos_[a] = a == 0 ? fixed(e.x, false) : a == 1 ? fixed(e.y, false) : fixed(e.z, true);
+      for (int a = 0; a < 3; ++a)
+        pos_[a] = a == 0 ? fixed(e.x, false) : a == 1 ? fixed(e.y, false) : fixed(e.z, true);
       have_ = true;
       return {};
   }
@@ -185,7 +197,8 @@ Result<void> Writer::move(const Move& m) {
 
 bool multi_tool(const Toolpath& tp) {
   for (const auto& op : tp.operations)
-    if (op.tool_number != tp.operations.front().tool_number || !(op.tool == tp.operations.front().tool))
+    if (op.tool_number != tp.operations.front().tool_number ||
+        !(op.tool == tp.operations.front().tool))
       return true;
   return false;
 }
@@ -195,7 +208,8 @@ bool multi_tool(const Toolpath& tp) {
 Result<std::string> write_gcode(const Toolpath& tp, const GcodeOptions& o) {
   if (o.dialect == Dialect::linuxcnc && !(o.blend_tolerance_mm > 0))
     return fail(ErrorCode::invalid_argument, "blend_tolerance_mm must be > 0");
-  if (!(o.spindle_dwell_s >= 0)) return fail(ErrorCode::invalid_argument, "spindle_dwell_s must be >= 0");
+  if (!(o.spindle_dwell_s >= 0))
+    return fail(ErrorCode::invalid_argument, "spindle_dwell_s must be >= 0");
   Writer w(o);
   const bool lcnc = o.dialect == Dialect::linuxcnc;
   w.line(lcnc ? "G21 G90 G17 G94 G64 P" + w.plain(o.blend_tolerance_mm) : "G21 G90 G17 G94");

@@ -26,7 +26,8 @@ GrblCheckResult check_grbl(std::string_view program, std::size_t max_rejections)
     ++result.rejected;
     if (max_rejections == 0 || result.rejections.size() < max_rejections) {
       const int number = interpreter.last_grbl_error();
-      result.rejections.push_back({result.lines, moves.error().column, number, moves.error().message,
+      result.rejections.push_back({result.lines, moves.error().column, number,
+                                   moves.error().message,
                                    std::string(grbl::error_message(number))});
     }
   }

@@ -16,8 +16,8 @@ namespace basso::cam {
 namespace {
 
 using detail::check_options;
-using detail::CutterShape;
 using detail::cutters_of;
+using detail::CutterShape;
 using detail::kNoCut;
 using detail::SegmentSweep;
 
@@ -27,10 +27,10 @@ constexpr double kContactEpsilon = 1e-4;  // mm
 
 struct Segment {
   Point3 p0, p1;
-  std::uint32_t move = 0;  // index into the move list
-  std::uint32_t shape = 0; // index into the cutter shapes (the move's operation's tool)
+  std::uint32_t move = 0;   // index into the move list
+  std::uint32_t shape = 0;  // index into the cutter shapes (the move's operation's tool)
   bool rapid = false;
-  bool plunge = false;     // feed going down steeper than 45 degrees
+  bool plunge = false;  // feed going down steeper than 45 degrees
 };
 
 struct Hit {  // a finding in one band: segment, depth, where
@@ -55,7 +55,8 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0) {
 
 // Moves -> straight segments (arcs as chords), relative to the stock top; move_shape[i] is the
 // cutter shape of moves[i].
-std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const std::vector<std::uint32_t>& move_shape,
+std::vector<Segment> segments_of(const std::vector<const Move*>& moves,
+                                 const std::vector<std::uint32_t>& move_shape,
                                  const DryRunOptions& o) {
   std::vector<Segment> out;
   out.reserve(moves.size());
@@ -66,8 +67,12 @@ std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const st
     m.end.z -= o.stock.top_z_mm;
     m.center.z -= o.stock.top_z_mm;
     auto add = [&](const Point3& a, const Point3& b) {
-      Segment s{a, b, static_cast<std::uint32_t>(i), move_shape[i],
-                m.kind == MoveKind::rapid || m.kind == MoveKind::home, false};
+      Segment s{a,
+                b,
+                static_cast<std::uint32_t>(i),
+                move_shape[i],
+                m.kind == MoveKind::rapid || m.kind == MoveKind::home,
+                false};
       const double xy = std::hypot(b.x - a.x, b.y - a.y);
       s.plunge = !s.rapid && b.z < a.z && (a.z - b.z) > xy;
       out.push_back(s);
@@ -75,7 +80,9 @@ std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const st
     switch (m.kind) {
       case MoveKind::rapid:
       case MoveKind::home:
-      case MoveKind::feed: add(pos, m.end); break;
+      case MoveKind::feed:
+        add(pos, m.end);
+        break;
       case MoveKind::arc_cw:
       case MoveKind::arc_ccw: {
         Point3 p = pos;
@@ -86,7 +93,8 @@ std::vector<Segment> segments_of(const std::vector<const Move*>& moves, const st
         break;
       }
       case MoveKind::dwell:
-      case MoveKind::pause: break;
+      case MoveKind::pause:
+        break;
     }
     pos = m.end;
   }
@@ -104,8 +112,8 @@ int clamp_index(double v, int lo, int hi) {
 // the same for the whole row, so rho, the lower bound and the minimiser are computed once per row
 // and a sample costs one square root only when it is lowered. Same arithmetic as
 // SegmentSweep::height_below.
-void carve_ball_row(float* row, int c0, int c1, double x_first, double pitch, double y, const SegmentSweep& sw,
-                    const CutterShape& shape, double floor_z) {
+void carve_ball_row(float* row, int c0, int c1, double x_first, double pitch, double y,
+                    const SegmentSweep& sw, const CutterShape& shape, double floor_z) {
   constexpr double eps = 1e-9;
   const double p = sw.across(x_first, y), p_sq = p * p;
   const double R = shape.radius, R2 = shape.radius_sq;
@@ -131,8 +139,9 @@ void carve_ball_row(float* row, int c0, int c1, double x_first, double pitch, do
 
 // Carves rows [row_begin, row_end) with every segment in order, each with its own cutter shape.
 // Stops early (a partial band) once `cancel` is cancelled; the caller then reports cancelled.
-BandResult carve_band(Heightfield& stock, const std::vector<CutterShape>& shapes, const std::vector<Segment>& segments,
-                      int row_begin, int row_end, double floor_z, double clearance, const CancelToken& cancel) {
+BandResult carve_band(Heightfield& stock, const std::vector<CutterShape>& shapes,
+                      const std::vector<Segment>& segments, int row_begin, int row_end,
+                      double floor_z, double clearance, const CancelToken& cancel) {
   BandResult result;
   const double pitch = stock.pitch_mm;
   const double ox = stock.origin_x_mm, oy = stock.origin_y_mm;
@@ -156,9 +165,11 @@ BandResult carve_band(Heightfield& stock, const std::vector<CutterShape>& shapes
       }
     }
     const int r0 = clamp_index(std::ceil((ymin - R - oy) / pitch - 1e-9), row_begin, row_end);
-    const int r1 = clamp_index(std::floor((ymax + R - oy) / pitch + 1e-9), row_begin - 1, row_end - 1);
+    const int r1 =
+        clamp_index(std::floor((ymax + R - oy) / pitch + 1e-9), row_begin - 1, row_end - 1);
     const double xmin = std::min(s.p0.x, s.p1.x) - R, xmax = std::max(s.p0.x, s.p1.x) + R;
-    double deepest = -kNoCut;  // rapids: largest intrusion (current - z) among samples within clearance
+    double deepest =
+        -kNoCut;  // rapids: largest intrusion (current - z) among samples within clearance
     Point3 deepest_at{};
     for (int r = r0; r <= r1; ++r) {
       const double y = stock.y_mm(r);
@@ -231,9 +242,12 @@ std::vector<Hit> merge_hits(std::vector<std::vector<Hit>> per_band) {
 
 std::string_view to_string(WarningKind kind) {
   switch (kind) {
-    case WarningKind::rapid_into_material: return "rapid_into_material";
-    case WarningKind::deep_plunge: return "deep_plunge";
-    case WarningKind::outside_travel: return "outside_travel";
+    case WarningKind::rapid_into_material:
+      return "rapid_into_material";
+    case WarningKind::deep_plunge:
+      return "deep_plunge";
+    case WarningKind::outside_travel:
+      return "outside_travel";
   }
   return "rapid_into_material";
 }
@@ -241,8 +255,8 @@ std::string_view to_string(WarningKind kind) {
 namespace {
 
 // The dry run with each operation's tool, or `override` for every operation.
-Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* override, const DryRunOptions& options,
-                                   const Heightfield* target) {
+Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* override,
+                                   const DryRunOptions& options, const Heightfield* target) {
   if (auto ok = check_options(options); !ok) return std::unexpected(ok.error());
   auto cutters = cutters_of(toolpath, override);
   if (!cutters) return std::unexpected(cutters.error());
@@ -258,7 +272,9 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
     const double cols = std::floor(options.stock.size_x_mm / pitch + 1e-9) + 1;
     const double rows = std::floor(options.stock.size_y_mm / pitch + 1e-9) + 1;
     if (rows * cols > 400e6)
-      return fail(ErrorCode::too_large, fmt("stock of %.0f x %.0f samples is over 400 million; use a larger pitch", cols, rows));
+      return fail(
+          ErrorCode::too_large,
+          fmt("stock of %.0f x %.0f samples is over 400 million; use a larger pitch", cols, rows));
     stock = Heightfield(static_cast<int>(rows), static_cast<int>(cols), pitch, 0.0f);
     stock.origin_x_mm = options.stock.origin_x_mm;
     stock.origin_y_mm = options.stock.origin_y_mm;
@@ -269,19 +285,25 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
   for (std::size_t i = 0; i < toolpath.operations.size(); ++i) {
     const Operation& op = toolpath.operations[i];
     const std::uint32_t shape = cutters->op_shape[i];
-    report.operations.push_back({op.name, op.tool_number, cutters->tools[shape]->name, op.moves.size()});
+    report.operations.push_back(
+        {op.name, op.tool_number, cutters->tools[shape]->name, op.moves.size()});
     for (const Move& m : op.moves) moves.push_back(&m), move_shape.push_back(shape);
   }
   const std::vector<Segment> segments = segments_of(moves, move_shape, options);
   report.moves = moves.size();
   report.segments = segments.size();
   for (const Move* m : moves) {
-    if (m->kind == MoveKind::rapid || m->kind == MoveKind::home) ++report.rapid_moves;
-    else if (m->kind == MoveKind::feed) ++report.feed_moves;
-    else if (m->kind == MoveKind::arc_cw || m->kind == MoveKind::arc_ccw) ++report.arc_moves;
+    if (m->kind == MoveKind::rapid || m->kind == MoveKind::home)
+      ++report.rapid_moves;
+    else if (m->kind == MoveKind::feed)
+      ++report.feed_moves;
+    else if (m->kind == MoveKind::arc_cw || m->kind == MoveKind::arc_ccw)
+      ++report.arc_moves;
   }
-  auto warn = [&](WarningKind kind, std::size_t& count, int line, double depth, Point3 at, std::string msg) {
-    if (count++ < options.max_warnings) report.warnings.push_back({kind, line, depth, at, std::move(msg)});
+  auto warn = [&](WarningKind kind, std::size_t& count, int line, double depth, Point3 at,
+                  std::string msg) {
+    if (count++ < options.max_warnings)
+      report.warnings.push_back({kind, line, depth, at, std::move(msg)});
   };
 
   // Travel and lengths (sequential, cheap).
@@ -295,12 +317,15 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
     double outside = 0;
     for (int a = 0; a < 3; ++a) {
       const double v = coordinate(p, a);
-      outside = std::max({outside, coordinate(options.travel_min_mm, a) - v, v - coordinate(options.travel_max_mm, a)});
+      outside = std::max({outside, coordinate(options.travel_min_mm, a) - v,
+                          v - coordinate(options.travel_max_mm, a)});
     }
     if (outside > 1e-9) {
       last_outside = s.move;
-      warn(WarningKind::outside_travel, report.outside_travel_count, moves[s.move]->source_line, outside, p,
-           fmt("move ends %.3f mm outside the machine travel at X%.3f", outside, p.x) + fmt(" Y%.3f Z%.3f", p.y, p.z));
+      warn(WarningKind::outside_travel, report.outside_travel_count, moves[s.move]->source_line,
+           outside, p,
+           fmt("move ends %.3f mm outside the machine travel at X%.3f", outside, p.x) +
+               fmt(" Y%.3f Z%.3f", p.y, p.z));
     }
   }
 
@@ -310,14 +335,19 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
   std::vector<BandResult> results(static_cast<std::size_t>(bands));
   const double floor_z = -options.stock.thickness_mm;
   const ThreadExecutor workers(hw);
-  parallel_for(bands, [&](int b0, int b1, int) {
-    for (int b = b0; b < b1; ++b) {
-      const int r0 = static_cast<int>(static_cast<long long>(stock.rows) * b / bands);
-      const int r1 = static_cast<int>(static_cast<long long>(stock.rows) * (b + 1) / bands);
-      if (r1 > r0) results[static_cast<std::size_t>(b)] =
-          carve_band(stock, cutters->shapes, segments, r0, r1, floor_z, options.rapid_clearance_mm, options.cancel);
-    }
-  }, {.chunk = 1, .executor = &workers});
+  parallel_for(bands,
+               [&](int b0, int b1, int) {
+                 for (int b = b0; b < b1; ++b) {
+                   const int r0 = static_cast<int>(static_cast<long long>(stock.rows) * b / bands);
+                   const int r1 =
+                       static_cast<int>(static_cast<long long>(stock.rows) * (b + 1) / bands);
+                   if (r1 > r0)
+                     results[static_cast<std::size_t>(b)] =
+                         carve_band(stock, cutters->shapes, segments, r0, r1, floor_z,
+                                    options.rapid_clearance_mm, options.cancel);
+                 }
+               },
+               {.chunk = 1, .executor = &workers});
   // Every band polls the token (a cancelled one stops each band at its next poll): no partial
   // report.
   if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "dry run cancelled");
@@ -333,11 +363,13 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
     last_move = segments[h.segment].move;
     Point3 at = h.at;
     at.z += options.stock.top_z_mm;
-    warn(WarningKind::rapid_into_material, report.rapid_into_material_count, moves[last_move]->source_line,
-         h.depth, at,
-         h.depth > 0 ? fmt("rapid move cuts %.3f mm into material at X%.3f Y%.3f (crash risk)", h.depth, at.x, at.y)
-                     : fmt("rapid move passes %.3f mm above material at X%.3f Y%.3f (under the clearance)",
-                           -h.depth, at.x, at.y));
+    warn(WarningKind::rapid_into_material, report.rapid_into_material_count,
+         moves[last_move]->source_line, h.depth, at,
+         h.depth > 0
+             ? fmt("rapid move cuts %.3f mm into material at X%.3f Y%.3f (crash risk)", h.depth,
+                   at.x, at.y)
+             : fmt("rapid move passes %.3f mm above material at X%.3f Y%.3f (under the clearance)",
+                   -h.depth, at.x, at.y));
   }
   last_move = UINT32_MAX;
   for (const Hit& h : merge_hits(std::move(plunge_bands))) {
@@ -345,11 +377,14 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
     last_move = segments[h.segment].move;
     Point3 at = h.at;
     at.z += options.stock.top_z_mm;
-    warn(WarningKind::deep_plunge, report.deep_plunge_count, moves[last_move]->source_line, h.depth, at,
-         fmt("feed plunge %.3f mm into the stock (limit %.3f mm)", h.depth, options.plunge_limit_mm));
+    warn(WarningKind::deep_plunge, report.deep_plunge_count, moves[last_move]->source_line, h.depth,
+         at,
+         fmt("feed plunge %.3f mm into the stock (limit %.3f mm)", h.depth,
+             options.plunge_limit_mm));
   }
-  std::stable_sort(report.warnings.begin(), report.warnings.end(),
-                   [](const DryRunWarning& a, const DryRunWarning& b) { return a.source_line < b.source_line; });
+  std::stable_sort(
+      report.warnings.begin(), report.warnings.end(),
+      [](const DryRunWarning& a, const DryRunWarning& b) { return a.source_line < b.source_line; });
 
   double removed = 0.0;
   for (float h : stock.heights) removed -= h;
@@ -368,12 +403,13 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
 
 }  // namespace
 
-Result<DryRunReport> dry_run(const Toolpath& toolpath, const DryRunOptions& options, const Heightfield* target) {
+Result<DryRunReport> dry_run(const Toolpath& toolpath, const DryRunOptions& options,
+                             const Heightfield* target) {
   return carve_program(toolpath, nullptr, options, target);
 }
 
-Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool, const DryRunOptions& options,
-                             const Heightfield* target) {
+Result<DryRunReport> dry_run(const Toolpath& toolpath, const Tool& tool,
+                             const DryRunOptions& options, const Heightfield* target) {
   return carve_program(toolpath, &tool, options, target);
 }
 

@@ -33,7 +33,8 @@ Result<TargetComparison> compare_to_target(const Heightfield& carved, const Heig
   if (!(target.pitch_mm > 0) || !(tolerance_mm >= 0))
     return fail(ErrorCode::invalid_argument, "target pitch must be > 0 and the tolerance >= 0");
   const bool same_grid = carved.rows == target.rows && carved.cols == target.cols &&
-                         carved.pitch_mm == target.pitch_mm && carved.origin_x_mm == target.origin_x_mm &&
+                         carved.pitch_mm == target.pitch_mm &&
+                         carved.origin_x_mm == target.origin_x_mm &&
                          carved.origin_y_mm == target.origin_y_mm;
   TargetComparison out;
   out.tolerance_mm = tolerance_mm;
@@ -63,10 +64,13 @@ Result<TargetComparison> compare_to_target(const Heightfield& carved, const Heig
       sum += left;
       out.residual_max_mm = std::max(out.residual_max_mm, left);
     }
-  if (out.samples == 0) return fail(ErrorCode::invalid_argument, "the target does not overlap the stock");
+  if (out.samples == 0)
+    return fail(ErrorCode::invalid_argument, "the target does not overlap the stock");
   out.residual_mean_mm = sum / static_cast<double>(out.samples);
-  const std::size_t k = std::min(residual.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * residual.size())) - 1);
-  std::nth_element(residual.begin(), residual.begin() + static_cast<std::ptrdiff_t>(k), residual.end());
+  const std::size_t k = std::min(residual.size() - 1,
+                                 static_cast<std::size_t>(std::ceil(0.95 * residual.size())) - 1);
+  std::nth_element(residual.begin(), residual.begin() + static_cast<std::ptrdiff_t>(k),
+                   residual.end());
   out.residual_p95_mm = residual[k];
   out.within_tolerance_share = static_cast<double>(within) / static_cast<double>(out.samples);
   return out;

@@ -33,14 +33,20 @@ std::string dry_run_report_json(const DryRunReport& r) {
                 {"origin_y_mm", r.stock.origin_y_mm}};
   json operations = json::array();
   for (const DryRunOperation& op : r.operations)
-    operations.push_back({{"name", op.name}, {"tool_number", op.tool_number}, {"tool", op.tool}, {"moves", op.moves}});
+    operations.push_back({{"name", op.name},
+                          {"tool_number", op.tool_number},
+                          {"tool", op.tool},
+                          {"moves", op.moves}});
   j["operations"] = std::move(operations);
   j["removed_volume_mm3"] = r.removed_volume_mm3;
-  j["moves"] = {{"total", r.moves}, {"rapid", r.rapid_moves}, {"feed", r.feed_moves},
-                {"arc", r.arc_moves}, {"segments", r.segments}};
+  j["moves"] = {{"total", r.moves},
+                {"rapid", r.rapid_moves},
+                {"feed", r.feed_moves},
+                {"arc", r.arc_moves},
+                {"segments", r.segments}};
   j["length_mm"] = {{"cutting", r.cutting_length_mm}, {"rapid", r.rapid_length_mm}};
-  j["time_s"] = {{"planned", r.time.planned_s},   {"feed_only", r.time.feed_only_s},
-                 {"rapid", r.time.rapid_s},       {"dwell", r.time.dwell_s},
+  j["time_s"] = {{"planned", r.time.planned_s},     {"feed_only", r.time.feed_only_s},
+                 {"rapid", r.time.rapid_s},         {"dwell", r.time.dwell_s},
                  {"planner_blocks", r.time.blocks}, {"pauses", r.time.pauses}};
   if (r.target) {
     const TargetComparison& t = *r.target;

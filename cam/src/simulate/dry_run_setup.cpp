@@ -17,7 +17,8 @@ Result<void> check_options(const DryRunOptions& o) {
   if (!positive(o.stock.size_y_mm)) return bad("stock.size_y_mm", "must be a number > 0");
   if (!positive(o.stock.thickness_mm)) return bad("stock.thickness_mm", "must be a number > 0");
   if (!positive(o.stock.pitch_mm)) return bad("stock.pitch_mm", "must be a number > 0");
-  if (!std::isfinite(o.stock.origin_x_mm) || !std::isfinite(o.stock.origin_y_mm) || !std::isfinite(o.stock.top_z_mm))
+  if (!std::isfinite(o.stock.origin_x_mm) || !std::isfinite(o.stock.origin_y_mm) ||
+      !std::isfinite(o.stock.top_z_mm))
     return bad("stock.origin_x_mm", "stock origin and top must be finite");
   if (!positive(o.chord_tolerance_mm)) return bad("chord_tolerance_mm", "must be a number > 0");
   if (!(o.tolerance_mm >= 0)) return bad("tolerance_mm", "must be a number >= 0");
@@ -37,7 +38,8 @@ Result<Cutters> cutters_of(const Toolpath& toolpath, const Tool* override) {
       if (auto t = validate(tool); !t) {
         Error e = t.error();
         if (!override)
-          e.message = "operations[" + std::to_string(i) + "] ('" + toolpath.operations[i].name + "'): " + e.message;
+          e.message = "operations[" + std::to_string(i) + "] ('" + toolpath.operations[i].name +
+                      "'): " + e.message;
         return std::unexpected(std::move(e));
       }
       c.tools.push_back(&tool);

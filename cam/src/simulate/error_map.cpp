@@ -16,7 +16,8 @@ using Colour = std::array<std::uint8_t, 3>;
 Colour mix(Colour a, Colour b, double t) {
   t = std::clamp(t, 0.0, 1.0);
   Colour c;
-  for (std::size_t i = 0; i < 3; ++i) c[i] = static_cast<std::uint8_t>(std::lround(a[i] + (b[i] - a[i]) * t));
+  for (std::size_t i = 0; i < 3; ++i)
+    c[i] = static_cast<std::uint8_t>(std::lround(a[i] + (b[i] - a[i]) * t));
   return c;
 }
 
@@ -27,14 +28,16 @@ const std::uint8_t* glyph(char ch) {
     std::uint8_t rows[5];
   };
   static const G glyphs[] = {
-      {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}}, {'3', {7, 1, 7, 1, 7}},
-      {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}}, {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}},
-      {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 7}}, {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}},
-      {'+', {0, 2, 7, 2, 0}}, {'m', {0, 0, 7, 7, 5}}, {'g', {3, 5, 7, 1, 6}}, {'o', {0, 7, 5, 5, 7}},
-      {'u', {0, 5, 5, 5, 7}}, {'e', {0, 7, 7, 4, 7}}, {'n', {0, 6, 5, 5, 5}}, {'t', {2, 7, 2, 2, 3}},
-      {'a', {0, 3, 5, 5, 3}}, {'r', {0, 5, 6, 4, 4}}, {'s', {0, 3, 6, 3, 6}}, {'c', {0, 7, 4, 4, 7}},
-      {'k', {4, 5, 6, 5, 5}}, {'l', {6, 2, 2, 2, 7}}, {'f', {3, 2, 7, 2, 2}}, {'<', {1, 2, 4, 2, 1}},
-      {'=', {0, 7, 0, 7, 0}},
+      {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}},
+      {'3', {7, 1, 7, 1, 7}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}},
+      {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}}, {'8', {7, 5, 7, 5, 7}},
+      {'9', {7, 5, 7, 1, 7}}, {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}},
+      {'+', {0, 2, 7, 2, 0}}, {'m', {0, 0, 7, 7, 5}}, {'g', {3, 5, 7, 1, 6}},
+      {'o', {0, 7, 5, 5, 7}}, {'u', {0, 5, 5, 5, 7}}, {'e', {0, 7, 7, 4, 7}},
+      {'n', {0, 6, 5, 5, 5}}, {'t', {2, 7, 2, 2, 3}}, {'a', {0, 3, 5, 5, 3}},
+      {'r', {0, 5, 6, 4, 4}}, {'s', {0, 3, 6, 3, 6}}, {'c', {0, 7, 4, 4, 7}},
+      {'k', {4, 5, 6, 5, 5}}, {'l', {6, 2, 2, 2, 7}}, {'f', {3, 2, 7, 2, 2}},
+      {'<', {1, 2, 4, 2, 1}}, {'=', {0, 7, 0, 7, 0}},
   };
   for (const G& g : glyphs)
     if (g.c == ch) return g.rows;
@@ -60,7 +63,9 @@ void draw_text(RgbImage& img, int row, int col, std::string_view text, int scale
   }
 }
 
-int text_width(std::string_view text, int scale = 2) { return static_cast<int>(text.size()) * 4 * scale; }
+int text_width(std::string_view text, int scale = 2) {
+  return static_cast<int>(text.size()) * 4 * scale;
+}
 
 std::string mm(double v) {
   char buf[32];
@@ -111,7 +116,8 @@ Result<RgbImage> error_map_image(const Heightfield& carved, const Heightfield& t
   for (int c = x0; c < x1; ++c) {
     const double d = -scale + 2.0 * scale * (c - x0) / std::max(1, x1 - x0 - 1);
     const Colour colour = error_colour(d, tol, scale);
-    for (int r = bar_top; r < bar_top + bar_h; ++r) std::copy(colour.begin(), colour.end(), img.at(r, c));
+    for (int r = bar_top; r < bar_top + bar_h; ++r)
+      std::copy(colour.begin(), colour.end(), img.at(r, c));
   }
   const int text_row = bar_top + bar_h + 4;
   draw_text(img, text_row, x0, mm(-scale));

@@ -11,8 +11,8 @@
 namespace basso::cam {
 namespace {
 
-using nlohmann::json;
 using detail::Problems;
+using nlohmann::json;
 
 // One invalid_spec Error: "machine profile: <field> <message>; ..." naming the first field.
 std::unexpected<Error> profile_error(const Problems& p, std::string_view file) {
@@ -41,10 +41,14 @@ void validate_into(Problems& p, const MachineProfile& m) {
   check_axes(p, "travel_mm", m.travel_mm);
   if (!positive(m.junction_deviation_mm)) p.add("junction_deviation_mm", "must be a number > 0");
   if (!positive(m.arc_tolerance_mm)) p.add("arc_tolerance_mm", "must be a number > 0");
-  if (m.planner_blocks < 1 || m.planner_blocks > 1000) p.add("planner_blocks", "must be between 1 and 1000");
-  if (m.rx_buffer_bytes < 16 || m.rx_buffer_bytes > 1 << 20) p.add("rx_buffer_bytes", "must be between 16 and 1048576");
-  if (!positive(m.minimum_feed_mm_per_min)) p.add("minimum_feed_mm_per_min", "must be a number > 0");
-  if (!std::isfinite(m.minimum_junction_speed_mm_per_min) || m.minimum_junction_speed_mm_per_min < 0)
+  if (m.planner_blocks < 1 || m.planner_blocks > 1000)
+    p.add("planner_blocks", "must be between 1 and 1000");
+  if (m.rx_buffer_bytes < 16 || m.rx_buffer_bytes > 1 << 20)
+    p.add("rx_buffer_bytes", "must be between 16 and 1048576");
+  if (!positive(m.minimum_feed_mm_per_min))
+    p.add("minimum_feed_mm_per_min", "must be a number > 0");
+  if (!std::isfinite(m.minimum_junction_speed_mm_per_min) ||
+      m.minimum_junction_speed_mm_per_min < 0)
     p.add("minimum_junction_speed_mm_per_min", "must be a number >= 0");
 }
 
@@ -62,16 +66,19 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    return fail(ErrorCode::parse_error, std::string("machine profile is not valid JSON: ") + e.what(),
-                std::string(file));
+    return fail(ErrorCode::parse_error,
+                std::string("machine profile is not valid JSON: ") + e.what(), std::string(file));
   }
-  if (!j.is_object()) return fail(ErrorCode::invalid_spec, "machine profile must be a JSON object", std::string(file));
+  if (!j.is_object())
+    return fail(ErrorCode::invalid_spec, "machine profile must be a JSON object",
+                std::string(file));
   Problems p;
-  detail::unknown_keys(j, "",
-                       {"name", "max_rate_mm_per_min", "accel_mm_per_s2", "junction_deviation_mm",
-                        "arc_tolerance_mm", "planner_blocks", "travel_mm", "rx_buffer_bytes",
-                        "minimum_feed_mm_per_min", "minimum_junction_speed_mm_per_min", "description"},
-                       p, "is not a machine profile field");
+  detail::unknown_keys(
+      j, "",
+      {"name", "max_rate_mm_per_min", "accel_mm_per_s2", "junction_deviation_mm",
+       "arc_tolerance_mm", "planner_blocks", "travel_mm", "rx_buffer_bytes",
+       "minimum_feed_mm_per_min", "minimum_junction_speed_mm_per_min", "description"},
+      p, "is not a machine profile field");
   MachineProfile m;
   detail::read_string(j, "name", "", m.name, p);
   detail::read_axes(j, "max_rate_mm_per_min", "", m.max_rate_mm_per_min, p);
@@ -82,7 +89,8 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
   detail::read_int(j, "planner_blocks", "", m.planner_blocks, p);
   detail::read_int(j, "rx_buffer_bytes", "", m.rx_buffer_bytes, p);
   detail::read_number(j, "minimum_feed_mm_per_min", "", m.minimum_feed_mm_per_min, p);
-  detail::read_number(j, "minimum_junction_speed_mm_per_min", "", m.minimum_junction_speed_mm_per_min, p);
+  detail::read_number(j, "minimum_junction_speed_mm_per_min", "",
+                      m.minimum_junction_speed_mm_per_min, p);
   validate_into(p, m);
   if (!p.list.empty()) return profile_error(p, file);
   return m;

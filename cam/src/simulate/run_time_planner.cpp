@@ -29,8 +29,8 @@ double limit_by_axes(const std::array<double, 3>& limits, const std::array<doubl
   return limit;
 }
 
-double max_junction_speed_sq(const std::array<double, 3>& prev_unit, const std::array<double, 3>& unit,
-                             const MachineProfile& profile) {
+double max_junction_speed_sq(const std::array<double, 3>& prev_unit,
+                             const std::array<double, 3>& unit, const MachineProfile& profile) {
   double cos_theta = 0.0;
   std::array<double, 3> junction{};
   for (std::size_t i = 0; i < 3; ++i) {
@@ -40,7 +40,8 @@ double max_junction_speed_sq(const std::array<double, 3>& prev_unit, const std::
   const double min_js = profile.minimum_junction_speed_mm_per_min / 60.0;
   if (cos_theta > 0.999999) return min_js * min_js;  // reversal
   if (cos_theta < -0.999999) return kLarge;          // straight on
-  const double jl = std::sqrt(junction[0] * junction[0] + junction[1] * junction[1] + junction[2] * junction[2]);
+  const double jl =
+      std::sqrt(junction[0] * junction[0] + junction[1] * junction[1] + junction[2] * junction[2]);
   for (auto& j : junction) j /= jl;
   const double sin_half = std::sqrt(0.5 * (1.0 - cos_theta));
   return std::max(min_js * min_js, limit_by_axes(profile.accel_mm_per_s2, junction) *
@@ -104,7 +105,9 @@ std::size_t MotionPlanner::push(const Move& move) {
   switch (move.kind) {
     case MoveKind::rapid:
     case MoveKind::feed:
-    case MoveKind::home: add_line(move, from, move.end, true); break;
+    case MoveKind::home:
+      add_line(move, from, move.end, true);
+      break;
     case MoveKind::arc_cw:
     case MoveKind::arc_ccw: {
       const std::size_t n = grbl_arc_segments(from, move, profile_.arc_tolerance_mm);
@@ -117,8 +120,12 @@ std::size_t MotionPlanner::push(const Move& move) {
       add_line(move, p, move.end, true);
       break;
     }
-    case MoveKind::dwell: add_timed(move, std::max(0.0, move.dwell_s)); break;
-    case MoveKind::pause: add_timed(move, 0.0); break;
+    case MoveKind::dwell:
+      add_timed(move, std::max(0.0, move.dwell_s));
+      break;
+    case MoveKind::pause:
+      add_timed(move, 0.0);
+      break;
   }
   position_ = move.end;
   ++move_count_;
@@ -140,8 +147,8 @@ void MotionPlanner::add_line(const Move& move, const Point3& from, const Point3&
   nominal = std::max(std::min(nominal, rapid), profile_.minimum_feed_mm_per_min / 60.0);
 
   const double max_junction_sq = at_rest_ ? 0.0 : max_junction_speed_sq(prev_unit_, unit, profile_);
-  const double max_entry_sq =
-      std::min({max_junction_sq, nominal * nominal, prev_nominal_mm_per_s_ * prev_nominal_mm_per_s_});
+  const double max_entry_sq = std::min(
+      {max_junction_sq, nominal * nominal, prev_nominal_mm_per_s_ * prev_nominal_mm_per_s_});
 
   if (window_full()) finalize_oldest();
   PlannedBlock b;
@@ -156,7 +163,8 @@ void MotionPlanner::add_line(const Move& move, const Point3& from, const Point3&
   b.nominal_mm_per_s = nominal;
   b.accel_mm_per_s2 = block_accel;
   window_.push_back(b);
-  max_entry_sq_.push_back(window_.size() == 1 ? final_exit_mm_per_s_ * final_exit_mm_per_s_ : max_entry_sq);
+  max_entry_sq_.push_back(window_.size() == 1 ? final_exit_mm_per_s_ * final_exit_mm_per_s_
+                                              : max_entry_sq);
   prev_unit_ = unit;
   prev_nominal_mm_per_s_ = nominal;
   at_rest_ = false;
@@ -185,23 +193,26 @@ void MotionPlanner::plan_window() {
   double exit_sq = 0.0;  // the last block must be able to stop
   for (std::size_t k = n; k-- > 1;) {
     PlannedBlock& b = window_[k];
-    const double entry_sq = std::min(max_entry_sq_[k], exit_sq + 2.0 * b.accel_mm_per_s2 * b.length_mm);
+    const double entry_sq =
+        std::min(max_entry_sq_[k], exit_sq + 2.0 * b.accel_mm_per_s2 * b.length_mm);
     b.entry_mm_per_s = std::sqrt(entry_sq);
     exit_sq = entry_sq;
   }
   window_[0].entry_mm_per_s = final_exit_mm_per_s_;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const PlannedBlock& b = window_[k];
-    const double reachable = b.entry_mm_per_s * b.entry_mm_per_s + 2.0 * b.accel_mm_per_s2 * b.length_mm;
+    const double reachable =
+        b.entry_mm_per_s * b.entry_mm_per_s + 2.0 * b.accel_mm_per_s2 * b.length_mm;
     PlannedBlock& next = window_[k + 1];
-    if (next.entry_mm_per_s * next.entry_mm_per_s > reachable) next.entry_mm_per_s = std::sqrt(reachable);
+    if (next.entry_mm_per_s * next.entry_mm_per_s > reachable)
+      next.entry_mm_per_s = std::sqrt(reachable);
   }
 }
 
 void MotionPlanner::finalize(PlannedBlock b, double exit_mm_per_s) {
   b.exit_mm_per_s = exit_mm_per_s;
-  b.duration_s = trapezoid_time_s(b.length_mm, b.entry_mm_per_s, b.nominal_mm_per_s, b.exit_mm_per_s,
-                                  b.accel_mm_per_s2);
+  b.duration_s = trapezoid_time_s(b.length_mm, b.entry_mm_per_s, b.nominal_mm_per_s,
+                                  b.exit_mm_per_s, b.accel_mm_per_s2);
   b.start_s = std::max(final_end_s_, earliest_start_s_);
   final_end_s_ = b.end_s();
   final_exit_mm_per_s_ = exit_mm_per_s;
@@ -231,7 +242,8 @@ void MotionPlanner::wait_until(double time_s) {
 }
 
 std::vector<PlannedBlock> MotionPlanner::take_final() {
-  std::vector<PlannedBlock> out(std::make_move_iterator(final_.begin()), std::make_move_iterator(final_.end()));
+  std::vector<PlannedBlock> out(std::make_move_iterator(final_.begin()),
+                                std::make_move_iterator(final_.end()));
   final_.clear();
   return out;
 }
@@ -241,7 +253,8 @@ double MotionPlanner::planned_end_s() const {
   for (std::size_t k = 0; k < window_.size(); ++k) {
     const PlannedBlock& b = window_[k];
     const double exit = k + 1 < window_.size() ? window_[k + 1].entry_mm_per_s : 0.0;
-    t += trapezoid_time_s(b.length_mm, b.entry_mm_per_s, b.nominal_mm_per_s, exit, b.accel_mm_per_s2);
+    t += trapezoid_time_s(b.length_mm, b.entry_mm_per_s, b.nominal_mm_per_s, exit,
+                          b.accel_mm_per_s2);
   }
   return t;
 }
@@ -283,8 +296,12 @@ Result<RunTimeEstimate> estimate_run_time(const Toolpath& toolpath, const Machin
         const std::array<double, 3> unit{(m.end.x - position.x) / len, (m.end.y - position.y) / len,
                                          (m.end.z - position.z) / len};
         const double rapid = limit_by_axes(rapid_rate, unit);
-        const double v = is_rapid(m.kind) ? rapid : std::max(m.feed_mm_per_min, valid->minimum_feed_mm_per_min) / 60.0;
-        est.feed_only_s += len / (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw ? v : std::min(v, rapid));
+        const double v = is_rapid(m.kind)
+                             ? rapid
+                             : std::max(m.feed_mm_per_min, valid->minimum_feed_mm_per_min) / 60.0;
+        est.feed_only_s +=
+            len /
+            (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw ? v : std::min(v, rapid));
       }
       planner.push(m);
       collect();

@@ -38,14 +38,15 @@ double SegmentSweep::minimiser(double p, double rho, double lo, double hi) const
   const double m = slope;
   if (m == 0.0) return 0.0;  // symmetric profile: the closest point
   switch (shape->kind) {
-    case ToolKind::flat: return m > 0 ? lo : hi;
+    case ToolKind::flat:
+      return m > 0 ? lo : hi;
     case ToolKind::ball:
       // d/dw [m w - sqrt(rho^2 - w^2)] = 0  ->  w = -m rho / sqrt(1 + m^2)
       return -m * rho / std::sqrt(1.0 + m * m);
     case ToolKind::vbit: {
       const double k = shape->v_slope, c = std::abs(m) / k;
       const double direction = m > 0 ? -1.0 : 1.0;
-      if (c >= 1.0) return direction * 1e300;  // the cone is shallower than the move
+      if (c >= 1.0) return direction * 1e300;         // the cone is shallower than the move
       const double r_c = p / std::sqrt(1.0 - c * c);  // where |w| / r = c on the cone
       if (r_c >= shape->tip_r) return direction * c * r_c;
       return direction * std::sqrt(std::max(0.0, shape->tip_r * shape->tip_r - p * p));
@@ -82,7 +83,8 @@ double SegmentSweep::minimiser(double p, double rho, double lo, double hi) const
   }
 }
 
-double SegmentSweep::general(double a, double p, double rho, double lo, double hi, double current) const {
+double SegmentSweep::general(double a, double p, double rho, double lo, double hi,
+                             double current) const {
   if (z_low + shape->h(p) >= current) return kNoCut;
   const double w = std::clamp(minimiser(p, rho, lo, hi), lo, hi);
   return z0 + slope * (a + w) + shape->h(std::min(shape->radius, std::sqrt(w * w + p * p)));
@@ -92,7 +94,8 @@ double SegmentSweep::general(double a, double p, double rho, double lo, double h
 
 namespace basso::cam {
 
-double swept_cutter_height(const Tool& tool, const Point3& p0, const Point3& p1, double qx, double qy) {
+double swept_cutter_height(const Tool& tool, const Point3& p0, const Point3& p1, double qx,
+                           double qy) {
   const detail::CutterShape shape(tool);
   const detail::SegmentSweep sweep(shape, p0, p1);
   return sweep.height(sweep.along(qx, qy), sweep.across(qx, qy));

@@ -19,16 +19,20 @@ struct CutterShape {
   const Tool* tool = nullptr;
   ToolKind kind = ToolKind::flat;
   double radius = 0, radius_sq = 0;
-  double v_slope = 0;   // vbit: dh/dr = 1 / tan(theta / 2)
-  double tip_r = 0;     // vbit: flat tip radius
+  double v_slope = 0;  // vbit: dh/dr = 1 / tan(theta / 2)
+  double tip_r = 0;    // vbit: flat tip radius
 
   explicit CutterShape(const Tool& t);
   double h(double r) const {
     switch (kind) {
-      case ToolKind::flat: return 0.0;
-      case ToolKind::ball: return radius - std::sqrt(std::max(0.0, radius_sq - r * r));
-      case ToolKind::vbit: return r <= tip_r ? 0.0 : (r - tip_r) * v_slope;
-      default: return tool->profile(r);
+      case ToolKind::flat:
+        return 0.0;
+      case ToolKind::ball:
+        return radius - std::sqrt(std::max(0.0, radius_sq - r * r));
+      case ToolKind::vbit:
+        return r <= tip_r ? 0.0 : (r - tip_r) * v_slope;
+      default:
+        return tool->profile(r);
     }
   }
 };
@@ -36,12 +40,12 @@ struct CutterShape {
 struct SegmentSweep {
   const CutterShape* shape = nullptr;
   double x0 = 0, y0 = 0, z0 = 0;
-  double ux = 1, uy = 0;  // XY direction (unit)
-  double length = 0;      // XY length, mm
-  double slope = 0;       // dz per mm of XY travel
-  double z_low = 0;       // the lower end's Z
-  double ball_factor = 0; // ball: -slope / sqrt(1 + slope^2), the minimiser is ball_factor * rho
-  bool vertical = false;  // no XY travel: a plunge or retract in place
+  double ux = 1, uy = 0;   // XY direction (unit)
+  double length = 0;       // XY length, mm
+  double slope = 0;        // dz per mm of XY travel
+  double z_low = 0;        // the lower end's Z
+  double ball_factor = 0;  // ball: -slope / sqrt(1 + slope^2), the minimiser is ball_factor * rho
+  bool vertical = false;   // no XY travel: a plunge or retract in place
 
   SegmentSweep(const CutterShape& s, const Point3& p0, const Point3& p1);
 
@@ -77,7 +81,8 @@ struct SegmentSweep {
       if (z_low + shape->radius - rho >= current) return kNoCut;
       const double w = std::clamp(ball_factor * rho, lo, hi);
       const double r_sq = w * w + p_sq;
-      return z0 + slope * (a + w) + shape->radius - std::sqrt(std::max(0.0, shape->radius_sq - r_sq));
+      return z0 + slope * (a + w) + shape->radius -
+             std::sqrt(std::max(0.0, shape->radius_sq - r_sq));
     }
     if (shape->kind == ToolKind::flat) {
       if (z_low >= current) return kNoCut;

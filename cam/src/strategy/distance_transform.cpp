@@ -11,7 +11,8 @@ namespace {
 constexpr double kFar = 1e12;
 
 // In place: d[i] = min over j of (i - j)^2 + f[j] (f given in d), n samples.
-void envelope_1d(double* d, int n, std::vector<double>& f, std::vector<int>& v, std::vector<double>& z) {
+void envelope_1d(double* d, int n, std::vector<double>& f, std::vector<int>& v,
+                 std::vector<double>& z) {
   f.assign(d, d + n);
   v.assign(static_cast<std::size_t>(n), 0);
   z.assign(static_cast<std::size_t>(n) + 1, 0.0);
@@ -40,12 +41,14 @@ void envelope_1d(double* d, int n, std::vector<double>& f, std::vector<int>& v, 
 
 }  // namespace
 
-std::vector<double> distance_transform(const std::vector<unsigned char>& feature, int rows, int cols) {
+std::vector<double> distance_transform(const std::vector<unsigned char>& feature, int rows,
+                                       int cols) {
   std::vector<double> d(feature.size());
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = feature[i] ? 0.0 : kFar;
   std::vector<double> f, z, col(static_cast<std::size_t>(rows));
   std::vector<int> v;
-  for (int r = 0; r < rows; ++r) envelope_1d(d.data() + static_cast<std::size_t>(r) * cols, cols, f, v, z);
+  for (int r = 0; r < rows; ++r)
+    envelope_1d(d.data() + static_cast<std::size_t>(r) * cols, cols, f, v, z);
   for (int c = 0; c < cols; ++c) {
     for (int r = 0; r < rows; ++r) col[r] = d[static_cast<std::size_t>(r) * cols + c];
     envelope_1d(col.data(), rows, f, v, z);

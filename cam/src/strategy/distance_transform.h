@@ -9,6 +9,7 @@ namespace basso::cam::detail {
 
 // Distance (in samples) from each sample to the nearest sample with feature[i] != 0;
 // a large value (1e15) everywhere when there is no feature. rows * cols, row-major.
-std::vector<double> distance_transform(const std::vector<unsigned char>& feature, int rows, int cols);
+std::vector<double> distance_transform(const std::vector<unsigned char>& feature, int rows,
+                                       int cols);
 
 }  // namespace basso::cam::detail

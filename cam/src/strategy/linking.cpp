@@ -11,7 +11,9 @@ namespace {
 double xy_distance(const Point3& a, const Point3& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 Move rapid(Point3 p) { return Move{.kind = MoveKind::rapid, .end = p}; }
-Move feed(Point3 p, double f) { return Move{.kind = MoveKind::feed, .end = p, .feed_mm_per_min = f}; }
+Move feed(Point3 p, double f) {
+  return Move{.kind = MoveKind::feed, .end = p, .feed_mm_per_min = f};
+}
 
 // Start a closed loop at point k (the loop's first point is repeated as its last).
 void rotate_loop(Section& s, std::size_t k) {
@@ -107,8 +109,8 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
     const auto lift = may_lift ? lifted_link_z(at, deep, options, check) : std::nullopt;
     std::size_t k = 1;
     if (stay) {  // a link that descends goes at plunge feed
-      moves.push_back(feed(deep, deep.z < at.z - 1e-9 ? options.plunge_mm_per_min
-                                                       : options.feed_mm_per_min));
+      moves.push_back(
+          feed(deep, deep.z < at.z - 1e-9 ? options.plunge_mm_per_min : options.feed_mm_per_min));
       k = entry + 1;
     } else if (lift) {
       if (*lift > at.z) moves.push_back(feed({at.x, at.y, *lift}, options.feed_mm_per_min));

@@ -6,9 +6,12 @@ namespace basso::cam {
 
 std::string_view to_string(CutDirection cut) {
   switch (cut) {
-    case CutDirection::zigzag: return "zigzag";
-    case CutDirection::climb: return "climb";
-    case CutDirection::conventional: return "conventional";
+    case CutDirection::zigzag:
+      return "zigzag";
+    case CutDirection::climb:
+      return "climb";
+    case CutDirection::conventional:
+      return "conventional";
   }
   return "zigzag";
 }

@@ -132,7 +132,8 @@ std::vector<BandVertex> simplify_in_band(std::span<const double> s, std::span<co
     }
     const auto [lo, hi] = poly.range(s[end] - s[anchor]);
     start_lo = std::max(z[end], lo), start_hi = std::min(z[end] + tol, hi);
-    if (start_lo > start_hi) start_lo = start_hi = std::clamp(0.5 * (lo + hi), z[end], z[end] + tol);
+    if (start_lo > start_hi)
+      start_lo = start_hi = std::clamp(0.5 * (lo + hi), z[end], z[end] + tol);
     pieces.push_back({anchor, end, poly});
     anchor = end;
   }

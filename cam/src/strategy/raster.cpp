@@ -13,9 +13,12 @@ namespace basso::cam {
 
 std::string_view to_string(RasterAxis axis) {
   switch (axis) {
-    case RasterAxis::x: return "raster-x";
-    case RasterAxis::y: return "raster-y";
-    case RasterAxis::xy: return "raster-xy";
+    case RasterAxis::x:
+      return "raster-x";
+    case RasterAxis::y:
+      return "raster-y";
+    case RasterAxis::xy:
+      return "raster-xy";
   }
   return "raster-x";
 }
@@ -25,21 +28,30 @@ double stepover_for_scallop_mm(const Tool& tool, double h) {
   const double D = tool.diameter_mm;
   double s = D;
   switch (tool.kind) {
-    case ToolKind::flat: s = D; break;
-    case ToolKind::ball: s = chord(tool.radius_mm()); break;
-    case ToolKind::bull: s = chord(tool.corner_radius_mm) + D - 2.0 * tool.corner_radius_mm; break;
+    case ToolKind::flat:
+      s = D;
+      break;
+    case ToolKind::ball:
+      s = chord(tool.radius_mm());
+      break;
+    case ToolKind::bull:
+      s = chord(tool.corner_radius_mm) + D - 2.0 * tool.corner_radius_mm;
+      break;
     case ToolKind::vbit:
       s = 2.0 * h * std::tan(tool.included_angle_deg * std::numbers::pi / 360.0) +
           tool.tip_diameter_mm;
       break;
-    case ToolKind::tapered_ball: s = chord(tool.tip_diameter_mm / 2.0); break;
+    case ToolKind::tapered_ball:
+      s = chord(tool.tip_diameter_mm / 2.0);
+      break;
   }
   return std::min(s, D);
 }
 
 double resolved_stepover_mm(const Tool& tool, const RasterOptions& options) {
   if (options.stepover_mm > 0) return options.stepover_mm;
-  if (options.scallop_height_mm > 0) return stepover_for_scallop_mm(tool, options.scallop_height_mm);
+  if (options.scallop_height_mm > 0)
+    return stepover_for_scallop_mm(tool, options.scallop_height_mm);
   return tool.default_stepover_mm();
 }
 

@@ -65,8 +65,10 @@ template <class Gouge>
 double least_lift(const Gouge& gouge, double t_max) {
   double lo = 0.0, hi = t_max;
   while (hi - lo > 5e-5)
-    if (const double mid = 0.5 * (lo + hi); gouge(mid) <= kGougeTolMm) hi = mid;
-    else lo = mid;
+    if (const double mid = 0.5 * (lo + hi); gouge(mid) <= kGougeTolMm)
+      hi = mid;
+    else
+      lo = mid;
   return hi;
 }
 
@@ -140,7 +142,9 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   for (int k = 0; k < n; ++k) s[k] = k * work.pitch_mm, z[k] = cl_line[k] + lift;
   const auto kept = simplify_in_band(s, z, o.tolerance_mm - lift);
   const double across = work.y_mm(line);
-  const auto at = [&](int index, double height) { return Point3{work.x_mm(first + index), across, height}; };
+  const auto at = [&](int index, double height) {
+    return Point3{work.x_mm(first + index), across, height};
+  };
   // Exact and cheap: along a lattice line the CL between two samples never exceeds the larger of
   // theirs (append_repaired), so a step whose lower end is at or above that is gouge-free; only
   // the other steps go to the swept test.
@@ -173,8 +177,7 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   }
   Section sec;
   sec.points.reserve(pts.size());
-  for (const auto& p : pts)
-    sec.points.push_back(o.along_y ? Point3{p.y, p.x, p.z} : p);
+  for (const auto& p : pts) sec.points.push_back(o.along_y ? Point3{p.y, p.x, p.z} : p);
   // One-way: with an M3 spindle the not-yet-cut side (next pass, +Y for X passes, +X for Y
   // passes) must be on the cutter's right for climb milling: X passes run -X, Y passes run +Y.
   const bool forward = o.along_y == (o.cut == CutDirection::climb);
@@ -197,8 +200,10 @@ std::vector<std::pair<int, int>> cut_runs(std::span<const unsigned char> reach, 
     int end = k;
     while (end + 1 < n && reach[end + 1]) ++end;
     const int from = std::max(0, k - 1), to = std::min(n - 1, end + 1);
-    if (!runs.empty() && from - runs.back().second <= bridge) runs.back().second = to;
-    else runs.push_back({from, to});
+    if (!runs.empty() && from - runs.back().second <= bridge)
+      runs.back().second = to;
+    else
+      runs.push_back({from, to});
     k = end + 1;
   }
   return runs;
@@ -221,9 +226,9 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const Heightfield work = o.along_y ? transposed(field) : Heightfield{};
   const Heightfield& w = o.along_y ? work : field;
   const auto lines = pass_lines(w.rows, o.step_samples);
-  const int threads = std::max(
-      1, std::min<int>(o.threads > 0 ? o.threads : current_executor().concurrency(),
-                       static_cast<int>(lines.size())));
+  const int threads =
+      std::max(1, std::min<int>(o.threads > 0 ? o.threads : current_executor().concurrency(),
+                                static_cast<int>(lines.size())));
   PassGroup group;
   std::vector<std::vector<Section>> line_sections(lines.size());
   // Machining boundary "relief": only where the cutter (with the allowance) reaches the part; gaps
@@ -238,7 +243,8 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   bool failed = false;
   ClMapOptions one = cl;
   one.threads = 1;
-  const GougeCheckOptions gouge_options{.border = cl.border, .stock_to_leave_mm = cl.stock_to_leave_mm};
+  const GougeCheckOptions gouge_options{.border = cl.border,
+                                        .stock_to_leave_mm = cl.stock_to_leave_mm};
   const GougeChecker pass_check(w, tool, gouge_options);
   const auto work_fn = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < lines.size();) {

@@ -12,14 +12,14 @@
 namespace basso::cam::detail {
 
 struct PassGroupOptions {
-  int step_samples = 1;          // every k-th line (plus the last)
-  double tolerance_mm = 0.01;    // simplification chord tolerance
+  int step_samples = 1;        // every k-th line (plus the last)
+  double tolerance_mm = 0.01;  // simplification chord tolerance
   CutDirection cut = CutDirection::zigzag;
-  int threads = 0;               // 0 = hardware threads
+  int threads = 0;  // 0 = hardware threads
   std::function<void(double)> progress;
   double progress_scale = 1.0, progress_offset = 0.0;  // reported = offset + scale * fraction
-  bool along_y = false;          // passes along Y (one per selected column) instead of X
-  bool limit_to_mask = false;    // cut only where the cutter reaches a sample inside the mask
+  bool along_y = false;        // passes along Y (one per selected column) instead of X
+  bool limit_to_mask = false;  // cut only where the cutter reaches a sample inside the mask
 };
 
 struct PassGroup {

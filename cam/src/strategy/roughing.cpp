@@ -40,8 +40,8 @@ Result<void> check(const RoughingOptions& o) {
 }
 
 // Constant-Z passes of one level: one per run of allowed samples of each selected line.
-std::vector<Section> level_sections(const Heightfield& cl, const std::vector<int>& lines, bool along_y,
-                                    double z, double z_above, bool reversible) {
+std::vector<Section> level_sections(const Heightfield& cl, const std::vector<int>& lines,
+                                    bool along_y, double z, double z_above, bool reversible) {
   std::vector<Section> out;
   const int n = along_y ? cl.rows : cl.cols;
   for (int line : lines) {
@@ -50,7 +50,10 @@ std::vector<Section> level_sections(const Heightfield& cl, const std::vector<int
       return along_y ? Point3{cl.x_mm(line), cl.y_mm(k), z} : Point3{cl.x_mm(k), cl.y_mm(line), z};
     };
     for (int k = 0; k < n;) {
-      if (value(k) > z + 1e-9) { ++k; continue; }
+      if (value(k) > z + 1e-9) {
+        ++k;
+        continue;
+      }
       int e = k;
       while (e + 1 < n && value(e + 1) <= z + 1e-9) ++e;
       Section s;
@@ -70,7 +73,8 @@ std::vector<Section> level_sections(const Heightfield& cl, const std::vector<int
 std::vector<Section> loop_sections(const Heightfield& cl, double z, double z_above, double stepover,
                                    CutDirection cut) {
   auto loops = iso_contours(cl, z, 1e9);  // off the field counts as blocked
-  for (auto& loop : clearing_loops(cl, 0, 0, cl.rows, cl.cols, z, stepover)) loops.push_back(std::move(loop));
+  for (auto& loop : clearing_loops(cl, 0, 0, cl.rows, cl.cols, z, stepover))
+    loops.push_back(std::move(loop));
   std::vector<Section> out;
   for (auto& loop : loops) {
     Section s;
@@ -111,10 +115,13 @@ void add_ramp(Section& s, double z_above, double angle_deg) {
 
 }  // namespace
 
-Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, const RoughingOptions& o) {
+Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool,
+                                const RoughingOptions& o) {
   if (auto ok = check(o); !ok) return std::unexpected(ok.error());
   if (auto valid = validate(tool); !valid) return std::unexpected(valid.error());
-  ClMapOptions clo{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm, .threads = o.threads,
+  ClMapOptions clo{.border = o.border,
+                   .stock_to_leave_mm = o.stock_to_leave_mm,
+                   .threads = o.threads,
                    .cancel = o.cancel};
   auto cl = cutter_location_map(field, tool, clo);
   if (!cl) return std::unexpected(cl.error());
@@ -144,7 +151,8 @@ Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool, cons
     if (o.offset_loops) {
       sections = loop_sections(map, levels[i], above, step * field.pitch_mm, o.cut);
     } else {
-      sections = level_sections(map, lines, o.along_y, levels[i], above, o.cut == CutDirection::zigzag);
+      sections =
+          level_sections(map, lines, o.along_y, levels[i], above, o.cut == CutDirection::zigzag);
       if (o.cut == CutDirection::climb)  // material ahead on the right: see raster_passes.cpp
         for (auto& s : sections)
           if (!o.along_y) std::reverse(s.points.begin(), s.points.end());

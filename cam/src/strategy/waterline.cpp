@@ -63,9 +63,11 @@ namespace {
 template <class Fn>
 void each_in_parallel(std::size_t n, int threads, const Fn& fn) {
   const ThreadExecutor executor(threads);
-  parallel_for(static_cast<int>(n), [&](int begin, int end, int) {
-    for (int i = begin; i < end; ++i) fn(static_cast<std::size_t>(i));
-  }, {.chunk = 1, .executor = &executor});
+  parallel_for(static_cast<int>(n),
+               [&](int begin, int end, int) {
+                 for (int i = begin; i < end; ++i) fn(static_cast<std::size_t>(i));
+               },
+               {.chunk = 1, .executor = &executor});
 }
 
 // Clear of cliffs by 1 um (G-code rounding), or less on a very fine grid.
@@ -75,7 +77,8 @@ double cliff_margin_mm(const Heightfield& field) { return std::min(1e-3, 0.005 *
 double deepest_over_field(const Heightfield& map, int pad, int rows, int cols) {
   double deepest = 0.0;
   for (int r = pad; r < pad + rows; ++r)
-    for (int c = pad; c < pad + cols; ++c) deepest = std::min(deepest, static_cast<double>(map.at(r, c)));
+    for (int c = pad; c < pad + cols; ++c)
+      deepest = std::min(deepest, static_cast<double>(map.at(r, c)));
   return deepest;
 }
 
@@ -86,8 +89,10 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   if (auto ok = check(o); !ok) return std::unexpected(ok.error());
   if (auto valid = validate(tool); !valid) return std::unexpected(valid.error());
   auto cl = padded_cl_map(field, tool,
-                          {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm,
-                           .threads = o.threads, .cancel = o.cancel});
+                          {.border = o.border,
+                           .stock_to_leave_mm = o.stock_to_leave_mm,
+                           .threads = o.threads,
+                           .cancel = o.cancel});
   if (!cl) return std::unexpected(cl.error());
   const Heightfield& map = *cl;
   const int pad = (map.cols - field.cols) / 2;  // padded_cl_map pads evenly
@@ -98,7 +103,7 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   // round the relief in empty space (and, at a cliff, graze its edge).
   const double deepest = deepest_over_field(map, pad, field.rows, field.cols);
   std::vector<double> levels;
-  for (int k = 1; -k * o.stepdown_mm > deepest + 1e-9; ++k) levels.push_back(-k * o.stepdown_mm);
+  for (int k = 1; - k * o.stepdown_mm > deepest + 1e-9; ++k) levels.push_back(-k * o.stepdown_mm);
 
   const GougeCheckOptions exact{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm};
   const GougeChecker moves(field, tool, exact);
@@ -106,8 +111,10 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   const detail::LoopChecks gouge{moves, points, cliff_margin_mm(field), field.pitch_mm};
   const double clear_step = o.stepover_mm > 0 ? o.stepover_mm : tool.default_stepover_mm();
   // A repair's midpoint may rise a quarter of the chord tolerance (as the raster's band).
-  const detail::RepairOptions contour{.tolerance_mm = o.tolerance_mm, .free_on_right = true,
-                                      .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
+  const detail::RepairOptions contour{
+      .tolerance_mm = o.tolerance_mm,
+      .free_on_right = true,
+      .lift_cap_mm = o.tolerance_mm > 0 ? 0.25 * o.tolerance_mm : 0.0025};
   detail::RepairOptions offset = contour;
   offset.free_on_right = false;  // offset loops keep the blocked side on their right
   const int threads = o.threads > 0 ? o.threads : current_executor().concurrency();
@@ -142,8 +149,9 @@ Result<std::vector<WaterlineLevel>> waterline_levels(const Heightfield& field, c
   each_in_parallel(tasks.size(), threads, [&](std::size_t t) {
     if (o.cancel.cancelled()) return;
     const Task& task = tasks[t];
-    repaired[t] = task.offset ? detail::repair_loop(raw[task.level].offsets[task.index], gouge, offset)
-                              : detail::repair_contour(raw[task.level].contours[task.index], gouge, contour);
+    repaired[t] =
+        task.offset ? detail::repair_loop(raw[task.level].offsets[task.index], gouge, offset)
+                    : detail::repair_contour(raw[task.level].contours[task.index], gouge, contour);
     const std::size_t d = done.fetch_add(1) + 1;
     if (o.progress && (d % 16 == 0 || d == tasks.size())) {
       std::lock_guard lock(progress_mutex);

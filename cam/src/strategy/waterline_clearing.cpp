@@ -10,8 +10,9 @@ namespace basso::cam {
 
 namespace detail {
 
-std::vector<std::vector<Point3>> offset_loop_candidates(const Heightfield& cl, int r0, int c0, int rows,
-                                                        int cols, double z, double stepover_mm) {
+std::vector<std::vector<Point3>> offset_loop_candidates(const Heightfield& cl, int r0, int c0,
+                                                        int rows, int cols, double z,
+                                                        double stepover_mm) {
   std::vector<std::vector<Point3>> out;
   if (!(stepover_mm > cl.pitch_mm) || rows < 1 || cols < 1) return out;  // see the note below
   // Blocked: where the tool would cut below the CL, and everything off the relief.

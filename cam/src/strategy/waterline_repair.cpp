@@ -11,8 +11,11 @@
 namespace basso::cam::detail {
 
 PointCl::PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOptions& options)
-    : field_(&field), tool_(tool), radius_(tool.radius_mm()),
-      stock_to_leave_(options.stock_to_leave_mm), stock_top_(options.border == BorderMode::stock_top) {
+    : field_(&field),
+      tool_(tool),
+      radius_(tool.radius_mm()),
+      stock_to_leave_(options.stock_to_leave_mm),
+      stock_top_(options.border == BorderMode::stock_top) {
   tile_rows_ = (field.rows + kTile - 1) / kTile;
   tile_cols_ = (field.cols + kTile - 1) / kTile;
   tile_max_.assign(static_cast<std::size_t>(tile_rows_) * tile_cols_, -1e30f);
@@ -31,15 +34,19 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
   const double cx = (x - f.origin_x_mm) / p, cy = (y - f.origin_y_mm) / p;
   const double pad = reach - radius_;
   // The profile of the tool dilated by `pad` (its Minkowski sum with a disc): h(d - pad).
-  const auto h_at = [&](double d_sq) { return shape.h(std::clamp(std::sqrt(d_sq) - pad, 0.0, radius_)); };
+  const auto h_at = [&](double d_sq) {
+    return shape.h(std::clamp(std::sqrt(d_sq) - pad, 0.0, radius_));
+  };
   double best = -1e300;
   // Stock top: every lattice point off the field is material at 0; the nearest one counts: the
   // nearest lattice point in each of the four half-planes beyond the field's edges.
   if (stock_top_) {
     const double rr = std::round(cy), rc = std::round(cx);
     const double cols = f.cols, rows = f.rows;
-    const double cands[4][2] = {{std::min(-1.0, rc), rr}, {std::max(cols, rc), rr},
-                                {rc, std::min(-1.0, rr)}, {rc, std::max(rows, rr)}};
+    const double cands[4][2] = {{std::min(-1.0, rc), rr},
+                                {std::max(cols, rc), rr},
+                                {rc, std::min(-1.0, rr)},
+                                {rc, std::max(rows, rr)}};
     for (const auto& q : cands) {
       const double dx = (q[0] - cx) * p, dy = (q[1] - cy) * p, d_sq = dx * dx + dy * dy;
       if (d_sq <= reach_sq) best = std::max(best, stock_to_leave_ - h_at(d_sq));
@@ -57,10 +64,13 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
     const int tc0 = std::max(c0, tc * kTile), tc1 = std::min(c1, tc * kTile + kTile - 1);
     if (tr0 > tr1 || tc0 > tc1) return;
     if (!first) {
-      const double dx = std::max({0.0, tc0 - cx, cx - tc1}) * p, dy = std::max({0.0, tr0 - cy, cy - tr1}) * p;
+      const double dx = std::max({0.0, tc0 - cx, cx - tc1}) * p,
+                   dy = std::max({0.0, tr0 - cy, cy - tr1}) * p;
       const double d_sq = dx * dx + dy * dy;
       if (d_sq > reach_sq) return;
-      if (tile_max_[static_cast<std::size_t>(tr) * tile_cols_ + tc] + stock_to_leave_ - h_at(d_sq) <= best)
+      if (tile_max_[static_cast<std::size_t>(tr) * tile_cols_ + tc] + stock_to_leave_ -
+              h_at(d_sq) <=
+          best)
         return;
     }
     for (int r = tr0; r <= tr1; ++r) {
@@ -90,11 +100,13 @@ bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) 
   // A move within one cell: its ends pass, so its midpoint is the one to test (the check guards
   // against rounding, the exact test against gouges).
   if (len <= pitch)
-    return points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin) <= 0.5 * (a.z + b.z) + kWaterlineGougeTolMm;
+    return points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin) <=
+           0.5 * (a.z + b.z) + kWaterlineGougeTolMm;
   // Every point of the move is within len / 2 of its midpoint: the tool dilated by that much more
   // there, at the move's lowest height, covers the dilated tool anywhere along it.
   const double z_low = std::min(a.z, b.z);
-  if (points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin + 0.5 * len) <= z_low + kWaterlineGougeTolMm)
+  if (points.at(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), margin + 0.5 * len) <=
+      z_low + kWaterlineGougeTolMm)
     return true;
   if (!sample) return false;
   const int n = std::max(2, static_cast<int>(std::ceil(len / (0.25 * pitch))));
@@ -214,7 +226,8 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& 
   const auto chord_ok = [&](std::size_t k) {
     const double g = move_gouge(check, loop[a], loop[k]);
     mid.reset();
-    const bool long_chord = std::hypot(loop[k].x - loop[a].x, loop[k].y - loop[a].y) > 4 * check.pitch;
+    const bool long_chord =
+        std::hypot(loop[k].x - loop[a].x, loop[k].y - loop[a].y) > 4 * check.pitch;
     if (g <= kTol) return accepted(check, loop[a], loop[k], g, long_chord);
     mid = lifted_midpoint(check, loop[a], loop[k], g, o, long_chord);
     return mid.has_value();
@@ -237,8 +250,10 @@ std::vector<Point3> simplify(const std::vector<Point3>& loop, const LoopChecks& 
         std::size_t hi = reach;  // fails; best passes (or is a + 1)
         while (hi - best > 1) {
           const std::size_t k = (best + hi) / 2;
-          if (chord_ok(k)) best = k, best_mid = mid;
-          else hi = k;
+          if (chord_ok(k))
+            best = k, best_mid = mid;
+          else
+            hi = k;
         }
       }
     }
@@ -266,7 +281,7 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
   const auto at = [&](double t) { return Point3{m.x + t * nx, m.y + t * ny, m.z}; };
   const double t_max = 0.25 * len;
   double bad = 0.0, good = -1.0;
-  for (double t = std::min(1e-4, t_max); ; t = std::min(4 * t, t_max)) {
+  for (double t = std::min(1e-4, t_max);; t = std::min(4 * t, t_max)) {
     if (point_gouge(check, at(t)) <= kTol) {
       good = t;
       break;
@@ -277,8 +292,10 @@ std::optional<Point3> pushed_midpoint(const LoopChecks& check, const Point3& a, 
   // To 10 % (or 10 nm): the push is doubled below anyway.
   while (good - bad > std::max(1e-5, 0.1 * good)) {
     const double mid = 0.5 * (bad + good);
-    if (point_gouge(check, at(mid)) <= kTol) good = mid;
-    else bad = mid;
+    if (point_gouge(check, at(mid)) <= kTol)
+      good = mid;
+    else
+      bad = mid;
   }
   // Twice the least push: on a round wall (the rim of a cliff) the two halves then run along its
   // tangents instead of cutting it again.
@@ -322,8 +339,10 @@ std::vector<Point3> finish_loop(const std::vector<Point3>& settled, const LoopCh
   out.reserve(simple.size() + 8);
   out.push_back(simple.front());
   for (std::size_t i = 1; i < simple.size(); ++i) {
-    if (verified[i - 1]) out.push_back(simple[i]);
-    else append_repaired(check, simple[i - 1], simple[i], o, 6, out);
+    if (verified[i - 1])
+      out.push_back(simple[i]);
+    else
+      append_repaired(check, simple[i - 1], simple[i], o, 6, out);
   }
   return out;
 }

@@ -102,12 +102,11 @@ std::vector<Point3> repair_contour(const VertexLoop& loop, const LoopChecks& che
 std::vector<Point3> repair_loop(const std::vector<Point3>& loop, const LoopChecks& check,
                                 const RepairOptions& options);
 
-
-
 // The offset loops of one level (waterline.h clearing_loops) before any gouge check: iso-contours
 // of the distance to the blocked samples at stepover, 2 stepover, ..., at height z, with the
 // blocked side on their right.
-std::vector<std::vector<Point3>> offset_loop_candidates(const Heightfield& cl, int r0, int c0, int rows,
-                                                        int cols, double z, double stepover_mm);
+std::vector<std::vector<Point3>> offset_loop_candidates(const Heightfield& cl, int r0, int c0,
+                                                        int rows, int cols, double z,
+                                                        double stepover_mm);
 
 }  // namespace basso::cam::detail

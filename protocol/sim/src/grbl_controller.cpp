@@ -11,13 +11,15 @@
 namespace basso::sim {
 
 GrblController::Impl::Impl(GrblControllerOptions o, GrblFaults f)
-    : options(o), faults(f),
-      settings{{0, "10"}, {1, "25"}, {10, "1"}, {11, "0.010"}, {12, "0.002"}, {13, "0"},
-               {20, "0"}, {21, "0"}, {22, "0"}, {30, "1000"}, {31, "0"}, {32, "0"}} {
+    : options(o), faults(f), settings{{0, "10"},     {1, "25"},    {10, "1"}, {11, "0.010"},
+                                      {12, "0.002"}, {13, "0"},    {20, "0"}, {21, "0"},
+                                      {22, "0"},     {30, "1000"}, {31, "0"}, {32, "0"}} {
   for (int axis = 0; axis < 3; ++axis) {
     auto pick = [](double per_axis, double all) { return per_axis > 0 ? per_axis : all; };
-    profile.max_rate_mm_per_min[axis] = pick(options.axis_max_rate_mm_per_min[axis], options.max_rate_mm_per_min);
-    profile.accel_mm_per_s2[axis] = pick(options.axis_accel_mm_per_s2[axis], options.accel_mm_per_s2);
+    profile.max_rate_mm_per_min[axis] =
+        pick(options.axis_max_rate_mm_per_min[axis], options.max_rate_mm_per_min);
+    profile.accel_mm_per_s2[axis] =
+        pick(options.axis_accel_mm_per_s2[axis], options.accel_mm_per_s2);
     char text[32];
     std::snprintf(text, sizeof text, "%.3f", profile.max_rate_mm_per_min[axis]);
     settings[110 + axis] = text;
@@ -25,7 +27,8 @@ GrblController::Impl::Impl(GrblControllerOptions o, GrblFaults f)
     settings[120 + axis] = text;
     settings[130 + axis] = "200.000";
   }
-  if (options.junction_deviation_mm > 0) profile.junction_deviation_mm = options.junction_deviation_mm;
+  if (options.junction_deviation_mm > 0)
+    profile.junction_deviation_mm = options.junction_deviation_mm;
   char jd[32];
   std::snprintf(jd, sizeof jd, "%.3f", profile.junction_deviation_mm);
   settings[11] = jd;

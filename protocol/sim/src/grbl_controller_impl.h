@@ -23,7 +23,7 @@ struct GrblController::Impl {
   GrblControllerStats stats;
   std::vector<std::string> executed;
 
-  std::deque<char> rx;          // serial RX ring (line bytes only)
+  std::deque<char> rx;  // serial RX ring (line bytes only)
   std::string out;
   bool alarm = false;
   bool check_mode = false;
@@ -41,8 +41,8 @@ struct GrblController::Impl {
   std::unique_ptr<GrblMotion> motion;
   double last_wall_s = 0;
   double powered_at_s = 0;
-  double next_parse_wall_s = 0;           // slow-consumption fault gate
-  bool dwell_pending = false;             // a G4's ok waits for the buffer to drain
+  double next_parse_wall_s = 0;  // slow-consumption fault gate
+  bool dwell_pending = false;    // a G4's ok waits for the buffer to drain
 
   explicit Impl(GrblControllerOptions o, GrblFaults f);
   void power_on(double now_s);

@@ -15,9 +15,10 @@ bool parse_number(std::string_view text, T& out) {
 
 Result<void> apply_fault_spec(std::string_view spec, GrblFaults& f) {
   auto bad = [&](std::string why) {
-    return fail(ErrorCode::invalid_argument, "fault '" + std::string(spec) + "': " + why +
-                                                 " (forms: error@K:N alarm@K:N alarm-at-s@T:N "
-                                                 "reset@K disconnect@K silent@K slow@MS split garble@K)");
+    return fail(ErrorCode::invalid_argument,
+                "fault '" + std::string(spec) + "': " + why +
+                    " (forms: error@K:N alarm@K:N alarm-at-s@T:N "
+                    "reset@K disconnect@K silent@K slow@MS split garble@K)");
   };
   if (spec == "split") {
     f.split_replies = true;

@@ -8,7 +8,9 @@
 namespace basso::sim {
 namespace {
 
-bool is_rapid(cam::MoveKind kind) { return kind == cam::MoveKind::rapid || kind == cam::MoveKind::home; }
+bool is_rapid(cam::MoveKind kind) {
+  return kind == cam::MoveKind::rapid || kind == cam::MoveKind::home;
+}
 
 }  // namespace
 
@@ -120,13 +122,15 @@ void GrblMotion::finish_front() {
   position_ = blocks_.front().end;
   blocks_.pop_front();
   if (blocks_.empty() || blocks_.front().timed) speed_ = 0.0;
-  if (!blocks_.empty()) remaining_ = blocks_.front().timed ? blocks_.front().dwell_s : blocks_.front().length_mm;
+  if (!blocks_.empty())
+    remaining_ = blocks_.front().timed ? blocks_.front().dwell_s : blocks_.front().length_mm;
   plan();
 }
 
 void GrblMotion::advance(double dt_s) {
   // Zero-length events (a G4 P0, a hold begun at rest) happen even when no time passes.
-  while (!blocks_.empty() && hold_ != HoldPhase::complete && (dt_s > 0.0 || time_to_event_s() <= 0.0)) {
+  while (!blocks_.empty() && hold_ != HoldPhase::complete &&
+         (dt_s > 0.0 || time_to_event_s() <= 0.0)) {
     if (blocks_.front().timed) {
       if (hold_ == HoldPhase::decelerating) {  // at rest already: the hold is complete
         hold_ = HoldPhase::complete;
@@ -174,7 +178,8 @@ void GrblMotion::complete_all() {
 }
 
 double GrblMotion::time_to_event_s() const {
-  if (blocks_.empty() || hold_ == HoldPhase::complete) return std::numeric_limits<double>::infinity();
+  if (blocks_.empty() || hold_ == HoldPhase::complete)
+    return std::numeric_limits<double>::infinity();
   if (blocks_.front().timed) return hold_ == HoldPhase::decelerating ? 0.0 : remaining_;
   return front_ramp().duration_s();
 }

@@ -41,17 +41,17 @@ enum class HoldPhase { none, decelerating, complete };
 // One block of the buffer. Geometry is fixed at push; nominal and entry are set by planning.
 struct MotionBlock {
   int source_line = 0;
-  bool rapid = false;              // G0/G28: rapid override, not feed override
-  bool timed = false;              // G4 / M0: dwell_s at rest, no motion
+  bool rapid = false;  // G0/G28: rapid override, not feed override
+  bool timed = false;  // G4 / M0: dwell_s at rest, no motion
   double dwell_s = 0.0;
-  cam::Point3 start, end;          // mm
+  cam::Point3 start, end;  // mm
   double length_mm = 0.0;
-  double accel_mm_per_s2 = 0.0;    // along the block (axis limits)
-  double rapid_mm_per_s = 0.0;     // axes' max rate along the block (GRBL rapid_rate)
+  double accel_mm_per_s2 = 0.0;      // along the block (axis limits)
+  double rapid_mm_per_s = 0.0;       // axes' max rate along the block (GRBL rapid_rate)
   double programmed_mm_per_s = 0.0;  // F (rapids: rapid_mm_per_s), before overrides
-  double max_junction_sq = 0.0;    // junction limit with the block before, (mm/s)^2
-  double nominal_mm_per_s = 0.0;   // planned: with overrides
-  double entry_sq = 0.0;           // planned entry speed squared (running block: unused)
+  double max_junction_sq = 0.0;      // junction limit with the block before, (mm/s)^2
+  double nominal_mm_per_s = 0.0;     // planned: with overrides
+  double entry_sq = 0.0;             // planned entry speed squared (running block: unused)
 };
 
 // A velocity profile over a stretch of path: up to three phases of constant acceleration.
@@ -96,7 +96,7 @@ class GrblMotion {
   double time_to_event_s() const;
   HoldPhase hold() const { return hold_; }
   int blocks() const { return static_cast<int>(blocks_.size()); }
-  bool moving() const;    // a motion block is running (or decelerating into a hold)
+  bool moving() const;  // a motion block is running (or decelerating into a hold)
   cam::Point3 position() const;
   double speed_mm_per_s() const { return speed_; }
   double run_s() const { return run_s_; }  // machine time spent running (not held, not idle)
@@ -114,7 +114,7 @@ class GrblMotion {
   double speed_ = 0.0;              // mm/s now
   double run_s_ = 0.0;
   HoldPhase hold_ = HoldPhase::none;
-  cam::Point3 position_;            // end of the last finished block
+  cam::Point3 position_;  // end of the last finished block
   std::array<double, 3> prev_unit_{};
   int feed_percent_ = 100, rapid_percent_ = 100;
 };

@@ -16,9 +16,12 @@ std::string GrblController::Impl::state_name() const {
   if (alarm) return "Alarm";
   if (check_mode) return "Check";
   switch (motion->hold()) {
-    case HoldPhase::decelerating: return "Hold:1";  // "Hold in-progress. Reset will throw an alarm."
-    case HoldPhase::complete: return "Hold:0";      // "Hold complete. Ready to resume."
-    case HoldPhase::none: break;
+    case HoldPhase::decelerating:
+      return "Hold:1";  // "Hold in-progress. Reset will throw an alarm."
+    case HoldPhase::complete:
+      return "Hold:0";  // "Hold complete. Ready to resume."
+    case HoldPhase::none:
+      break;
   }
   return motion->moving() ? "Run" : "Idle";  // grbl dwells (G4) in Idle
 }
@@ -46,15 +49,17 @@ std::string GrblController::Impl::status_report() {
   int free_rx = options.rx_buffer_bytes - static_cast<int>(rx.size());
   // FS: the real-time rate (st_get_realtime_rate: the stepper's current speed, overrides and
   // ramps included) and the spindle speed.
-  std::snprintf(text, sizeof text, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%d,%d|FS:%.0f,%.0f", state_name().c_str(),
-                p.x, p.y, p.z, free_blocks, free_rx, current_feed_mm_per_min(), spindle_rpm_reported());
+  std::snprintf(text, sizeof text, "<%s|MPos:%.3f,%.3f,%.3f|Bf:%d,%d|FS:%.0f,%.0f",
+                state_name().c_str(), p.x, p.y, p.z, free_blocks, free_rx,
+                current_feed_mm_per_min(), spindle_rpm_reported());
   std::string report = text;
   if (report_count++ % 10 == 0) {  // every 10th report, and the first after an override change
     std::snprintf(text, sizeof text, "|WCO:0.000,0.000,0.000|Ov:%d,%d,%d", override_feed,
                   override_rapid, override_spindle);
     report += text;
     auto spindle = interpreter.state().spindle;
-    if (spindle != cam::SpindleState::off) report += spindle == cam::SpindleState::cw ? "|A:S" : "|A:C";
+    if (spindle != cam::SpindleState::off)
+      report += spindle == cam::SpindleState::cw ? "|A:S" : "|A:C";
   }
   return report + ">";
 }
@@ -84,20 +89,47 @@ void GrblController::Impl::realtime(char byte, double now_s) {
 void GrblController::Impl::override_command(unsigned char byte) {
   int feed = override_feed, rapid = override_rapid, spindle = override_spindle;
   switch (byte) {
-    case 0x90: feed = 100; break;
-    case 0x91: feed += 10; break;
-    case 0x92: feed -= 10; break;
-    case 0x93: feed += 1; break;
-    case 0x94: feed -= 1; break;
-    case 0x95: rapid = 100; break;
-    case 0x96: rapid = 50; break;
-    case 0x97: rapid = 25; break;
-    case 0x99: spindle = 100; break;
-    case 0x9A: spindle += 10; break;
-    case 0x9B: spindle -= 10; break;
-    case 0x9C: spindle += 1; break;
-    case 0x9D: spindle -= 1; break;
-    default: return;  // other real-time bytes (safety door, jog cancel, toggles): not modelled
+    case 0x90:
+      feed = 100;
+      break;
+    case 0x91:
+      feed += 10;
+      break;
+    case 0x92:
+      feed -= 10;
+      break;
+    case 0x93:
+      feed += 1;
+      break;
+    case 0x94:
+      feed -= 1;
+      break;
+    case 0x95:
+      rapid = 100;
+      break;
+    case 0x96:
+      rapid = 50;
+      break;
+    case 0x97:
+      rapid = 25;
+      break;
+    case 0x99:
+      spindle = 100;
+      break;
+    case 0x9A:
+      spindle += 10;
+      break;
+    case 0x9B:
+      spindle -= 10;
+      break;
+    case 0x9C:
+      spindle += 1;
+      break;
+    case 0x9D:
+      spindle -= 1;
+      break;
+    default:
+      return;  // other real-time bytes (safety door, jog cancel, toggles): not modelled
   }
   feed = std::clamp(feed, 10, 200);
   spindle = std::clamp(spindle, 10, 200);

@@ -44,7 +44,7 @@ struct GrblSimulator::Impl {
   GrblSimulatorStats stats;
   Pty pty;
   int listen_fd = -1;
-  int client_fd = -1;   // tcp client, or the pty master while a client has the slave open
+  int client_fd = -1;  // tcp client, or the pty master while a client has the slave open
   std::uint16_t bound_port = 0;
   std::string pending_out;
   std::deque<std::pair<double, std::string>> delayed_out;  // (ready at, bytes): adapter latency
@@ -53,7 +53,8 @@ struct GrblSimulator::Impl {
   std::atomic<bool> stop{false};
   std::thread thread;
 
-  explicit Impl(GrblSimulatorOptions o) : options(std::move(o)), controller(options.controller, options.faults) {}
+  explicit Impl(GrblSimulatorOptions o)
+      : options(std::move(o)), controller(options.controller, options.faults) {}
 
   double rate() const { return options.baud / 10.0; }
   bool paced() const { return options.baud > 0; }
@@ -88,9 +89,11 @@ Result<void> GrblSimulator::Impl::open_link() {
   addr.sin_port = htons(options.tcp_port);
   if (::inet_pton(AF_INET, options.tcp_host.c_str(), &addr.sin_addr) != 1)
     return fail(ErrorCode::invalid_argument, "'" + options.tcp_host + "' is not an IPv4 address");
-  if (::bind(listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(listen_fd, 1) != 0)
+  if (::bind(listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::listen(listen_fd, 1) != 0)
     return fail(ErrorCode::io_error, "cannot listen on " + options.tcp_host + ":" +
-                                         std::to_string(options.tcp_port) + ": " + std::strerror(errno));
+                                         std::to_string(options.tcp_port) + ": " +
+                                         std::strerror(errno));
   socklen_t len = sizeof addr;
   ::getsockname(listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
   bound_port = ntohs(addr.sin_port);
@@ -212,14 +215,20 @@ void GrblSimulator::Impl::wait(double now) {
     std::lock_guard lock(mutex);
     if (client_fd < 0) return;
     timeout_s = std::min(timeout_s, std::max(0.0, controller.next_event_s() - now));
-    if (!delayed_out.empty()) timeout_s = std::min(timeout_s, std::max(0.0, delayed_out.front().first - now));
+    if (!delayed_out.empty())
+      timeout_s = std::min(timeout_s, std::max(0.0, delayed_out.front().first - now));
     bool can_read = !paced() || in_budget >= 1;
-    if (can_read && !controller.silent()) events |= POLLIN;
-    else if (paced()) timeout_s = std::min(timeout_s, (kWakeBytes - in_budget) / rate());
+    if (can_read && !controller.silent())
+      events |= POLLIN;
+    else if (paced())
+      timeout_s = std::min(timeout_s, (kWakeBytes - in_budget) / rate());
     if (!pending_out.empty()) {
-      if (paced() && out_budget < 1) timeout_s = std::min(timeout_s, (kWakeBytes - out_budget) / rate());
-      else if (now < next_split_write_s) timeout_s = std::min(timeout_s, next_split_write_s - now);
-      else events |= POLLOUT;
+      if (paced() && out_budget < 1)
+        timeout_s = std::min(timeout_s, (kWakeBytes - out_budget) / rate());
+      else if (now < next_split_write_s)
+        timeout_s = std::min(timeout_s, next_split_write_s - now);
+      else
+        events |= POLLOUT;
     }
   }
   pollfd p{client_fd, events, 0};
@@ -244,7 +253,8 @@ GrblSimulator::GrblSimulator(GrblSimulatorOptions options)
 GrblSimulator::~GrblSimulator() { stop(); }
 
 Result<void> GrblSimulator::start() {
-  if (impl_->thread.joinable()) return fail(ErrorCode::conflict, "the simulator is already running");
+  if (impl_->thread.joinable())
+    return fail(ErrorCode::conflict, "the simulator is already running");
   if (auto ok = impl_->open_link(); !ok) return ok;
   impl_->stop = false;
   impl_->thread = std::thread([this] { impl_->run(); });

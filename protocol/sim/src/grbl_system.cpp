@@ -114,7 +114,8 @@ void GrblController::advance(double now_s) {
     s.dwell_pending = false;
     s.send("ok");
   }
-  if (s.faults.alarm_at_s >= 0 && !s.alarm_at_s_fired && now_s - s.powered_at_s >= s.faults.alarm_at_s) {
+  if (s.faults.alarm_at_s >= 0 && !s.alarm_at_s_fired &&
+      now_s - s.powered_at_s >= s.faults.alarm_at_s) {
     s.alarm_at_s_fired = true;
     s.enter_alarm(s.faults.alarm_code);
   }
@@ -128,12 +129,15 @@ double GrblController::next_event_s() const {
   double t = std::numeric_limits<double>::infinity();
   if (s.silent) return t;
   t = std::min(t, s.next_block_end_wall_s(s.last_wall_s));
-  if (s.faults.alarm_at_s >= 0 && !s.alarm_at_s_fired) t = std::min(t, s.powered_at_s + s.faults.alarm_at_s);
+  if (s.faults.alarm_at_s >= 0 && !s.alarm_at_s_fired)
+    t = std::min(t, s.powered_at_s + s.faults.alarm_at_s);
   if (s.next_parse_wall_s > s.last_wall_s && !s.rx.empty()) t = std::min(t, s.next_parse_wall_s);
   return t;
 }
 
-bool GrblController::take_disconnect_request() { return std::exchange(impl_->disconnect_request, false); }
+bool GrblController::take_disconnect_request() {
+  return std::exchange(impl_->disconnect_request, false);
+}
 bool GrblController::silent() const { return impl_->silent; }
 void GrblController::set_faults(const GrblFaults& faults) { impl_->faults = faults; }
 void GrblController::raise_alarm(int code, double now_s) {

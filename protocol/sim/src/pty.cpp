@@ -15,7 +15,8 @@ namespace basso::sim {
 Result<Pty> Pty::open() {
   Pty pty;
   pty.master_fd_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-  if (pty.master_fd_ < 0) return fail(ErrorCode::io_error, std::string("posix_openpt: ") + std::strerror(errno));
+  if (pty.master_fd_ < 0)
+    return fail(ErrorCode::io_error, std::string("posix_openpt: ") + std::strerror(errno));
   if (::grantpt(pty.master_fd_) != 0 || ::unlockpt(pty.master_fd_) != 0)
     return fail(ErrorCode::io_error, std::string("grantpt/unlockpt: ") + std::strerror(errno));
   char name[128];
@@ -23,7 +24,8 @@ Result<Pty> Pty::open() {
     return fail(ErrorCode::io_error, std::string("ptsname: ") + std::strerror(errno));
   pty.slave_path_ = name;
   int slave = ::open(name, O_RDWR | O_NOCTTY);
-  if (slave < 0) return fail(ErrorCode::io_error, "cannot open " + pty.slave_path_, pty.slave_path_);
+  if (slave < 0)
+    return fail(ErrorCode::io_error, "cannot open " + pty.slave_path_, pty.slave_path_);
   termios tio{};
   ::tcgetattr(slave, &tio);
   ::cfmakeraw(&tio);

@@ -1,7 +1,8 @@
 // Generates gradient_east.jpg, the JPEG fixture of image_io_test (no JPEG encoder is hand-written
 // in the tests). Colour picture, 64 x 32: gray level 4 * column (left dark, right bright) in the
 // top half, pure red (255, 0, 0) in the bottom half, quality 95.
-// Build and run: g++ -std=c++20 make_jpeg_fixture.cpp $(pkg-config --cflags --libs opencv4) && ./a.out
+// Build and run: g++ -std=c++20 make_jpeg_fixture.cpp $(pkg-config --cflags --libs opencv4) &&
+// ./a.out
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 

@@ -11,23 +11,23 @@ namespace basso {
 
 // Stable error codes. Never renumber or reuse: clients and the job store keep them as text.
 enum class ErrorCode {
-  invalid_argument,        // an option or field has a value outside its range (NaN, <= 0, ...)
-  invalid_spec,            // a job spec / config file failed validation (field path in Error::field)
-  file_not_found,          // a named input file does not exist
-  file_unreadable,         // exists but cannot be read (permissions, is a directory, I/O error)
-  bad_format,              // contents are not what the file claims (truncated PNG, text as image)
-  too_large,               // input over a configured limit (megapixels, upload bytes, lines)
-  parse_error,             // text that does not parse (G-code, JSON), with line and column
-  unsupported,             // understood but not supported (G-code word, image depth, dialect)
-  impossible_job,          // valid on its own but cannot be done (tool wider than the stock)
-  io_error,                // writing an output or talking to a device failed
-  timeout,                 // a peer did not answer in time
-  connection_lost,         // the link to a machine dropped
-  controller_error,        // the controller answered error:N
-  controller_alarm,        // the controller raised ALARM:N
-  protocol_error,          // the peer said something the protocol does not allow
-  not_found,               // a named resource (job, machine, tool, artifact) does not exist
-  conflict,                // the action is not allowed in the current state
+  invalid_argument,  // an option or field has a value outside its range (NaN, <= 0, ...)
+  invalid_spec,      // a job spec / config file failed validation (field path in Error::field)
+  file_not_found,    // a named input file does not exist
+  file_unreadable,   // exists but cannot be read (permissions, is a directory, I/O error)
+  bad_format,        // contents are not what the file claims (truncated PNG, text as image)
+  too_large,         // input over a configured limit (megapixels, upload bytes, lines)
+  parse_error,       // text that does not parse (G-code, JSON), with line and column
+  unsupported,       // understood but not supported (G-code word, image depth, dialect)
+  impossible_job,    // valid on its own but cannot be done (tool wider than the stock)
+  io_error,          // writing an output or talking to a device failed
+  timeout,           // a peer did not answer in time
+  connection_lost,   // the link to a machine dropped
+  controller_error,  // the controller answered error:N
+  controller_alarm,  // the controller raised ALARM:N
+  protocol_error,    // the peer said something the protocol does not allow
+  not_found,         // a named resource (job, machine, tool, artifact) does not exist
+  conflict,          // the action is not allowed in the current state
   unsupported_media_type,  // an upload of a content type basso does not take
   cancelled,               // the operation was cancelled by the user
   internal,                // a bug: an invariant broke

@@ -14,14 +14,14 @@
 #include <string_view>
 #include <vector>
 
+#include "basso/base/cancel.h"
 #include "basso/cam/cl/cl_map.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/strategy/milling.h"
 #include "basso/cam/strategy/roughing.h"
+#include "basso/cam/strategy/vcarve.h"
 #include "basso/cam/tool_library.h"
 #include "basso/cam/toolpath.h"
-#include "basso/base/cancel.h"
-#include "basso/cam/strategy/vcarve.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
@@ -32,25 +32,25 @@ std::string_view to_string(Strategy s);
 Result<Strategy> strategy_from_string(std::string_view name);
 
 enum class XyOrigin { lower_left, center };  // G-code X/Y zero: the stock's lower-left or centre
-enum class ZOrigin { stock_top, table };     // G-code Z zero: the stock top or the table (spoilboard)
+enum class ZOrigin { stock_top, table };  // G-code Z zero: the stock top or the table (spoilboard)
 
 struct OperationSpec {
-  std::string name;              // default: "<strategy> <tool name>"
+  std::string name;  // default: "<strategy> <tool name>"
   Strategy strategy = Strategy::raster_x;
-  Tool tool;                     // from the library or inline, with the feed overrides applied
-  int tool_number = 0;           // T word; 0 = numbered 1, 2, ... by first use of each tool
-  double stepover_mm = 0.0;      // 0 = from scallop_mm, else the tool's default (> 0 when given)
-  double scallop_mm = 0.0;       // raster: target scallop height, mm (>= 0, 0 = unused)
-  double stepdown_mm = 1.0;      // rough, waterline: level spacing, mm (> 0)
+  Tool tool;                       // from the library or inline, with the feed overrides applied
+  int tool_number = 0;             // T word; 0 = numbered 1, 2, ... by first use of each tool
+  double stepover_mm = 0.0;        // 0 = from scallop_mm, else the tool's default (> 0 when given)
+  double scallop_mm = 0.0;         // raster: target scallop height, mm (>= 0, 0 = unused)
+  double stepdown_mm = 1.0;        // rough, waterline: level spacing, mm (> 0)
   double stock_to_leave_mm = 0.0;  // allowance, mm (>= 0); rough defaults to 0.3
   CutDirection cut = CutDirection::zigzag;  // waterline defaults to climb
   RoughEntry entry = RoughEntry::plunge;    // rough
-  bool offset_loops = false;     // rough: "pattern": "offset" (offset loops) or "raster" (default)
-  double ramp_angle_deg = 3.0;   // rough ramps, degrees (0 < a <= 45)
+  bool offset_loops = false;    // rough: "pattern": "offset" (offset loops) or "raster" (default)
+  double ramp_angle_deg = 3.0;  // rough ramps, degrees (0 < a <= 45)
   MachiningBoundary boundary = MachiningBoundary::stock;  // raster: "boundary": "stock" | "relief"
-  bool clear_levels = false;     // waterline: contour-parallel clearing at each level (spacing:
-                                 // stepover_mm or the tool's default)
-  std::optional<double> tolerance_mm;       // overrides the job's tolerance
+  bool clear_levels = false;  // waterline: contour-parallel clearing at each level (spacing:
+                              // stepover_mm or the tool's default)
+  std::optional<double> tolerance_mm;  // overrides the job's tolerance
   // vcarve (vcarve.h): the closed outline from "outline" (SVG path data in mm, y up after the
   // flip, placed with its bounding box's lower-left at the relief's corner); none = the relief's
   // mask edge. "method": "vector" (default) or "raster"; "max_depth_mm" (0 = the V-bit's cone);
@@ -70,13 +70,13 @@ struct JobSpec {
                                       // zero level lies, mm (>= 0)
   XyOrigin xy_origin = XyOrigin::lower_left;
   ZOrigin z_origin = ZOrigin::stock_top;
-  std::optional<BorderMode> border;   // default: stock_top when the stock is larger than the
-                                      // relief, open_air when the relief covers it
+  std::optional<BorderMode> border;  // default: stock_top when the stock is larger than the
+                                     // relief, open_air when the relief covers it
   Dialect dialect = Dialect::grbl;
-  double safe_z_mm = 5.0;             // retract height above the stock top, mm (> 0)
-  double tolerance_mm = 0.01;         // path simplification chord tolerance, mm (> 0)
-  double spindle_dwell_s = 2.0;       // G4 after spindle start, s (>= 0)
-  bool comments = false;              // G-code comments
+  double safe_z_mm = 5.0;                 // retract height above the stock top, mm (> 0)
+  double tolerance_mm = 0.01;             // path simplification chord tolerance, mm (> 0)
+  double spindle_dwell_s = 2.0;           // G4 after spindle start, s (>= 0)
+  bool comments = false;                  // G-code comments
   std::vector<OperationSpec> operations;  // at least one, run in order
   // Not part of the JSON: plan_job polls it between operations and hands it to the strategies;
   // once cancelled plan_job returns ErrorCode::cancelled. Default: a token nobody cancels.

@@ -17,9 +17,9 @@ struct Placement {
   double relief_x_mm = 0.0;      // relief's lower-left corner in stock coordinates, mm
   double relief_y_mm = 0.0;
   double relief_top_offset_mm = 0.0;  // the relief's zero level below the stock top, mm (>= 0)
-  double work_dx_mm = 0.0;  // stock → work: -width/2 for origin xy "center", else 0
-  double work_dy_mm = 0.0;  // -height/2 for "center", else 0
-  double work_dz_mm = 0.0;  // the stock thickness for origin z "table", else 0
+  double work_dx_mm = 0.0;            // stock → work: -width/2 for origin xy "center", else 0
+  double work_dy_mm = 0.0;            // -height/2 for "center", else 0
+  double work_dz_mm = 0.0;            // the stock thickness for origin z "table", else 0
 };
 
 // The placement `job` gives `relief` (whose own origin is ignored).

@@ -10,15 +10,15 @@
 namespace basso::cam {
 
 enum class ToolKind {
-  flat,          // flat end mill: h(r) = 0
-  ball,          // ball nose: h(r) = R - sqrt(R^2 - r^2)
-  bull,          // bull nose: flat bottom, torus corner of radius corner_radius_mm
-  vbit,          // V-bit: h(r) = (r - tip_r) / tan(theta/2), theta = INCLUDED angle, optional flat tip
+  flat,  // flat end mill: h(r) = 0
+  ball,  // ball nose: h(r) = R - sqrt(R^2 - r^2)
+  bull,  // bull nose: flat bottom, torus corner of radius corner_radius_mm
+  vbit,  // V-bit: h(r) = (r - tip_r) / tan(theta/2), theta = INCLUDED angle, optional flat tip
   tapered_ball,  // ball tip of tip_diameter_mm/2, then a cone of taper_half_angle_deg, tangent
 };
 
 struct Tool {
-  std::string name;                   // library name, e.g. "ball6"
+  std::string name;  // library name, e.g. "ball6"
   ToolKind kind = ToolKind::flat;
   double diameter_mm = 6.0;           // cutting diameter at the top of the profile (> 0)
   double corner_radius_mm = 0.0;      // bull: 0 < rc <= diameter/2

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/tool.h"
 #include "basso/base/error.h"
+#include "basso/cam/tool.h"
 
 namespace basso::cam {
 

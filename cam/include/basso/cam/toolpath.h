@@ -43,10 +43,10 @@ struct Move {
 
 // One operation: one tool, one spindle setting, a list of moves — a section of the program.
 struct Operation {
-  std::string name;             // "rough", "finish raster-x", ...
+  std::string name;  // "rough", "finish raster-x", ...
   Tool tool;
-  int tool_number = 1;          // T word for dialects that change tools
-  double spindle_rpm = 0.0;     // 0 = spindle off
+  int tool_number = 1;            // T word for dialects that change tools
+  double spindle_rpm = 0.0;       // 0 = spindle off
   bool spindle_clockwise = true;  // M3 (true) or M4
   std::vector<Move> moves;
 

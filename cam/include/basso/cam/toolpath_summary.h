@@ -15,9 +15,9 @@ struct ToolpathSummary {
   std::size_t cutting_moves = 0;  // feeds and arcs
   double rapid_length_mm = 0.0;
   double cutting_length_mm = 0.0;
-  double feed_time_s = 0.0;       // sum of cutting length / feed, plus dwells
-  std::size_t retracts = 0;       // rapids that climb to the toolpath's safe Z (from below it)
-  Point3 min, max;                // bounding box of every end point (all zero when empty)
+  double feed_time_s = 0.0;  // sum of cutting length / feed, plus dwells
+  std::size_t retracts = 0;  // rapids that climb to the toolpath's safe Z (from below it)
+  Point3 min, max;           // bounding box of every end point (all zero when empty)
 };
 
 // Lengths start at the first move's end point (the start position is unknown); arcs count their

@@ -2,7 +2,8 @@
 // Shared by the thin `basso` clients of bassod (submit, jobs, job, start, pause, resume, cancel):
 // where the server is, the token, and turning API error bodies back into Errors.
 //
-// Server URL: --server URL, else $BASSO_SERVER, else http://127.0.0.1:8080. Token: $BASSO_API_TOKEN.
+// Server URL: --server URL, else $BASSO_SERVER, else http://127.0.0.1:8080. Token:
+// $BASSO_API_TOKEN.
 
 #include <optional>
 #include <string>

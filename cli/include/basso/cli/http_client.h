@@ -47,19 +47,22 @@ class HttpClient {
 
   // One request on the kept-alive connection (reconnects once when the server closed it).
   // connection_lost / timeout / io_error on failure; any HTTP status is a success here.
-  Result<HttpResponse> request(const std::string& method, const std::string& target, const std::string& body = {},
-                               const std::string& content_type = {},
-                               const std::vector<std::pair<std::string, std::string>>& headers = {});
+  Result<HttpResponse> request(
+      const std::string& method, const std::string& target, const std::string& body = {},
+      const std::string& content_type = {},
+      const std::vector<std::pair<std::string, std::string>>& headers = {});
   // Sends raw bytes on a fresh connection and returns what came back until the server closed
   // or `timeout` passed (for tests of malformed requests).
-  Result<std::string> raw(const std::string& bytes, std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  Result<std::string> raw(const std::string& bytes,
+                          std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
   // GET `target` as an event stream; calls on_open() once the stream is established (the
   // server has subscribed it: nothing published afterwards is missed) and on_event(type, data)
   // per event, until either returns false, the stream ends, or `timeout` passes (timeout error).
-  Result<void> follow_events(const std::string& target,
-                             const std::function<bool(const std::string& type, const std::string& data)>& on_event,
-                             std::chrono::milliseconds timeout, const std::function<bool()>& on_open = {});
+  Result<void> follow_events(
+      const std::string& target,
+      const std::function<bool(const std::string& type, const std::string& data)>& on_event,
+      std::chrono::milliseconds timeout, const std::function<bool()>& on_open = {});
 
  private:
   struct Impl;

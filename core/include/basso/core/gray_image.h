@@ -18,11 +18,13 @@ struct GrayImage {
 
   GrayImage() = default;
   GrayImage(int rows_, int cols_, float value = 0.0f)
-      : rows(rows_), cols(cols_),
+      : rows(rows_),
+        cols(cols_),
         values(static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_), value) {}
   std::size_t size() const { return values.size(); }
   std::size_t index(int r, int c) const {
-    return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(c);
   }
   float& at(int r, int c) { return values[index(r, c)]; }
   float at(int r, int c) const { return values[index(r, c)]; }

@@ -20,23 +20,26 @@ namespace basso {
 struct Heightfield {
   int rows = 0;
   int cols = 0;
-  double pitch_mm = 0.1;     // distance between neighbouring samples, mm (> 0)
-  double origin_x_mm = 0.0;  // x of column 0, mm
-  double origin_y_mm = 0.0;  // y of row 0, mm
+  double pitch_mm = 0.1;           // distance between neighbouring samples, mm (> 0)
+  double origin_x_mm = 0.0;        // x of column 0, mm
+  double origin_y_mm = 0.0;        // y of row 0, mm
   std::vector<float> heights;      // row-major, rows * cols, mm
   std::vector<std::uint8_t> mask;  // empty, or rows * cols: 1 = part, 0 = background
 
   Heightfield() = default;
   // A field of the given size filled with `value` mm, without mask.
   Heightfield(int rows_, int cols_, double pitch_mm_, float value = 0.0f)
-      : rows(rows_), cols(cols_), pitch_mm(pitch_mm_),
+      : rows(rows_),
+        cols(cols_),
+        pitch_mm(pitch_mm_),
         heights(static_cast<std::size_t>(rows_) * static_cast<std::size_t>(cols_), value) {}
 
   std::size_t size() const { return heights.size(); }
   bool empty() const { return heights.empty(); }
   bool has_mask() const { return !mask.empty(); }
   std::size_t index(int r, int c) const {
-    return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(c);
   }
   float& at(int r, int c) { return heights[index(r, c)]; }
   float at(int r, int c) const { return heights[index(r, c)]; }

@@ -38,15 +38,16 @@ Result<Heightfield> load_heightmap(const std::string& png_path,
 
 struct DepthImageOptions {
   double depth_mm = 5.0;  // z range of the result: white → 0 (stock top), black → -depth_mm. > 0
-  double pitch_mm = 0.1;  // distance between samples (one per pixel), mm. Default 0.1, > 0
-  bool invert = false;    // true: black → 0 and white → -depth_mm (dark is high)
-  ImageLoadOptions image; // size limits for the picture
+  double pitch_mm = 0.1;   // distance between samples (one per pixel), mm. Default 0.1, > 0
+  bool invert = false;     // true: black → 0 and white → -depth_mm (dark is high)
+  ImageLoadOptions image;  // size limits for the picture
 };
 
 // Reads any picture load_gray_image takes (8/16-bit, gray or colour → luminance, alpha → mask)
 // as a depth map: z = (v - 1) * depth_mm, or -v * depth_mm with invert, v in [0, 1]; background
-// samples (mask 0) sit at the base level -depth_mm, as in make_bas_relief. Origin (0, 0). Errors as load_gray_image, invalid_argument for
-// options (field named).
-Result<Heightfield> load_depth_image(const std::string& path, const DepthImageOptions& options = {});
+// samples (mask 0) sit at the base level -depth_mm, as in make_bas_relief. Origin (0, 0). Errors as
+// load_gray_image, invalid_argument for options (field named).
+Result<Heightfield> load_depth_image(const std::string& path,
+                                     const DepthImageOptions& options = {});
 
 }  // namespace basso

@@ -3,13 +3,14 @@
 // M_smooth of Wang 2011, §4.2: one backward-Euler step of the heat flow,
 //     (I + t·L) X_s = X,   L = M⁻¹ L_c,   t = s · ē²,
 // solved in the symmetric form (M + t·L_c) X_s = M X by conjugate gradients (Eigen, Jacobi
-// preconditioner) warm-started at X (as a solve for X − X_s from 0, see tolerance). L_c is the cotangent Laplacian with weights
-// w_ij = ½ Σ max(cot γ, 0) over the triangles sharing edge ij (γ the angle opposite the edge;
-// clamped at 0 so obtuse triangles never give negative weights, and at 1e4 for needle
-// triangles); M is the lumped (barycentric) mass, a third of each incident triangle's area; ē is
-// the mean edge length, so s is the smoothing scale in edges (the heat kernel's σ is ē·√(2s)).
-// Everything is assembled per triangle (vertex–face adjacency), so open boundaries and
-// non-manifold vertices need no special case. docs/relief.md, "Reliefs from 3D models".
+// preconditioner) warm-started at X (as a solve for X − X_s from 0, see tolerance). L_c is the
+// cotangent Laplacian with weights w_ij = ½ Σ max(cot γ, 0) over the triangles sharing edge ij (γ
+// the angle opposite the edge; clamped at 0 so obtuse triangles never give negative weights, and at
+// 1e4 for needle triangles); M is the lumped (barycentric) mass, a third of each incident
+// triangle's area; ē is the mean edge length, so s is the smoothing scale in edges (the heat
+// kernel's σ is ē·√(2s)). Everything is assembled per triangle (vertex–face adjacency), so open
+// boundaries and non-manifold vertices need no special case. docs/relief.md, "Reliefs from 3D
+// models".
 
 #include <array>
 #include <vector>

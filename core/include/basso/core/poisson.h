@@ -49,7 +49,7 @@ struct PoissonOptions {
 enum class FftPlanning {
   estimate,  // default: planning costs microseconds — right for one-shot CLI runs
   measure,   // FFTW times candidate algorithms once per length (~0.4 s each on the 2-core
-             // reference machine) for transforms ~2× faster — right for the daemon and benchmarks
+            // reference machine) for transforms ~2× faster — right for the daemon and benchmarks
 };
 void set_fft_planning(FftPlanning planning);
 FftPlanning fft_planning();

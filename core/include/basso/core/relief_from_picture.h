@@ -20,7 +20,8 @@ using ReliefStageDone = std::function<void(std::string_view step)>;
 
 // The relief made from the picture once it is on the grid, with the checked options (pitch set).
 // Default make_bas_relief; the sunken-relief kinds of `basso relief` pass their own.
-using ReliefMaker = std::function<Result<Heightfield>(const GrayImage& samples, const BasReliefOptions& options)>;
+using ReliefMaker =
+    std::function<Result<Heightfield>(const GrayImage& samples, const BasReliefOptions& options)>;
 
 // The relief of `picture` on the grid `grid` asks for, with `options` (its pitch_mm is replaced
 // by the grid's). Errors, before any work is done where they can be: grid_for_picture's

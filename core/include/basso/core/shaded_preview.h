@@ -21,8 +21,8 @@ struct ShadeOptions {
                                 // left), any finite value
   double elevation_deg = 45.0;  // light height above the horizon, degrees. Default 45, (0, 90]
   double ambient = 0.0;         // light reaching every sample, fraction. Default 0, range [0, 1)
-  double z_scale = 1.0;         // exaggeration of heights before shading. Default 1, range (0, 1000]
-  double background = 0.5;      // intensity of masked-out samples: a flat neutral grey. [0, 1]
+  double z_scale = 1.0;     // exaggeration of heights before shading. Default 1, range (0, 1000]
+  double background = 0.5;  // intensity of masked-out samples: a flat neutral grey. [0, 1]
 };
 
 // 8-bit shading in picture orientation: row 0 is the TOP of the picture (the field's highest

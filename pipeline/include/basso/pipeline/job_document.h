@@ -2,7 +2,8 @@
 // The job document: one typed value for what a job asks for, read once from its JSON text with
 // every problem reported at once, each with its field path. The document is the cam job spec of
 // docs/job-spec.md plus the daemon's keys (docs/api.md): "machine", "name", "dry_run",
-// "input_kind", the "bas_relief" section and (mesh jobs) the "mesh_relief" section. `basso toolpath --spec` and bassod read it alike.
+// "input_kind", the "bas_relief" section and (mesh jobs) the "mesh_relief" section. `basso toolpath
+// --spec` and bassod read it alike.
 
 #include <optional>
 #include <string>
@@ -37,13 +38,13 @@ inline constexpr std::string_view daemon_keys[] = {"machine",    "name",       "
                                                    "input_kind", "bas_relief", "mesh_relief"};
 
 struct JobDocument {
-  std::optional<std::string> machine;     // "machine": the bassod machine to stream to
-  std::optional<std::string> name;        // "name": the job's display name
-  std::optional<bool> dry_run;            // "dry_run": generate and stop at ready
-  std::optional<InputKind> input_kind;    // "input_kind": what the input file is
-  ReliefSpec relief;                      // "bas_relief" (absent = defaults)
-  MeshReliefOptions mesh_relief;          // "mesh_relief" (absent = defaults; view/up "+z" or "AZ,EL")
-  std::optional<cam::JobSpec> toolpath;   // everything else, tools resolved; absent for G-code input
+  std::optional<std::string> machine;   // "machine": the bassod machine to stream to
+  std::optional<std::string> name;      // "name": the job's display name
+  std::optional<bool> dry_run;          // "dry_run": generate and stop at ready
+  std::optional<InputKind> input_kind;  // "input_kind": what the input file is
+  ReliefSpec relief;                    // "bas_relief" (absent = defaults)
+  MeshReliefOptions mesh_relief;  // "mesh_relief" (absent = defaults; view/up "+z" or "AZ,EL")
+  std::optional<cam::JobSpec> toolpath;  // everything else, tools resolved; absent for G-code input
   std::vector<std::string> present_daemon_keys;  // which daemon_keys the text had, in that order
 };
 

@@ -10,6 +10,7 @@
 namespace basso::pipeline {
 
 // As parse_job_document, on a parsed value.
-Result<JobDocument> job_document_from_json(const nlohmann::json& document, const DocumentOptions& options);
+Result<JobDocument> job_document_from_json(const nlohmann::json& document,
+                                           const DocumentOptions& options);
 
 }  // namespace basso::pipeline

@@ -1,9 +1,9 @@
 #pragma once
-// The stages of a job: picture, depth map or 3D model → relief → toolpath and G-code → dry run, and a G-code
-// program → checks and run time. Each is a function of typed inputs that polls a cancel token
-// where stopping is cheap (returning ErrorCode::cancelled, never a partial result) and reports its
-// progress. They write no files: the front ends decide the artifacts (bassod's job directory,
-// `basso toolpath -o`).
+// The stages of a job: picture, depth map or 3D model → relief → toolpath and G-code → dry run, and
+// a G-code program → checks and run time. Each is a function of typed inputs that polls a cancel
+// token where stopping is cheap (returning ErrorCode::cancelled, never a partial result) and
+// reports its progress. They write no files: the front ends decide the artifacts (bassod's job
+// directory, `basso toolpath -o`).
 
 #include <functional>
 #include <string>
@@ -34,10 +34,10 @@ struct StageControl {
 };
 
 struct ReliefInput {
-  std::string picture;                 // path of the picture or depth map
-  InputKind kind = InputKind::image;   // heightmap: the picture is a depth map (ReliefMode::depth)
+  std::string picture;                // path of the picture or depth map
+  InputKind kind = InputKind::image;  // heightmap: the picture is a depth map (ReliefMode::depth)
   ReliefSpec spec;
-  double max_megapixels = 64.0;        // picture and grid size limit (ImageLoadOptions, GridRequest)
+  double max_megapixels = 64.0;  // picture and grid size limit (ImageLoadOptions, GridRequest)
   // The job the relief is cut by: with spec.tool_aware and no bas_relief.tool_radius_mm, the ball
   // tip of its finishing operation's tool shapes the relief (cam/relief_tool.h). nullptr: none.
   const cam::JobSpec* job = nullptr;
@@ -48,18 +48,18 @@ struct ReliefStage {
   int picture_rows = 0, picture_cols = 0;
   double tool_radius_mm = 0.0;  // the ball the relief was shaped for, 0 = none
   std::string finishing_tool;   // the finishing operation's tool, "" when none was used
-  double decode_s = 0.0;  // read, decode and resample, wall seconds
-  double relief_s = 0.0;  // the relief itself
+  double decode_s = 0.0;        // read, decode and resample, wall seconds
+  double relief_s = 0.0;        // the relief itself
 };
 
 // Loads the picture and makes its relief with core's relief_from_picture.
 Result<ReliefStage> relief_stage(const ReliefInput& input, const StageControl& control = {});
 
 struct MeshReliefInput {
-  std::string model;                   // path of the STL, OBJ, PLY or OFF file
-  MeshReliefOptions options;           // the document's mesh_relief section
-  MeshLoadOptions load;                // byte and triangle limits
-  double max_megapixels = 64.0;        // grid size limit
+  std::string model;             // path of the STL, OBJ, PLY or OFF file
+  MeshReliefOptions options;     // the document's mesh_relief section
+  MeshLoadOptions load;          // byte and triangle limits
+  double max_megapixels = 64.0;  // grid size limit
 };
 
 struct MeshReliefStage {
@@ -71,7 +71,8 @@ struct MeshReliefStage {
 
 // Loads and cleans the model (clean_mesh) and makes its relief by 3D unsharp masking
 // (make_mesh_relief, Wang 2011 ch. 4).
-Result<MeshReliefStage> mesh_relief_stage(const MeshReliefInput& input, const StageControl& control = {});
+Result<MeshReliefStage> mesh_relief_stage(const MeshReliefInput& input,
+                                          const StageControl& control = {});
 
 struct PlannedProgram {
   cam::Toolpath toolpath;
@@ -85,8 +86,8 @@ Result<PlannedProgram> toolpath_stage(const Heightfield& relief, const cam::JobS
                                       const StageControl& control = {});
 
 struct DryRunStage {
-  cam::DryRunOptions options;   // the stock as the job places it
-  Heightfield target;           // the relief in work coordinates, as plan_job placed it
+  cam::DryRunOptions options;  // the stock as the job places it
+  Heightfield target;          // the relief in work coordinates, as plan_job placed it
   cam::DryRunReport report;
   std::vector<std::string> warnings;  // rapids into material, deep plunges, gouges
 };
@@ -97,8 +98,8 @@ Result<DryRunStage> dry_run_stage(const Heightfield& relief, const cam::JobSpec&
                                   const cam::Toolpath& toolpath, const StageControl& control = {});
 
 struct ProgramStage {
-  cam::Toolpath toolpath;          // the program read back
-  cam::RunTimeEstimate estimate;   // planned on the machine profile
+  cam::Toolpath toolpath;         // the program read back
+  cam::RunTimeEstimate estimate;  // planned on the machine profile
   std::vector<std::string> warnings;
 };
 

@@ -28,33 +28,33 @@ struct StatusReport {
   std::optional<double> spindle_rpm;          // FS: current spindle speed
   std::optional<int> planner_blocks_free;     // Bf:blocks,bytes
   std::optional<int> rx_bytes_free;
-  std::optional<long> line_number;            // Ln: (N word of the executing block)
-  std::string pins;                           // Pn: e.g. "XYZPDHRS", empty when none
+  std::optional<long> line_number;                      // Ln: (N word of the executing block)
+  std::string pins;                                     // Pn: e.g. "XYZPDHRS", empty when none
   std::optional<std::array<int, 3>> overrides_percent;  // Ov:feed,rapid,spindle
-  std::string accessories;                    // A: e.g. "SFM"
+  std::string accessories;                              // A: e.g. "SFM"
 };
 
 enum class ReplyKind {
-  empty,           // a blank line (GRBL sends none, but bridges may)
-  ok,              // `ok`
-  error,           // `error:N`
-  alarm,           // `ALARM:N`
-  banner,          // `Grbl 1.1h ['$' for help]` — the controller (re)started
-  status,          // `<...>` status report
-  message,         // `[MSG:...]`, `[GC:...]`, `[OPT:...]`, `[VER:...]`, `[echo:...]`, `[HLP:...]`
-  setting,         // `$N=value` (answer to `$$`) or `$N=line` (startup blocks, `$N`)
-  startup_line,    // `>G54:ok` — a startup block was executed
-  unknown,         // none of the above: a garbled or foreign reply
+  empty,         // a blank line (GRBL sends none, but bridges may)
+  ok,            // `ok`
+  error,         // `error:N`
+  alarm,         // `ALARM:N`
+  banner,        // `Grbl 1.1h ['$' for help]` — the controller (re)started
+  status,        // `<...>` status report
+  message,       // `[MSG:...]`, `[GC:...]`, `[OPT:...]`, `[VER:...]`, `[echo:...]`, `[HLP:...]`
+  setting,       // `$N=value` (answer to `$$`) or `$N=line` (startup blocks, `$N`)
+  startup_line,  // `>G54:ok` — a startup block was executed
+  unknown,       // none of the above: a garbled or foreign reply
 };
 
 struct Reply {
   ReplyKind kind = ReplyKind::unknown;
-  std::string text;           // the line without its line ending
-  int code = 0;               // N for error:N / ALARM:N
-  std::string version;        // banner: "1.1h"
-  std::string message_tag;    // message: "MSG", "OPT", "VER", ...
-  std::string message_body;   // message: text after "TAG:" without the closing ']'
-  StatusReport status;        // kind == status
+  std::string text;          // the line without its line ending
+  int code = 0;              // N for error:N / ALARM:N
+  std::string version;       // banner: "1.1h"
+  std::string message_tag;   // message: "MSG", "OPT", "VER", ...
+  std::string message_body;  // message: text after "TAG:" without the closing ']'
+  StatusReport status;       // kind == status
 };
 
 // Parses one complete reply line (without "\r\n"). Never fails: what it cannot read is `unknown`

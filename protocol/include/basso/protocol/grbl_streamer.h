@@ -64,7 +64,7 @@ struct StreamerOptions {
 // The outcome of a command the operator sent by hand (send_command()).
 struct ManualReply {
   std::string command;
-  bool ok = false;       // false: error:N
+  bool ok = false;  // false: error:N
   int error_code = 0;
   std::vector<std::string> lines;  // everything the controller printed for it ([..], $N=..)
 };
@@ -74,10 +74,10 @@ class Streamer {
   Streamer(StreamProgram program, StreamerOptions options = {});
 
   // --- inputs -------------------------------------------------------------------------------
-  void on_open(Clock::time_point now);                       // link is up; start waiting banner
+  void on_open(Clock::time_point now);  // link is up; start waiting banner
   void on_bytes(std::string_view bytes, Clock::time_point now);
   void on_disconnected(const Error& why, Clock::time_point now);
-  void tick(Clock::time_point now);                          // timers: polls, timeouts
+  void tick(Clock::time_point now);  // timers: polls, timeouts
 
   // --- operator -----------------------------------------------------------------------------
   // Feed hold and stop sending (streaming → holding). conflict in other states.
@@ -94,8 +94,8 @@ class Streamer {
   Result<void> send_realtime(char byte);
 
   // --- outputs ------------------------------------------------------------------------------
-  std::string take_output();                 // bytes to write to the link now
-  Clock::time_point next_wakeup() const;     // call tick() no later than this
+  std::string take_output();              // bytes to write to the link now
+  Clock::time_point next_wakeup() const;  // call tick() no later than this
   StreamState state() const { return state_; }
   StreamProgress progress(Clock::time_point now) const;
   const std::optional<StatusReport>& last_status() const { return last_status_; }
@@ -110,9 +110,9 @@ class Streamer {
   enum class Phase { none, info, idle_check, check_on, sync, sync_idle, check_off };
   struct InFlight {
     Origin origin;
-    std::size_t index;      // program line index (job) or manual index
+    std::size_t index;  // program line index (job) or manual index
     std::size_t bytes;
-    bool blocking;          // send-and-wait: nothing else sent until answered
+    bool blocking;  // send-and-wait: nothing else sent until answered
   };
 
   void handle_line(std::string_view line, Clock::time_point now);
@@ -144,7 +144,7 @@ class Streamer {
 
   std::deque<InFlight> inflight_;
   std::size_t inflight_bytes_ = 0;
-  std::size_t next_line_ = 0;     // next program line to send
+  std::size_t next_line_ = 0;  // next program line to send
   std::size_t lines_acked_ = 0;
   std::uint64_t bytes_sent_ = 0;
   std::uint64_t link_sent_ = 0, link_received_ = 0;
@@ -158,14 +158,14 @@ class Streamer {
   std::string rx_partial_;
   std::string output_;
   std::string banner_;
-  std::string foreign_text_;      // what answered instead of a banner
+  std::string foreign_text_;  // what answered instead of a banner
   bool reset_sent_for_banner_ = false;
   std::optional<StatusReport> last_status_;
   bool status_outstanding_ = false;
   bool hold_complete_ = false;   // a report since the last feed hold said Hold:0
   bool resume_pending_ = false;  // resume() asked for a cycle start not yet sent
 
-  Clock::time_point now_{};        // time of the latest input, for fail_with()
+  Clock::time_point now_{};  // time of the latest input, for fail_with()
   Clock::time_point opened_at_{};
   Clock::time_point last_rx_{};
   Clock::time_point waiting_since_{};

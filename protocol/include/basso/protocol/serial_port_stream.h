@@ -18,6 +18,7 @@ struct SerialOptions {
 };
 
 // file_not_found when the device does not exist, conflict when it is in use, io_error otherwise.
-Result<std::unique_ptr<ByteStream>> open_serial_port(const std::string& path, SerialOptions options = {});
+Result<std::unique_ptr<ByteStream>> open_serial_port(const std::string& path,
+                                                     SerialOptions options = {});
 
 }  // namespace basso::protocol

@@ -15,13 +15,13 @@
 namespace basso::protocol {
 
 struct ProgramLine {
-  std::size_t source_line = 0;    // 1-based line number in the source text
-  std::string text;               // cleaned text, without line ending
-  double estimated_seconds = 0;   // caller's run-time estimate for this line (0 = unknown)
+  std::size_t source_line = 0;   // 1-based line number in the source text
+  std::string text;              // cleaned text, without line ending
+  double estimated_seconds = 0;  // caller's run-time estimate for this line (0 = unknown)
 };
 
 struct StreamProgram {
-  std::string name;               // file name or "<text>", used in messages
+  std::string name;  // file name or "<text>", used in messages
   std::vector<ProgramLine> lines;
   // Bytes on the wire for the whole program: every line plus its '\n'.
   std::uint64_t wire_bytes() const;

@@ -34,10 +34,10 @@ bool is_terminal(StreamState state);
 
 // Why a job stopped or paused.
 struct StreamFault {
-  Error error;                  // code + message; error.line = program source line (0 = none)
-  std::size_t program_line = 0; // source line of the offending/last line, 0 = none
-  std::string line_text;        // the text of that line as sent
-  int controller_code = 0;      // N of error:N / ALARM:N, 0 = none
+  Error error;                   // code + message; error.line = program source line (0 = none)
+  std::size_t program_line = 0;  // source line of the offending/last line, 0 = none
+  std::string line_text;         // the text of that line as sent
+  int controller_code = 0;       // N of error:N / ALARM:N, 0 = none
 };
 
 struct StreamProgress {
@@ -49,13 +49,13 @@ struct StreamProgress {
   std::uint64_t bytes_sent = 0;       // program bytes sent
   std::uint64_t link_bytes_sent = 0;  // everything written: program, polls, system commands
   std::uint64_t link_bytes_received = 0;
-  std::size_t last_acked_source_line = 0;  // source line of the last acknowledged job line
-  double percent = 0;                 // 0..100, by estimated time when given, else by bytes
+  std::size_t last_acked_source_line = 0;   // source line of the last acknowledged job line
+  double percent = 0;                       // 0..100, by estimated time when given, else by bytes
   std::optional<double> remaining_seconds;  // nullopt until it can be estimated
-  double elapsed_seconds = 0;         // since the link opened
-  double streaming_seconds = 0;       // first job byte sent → last job line acknowledged
-  std::string machine_state;          // from the last status report, e.g. "Run", "Hold:0"
-  std::optional<StreamFault> fault;   // set in paused_error, failed, interrupted, aborted
+  double elapsed_seconds = 0;               // since the link opened
+  double streaming_seconds = 0;             // first job byte sent → last job line acknowledged
+  std::string machine_state;                // from the last status report, e.g. "Run", "Hold:0"
+  std::optional<StreamFault> fault;         // set in paused_error, failed, interrupted, aborted
   std::vector<StreamFault> controller_errors;  // every error:N of this job, in order
 };
 

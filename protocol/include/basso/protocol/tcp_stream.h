@@ -21,7 +21,7 @@ struct HostPort {
 Result<HostPort> parse_host_port(std::string_view text);
 
 // io_error when the connection is refused, timeout past `timeout`.
-Result<std::unique_ptr<ByteStream>> connect_tcp(const HostPort& address,
-                                                std::chrono::milliseconds timeout = std::chrono::seconds(5));
+Result<std::unique_ptr<ByteStream>> connect_tcp(
+    const HostPort& address, std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
 }  // namespace basso::protocol

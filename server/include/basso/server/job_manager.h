@@ -54,7 +54,7 @@ struct SubmitRequest {
   std::string input_file;  // relative to the data dir (uploads/<random>.<ext>)
   std::string spec_json;   // job spec without the daemon's keys
   std::string name;
-  std::string machine;     // must name a configured machine unless dry_run
+  std::string machine;  // must name a configured machine unless dry_run
   bool dry_run = false;
 };
 
@@ -82,7 +82,9 @@ class JobManager {
   Result<Job> act(std::int64_t id, JobAction action, std::optional<std::int64_t> from_line = {});
 
   std::filesystem::path job_dir(std::int64_t id) const;
-  std::filesystem::path data_path(const std::string& relative) const { return config_.data_dir / relative; }
+  std::filesystem::path data_path(const std::string& relative) const {
+    return config_.data_dir / relative;
+  }
   const DaemonConfig& config() const { return config_; }
   JobStore& store() { return store_; }
   std::optional<LiveStatus> live(std::int64_t id) const;

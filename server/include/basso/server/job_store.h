@@ -108,7 +108,7 @@ class JobStore {
   sqlite3* db_ = nullptr;
   // Lock order: write_mutex_ before cache_mutex_; callers may hold their own locks (the job
   // manager's) but the store never calls out while holding these.
-  mutable std::mutex write_mutex_;        // one writer at a time (SQLite connection)
+  mutable std::mutex write_mutex_;         // one writer at a time (SQLite connection)
   mutable std::shared_mutex cache_mutex_;  // readers of jobs_
   std::map<std::int64_t, Job> jobs_;
 };

@@ -11,8 +11,8 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "basso/base/error.h"
@@ -26,7 +26,17 @@ class StreamCommands {
  public:
   // hold, resume, abort; then GRBL's real-time overrides (0x90–0x97): feed +10 %, -10 %,
   // back to 100 %; rapids at 100, 50 or 25 %. A link without overrides ignores the last six.
-  enum class Kind { hold, resume, abort, feed_plus_10, feed_minus_10, feed_100, rapid_100, rapid_50, rapid_25 };
+  enum class Kind {
+    hold,
+    resume,
+    abort,
+    feed_plus_10,
+    feed_minus_10,
+    feed_100,
+    rapid_100,
+    rapid_50,
+    rapid_25
+  };
   void post(Kind k) {
     std::lock_guard lock(mutex_);
     pending_.push_back(k);
@@ -64,8 +74,8 @@ struct StreamOutcome {
 
 // What GET /api/machines/{name} shows besides the config.
 struct MachineStatus {
-  std::string link = "idle";  // "idle" (not connected), "connected", "streaming", "error"
-  std::string controller_state;  // last status report state, "" unknown
+  std::string link = "idle";            // "idle" (not connected), "connected", "streaming", "error"
+  std::string controller_state;         // last status report state, "" unknown
   double x_mm = 0, y_mm = 0, z_mm = 0;  // last reported work position
   std::string last_error;
   // The last status report in full (GRBL `<..|MPos|WPos|WCO|FS|Ov>`, or the Modbus status

@@ -15,7 +15,8 @@ namespace basso::server {
 class Metrics {
  public:
   // Upper bounds (seconds) of the generation-time histogram buckets; +Inf is implied.
-  static constexpr std::array<double, 9> generation_buckets_s = {0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30, 60};
+  static constexpr std::array<double, 9> generation_buckets_s = {0.1, 0.25, 0.5, 1, 2.5,
+                                                                 5,   10,   30,  60};
 
   void count_request(int status) {
     const int cls = status / 100;

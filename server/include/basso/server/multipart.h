@@ -10,8 +10,8 @@
 namespace basso::server {
 
 struct FormPart {
-  std::string name;          // form field name (Content-Disposition name=)
-  std::string filename;      // client file name as sent — NEVER used as a path
+  std::string name;      // form field name (Content-Disposition name=)
+  std::string filename;  // client file name as sent — NEVER used as a path
   bool has_filename = false;
   std::string content_type;  // "" when the part gave none
   std::string_view body;     // view into the request body

@@ -21,9 +21,9 @@ struct ArtifactInfo {
   const char* content_type;
 };
 inline constexpr ArtifactInfo artifacts[] = {
-    {"relief.png", "image/png"},        {"relief.stl", "model/stl"},
-    {"preview.png", "image/png"},       {"program.nc", "text/x-gcode; charset=utf-8"},
-    {"carved.png", "image/png"},        {"error-map.png", "image/png"},
+    {"relief.png", "image/png"},         {"relief.stl", "model/stl"},
+    {"preview.png", "image/png"},        {"program.nc", "text/x-gcode; charset=utf-8"},
+    {"carved.png", "image/png"},         {"error-map.png", "image/png"},
     {"report.json", "application/json"},
 };
 
@@ -40,8 +40,8 @@ struct GenerationRequest {
 };
 
 struct GenerationResult {
-  std::int64_t lines_total = 0;     // streamable lines in program.nc
-  double estimated_seconds = 0.0;   // planned run time (0 = unknown)
+  std::int64_t lines_total = 0;    // streamable lines in program.nc
+  double estimated_seconds = 0.0;  // planned run time (0 = unknown)
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
 };

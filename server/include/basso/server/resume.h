@@ -1,7 +1,7 @@
 #pragma once
 // Resuming a job's program from a chosen line (retry after an interruption): the lines before it
-// are skipped, and the preamble of cam::resume_preamble (basso/cam/gcode/resume_preamble.h) — built on
-// the G-code interpreter's modal state, with the machine's dialect and safe Z — brings the
+// are skipped, and the preamble of cam::resume_preamble (basso/cam/gcode/resume_preamble.h) — built
+// on the G-code interpreter's modal state, with the machine's dialect and safe Z — brings the
 // controller to where that line starts. A resume the preamble cannot make safe is refused
 // (ErrorCode unsupported, naming the line and the reason).
 

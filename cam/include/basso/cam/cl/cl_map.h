@@ -23,11 +23,12 @@
 // from every sample — and the CL reported is still that of the REAL tool's tip:
 //
 //   CL_s(p) = max over |q - p| <= R + s of [ f(q) + s - h_s(|q - p|) ]
-//   h_s(r)  = s + min over rho in [max(0, r - s), min(R, r + s)] of [ h(rho) - sqrt(s^2 - (r - rho)^2) ]
+//   h_s(r)  = s + min over rho in [max(0, r - s), min(R, r + s)] of [ h(rho) - sqrt(s^2 - (r -
+//   rho)^2) ]
 //
 // h_s is the profile of the offset cutter measured from its own lowest point (h_s(0) = 0 for every
-// shape here: their profiles are convex with h(0) = 0), whose tip sits s below the real tip, so over
-// a flat surface the real tip sits s above it. Examples: ball R -> ball R + s; flat R -> bull
+// shape here: their profiles are convex with h(0) = 0), whose tip sits s below the real tip, so
+// over a flat surface the real tip sits s above it. Examples: ball R -> ball R + s; flat R -> bull
 // (R + s, corner s); bull (R, rc) -> bull (R + s, rc + s); V-bit -> V-bit with its tip and top
 // rounded by s. The reach test above uses R + s.
 //
@@ -37,9 +38,9 @@
 
 #include <vector>
 
-#include "basso/cam/tool.h"
 #include "basso/base/cancel.h"
 #include "basso/base/error.h"
+#include "basso/cam/tool.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
@@ -51,8 +52,8 @@ enum class BorderMode {
 
 struct ClMapOptions {
   BorderMode border = BorderMode::open_air;  // what lies beyond the field's edges
-  double stock_to_leave_mm = 0.0;            // offset surface: the cutter is enlarged by this (>= 0)
-  int threads = 0;                           // worker threads; 0 = all hardware threads (>= 0)
+  double stock_to_leave_mm = 0.0;  // offset surface: the cutter is enlarged by this (>= 0)
+  int threads = 0;                 // worker threads; 0 = all hardware threads (>= 0)
   bool simd = true;  // AVX-512 where the CPU has it; false = the portable path (same results)
   // Polled per chunk of 8 rows of a full map and before each single row: once cancelled, the
   // functions below return ErrorCode::cancelled. Default: a token nobody cancels.

@@ -61,7 +61,7 @@ class GougeChecker {
 };
 
 // One move: GougeChecker(field, tool).gouge_mm(a, b) (builds the block maxima each call).
-double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a, const Point3& b,
-                        const GougeCheckOptions& options = {});
+double segment_gouge_mm(const Heightfield& field, const Tool& tool, const Point3& a,
+                        const Point3& b, const GougeCheckOptions& options = {});
 
 }  // namespace basso::cam

@@ -6,8 +6,8 @@
 //    it) and get back the moves that line produces, in absolute machine mm, each tagged with its
 //    source line. The simulated GRBL controller uses this with ReaderOptions::dialect = grbl.
 //  - read_gcode / read_gcode_file: a whole program -> Toolpath, built on the interpreter. A new
-//    Operation starts at every tool change (M6, or a GRBL "(tool change: T<n>)" comment + M0) and at
-//    every spindle change.
+//    Operation starts at every tool change (M6, or a GRBL "(tool change: T<n>)" comment + M0) and
+//    at every spindle change.
 //
 // Supported subset (docs/simulation.md lists it): G0 G1 G2 G3 (I/J/K and R, helical, full circles,
 // P turns), G4 P, G17 G18 G19, G20 G21, G90 G91, G90.1 G91.1, G93 G94, G40 G49 G80 (accepted),
@@ -35,8 +35,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/toolpath.h"
 #include "basso/base/error.h"
+#include "basso/cam/toolpath.h"
 
 namespace basso::cam {
 
@@ -61,39 +61,39 @@ struct ReaderOptions {
   double arc_radius_tolerance_mm = 0.0283;  // mm, >= 0: LinuxCNC CENTER_ARC_RADIUS_TOLERANCE_MM
   double arc_relative_tolerance = 0.001;    // >= 0: LinuxCNC SPIRAL_RELATIVE_TOLERANCE
   double arc_r_tolerance_mm = 0.00127;      // mm, >= 0: LinuxCNC RADIUS_TOLERANCE_MM
-  std::string file;  // file name for error messages ("" = none)
+  std::string file;                         // file name for error messages ("" = none)
 };
 
 enum class MotionMode { rapid, feed, arc_cw, arc_ccw, none, probe };  // G0 G1 G2 G3 G80 G38.x
-enum class SpindleState { off, cw, ccw };                      // M5 M3 M4
-enum class PathMode { exact_path, exact_stop, blending };      // G61 G61.1 G64
+enum class SpindleState { off, cw, ccw };                             // M5 M3 M4
+enum class PathMode { exact_path, exact_stop, blending };             // G61 G61.1 G64
 
 // The modal state after the lines executed so far. Positions are absolute mm.
 struct ModalState {
   MotionMode motion = MotionMode::rapid;  // GRBL and LinuxCNC start in G0 (GRBL) / G80-like
   Plane plane = Plane::xy;
-  bool inches = false;              // G20 (true) / G21
-  bool absolute = true;             // G90 / G91
-  bool arc_center_absolute = false; // G90.1 / G91.1 (default incremental I/J/K)
-  double feed_mm_per_min = 0.0;     // last F, in mm/min (converted when G20)
-  bool feed_set = false;            // an F word has been seen
-  double spindle_rpm = 0.0;         // last S
+  bool inches = false;               // G20 (true) / G21
+  bool absolute = true;              // G90 / G91
+  bool arc_center_absolute = false;  // G90.1 / G91.1 (default incremental I/J/K)
+  double feed_mm_per_min = 0.0;      // last F, in mm/min (converted when G20)
+  bool feed_set = false;             // an F word has been seen
+  double spindle_rpm = 0.0;          // last S
   SpindleState spindle = SpindleState::off;
-  int tool_number = 0;              // tool in the spindle (after M6); 0 = none yet
-  int selected_tool = 0;            // last T word (becomes tool_number on M6)
-  int tool_changes = 0;             // number of M6 executed
+  int tool_number = 0;    // tool in the spindle (after M6); 0 = none yet
+  int selected_tool = 0;  // last T word (becomes tool_number on M6)
+  int tool_changes = 0;   // number of M6 executed
   PathMode path_mode = PathMode::exact_path;
-  bool coolant = false;             // M7/M8 on, M9 off
-  Point3 position{};                // current tool position, mm (machine = program + g92_offset)
-  Point3 g92_offset{};              // G92 offset, mm (G92.1 and M2/M30 clear it)
-  Point3 g28_home{};                // where G28 goes (ReaderOptions::home; G28.1 stores)
-  Point3 g30_home{};                // where G30 goes (ReaderOptions::home; G30.1 stores)
-  bool inverse_time = false;        // G93 (true) / G94
-  int coord_system = 0;             // G54..G59 -> 0..5
+  bool coolant = false;       // M7/M8 on, M9 off
+  Point3 position{};          // current tool position, mm (machine = program + g92_offset)
+  Point3 g92_offset{};        // G92 offset, mm (G92.1 and M2/M30 clear it)
+  Point3 g28_home{};          // where G28 goes (ReaderOptions::home; G28.1 stores)
+  Point3 g30_home{};          // where G30 goes (ReaderOptions::home; G30.1 stores)
+  bool inverse_time = false;  // G93 (true) / G94
+  int coord_system = 0;       // G54..G59 -> 0..5
   std::array<Point3, 6> work_offsets{};  // G54..G59 offsets, mm (set by G10 L2/L20; else zero)
   double tool_length_offset_mm = 0.0;    // G43.1 Z offset (G49 clears)
-  int line_number = 0;              // last N word, 0 = none
-  bool program_ended = false;       // M2/M30 seen (further motion lines are still accepted)
+  int line_number = 0;                   // last N word, 0 = none
+  bool program_ended = false;            // M2/M30 seen (further motion lines are still accepted)
 };
 
 class GcodeInterpreter {

@@ -18,8 +18,8 @@
 #include <string>
 #include <string_view>
 
-#include "basso/cam/toolpath.h"
 #include "basso/base/error.h"
+#include "basso/cam/toolpath.h"
 
 namespace basso::cam {
 

@@ -21,9 +21,9 @@ struct GrblRejection {
 
 struct GrblCheckResult {
   std::vector<GrblRejection> rejections;
-  int lines = 0;         // lines read
+  int lines = 0;             // lines read
   std::size_t rejected = 0;  // lines GRBL would reject (all of them, even past the cap)
-  std::size_t moves = 0; // moves the accepted lines produced
+  std::size_t moves = 0;     // moves the accepted lines produced
 };
 
 // Checks a whole program. `max_rejections` caps the list (0 = no cap); checking continues.

@@ -21,8 +21,8 @@
 // line's work coordinates. The plunge feed is that of the last straight-down feed move before the
 // line (else the first one after it, else default_plunge_feed_mm_per_min).
 //
-// What basso cannot know is never guessed (see cam/src/gcode/resume_frames.h): the controller's stored
-// offsets and G28/G30 positions, the tool position before the first move, where a G38 probe
+// What basso cannot know is never guessed (see cam/src/gcode/resume_frames.h): the controller's
+// stored offsets and G28/G30 positions, the tool position before the first move, where a G38 probe
 // stopped. A resume whose preamble would depend on one of them is refused with ErrorCode
 // unsupported naming the line and the reason: e.g. the start point's axis last set by G28/G30 or
 // a probe, a G92 or G10 L20 taken before any absolute move, G28.1/G30.1, G53 Z against work-frame
@@ -36,8 +36,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/base/error.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 
 namespace basso::cam {
 

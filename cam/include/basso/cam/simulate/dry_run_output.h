@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "basso/cam/simulate/dry_run.h"
 #include "basso/base/error.h"
+#include "basso/cam/simulate/dry_run.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {

@@ -33,8 +33,8 @@ struct MachineProfile {
   // [-travel, 0] per axis after homing; the dry run checks program coordinates against a box of
   // this size placed where DryRunOptions says (dry_run.h).
   std::array<double, 3> travel_mm{200.0, 200.0, 200.0};
-  int rx_buffer_bytes = 128;              // controller serial receive buffer (GRBL: 128), >= 16
-  double minimum_feed_mm_per_min = 1.0;   // GRBL MINIMUM_FEED_RATE, mm/min, > 0
+  int rx_buffer_bytes = 128;             // controller serial receive buffer (GRBL: 128), >= 16
+  double minimum_feed_mm_per_min = 1.0;  // GRBL MINIMUM_FEED_RATE, mm/min, > 0
   double minimum_junction_speed_mm_per_min = 0.0;  // GRBL MINIMUM_JUNCTION_SPEED, >= 0
 
   friend bool operator==(const MachineProfile&, const MachineProfile&) = default;
@@ -44,7 +44,8 @@ struct MachineProfile {
 Result<MachineProfile> validate(MachineProfile profile);
 
 // Parses a JSON text (file is only used in error messages).
-Result<MachineProfile> parse_machine_profile(std::string_view json_text, std::string_view file = {});
+Result<MachineProfile> parse_machine_profile(std::string_view json_text,
+                                             std::string_view file = {});
 // Reads and validates config/machines/<name>.json (or any path).
 Result<MachineProfile> load_machine_profile(const std::filesystem::path& path);
 

@@ -41,12 +41,12 @@
 namespace basso::cam {
 
 struct PlannedBlock {
-  std::size_t index = 0;        // 0-based block number since the planner was made
-  int source_line = 0;          // Move::source_line of the move it came from
-  std::size_t move_index = 0;   // 0-based number of the pushed move it came from
-  bool last_of_move = true;     // the move's last block (arcs give several)
+  std::size_t index = 0;           // 0-based block number since the planner was made
+  int source_line = 0;             // Move::source_line of the move it came from
+  std::size_t move_index = 0;      // 0-based number of the pushed move it came from
+  bool last_of_move = true;        // the move's last block (arcs give several)
   MoveKind kind = MoveKind::feed;  // of the move (arc chords keep arc_cw/arc_ccw)
-  Point3 start, end;            // mm
+  Point3 start, end;               // mm
   double length_mm = 0.0;
   double nominal_mm_per_s = 0.0;  // cruise speed (feed or rapid, capped by the axes)
   double accel_mm_per_s2 = 0.0;   // acceleration along the block
@@ -82,7 +82,9 @@ class MotionPlanner {
   std::size_t pending_blocks() const { return window_.size(); }
   // True when the window is full: the next push makes the oldest pending block final. A GRBL
   // model answers `ok` to that next line only once the oldest block in its buffer has run.
-  bool window_full() const { return window_.size() >= static_cast<std::size_t>(profile_.planner_blocks); }
+  bool window_full() const {
+    return window_.size() >= static_cast<std::size_t>(profile_.planner_blocks);
+  }
 
   // When the last final block ends, s (0 before any); and when everything pushed would end if
   // flushed now (tentative).
@@ -110,7 +112,7 @@ class MotionPlanner {
   std::array<double, 3> prev_unit_{};  // previous block's direction
   bool at_rest_ = true;                // no previous block to join (start, after flush/dwell)
   double prev_nominal_mm_per_s_ = 0.0;
-  double final_exit_mm_per_s_ = 0.0;   // exit speed of the last finalized block
+  double final_exit_mm_per_s_ = 0.0;  // exit speed of the last finalized block
   double final_end_s_ = 0.0;
   double earliest_start_s_ = 0.0;
   std::size_t next_index_ = 0;
@@ -125,8 +127,8 @@ double limit_by_axes(const std::array<double, 3>& limits, const std::array<doubl
 // block along prev_unit and the next along unit, (mm/s)^2: the minimum junction speed squared
 // for a reversal, 1e38 straight on, else max(min^2, a_junction * $11 * sin(theta/2) / (1 -
 // sin(theta/2))) with a_junction the profile's acceleration limited along the junction vector.
-double max_junction_speed_sq(const std::array<double, 3>& prev_unit, const std::array<double, 3>& unit,
-                             const MachineProfile& profile);
+double max_junction_speed_sq(const std::array<double, 3>& prev_unit,
+                             const std::array<double, 3>& unit, const MachineProfile& profile);
 
 // Time of a trapezoid/triangle profile over length_mm from entry to exit speed, cruising at most
 // at nominal, accelerating at accel (mm, mm/s, mm/s^2 -> s). Speeds are clamped so the profile
@@ -141,9 +143,9 @@ struct RunTimeEstimate {
   double dwell_s = 0.0;      // G4 time (in both totals)
   double length_mm = 0.0;    // path length, all moves
   double rapid_length_mm = 0.0;
-  std::size_t blocks = 0;    // planner blocks (arcs count their chords)
-  std::size_t moves = 0;     // IR moves
-  int pauses = 0;            // M0/M1 (not timed: they wait for the operator)
+  std::size_t blocks = 0;  // planner blocks (arcs count their chords)
+  std::size_t moves = 0;   // IR moves
+  int pauses = 0;          // M0/M1 (not timed: they wait for the operator)
 };
 
 // Plans the whole toolpath from `start` (mm) with the profile (validated first).

@@ -18,14 +18,14 @@ enum class RasterAxis { x, y, xy };
 std::string_view to_string(RasterAxis axis);
 
 struct RasterOptions {
-  RasterAxis axis = RasterAxis::x;       // pass direction
+  RasterAxis axis = RasterAxis::x;  // pass direction
   CutDirection cut = CutDirection::zigzag;
   // Distance between passes, mm. 0 = from scallop_height_mm when that is > 0, else the tool's
   // default stepover. Range: > 0 and <= the tool diameter when given.
   double stepover_mm = 0.0;
-  double scallop_height_mm = 0.0;        // target scallop height, mm (>= 0, 0 = unused)
-  double tolerance_mm = 0.01;            // chord tolerance of the simplification, mm (>= 0)
-  double stock_to_leave_mm = 0.0;        // finishing allowance, mm (>= 0)
+  double scallop_height_mm = 0.0;  // target scallop height, mm (>= 0, 0 = unused)
+  double tolerance_mm = 0.01;      // chord tolerance of the simplification, mm (>= 0)
+  double stock_to_leave_mm = 0.0;  // finishing allowance, mm (>= 0)
   BorderMode border = BorderMode::open_air;
   // stock (default): passes cross the whole field; relief: passes are cut into runs where the
   // cutter reaches the mask's part (gaps under one tool diameter are cut through).

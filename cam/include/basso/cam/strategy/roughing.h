@@ -20,21 +20,21 @@ namespace basso::cam {
 enum class RoughEntry { plunge, ramp };
 
 struct RoughingOptions {
-  double stepdown_mm = 1.0;          // depth per level, mm (> 0)
-  double stepover_mm = 0.0;          // distance between passes, mm; 0 = the tool's default
-  double stock_to_leave_mm = 0.3;    // skin left for finishing, mm (>= 0)
+  double stepdown_mm = 1.0;        // depth per level, mm (> 0)
+  double stepover_mm = 0.0;        // distance between passes, mm; 0 = the tool's default
+  double stock_to_leave_mm = 0.3;  // skin left for finishing, mm (>= 0)
   CutDirection cut = CutDirection::zigzag;
-  bool along_y = false;              // passes along Y instead of X
+  bool along_y = false;  // passes along Y instead of X
   // Clear each level with offset loops (the level's contour, then loops stepover, 2 stepover, ...
   // inside it, see waterline.h clearing_loops) instead of constant-Z rasters. Needs
   // stepover > pitch. Loops are entered by plunging.
   bool offset_loops = false;
   RoughEntry entry = RoughEntry::plunge;
-  double ramp_angle_deg = 3.0;       // ramp entries: descent angle, degrees (0 < a <= 45)
+  double ramp_angle_deg = 3.0;  // ramp entries: descent angle, degrees (0 < a <= 45)
   BorderMode border = BorderMode::open_air;
-  double safe_z_mm = 5.0;            // retract height above the stock top, mm (> 0)
-  double max_stay_down_mm = 0.0;     // longest link at depth, mm; 0 = 2 x stepover
-  int threads = 0;                   // CL worker threads (0 = all)
+  double safe_z_mm = 5.0;                // retract height above the stock top, mm (> 0)
+  double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = 2 x stepover
+  int threads = 0;                       // CL worker threads (0 = all)
   std::function<void(double)> progress;  // fraction done (0..1), may be empty
   // Polled by the CL map and once per level: once cancelled, rough_z_level returns
   // ErrorCode::cancelled. Default: a token nobody cancels.

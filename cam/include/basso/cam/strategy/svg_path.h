@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "basso/cam/strategy/vcarve.h"
 #include "basso/base/error.h"
+#include "basso/cam/strategy/vcarve.h"
 
 namespace basso::cam {
 

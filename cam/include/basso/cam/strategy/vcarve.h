@@ -19,8 +19,8 @@
 #include <optional>
 #include <vector>
 
-#include "basso/cam/toolpath.h"
 #include "basso/base/cancel.h"
+#include "basso/cam/toolpath.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {

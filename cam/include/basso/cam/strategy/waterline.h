@@ -23,10 +23,10 @@
 #include <functional>
 #include <vector>
 
+#include "basso/base/cancel.h"
 #include "basso/cam/cl/cl_map.h"
 #include "basso/cam/strategy/milling.h"
 #include "basso/cam/toolpath.h"
-#include "basso/base/cancel.h"
 #include "basso/core/heightfield.h"
 
 namespace basso::cam {
@@ -40,20 +40,20 @@ using ContourLoop = std::vector<Point3>;
 std::vector<ContourLoop> iso_contours(const Heightfield& cl, double z, double outside_mm);
 
 struct WaterlineOptions {
-  double stepdown_mm = 0.5;             // distance between levels, mm (> 0)
+  double stepdown_mm = 0.5;                // distance between levels, mm (> 0)
   CutDirection cut = CutDirection::climb;  // climb or conventional (zigzag is taken as climb)
-  double tolerance_mm = 0.01;           // chord tolerance of the loop simplification, mm (>= 0)
-  double stock_to_leave_mm = 0.0;       // allowance, mm (>= 0)
+  double tolerance_mm = 0.01;              // chord tolerance of the loop simplification, mm (>= 0)
+  double stock_to_leave_mm = 0.0;          // allowance, mm (>= 0)
   BorderMode border = BorderMode::open_air;
-  double safe_z_mm = 5.0;               // retract height above the stock top, mm (> 0)
-  double max_stay_down_mm = 0.0;        // longest link at depth, mm; 0 = the tool diameter
-  int threads = 0;                      // CL worker threads (0 = all)
+  double safe_z_mm = 5.0;                // retract height above the stock top, mm (> 0)
+  double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = the tool diameter
+  int threads = 0;                       // CL worker threads (0 = all)
   std::function<void(double)> progress;  // fraction done (0..1), may be empty
   // Contour-parallel clearing: at each level also cut offset loops inside the free part of the
   // relief ({CL <= z}), at distances stepover, 2 stepover, ... from its boundary (the CL contour
   // and the relief's edge), from an exact Euclidean distance transform. Default off.
   bool clear_levels = false;
-  double stepover_mm = 0.0;             // clearing loop spacing, mm; 0 = the tool's default
+  double stepover_mm = 0.0;  // clearing loop spacing, mm; 0 = the tool's default
   // Polled by the CL map and per level and loop; once cancelled the strategy returns
   // ErrorCode::cancelled. Default: a token nobody cancels.
   CancelToken cancel;

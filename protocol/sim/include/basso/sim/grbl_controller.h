@@ -24,8 +24,8 @@
 namespace basso::sim {
 
 struct GrblControllerOptions {
-  int rx_buffer_bytes = 128;   // serial RX ring, bytes (grbl RX_BUFFER_SIZE), 16..4096
-  int planner_blocks = 15;     // motion blocks buffered (grbl BLOCK_BUFFER_SIZE - 1), 2..1000
+  int rx_buffer_bytes = 128;  // serial RX ring, bytes (grbl RX_BUFFER_SIZE), 16..4096
+  int planner_blocks = 15;    // motion blocks buffered (grbl BLOCK_BUFFER_SIZE - 1), 2..1000
   // Motion time scale: 10 = ten times faster than the machine would move; 0 = instant (every
   // block done the moment it is planned — "the machine is not the bottleneck").
   double speed = 1.0;
@@ -35,7 +35,7 @@ struct GrblControllerOptions {
   std::array<double, 3> axis_max_rate_mm_per_min{};  // $110–$112, mm/min
   std::array<double, 3> axis_accel_mm_per_s2{};      // $120–$122, mm/s^2
   double junction_deviation_mm = 0.01;               // $11, mm, > 0
-  bool alarm_at_power_on = false;     // start locked, as grbl with homing enabled ($22=1)
+  bool alarm_at_power_on = false;  // start locked, as grbl with homing enabled ($22=1)
 };
 
 struct GrblControllerStats {
@@ -44,8 +44,8 @@ struct GrblControllerStats {
   std::uint64_t lines_received = 0;     // G-code lines parsed (ok, error or faulted)
   std::uint64_t lines_executed = 0;     // G-code lines accepted (answered ok) into the planner
   std::uint64_t errors_sent = 0;
-  std::uint64_t resets = 0;             // banners printed
-  std::string state;                    // "Idle", "Run", "Hold:0", "Alarm", "Check"
+  std::uint64_t resets = 0;  // banners printed
+  std::string state;         // "Idle", "Run", "Hold:0", "Alarm", "Check"
 };
 
 class GrblController {

@@ -22,15 +22,15 @@ struct LineErrorFault {
 
 struct GrblFaults {
   std::vector<LineErrorFault> errors;  // each listed line answers its error (any number of them)
-  int alarm_at_line = 0;           // raise ALARM:alarm_code when line k arrives
-  double alarm_at_s = -1;          // raise ALARM:alarm_code this many seconds after power-on
-  int alarm_code = 1;              // 1 = hard limit
-  int reset_at_line = 0;           // reset (power glitch): drop everything, print the banner
-  int disconnect_at_line = 0;      // drop the link when line k arrives
-  int stop_answering_at_line = 0;  // from line k: read nothing, answer nothing (hung firmware)
-  double slow_ms_per_line = 0;     // extra wall time each line takes to parse (slow consumer), ms
-  bool split_replies = false;      // write every reply burst in two pieces, 2 ms apart
-  std::vector<int> garble_lines;   // the ok for each listed line arrives garbled ("o#k")
+  int alarm_at_line = 0;               // raise ALARM:alarm_code when line k arrives
+  double alarm_at_s = -1;              // raise ALARM:alarm_code this many seconds after power-on
+  int alarm_code = 1;                  // 1 = hard limit
+  int reset_at_line = 0;               // reset (power glitch): drop everything, print the banner
+  int disconnect_at_line = 0;          // drop the link when line k arrives
+  int stop_answering_at_line = 0;      // from line k: read nothing, answer nothing (hung firmware)
+  double slow_ms_per_line = 0;    // extra wall time each line takes to parse (slow consumer), ms
+  bool split_replies = false;     // write every reply burst in two pieces, 2 ms apart
+  std::vector<int> garble_lines;  // the ok for each listed line arrives garbled ("o#k")
 };
 
 // Parses one `--fault` spec: "error@K:N", "alarm@K:N", "alarm-at-s@T:N", "reset@K",
