@@ -26,7 +26,10 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "basso/cam/arc_geometry.h"
 #include "basso/cam/cl/cl_map.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
@@ -102,15 +105,35 @@ std::size_t count_lines(const std::string& s) {
   return n;
 }
 
-// Lowest (z - CL) over the samples every feed move of the raster passes (rows: exact samples).
+bool is_arc(const Move& m) { return m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw; }
+
+// The straight pieces a controller cuts for move m from `at`: the move itself, or an arc as GRBL's
+// mc_arc chords (arc_tolerance 0.002 mm) followed by fine chords of the ideal arc (0.1 um).
+std::vector<std::pair<Point3, Point3>> pieces(const Point3& at, const Move& m) {
+  if (!is_arc(m)) return {{at, m.end}};
+  std::vector<std::pair<Point3, Point3>> out;
+  const std::size_t n = std::max<std::size_t>(1, grbl_arc_segments(at, m, 0.002));
+  Point3 p = at;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const Point3 q = k == n ? m.end : arc_point(at, m, double(k) / double(n));
+    out.push_back({p, q});
+    p = q;
+  }
+  p = at;
+  for (const Point3& q : arc_chords(at, m, 1e-4)) out.push_back({p, q}), p = q;
+  return out;
+}
+
 // Deepest gouge of the program into the sampled relief, by the exact swept-envelope criterion the
-// strategies and the dry run use (cam/gouge_check.h): 0 means no move cuts below any sample.
+// strategies and the dry run use (cam/gouge_check.h), arcs as GRBL and the ideal arc cut them: 0
+// means no move cuts below any sample.
 double max_gouge_mm(const Toolpath& tp, const Heightfield& field) {
   double worst = 0.0;
   for (const auto& op : tp.operations) {
     const GougeChecker checker(field, op.tool);
     for (std::size_t i = 1; i < op.moves.size(); ++i)
-      worst = std::max(worst, checker.gouge_mm(op.moves[i - 1].end, op.moves[i].end));
+      for (const auto& [a, b] : pieces(op.moves[i - 1].end, op.moves[i]))
+        worst = std::max(worst, checker.gouge_mm(a, b));
   }
   return worst;
 }
@@ -223,7 +246,8 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
   for (const auto& op : tp.operations)
     for (std::size_t i = 1; i < op.moves.size(); ++i) {
       const Point3 a = op.moves[i - 1].end, b = op.moves[i].end;
-      if (op.moves[i].kind != MoveKind::feed || std::abs(a.y - b.y) > 1e-9 ||
+      const Move& m = op.moves[i];
+      if ((m.kind != MoveKind::feed && !is_arc(m)) || std::abs(a.y - b.y) > 1e-9 ||
           std::abs(a.x - b.x) < 1e-9)
         continue;
       const double rf = (a.y - field.origin_y_mm) / field.pitch_mm;
@@ -235,13 +259,30 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
           std::ceil((std::min(a.x, b.x) - field.origin_x_mm) / field.pitch_mm - 1e-6));
       const int c1 = static_cast<int>(
           std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
-      for (int c = std::max(0, c0); c <= std::min(field.cols - 1, c1); ++c) {
-        const double t = (field.x_mm(c) - a.x) / (b.x - a.x);
-        sum += std::abs(a.z + t * (b.z - a.z) - it->second[c]);
+      // Arcs: fine chords, interpolated like the lines.
+      std::vector<Point3> path{a};
+      if (is_arc(m)) for (const Point3& q : arc_chords(a, m, 1e-5)) path.push_back(q);
+      else path.push_back(b);
+      std::size_t seg = 0;
+      const bool up = b.x > a.x;
+      for (int c = std::max(0, up ? c0 : c1); up ? c <= std::min(field.cols - 1, c1) : c >= std::max(0, c0);
+           c += up ? 1 : -1) {
+        const double x = field.x_mm(c);
+        while (seg + 2 < path.size() && (up ? path[seg + 1].x < x : path[seg + 1].x > x)) ++seg;
+        const Point3 &p = path[seg], &q = path[seg + 1];
+        const double t = std::abs(q.x - p.x) < 1e-12 ? 0.0 : (x - p.x) / (q.x - p.x);
+        sum += std::abs(p.z + t * (q.z - p.z) - it->second[c]);
         ++n;
       }
     }
   return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+// BM_PhotoJob's figures per photograph (linuxcnc dialect), for the ratios BM_ImageToGcodePhoto
+// reports: counter name -> value.
+std::map<int, std::map<std::string, double>>& basso_photo_figures() {
+  static std::map<int, std::map<std::string, double>> figures;
+  return figures;
 }
 
 // Planned time (both machine profiles), lengths and retracts of a program, from its text.
@@ -294,7 +335,15 @@ void BM_PhotoJob(benchmark::State& state) {
   state.counters["lines"] = static_cast<double>(count_lines(gcode));
   state.counters["max_gouge_um"] = max_gouge_mm(tp, field) * 1000.0;
   state.counters["mean_dev_um"] = mean_deviation_mm(tp, field, job.operations[0].tool) * 1000.0;
+  std::size_t arcs = 0;
+  for (const auto& op : tp.operations)
+    for (const Move& m : op.moves) arcs += is_arc(m);
+  state.counters["arcs"] = static_cast<double>(arcs);
   program_counters(state, gcode, "");
+  if (dialect == Dialect::linuxcnc) {
+    auto& mine = basso_photo_figures()[which];
+    for (const auto& [name, counter] : state.counters) mine[name] = counter.value;
+  }
 }
 BENCHMARK(BM_PhotoJob)
     ->ArgsProduct({{0, 1, 2}, {0, 1}})
@@ -337,6 +386,18 @@ void BM_ImageToGcodePhoto(benchmark::State& state) {
   std::stringstream program;
   program << in.rdbuf();
   program_counters(state, program.str(), "");
+  // basso (BM_PhotoJob, linuxcnc dialect, same run) divided by the peer: bytes and planned times;
+  // speed = the peer's convert() CPU over basso's plan + G-code CPU.
+  if (auto it = basso_photo_figures().find(which); it != basso_photo_figures().end()) {
+    auto& mine = it->second;
+    for (const char* key : {"bytes", "planned_s_grbl-defaults", "planned_s_hobby-router",
+                            "cutting_mm", "rapid_mm"})
+      if (state.counters.count(key) && state.counters[key].value > 0)
+        state.counters[std::string("basso_over_peer_") + key] = mine[key] / state.counters[key].value;
+    state.counters["basso_retracts"] = mine["retracts"];
+    if (mine["process_cpu_ms"] > 0)
+      state.counters["speedup_cpu"] = state.counters["process_cpu_ms"].value / mine["process_cpu_ms"];
+  }
 }
 BENCHMARK(BM_ImageToGcodePhoto)
     ->DenseRange(0, 2)

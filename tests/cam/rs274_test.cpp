@@ -96,10 +96,18 @@ TEST(Rs274, AcceptsEveryDialectsProgram) {
     EXPECT_EQ(r.output.find("Cannot"), std::string::npos);
     EXPECT_NE(r.output.find("PROGRAM_END"), std::string::npos);
     // The interpreter saw every cutting move: one STRAIGHT_FEED per G1 line that moves.
-    std::size_t feeds = 0;
+    std::size_t feeds = 0, arcs = 0;
     for (const auto& op : tp.operations)
-      for (std::size_t i = 0; i < op.moves.size(); ++i) feeds += op.moves[i].kind == MoveKind::feed;
+      for (std::size_t i = 0; i < op.moves.size(); ++i) {
+        feeds += op.moves[i].kind == MoveKind::feed;
+        arcs += op.moves[i].kind == MoveKind::arc_cw || op.moves[i].kind == MoveKind::arc_ccw;
+      }
     EXPECT_EQ(static_cast<std::size_t>(count(r.output, "STRAIGHT_FEED(")), feeds);
+    // ... and every arc of the raster passes (G18 / G19 arcs in the pass planes).
+    EXPECT_GT(arcs, 0u);
+    EXPECT_EQ(static_cast<std::size_t>(count(r.output, "ARC_FEED(")), arcs);
+    EXPECT_NE(r.output.find("SELECT_PLANE(CANON_PLANE_XZ)"), std::string::npos);
+    EXPECT_NE(r.output.find("SELECT_PLANE(CANON_PLANE_YZ)"), std::string::npos);
     if (d == Dialect::linuxcnc) {
       EXPECT_EQ(count(r.output, "CHANGE_TOOL("), 2);  // flat, then ball3 (shared by two operations)
       EXPECT_NE(r.output.find("SET_MOTION_CONTROL_MODE(CANON_CONTINUOUS, 0.010000)"), std::string::npos);

@@ -16,9 +16,11 @@ Move feed(Point3 p, double f) { return Move{.kind = MoveKind::feed, .end = p, .f
 // Start a closed loop at point k (the loop's first point is repeated as its last).
 void rotate_loop(Section& s, std::size_t k) {
   if (k == 0 || s.points.size() < 3) return;
-  std::vector<Point3> out(s.points.begin() + static_cast<std::ptrdiff_t>(k), s.points.end() - 1);
-  out.insert(out.end(), s.points.begin(), s.points.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+  const auto at = static_cast<std::ptrdiff_t>(k);
+  std::vector<Point3> out(s.points.begin() + at, s.points.end() - 1);
+  out.insert(out.end(), s.points.begin(), s.points.begin() + at + 1);
   s.points = std::move(out);
+  if (!s.arcs.empty()) std::rotate(s.arcs.begin(), s.arcs.begin() + at, s.arcs.end());
 }
 
 // Least height z in [max(a.z, b.z), safe Z) at which the lifted link a -> (a, z) -> (b, z) -> b
@@ -45,6 +47,13 @@ std::optional<double> lifted_link_z(const Point3& a, const Point3& b, const Link
 }
 
 }  // namespace
+
+void reverse_section(Section& s) {
+  std::reverse(s.points.begin(), s.points.end());
+  std::reverse(s.arcs.begin(), s.arcs.end());
+  for (auto& a : s.arcs)
+    if (a.kind != MoveKind::feed) a.kind = a.kind == MoveKind::arc_cw ? MoveKind::arc_ccw : MoveKind::arc_cw;
+}
 
 void order_sections(std::vector<Section>& sections, const Point3& start) {
   std::vector<Section> out;
@@ -75,7 +84,7 @@ void order_sections(std::vector<Section>& sections, const Point3& start) {
     if (best == std::numeric_limits<double>::infinity()) break;
     used[best_i] = true;
     Section s = std::move(sections[best_i]);
-    if (best_reverse) std::reverse(s.points.begin(), s.points.end());
+    if (best_reverse) reverse_section(s);
     if (s.closed) rotate_loop(s, best_k);
     at = s.points.back();
     out.push_back(std::move(s));
@@ -129,8 +138,10 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
     }
     for (; k < s.points.size(); ++k) {
       const bool ramp = static_cast<int>(k) <= s.ramp_segments;
-      moves.push_back(
-          feed(s.points[k], ramp ? options.plunge_mm_per_min : options.feed_mm_per_min));
+      Move m = feed(s.points[k], ramp ? options.plunge_mm_per_min : options.feed_mm_per_min);
+      if (k - 1 < s.arcs.size() && s.arcs[k - 1].kind != MoveKind::feed)
+        m.kind = s.arcs[k - 1].kind, m.center = s.arcs[k - 1].center, m.plane = s.arcs[k - 1].plane;
+      moves.push_back(m);
     }
     at = s.points.back();
     down = true;

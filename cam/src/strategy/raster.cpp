@@ -55,6 +55,8 @@ Result<void> check_options(const Heightfield& field, const RasterOptions& o) {
   if (!std::isfinite(o.safe_z_mm) || o.safe_z_mm <= 0) return bad("safe_z_mm must be > 0");
   if (!std::isfinite(o.max_stay_down_mm) || o.max_stay_down_mm < 0)
     return bad("max_stay_down_mm must be >= 0");
+  if (!std::isfinite(o.arc_chord_allowance_mm) || o.arc_chord_allowance_mm < 0)
+    return bad("arc_chord_allowance_mm must be >= 0");
   return {};
 }
 
@@ -77,7 +79,9 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                                 .cut = options.cut,
                                 .threads = options.threads,
                                 .progress = options.progress,
-                                .limit_to_mask = options.boundary == MachiningBoundary::relief};
+                                .limit_to_mask = options.boundary == MachiningBoundary::relief,
+                                .arcs = options.arcs,
+                                .arc_chord_allowance_mm = options.arc_chord_allowance_mm};
   const bool do_x = options.axis != RasterAxis::y;
   const bool do_y = options.axis != RasterAxis::x;
   pass.progress_scale = do_x && do_y ? 0.5 : 1.0;

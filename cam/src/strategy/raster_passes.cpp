@@ -11,6 +11,7 @@
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/path_simplify.h"
 #include "strategy/distance_transform.h"
+#include "strategy/pass_arcs.h"
 
 namespace basso::cam::detail {
 
@@ -171,14 +172,34 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
     }
   }
   Section sec;
-  sec.points.reserve(pts.size());
-  for (const auto& p : pts)
-    sec.points.push_back(o.along_y ? Point3{p.y, p.x, p.z} : p);
+  const auto real = [&](const Point3& p) { return o.along_y ? Point3{p.y, p.x, p.z} : p; };
+  if (o.arcs) {
+    const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
+                              .lift_mm = lift,
+                              .chord_allowance_mm = o.arc_chord_allowance_mm};
+    const auto fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
+    const Plane plane = o.along_y ? Plane::yz : Plane::xz;
+    for (std::size_t k = 0; k < fitted.size(); ++k) {
+      const PassVertex& v = fitted[k];
+      sec.points.push_back(real(v.p));
+      if (k == 0) continue;
+      SectionArc shape;
+      if (v.arc) {
+        shape.center = real(v.center), shape.plane = plane;
+        shape.kind =
+            pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0).kind;
+      }
+      sec.arcs.push_back(shape);
+    }
+  } else {
+    sec.points.reserve(pts.size());
+    for (const auto& p : pts) sec.points.push_back(real(p));
+  }
   // One-way: with an M3 spindle the not-yet-cut side (next pass, +Y for X passes, +X for Y
   // passes) must be on the cutter's right for climb milling: X passes run -X, Y passes run +Y.
   const bool forward = o.along_y == (o.cut == CutDirection::climb);
   sec.reversible = o.cut == CutDirection::zigzag;
-  if (!sec.reversible && !forward) std::reverse(sec.points.begin(), sec.points.end());
+  if (!sec.reversible && !forward) reverse_section(sec);
   return sec;
 }
 

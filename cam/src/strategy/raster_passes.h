@@ -20,6 +20,8 @@ struct PassGroupOptions {
   double progress_scale = 1.0, progress_offset = 0.0;  // reported = offset + scale * fraction
   bool along_y = false;          // passes along Y (one per selected column) instead of X
   bool limit_to_mask = false;    // cut only where the cutter reaches a sample inside the mask
+  bool arcs = false;             // refit passes with arcs in the pass plane (pass_arcs.h)
+  double arc_chord_allowance_mm = 0.002;  // PassArcOptions::chord_allowance_mm
 };
 
 struct PassGroup {

@@ -53,7 +53,9 @@ struct DryRunOptions {
   // When a target is given and use_target_grid is true, the stock takes the target's grid
   // (rows, cols, pitch, origin) and only thickness/top come from `stock`.
   bool use_target_grid = true;
-  double chord_tolerance_mm = 0.005;  // arcs -> chords, max deviation, mm, > 0
+  // Arcs -> chords, max deviation, mm, > 0. Default 0.002: GRBL's arc_tolerance ($12), so the
+  // dry run cuts the chords GRBL cuts; raster arcs are checked for that (raster.h).
+  double chord_tolerance_mm = 0.002;
   double tolerance_mm = 0.05;         // "on target" band for the comparison, mm, >= 0
   double plunge_limit_mm = 1.0;       // feed plunges deeper than this below the stock surface warn, mm, > 0
   double rapid_clearance_mm = 0.0;    // a rapid whose cutter comes closer than this to (or into) material warns, mm, >= 0

@@ -11,6 +11,14 @@
 
 namespace basso::cam {
 
+// The shape of one segment of a section: straight, or an arc (in `plane`, around `center`) that
+// ends at the segment's second point.
+struct SectionArc {
+  MoveKind kind = MoveKind::feed;  // feed (straight), arc_cw or arc_ccw
+  Point3 center;                   // arcs: absolute centre
+  Plane plane = Plane::xy;         // arcs
+};
+
 // One continuous cut: the tool feeds through `points` in order.
 struct Section {
   std::vector<Point3> points;
@@ -21,7 +29,12 @@ struct Section {
   // material: the rapid down stops `LinkOptions::approach_clearance_mm` above it and the rest is a
   // plunge. 0 = the stock top.
   double clear_z_mm = 0.0;
+  // Empty (every segment straight) or one per segment: arcs[k] shapes points[k] -> points[k + 1].
+  std::vector<SectionArc> arcs;
 };
+
+// The section cut end to start: points and segments reversed, arcs turning the other way.
+void reverse_section(Section& s);
 
 // Is the straight move a→b at or above the CL everywhere it passes? (strategy-specific)
 using LinkCheck = std::function<bool(const Point3& a, const Point3& b)>;

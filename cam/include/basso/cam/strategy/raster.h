@@ -3,7 +3,8 @@
 // (one pass per selected row), along Y (per selected column) or both (cross-hatch: X then Y).
 // Passes are spaced `stepover` apart (every k-th row, k = floor(stepover / pitch) >= 1, plus the
 // last row so the far edge is covered), simplified within the chord tolerance without ever going
-// below the CL (path_simplify.h), ordered nearest-neighbour and linked (linking.h).
+// below the CL (path_simplify.h), refitted with arcs in the pass plane (options.arcs), ordered
+// nearest-neighbour and linked (linking.h).
 
 #include <functional>
 
@@ -32,6 +33,12 @@ struct RasterOptions {
   MachiningBoundary boundary = MachiningBoundary::stock;
   double safe_z_mm = 5.0;                // retract height above the stock top, mm (> 0)
   double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = 2 x stepover
+  // Arcs in the pass plane (G2/G3 in G18 for X passes, G19 for Y passes) where they stay within
+  // the tolerance band and pass the exact swept gouge check, longer lines elsewhere. Default on.
+  bool arcs = true;
+  // How far inside a programmed arc the controller's chords may run (GRBL's arc_tolerance, $12):
+  // the gouge check covers every such execution. mm, >= 0, default 0.002 (GRBL's default).
+  double arc_chord_allowance_mm = 0.002;
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
   std::function<void(double)> progress;  // called with the fraction done (0..1), may be empty
   // Polled before each pass's CL row: once cancelled, raster_finish returns ErrorCode::cancelled.

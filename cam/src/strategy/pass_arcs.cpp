@@ -1,0 +1,209 @@
+#include "strategy/pass_arcs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "basso/cam/arc_geometry.h"
+
+namespace basso::cam::detail {
+namespace {
+
+constexpr double kGougeTolMm = 3e-7;    // as raster_passes.cpp: float CL rounding
+constexpr double kGrid = 1e-3;          // centres on the 1 um grid (both dialects write it exactly)
+constexpr double kMaxTilt = 1.2217;     // 70 degrees: steepest tangent of an arc
+constexpr double kMaxRadius = 1000.0;   // mm: flatter arcs are lines
+constexpr double kCheckSag = 2e-4;      // mm: sagitta of the check polyline's chords
+constexpr double kRounding = 1.5e-3;    // mm: written end points (1 um) and centre rounding
+constexpr int kMaxSpan = 40;            // pass vertices one arc may replace
+
+// The chord from p0 to p1 in the pass plane (x, z), its unit normal n = (-t_z, t_x) (upwards).
+struct Chord {
+  double mx, mz, a, tx, tz, nx, nz;
+  Chord(const Point3& p0, const Point3& p1) {
+    const double dx = p1.x - p0.x, dz = p1.z - p0.z, c = std::hypot(dx, dz);
+    mx = 0.5 * (p0.x + p1.x), mz = 0.5 * (p0.z + p1.z), a = 0.5 * c;
+    tx = dx / c, tz = dz / c, nx = -tz, nz = tx;
+  }
+  // Signed bulge (apex offset along n) of the circle through both ends and (x, h). The arcs
+  // through the two ends are nested between them, so their height at x grows with the bulge.
+  double bulge_through(double x, double h) const {
+    const double qx = x - mx, qz = h - mz, d = nx * qx + nz * qz;
+    if (std::abs(d) < 1e-15) return 0.0;
+    const double s = (qx * qx + qz * qz - a * a) / (2.0 * d), root = std::hypot(s, a);
+    if (d > 0) return s >= 0 ? s + root : a * a / (root - s);
+    return s <= 0 ? s - root : -a * a / (root + s);
+  }
+};
+
+struct Fit {
+  bool line = false;
+  double bulge = 0.0;
+};
+
+class Fitter {
+ public:
+  Fitter(std::span<const Point3> pts, std::span<const float> cl, int first, const Heightfield& work,
+         const GougeChecker& check, const PassArcOptions& o)
+      : pts_(pts), cl_(cl), first_(first), work_(work), check_(check), o_(o) {}
+
+  std::vector<PassVertex> run();
+
+ private:
+  std::span<const Point3> pts_;
+  std::span<const float> cl_;
+  int first_;
+  const Heightfield& work_;
+  const GougeChecker& check_;
+  const PassArcOptions& o_;
+
+  // Samples strictly between x0 and x1 (indices into cl_).
+  std::pair<int, int> inner_samples(double x0, double x1) const {
+    const double base = work_.x_mm(first_), p = work_.pitch_mm;
+    const int k0 = std::max(0, static_cast<int>(std::floor((x0 - base) / p + 1e-9)) + 1);
+    const int k1 = std::min(static_cast<int>(cl_.size()) - 1,
+                            static_cast<int>(std::ceil((x1 - base) / p - 1e-9)) - 1);
+    return {k0, k1};
+  }
+  std::optional<Fit> band_fit(int i, int j) const;
+  std::optional<PassVertex> verified(int i, int j, const Fit& fit) const;
+};
+
+// The bulges whose arcs lie in the band at every inner sample: the line when the chord does (band
+// floor CL + lift), else a hill (bulge > 0) or valley arc whose floor is raised by the nominal
+// check offset, the middle of the feasible bulges.
+std::optional<Fit> Fitter::band_fit(int i, int j) const {
+  const Point3 &p0 = pts_[i], &p1 = pts_[j];
+  const Chord c(p0, p1);
+  const double tilt = std::atan2(c.tz, c.tx);
+  if (std::abs(tilt) >= kMaxTilt - 0.05) return std::nullopt;
+  const double bmax = c.a * std::tan(0.5 * (kMaxTilt - std::abs(tilt)));
+  const double bmin = c.a * c.a / (2.0 * kMaxRadius);
+  const double cos_nominal = std::cos(std::min(std::abs(tilt) + 0.3, kMaxTilt));
+  const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + kRounding) / cos_nominal;
+  const double d_valley = 1.1 * (kCheckSag + 5e-4 + kRounding) / cos_nominal;
+  double top = bmax, floor_line = -bmax, floor_hill = -bmax, floor_valley = -bmax;
+  const auto [k0, k1] = inner_samples(p0.x, p1.x);
+  for (int k = k0; k <= k1; ++k) {
+    const double x = work_.x_mm(first_ + k), f = cl_[k] + o_.lift_mm;
+    top = std::min(top, c.bulge_through(x, cl_[k] + o_.tolerance_mm - 1e-6));
+    floor_line = std::max(floor_line, c.bulge_through(x, f));
+    floor_hill = std::max(floor_hill, c.bulge_through(x, f + d_hill));
+    floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
+    if (top < floor_line && top < floor_valley) return std::nullopt;
+  }
+  if (floor_line <= 0 && 0 <= top) return Fit{.line = true};
+  if (const double lo = std::max(floor_hill, bmin); lo <= top) return Fit{.bulge = 0.5 * (lo + top)};
+  if (const double hi = std::min(top, -bmin); floor_valley <= hi)
+    return Fit{.bulge = 0.5 * (floor_valley + hi)};
+  return std::nullopt;
+}
+
+// The fitted segment i -> j as a vertex, when the exact check passes (pass_arcs.h).
+std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
+  const Point3 &p0 = pts_[i], &p1 = pts_[j];
+  if (fit.line) {
+    if (check_.gouge_between_clear_ends_mm(p0, p1) > kGougeTolMm) return std::nullopt;
+    return PassVertex{.p = p1};
+  }
+  const Chord c(p0, p1);
+  const double b = fit.bulge, s = (b * b - c.a * c.a) / (2.0 * b);
+  const double cx = c.mx + s * c.nx, cz = c.mz + s * c.nz;
+  // The grid centre (of the four around the ideal one) whose radii to the two ends agree best.
+  Point3 center{};
+  double dr = 1e300;
+  for (const double gx : {std::floor(cx / kGrid), std::ceil(cx / kGrid)})
+    for (const double gz : {std::floor(cz / kGrid), std::ceil(cz / kGrid)}) {
+      const Point3 q{gx * kGrid, p0.y, gz * kGrid};
+      const double d = std::abs(std::hypot(p0.x - q.x, p0.z - q.z) - std::hypot(p1.x - q.x, p1.z - q.z));
+      if (d < dr) dr = d, center = q;
+    }
+  const double r0 = std::hypot(p0.x - center.x, p0.z - center.z);
+  const double r1 = std::hypot(p1.x - center.x, p1.z - center.z);
+  // GRBL accepts radii that differ by <= 5 um; LinuxCNC by <= 0.1 % (its start is the 1 um G1 end).
+  if (dr + 2.3e-3 > 5e-3 || dr + 1.4e-3 > 9.5e-4 * std::max(r0, r1)) return std::nullopt;
+  const bool hill = b > 0;
+  const double h0 = (p0.z - center.z) / r0, h1 = (p1.z - center.z) / r1;  // cos of the tilt
+  const double cos_min = hill ? std::min(h0, h1) : std::min(-h0, -h1);
+  if (!(cos_min >= std::cos(kMaxTilt))) return std::nullopt;  // not a graph over x
+  const double r_top = hill ? std::max(r0, r1) : std::min(r0, r1);
+  const auto [k0, k1] = inner_samples(p0.x, p1.x);
+  for (int k = k0; k <= k1; ++k) {  // at or below CL + tolerance at every inner sample
+    const double u = work_.x_mm(first_ + k) - center.x;
+    const double z = center.z + (hill ? 1 : -1) * std::sqrt(std::max(0.0, r_top * r_top - u * u));
+    if (z > cl_[k] + o_.tolerance_mm) return std::nullopt;
+  }
+  const Point3 apex{c.mx + b * c.nx, p0.y, c.mz + b * c.nz};
+  const Move m = pass_arc_move(p0, p1, center, Plane::xz, apex, 1.0);
+  const double sweep = std::abs(sweep_angle(p0, m)), r_max = std::max(r0, r1);
+  const double step = 2.0 * std::acos(std::max(0.0, 1.0 - kCheckSag / r_max));
+  const int n = std::clamp(static_cast<int>(std::ceil(sweep / std::max(step, 1e-6))), 2, 64);
+  const double sag = r_max * (1.0 - std::cos(0.5 * sweep / n));
+  const double e = (hill ? o_.chord_allowance_mm : sag) + dr + kRounding;
+  const double delta = 1.1 * e / cos_min;
+  Point3 prev = p0;
+  prev.z -= delta;
+  for (int k = 1; k <= n; ++k) {
+    Point3 q = arc_point(p0, m, static_cast<double>(k) / n);
+    q.z -= delta;
+    if (check_.gouge_mm(prev, q) > kGougeTolMm) return std::nullopt;
+    prev = q;
+  }
+  return PassVertex{.p = p1, .arc = true, .center = center, .mid = arc_point(p0, m, 0.5)};
+}
+
+std::vector<PassVertex> Fitter::run() {
+  const int n = static_cast<int>(pts_.size());
+  std::vector<PassVertex> out;
+  if (n == 0) return out;
+  out.push_back({.p = pts_[0]});
+  for (int i = 0; i + 1 < n;) {
+    std::vector<std::pair<int, Fit>> feasible;
+    int misses = 0;
+    for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
+      if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
+      if (const auto fit = band_fit(i, j)) feasible.push_back({j, *fit}), misses = 0;
+      else if (++misses >= 3) break;
+    }
+    // The longest band fit first, then half as long, then the shortest.
+    std::vector<std::size_t> tries;
+    if (const std::size_t m = feasible.size(); m > 0) {
+      tries.push_back(m - 1);
+      if ((m - 1) / 2 < m - 1) tries.push_back((m - 1) / 2);
+      if (0 < (m - 1) / 2) tries.push_back(0);
+    }
+    std::optional<PassVertex> v;
+    int to = i + 1;
+    for (const std::size_t t : tries)
+      if ((v = verified(i, feasible[t].first, feasible[t].second))) {
+        to = feasible[t].first;
+        break;
+      }
+    out.push_back(v ? *v : PassVertex{.p = pts_[i + 1]});
+    i = to;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PassVertex> fit_pass_arcs(std::span<const Point3> pts, std::span<const float> cl,
+                                      int first, const Heightfield& work, const GougeChecker& check,
+                                      const PassArcOptions& options) {
+  return Fitter(pts, cl, first, work, check, options).run();
+}
+
+Move pass_arc_move(const Point3& start, const Point3& end, const Point3& center, Plane plane,
+                   const Point3& through, double feed_mm_per_min) {
+  Move m{.kind = MoveKind::arc_cw, .end = end, .center = center, .plane = plane,
+         .feed_mm_per_min = feed_mm_per_min};
+  const auto miss = [&](const Move& arc) {
+    const Point3 q = arc_point(start, arc, 0.5);
+    return std::hypot(q.x - through.x, q.y - through.y, q.z - through.z);
+  };
+  Move ccw = m;
+  ccw.kind = MoveKind::arc_ccw;
+  return miss(ccw) < miss(m) ? ccw : m;
+}
+
+}  // namespace basso::cam::detail
