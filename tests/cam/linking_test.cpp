@@ -92,7 +92,8 @@ TEST(Linking, NoisyRasterStaysDownBetweenPasses) {
   EXPECT_EQ(summarize(tp).retracts, 1u);
   const GougeChecker checker(f, tool);
   for (std::size_t i = 1; i < op->moves.size(); ++i)
-    EXPECT_LE(checker.gouge_mm(op->moves[i - 1].end, op->moves[i].end), 3e-7) << i;
+    for (const auto& [a, b] : test::move_pieces(op->moves[i - 1].end, op->moves[i]))
+      EXPECT_LE(checker.gouge_mm(a, b), 3e-7) << i;
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "basso/cam/arc_geometry.h"
@@ -71,7 +73,9 @@ Stats check_program(const Operation& op, const Heightfield& f, double tol) {
       Point3 p = at;
       for (std::size_t k = 1; k <= n; ++k) {
         const Point3 q = k == n ? m.end : arc_point(at, m, double(k) / double(n));
-        s.worst_gouge = std::max(s.worst_gouge, checker.gouge_mm(p, q));
+        const double g = checker.gouge_mm(p, q);
+        if (g > 1e-6 && std::getenv("ARC_DEBUG")) std::fprintf(stderr, "arc %zu grbl gouge %g\n", i, g);
+        s.worst_gouge = std::max(s.worst_gouge, g);
         p = q;
       }
       p = at;
@@ -95,7 +99,11 @@ Stats check_program(const Operation& op, const Heightfield& f, double tol) {
         ++s.band_checks;
       }
     } else {
-      s.worst_gouge = std::max(s.worst_gouge, checker.gouge_mm(at, m.end));
+      const double g = checker.gouge_mm(at, m.end);
+      if (g > 1e-6 && std::getenv("ARC_DEBUG"))
+        std::fprintf(stderr, "line %zu kind %d (%g %g %g)->(%g %g %g) gouge %g\n", i, int(m.kind), at.x, at.y, at.z,
+                     m.end.x, m.end.y, m.end.z, g);
+      s.worst_gouge = std::max(s.worst_gouge, g);
     }
     at = m.end;
   }
@@ -113,7 +121,7 @@ class RasterArcs : public ::testing::TestWithParam<ArcCase> {};
 TEST_P(RasterArcs, InTheBandAndGougeFreeOnRandomProfiles) {
   const ArcCase c = GetParam();
   int arcs = 0;
-  for (unsigned seed = 1; seed <= 4; ++seed) {
+  for (unsigned seed = 1; seed <= 8; ++seed) {  // seed 4, case 3: GRBL's short-arc chords (regression)
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Heightfield f = noisy_relief(48, 64, seed, c.noise);
     const Tool tool = test::make_tool(ToolKind::ball, c.diameter);

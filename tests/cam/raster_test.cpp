@@ -26,8 +26,9 @@ double worst_coverage(const Heightfield& f, const Operation& op) {
     for (int c = 0; c < f.cols; ++c) {
       double best = 1e30;
       for (std::size_t i = 1; i < op.moves.size() && best > 0; ++i)
-        if (op.moves[i].kind == MoveKind::feed)
-          best = std::min(best, segment_distance(f.x_mm(c), f.y_mm(r), op.moves[i - 1].end, op.moves[i].end));
+        if (op.moves[i].kind == MoveKind::feed || test::is_arc(op.moves[i]))
+          for (const auto& [a, b] : test::move_pieces(op.moves[i - 1].end, op.moves[i]))
+            best = std::min(best, segment_distance(f.x_mm(c), f.y_mm(r), a, b));
       worst = std::max(worst, best);
     }
   return worst;

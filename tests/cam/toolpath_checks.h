@@ -4,11 +4,15 @@
 // it crosses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "basso/cam/arc_geometry.h"
 #include "basso/cam/cl/cl_map.h"
 #include "basso/cam/toolpath.h"
 #include "basso/core/heightfield.h"
@@ -115,12 +119,63 @@ inline double min_clearance(const Heightfield& cl, const Point3& a, const Point3
   return worst;
 }
 
-// Every move (rapids included) of the operation, from its first end point on, is at or above the
-// CL minus `slack` at every grid line it crosses; returns the lowest clearance found.
+inline bool is_arc(const Move& m) { return m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw; }
+
+// The straight pieces a controller cuts for move m from `at`: the move itself, or for an arc both
+// GRBL's own chords (mc_arc at arc_tolerance 0.002 mm, its default) and fine chords (0.1 um) of
+// the ideal arc that LinuxCNC cuts.
+inline std::vector<std::pair<Point3, Point3>> move_pieces(const Point3& at, const Move& m) {
+  if (!is_arc(m)) return {{at, m.end}};
+  std::vector<std::pair<Point3, Point3>> out;
+  const std::size_t n = std::max<std::size_t>(1, grbl_arc_segments(at, m, 0.002));
+  Point3 p = at;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const Point3 q = k == n ? m.end : arc_point(at, m, double(k) / double(n));
+    out.push_back({p, q});
+    p = q;
+  }
+  p = at;
+  for (const Point3& q : arc_chords(at, m, 1e-4)) out.push_back({p, q}), p = q;
+  return out;
+}
+
+// Lowest (z - CL) of the segment a→b at the grid samples it passes over (within 1e-6 samples):
+// where the CL is known exactly. Used for arc chords, whose ends lie between samples, where the
+// CL is not the linear interpolation min_clearance assumes (the exact test of arcs is the swept
+// check, tests/cam/raster_arcs_test.cpp).
+inline double min_clearance_at_samples(const Heightfield& cl, const Point3& a, const Point3& b) {
+  const double p = cl.pitch_mm;
+  const double ax = (a.x - cl.origin_x_mm) / p, ay = (a.y - cl.origin_y_mm) / p;
+  const double bx = (b.x - cl.origin_x_mm) / p, by = (b.y - cl.origin_y_mm) / p;
+  const bool along_x = std::abs(bx - ax) >= std::abs(by - ay);
+  const double u0 = along_x ? ax : ay, u1 = along_x ? bx : by, v0 = along_x ? ay : ax, v1 = along_x ? by : bx;
+  double worst = std::numeric_limits<double>::infinity();
+  if (std::abs(u1 - u0) < 1e-12) return worst;
+  for (int i = static_cast<int>(std::ceil(std::min(u0, u1) - 1e-6));
+       i <= static_cast<int>(std::floor(std::max(u0, u1) + 1e-6)); ++i) {
+    const double t = std::clamp((i - u0) / (u1 - u0), 0.0, 1.0), v = v0 + t * (v1 - v0);
+    const int j = static_cast<int>(std::lround(v));
+    if (std::abs(v - j) > 1e-6) continue;
+    const int r = along_x ? j : i, c = along_x ? i : j;
+    if (r < 0 || c < 0 || r >= cl.rows || c >= cl.cols) continue;
+    worst = std::min(worst, a.z + t * (b.z - a.z) - cl.at(r, c));
+  }
+  return worst;
+}
+
+// Every move (rapids included; arcs as move_pieces, at the samples they pass) of the operation,
+// from its first end point on, is at or above the CL minus `slack` at every grid line it crosses;
+// returns the lowest clearance found.
 inline double lowest_clearance(const Heightfield& cl, const Operation& op) {
   double worst = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < op.moves.size(); ++i)
-    worst = std::min(worst, min_clearance(cl, op.moves[i - 1].end, op.moves[i].end));
+  for (std::size_t i = 1; i < op.moves.size(); ++i) {
+    if (!is_arc(op.moves[i])) {
+      worst = std::min(worst, min_clearance(cl, op.moves[i - 1].end, op.moves[i].end));
+      continue;
+    }
+    for (const auto& [a, b] : move_pieces(op.moves[i - 1].end, op.moves[i]))
+      worst = std::min(worst, min_clearance_at_samples(cl, a, b));
+  }
   return worst;
 }
 

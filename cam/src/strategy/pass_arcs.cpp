@@ -139,7 +139,15 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const double step = 2.0 * std::acos(std::max(0.0, 1.0 - kCheckSag / r_max));
   const int n = std::clamp(static_cast<int>(std::ceil(sweep / std::max(step, 1e-6))), 2, 64);
   const double sag = r_max * (1.0 - std::cos(0.5 * sweep / n));
-  const double e = (hill ? o_.chord_allowance_mm : sag) + dr + kRounding;
+  // GRBL's mc_arc rounds its segment count down (a short arc may be one chord): its chords'
+  // deviation for this arc, or the allowance when that is larger.
+  double machine = 0.0;
+  if (o_.chord_allowance_mm > 0) {
+    const std::size_t segs = std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
+    machine = std::max(o_.chord_allowance_mm,
+                       r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
+  }
+  const double e = (hill ? machine : sag) + dr + kRounding;
   const double delta = 1.1 * e / cos_min;
   Point3 prev = p0;
   prev.z -= delta;

@@ -6,7 +6,9 @@
 // Exactness of an arc (docs/simulation.md, "Arcs in the pass plane"). A controller does not cut
 // the ideal arc: GRBL cuts chords whose vertices lie on it (deviation <= its arc_tolerance, $12),
 // the written centre and end points are rounded to 1 um, and the radii at the two ends then
-// differ by dr. Every such execution M stays within e = allowance + dr + 1 um of the ideal arc
+// differ by dr. GRBL's mc_arc rounds its segment count down, so a short arc's chords deviate up
+// to 4 x $12: the allowance of an arc is the larger of $12 and GRBL's chord deviation for it.
+// Every such execution M stays within e = allowance + dr + 1.5 um of the ideal arc
 // (radially; on a valley arc GRBL's chords lie inside the circle, above the arc, so only
 // dr + 1 um there). The arc is a graph z(x) over the pass with tangents at most 70 degrees from
 // level, so M stays above z(x) - e / cos(alpha) at every x. The check polyline L is the arc
