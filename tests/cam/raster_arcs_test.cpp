@@ -125,7 +125,9 @@ TEST_P(RasterArcs, InTheBandAndGougeFreeOnRandomProfiles) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Heightfield f = noisy_relief(48, 64, seed, c.noise);
     const Tool tool = test::make_tool(ToolKind::ball, c.diameter);
-    auto op = raster_finish(f, tool, {.axis = c.axis, .cut = c.cut, .stepover_mm = 0.5, .tolerance_mm = 0.01});
+    // Arcs over two segments and up: many more arcs to test (the default, 3, saves bytes).
+    auto op = raster_finish(f, tool, {.axis = c.axis, .cut = c.cut, .stepover_mm = 0.5,
+                                      .tolerance_mm = 0.01, .arc_min_segments = 2});
     ASSERT_TRUE(op) << op.error().to_string();
     const Stats s = check_program(*op, f, 0.01);
     EXPECT_LE(s.worst_gouge, 1e-6);
@@ -157,7 +159,7 @@ TEST(RasterArcs, FewerMovesThanLinesAlone) {
 TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
   const Heightfield f = noisy_relief(40, 50, 3, 0.005);
   const Tool tool = test::make_tool(ToolKind::ball, 3.0);
-  auto op = raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5});
+  auto op = raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5, .arc_min_segments = 2});
   ASSERT_TRUE(op) << op.error().to_string();
   Toolpath tp;
   tp.operations.push_back(*op);
@@ -207,6 +209,13 @@ TEST(RasterArcs, RejectsANegativeChordAllowance) {
   ASSERT_FALSE(op);
   EXPECT_EQ(op.error().code, ErrorCode::invalid_argument);
   EXPECT_NE(op.error().message.find("arc_chord_allowance_mm"), std::string::npos);
+}
+
+TEST(RasterArcs, RejectsArcsOverFewerThanTwoSegments) {
+  const Heightfield f = noisy_relief(20, 20, 1, 0.0);
+  auto op = raster_finish(f, test::make_tool(ToolKind::ball, 3.0), {.arc_min_segments = 1});
+  ASSERT_FALSE(op);
+  EXPECT_NE(op.error().message.find("arc_min_segments"), std::string::npos);
 }
 
 TEST(ReverseSection, KeepsEveryArcAndTurnsItTheOtherWay) {

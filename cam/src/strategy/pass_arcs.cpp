@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "basso/cam/arc_geometry.h"
@@ -39,7 +40,11 @@ struct Chord {
 struct Fit {
   bool line = false;
   double bulge = 0.0;
+  double end_tangent = 0.0;  // direction angle in (x, z) at the end, radians
 };
+
+// Within this of the incoming direction a line is preferred to an arc (radians).
+constexpr double kStraightEnough = 0.03;
 
 class Fitter {
  public:
@@ -65,14 +70,17 @@ class Fitter {
                             static_cast<int>(std::ceil((x1 - base) / p - 1e-9)) - 1);
     return {k0, k1};
   }
-  std::optional<Fit> band_fit(int i, int j) const;
+  // tangent_in: the direction angle arriving at vertex i (NaN: none, the pass starts there).
+  std::optional<Fit> band_fit(int i, int j, double tangent_in) const;
   std::optional<PassVertex> verified(int i, int j, const Fit& fit) const;
 };
 
 // The bulges whose arcs lie in the band at every inner sample: the line when the chord does (band
-// floor CL + lift), else a hill (bulge > 0) or valley arc whose floor is raised by the nominal
-// check offset, the middle of the feasible bulges.
-std::optional<Fit> Fitter::band_fit(int i, int j) const {
+// floor CL + lift), hill (bulge > 0) and valley arcs whose floor is raised by the nominal check
+// offset. Of those, the line when it continues the incoming direction (or nothing came in), else
+// the one whose start tangent turns least from it (G1 continuity: the planner's junctions are
+// fast), kept a tenth of its interval inside so the exact check has room.
+std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
   const Point3 &p0 = pts_[i], &p1 = pts_[j];
   const Chord c(p0, p1);
   const double tilt = std::atan2(c.tz, c.tx);
@@ -92,11 +100,28 @@ std::optional<Fit> Fitter::band_fit(int i, int j) const {
     floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
     if (top < floor_line && top < floor_valley) return std::nullopt;
   }
-  if (floor_line <= 0 && 0 <= top) return Fit{.line = true};
-  if (const double lo = std::max(floor_hill, bmin); lo <= top) return Fit{.bulge = 0.5 * (lo + top)};
-  if (const double hi = std::min(top, -bmin); floor_valley <= hi)
-    return Fit{.bulge = 0.5 * (floor_valley + hi)};
-  return std::nullopt;
+  const bool line = floor_line <= 0 && 0 <= top;
+  const bool have_in = std::isfinite(tangent_in);
+  const auto start_tangent = [&](double b) { return tilt + 2.0 * std::atan(b / c.a); };
+  const auto fit_of = [&](double b) {
+    return Fit{.bulge = b, .end_tangent = tilt - 2.0 * std::atan(b / c.a)};
+  };
+  if (line && (!have_in || std::abs(tangent_in - tilt) <= kStraightEnough))
+    return Fit{.line = true, .end_tangent = tilt};
+  std::optional<Fit> best;
+  double best_turn = line ? std::abs(tangent_in - tilt) : 1e300;
+  if (line) best = Fit{.line = true, .end_tangent = tilt};
+  for (auto [lo, hi] : {std::pair{std::max(floor_hill, bmin), top},
+                        std::pair{floor_valley, std::min(top, -bmin)}}) {
+    if (!(lo <= hi)) continue;
+    const double margin = 0.1 * (hi - lo);
+    lo += margin, hi -= margin;
+    double b = 0.5 * (lo + hi);
+    if (have_in) b = std::clamp(c.a * std::tan(0.5 * std::clamp(tangent_in - tilt, -3.0, 3.0)), lo, hi);
+    const double turn = have_in ? std::abs(tangent_in - start_tangent(b)) : 0.0;
+    if (!best || turn < best_turn) best = fit_of(b), best_turn = turn;
+  }
+  return best;
 }
 
 // The fitted segment i -> j as a vertex, when the exact check passes (pass_arcs.h).
@@ -144,6 +169,7 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   double machine = 0.0;
   if (o_.chord_allowance_mm > 0) {
     const std::size_t segs = std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
+    if (j - i < o_.min_segments) return std::nullopt;
     machine = std::max(o_.chord_allowance_mm,
                        r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
   }
@@ -165,12 +191,13 @@ std::vector<PassVertex> Fitter::run() {
   std::vector<PassVertex> out;
   if (n == 0) return out;
   out.push_back({.p = pts_[0]});
+  double tangent = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i + 1 < n;) {
     std::vector<std::pair<int, Fit>> feasible;
     int misses = 0;
     for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
       if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
-      if (const auto fit = band_fit(i, j)) feasible.push_back({j, *fit}), misses = 0;
+      if (const auto fit = band_fit(i, j, tangent)) feasible.push_back({j, *fit}), misses = 0;
       else if (++misses >= 3) break;
     }
     // The longest band fit first, then half as long, then the shortest.
@@ -185,9 +212,14 @@ std::vector<PassVertex> Fitter::run() {
     for (const std::size_t t : tries)
       if ((v = verified(i, feasible[t].first, feasible[t].second))) {
         to = feasible[t].first;
+        tangent = feasible[t].second.end_tangent;
         break;
       }
-    out.push_back(v ? *v : PassVertex{.p = pts_[i + 1]});
+    if (!v) {
+      v = PassVertex{.p = pts_[i + 1]};
+      tangent = std::atan2(pts_[i + 1].z - pts_[i].z, pts_[i + 1].x - pts_[i].x);
+    }
+    out.push_back(*v);
     i = to;
   }
   return out;

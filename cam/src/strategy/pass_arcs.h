@@ -35,6 +35,7 @@ struct PassArcOptions {
   // How far inside an arc the controller's own chords may run, mm (GRBL's arc_tolerance $12,
   // default 0.002). The check covers every execution within it. >= 0.
   double chord_allowance_mm = 0.002;
+  int min_segments = 3;  // an arc replaces at least this many polyline segments (>= 2)
 };
 
 // One vertex of a fitted pass: the end of a straight segment or of an arc from the previous one.

@@ -57,6 +57,7 @@ Result<void> check_options(const Heightfield& field, const RasterOptions& o) {
     return bad("max_stay_down_mm must be >= 0");
   if (!std::isfinite(o.arc_chord_allowance_mm) || o.arc_chord_allowance_mm < 0)
     return bad("arc_chord_allowance_mm must be >= 0");
+  if (o.arc_min_segments < 2) return bad("arc_min_segments must be >= 2");
   return {};
 }
 
@@ -81,7 +82,8 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                                 .progress = options.progress,
                                 .limit_to_mask = options.boundary == MachiningBoundary::relief,
                                 .arcs = options.arcs,
-                                .arc_chord_allowance_mm = options.arc_chord_allowance_mm};
+                                .arc_chord_allowance_mm = options.arc_chord_allowance_mm,
+                                .arc_min_segments = options.arc_min_segments};
   const bool do_x = options.axis != RasterAxis::y;
   const bool do_y = options.axis != RasterAxis::x;
   pass.progress_scale = do_x && do_y ? 0.5 : 1.0;

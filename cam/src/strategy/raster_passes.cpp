@@ -176,7 +176,8 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   if (o.arcs) {
     const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
                               .lift_mm = lift,
-                              .chord_allowance_mm = o.arc_chord_allowance_mm};
+                              .chord_allowance_mm = o.arc_chord_allowance_mm,
+                              .min_segments = o.arc_min_segments};
     const auto fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
     const Plane plane = o.along_y ? Plane::yz : Plane::xz;
     for (std::size_t k = 0; k < fitted.size(); ++k) {

@@ -22,6 +22,7 @@ struct PassGroupOptions {
   bool limit_to_mask = false;    // cut only where the cutter reaches a sample inside the mask
   bool arcs = false;             // refit passes with arcs in the pass plane (pass_arcs.h)
   double arc_chord_allowance_mm = 0.002;  // PassArcOptions::chord_allowance_mm
+  int arc_min_segments = 3;               // PassArcOptions::min_segments
 };
 
 struct PassGroup {

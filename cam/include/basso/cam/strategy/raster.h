@@ -39,6 +39,9 @@ struct RasterOptions {
   // How far inside a programmed arc the controller's chords may run (GRBL's arc_tolerance, $12):
   // the gouge check covers every such execution. mm, >= 0, default 0.002 (GRBL's default).
   double arc_chord_allowance_mm = 0.002;
+  // Least number of simplified segments one arc replaces (an arc line costs about two lines'
+  // bytes). >= 2, default 3.
+  int arc_min_segments = 3;
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
   std::function<void(double)> progress;  // called with the fraction done (0..1), may be empty
   // Polled before each pass's CL row: once cancelled, raster_finish returns ErrorCode::cancelled.
