@@ -34,7 +34,8 @@ Heightfield noisy_relief(int rows, int cols, unsigned seed, double noise_mm) {
       const double x = f.x_mm(c), y = f.y_mm(r);
       const double w = 0.15 * std::sin(k1 * (std::cos(a) * x + std::sin(a) * y)) +
                        0.03 * std::sin(k2 * x - 0.7 * k2 * y);
-      f.at(r, c) = static_cast<float>(std::min(0.0, f.at(r, c) + w + noise_mm * (u(rng) - 0.5) - 0.2));
+      f.at(r, c) =
+          static_cast<float>(std::min(0.0, f.at(r, c) + w + noise_mm * (u(rng) - 0.5) - 0.2));
     }
   return f;
 }
@@ -48,8 +49,10 @@ double arc_height_at(const Point3& start, const Move& m, double along) {
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
     const double v = coordinate(arc_point(start, m, mid), axis);
-    if ((v < along) == (a0 < a1)) lo = mid;
-    else hi = mid;
+    if ((v < along) == (a0 < a1))
+      lo = mid;
+    else
+      hi = mid;
   }
   return arc_point(start, m, 0.5 * (lo + hi)).z;
 }
@@ -74,7 +77,8 @@ Stats check_program(const Operation& op, const Heightfield& f, double tol) {
       for (std::size_t k = 1; k <= n; ++k) {
         const Point3 q = k == n ? m.end : arc_point(at, m, double(k) / double(n));
         const double g = checker.gouge_mm(p, q);
-        if (g > 1e-6 && std::getenv("ARC_DEBUG")) std::fprintf(stderr, "arc %zu grbl gouge %g\n", i, g);
+        if (g > 1e-6 && std::getenv("ARC_DEBUG"))
+          std::fprintf(stderr, "arc %zu grbl gouge %g\n", i, g);
         s.worst_gouge = std::max(s.worst_gouge, g);
         p = q;
       }
@@ -87,8 +91,10 @@ Stats check_program(const Operation& op, const Heightfield& f, double tol) {
       const bool xz = m.plane == Plane::xz;
       const double a0 = xz ? at.x : at.y, a1 = xz ? m.end.x : m.end.y;
       const double origin = xz ? f.origin_x_mm : f.origin_y_mm;
-      const int k0 = static_cast<int>(std::floor((std::min(a0, a1) - origin) / f.pitch_mm + 1e-9)) + 1;
-      const int k1 = static_cast<int>(std::ceil((std::max(a0, a1) - origin) / f.pitch_mm - 1e-9)) - 1;
+      const int k0 =
+          static_cast<int>(std::floor((std::min(a0, a1) - origin) / f.pitch_mm + 1e-9)) + 1;
+      const int k1 =
+          static_cast<int>(std::ceil((std::max(a0, a1) - origin) / f.pitch_mm - 1e-9)) - 1;
       for (int k = k0; k <= k1; ++k) {
         const double along = origin + k * f.pitch_mm;
         const double z = arc_height_at(at, m, along);
@@ -101,8 +107,8 @@ Stats check_program(const Operation& op, const Heightfield& f, double tol) {
     } else {
       const double g = checker.gouge_mm(at, m.end);
       if (g > 1e-6 && std::getenv("ARC_DEBUG"))
-        std::fprintf(stderr, "line %zu kind %d (%g %g %g)->(%g %g %g) gouge %g\n", i, int(m.kind), at.x, at.y, at.z,
-                     m.end.x, m.end.y, m.end.z, g);
+        std::fprintf(stderr, "line %zu kind %d (%g %g %g)->(%g %g %g) gouge %g\n", i, int(m.kind),
+                     at.x, at.y, at.z, m.end.x, m.end.y, m.end.z, g);
       s.worst_gouge = std::max(s.worst_gouge, g);
     }
     at = m.end;
@@ -121,13 +127,18 @@ class RasterArcs : public ::testing::TestWithParam<ArcCase> {};
 TEST_P(RasterArcs, InTheBandAndGougeFreeOnRandomProfiles) {
   const ArcCase c = GetParam();
   int arcs = 0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {  // seed 4, case 3: GRBL's short-arc chords (regression)
+  for (unsigned seed = 1; seed <= 8;
+       ++seed) {  // seed 4, case 3: GRBL's short-arc chords (regression)
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Heightfield f = noisy_relief(48, 64, seed, c.noise);
     const Tool tool = test::make_tool(ToolKind::ball, c.diameter);
     // Arcs over two segments and up: many more arcs to test (the default, 3, saves bytes).
-    auto op = raster_finish(f, tool, {.axis = c.axis, .cut = c.cut, .stepover_mm = 0.5,
-                                      .tolerance_mm = 0.01, .arc_min_segments = 2});
+    auto op = raster_finish(f, tool,
+                            {.axis = c.axis,
+                             .cut = c.cut,
+                             .stepover_mm = 0.5,
+                             .tolerance_mm = 0.01,
+                             .arc_min_segments = 2});
     ASSERT_TRUE(op) << op.error().to_string();
     const Stats s = check_program(*op, f, 0.01);
     EXPECT_LE(s.worst_gouge, 1e-6);
@@ -153,13 +164,15 @@ TEST(RasterArcs, FewerMovesThanLinesAlone) {
   auto without = raster_finish(f, tool, {.stepover_mm = 0.5, .arcs = false});
   ASSERT_TRUE(with && without);
   EXPECT_LT(with->moves.size(), without->moves.size());
-  for (const Move& m : without->moves) EXPECT_TRUE(m.kind == MoveKind::feed || m.kind == MoveKind::rapid);
+  for (const Move& m : without->moves)
+    EXPECT_TRUE(m.kind == MoveKind::feed || m.kind == MoveKind::rapid);
 }
 
 TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
   const Heightfield f = noisy_relief(40, 50, 3, 0.005);
   const Tool tool = test::make_tool(ToolKind::ball, 3.0);
-  auto op = raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5, .arc_min_segments = 2});
+  auto op =
+      raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5, .arc_min_segments = 2});
   ASSERT_TRUE(op) << op.error().to_string();
   Toolpath tp;
   tp.operations.push_back(*op);
@@ -175,7 +188,8 @@ TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
       EXPECT_LE(end - start + 1, 80u) << text->substr(start, end - start);
       start = end + 1;
     }
-    const ReaderOptions ro{.dialect = d == Dialect::grbl ? GcodeDialect::grbl : GcodeDialect::rs274};
+    const ReaderOptions ro{.dialect =
+                               d == Dialect::grbl ? GcodeDialect::grbl : GcodeDialect::rs274};
     auto back = read_gcode(*text, ro);
     ASSERT_TRUE(back) << back.error().to_string();
     std::vector<Move> in, out;
@@ -185,8 +199,10 @@ TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
         if (m.kind != MoveKind::dwell) out.push_back(m);
     // The reader's first moves are the writer's climb to safe Z; compare the arcs one by one.
     std::vector<const Move*> arcs_in, arcs_out;
-    for (const Move& m : in) if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) arcs_in.push_back(&m);
-    for (const Move& m : out) if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) arcs_out.push_back(&m);
+    for (const Move& m : in)
+      if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) arcs_in.push_back(&m);
+    for (const Move& m : out)
+      if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) arcs_out.push_back(&m);
     ASSERT_EQ(arcs_in.size(), arcs_out.size());
     ASSERT_GT(arcs_in.size(), 0u);
     for (std::size_t i = 0; i < arcs_in.size(); ++i) {
@@ -205,7 +221,8 @@ TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
 
 TEST(RasterArcs, RejectsANegativeChordAllowance) {
   const Heightfield f = noisy_relief(20, 20, 1, 0.0);
-  auto op = raster_finish(f, test::make_tool(ToolKind::ball, 3.0), {.arc_chord_allowance_mm = -0.001});
+  auto op =
+      raster_finish(f, test::make_tool(ToolKind::ball, 3.0), {.arc_chord_allowance_mm = -0.001});
   ASSERT_FALSE(op);
   EXPECT_EQ(op.error().code, ErrorCode::invalid_argument);
   EXPECT_NE(op.error().message.find("arc_chord_allowance_mm"), std::string::npos);
@@ -222,13 +239,15 @@ TEST(ReverseSection, KeepsEveryArcAndTurnsItTheOtherWay) {
   Section s;
   s.points = {{0, 0, 0}, {2, 0, 0}, {4, 0, -1}};
   s.arcs = {{.kind = MoveKind::arc_cw, .center = {1, 0, -3}, .plane = Plane::xz}, {}};
-  const Move forward{.kind = MoveKind::arc_cw, .end = s.points[1], .center = s.arcs[0].center, .plane = Plane::xz};
+  const Move forward{
+      .kind = MoveKind::arc_cw, .end = s.points[1], .center = s.arcs[0].center, .plane = Plane::xz};
   const Point3 mid = arc_point(s.points[0], forward, 0.5);
   reverse_section(s);
   ASSERT_EQ(s.arcs.size(), 2u);
   EXPECT_EQ(s.arcs[0].kind, MoveKind::feed);
   EXPECT_EQ(s.arcs[1].kind, MoveKind::arc_ccw);
-  const Move back{.kind = s.arcs[1].kind, .end = s.points[2], .center = s.arcs[1].center, .plane = Plane::xz};
+  const Move back{
+      .kind = s.arcs[1].kind, .end = s.points[2], .center = s.arcs[1].center, .plane = Plane::xz};
   const Point3 mid_back = arc_point(s.points[1], back, 0.5);
   EXPECT_NEAR(mid.x, mid_back.x, 1e-12);
   EXPECT_NEAR(mid.z, mid_back.z, 1e-12);

@@ -10,13 +10,13 @@
 namespace basso::cam::detail {
 namespace {
 
-constexpr double kGougeTolMm = 3e-7;    // as raster_passes.cpp: float CL rounding
-constexpr double kGrid = 1e-3;          // centres on the 1 um grid (both dialects write it exactly)
-constexpr double kMaxTilt = 1.2217;     // 70 degrees: steepest tangent of an arc
-constexpr double kMaxRadius = 1000.0;   // mm: flatter arcs are lines
-constexpr double kCheckSag = 2e-4;      // mm: sagitta of the check polyline's chords
-constexpr double kRounding = 1.5e-3;    // mm: written end points (1 um) and centre rounding
-constexpr int kMaxSpan = 40;            // pass vertices one arc may replace
+constexpr double kGougeTolMm = 3e-7;   // as raster_passes.cpp: float CL rounding
+constexpr double kGrid = 1e-3;         // centres on the 1 um grid (both dialects write it exactly)
+constexpr double kMaxTilt = 1.2217;    // 70 degrees: steepest tangent of an arc
+constexpr double kMaxRadius = 1000.0;  // mm: flatter arcs are lines
+constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's chords
+constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
+constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
 
 // The chord from p0 to p1 in the pass plane (x, z), its unit normal n = (-t_z, t_x) (upwards).
 struct Chord {
@@ -117,7 +117,8 @@ std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
     const double margin = 0.1 * (hi - lo);
     lo += margin, hi -= margin;
     double b = 0.5 * (lo + hi);
-    if (have_in) b = std::clamp(c.a * std::tan(0.5 * std::clamp(tangent_in - tilt, -3.0, 3.0)), lo, hi);
+    if (have_in)
+      b = std::clamp(c.a * std::tan(0.5 * std::clamp(tangent_in - tilt, -3.0, 3.0)), lo, hi);
     const double turn = have_in ? std::abs(tangent_in - start_tangent(b)) : 0.0;
     if (!best || turn < best_turn) best = fit_of(b), best_turn = turn;
   }
@@ -140,7 +141,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   for (const double gx : {std::floor(cx / kGrid), std::ceil(cx / kGrid)})
     for (const double gz : {std::floor(cz / kGrid), std::ceil(cz / kGrid)}) {
       const Point3 q{gx * kGrid, p0.y, gz * kGrid};
-      const double d = std::abs(std::hypot(p0.x - q.x, p0.z - q.z) - std::hypot(p1.x - q.x, p1.z - q.z));
+      const double d =
+          std::abs(std::hypot(p0.x - q.x, p0.z - q.z) - std::hypot(p1.x - q.x, p1.z - q.z));
       if (d < dr) dr = d, center = q;
     }
   const double r0 = std::hypot(p0.x - center.x, p0.z - center.z);
@@ -168,7 +170,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   // deviation for this arc, or the allowance when that is larger.
   double machine = 0.0;
   if (o_.chord_allowance_mm > 0) {
-    const std::size_t segs = std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
+    const std::size_t segs =
+        std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
     if (j - i < o_.min_segments) return std::nullopt;
     machine = std::max(o_.chord_allowance_mm,
                        r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
@@ -197,8 +200,10 @@ std::vector<PassVertex> Fitter::run() {
     int misses = 0;
     for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
       if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
-      if (const auto fit = band_fit(i, j, tangent)) feasible.push_back({j, *fit}), misses = 0;
-      else if (++misses >= 3) break;
+      if (const auto fit = band_fit(i, j, tangent))
+        feasible.push_back({j, *fit}), misses = 0;
+      else if (++misses >= 3)
+        break;
     }
     // The longest band fit first, then half as long, then the shortest.
     std::vector<std::size_t> tries;
@@ -235,7 +240,10 @@ std::vector<PassVertex> fit_pass_arcs(std::span<const Point3> pts, std::span<con
 
 Move pass_arc_move(const Point3& start, const Point3& end, const Point3& center, Plane plane,
                    const Point3& through, double feed_mm_per_min) {
-  Move m{.kind = MoveKind::arc_cw, .end = end, .center = center, .plane = plane,
+  Move m{.kind = MoveKind::arc_cw,
+         .end = end,
+         .center = center,
+         .plane = plane,
          .feed_mm_per_min = feed_mm_per_min};
   const auto miss = [&](const Move& arc) {
     const Point3 q = arc_point(start, arc, 0.5);

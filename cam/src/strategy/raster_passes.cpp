@@ -6,7 +6,6 @@
 #include <memory>
 #include <mutex>
 #include <span>
-#include <thread>
 
 #include "basso/base/parallel.h"
 #include "basso/cam/cl/gouge_check.h"
@@ -243,9 +242,6 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const Heightfield work = o.along_y ? transposed(field) : Heightfield{};
   const Heightfield& w = o.along_y ? work : field;
   const auto lines = pass_lines(w.rows, o.step_samples);
-  const int threads = std::max(
-      1, std::min<int>(o.threads > 0 ? o.threads : current_executor().concurrency(),
-                       static_cast<int>(lines.size())));
   PassGroup group;
   std::vector<std::vector<Section>> line_sections(lines.size());
   // Machining boundary "relief": only where the cutter (with the allowance) reaches the part; gaps
@@ -254,7 +250,7 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const double reach_mm = tool.radius_mm() + cl.stock_to_leave_mm;
   const auto reach = limited ? part_reach(w, reach_mm) : std::vector<unsigned char>{};
   const int bridge = static_cast<int>(std::ceil(tool.diameter_mm / w.pitch_mm));
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex m;
   Error first_error;
   bool failed = false;
@@ -262,32 +258,33 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   one.threads = 1;
   const GougeCheckOptions gouge_options{.border = cl.border, .stock_to_leave_mm = cl.stock_to_leave_mm};
   const GougeChecker pass_check(w, tool, gouge_options);
-  const auto work_fn = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < lines.size();) {
-      auto row = cutter_location_row(w, tool, lines[i], one);
-      if (!row) {
-        std::lock_guard lock(m);
-        if (!failed) failed = true, first_error = row.error();
-        return;
-      }
-      const std::span<const float> cl_line(*row);
-      const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
-                                     : std::span<const unsigned char>{};
-      for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
-        line_sections[i].push_back(
-            make_pass(cl_line.subspan(from, to - from + 1), from, lines[i], w, pass_check, o));
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (o.progress && (d % 8 == 0 || d == lines.size())) {
-        std::lock_guard lock(m);
-        o.progress(o.progress_offset + o.progress_scale * static_cast<double>(d) / lines.size());
-      }
+  // One pass line: its CL row, cut runs and sections (independent of every other line).
+  const auto one_line = [&](std::size_t i) {
+    auto row = cutter_location_row(w, tool, lines[i], one);
+    if (!row) {
+      std::lock_guard lock(m);
+      if (!failed) failed = true, first_error = row.error();
+      return;
+    }
+    const std::span<const float> cl_line(*row);
+    const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
+                                   : std::span<const unsigned char>{};
+    for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
+      line_sections[i].push_back(
+          make_pass(cl_line.subspan(from, to - from + 1), from, lines[i], w, pass_check, o));
+    const std::size_t d = done.fetch_add(1) + 1;
+    if (o.progress && (d % 8 == 0 || d == lines.size())) {
+      std::lock_guard lock(m);
+      o.progress(o.progress_offset + o.progress_scale * static_cast<double>(d) / lines.size());
     }
   };
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work_fn);
-    work_fn();
-  }
+  // Lines cost unevenly (walls need repairs, arcs checks): pulled one at a time by the workers.
+  parallel_for(
+      static_cast<int>(lines.size()),
+      [&](int begin, int end, int) {
+        for (int i = begin; i < end; ++i) one_line(static_cast<std::size_t>(i));
+      },
+      {.max_workers = std::max(0, o.threads), .chunk = 1});
   if (failed) return std::unexpected(first_error);
   for (auto& sections : line_sections)
     for (auto& sec : sections) group.sections.push_back(std::move(sec));

@@ -15,7 +15,7 @@ struct PassGroupOptions {
   int step_samples = 1;          // every k-th line (plus the last)
   double tolerance_mm = 0.01;    // simplification chord tolerance
   CutDirection cut = CutDirection::zigzag;
-  int threads = 0;               // 0 = hardware threads
+  int threads = 0;               // most workers, 0 = the current executor's (base/parallel.h)
   std::function<void(double)> progress;
   double progress_scale = 1.0, progress_offset = 0.0;  // reported = offset + scale * fraction
   bool along_y = false;          // passes along Y (one per selected column) instead of X
