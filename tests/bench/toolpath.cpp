@@ -31,13 +31,13 @@
 
 #include "basso/cam/arc_geometry.h"
 #include "basso/cam/cl/cl_map.h"
+#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
-#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/job_spec.h"
 #include "basso/cam/simulate/machine_profile.h"
-#include "basso/cam/strategy/raster.h"
 #include "basso/cam/simulate/run_time_planner.h"
+#include "basso/cam/strategy/raster.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
 
@@ -54,7 +54,8 @@ std::string relief_png() {
   static const std::string path = [] {
     const fs::path p = fs::temp_directory_path() / "basso_bench_relief.png";
     if (!fs::exists(p)) {
-      const std::string cmd = "/usr/bin/python3 " + kScript + " make-relief " + p.string() + " 1000";
+      const std::string cmd =
+          "/usr/bin/python3 " + kScript + " make-relief " + p.string() + " 1000";
       if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "cannot make %s\n", p.c_str());
     }
     return p.string();
@@ -164,7 +165,12 @@ void BM_PeerJob(benchmark::State& state) {
   // Zero gouge, checked outside the timing with the exact swept envelope of every move.
   state.counters["max_gouge_um"] = max_gouge_mm(tp, field) * 1000.0;
 }
-BENCHMARK(BM_PeerJob)->Arg(0)->Arg(1)->ArgName("linuxcnc")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PeerJob)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("linuxcnc")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The CL rows the raster needs (201 of 1000), without simplification or G-code.
 void BM_PeerJobClRowsOnly(benchmark::State& state) {
@@ -179,15 +185,17 @@ void BM_PeerJobClRowsOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_PeerJobClRowsOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// LinuxCNC's image-to-gcode on the same picture and job, through tests/bench/image_to_gcode_peer.py.
+// LinuxCNC's image-to-gcode on the same picture and job, through
+// tests/bench/image_to_gcode_peer.py.
 void BM_ImageToGcode(benchmark::State& state) {
   const fs::path out = fs::temp_directory_path() / "basso_bench_peer.ngc";
   const fs::path json = fs::temp_directory_path() / "basso_bench_peer.json";
-  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + relief_png() + " " + out.string() +
-                          " > " + json.string();
+  const std::string cmd = "/usr/bin/python3 " + kScript + " run " + relief_png() + " " +
+                          out.string() + " > " + json.string();
   for (auto _ : state) {
     if (std::system(cmd.c_str()) != 0) {
-      state.SkipWithError("image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
+      state.SkipWithError(
+          "image-to-gcode failed: is linuxcnc-uspace with python3-numpy installed?");
       return;
     }
     std::ifstream in(json);
@@ -261,12 +269,14 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
           std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
       // Arcs: fine chords, interpolated like the lines.
       std::vector<Point3> path{a};
-      if (is_arc(m)) for (const Point3& q : arc_chords(a, m, 1e-5)) path.push_back(q);
-      else path.push_back(b);
+      if (is_arc(m))
+        for (const Point3& q : arc_chords(a, m, 1e-5)) path.push_back(q);
+      else
+        path.push_back(b);
       std::size_t seg = 0;
       const bool up = b.x > a.x;
-      for (int c = std::max(0, up ? c0 : c1); up ? c <= std::min(field.cols - 1, c1) : c >= std::max(0, c0);
-           c += up ? 1 : -1) {
+      for (int c = std::max(0, up ? c0 : c1);
+           up ? c <= std::min(field.cols - 1, c1) : c >= std::max(0, c0); c += up ? 1 : -1) {
         const double x = field.x_mm(c);
         while (seg + 2 < path.size() && (up ? path[seg + 1].x < x : path[seg + 1].x > x)) ++seg;
         const Point3 &p = path[seg], &q = path[seg + 1];
@@ -390,13 +400,15 @@ void BM_ImageToGcodePhoto(benchmark::State& state) {
   // speed = the peer's convert() CPU over basso's plan + G-code CPU.
   if (auto it = basso_photo_figures().find(which); it != basso_photo_figures().end()) {
     auto& mine = it->second;
-    for (const char* key : {"bytes", "planned_s_grbl-defaults", "planned_s_hobby-router",
-                            "cutting_mm", "rapid_mm"})
+    for (const char* key :
+         {"bytes", "planned_s_grbl-defaults", "planned_s_hobby-router", "cutting_mm", "rapid_mm"})
       if (state.counters.count(key) && state.counters[key].value > 0)
-        state.counters[std::string("basso_over_peer_") + key] = mine[key] / state.counters[key].value;
+        state.counters[std::string("basso_over_peer_") + key] =
+            mine[key] / state.counters[key].value;
     state.counters["basso_retracts"] = mine["retracts"];
     if (mine["process_cpu_ms"] > 0)
-      state.counters["speedup_cpu"] = state.counters["process_cpu_ms"].value / mine["process_cpu_ms"];
+      state.counters["speedup_cpu"] =
+          state.counters["process_cpu_ms"].value / mine["process_cpu_ms"];
   }
 }
 BENCHMARK(BM_ImageToGcodePhoto)

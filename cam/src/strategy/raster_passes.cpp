@@ -65,8 +65,10 @@ template <class Gouge>
 double least_lift(const Gouge& gouge, double t_max) {
   double lo = 0.0, hi = t_max;
   while (hi - lo > 5e-5)
-    if (const double mid = 0.5 * (lo + hi); gouge(mid) <= kGougeTolMm) hi = mid;
-    else lo = mid;
+    if (const double mid = 0.5 * (lo + hi); gouge(mid) <= kGougeTolMm)
+      hi = mid;
+    else
+      lo = mid;
   return hi;
 }
 
@@ -140,7 +142,9 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   for (int k = 0; k < n; ++k) s[k] = k * work.pitch_mm, z[k] = cl_line[k] + lift;
   const auto kept = simplify_in_band(s, z, o.tolerance_mm - lift);
   const double across = work.y_mm(line);
-  const auto at = [&](int index, double height) { return Point3{work.x_mm(first + index), across, height}; };
+  const auto at = [&](int index, double height) {
+    return Point3{work.x_mm(first + index), across, height};
+  };
   // Exact and cheap: along a lattice line the CL between two samples never exceeds the larger of
   // theirs (append_repaired), so a step whose lower end is at or above that is gouge-free; only
   // the other steps go to the swept test.
@@ -188,7 +192,8 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
       if (v.arc) {
         shape.center = real(v.center), shape.plane = plane;
         shape.kind =
-            pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0).kind;
+            pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0)
+                .kind;
       }
       sec.arcs.push_back(shape);
     }
@@ -218,8 +223,10 @@ std::vector<std::pair<int, int>> cut_runs(std::span<const unsigned char> reach, 
     int end = k;
     while (end + 1 < n && reach[end + 1]) ++end;
     const int from = std::max(0, k - 1), to = std::min(n - 1, end + 1);
-    if (!runs.empty() && from - runs.back().second <= bridge) runs.back().second = to;
-    else runs.push_back({from, to});
+    if (!runs.empty() && from - runs.back().second <= bridge)
+      runs.back().second = to;
+    else
+      runs.push_back({from, to});
     k = end + 1;
   }
   return runs;
@@ -256,7 +263,8 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   bool failed = false;
   ClMapOptions one = cl;
   one.threads = 1;
-  const GougeCheckOptions gouge_options{.border = cl.border, .stock_to_leave_mm = cl.stock_to_leave_mm};
+  const GougeCheckOptions gouge_options{.border = cl.border,
+                                        .stock_to_leave_mm = cl.stock_to_leave_mm};
   const GougeChecker pass_check(w, tool, gouge_options);
   // One pass line: its CL row, cut runs and sections (independent of every other line).
   const auto one_line = [&](std::size_t i) {
@@ -279,12 +287,11 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
     }
   };
   // Lines cost unevenly (walls need repairs, arcs checks): pulled one at a time by the workers.
-  parallel_for(
-      static_cast<int>(lines.size()),
-      [&](int begin, int end, int) {
-        for (int i = begin; i < end; ++i) one_line(static_cast<std::size_t>(i));
-      },
-      {.max_workers = std::max(0, o.threads), .chunk = 1});
+  parallel_for(static_cast<int>(lines.size()),
+               [&](int begin, int end, int) {
+                 for (int i = begin; i < end; ++i) one_line(static_cast<std::size_t>(i));
+               },
+               {.max_workers = std::max(0, o.threads), .chunk = 1});
   if (failed) return std::unexpected(first_error);
   for (auto& sections : line_sections)
     for (auto& sec : sections) group.sections.push_back(std::move(sec));

@@ -12,15 +12,15 @@
 namespace basso::cam::detail {
 
 struct PassGroupOptions {
-  int step_samples = 1;          // every k-th line (plus the last)
-  double tolerance_mm = 0.01;    // simplification chord tolerance
+  int step_samples = 1;        // every k-th line (plus the last)
+  double tolerance_mm = 0.01;  // simplification chord tolerance
   CutDirection cut = CutDirection::zigzag;
-  int threads = 0;               // most workers, 0 = the current executor's (base/parallel.h)
+  int threads = 0;  // most workers, 0 = the current executor's (base/parallel.h)
   std::function<void(double)> progress;
   double progress_scale = 1.0, progress_offset = 0.0;  // reported = offset + scale * fraction
-  bool along_y = false;          // passes along Y (one per selected column) instead of X
-  bool limit_to_mask = false;    // cut only where the cutter reaches a sample inside the mask
-  bool arcs = false;             // refit passes with arcs in the pass plane (pass_arcs.h)
+  bool along_y = false;        // passes along Y (one per selected column) instead of X
+  bool limit_to_mask = false;  // cut only where the cutter reaches a sample inside the mask
+  bool arcs = false;           // refit passes with arcs in the pass plane (pass_arcs.h)
   double arc_chord_allowance_mm = 0.002;  // PassArcOptions::chord_allowance_mm
   int arc_min_segments = 3;               // PassArcOptions::min_segments
 };

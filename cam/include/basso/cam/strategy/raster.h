@@ -19,20 +19,20 @@ enum class RasterAxis { x, y, xy };
 std::string_view to_string(RasterAxis axis);
 
 struct RasterOptions {
-  RasterAxis axis = RasterAxis::x;       // pass direction
+  RasterAxis axis = RasterAxis::x;  // pass direction
   CutDirection cut = CutDirection::zigzag;
   // Distance between passes, mm. 0 = from scallop_height_mm when that is > 0, else the tool's
   // default stepover. Range: > 0 and <= the tool diameter when given.
   double stepover_mm = 0.0;
-  double scallop_height_mm = 0.0;        // target scallop height, mm (>= 0, 0 = unused)
-  double tolerance_mm = 0.01;            // chord tolerance of the simplification, mm (>= 0)
-  double stock_to_leave_mm = 0.0;        // finishing allowance, mm (>= 0)
+  double scallop_height_mm = 0.0;  // target scallop height, mm (>= 0, 0 = unused)
+  double tolerance_mm = 0.01;      // chord tolerance of the simplification, mm (>= 0)
+  double stock_to_leave_mm = 0.0;  // finishing allowance, mm (>= 0)
   BorderMode border = BorderMode::open_air;
   // stock (default): passes cross the whole field; relief: passes are cut into runs where the
   // cutter reaches the mask's part (gaps under one tool diameter are cut through).
   MachiningBoundary boundary = MachiningBoundary::stock;
-  double safe_z_mm = 5.0;                // retract height above the stock top, mm (> 0)
-  double max_stay_down_mm = 0.0;         // longest link at depth, mm; 0 = 2 x stepover
+  double safe_z_mm = 5.0;         // retract height above the stock top, mm (> 0)
+  double max_stay_down_mm = 0.0;  // longest link at depth, mm; 0 = 2 x stepover
   // Arcs in the pass plane (G2/G3 in G18 for X passes, G19 for Y passes) where they stay within
   // the tolerance band and pass the exact swept gouge check, longer lines elsewhere. Default on.
   bool arcs = true;
