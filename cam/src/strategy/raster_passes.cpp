@@ -6,12 +6,12 @@
 #include <memory>
 #include <mutex>
 #include <span>
-#include <thread>
 
 #include "basso/base/parallel.h"
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/path_simplify.h"
 #include "strategy/distance_transform.h"
+#include "strategy/pass_arcs.h"
 
 namespace basso::cam::detail {
 
@@ -176,13 +176,36 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
     }
   }
   Section sec;
-  sec.points.reserve(pts.size());
-  for (const auto& p : pts) sec.points.push_back(o.along_y ? Point3{p.y, p.x, p.z} : p);
+  const auto real = [&](const Point3& p) { return o.along_y ? Point3{p.y, p.x, p.z} : p; };
+  if (o.arcs) {
+    const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
+                              .lift_mm = lift,
+                              .chord_allowance_mm = o.arc_chord_allowance_mm,
+                              .min_segments = o.arc_min_segments};
+    const auto fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
+    const Plane plane = o.along_y ? Plane::yz : Plane::xz;
+    for (std::size_t k = 0; k < fitted.size(); ++k) {
+      const PassVertex& v = fitted[k];
+      sec.points.push_back(real(v.p));
+      if (k == 0) continue;
+      SectionArc shape;
+      if (v.arc) {
+        shape.center = real(v.center), shape.plane = plane;
+        shape.kind =
+            pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0)
+                .kind;
+      }
+      sec.arcs.push_back(shape);
+    }
+  } else {
+    sec.points.reserve(pts.size());
+    for (const auto& p : pts) sec.points.push_back(real(p));
+  }
   // One-way: with an M3 spindle the not-yet-cut side (next pass, +Y for X passes, +X for Y
   // passes) must be on the cutter's right for climb milling: X passes run -X, Y passes run +Y.
   const bool forward = o.along_y == (o.cut == CutDirection::climb);
   sec.reversible = o.cut == CutDirection::zigzag;
-  if (!sec.reversible && !forward) std::reverse(sec.points.begin(), sec.points.end());
+  if (!sec.reversible && !forward) reverse_section(sec);
   return sec;
 }
 
@@ -226,9 +249,6 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const Heightfield work = o.along_y ? transposed(field) : Heightfield{};
   const Heightfield& w = o.along_y ? work : field;
   const auto lines = pass_lines(w.rows, o.step_samples);
-  const int threads =
-      std::max(1, std::min<int>(o.threads > 0 ? o.threads : current_executor().concurrency(),
-                                static_cast<int>(lines.size())));
   PassGroup group;
   std::vector<std::vector<Section>> line_sections(lines.size());
   // Machining boundary "relief": only where the cutter (with the allowance) reaches the part; gaps
@@ -237,7 +257,7 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const double reach_mm = tool.radius_mm() + cl.stock_to_leave_mm;
   const auto reach = limited ? part_reach(w, reach_mm) : std::vector<unsigned char>{};
   const int bridge = static_cast<int>(std::ceil(tool.diameter_mm / w.pitch_mm));
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex m;
   Error first_error;
   bool failed = false;
@@ -246,32 +266,32 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const GougeCheckOptions gouge_options{.border = cl.border,
                                         .stock_to_leave_mm = cl.stock_to_leave_mm};
   const GougeChecker pass_check(w, tool, gouge_options);
-  const auto work_fn = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < lines.size();) {
-      auto row = cutter_location_row(w, tool, lines[i], one);
-      if (!row) {
-        std::lock_guard lock(m);
-        if (!failed) failed = true, first_error = row.error();
-        return;
-      }
-      const std::span<const float> cl_line(*row);
-      const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
-                                     : std::span<const unsigned char>{};
-      for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
-        line_sections[i].push_back(
-            make_pass(cl_line.subspan(from, to - from + 1), from, lines[i], w, pass_check, o));
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (o.progress && (d % 8 == 0 || d == lines.size())) {
-        std::lock_guard lock(m);
-        o.progress(o.progress_offset + o.progress_scale * static_cast<double>(d) / lines.size());
-      }
+  // One pass line: its CL row, cut runs and sections (independent of every other line).
+  const auto one_line = [&](std::size_t i) {
+    auto row = cutter_location_row(w, tool, lines[i], one);
+    if (!row) {
+      std::lock_guard lock(m);
+      if (!failed) failed = true, first_error = row.error();
+      return;
+    }
+    const std::span<const float> cl_line(*row);
+    const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
+                                   : std::span<const unsigned char>{};
+    for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
+      line_sections[i].push_back(
+          make_pass(cl_line.subspan(from, to - from + 1), from, lines[i], w, pass_check, o));
+    const std::size_t d = done.fetch_add(1) + 1;
+    if (o.progress && (d % 8 == 0 || d == lines.size())) {
+      std::lock_guard lock(m);
+      o.progress(o.progress_offset + o.progress_scale * static_cast<double>(d) / lines.size());
     }
   };
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work_fn);
-    work_fn();
-  }
+  // Lines cost unevenly (walls need repairs, arcs checks): pulled one at a time by the workers.
+  parallel_for(static_cast<int>(lines.size()),
+               [&](int begin, int end, int) {
+                 for (int i = begin; i < end; ++i) one_line(static_cast<std::size_t>(i));
+               },
+               {.max_workers = std::max(0, o.threads), .chunk = 1});
   if (failed) return std::unexpected(first_error);
   for (auto& sections : line_sections)
     for (auto& sec : sections) group.sections.push_back(std::move(sec));
