@@ -1,6 +1,6 @@
 # basso_core: Heightfield, Mesh, image/heightmap/mesh IO, relief algorithms, Poisson solver,
-# shaded previews. Builds on basso_base. The picture codecs (libpng, libjpeg-turbo, libtiff) and
-# FFTW are private: only .cpp adapters see them. No OpenCV imgcodecs: they pull in ~140 shared
+# shaded previews. Builds on basso_base. The picture codecs (libpng, libjpeg-turbo, libtiff,
+# libdeflate) and FFTW are private: only .cpp adapters see them. No OpenCV imgcodecs: they pull in ~140 shared
 # libraries (GDAL, HDF5, …) and cost 0.2 s at every start of `basso` (issue 12, item 6).
 file(GLOB BASSO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(basso_core ${BASSO_CORE_SOURCES})
@@ -10,12 +10,14 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+# libdeflate: the PNG writer's whole-buffer deflate (src/png_encode.cpp).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(nlohmann_json 3 REQUIRED)
 # OpenCV's core + imgproc only (no imgcodecs, which is what pulls in GDAL, HDF5, ...): the line
 # drawings' Gaussian, Canny, morphology, components and contours (src/line_drawing.cpp).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_link_libraries(basso_core PUBLIC basso_base Eigen3::Eigen Threads::Threads
-                                 PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF PkgConfig::FFTW3F
+                                 PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF PkgConfig::FFTW3F PkgConfig::LIBDEFLATE
                                          nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 target_include_directories(basso_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 basso_warnings(basso_core)

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libfftw3-dev
-  libpng-dev libjpeg62-turbo-dev libtiff-dev   # picture codecs of basso_core
+  libpng-dev libjpeg62-turbo-dev libtiff-dev libdeflate-dev   # picture codecs of basso_core
   libopencv-dev                       # only the relief benchmark's plain-OpenCV peer uses it
   libboost-dev libboost-system-dev
   nlohmann-json3-dev libmodbus-dev libsqlite3-dev

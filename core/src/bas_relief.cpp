@@ -57,6 +57,7 @@ std::optional<std::unexpected<Error>> check(const BasReliefOptions& o) {
       {"bilateral_sigma_space_px", o.bilateral_sigma_space_px, 50.0, "in (0, 50]"},
       {"bilateral_sigma_gray", o.bilateral_sigma_gray, inf, "> 0"},
       {"pitch_mm", o.pitch_mm, inf, "> 0"},
+      {"base_sigma_px", o.base_sigma_px, 1000.0, "in (0, 1000]"},
   };
   for (const Positive& p : positives)
     if (!std::isfinite(p.value) || !(p.value > 0.0) || p.value > p.max)
@@ -73,6 +74,7 @@ std::optional<std::unexpected<Error>> check(const BasReliefOptions& o) {
       {"presmooth_sigma_px", o.presmooth_sigma_px, 0.0, 20.0, false, false, "in [0, 20]"},
       {"noise_floor_factor", o.noise_floor_factor, 0.0, 100.0, false, false, "in [0, 100]"},
       {"tool_radius_mm", o.tool_radius_mm, 0.0, 1000.0, false, false, "in [0, 1000]"},
+      {"base_gain", o.base_gain, 0.0, 1.0, false, false, "in [0, 1]"},
   };
   for (const Bounded& b : bounded) {
     const bool low_ok = b.open_min ? b.value > b.min : b.value >= b.min;
@@ -178,8 +180,10 @@ inline float map_value(float u, const Mapping& m) {
 
 // z = depth·(n^(1/g) − 1) with n = map(u) on [begin, end) (eq. 3.8); g = 1 skips the power.
 BASSO_VECTOR_CLONES
-void depth_span(const float* u, std::size_t begin, std::size_t end, const Mapping& map, float depth,
-                float exponent, bool apply_gamma, float* z) {
+void depth_span(const float* __restrict u, std::size_t begin, std::size_t end,
+                const Mapping& mapping, float depth, float exponent, bool apply_gamma,
+                float* __restrict z) {
+  const Mapping map = mapping;  // a local copy: z cannot alias it, so the loops vectorise
   if (apply_gamma) {
     for (std::size_t i = begin; i < end; ++i) {
       const float n = map_value(u[i], map);
@@ -269,29 +273,55 @@ void normalise_to_depth(const float* u, const std::uint8_t* mask, int rows, int 
   });
 }
 
-// Tool-aware: z := closing of z by the ball, stretched back to [−depth, 0] over the part, until
-// the closing spans at least 99.9 % of the depth (at most 8 rounds; usually 2–4).
-void fit_to_tool(Heightfield& f, const BasReliefOptions& o, int workers) {
-  const float depth = static_cast<float>(o.depth_mm);
+// z := closing of (s·z) by the ball, shifted so that the part's top is at 0; returns its span.
+float close_scaled(const std::vector<float>& z0, float s, Heightfield& f, const BasReliefOptions& o,
+                   int workers) {
   const std::uint8_t* mask = f.mask.empty() ? nullptr : f.mask.data();
-  for (int round = 0; round < 8 && !o.cancel.cancelled(); ++round) {
-    detail::close_by_ball(f.heights.data(), f.rows, f.cols, f.pitch_mm, o.tool_radius_mm, workers);
-    const Range r = part_range(f.heights.data(), mask, f.rows, f.cols, workers);
-    const float span = r.max - r.min;
-    if (!(span > 0.0f)) break;
-    const float scale = depth / span;
-    for (std::size_t i = 0; i < f.size(); ++i)
-      f.heights[i] = mask != nullptr && mask[i] == 0 ? -depth : (f.heights[i] - r.max) * scale;
-    if (span >= 0.999f * depth) break;
-  }
+  for (std::size_t i = 0; i < f.size(); ++i) f.heights[i] = s * z0[i];
+  detail::close_by_ball(f.heights.data(), f.rows, f.cols, f.pitch_mm, o.tool_radius_mm, workers);
+  const Range r = part_range(f.heights.data(), mask, f.rows, f.cols, workers);
+  for (float& h : f.heights) h -= r.max;
+  return r.max - r.min;
 }
 
-// Optional edge-preserving pre-smoothing (smoothing.h), into a new buffer.
-std::vector<float> pre_smoothed(const GrayImage& image, const BasReliefOptions& o, int workers) {
-  std::vector<float> out(image.values.size());
-  detail::bilateral_filter(image.values.data(), image.rows, image.cols, o.bilateral_sigma_space_px,
-                           o.bilateral_sigma_gray, workers, out.data());
-  return out;
+// Tool-aware: the relief becomes the closing by the ball of the relief stretched by s, with s
+// chosen so that the closing spans the depth: span(s) = span(close(s·z)) grows with s, so s is
+// found by doubling and bisection to 0.1 % (usually s ≈ 1.1–1.5 after 10–14 closings), then the
+// result is stretched by the last ≤ 0.1 % and the background put at −depth. (Repeated
+// close-and-stretch rounds stall on pictures whose forms are all narrower than the ball.)
+void fit_to_tool(Heightfield& f, const BasReliefOptions& o, int workers) {
+  const float depth = static_cast<float>(o.depth_mm);
+  const std::vector<float> z0 = f.heights;
+  float lo = 1.0f, hi = 1.0f;
+  float span = close_scaled(z0, hi, f, o, workers);
+  if (!(span > 0.0f)) return;
+  while (span < depth && hi < 1024.0f && !o.cancel.cancelled()) {
+    lo = hi;
+    hi *= 2.0f;
+    span = close_scaled(z0, hi, f, o, workers);
+  }
+  for (int k = 0; k < 24 && !o.cancel.cancelled(); ++k) {
+    if (span >= 0.999f * depth && span <= depth) break;
+    const float mid = 0.5f * (lo + hi);
+    span = close_scaled(z0, mid, f, o, workers);
+    (span < depth ? lo : hi) = mid;
+  }
+  const std::uint8_t* mask = f.mask.empty() ? nullptr : f.mask.data();
+  const float scale = span > 0.0f ? depth / span : 1.0f;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    f.heights[i] = mask != nullptr && mask[i] == 0 ? -depth : f.heights[i] * scale;
+}
+
+// Edge-preserving pre-smoothing (smoothing.h): the full bilateral filter or its separable
+// approximation, into `out`.
+void pre_smooth(const GrayImage& image, const BasReliefOptions& o, int workers, float* out) {
+  if (o.bilateral)
+    detail::bilateral_filter(image.values.data(), image.rows, image.cols,
+                             o.bilateral_sigma_space_px, o.bilateral_sigma_gray, workers, out);
+  else
+    detail::separable_bilateral_filter(image.values.data(), image.rows, image.cols,
+                                       o.bilateral_sigma_space_px, o.bilateral_sigma_gray, workers,
+                                       out);
 }
 
 }  // namespace
@@ -307,6 +337,8 @@ BasReliefOptions wang2011_options(ReliefMode mode) {
   o.scaling = DepthScaling::min_max;
   o.presmooth_sigma_px = 0.0;
   o.noise_floor_factor = 0.0;
+  o.base_gain = 1.0;
+  o.edge_presmooth = false;
   return o;
 }
 
@@ -325,18 +357,21 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
   const int workers = detail::worker_count(options.threads, rows, samples);
   const std::uint8_t* mask = image.mask.empty() ? nullptr : image.mask.data();
 
-  std::vector<float> smoothed;
+  // Pre-smoothing into scratch buffers (reused between reliefs, huge pages when fresh).
+  std::optional<detail::Scratch> edge_smoothed, blurred;
   const float* values = image.values.data();
-  if (options.bilateral) {
-    smoothed = pre_smoothed(image, options, workers);
-    values = smoothed.data();
+  if (options.bilateral ||
+      (options.edge_presmooth && options.mode == ReliefMode::gradient)) {
+    edge_smoothed.emplace(samples);
+    pre_smooth(image, options, workers, edge_smoothed->data());
+    values = edge_smoothed->data();
     if (options.cancel.cancelled()) return stopped();
   }
   if (options.presmooth_sigma_px > 0.0 && options.mode == ReliefMode::gradient) {
-    std::vector<float> blurred(samples);
-    detail::gaussian_blur(values, rows, cols, options.presmooth_sigma_px, workers, blurred.data());
-    smoothed = std::move(blurred);
-    values = smoothed.data();
+    blurred.emplace(samples);
+    detail::gaussian_blur(values, rows, cols, options.presmooth_sigma_px, workers, blurred->data());
+    values = blurred->data();
+    edge_smoothed.reset();
     if (options.cancel.cancelled()) return stopped();
   }
 

@@ -191,6 +191,15 @@ void divide_by_eigenvalues(float* y, int n, float across, const float* along, fl
   for (int k = 1; k < n; ++k) y[k] *= scale / (across + along[k]);
 }
 
+// The same with the factor 1 − cut·band_across·band_along[k] of a SpectralCut.
+BASSO_VECTOR_CLONES
+void divide_and_cut(float* y, int n, float across, const float* along, float scale,
+                    float band_across, const float* band_along, float cut) {
+  const float c = cut * band_across;
+  y[0] = across != 0.0f ? y[0] * (scale / across) * (1.0f - c * band_along[0]) : 0.0f;
+  for (int k = 1; k < n; ++k) y[k] *= scale / (across + along[k]) * (1.0f - c * band_along[k]);
+}
+
 // Splits [0, rows) into blocks of kBlock rows over the workers; body(first_row, count, scratch).
 template <class Body>
 void for_blocks(int rows, int n, int workers, const LengthPlans& plans, Body&& body) {
@@ -228,7 +237,8 @@ void dct2_rows(const float* in, float* out, int rows, int n, bool transpose, int
 }
 
 void dct3_rows(const float* in, float* out, int rows, int n, bool transpose, int workers,
-               const float* eigen_along, const float* eigen_across, float scale) {
+               const float* eigen_along, const float* eigen_across, float scale,
+               SpectralCut band) {
   const auto plans = plans_for(n);
   const LengthPlans& p = *plans;
   for_blocks(rows, n, workers, p, [&](int first, int count, float* v, float* y, fftwf_complex* V) {
@@ -242,7 +252,11 @@ void dct3_rows(const float* in, float* out, int rows, int n, bool transpose, int
       if (eigen_along != nullptr) {  // fused Poisson step: Y / eigenvalue, staged in y
         float* staged = y + static_cast<std::size_t>(i) * n;
         std::memcpy(staged, Y, sizeof(float) * static_cast<std::size_t>(n));
-        divide_by_eigenvalues(staged, n, eigen_across[first + i], eigen_along, scale);
+        if (band.along != nullptr)
+          divide_and_cut(staged, n, eigen_across[first + i], eigen_along, scale,
+                         band.across[first + i], band.along, band.cut);
+        else
+          divide_by_eigenvalues(staged, n, eigen_across[first + i], eigen_along, scale);
         Y = staged;
       }
       dct3_twiddle(Y, n, p.cos_t.data(), p.sin_t.data(), Vi);

@@ -12,12 +12,21 @@ namespace basso::detail {
 // out may equal in when !transpose; with transpose, out (n × rows) gets Y of row r in column r.
 void dct2_rows(const float* in, float* out, int rows, int n, bool transpose, int workers);
 
+// A separable factor of the fused Poisson step (dct3_rows): 1 − cut·along[k]·across[r], e.g. a
+// heat-kernel low-pass exp(τμ_k)·exp(τμ_r) whose share `cut` of the signal is removed.
+struct SpectralCut {
+  const float* along = nullptr;   // length n, or null = no factor
+  const float* across = nullptr;  // length rows
+  float cut = 0.0f;
+};
+
 // The inverse of dct2_rows times n: x_j·n from Y (so dct3_rows(dct2_rows(x)) = n·x). When
 // `eigen_along` (length n) and `eigen_across` (length rows) are given, Y(r, k) is first multiplied
 // by scale / (eigen_across[r] + eigen_along[k]) (0 where that sum is 0) — the Poisson solver's
-// division by the Laplacian's eigenvalues, fused into this pass.
+// division by the Laplacian's eigenvalues, fused into this pass — and by the factor of `band`
+// when it has one.
 void dct3_rows(const float* in, float* out, int rows, int n, bool transpose, int workers,
                const float* eigen_along = nullptr, const float* eigen_across = nullptr,
-               float scale = 1.0f);
+               float scale = 1.0f, SpectralCut band = {});
 
 }  // namespace basso::detail

@@ -34,6 +34,7 @@ struct DecodedPicture {
 struct DecodeLimits {
   std::string_view name;       // for error messages
   double max_megapixels = 64;  // ImageLoadOptions::max_megapixels
+  bool jpeg_deblock = true;    // ImageLoadOptions::jpeg_deblock
   std::size_t max_alloc_bytes() const {
     return static_cast<std::size_t>(std::min(max_megapixels * 1e6 * 16.0 + 64e6, 1.6e10));
   }

@@ -106,7 +106,7 @@ Result<DecodedPicture> decode_checked(std::span<const std::byte> bytes, std::str
   if (bytes.size() > static_cast<std::size_t>(INT32_MAX))
     return fail(ErrorCode::too_large, "encoded image over 2 GiB", std::string(name));
 
-  const DecodeLimits limits{name, options.max_megapixels};
+  const DecodeLimits limits{name, options.max_megapixels, options.jpeg_deblock};
   Result<DecodedPicture> out = [&] {
     switch (header->format) {
       case ImageFormat::png:

@@ -9,7 +9,10 @@
 #include <csetjmp>
 #include <cstring>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "basso/core/deblock.h"
 #include "image_decode.h"
 
 namespace basso::detail {
@@ -63,6 +66,7 @@ int exif_orientation(const jpeg_saved_marker_ptr markers) {
 struct Layout {
   JDIMENSION width = 0, height = 0;
   int channels = 0, orientation = 1;
+  int dc_quantiser = 0;  // the luminance table's DC step, 0 when the file has none
 };
 
 bool read_header(jpeg_decompress_struct& cinfo, ErrorManager& err, const std::byte* data,
@@ -74,8 +78,9 @@ bool read_header(jpeg_decompress_struct& cinfo, ErrorManager& err, const std::by
   jpeg_read_header(&cinfo, TRUE);
   // Gray stays gray; everything else (YCbCr, RGB, CMYK/YCCK as RGB where libjpeg-turbo can) → RGB.
   cinfo.out_color_space = cinfo.jpeg_color_space == JCS_GRAYSCALE ? JCS_GRAYSCALE : JCS_RGB;
+  const JQUANT_TBL* luma = cinfo.quant_tbl_ptrs[0];
   out = {cinfo.image_width, cinfo.image_height, cinfo.out_color_space == JCS_GRAYSCALE ? 1 : 3,
-         exif_orientation(cinfo.marker_list)};
+         exif_orientation(cinfo.marker_list), luma != nullptr ? luma->quantval[0] : 0};
   return true;
 }
 
@@ -94,7 +99,7 @@ bool read_pixels(jpeg_decompress_struct& cinfo, ErrorManager& err, unsigned char
 // The stored pixels turned the way EXIF orientation `o` says the picture is meant to be seen:
 // 2 mirror, 3 rotate 180°, 4 flip, 5 transpose, 6 rotate 90° clockwise, 7 transverse,
 // 8 rotate 90° counter-clockwise.
-DecodedPicture oriented(const unsigned char* raw, int w, int h, int ch, int o) {
+DecodedPicture oriented(const std::vector<float>& raw, int w, int h, int ch, int o) {
   const bool swap = o >= 5;
   DecodedPicture p;
   p.width = swap ? h : w;
@@ -129,7 +134,7 @@ DecodedPicture oriented(const unsigned char* raw, int w, int h, int ch, int o) {
         default:
           break;
       }
-      const unsigned char* s = raw + (static_cast<std::size_t>(sy) * w + sx) * ch;
+      const float* s = raw.data() + (static_cast<std::size_t>(sy) * w + sx) * ch;
       float* d = p.samples.data() + (static_cast<std::size_t>(y) * p.width + x) * ch;
       for (int k = 0; k < ch; ++k) d[k] = s[k];
     }
@@ -162,9 +167,18 @@ Result<DecodedPicture> decode_jpeg(std::span<const std::byte> bytes, const Decod
   std::vector<unsigned char> raw(row_bytes * layout.height);
   if (!read_pixels(cinfo, err, raw.data(), row_bytes))
     return fail(ErrorCode::bad_format, std::string("corrupt JPEG data: ") + err.message, name);
-  DecodedPicture out =
-      oriented(raw.data(), static_cast<int>(layout.width), static_cast<int>(layout.height),
-               layout.channels, layout.orientation);
+  const int w = static_cast<int>(layout.width), h = static_cast<int>(layout.height);
+  std::vector<float> stored(raw.begin(), raw.end());
+  std::vector<unsigned char>().swap(raw);
+  if (limits.jpeg_deblock && layout.dc_quantiser > 0)  // in the coded orientation: blocks at (0, 0)
+    deblock_8x8(stored, w, h, layout.channels, jpeg_deblock_limits(layout.dc_quantiser));
+  DecodedPicture out;
+  if (layout.orientation == 1) {
+    out.width = w, out.height = h, out.channels = layout.channels;
+    out.samples = std::move(stored);
+  } else {
+    out = oriented(stored, w, h, layout.channels, layout.orientation);
+  }
   out.full_scale = 255.0f;
   return out;
 }

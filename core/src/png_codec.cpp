@@ -1,6 +1,7 @@
-// PNG through libpng (the reference implementation of ISO/IEC 15948): decoding for image_io /
-// heightmap_io and encoding for write_png. libpng reports errors by longjmp, so the functions
-// that call it keep only trivially destructible locals between setjmp and the libpng calls.
+// PNG decoding through libpng (the reference implementation of ISO/IEC 15948) for image_io /
+// heightmap_io, and write_png (encode_png is png_encode.cpp). libpng reports errors by longjmp,
+// so the functions that call it keep only trivially destructible locals between setjmp and the
+// libpng calls.
 #include <png.h>
 
 #include <csetjmp>
@@ -120,95 +121,6 @@ Result<DecodedPicture> decode_png(std::span<const std::byte> bytes, const Decode
 }
 
 }  // namespace detail
-
-namespace {
-
-struct Writer {
-  std::string* out;
-  char message[200];
-};
-
-void write_bytes(png_structp png, png_bytep data, png_size_t n) {
-  static_cast<Writer*>(png_get_io_ptr(png))->out->append(reinterpret_cast<const char*>(data), n);
-}
-void flush_nothing(png_structp) {}
-
-void on_write_error(png_structp png, png_const_charp text) {
-  auto* w = static_cast<Writer*>(png_get_error_ptr(png));
-  std::snprintf(w->message, sizeof w->message, "%s", text);
-  png_longjmp(png, 1);
-}
-
-bool write_all(png_structp png, png_infop info, const PngImage& image, const PngWriteOptions& o,
-               png_bytepp rows) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  static const int types[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
-                              PNG_COLOR_TYPE_RGB_ALPHA};
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-               static_cast<png_uint_32>(image.height), image.bit_depth, types[image.channels],
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, o.compression_level);
-  if (o.run_length) png_set_compression_strategy(png, 3 /* Z_RLE */);
-  // Level 0–1: the Sub filter only (cheap, and the best single filter for smooth fields);
-  // otherwise libpng's adaptive choice.
-  if (o.compression_level <= 1) png_set_filter(png, 0, PNG_FILTER_SUB);
-  png_write_info(png, info);
-  png_write_image(png, rows);
-  png_write_end(png, nullptr);
-  return true;
-}
-
-}  // namespace
-
-Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) {
-  auto bad = [](std::string message) {
-    return fail(ErrorCode::invalid_argument, std::move(message));
-  };
-  if (image.width < 1 || image.height < 1 || image.width > 0x7fffffff / 8)
-    return bad("PNG image is empty (" + std::to_string(image.width) + " x " +
-               std::to_string(image.height) + ")");
-  if (image.channels < 1 || image.channels > 4) return bad("PNG channels must be 1 to 4");
-  if (image.bit_depth != 8 && image.bit_depth != 16) return bad("PNG bit depth must be 8 or 16");
-  if (o.compression_level < 0 || o.compression_level > 9)
-    return bad("PNG compression level must be in [0, 9]");
-  const std::size_t count = static_cast<std::size_t>(image.width) * image.height * image.channels;
-  if (image.samples.size() != count)
-    return bad("PNG image holds " + std::to_string(image.samples.size()) + " samples, needs " +
-               std::to_string(count));
-  const std::size_t row_samples = static_cast<std::size_t>(image.width) * image.channels;
-  const int bytes = image.bit_depth / 8;
-  std::vector<unsigned char> raw(count * bytes);
-  if (bytes == 2) {
-    for (std::size_t i = 0; i < count; ++i) {  // PNG stores 16-bit samples big-endian
-      raw[2 * i] = static_cast<unsigned char>(image.samples[i] >> 8);
-      raw[2 * i + 1] = static_cast<unsigned char>(image.samples[i] & 0xFF);
-    }
-  } else {
-    for (std::size_t i = 0; i < count; ++i) {
-      if (image.samples[i] > 255)
-        return bad("PNG 8-bit sample " + std::to_string(image.samples[i]) + " over 255");
-      raw[i] = static_cast<unsigned char>(image.samples[i]);
-    }
-  }
-  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
-  for (int r = 0; r < image.height; ++r) rows[r] = raw.data() + r * row_samples * bytes;
-
-  std::string out;
-  Writer writer{&out, {}};
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, &writer, on_write_error, on_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  struct Cleanup {
-    png_structp* png;
-    png_infop* info;
-    ~Cleanup() { png_destroy_write_struct(png, info); }
-  } cleanup{&png, &info};
-  if (!info) return fail(ErrorCode::internal, "libpng could not start");
-  png_set_write_fn(png, &writer, write_bytes, flush_nothing);
-  if (!write_all(png, info, image, o, rows.data()))
-    return fail(ErrorCode::internal, std::string("PNG encoding failed: ") + writer.message);
-  return out;
-}
 
 Result<void> write_png(const PngImage& image, const std::string& path,
                        const PngWriteOptions& options) {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "dct_poisson.h"
 #include "dct_rows.h"
@@ -33,9 +34,18 @@ std::vector<float> laplacian_eigenvalues(int n) {
   return eigen;
 }
 
+// exp((σ²/2)·μ_k): the 1-D heat kernel of variance σ² in the DCT-II basis.
+std::vector<float> heat_kernel(const std::vector<float>& eigen, double sigma) {
+  std::vector<float> h(eigen.size());
+  for (std::size_t k = 0; k < eigen.size(); ++k)
+    h[k] = static_cast<float>(std::exp(0.5 * sigma * sigma * eigen[k]));
+  return h;
+}
+
 }  // namespace
 
-bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel) {
+bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const CancelToken& cancel,
+                            double base_sigma_px, double base_gain) {
   const std::vector<float> eigen_row = laplacian_eigenvalues(rows);
   const std::vector<float> eigen_col = laplacian_eigenvalues(cols);
   Scratch transposed(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
@@ -50,8 +60,15 @@ bool solve_poisson_in_place(float* data, int rows, int cols, int threads, const 
   // ÷ eigenvalue (the constant mode (0,0) → 0, so the mean of u is 0), inverse along y into
   // a[r][l], then inverse along x. dct3∘dct2 = n per dimension, hence the 1/(rows·cols).
   const float scale = 1.0f / (static_cast<float>(rows) * static_cast<float>(cols));
+  std::vector<float> base_row, base_col;
+  SpectralCut band;
+  if (base_gain < 1.0 && base_sigma_px > 0.0) {
+    base_row = heat_kernel(eigen_row, base_sigma_px);
+    base_col = heat_kernel(eigen_col, base_sigma_px);
+    band = {base_row.data(), base_col.data(), static_cast<float>(1.0 - base_gain)};
+  }
   dct3_rows(t, a, cols, rows, /*transpose=*/true, workers, eigen_row.data(), eigen_col.data(),
-            scale);
+            scale, band);
   if (cancel.cancelled()) return false;
   dct3_rows(a, a, rows, cols, /*transpose=*/false, workers);
   return true;

@@ -1,6 +1,10 @@
 // Per-thread pool behind detail::Scratch (dct_poisson.h).
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <utility>
 #include <vector>
 
@@ -10,9 +14,29 @@ namespace basso::detail {
 namespace {
 
 struct PooledBuffer {
-  std::unique_ptr<float[]> storage;
+  std::unique_ptr<float[], ScratchDeleter> storage;
   std::size_t capacity = 0;
 };
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+// `count` floats, uninitialised. Buffers of a huge page or more are aligned to 2 MiB and marked
+// MADV_HUGEPAGE, so the kernel backs them with transparent huge pages where it can: a fresh 4 MiB
+// buffer then costs 2 page faults instead of 1024 (a one-shot `basso relief` touches only fresh
+// pages). madvise failing (THP off) is harmless.
+float* allocate_floats(std::size_t count) {
+  const std::size_t bytes = count * sizeof(float);
+  if (bytes < kHugePage) {
+    auto* p = static_cast<float*>(std::malloc(bytes));
+    if (p == nullptr) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  auto* p = static_cast<float*>(std::aligned_alloc(kHugePage, rounded));
+  if (p == nullptr) throw std::bad_alloc();
+  madvise(p, rounded, MADV_HUGEPAGE);
+  return p;
+}
 
 constexpr std::size_t kPoolSize = 6;  // the relief pipeline holds at most 4 at once
 
@@ -22,6 +46,8 @@ std::vector<PooledBuffer>& pool() {
 }
 
 }  // namespace
+
+void ScratchDeleter::operator()(float* p) const { std::free(p); }
 
 Scratch::Scratch(std::size_t count) : count_(count) {
   auto& buffers = pool();
@@ -36,7 +62,7 @@ Scratch::Scratch(std::size_t count) : count_(count) {
     return;
   }
   capacity_ = std::max<std::size_t>(count, 1);
-  storage_ = std::make_unique_for_overwrite<float[]>(capacity_);
+  storage_.reset(allocate_floats(capacity_));
 }
 
 Scratch::~Scratch() {

@@ -36,6 +36,47 @@ void accumulate_tap(const float* centre, const float* shifted, int cols, float s
 
 }  // namespace
 
+void separable_bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
+                                double sigma_gray, int workers, float* out) {
+  const int radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));
+  const float range_scale =
+      static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::log(2.0));
+  std::vector<float> spatial(static_cast<std::size_t>(2 * radius + 1));
+  for (int k = -radius; k <= radius; ++k)
+    spatial[static_cast<std::size_t>(k + radius)] =
+        static_cast<float>(std::exp(-k * k / (2.0 * sigma_space_px * sigma_space_px)));
+  std::vector<float> across(static_cast<std::size_t>(rows) * cols);  // after the pass along x
+  parallel_rows(rows, workers, [&](int r0, int r1, int) {
+    std::vector<float> padded(static_cast<std::size_t>(cols + 2 * radius));
+    std::vector<float> acc(static_cast<std::size_t>(cols)), norm(static_cast<std::size_t>(cols));
+    for (int r = r0; r < r1; ++r) {
+      const float* row = values + static_cast<std::size_t>(r) * cols;
+      for (int p = 0; p < cols + 2 * radius; ++p) padded[p] = row[reflect101(p - radius, cols)];
+      std::fill(acc.begin(), acc.end(), 0.0f);
+      std::fill(norm.begin(), norm.end(), 0.0f);
+      for (int k = 0; k <= 2 * radius; ++k)
+        accumulate_tap(row, padded.data() + k, cols, spatial[k], range_scale, acc.data(),
+                       norm.data());
+      float* dst = across.data() + static_cast<std::size_t>(r) * cols;
+      for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
+    }
+  });
+  parallel_rows(rows, workers, [&](int r0, int r1, int) {
+    std::vector<float> acc(static_cast<std::size_t>(cols)), norm(static_cast<std::size_t>(cols));
+    for (int r = r0; r < r1; ++r) {
+      const float* centre = across.data() + static_cast<std::size_t>(r) * cols;
+      std::fill(acc.begin(), acc.end(), 0.0f);
+      std::fill(norm.begin(), norm.end(), 0.0f);
+      for (int k = -radius; k <= radius; ++k)
+        accumulate_tap(centre, across.data() + static_cast<std::size_t>(reflect101(r + k, rows)) * cols,
+                       cols, spatial[static_cast<std::size_t>(k + radius)], range_scale, acc.data(),
+                       norm.data());
+      float* dst = out + static_cast<std::size_t>(r) * cols;
+      for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
+    }
+  });
+}
+
 void bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
                       double sigma_gray, int workers, float* out) {
   const int radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));

@@ -15,6 +15,12 @@ namespace basso::detail {
 void bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
                       double sigma_gray, int workers, float* out);
 
+// The separable approximation of the same bilateral filter (Pham & van Vliet, "Separable
+// bilateral filtering for fast video preprocessing", ICME 2005): the 1-D filter along x, then
+// along y on that result, radius round(1.5 σ) each way — 2(2r + 1) taps instead of ~πr².
+void separable_bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
+                                double sigma_gray, int workers, float* out);
+
 // Separable Gaussian blur of σ pixels (radius ⌈3σ⌉, reflect-101 borders), `out` distinct.
 void gaussian_blur(const float* values, int rows, int cols, double sigma_px, int workers,
                    float* out);

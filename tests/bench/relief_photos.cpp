@@ -16,6 +16,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
 // jpeglib.h needs FILE and size_t declared first.
 #include <jpeglib.h>
 
@@ -265,7 +266,7 @@ void BM_photo_tool_aware(benchmark::State& state, const Inputs& in) {
 
 // One setting of the sweep: "thesis" or "default", then comma-separated key=value changes, e.g.
 // "default,lambda=3,sigma=4" (keys: lambda sigma presmooth floor alpha beta gamma tail boost
-// minmax bilateral).
+// minmax robust bilateral bspace bgray keep base).
 BasReliefOptions parse_setting(const std::string& text) {
   BasReliefOptions o = text.rfind("thesis", 0) == 0 ? wang2011_options() : BasReliefOptions{};
   std::size_t pos = text.find(',');
@@ -298,8 +299,18 @@ BasReliefOptions parse_setting(const std::string& text) {
       o.scaling = v != 0 ? DepthScaling::min_max : DepthScaling::robust;
     else if (key == "robust")
       o.scaling = v != 0 ? DepthScaling::robust : DepthScaling::min_max;
+    else if (key == "keep")
+      o.base_gain = v;
+    else if (key == "base")
+      o.base_sigma_px = v;
     else if (key == "bilateral")
       o.bilateral = v != 0;
+    else if (key == "edge")
+      o.edge_presmooth = v != 0;
+    else if (key == "bspace")
+      o.bilateral_sigma_space_px = v;
+    else if (key == "bgray")
+      o.bilateral_sigma_gray = v;
     else
       std::fprintf(stderr, "unknown sweep key %s\n", key.c_str());
     pos = next;
@@ -360,7 +371,11 @@ int write_1024(const std::string& dir) {
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--write-1024") return write_1024(argv[2]);
   static std::vector<std::pair<Photo, Inputs>> photos;
+  // BASSO_SWEEP_PHOTOS=kind,kind… limits the photos (to explore settings on a few).
+  const char* only = std::getenv("BASSO_SWEEP_PHOTOS");
   for (const Photo& p : kPhotos) {
+    if (only != nullptr && std::string(",") .append(only).append(",").find(std::string(",") + p.kind + ",") == std::string::npos)
+      continue;
     if (auto in = load_photo(p)) {
       photos.emplace_back(p, std::move(*in));
     } else {

@@ -139,6 +139,7 @@ TEST(ReliefScaling, PresmoothingAndNoiseFloorCalmSensorNoiseAgainstAnEdge) {
   };
   BasReliefOptions none;
   none.presmooth_sigma_px = 0.0;
+  none.edge_presmooth = false;
   none.noise_floor_factor = 0.0;
   BasReliefOptions smooth = none, floor = none;
   smooth.presmooth_sigma_px = 1.5;

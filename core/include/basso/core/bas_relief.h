@@ -80,17 +80,25 @@ struct BasReliefOptions {
   // linear mode.
   double gamma = 1.0;
 
+  // Base compression (after the Poisson solve, eq. 3.7): the relief's large-scale part — its heat-
+  // kernel blur at σ = base_sigma_px — is kept at base_gain, the rest (the detail) in full:
+  // Ir − (1 − g)·H_σ Ir. The depth then goes to the forms narrower than σ rather than to broad
+  // light and shade. Gradient and depth modes. base_gain: unitless, default 1 = off (measured,
+  // see docs/relief.md), range [0, 1]; base_sigma_px: pixels, default 32, range (0, 1000].
+  double base_gain = 1.0;
+  double base_sigma_px = 32.0;
+
   // Step 6 mapping (see DepthScaling). Default robust; min_max is the thesis.
   DepthScaling scaling = DepthScaling::robust;
   // robust: percentage of the part's samples in each tail (below the low / above the high
-  // percentile), compressed softly. Percent, default 8 (measured), range (0, 25).
-  double tail_percent = 8.0;
+  // percentile), compressed softly. Percent, default 10 (measured), range (0, 25).
+  double tail_percent = 10.0;
 
   // Gaussian pre-smoothing of the picture before the gradients, σ in pixels: removes JPEG block
   // edges and sensor noise at the finest scale that the unsharp mask would otherwise boost
   // sixfold. Gradient mode only (a depth map's jumps must stay one pixel wide for the silhouette
-  // test). 0 = off (thesis). Pixels, default 3 (measured), range [0, 20].
-  double presmooth_sigma_px = 3.0;
+  // test). 0 = off (thesis). Pixels, default 2 (measured, after edge_presmooth), range [0, 20].
+  double presmooth_sigma_px = 2.0;
 
   // Noise floor of the gradients as a multiple of the picture's measured noise σ (Immerkær 1996,
   // after pre-smoothing): G is scaled by |G|²/(|G|² + (k·σ)²), so gradients at the noise level
@@ -114,8 +122,15 @@ struct BasReliefOptions {
   // range (0, ∞).
   double silhouette_threshold = 0.05;
 
-  // Edge-preserving bilateral pre-smoothing of the input (for noisy photos). Default off.
+  // Edge-preserving bilateral pre-smoothing of the input (for noisy photos), the full 2-D filter
+  // over a disc. Default off.
   bool bilateral = false;
+  // Gradient mode: the separable bilateral filter (Pham & van Vliet 2005; the same σs and σr as
+  // below, 4× fewer taps) before the Gaussian pre-smoothing — it calms JPEG ringing and sensor
+  // noise along strong edges without blurring the edges, so that less Gaussian pre-smoothing is
+  // needed. Ignored when `bilateral` is set (the full filter runs instead). Default true
+  // (measured on photographs, docs/relief.md); the thesis has none.
+  bool edge_presmooth = true;
   // Bilateral spatial standard deviation, pixels. Default 3, range (0, 50].
   double bilateral_sigma_space_px = 3.0;
   // Bilateral range (gray-level) standard deviation, gray levels in [0, 1]. Default 0.1,

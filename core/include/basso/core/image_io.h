@@ -33,6 +33,9 @@ struct ImageLoadOptions {
   double max_megapixels = 64.0;
   // Largest accepted file, in MiB (read fully into memory before decoding). Default 1024, > 0.
   double max_file_mib = 1024.0;
+  // JPEG only: smooth the 8 × 8 block edges of the decoded picture (basso/core/deblock.h), with
+  // limits from the file's own luminance quantiser, before orientation and luminance. Default on.
+  bool jpeg_deblock = true;
 };
 
 // The container formats basso reads, recognised by their magic bytes.
