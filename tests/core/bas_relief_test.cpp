@@ -274,7 +274,8 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
                         {"bilateral_sigma_space_px", &BasReliefOptions::bilateral_sigma_space_px},
                         {"bilateral_sigma_gray", &BasReliefOptions::bilateral_sigma_gray},
                         {"pitch_mm", &BasReliefOptions::pitch_mm},
-                        {"tail_percent", &BasReliefOptions::tail_percent}};
+                        {"tail_percent", &BasReliefOptions::tail_percent},
+                        {"base_sigma_px", &BasReliefOptions::base_sigma_px}};
   const GrayImage image(4, 4, 0.5f);
   for (const Case& c : cases) {
     for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), c.field == std::string("lambda") ? -0.1 : 0.0}) {
@@ -309,6 +310,16 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
     options.*c.member = 0.0;
     EXPECT_TRUE(validate(options)) << c.field;
   }
+  for (const double bad : {std::nan(""), -0.1, 1.5}) {
+    options = {};
+    options.base_gain = bad;
+    EXPECT_EQ(validate(options).error().field, "base_gain") << bad;
+  }
+  options = {};
+  options.base_gain = 0.0;  // all of the base removed: allowed
+  EXPECT_TRUE(validate(options));
+  options.base_sigma_px = 1001.0;
+  EXPECT_EQ(validate(options).error().field, "base_sigma_px");
   options = {};
   options.tail_percent = 25.0;
   EXPECT_EQ(validate(options).error().field, "tail_percent");

@@ -201,7 +201,35 @@ TEST(ReliefScaling, ThesisSettingsAreReachable) {
   EXPECT_EQ(t.presmooth_sigma_px, 0.0);
   EXPECT_EQ(t.noise_floor_factor, 0.0);
   EXPECT_EQ(t.tool_radius_mm, 0.0);
+  EXPECT_EQ(t.base_gain, 1.0);
+  EXPECT_FALSE(t.edge_presmooth);
   EXPECT_TRUE(validate(t));
+}
+
+TEST(ReliefScaling, BaseCompressionKeepsTheDetailAndShrinksTheBroadForms) {
+  // Broad light (a ramp of 0.6 across the picture) carrying small bumps: keeping 30 % of the base
+  // (the heat-kernel blur at σ = 32 px) gives the bumps more of the depth — more fine-detail
+  // energy, each relief on its own range — and base_gain = 1 is exactly the relief without it.
+  GrayImage image(128, 128);
+  for (int r = 0; r < 128; ++r)
+    for (int c = 0; c < 128; ++c)
+      image.at(r, c) = static_cast<float>(0.2 + 0.6 * c / 127.0 +
+                                          0.03 * std::sin(c * 0.9) * std::sin(r * 0.7));
+  BasReliefOptions plain;
+  plain.depth_mm = 2.0;
+  plain.scaling = DepthScaling::min_max;  // the depth scale set by the whole relief
+  BasReliefOptions off = plain, compressed = plain;
+  off.base_sigma_px = 8.0;  // the scale alone changes nothing while base_gain = 1
+  compressed.base_gain = 0.3;
+  const Heightfield a = relief(image, plain), b = relief(image, off), c = relief(image, compressed);
+  EXPECT_EQ(a.heights, b.heights);
+  const double detail_plain = detail_energy(a, 8, 2.0), detail_compressed = detail_energy(c, 8, 2.0);
+  RecordProperty("detail_plain_compressed",
+                 std::to_string(detail_plain) + " " + std::to_string(detail_compressed));
+  EXPECT_GT(detail_compressed, 1.2 * detail_plain);
+  const HeightRange range = height_range(c);
+  EXPECT_EQ(range.max, 0.0f);
+  EXPECT_NEAR(range.min, -2.0f, 1e-5);
 }
 
 }  // namespace
