@@ -13,6 +13,7 @@
 //      bench_relief_photos --sweep [SETTING...]   (the option sweep that chose the defaults;
 //                                                    see parse_setting)
 //      bench_relief_photos --write-1024 DIR   (writes DIR/photo1024.{png,jpg} for the CLI timing)
+//      bench_relief_photos --jpeg 30   (JPEG deblocking: blockiness and relief error, off / on)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -340,6 +341,50 @@ void sweep(const std::vector<std::pair<Photo, Inputs>>& photos,
   }
 }
 
+// Ratio of the mean |step| across 8-pixel block boundaries to the mean |step| elsewhere, along
+// rows and columns of a picture on its own grid (1 = no blocks show).
+double blockiness(const GrayImage& g) {
+  double at = 0, off = 0;
+  long n_at = 0, n_off = 0;
+  for (int r = 0; r + 1 < g.rows; ++r)
+    for (int c = 0; c + 1 < g.cols; ++c) {
+      const double dx = std::fabs(g.at(r, c + 1) - g.at(r, c));
+      const double dy = std::fabs(g.at(r + 1, c) - g.at(r, c));
+      ((c + 1) % 8 == 0 ? at : off) += dx;
+      ++((c + 1) % 8 == 0 ? n_at : n_off);
+      // Rows are flipped by the decoder: the file's row boundaries are at g.rows − 8k.
+      ((g.rows - 1 - r) % 8 == 0 ? at : off) += dy;
+      ++((g.rows - 1 - r) % 8 == 0 ? n_at : n_off);
+    }
+  return (at / n_at) / (off / n_off);
+}
+
+// JPEG deblocking on real photographs (--jpeg QUALITY): per photo, the blockiness of the decoded
+// JPEG without and with deblocking, and the default gradient relief's JPEG error (as the noise
+// figure: RMS difference from the relief of the 8-bit picture, % of the depth) without and with.
+int jpeg_report(int quality) {
+  std::printf("quality %d: photo, blockiness raw / deblocked, relief error %% raw / deblocked\n",
+              quality);
+  for (const Photo& p : kPhotos) {
+    auto picture = load_gray_image(p.path);
+    if (!picture) continue;
+    const GrayImage eight = quantised(*picture);
+    const std::string jpeg = gray_jpeg(eight, quality);
+    ImageLoadOptions raw_options;
+    raw_options.jpeg_deblock = false;
+    auto raw = decode_gray_image(std::as_bytes(std::span(jpeg)), "raw.jpg", raw_options);
+    auto smooth = decode_gray_image(std::as_bytes(std::span(jpeg)), "deblocked.jpg");
+    if (!raw || !smooth) return 1;
+    const BasReliefOptions o = with_depth({});
+    const Heightfield clean = *make_bas_relief(on_grid(eight), o);
+    const double e_raw = noise_percent(clean, *make_bas_relief(on_grid(*raw), o));
+    const double e_smooth = noise_percent(clean, *make_bas_relief(on_grid(*smooth), o));
+    std::printf("%-13s %5.2f / %5.2f   %5.2f / %5.2f\n", p.kind, blockiness(*raw),
+                blockiness(*smooth), e_raw, e_smooth);
+  }
+  return 0;
+}
+
 // A real photograph at 1024 × 1024 for the whole-process CLI timing: the astronaut portrait
 // (512²) enlarged by the cubic resampler, as colour-free 8-bit PNG and JPEG (q90).
 int write_1024(const std::string& dir) {
@@ -370,6 +415,7 @@ int write_1024(const std::string& dir) {
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--write-1024") return write_1024(argv[2]);
+  if (argc == 3 && std::string(argv[1]) == "--jpeg") return jpeg_report(std::stoi(argv[2]));
   static std::vector<std::pair<Photo, Inputs>> photos;
   // BASSO_SWEEP_PHOTOS=kind,kind… limits the photos (to explore settings on a few).
   const char* only = std::getenv("BASSO_SWEEP_PHOTOS");
