@@ -15,6 +15,7 @@
 #include "basso/core/bas_relief.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
+#include "basso/core/relief_from_picture.h"
 #include "basso/core/resample.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
@@ -230,15 +231,10 @@ int run_job(const ReliefJob& job) {
   const auto start = std::chrono::steady_clock::now();
   auto picture = load_gray_image(job.input, job.image);
   if (!picture) return report_error(kName, picture.error());
-  auto grid = grid_for_picture(picture->rows, picture->cols, job.grid);
-  if (!grid) return report_error(kName, as_cli_error(grid.error()));
-  BasReliefOptions relief_options = job.relief;
-  relief_options.pitch_mm = grid->pitch_mm;
-  auto valid = validate(relief_options);
-  if (!valid) return report_error(kName, as_cli_error(valid.error()));
-  auto samples = resample(*picture, grid->rows, grid->cols);
-  if (!samples) return report_error(kName, samples.error());
-  auto relief = job.kind == ReliefKind::bas ? make_bas_relief(*samples, *valid) : make_sunken(job.kind, *samples, *valid);
+  ReliefMaker maker;
+  if (job.kind != ReliefKind::bas)
+    maker = [&job](const GrayImage& samples, const BasReliefOptions& options) { return make_sunken(job.kind, samples, options); };
+  auto relief = relief_from_picture(*picture, job.grid, job.relief, {}, maker);
   if (!relief) return report_error(kName, as_cli_error(relief.error()));
 
   const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();

@@ -1,11 +1,10 @@
-// The relief stage: job spec "relief" section, picture → bas relief → relief artifacts.
+// The relief artifacts of LibraryPipeline: report["relief"] (and report["mesh"]), the relief
+// files, and relief.stl made on demand.
 #include <atomic>
 #include <functional>
 #include <thread>
 
-#include "basso/cam/relief_tool.h"
 #include "basso/core/heightmap_io.h"
-#include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "basso/server/durable_file.h"
@@ -17,153 +16,43 @@ using nlohmann::json;
 
 namespace {
 
-Error spec_error(const std::string& field, std::string message) {
-  Error e{ErrorCode::invalid_spec, std::move(message)};
-  e.field = "bas_relief." + field;
-  return e;
-}
-
-struct FinishingBall {
-  std::string name;        // the finishing operation's tool, "" when none
-  double radius_mm = 0.0;  // its ball tip, 0 when it has none or tool_aware is false
-};
-
-// The job's finishing operation's tool (cam/relief_tool.h), for the tool-aware relief.
-Result<FinishingBall> finishing_ball_radius(const GenerationRequest& request,
-                                            const ReliefSpec& spec) {
-  if (!spec.tool_aware) return FinishingBall{};
-  auto library = daemon_tool_library(request.tools_file);
-  if (!library) return std::unexpected(library.error());
-  auto job = cam::parse_job_spec(spec.cam_spec, *library, "spec");
-  if (!job) return std::unexpected(job.error());
-  const cam::OperationSpec* finish = cam::finishing_operation(*job);
-  if (finish == nullptr) return FinishingBall{};
-  return FinishingBall{finish->tool.name, cam::ball_tip_radius_mm(finish->tool).value_or(0.0)};
+json grid_report(const Heightfield& relief) {
+  const HeightRange range = height_range(relief);
+  return {{"rows", relief.rows},          {"cols", relief.cols},
+          {"pitch_mm", relief.pitch_mm},  {"width_mm", relief.width_mm()},
+          {"height_mm", relief.height_mm()}, {"z_min_mm", range.min},
+          {"z_max_mm", range.max}};
 }
 
 }  // namespace
 
-Result<ReliefSpec> parse_relief_spec(const json& spec) {
-  ReliefSpec out;
-  out.cam_spec = cam_spec_text(spec);
-  if (!spec.contains("bas_relief")) return out;
-  const json& r = spec["bas_relief"];
-  if (!r.is_object()) {
-    Error e{ErrorCode::invalid_spec, "must be an object"};
-    e.field = "bas_relief";
-    return std::unexpected(e);
-  }
-  BasReliefOptions& o = out.options;
-  struct Number {
-    const char* key;
-    double* out;
-  };
-  double width = 0, height = 0;
-  const Number numbers[] = {{"alpha_ratio", &o.alpha_ratio},
-                            {"beta", &o.beta},
-                            {"noise_threshold", &o.noise_threshold},
-                            {"sigma_px", &o.sigma_px},
-                            {"lambda", &o.lambda},
-                            {"gamma", &o.gamma},
-                            {"depth_mm", &o.depth_mm},
-                            {"silhouette_threshold", &o.silhouette_threshold},
-                            {"bilateral_sigma_space_px", &o.bilateral_sigma_space_px},
-                            {"bilateral_sigma_gray", &o.bilateral_sigma_gray},
-                            {"pitch_mm", &out.grid.pitch_mm},
-                            {"width_mm", &width},
-                            {"height_mm", &height},
-                            {"tail_percent", &o.tail_percent},
-                            {"presmooth_sigma_px", &o.presmooth_sigma_px},
-                            {"noise_floor_factor", &o.noise_floor_factor},
-                            {"tool_radius_mm", &o.tool_radius_mm}};
-  for (auto it = r.begin(); it != r.end(); ++it) {
-    const std::string& key = it.key();
-    bool known = false;
-    for (const auto& n : numbers)
-      if (key == n.key) {
-        known = true;
-        if (!it->is_number()) return std::unexpected(spec_error(key, "must be a number"));
-        *n.out = it->get<double>();
-      }
-    if (key == "invert" || key == "bilateral" || key == "boost_weak_gradients" ||
-        key == "tool_aware") {
-      known = true;
-      if (!it->is_boolean()) return std::unexpected(spec_error(key, "must be true or false"));
-      bool& flag = key == "invert"       ? o.invert
-                   : key == "bilateral"  ? o.bilateral
-                   : key == "tool_aware" ? out.tool_aware
-                                         : o.boost_weak_gradients;
-      flag = it->get<bool>();
-    }
-    if (key == "scaling") {
-      known = true;
-      const std::string m = it->is_string() ? it->get<std::string>() : "";
-      if (m == "robust")
-        o.scaling = DepthScaling::robust;
-      else if (m == "min_max")
-        o.scaling = DepthScaling::min_max;
-      else
-        return std::unexpected(spec_error(key, "must be robust or min_max"));
-    }
-    if (key == "mode") {
-      known = true;
-      const std::string m = it->is_string() ? it->get<std::string>() : "";
-      if (m == "gradient") o.mode = ReliefMode::gradient;
-      else if (m == "linear") o.mode = ReliefMode::linear;
-      else if (m == "depth") o.mode = ReliefMode::depth;
-      else return std::unexpected(spec_error(key, "must be gradient, linear or depth"));
-    }
-    if (!known) return std::unexpected(spec_error(key, "unknown relief option (see docs/api.md)"));
-  }
-  if (width > 0 && height > 0) return std::unexpected(spec_error("height_mm", "give width_mm or height_mm, not both"));
-  if (width < 0 || height < 0) return std::unexpected(spec_error(width < 0 ? "width_mm" : "height_mm", "must be > 0"));
-  if (height > 0) out.grid = GridRequest{.width_mm = 0, .height_mm = height, .pitch_mm = out.grid.pitch_mm};
-  else if (width > 0) out.grid.width_mm = width;
-  BasReliefOptions probe = o;
-  probe.pitch_mm = out.grid.pitch_mm;
-  if (auto v = validate(probe); !v) {
-    Error e = v.error();
-    e.field = "bas_relief." + e.field;
-    return std::unexpected(e);
-  }
-  return out;
+json relief_report(const pipeline::ReliefStage& stage) {
+  json r = grid_report(stage.relief);
+  r["picture"] = {{"rows", stage.picture_rows}, {"cols", stage.picture_cols}};
+  r["tool_radius_mm"] = stage.tool_radius_mm;
+  r["finishing_tool"] = stage.finishing_tool;
+  return r;
 }
 
-Result<Heightfield> relief_stage(const GenerationRequest& request, const ReliefSpec& spec, json& report,
-                                 std::vector<StageTiming>& timings) {
-  StageClock clock(timings);
-  ImageLoadOptions load{.max_megapixels = request.limits.max_megapixels};
-  auto picture = load_gray_image(request.input.string(), load);
-  if (!picture) return std::unexpected(picture.error());
-  GridRequest grid_request = spec.grid;
-  grid_request.max_megasamples = request.limits.max_megapixels;
-  auto grid = grid_for_picture(picture->rows, picture->cols, grid_request);
-  if (!grid) return std::unexpected(grid.error());
-  BasReliefOptions options = spec.options;
-  options.pitch_mm = grid->pitch_mm;
-  auto tool = finishing_ball_radius(request, spec);
-  if (!tool) return std::unexpected(tool.error());
-  if (tool->radius_mm > 0 && options.tool_radius_mm == 0) options.tool_radius_mm = tool->radius_mm;
-  if (request.job.input_kind == InputKind::heightmap) options.mode = ReliefMode::depth;
-  auto samples = resample(*picture, grid->rows, grid->cols);
-  if (!samples) return std::unexpected(samples.error());
-  clock.lap("decode");
-  options.cancel = request.cancel;
-  auto relief = make_bas_relief(*samples, options);
-  if (!relief) return std::unexpected(relief.error());
-  clock.lap("relief");
-  const HeightRange range = height_range(*relief);
-  report["relief"] = {{"rows", relief->rows},
-                      {"cols", relief->cols},
-                      {"pitch_mm", relief->pitch_mm},
-                      {"width_mm", relief->width_mm()},
-                      {"height_mm", relief->height_mm()},
-                      {"z_min_mm", range.min},
-                      {"z_max_mm", range.max},
-                      {"picture", {{"rows", picture->rows}, {"cols", picture->cols}}},
-                      {"tool_radius_mm", options.tool_radius_mm},
-                      {"finishing_tool", tool->name}};
-  return relief;
+void mesh_relief_report(const pipeline::MeshReliefStage& stage, json& report) {
+  const MeshReliefResult& relief = stage.relief;
+  json r = grid_report(relief.field);
+  r["depth_mm"] = relief.depth_mm;
+  r["sf"] = relief.sf;
+  r["model_depth_mm"] = relief.model_depth_mm;
+  report["relief"] = std::move(r);
+  const MeshReport& m = stage.mesh;
+  report["mesh"] = {{"triangles", m.triangles},
+                    {"vertices", m.vertices},
+                    {"input_triangles", m.input_triangles},
+                    {"input_vertices", m.input_vertices},
+                    {"welded_vertices", m.welded_vertices},
+                    {"dropped_triangles", m.dropped_triangles},
+                    {"boundary_loops", m.boundary_loops},
+                    {"boundary_edges", m.boundary_edges},
+                    {"non_manifold_edges", m.non_manifold_edges},
+                    {"closed", m.closed()},
+                    {"cg_iterations", relief.cg_iterations}};
 }
 
 Result<void> write_relief_files(const Heightfield& relief, const std::filesystem::path& dir,
