@@ -360,8 +360,7 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
   // Pre-smoothing into scratch buffers (reused between reliefs, huge pages when fresh).
   std::optional<detail::Scratch> edge_smoothed, blurred;
   const float* values = image.values.data();
-  if (options.bilateral ||
-      (options.edge_presmooth && options.mode == ReliefMode::gradient)) {
+  if (options.bilateral || (options.edge_presmooth && options.mode == ReliefMode::gradient)) {
     edge_smoothed.emplace(samples);
     pre_smooth(image, options, workers, edge_smoothed->data());
     values = edge_smoothed->data();

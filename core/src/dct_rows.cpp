@@ -237,8 +237,7 @@ void dct2_rows(const float* in, float* out, int rows, int n, bool transpose, int
 }
 
 void dct3_rows(const float* in, float* out, int rows, int n, bool transpose, int workers,
-               const float* eigen_along, const float* eigen_across, float scale,
-               SpectralCut band) {
+               const float* eigen_along, const float* eigen_across, float scale, SpectralCut band) {
   const auto plans = plans_for(n);
   const LengthPlans& p = *plans;
   for_blocks(rows, n, workers, p, [&](int first, int count, float* v, float* y, fftwf_complex* V) {

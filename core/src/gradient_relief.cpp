@@ -300,7 +300,8 @@ bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int r
   if (cancel.cancelled()) return false;
   sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, cancel, out);
   if (cancel.cancelled()) return false;
-  return solve_poisson_in_place(out, rows, cols, workers, cancel, o.base_sigma_px, o.base_gain);  // eq. 3.7
+  return solve_poisson_in_place(out, rows, cols, workers, cancel, o.base_sigma_px,
+                                o.base_gain);  // eq. 3.7
 }
 
 }  // namespace basso::detail

@@ -38,7 +38,7 @@ float* allocate_floats(std::size_t count) {
   return p;
 }
 
-constexpr std::size_t kPoolSize = 6;  // the relief pipeline holds at most 4 at once
+constexpr std::size_t kPoolSize = 6;  // the relief pipeline holds at most 5 at once
 
 std::vector<PooledBuffer>& pool() {
   thread_local std::vector<PooledBuffer> buffers;

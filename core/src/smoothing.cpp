@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "dct_poisson.h"
 #include "fast_math.h"
 #include "parallel_rows.h"
 
@@ -45,7 +46,7 @@ void separable_bilateral_filter(const float* values, int rows, int cols, double 
   for (int k = -radius; k <= radius; ++k)
     spatial[static_cast<std::size_t>(k + radius)] =
         static_cast<float>(std::exp(-k * k / (2.0 * sigma_space_px * sigma_space_px)));
-  std::vector<float> across(static_cast<std::size_t>(rows) * cols);  // after the pass along x
+  Scratch across(static_cast<std::size_t>(rows) * cols);  // after the pass along x
   parallel_rows(rows, workers, [&](int r0, int r1, int) {
     std::vector<float> padded(static_cast<std::size_t>(cols + 2 * radius));
     std::vector<float> acc(static_cast<std::size_t>(cols)), norm(static_cast<std::size_t>(cols));
@@ -68,9 +69,9 @@ void separable_bilateral_filter(const float* values, int rows, int cols, double 
       std::fill(acc.begin(), acc.end(), 0.0f);
       std::fill(norm.begin(), norm.end(), 0.0f);
       for (int k = -radius; k <= radius; ++k)
-        accumulate_tap(centre, across.data() + static_cast<std::size_t>(reflect101(r + k, rows)) * cols,
-                       cols, spatial[static_cast<std::size_t>(k + radius)], range_scale, acc.data(),
-                       norm.data());
+        accumulate_tap(
+            centre, across.data() + static_cast<std::size_t>(reflect101(r + k, rows)) * cols, cols,
+            spatial[static_cast<std::size_t>(k + radius)], range_scale, acc.data(), norm.data());
       float* dst = out + static_cast<std::size_t>(r) * cols;
       for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
     }

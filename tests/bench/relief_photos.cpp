@@ -419,8 +419,9 @@ int main(int argc, char** argv) {
   static std::vector<std::pair<Photo, Inputs>> photos;
   // BASSO_SWEEP_PHOTOS=kind,kind… limits the photos (to explore settings on a few).
   const char* only = std::getenv("BASSO_SWEEP_PHOTOS");
+  const std::string wanted = only != nullptr ? "," + std::string(only) + "," : "";
   for (const Photo& p : kPhotos) {
-    if (only != nullptr && std::string(",") .append(only).append(",").find(std::string(",") + p.kind + ",") == std::string::npos)
+    if (only != nullptr && wanted.find("," + std::string(p.kind) + ",") == std::string::npos)
       continue;
     if (auto in = load_photo(p)) {
       photos.emplace_back(p, std::move(*in));

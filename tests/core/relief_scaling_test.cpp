@@ -213,8 +213,8 @@ TEST(ReliefScaling, BaseCompressionKeepsTheDetailAndShrinksTheBroadForms) {
   GrayImage image(128, 128);
   for (int r = 0; r < 128; ++r)
     for (int c = 0; c < 128; ++c)
-      image.at(r, c) = static_cast<float>(0.2 + 0.6 * c / 127.0 +
-                                          0.03 * std::sin(c * 0.9) * std::sin(r * 0.7));
+      image.at(r, c) =
+          static_cast<float>(0.2 + 0.6 * c / 127.0 + 0.03 * std::sin(c * 0.9) * std::sin(r * 0.7));
   BasReliefOptions plain;
   plain.depth_mm = 2.0;
   plain.scaling = DepthScaling::min_max;  // the depth scale set by the whole relief
@@ -223,7 +223,8 @@ TEST(ReliefScaling, BaseCompressionKeepsTheDetailAndShrinksTheBroadForms) {
   compressed.base_gain = 0.3;
   const Heightfield a = relief(image, plain), b = relief(image, off), c = relief(image, compressed);
   EXPECT_EQ(a.heights, b.heights);
-  const double detail_plain = detail_energy(a, 8, 2.0), detail_compressed = detail_energy(c, 8, 2.0);
+  const double detail_plain = detail_energy(a, 8, 2.0),
+               detail_compressed = detail_energy(c, 8, 2.0);
   RecordProperty("detail_plain_compressed",
                  std::to_string(detail_plain) + " " + std::to_string(detail_compressed));
   EXPECT_GT(detail_compressed, 1.2 * detail_plain);
