@@ -3,7 +3,8 @@
 //    bright) in the top half, pure red (255, 0, 0) in the bottom half, quality 95.
 //  - ramp_q10.jpg (deblock_test): gray, 64 x 64, the smooth ramp 60 + 0.6 x + 0.3 y, quality 10
 //    (its 8 x 8 blocks show as steps).
-// Build and run: g++ -std=c++20 make_jpeg_fixture.cpp $(pkg-config --cflags --libs opencv4) && ./a.out
+// Build and run: g++ -std=c++20 make_jpeg_fixture.cpp $(pkg-config --cflags --libs opencv4) &&
+// ./a.out
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,6 +18,7 @@ int main() {
   if (!cv::imwrite("gradient_east.jpg", m, {cv::IMWRITE_JPEG_QUALITY, 95})) return 1;
   cv::Mat ramp(64, 64, CV_8UC1);
   for (int r = 0; r < 64; ++r)
-    for (int c = 0; c < 64; ++c) ramp.at<unsigned char>(r, c) = cv::saturate_cast<unsigned char>(60 + 0.6 * c + 0.3 * r);
+    for (int c = 0; c < 64; ++c)
+      ramp.at<unsigned char>(r, c) = cv::saturate_cast<unsigned char>(60 + 0.6 * c + 0.3 * r);
   return cv::imwrite("ramp_q10.jpg", ramp, {cv::IMWRITE_JPEG_QUALITY, 10}) ? 0 : 1;
 }
