@@ -60,11 +60,14 @@ std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& 
       {"tail_percent", &o.tail_percent},
       {"presmooth_sigma_px", &o.presmooth_sigma_px},
       {"noise_floor_factor", &o.noise_floor_factor},
-      {"tool_radius_mm", &o.tool_radius_mm}};
+      {"tool_radius_mm", &o.tool_radius_mm},
+      {"base_gain", &o.base_gain},
+      {"base_sigma_px", &o.base_sigma_px}};
   const std::pair<const char*, bool*> flags[] = {{"invert", &o.invert},
                                                  {"bilateral", &o.bilateral},
                                                  {"boost_weak_gradients", &o.boost_weak_gradients},
-                                                 {"tool_aware", &out.tool_aware}};
+                                                 {"tool_aware", &out.tool_aware},
+                                                 {"edge_presmooth", &o.edge_presmooth}};
   for (const auto& [key, value] : section->items()) {
     bool known = false;
     for (const auto& [name, target] : numbers)

@@ -67,6 +67,43 @@ TEST(JobDocument, APlainSpecIsTheCamJobSpec) {
   EXPECT_EQ(doc->relief.grid.width_mm, 100.0) << "no bas_relief: the defaults";
 }
 
+// Regression (the merge of the daemon's own readers into the document): every relief option the
+// daemon took before reaches BasReliefOptions / MeshReliefOptions.
+TEST(JobDocument, EveryReliefAndMeshReliefOptionReachesItsOptions) {
+  auto doc = parse(R"("input_kind": "mesh", "bas_relief": {"scaling": "min_max", "tail_percent": 12,
+        "presmooth_sigma_px": 1.5, "edge_presmooth": false, "base_gain": 0.5, "base_sigma_px": 16,
+        "noise_floor_factor": 2, "tool_radius_mm": 1.5, "tool_aware": false,
+        "boost_weak_gradients": true},
+      "mesh_relief": {"kind": "high", "method": "gradient", "view": "-y", "depth_mm": 4, "lambda": 0.5,
+        "weld_tolerance": 0.001}, )" +
+                   std::string(kOps));
+  ASSERT_TRUE(doc) << doc.error().to_string();
+  const BasReliefOptions& o = doc->relief.options;
+  EXPECT_EQ(o.scaling, DepthScaling::min_max);
+  EXPECT_EQ(o.tail_percent, 12);
+  EXPECT_EQ(o.presmooth_sigma_px, 1.5);
+  EXPECT_FALSE(o.edge_presmooth);
+  EXPECT_EQ(o.base_gain, 0.5);
+  EXPECT_EQ(o.base_sigma_px, 16);
+  EXPECT_EQ(o.noise_floor_factor, 2);
+  EXPECT_EQ(o.tool_radius_mm, 1.5);
+  EXPECT_TRUE(o.boost_weak_gradients);
+  EXPECT_FALSE(doc->relief.tool_aware);
+  const MeshReliefOptions& m = doc->mesh_relief;
+  EXPECT_EQ(m.kind, MeshReliefKind::high);
+  EXPECT_EQ(m.method, MeshReliefMethod::gradient);
+  EXPECT_EQ(m.view[1], -1);
+  EXPECT_EQ(m.depth_mm, 4);
+  EXPECT_EQ(m.lambda, 0.5);
+  EXPECT_EQ(m.clean.weld_tolerance, 0.001);
+  auto bad = parse(R"("mesh_relief": {"kind": "deep", "view": 3}, )" + std::string(kOps));
+  ASSERT_FALSE(bad);
+  for (const char* line :
+       {"\n  mesh_relief.kind must be bas or high", "\n  mesh_relief.view must be a string"})
+    EXPECT_NE(bad.error().message.find(line), std::string::npos)
+        << line << " in " << bad.error().message;
+}
+
 TEST(JobDocument, OneProblemIsThatErrorWithItsField) {
   auto doc = parse(R"("bas_relief": {"gamma": "high"}, )" + std::string(kOps));
   ASSERT_FALSE(doc);
