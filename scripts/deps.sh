@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ccache git
-  clang-format clang-tidy             # scripts/lint.sh (the format check runs in scripts/test.sh)
+  clang-format clang-tidy-19          # scripts/lint.sh (the format check runs in scripts/test.sh)
   libeigen3-dev libfftw3-dev
   libpng-dev libjpeg62-turbo-dev libtiff-dev libdeflate-dev   # picture codecs of basso_core
   libopencv-dev                       # only the relief benchmark's plain-OpenCV peer uses it

@@ -5,8 +5,10 @@
 #                                     (a git revision), or on every .cpp file without BASE
 #   scripts/lint.sh [BASE]            both
 # clang-tidy reads build/release/compile_commands.json (scripts/build.sh release makes it).
-# Debian 12's clang-tidy is clang 14, which does not know -std=c++23 and whose concepts macro
-# hides libstdc++ 12's <expected>; the extra arguments below bridge that (GCC still builds).
+# It needs clang-tidy-19 (Debian 12's bookworm-updates; deps.sh installs it): Debian 12's default
+# clang-tidy is clang 14, which rejects libstdc++ 12's std::expected of a non-trivial type
+# ("attempt to use a deleted function"). The tree is not tidy-clean yet, so CI runs only the
+# format check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -31,9 +33,10 @@ run_tidy() {
   fi
   [[ -z $files ]] && { echo "lint: no C++ files changed since $base"; return 0; }
   echo "lint: clang-tidy on $(echo "$files" | wc -l) files"
-  echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy -p "$db" --quiet \
-    --extra-arg=-std=c++2b --extra-arg=-Wno-unknown-warning-option \
-    --extra-arg=-Wno-macro-redefined --extra-arg=-D__cpp_concepts=202002L
+  local tidy=clang-tidy-19
+  command -v $tidy >/dev/null || { echo "lint: $tidy is missing (scripts/deps.sh installs it)" >&2; exit 2; }
+  # -Wno-unknown-warning-option: the database holds GCC's warning flags (-Wno-restrict, ...).
+  echo "$files" | xargs -P "$(nproc)" -n 4 $tidy -p "$db" --quiet --extra-arg=-Wno-unknown-warning-option
 }
 
 [[ $what == format || $what == all ]] && run_format
