@@ -40,6 +40,7 @@ class FieldReader {
       out = it->get<std::string>();
     } else if constexpr (std::is_integral_v<T>) {
       if (!it->is_number_integer()) return wrong(key, "an integer");
+      if (std::is_unsigned_v<T> && !it->is_number_unsigned()) return wrong(key, "a non-negative integer");
       out = it->get<T>();
     } else {
       if (!it->is_number()) return wrong(key, "a number");
@@ -254,6 +255,12 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
     errors.push_back(config_error(f, "limits.max_mesh_triangles", "must be >= 1"));
   if (c.limits.max_queued_jobs < 1)
     errors.push_back(config_error(f, "limits.max_queued_jobs", "must be >= 1"));
+  if (c.limits.max_connections < 1 || c.limits.max_connections > 65536)
+    errors.push_back(config_error(f, "limits.max_connections", "must be in 1..65536"));
+  if (c.limits.max_sse_clients < 1 || c.limits.max_sse_clients > c.limits.max_connections)
+    errors.push_back(config_error(f, "limits.max_sse_clients", "must be in 1..limits.max_connections"));
+  if (!(c.limits.sse_write_timeout_s >= 0.1 && c.limits.sse_write_timeout_s <= 3600))
+    errors.push_back(config_error(f, "limits.sse_write_timeout_s", "must be in 0.1..3600 seconds"));
   if (c.data_dir.empty()) errors.push_back(config_error(f, "data_dir", "must not be empty"));
   if (!c.tools_file.empty() && !std::filesystem::is_regular_file(c.tools_file))
     errors.push_back(config_error(f, "tools_file", c.tools_file.string() + " does not exist"));
@@ -360,6 +367,10 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
     lr.read("max_queued_jobs", c.limits.max_queued_jobs);
     lr.read("max_mesh_bytes", c.limits.max_mesh_bytes);
     lr.read("max_mesh_triangles", c.limits.max_mesh_triangles);
+    lr.read("max_connections", c.limits.max_connections);
+    lr.read("max_sse_clients", c.limits.max_sse_clients);
+    lr.read("sse_write_timeout_s", c.limits.sse_write_timeout_s);
+    lr.read("max_data_bytes", c.limits.max_data_bytes);
     lr.reject_unknown();
   }
   r.reject_unknown();

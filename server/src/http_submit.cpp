@@ -241,6 +241,41 @@ Result<void> check_input(const Detected& d, std::string_view bytes, const Limits
   return {};
 }
 
+// Bytes the data directory holds now (files only; what vanishes meanwhile counts as 0).
+std::uint64_t data_dir_bytes(const std::filesystem::path& data_dir) {
+  std::uint64_t total = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(data_dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    std::error_code size_ec;
+    if (it->is_regular_file(size_ec)) {
+      const auto n = it->file_size(size_ec);
+      if (!size_ec) total += n;
+    }
+  }
+  return total;
+}
+
+// limits.max_data_bytes: refuses `incoming` more bytes (a new upload, or a new job's artifacts
+// when 0) once the data directory would be over the budget. 507 Insufficient Storage.
+std::optional<Error> over_data_budget(const DaemonConfig& c, std::uint64_t incoming) {
+  const std::uint64_t budget = c.limits.max_data_bytes;
+  if (budget == 0) return std::nullopt;
+  const std::uint64_t used = data_dir_bytes(c.data_dir);
+  if (used + incoming < budget || (incoming == 0 && used < budget)) return std::nullopt;
+  return Error{ErrorCode::too_large,
+               "the data directory holds " + std::to_string(used) + " bytes" +
+                   (incoming ? " and this upload has " + std::to_string(incoming) : std::string()) +
+                   ": over the budget of " + std::to_string(budget) +
+                   " bytes (limits.max_data_bytes); delete finished jobs to make room"};
+}
+
+// The stored upload of a request that was refused after all: removed, so a refusal leaves nothing.
+void discard_stored(const std::filesystem::path& data_dir, const std::string& relative) {
+  std::error_code ec;
+  std::filesystem::remove(data_dir / relative, ec);
+}
+
 Result<std::string> store_bytes(const std::filesystem::path& data_dir, const std::string& id,
                                 const std::string& ext, std::string_view bytes) {
   std::error_code ec;
@@ -297,6 +332,7 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
     return error(ok.error());
   if (auto ok = check_input(*detected, file->body, jobs_.config().limits); !ok)
     return error(ok.error());
+  if (auto over = over_data_budget(jobs_.config(), file->body.size())) return error(*over, 507);
   auto stored = store_bytes(jobs_.config().data_dir, random_id(), detected->extension, file->body);
   if (!stored) return error(stored.error());
   SubmitRequest s{
@@ -304,7 +340,10 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
       spec->dump(),   keys->name.empty() ? display_name(utf8_lossy(file->filename)) : keys->name,
       keys->machine,  keys->dry_run};
   auto job = jobs_.submit(s);
-  if (!job) return error(job.error(), job.error().code == ErrorCode::too_large ? 429 : 0);
+  if (!job) {  // unknown machine (422), queue full (429), shutting down (409): nothing kept
+    discard_stored(jobs_.config().data_dir, *stored);
+    return error(job.error(), job.error().code == ErrorCode::too_large ? 429 : 0);
+  }
   ApiResponse r;
   r.status = 201;
   r.body = job_json(*job).dump();
@@ -342,6 +381,7 @@ ApiResponse Api::submit_json(const ApiRequest& req) {
   }
   if (auto ok = check_job_document(spec, kind, jobs_.config().tools_file); !ok)
     return error(ok.error());
+  if (auto over = over_data_budget(jobs_.config(), 0)) return error(*over, 507);
   SubmitRequest s{kind,          upload->path,
                   spec.dump(),   keys->name.empty() ? "upload " + id.substr(0, 8) : keys->name,
                   keys->machine, keys->dry_run};
@@ -362,12 +402,16 @@ ApiResponse Api::upload(const ApiRequest& req) {
   if (!detected) return error(detected.error());
   if (auto ok = check_input(*detected, req.body, jobs_.config().limits); !ok)
     return error(ok.error());
+  if (auto over = over_data_budget(jobs_.config(), req.body.size())) return error(*over, 507);
   const std::string id = random_id();
   auto stored = store_bytes(jobs_.config().data_dir, id, detected->extension, req.body);
   if (!stored) return error(stored.error());
   Upload u{id, *stored, detected->kind, detected->extension,
            static_cast<std::int64_t>(req.body.size())};
-  if (auto r = jobs_.store().add_upload(u); !r) return error(r.error());
+  if (auto r = jobs_.store().add_upload(u); !r) {
+    discard_stored(jobs_.config().data_dir, *stored);
+    return error(r.error());
+  }
   ApiResponse r;
   r.status = 201;
   r.body =

@@ -70,6 +70,11 @@ Result<Job> JobManager::do_act(const Job& job, JobAction action,
       if (!r) return r;
       std::error_code ec;
       std::filesystem::remove_all(job_dir(id), ec);
+      // The job's own input goes with it; a file of POST /api/uploads stays for the jobs that
+      // name its upload_id (it has a row in the store's uploads table).
+      const std::filesystem::path input = r->input_file;
+      if (!r->input_file.empty() && !store_.find_upload(input.stem().string()))
+        std::filesystem::remove(config_.data_dir / input, ec);
       publish(JobDeleted{id});
       return r;
     }

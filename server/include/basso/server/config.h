@@ -61,6 +61,15 @@ struct Limits {
   std::uint64_t max_mesh_bytes = 64ull
                                  << 20;  // mesh uploads larger than this are refused (>= 1024)
   std::uint64_t max_mesh_triangles = 5'000'000;  // meshes with more triangles are refused (>= 1)
+  // Open HTTP connections served at once (1..65536). Beyond it a connection may still ask
+  // GET /api/health (a reserved band of 16); anything else is answered 503 and closed.
+  int max_connections = 256;
+  int max_sse_clients = 64;         // open GET /api/events streams (1..max_connections); more: 503
+  double sse_write_timeout_s = 30;  // an event stream whose reader takes a frame longer than this
+                                    // (heartbeats every 15 s included) is closed (0.1..3600)
+  // Bytes the data directory (uploads, artifacts, store) may hold; a new upload or job that
+  // would go over it is refused 507 (0 = no budget, the default).
+  std::uint64_t max_data_bytes = 0;
 };
 
 struct DaemonConfig {

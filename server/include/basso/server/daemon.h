@@ -31,6 +31,7 @@ class Daemon {
   JobManager& jobs() { return *jobs_; }
   JobStore& store() { return *store_; }
   EventBus& events() { return events_; }
+  Metrics& metrics() { return metrics_; }
 
  private:
   Daemon() = default;

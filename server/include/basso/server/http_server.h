@@ -2,7 +2,9 @@
 // The HTTP server (Boost.Beast over Asio): accepts connections on the configured address, parses
 // requests with the configured limits and hands them to the API (docs/api.md). Keep-alive,
 // `Expect: 100-continue`, early 413/415/401 before a body is read, Server-Sent Events on
-// GET /api/events. Beast stays inside http_server.cpp.
+// GET /api/events. Limits (config.h, Limits): max_connections with a reserved band for
+// GET /api/health, max_sse_clients, sse_write_timeout_s; uploads are parsed and checked on a
+// small handler pool, off the I/O threads. Beast stays inside http_server.cpp/http_session.cpp.
 
 #include <memory>
 #include <string_view>
