@@ -28,6 +28,22 @@ target_include_directories(basso_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/serv
 basso_test_binary(basso_cli_tests cli basso_cli nlohmann_json::nlohmann_json)
 basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json)
 
+# Fuzz harnesses (tests/fuzz): the corpus replay runs in ctest; basso_fuzz runs one target longer.
+add_library(basso_fuzz_targets STATIC fuzz/fuzz_targets.cpp)
+target_link_libraries(basso_fuzz_targets PUBLIC basso_server nlohmann_json::nlohmann_json)
+target_include_directories(basso_fuzz_targets PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
+target_compile_definitions(basso_fuzz_targets PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+basso_warnings(basso_fuzz_targets)
+add_executable(basso_fuzz_tests fuzz/fuzz_replay_test.cpp)
+target_link_libraries(basso_fuzz_tests PRIVATE basso_fuzz_targets GTest::gtest GTest::gtest_main Threads::Threads)
+target_compile_definitions(basso_fuzz_tests PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+basso_warnings(basso_fuzz_tests)
+gtest_discover_tests(basso_fuzz_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_executable(basso_fuzz fuzz/fuzz_driver.cpp)
+target_link_libraries(basso_fuzz PRIVATE basso_fuzz_targets)
+target_compile_definitions(basso_fuzz PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+basso_warnings(basso_fuzz)
+
 # The include rules of docs/architecture.md (layers, and cam's folders: gcode/ and simulate/ never
 # include strategy/).
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)

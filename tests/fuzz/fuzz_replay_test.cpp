@@ -46,7 +46,7 @@ TEST_P(FuzzReplay, CorpusAndTwentyThousandMutationsHold) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(targets()),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace basso::fuzz
