@@ -44,7 +44,7 @@ class LineReader {
     const std::size_t end = text_.find('\n', pos_);
     const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
     line = text_.substr(pos_, stop - pos_);
-    pos_ = stop + 1;
+    pos_ = end == std::string_view::npos ? stop : stop + 1;  // never past the end (position())
     ++number_;
     return true;
   }

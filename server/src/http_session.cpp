@@ -84,8 +84,12 @@ std::optional<ApiResponse> malformed_request(beast::error_code ec) {
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, SessionContext& context, bool over_cap)
-      : stream_(std::move(socket)), api_(context.api), hub_(context.hub), limits_(context.limits),
-        handlers_(context.handlers), over_cap_(over_cap) {
+      : stream_(std::move(socket)),
+        api_(context.api),
+        hub_(context.hub),
+        limits_(context.limits),
+        handlers_(context.handlers),
+        over_cap_(over_cap) {
     ++api_.metrics().connections;
   }
   ~Session() {
@@ -106,8 +110,9 @@ class Session : public std::enable_shared_from_this<Session> {
     // Idle keep-alive connections are closed after a minute; one past the connection cap gets
     // five seconds to say what it wants.
     stream_.expires_after(over_cap_ ? 5s : 60s);
-    http::async_read_header(stream_, buffer_, *parser_,
-                            [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+    http::async_read_header(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
   }
 
   ApiRequest request_of(const http::request<http::string_body>& h) const {
@@ -138,26 +143,31 @@ class Session : public std::enable_shared_from_this<Session> {
     parser_->body_limit(api_.body_limit(request_.method, request_.target));
     stream_.expires_after(120s);  // a slow upload gets two minutes
     if (beast::iequals(h[http::field::expect], "100-continue")) {
-      auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_, h.version());
-      http::async_write(stream_, *cont, [self = shared_from_this(), cont](beast::error_code e, std::size_t) {
-        if (e) return self->close_quietly(e);
-        self->read_body();
-      });
+      auto cont =
+          std::make_shared<http::response<http::empty_body>>(http::status::continue_, h.version());
+      http::async_write(stream_, *cont,
+                        [self = shared_from_this(), cont](beast::error_code e, std::size_t) {
+                          if (e) return self->close_quietly(e);
+                          self->read_body();
+                        });
       return;
     }
     read_body();
   }
 
   void read_body() {
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
+    http::async_read(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_body(ec); });
   }
 
   void on_body(beast::error_code ec) {
     if (ec == http::error::body_limit) {
-      auto r = Api::error(Error{ErrorCode::too_large, "request body over the limit of " +
-                                                          std::to_string(api_.body_limit(request_.method, request_.target)) +
-                                                          " bytes (limits.max_upload_bytes)"});
+      auto r =
+          Api::error(Error{ErrorCode::too_large,
+                           "request body over the limit of " +
+                               std::to_string(api_.body_limit(request_.method, request_.target)) +
+                               " bytes (limits.max_upload_bytes)"});
       r.close = true;
       api_.metrics().count_request(413);
       return send(std::move(r), false);
@@ -193,7 +203,8 @@ class Session : public std::enable_shared_from_this<Session> {
     version_ = parser_->get().version();
     const std::string path = request_.target.substr(0, request_.target.find('?'));
     ApiResponse r;
-    if (request_.method == "GET" && path == "/api/health" && !api_.precheck(request_, std::nullopt)) {
+    if (request_.method == "GET" && path == "/api/health" &&
+        !api_.precheck(request_, std::nullopt)) {
       r = api_.handle(request_);
     } else {
       ++api_.metrics().refused_connections;
@@ -232,14 +243,16 @@ class Session : public std::enable_shared_from_this<Session> {
       beast::error_code ec;
       body.open(r.file.c_str(), beast::file_mode::scan, ec);
       if (!ec) {
-        auto res = std::make_shared<http::response<http::file_body>>(static_cast<http::status>(r.status), version_);
+        auto res = std::make_shared<http::response<http::file_body>>(
+            static_cast<http::status>(r.status), version_);
         res->body() = std::move(body);
         finish(*res, r, keep_alive);
         return write(res, keep_alive);
       }
       r = Api::error(Error{ErrorCode::not_found, "artifact vanished"});
     }
-    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(r.status), version_);
+    auto res = std::make_shared<http::response<http::string_body>>(
+        static_cast<http::status>(r.status), version_);
     res->body() = std::move(r.body);
     finish(*res, r, keep_alive);
     write(res, keep_alive);
@@ -247,11 +260,13 @@ class Session : public std::enable_shared_from_this<Session> {
 
   template <class Response>
   void write(std::shared_ptr<Response> res, bool keep_alive) {
-    http::async_write(stream_, *res, [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_quietly(ec);
-      if (keep_alive) return self->read_header();
-      self->linger_close();
-    });
+    http::async_write(
+        stream_, *res,
+        [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
+          if (ec) return self->close_quietly(ec);
+          if (keep_alive) return self->read_header();
+          self->linger_close();
+        });
   }
 
   // After an early refusal the client may still be sending its body: stop sending, drain what
@@ -264,10 +279,11 @@ class Session : public std::enable_shared_from_this<Session> {
     drain();
   }
   void drain() {
-    stream_.async_read_some(net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_quietly(ec);
-      self->drain();
-    });
+    stream_.async_read_some(net::buffer(*drain_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (ec) return self->close_quietly(ec);
+                              self->drain();
+                            });
   }
 
   void close_quietly(beast::error_code) {
@@ -280,10 +296,11 @@ class Session : public std::enable_shared_from_this<Session> {
   void start_event_stream() {
     if (++api_.metrics().sse_clients > limits_.max_sse_clients) {
       --api_.metrics().sse_clients;
-      auto r = Api::error(Error{ErrorCode::too_large, "the server has its limit of " +
-                                                          std::to_string(limits_.max_sse_clients) +
-                                                          " event streams open (limits.max_sse_clients)"},
-                          503);
+      auto r = Api::error(
+          Error{ErrorCode::too_large, "the server has its limit of " +
+                                          std::to_string(limits_.max_sse_clients) +
+                                          " event streams open (limits.max_sse_clients)"},
+          503);
       r.close = true;
       r.headers.emplace_back("Retry-After", "2");
       api_.metrics().count_request(503);
@@ -296,10 +313,12 @@ class Session : public std::enable_shared_from_this<Session> {
     auto executor = stream_.get_executor();
     hub_.add(weak, [weak, executor](const Event& e) {
       if (auto self = weak.lock())
-        net::post(executor, [self, frame = sse_frame(e)]() mutable { self->queue_frame(std::move(frame)); });
+        net::post(executor,
+                  [self, frame = sse_frame(e)]() mutable { self->queue_frame(std::move(frame)); });
     });
-    queue_frame("HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
-                "Connection: close\r\nX-Accel-Buffering: no\r\n\r\n: bassod events\nretry: 2000\n\n");
+    queue_frame(
+        "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
+        "Connection: close\r\nX-Accel-Buffering: no\r\n\r\n: bassod events\nretry: 2000\n\n");
     watch_peer();
     heartbeat();
   }
@@ -324,10 +343,11 @@ class Session : public std::enable_shared_from_this<Session> {
   }
   void watch_peer() {  // the client closing its end is how an event stream ends
     drain_ = std::make_shared<std::array<char, 16384>>();
-    stream_.socket().async_read_some(net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return self->close_stream();
-      self->watch_peer();
-    });
+    stream_.socket().async_read_some(
+        net::buffer(*drain_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+          if (ec) return self->close_stream();
+          self->watch_peer();
+        });
   }
   void heartbeat() {
     timer_ = std::make_shared<net::steady_timer>(stream_.get_executor(), 15s);
@@ -368,12 +388,14 @@ void start_session(tcp::socket socket, SessionContext& context, bool over_cap) {
 }
 
 void refuse_connection(tcp::socket& socket) {
-  const std::string body = Api::error(Error{ErrorCode::too_large, "the server is over its connection limit "
-                                                                  "(limits.max_connections); retry later"})
+  const std::string body = Api::error(Error{ErrorCode::too_large,
+                                            "the server is over its connection limit "
+                                            "(limits.max_connections); retry later"})
                                .body;
-  const std::string answer = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
-                             "Connection: close\r\nRetry-After: 1\r\nContent-Length: " +
-                             std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string answer =
+      "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
+      "Connection: close\r\nRetry-After: 1\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
   beast::error_code ec;
   socket.non_blocking(true, ec);
   socket.send(net::buffer(answer), 0, ec);  // a fresh socket's send buffer takes it whole

@@ -1,6 +1,7 @@
 // basso_fuzz: a longer mutation run of one target, for the documented runs of
 // docs/reliability.md. usage: basso_fuzz TARGET ITERATIONS [SEED] — prints executions, seconds
-// and executions per second; a finding aborts (the iteration number re-makes its input).
+// and executions per second; a finding aborts (the iteration number re-makes its input;
+// BASSO_FUZZ_SAVE=FILE keeps the input being run).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -39,9 +40,13 @@ int main(int argc, char** argv) {
     seeds.push_back(s.str());
   }
   Mutator m(seeds, seed);
+  const char* save = std::getenv("BASSO_FUZZ_SAVE");
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < iterations; ++i) {
     const std::string input = m.next();
+    if (save) {  // BASSO_FUZZ_SAVE=FILE: each input is written there first, to keep a finding
+      std::ofstream(save, std::ios::binary | std::ios::trunc) << input;
+    }
     target->run(Bytes(reinterpret_cast<const std::uint8_t*>(input.data()), input.size()));
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
