@@ -40,7 +40,8 @@ class FieldReader {
       out = it->get<std::string>();
     } else if constexpr (std::is_integral_v<T>) {
       if (!it->is_number_integer()) return wrong(key, "an integer");
-      if (std::is_unsigned_v<T> && !it->is_number_unsigned()) return wrong(key, "a non-negative integer");
+      if (std::is_unsigned_v<T> && !it->is_number_unsigned())
+        return wrong(key, "a non-negative integer");
       out = it->get<T>();
     } else {
       if (!it->is_number()) return wrong(key, "a number");
@@ -258,7 +259,8 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
   if (c.limits.max_connections < 1 || c.limits.max_connections > 65536)
     errors.push_back(config_error(f, "limits.max_connections", "must be in 1..65536"));
   if (c.limits.max_sse_clients < 1 || c.limits.max_sse_clients > c.limits.max_connections)
-    errors.push_back(config_error(f, "limits.max_sse_clients", "must be in 1..limits.max_connections"));
+    errors.push_back(
+        config_error(f, "limits.max_sse_clients", "must be in 1..limits.max_connections"));
   if (!(c.limits.sse_write_timeout_s >= 0.1 && c.limits.sse_write_timeout_s <= 3600))
     errors.push_back(config_error(f, "limits.sse_write_timeout_s", "must be in 0.1..3600 seconds"));
   if (c.data_dir.empty()) errors.push_back(config_error(f, "data_dir", "must not be empty"));

@@ -31,11 +31,14 @@ std::string Metrics::render(const std::map<JobState, int>& jobs_by_state) const 
   out << "# HELP basso_sse_clients Connected event-stream clients.\n# TYPE basso_sse_clients "
          "gauge\n"
       << "basso_sse_clients " << sse_clients.load() << "\n";
-  out << "# HELP basso_http_connections Open HTTP connections.\n# TYPE basso_http_connections gauge\n"
+  out << "# HELP basso_http_connections Open HTTP connections.\n# TYPE basso_http_connections "
+         "gauge\n"
       << "basso_http_connections " << connections.load() << "\n";
-  out << "# HELP basso_uploads_in_progress Uploads being checked.\n# TYPE basso_uploads_in_progress gauge\n"
+  out << "# HELP basso_uploads_in_progress Uploads being checked.\n# TYPE "
+         "basso_uploads_in_progress gauge\n"
       << "basso_uploads_in_progress " << uploads_in_progress.load() << "\n";
-  out << "# HELP basso_refused_connections_total Connections refused 503 over limits.max_connections.\n"
+  out << "# HELP basso_refused_connections_total Connections refused 503 over "
+         "limits.max_connections.\n"
          "# TYPE basso_refused_connections_total counter\n"
       << "basso_refused_connections_total " << refused_connections.load() << "\n";
   std::lock_guard lock(histogram_mutex_);

@@ -39,7 +39,7 @@ void gcode(Bytes b, cam::GcodeDialect dialect, const char* name) {
   o.dialect = dialect;
   require_message(cam::read_gcode(text_of(b), o), name);
 }
-void gcode_rs274(Bytes b) { gcode(b, cam::GcodeDialect::rs274, "gcode_rs274"); }
+void gcode_linuxcnc(Bytes b) { gcode(b, cam::GcodeDialect::linuxcnc, "gcode_linuxcnc"); }
 void gcode_grbl(Bytes b) { gcode(b, cam::GcodeDialect::grbl, "gcode_grbl"); }
 
 // The daemon's path for a spec: depth check, strict parse, then the job document reader.
@@ -129,10 +129,14 @@ void modbus_registers(Bytes b) {
 
 const std::vector<Target>& targets() {
   static const std::vector<Target> all = {
-      {"gcode_rs274", gcode_rs274},   {"gcode_grbl", gcode_grbl},
-      {"job_document", job_document}, {"multipart", multipart},
-      {"picture", picture},           {"mesh", mesh},
-      {"grbl_reply", grbl_reply},     {"modbus_registers", modbus_registers},
+      {"gcode_linuxcnc", gcode_linuxcnc},
+      {"gcode_grbl", gcode_grbl},
+      {"job_document", job_document},
+      {"multipart", multipart},
+      {"picture", picture},
+      {"mesh", mesh},
+      {"grbl_reply", grbl_reply},
+      {"modbus_registers", modbus_registers},
   };
   return all;
 }

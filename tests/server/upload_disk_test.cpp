@@ -94,7 +94,8 @@ TEST_F(UploadDisk, DataBudgetReachedRefusesWith507AndKeepsEarlierJobs) {
 
 TEST_F(UploadDisk, HealthIsAnsweredWhileBigUploadsAreChecked) {
   start(R"("limits": {"max_upload_bytes": 67108864, "max_mesh_bytes": 67108864})");
-  const std::string mesh = basso::test::stl_binary(basso::test::icosphere(7));  // 16 MB, 327 680 triangles
+  const std::string mesh =
+      basso::test::stl_binary(basso::test::icosphere(7));  // 16 MB, 327 680 triangles
   std::vector<int> statuses(2, 0);
   std::vector<std::thread> senders;
   for (int i = 0; i < 2; ++i)

@@ -25,8 +25,8 @@ class Metrics {
   void add_stream_bytes(std::uint64_t n) { stream_bytes_ += n; }
   void add_stream_lines(std::uint64_t n) { stream_lines_ += n; }
   void observe_generation(double seconds);
-  std::atomic<int> sse_clients{0};  // open GET /api/events streams
-  std::atomic<int> connections{0};  // open HTTP connections (event streams included)
+  std::atomic<int> sse_clients{0};          // open GET /api/events streams
+  std::atomic<int> connections{0};          // open HTTP connections (event streams included)
   std::atomic<int> uploads_in_progress{0};  // uploads being parsed and checked off the I/O threads
   std::atomic<std::uint64_t> refused_connections{0};  // answered 503 for limits.max_connections
   // The exposition text; `jobs_by_state` comes from the store at scrape time.
