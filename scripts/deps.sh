@@ -11,6 +11,7 @@ packages=(
   libopencv-dev                       # only the relief benchmark's plain-OpenCV peer uses it
   libboost-dev libboost-system-dev
   nlohmann-json3-dev libmodbus-dev libsqlite3-dev
+  libpq-dev postgresql-15             # the PostgreSQL job store (libpq) and its tests' real server
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-pil   # LinuxCNC's image-to-gcode (speed peer) runs on these
   mbpoll                              # an independent Modbus peer for the register-map test

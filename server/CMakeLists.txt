@@ -1,4 +1,4 @@
-# basso_server + bassod: the daemon — HTTP API (Boost.Beast), job queue, SQLite store, workers,
+# basso_server + bassod: the daemon — HTTP API (Boost.Beast), job queue, SQLite or PostgreSQL store, workers,
 # machine links, config loading; generation runs pipeline/'s stages. No CLI code (that is cli/).
 file(GLOB BASSO_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER BASSO_SERVER_SOURCES EXCLUDE REGEX ".*/src/main_bassod\\.cpp$")
@@ -25,8 +25,11 @@ target_include_directories(basso_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# libpq (Debian libpq-dev): the PostgreSQL job store, only inside server/src/pg_*.cpp.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 target_link_libraries(basso_server PUBLIC basso_base basso_core basso_cam basso_pipeline basso_protocol basso_sim
-                                   PRIVATE Boost::boost Boost::system SQLite::SQLite3
+                                   PRIVATE Boost::boost Boost::system SQLite::SQLite3 PkgConfig::LIBPQ
                                            nlohmann_json::nlohmann_json Threads::Threads)
 basso_warnings(basso_server)
 

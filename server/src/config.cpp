@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
@@ -255,6 +257,18 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
   if (c.limits.max_queued_jobs < 1)
     errors.push_back(config_error(f, "limits.max_queued_jobs", "must be >= 1"));
   if (c.data_dir.empty()) errors.push_back(config_error(f, "data_dir", "must not be empty"));
+  if (!valid_name(c.node_name))
+    errors.push_back(config_error(f, "node_name", "must be 1..64 of [A-Za-z0-9_-]"));
+  if (c.store.kind == StoreKind::postgres) {
+    const auto& u = c.store.url;
+    if (u.empty()) errors.push_back(config_error(f, "store.url", "is required for kind \"postgres\""));
+    else if (!u.starts_with("postgresql://") && !u.starts_with("postgres://"))
+      errors.push_back(config_error(f, "store.url", "must be a postgresql:// URI"));
+    if (c.store.lease_ms < 500 || c.store.lease_ms > 3'600'000)
+      errors.push_back(config_error(f, "store.lease_ms", "must be in 500..3600000"));
+  } else if (!c.store.url.empty()) {
+    errors.push_back(config_error(f, "store.url", "only applies to kind \"postgres\""));
+  }
   if (!c.tools_file.empty() && !std::filesystem::is_regular_file(c.tools_file))
     errors.push_back(config_error(f, "tools_file", c.tools_file.string() + " does not exist"));
   for (std::size_t i = 0; i < c.machines.size(); ++i)
@@ -267,6 +281,28 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
 }
 
 namespace {
+
+void read_store(const json& j, const std::string& file, std::vector<Error>& errors, StoreConfig& s) {
+  FieldReader r(j, file, "store", errors);
+  std::string kind = "sqlite";
+  r.read("kind", kind);
+  r.read("url", s.url);
+  r.read("lease_ms", s.lease_ms);
+  r.reject_unknown();
+  if (kind == "sqlite") s.kind = StoreKind::sqlite;
+  else if (kind == "postgres") s.kind = StoreKind::postgres;
+  else r.error("kind", "'" + kind + "' is not \"sqlite\" or \"postgres\"");
+}
+
+// The host name with characters outside [A-Za-z0-9_-] replaced by '-'; "local" when empty.
+std::string host_node_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0 || !*buf) return "local";
+  std::string n(buf);
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '-';
+  return n.substr(0, 64);
+}
 
 // "127.0.0.1:8080", "[::1]:8080" or a bare address (port 8080).
 bool split_listen(const std::string& s, std::string& host, int& port) {
@@ -353,6 +389,10 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
   r.read("profiles_dir", profiles_dir);
   r.read("tools_file", tools_file);
   r.read("api_token", c.api_token);
+  std::optional<std::string> node_name;
+  if (j->contains("node_name")) node_name.emplace();
+  r.read("node_name", node_name ? *node_name : c.node_name);
+  if (const json* st = r.object("store")) read_store(*st, source_name, errors, c.store);
   if (const json* l = r.object("limits")) {
     FieldReader lr(*l, source_name, "limits", errors);
     lr.read("max_upload_bytes", c.limits.max_upload_bytes);
@@ -363,6 +403,7 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
     lr.reject_unknown();
   }
   r.reject_unknown();
+  c.node_name = node_name ? *node_name : host_node_name();
   if (!split_listen(listen, c.listen_host, c.listen_port))
     r.error("listen", "'" + listen + "' is not ADDRESS:PORT");
   if (const char* token = std::getenv("BASSO_API_TOKEN"); token && *token) c.api_token = token;

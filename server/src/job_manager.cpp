@@ -24,6 +24,9 @@ JobManager::JobManager(const DaemonConfig& config, JobStore& store, Pipeline& pi
 JobManager::~JobManager() { shutdown(); }
 
 Result<void> JobManager::start() {
+  std::vector<std::string> names;
+  for (const auto& m : config_.machines) names.push_back(m.name);
+  if (auto joined = store_.join(names); !joined) return joined;
   auto rec = store_.recover();
   if (!rec) return std::unexpected(rec.error());
   recovered_ = *rec;
@@ -33,8 +36,10 @@ Result<void> JobManager::start() {
     runners_[m.name] = std::make_unique<MachineRunner>(m, link_factory_(m), context);
   std::lock_guard lock(mutex_);
   started_ = true;
-  for (const Job& j : store_.list({.state = JobState::queued, .limit = 1 << 30}))
-    generation_queue_.push_front(j.id);  // list is newest first: push_front keeps oldest first
+  if (!store_.shared())  // a shared store is its own queue (claim_loop)
+    for (const Job& j : store_.list({.state = JobState::queued, .limit = 1 << 30}))
+      generation_queue_.push_front(j.id);  // list is newest first: push_front keeps oldest first
+  if (store_.shared()) lease_thread_ = std::thread([this] { lease_loop(); });
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
   for (auto& [name, r] : runners_) r->start();
   return {};
@@ -52,7 +57,9 @@ void JobManager::shutdown() {
     for (auto& [name, r] : runners_) r->stop_streaming();
   }
   work_cv_.notify_all();
+  lease_cv_.notify_all();
   for (auto& w : workers_) w.join();
+  if (lease_thread_.joinable()) lease_thread_.join();
   for (auto& [name, r] : runners_) r->join();
 }
 
@@ -102,7 +109,8 @@ void JobManager::publish(JobEvent event) const {
 void JobManager::enqueue_generation(std::int64_t id) {
   {
     std::lock_guard lock(mutex_);
-    generation_queue_.push_back(id);
+    if (store_.shared()) ++wakeups_;  // the job is in the shared queue already
+    else generation_queue_.push_back(id);
   }
   work_cv_.notify_one();
 }

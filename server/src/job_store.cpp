@@ -1,297 +1,15 @@
+// The parts of JobStore (job_store.h) both backends share: the lifecycle checks and stamps.
 #include "basso/server/job_store.h"
 
 #include <algorithm>
 #include <chrono>
 
-#include <sqlite3.h>
-#include <nlohmann/json.hpp>
-
 namespace basso::server {
-namespace {
-
-using nlohmann::json;
-
-constexpr const char* schema = R"SQL(
-CREATE TABLE IF NOT EXISTS jobs (
-  id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT NOT NULL, machine TEXT NOT NULL,
-  state TEXT NOT NULL, input_kind TEXT NOT NULL, input_file TEXT NOT NULL, spec_json TEXT NOT NULL,
-  dry_run INTEGER NOT NULL, start_requested INTEGER NOT NULL,
-  created_ms INTEGER NOT NULL, updated_ms INTEGER NOT NULL, started_ms INTEGER NOT NULL,
-  finished_ms INTEGER NOT NULL, lines_total INTEGER NOT NULL, lines_sent INTEGER NOT NULL,
-  lines_acked INTEGER NOT NULL, last_acked_line INTEGER NOT NULL, resume_from_line INTEGER NOT NULL, estimated_seconds REAL NOT NULL,
-  stage_timings TEXT NOT NULL, warnings TEXT NOT NULL,
-  error_code TEXT, error_message TEXT, error_field TEXT);
-CREATE TABLE IF NOT EXISTS transitions (
-  seq INTEGER PRIMARY KEY AUTOINCREMENT, job_id INTEGER NOT NULL, from_state TEXT NOT NULL,
-  to_state TEXT NOT NULL, at_ms INTEGER NOT NULL, reason TEXT NOT NULL);
-CREATE INDEX IF NOT EXISTS transitions_job ON transitions(job_id);
-CREATE TABLE IF NOT EXISTS uploads (
-  id TEXT PRIMARY KEY, path TEXT NOT NULL, kind TEXT NOT NULL, extension TEXT NOT NULL,
-  bytes INTEGER NOT NULL);
-)SQL";
-
-constexpr const char* job_columns =
-    "id, name, machine, state, input_kind, input_file, spec_json, dry_run, start_requested, "
-    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, "
-    "last_acked_line, "
-    "resume_from_line, estimated_seconds, stage_timings, warnings, error_code, error_message, "
-    "error_field";
-
-// RAII prepared statement.
-class Statement {
- public:
-  Statement(sqlite3* db, const char* sql) {
-    rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr);
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-  bool ok() const { return rc_ == SQLITE_OK; }
-  void bind(int i, std::int64_t v) { sqlite3_bind_int64(stmt_, i, v); }
-  void bind(int i, double v) { sqlite3_bind_double(stmt_, i, v); }
-  void bind(int i, const std::string& v) {
-    sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-  }
-  void bind_null(int i) { sqlite3_bind_null(stmt_, i); }
-  int step() { return sqlite3_step(stmt_); }
-  std::int64_t int64(int c) const { return sqlite3_column_int64(stmt_, c); }
-  double real(int c) const { return sqlite3_column_double(stmt_, c); }
-  std::string text(int c) const {
-    auto p = sqlite3_column_text(stmt_, c);
-    return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
-  }
-  bool is_null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
-
- private:
-  sqlite3_stmt* stmt_ = nullptr;
-  int rc_ = SQLITE_ERROR;
-};
-
-std::unexpected<Error> db_error(sqlite3* db, const std::string& what) {
-  return fail(ErrorCode::io_error, what + ": " + sqlite3_errmsg(db));
-}
-
-std::optional<ErrorCode> code_from(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(ErrorCode::internal); ++i)
-    if (to_string(static_cast<ErrorCode>(i)) == name) return static_cast<ErrorCode>(i);
-  return std::nullopt;
-}
-
-Job read_job(const Statement& s) {
-  Job j;
-  j.id = s.int64(0);
-  j.name = s.text(1);
-  j.machine = s.text(2);
-  j.state = job_state_from(s.text(3)).value_or(JobState::failed);
-  j.input_kind = input_kind_from(s.text(4)).value_or(InputKind::image);
-  j.input_file = s.text(5);
-  j.spec_json = s.text(6);
-  j.dry_run = s.int64(7) != 0;
-  j.start_requested = s.int64(8) != 0;
-  j.created_ms = s.int64(9);
-  j.updated_ms = s.int64(10);
-  j.started_ms = s.int64(11);
-  j.finished_ms = s.int64(12);
-  j.lines_total = s.int64(13);
-  j.lines_sent = s.int64(14);
-  j.lines_acked = s.int64(15);
-  j.last_acked_line = s.int64(16);
-  j.resume_from_line = s.int64(17);
-  j.estimated_seconds = s.real(18);
-  for (const auto& t : json::parse(s.text(19), nullptr, false))
-    if (t.is_object()) j.stage_timings.push_back({t.value("stage", ""), t.value("seconds", 0.0)});
-  for (const auto& w : json::parse(s.text(20), nullptr, false))
-    if (w.is_string()) j.warnings.push_back(w.get<std::string>());
-  if (!s.is_null(21)) {
-    Error e{code_from(s.text(21)).value_or(ErrorCode::internal), s.text(22)};
-    e.field = s.text(23);
-    j.error = e;
-  }
-  return j;
-}
-
-}  // namespace
 
 std::int64_t unix_ms_now() {
   using namespace std::chrono;
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
-
-JobStore::JobStore(sqlite3* db) : db_(db) {}
-JobStore::~JobStore() { sqlite3_close(db_); }
-
-Result<std::unique_ptr<JobStore>> JobStore::open(const std::filesystem::path& db_path) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(db_path.c_str(), &db,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
-    std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
-    sqlite3_close(db);
-    return fail(ErrorCode::io_error, "cannot open job store: " + msg, db_path.string());
-  }
-  std::unique_ptr<JobStore> store(new JobStore(db));
-  sqlite3_busy_timeout(db, 5000);
-  // WAL: readers never block the writer; synchronous=FULL: a committed transition survives
-  // even an OS crash, not only a process kill.
-  for (const char* pragma : {"PRAGMA journal_mode=WAL;", "PRAGMA synchronous=FULL;"})
-    if (auto r = store->exec(pragma); !r) return std::unexpected(r.error());
-  if (auto r = store->exec(schema); !r) return std::unexpected(r.error());
-  if (auto r = store->load_all(); !r) return std::unexpected(r.error());
-  return store;
-}
-
-Result<void> JobStore::exec(const std::string& sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string msg = err ? err : "unknown";
-    sqlite3_free(err);
-    return fail(ErrorCode::io_error, "job store: " + msg);
-  }
-  return {};
-}
-
-Result<void> JobStore::load_all() {
-  Statement s(db_, (std::string("SELECT ") + job_columns + " FROM jobs").c_str());
-  if (!s.ok()) return db_error(db_, "load jobs");
-  std::unique_lock lock(cache_mutex_);
-  while (s.step() == SQLITE_ROW) {
-    Job j = read_job(s);
-    jobs_[j.id] = std::move(j);
-  }
-  return {};
-}
-
-Result<void> JobStore::write_job(const Job& j, bool insert) {
-  std::string sql = std::string(insert ? "INSERT" : "REPLACE") + " INTO jobs(" + job_columns +
-                    ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
-  Statement s(db_, sql.c_str());
-  if (!s.ok()) return db_error(db_, "prepare job write");
-  if (insert)
-    s.bind_null(1);
-  else
-    s.bind(1, j.id);
-  s.bind(2, j.name);
-  s.bind(3, j.machine);
-  s.bind(4, std::string(to_string(j.state)));
-  s.bind(5, std::string(to_string(j.input_kind)));
-  s.bind(6, j.input_file);
-  s.bind(7, j.spec_json);
-  s.bind(8, std::int64_t{j.dry_run});
-  s.bind(9, std::int64_t{j.start_requested});
-  s.bind(10, j.created_ms);
-  s.bind(11, j.updated_ms);
-  s.bind(12, j.started_ms);
-  s.bind(13, j.finished_ms);
-  s.bind(14, j.lines_total);
-  s.bind(15, j.lines_sent);
-  s.bind(16, j.lines_acked);
-  s.bind(17, j.last_acked_line);
-  s.bind(18, j.resume_from_line);
-  s.bind(19, j.estimated_seconds);
-  json timings = json::array(), warnings = json::array();
-  for (const auto& t : j.stage_timings)
-    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
-  for (const auto& w : j.warnings) warnings.push_back(w);
-  s.bind(20, timings.dump());
-  s.bind(21, warnings.dump());
-  if (j.error) {
-    s.bind(22, std::string(to_string(j.error->code)));
-    s.bind(23, j.error->message);
-    s.bind(24, j.error->field);
-  } else {
-    s.bind_null(22);
-    s.bind_null(23);
-    s.bind_null(24);
-  }
-  if (s.step() != SQLITE_DONE) return db_error(db_, "write job");
-  return {};
-}
-
-Result<void> JobStore::write_transition(const Transition& t) {
-  Statement s(
-      db_,
-      "INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) VALUES(?,?,?,?,?)");
-  s.bind(1, t.job_id);
-  s.bind(2, t.from);
-  s.bind(3, t.to);
-  s.bind(4, t.at_ms);
-  s.bind(5, t.reason);
-  if (s.step() != SQLITE_DONE) return db_error(db_, "write transition");
-  return {};
-}
-
-Result<Job> JobStore::create(Job job, const std::string& reason) {
-  std::lock_guard lock(write_mutex_);
-  job.created_ms = job.updated_ms = unix_ms_now();
-  if (auto r = exec("BEGIN IMMEDIATE"); !r) return std::unexpected(r.error());
-  auto r = write_job(job, true);
-  if (r) {
-    job.id = sqlite3_last_insert_rowid(db_);
-    r = write_transition({job.id, "", std::string(to_string(job.state)), job.created_ms, reason});
-  }
-  if (!r || !exec("COMMIT")) {
-    (void)exec("ROLLBACK");
-    return std::unexpected(r ? Error{ErrorCode::io_error, "job store: commit failed"} : r.error());
-  }
-  std::unique_lock cache(cache_mutex_);
-  jobs_[job.id] = job;
-  return job;
-}
-
-std::optional<Job> JobStore::get(std::int64_t id) const {
-  std::shared_lock lock(cache_mutex_);
-  auto it = jobs_.find(id);
-  if (it == jobs_.end()) return std::nullopt;
-  return it->second;
-}
-
-std::vector<Job> JobStore::list(const JobQuery& q) const {
-  std::vector<Job> out;
-  std::shared_lock lock(cache_mutex_);
-  int skipped = 0;
-  for (auto it = jobs_.rbegin(); it != jobs_.rend() && static_cast<int>(out.size()) < q.limit;
-       ++it) {
-    const Job& j = it->second;
-    if (q.state && j.state != *q.state) continue;
-    if (!q.machine.empty() && j.machine != q.machine) continue;
-    if (skipped++ < q.offset) continue;
-    out.push_back(j);
-  }
-  return out;
-}
-
-Result<Job> JobStore::commit_change(std::int64_t id, std::optional<JobState> to,
-                                    const std::string& reason, const Refusal& refusal,
-                                    const std::function<void(Job&)>& mutate) {
-  std::lock_guard lock(write_mutex_);
-  auto current = get(id);
-  if (!current) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
-  Job job = *current;
-  if (refusal)
-    if (std::string why = refusal(job); !why.empty()) return fail(ErrorCode::conflict, why);
-  if (mutate) mutate(job);
-  job.updated_ms = unix_ms_now();
-  if (to) {
-    job.state = *to;
-    if (is_terminal(*to) || (*to == JobState::ready && job.dry_run))
-      job.finished_ms = job.updated_ms;
-  }
-  if (auto r = exec("BEGIN IMMEDIATE"); !r) return std::unexpected(r.error());
-  auto r = write_job(job, false);
-  if (r && to)
-    r = write_transition({id, std::string(to_string(current->state)), std::string(to_string(*to)),
-                          job.updated_ms, reason});
-  if (r) r = exec("COMMIT");
-  if (!r) {
-    (void)exec("ROLLBACK");
-    return std::unexpected(r.error());
-  }
-  std::unique_lock cache(cache_mutex_);
-  jobs_[id] = job;
-  return job;
-}
-
-namespace {
 
 std::string transition_refusal(const Job& j, JobState to) {
   if (allowed_transition(j.state, to)) return {};
@@ -299,7 +17,12 @@ std::string transition_refusal(const Job& j, JobState to) {
          ", cannot become " + std::string(to_string(to));
 }
 
-}  // namespace
+void apply_change(Job& job, std::optional<JobState> to) {
+  job.updated_ms = unix_ms_now();
+  if (!to) return;
+  job.state = *to;
+  if (is_terminal(*to) || (*to == JobState::ready && job.dry_run)) job.finished_ms = job.updated_ms;
+}
 
 Result<Job> JobStore::transition(std::int64_t id, JobState to, const std::string& reason,
                                  const std::function<void(Job&)>& mutate) {
@@ -331,105 +54,23 @@ Result<Job> JobStore::update_if(std::int64_t id, const Refusal& refusal,
   return commit_change(id, std::nullopt, "", refusal, mutate);
 }
 
-Result<Job> JobStore::remove(std::int64_t id, const Refusal& refusal) {
-  std::lock_guard lock(write_mutex_);
-  auto current = get(id);
-  if (!current) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
-  if (refusal)
-    if (std::string why = refusal(*current); !why.empty()) return fail(ErrorCode::conflict, why);
-  if (auto r = exec("BEGIN IMMEDIATE"); !r) return std::unexpected(r.error());
-  Result<void> r;
-  for (const char* sql :
-       {"DELETE FROM jobs WHERE id = ?", "DELETE FROM transitions WHERE job_id = ?"}) {
-    Statement s(db_, sql);
-    s.bind(1, id);
-    if (s.step() != SQLITE_DONE) {
-      r = db_error(db_, "delete job");
-      break;
-    }
+Result<std::optional<Recovered>> JobStore::recover_one(const Job& j) {
+  std::optional<JobState> to;
+  std::string reason;
+  if (j.state == JobState::generating) {
+    to = JobState::queued;
+    reason = "daemon restarted during generation: regenerating";
+  } else if (j.state == JobState::streaming || j.state == JobState::paused) {
+    to = JobState::interrupted;
+    reason = "daemon stopped while " + std::string(to_string(j.state)) + " at acknowledged line " +
+             std::to_string(j.lines_acked) + "; machine position may be lost";
   }
-  if (r) r = exec("COMMIT");
-  if (!r) {
-    (void)exec("ROLLBACK");
-    return std::unexpected(r.error());
-  }
-  std::unique_lock cache(cache_mutex_);
-  jobs_.erase(id);
-  return *current;
-}
-
-std::vector<Transition> JobStore::transitions(std::int64_t id) const {
-  std::lock_guard lock(write_mutex_);
-  std::vector<Transition> out;
-  Statement s(db_,
-              "SELECT job_id, from_state, to_state, at_ms, reason FROM transitions WHERE job_id = "
-              "? ORDER BY seq");
-  s.bind(1, id);
-  while (s.step() == SQLITE_ROW)
-    out.push_back({s.int64(0), s.text(1), s.text(2), s.int64(3), s.text(4)});
-  return out;
-}
-
-std::map<JobState, int> JobStore::count_by_state() const {
-  std::map<JobState, int> out;
-  for (int i = 0; i < job_state_count; ++i) out[static_cast<JobState>(i)] = 0;
-  std::shared_lock lock(cache_mutex_);
-  for (const auto& [id, j] : jobs_) ++out[j.state];
-  return out;
-}
-
-int JobStore::count_live() const {
-  std::shared_lock lock(cache_mutex_);
-  int n = 0;
-  for (const auto& [id, j] : jobs_)
-    if (!is_terminal(j.state) && !(j.dry_run && j.state == JobState::ready)) ++n;
-  return n;
-}
-
-Result<std::vector<Recovered>> JobStore::recover() {
-  std::vector<Recovered> out;
-  std::vector<Job> all = list({.limit = 1 << 30});
-  for (const Job& j : all) {
-    std::optional<JobState> to;
-    std::string reason;
-    if (j.state == JobState::generating) {
-      to = JobState::queued;
-      reason = "daemon restarted during generation: regenerating";
-    } else if (j.state == JobState::streaming || j.state == JobState::paused) {
-      to = JobState::interrupted;
-      reason = "daemon stopped while " + std::string(to_string(j.state)) +
-               " at acknowledged line " + std::to_string(j.lines_acked) +
-               "; machine position may be lost";
-    }
-    if (!to) continue;
-    auto r = transition(j.id, *to, reason, [&](Job& job) {
-      if (*to == JobState::interrupted) job.error = Error{ErrorCode::connection_lost, reason};
-    });
-    if (!r) return std::unexpected(r.error());
-    out.push_back({j.id, j.state, *to});
-  }
-  return out;
-}
-
-Result<void> JobStore::add_upload(const Upload& u) {
-  std::lock_guard lock(write_mutex_);
-  Statement s(db_, "INSERT INTO uploads(id, path, kind, extension, bytes) VALUES(?,?,?,?,?)");
-  s.bind(1, u.id);
-  s.bind(2, u.path);
-  s.bind(3, std::string(to_string(u.kind)));
-  s.bind(4, u.extension);
-  s.bind(5, u.bytes);
-  if (s.step() != SQLITE_DONE) return db_error(db_, "write upload");
-  return {};
-}
-
-std::optional<Upload> JobStore::find_upload(const std::string& id) const {
-  std::lock_guard lock(write_mutex_);
-  Statement s(db_, "SELECT id, path, kind, extension, bytes FROM uploads WHERE id = ?");
-  s.bind(1, id);
-  if (s.step() != SQLITE_ROW) return std::nullopt;
-  return Upload{s.text(0), s.text(1), input_kind_from(s.text(2)).value_or(InputKind::image),
-                s.text(3), s.int64(4)};
+  if (!to) return std::optional<Recovered>{};
+  auto r = transition(j.id, *to, reason, [&](Job& job) {
+    if (*to == JobState::interrupted) job.error = Error{ErrorCode::connection_lost, reason};
+  });
+  if (!r) return std::unexpected(r.error());
+  return std::optional<Recovered>{Recovered{j.id, j.state, *to}};
 }
 
 }  // namespace basso::server

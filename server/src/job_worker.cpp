@@ -1,4 +1,5 @@
 // JobManager's generation side: the worker pool.
+#include <algorithm>
 #include <chrono>
 
 #include "basso/server/job_manager.h"
@@ -6,6 +7,7 @@
 namespace basso::server {
 
 void JobManager::worker_loop() {
+  if (store_.shared()) return claim_loop();
   for (;;) {
     std::int64_t id = 0;
     {
@@ -19,29 +21,69 @@ void JobManager::worker_loop() {
   }
 }
 
+// Several nodes (docs/scale-out.md): the queue is the store's; a worker claims the oldest queued
+// job under a lease, and waits (woken by a local submit, else a short poll) only when none is.
+void JobManager::claim_loop() {
+  using namespace std::chrono_literals;
+  for (;;) {
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) return;
+    }
+    auto claimed = store_.claim_generation(config_.node_name, config_.store.lease_ms);
+    if (claimed && *claimed) {
+      CancelToken cancel;
+      {
+        std::lock_guard lock(mutex_);
+        cancel_flags_[(*claimed)->id] = cancel;
+        if (stopping_) cancel.cancel();
+      }
+      run_generation(**claimed, cancel);
+      continue;
+    }
+    std::unique_lock lock(mutex_);
+    work_cv_.wait_for(lock, 50ms, [this] { return stopping_ || wakeups_ > 0; });
+    if (wakeups_ > 0) --wakeups_;
+  }
+}
+
+// Several nodes: heartbeat, lease renewal (a lost lease cancels the local work, e.g. after an
+// operator's cancel on another node), and expired leases of dead nodes back to the queue.
+void JobManager::lease_loop() {
+  const auto period = std::chrono::milliseconds(std::max<std::int64_t>(100, config_.store.lease_ms / 3));
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    std::map<std::int64_t, CancelToken> generating = cancel_flags_;
+    lock.unlock();
+    (void)store_.heartbeat();
+    for (auto& [id, token] : generating)
+      if (auto r = store_.renew_lease(id, config_.node_name, config_.store.lease_ms);
+          !r && r.error().code == ErrorCode::conflict)
+        token.cancel();
+    if (auto n = store_.requeue_expired_leases(); n && *n > 0) work_cv_.notify_all();
+    lock.lock();
+    lease_cv_.wait_for(lock, period, [this] { return stopping_; });
+  }
+}
+
 void JobManager::generate(std::int64_t id) {
   // The token is registered before the job is seen as generating, so a cancel that sees the
   // state also reaches the work.
   CancelToken cancel;
-  const auto forget_token = [&] {
-    std::lock_guard lock(mutex_);
-    // A retry may already run a newer generation of this job with its own token: keep that one.
-    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel)
-      cancel_flags_.erase(it);
-  };
   {
     std::lock_guard lock(mutex_);
     cancel_flags_[id] = cancel;
     if (stopping_) cancel.cancel();
   }
-  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating,
-                                    "worker picked it up", [](Job& j) {
+  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating, "worker picked it up",
+                                    [](Job& j) {
                                       j.error.reset();
                                       j.warnings.clear();
                                       j.stage_timings.clear();
                                     });
   if (!job) {  // cancelled or deleted meanwhile
-    forget_token();
+    std::lock_guard lock(mutex_);
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
     return;
   }
   {
@@ -56,10 +98,30 @@ void JobManager::generate(std::int64_t id) {
       cancel_flags_[id] = cancel;
     }
   }
+  run_generation(*job, cancel);
+}
+
+void JobManager::run_generation(const Job& claimed, CancelToken cancel) {
+  const std::int64_t id = claimed.id;
+  const std::optional<Job> job = claimed;
+  const auto forget_token = [&] {
+    std::lock_guard lock(mutex_);
+    // A retry may already run a newer generation of this job with its own token: keep that one.
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
+  };
+  // The end of a generation: on a shared store only while this node still holds the lease.
+  const auto finish = [&](JobState to, const std::string& reason, const std::function<void(Job&)>& mutate = {}) {
+    return store_.shared() ? store_.finish_generation(id, config_.node_name, to, reason, mutate)
+                           : store_.transition(id, to, reason, mutate);
+  };
   publish(JobChanged{*job, "generating"});
   const auto t0 = clock_.now();
-  GenerationRequest request{*job,           data_path(job->input_file), job_dir(id),
-                            config_.limits, machine(job->machine),      config_.tools_file,
+  GenerationRequest request{*job,
+                            data_path(job->input_file),
+                            job_dir(id),
+                            config_.limits,
+                            machine(job->machine),
+                            config_.tools_file,
                             cancel};
   Result<GenerationResult> result = fail(ErrorCode::internal, "generation did not run");
   try {
@@ -78,26 +140,24 @@ void JobManager::generate(std::int64_t id) {
       stopping = stopping_;
     }
     // Shutdown: back to queued so the next start regenerates. Cancel: already committed.
-    if (stopping)
-      (void)store_.transition(id, JobState::queued, "daemon shutting down: will regenerate");
+    if (stopping) (void)finish(JobState::queued, "daemon shutting down: will regenerate");
     return;
   }
   if (!result) {
-    auto failed =
-        store_.transition(id, JobState::failed, "generation failed: " + result.error().message,
-                          [&](Job& j) { j.error = result.error(); });
+    auto failed = finish(JobState::failed, "generation failed: " + result.error().message,
+                                    [&](Job& j) { j.error = result.error(); });
     if (failed) publish(JobChanged{*failed, "generation failed"});
     return;
   }
   metrics_.observe_generation(seconds);
-  auto ready = store_.transition(id, JobState::ready, "generated", [&](Job& j) {
+  auto ready = finish(JobState::ready, "generated", [&](Job& j) {
     j.lines_total = result->lines_total;
     j.estimated_seconds = result->estimated_seconds;
     j.stage_timings = result->timings;
     j.stage_timings.push_back({"total", seconds});
     j.warnings = result->warnings;
   });
-  if (!ready) return;  // cancelled while finishing
+  if (!ready) return;  // cancelled while finishing (or, shared, the lease was lost)
   publish(JobChanged{*ready, "ready"});
   after_generated(*ready);
 }

@@ -103,7 +103,10 @@ class JobManager {
 
  private:
   void worker_loop();
+  void claim_loop();  // shared store: claim from it under a lease
+  void lease_loop();  // shared store: heartbeat, renewals, expired leases
   void generate(std::int64_t id);
+  void run_generation(const Job& claimed, CancelToken cancel);
   void after_generated(const Job& job);
   void enqueue_generation(std::int64_t id);
   void notify_runner(const std::string& machine);
@@ -130,6 +133,9 @@ class JobManager {
   std::deque<std::int64_t> generation_queue_;
   std::map<std::int64_t, CancelToken> cancel_flags_;  // jobs generating now
   std::vector<std::thread> workers_;
+  int wakeups_ = 0;                 // shared store: local submits not yet seen by a claim loop
+  std::condition_variable lease_cv_;
+  std::thread lease_thread_;        // shared store only
   bool stopping_ = false;
   bool started_ = false;
 };
