@@ -22,7 +22,7 @@ using cli::ServerUrl;
 using nlohmann::json;
 
 class ScaleOut : public ::testing::Test {
- protected:
+ public:
   void SetUp() override {
     std::string error;
     auto& pg = test::shared_pg_server(error);
@@ -89,7 +89,7 @@ void expect_each_generated_once(server::JobStore& s, const std::vector<std::int6
   }
 }
 
-void scale_out_run(ScaleOut& t, std::vector<DaemonProcess*> procs, std::vector<int> ports, int jobs,
+void scale_out_run(std::vector<DaemonProcess*> procs, std::vector<int> ports, int jobs,
                    std::unique_ptr<server::JobStore> store) {
   std::vector<HttpClient> clients;
   for (int p : ports) clients.emplace_back(ServerUrl{"127.0.0.1", p});
@@ -124,7 +124,7 @@ TEST_F(ScaleOut, TwoNodesGenerateEachOf200JobsExactlyOnce) {
   const int pa = a.start(), pb = b.start();
   ASSERT_GT(pa, 0) << a.log();
   ASSERT_GT(pb, 0) << b.log();
-  scale_out_run(*this, {&a, &b}, {pa, pb}, 200, inspect());
+  scale_out_run({&a, &b}, {pa, pb}, 200, inspect());
 }
 
 TEST_F(ScaleOut, ThreeNodesGenerateEachOf200JobsExactlyOnce) {
@@ -135,7 +135,7 @@ TEST_F(ScaleOut, ThreeNodesGenerateEachOf200JobsExactlyOnce) {
   ASSERT_GT(pa, 0) << a.log();
   ASSERT_GT(pb, 0) << b.log();
   ASSERT_GT(pc, 0) << c.log();
-  scale_out_run(*this, {&a, &b, &c}, {pa, pb, pc}, 200, inspect());
+  scale_out_run({&a, &b, &c}, {pa, pb, pc}, 200, inspect());
 }
 
 TEST_F(ScaleOut, NodeKilledWhileGeneratingLosesItsLeaseAndAnotherFinishes) {

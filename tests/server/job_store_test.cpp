@@ -61,7 +61,7 @@ struct PostgresBackend {
   static constexpr bool several_nodes = true;  // each open() is another node's connection
   std::string setup() {
     std::string error;
-    auto& pg = test::shared_pg_server(error);
+    auto& pg = basso::test::shared_pg_server(error);
     if (!error.empty()) return "cannot start PostgreSQL: " + error;
     url = pg.create_database();
     return url.empty() ? "cannot create a database" : "";
@@ -121,9 +121,9 @@ TYPED_TEST(StoreSuite, CreateTransitionAndReopenKeepsEverything) {
     EXPECT_EQ(r->state, JobState::ready);
     this->store.reset();
   }
-  auto store = this->backend.open("n1");
-  ASSERT_TRUE(store);
-  auto job = (*store)->get(id);
+  auto reopened = this->backend.open("n1");
+  ASSERT_TRUE(reopened);
+  auto job = (*reopened)->get(id);
   ASSERT_TRUE(job);
   EXPECT_EQ(job->state, JobState::ready);
   EXPECT_EQ(job->lines_total, 120);
@@ -131,7 +131,7 @@ TYPED_TEST(StoreSuite, CreateTransitionAndReopenKeepsEverything) {
   ASSERT_EQ(job->stage_timings.size(), 2u);
   EXPECT_EQ(job->stage_timings[1].stage, "toolpath");
   EXPECT_EQ(job->warnings.at(0), "tool deeper than relief");
-  auto ts = (*store)->transitions(id);
+  auto ts = (*reopened)->transitions(id);
   ASSERT_EQ(ts.size(), 3u);
   EXPECT_EQ(ts[0].from, "");
   EXPECT_EQ(ts[0].to, "queued");

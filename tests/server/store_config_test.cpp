@@ -17,6 +17,7 @@ bool has_error(const ConfigErrors& e, const std::string& field, const std::strin
 
 TEST(StoreConfig, SqliteIsTheDefaultAndTheNodeIsNamedAfterTheHost) {
   TempDir dir;
+  std::filesystem::create_directories(dir.path() / "bassod-machines");
   auto c = parse_config("{}", dir.path(), "bassod.json");
   ASSERT_TRUE(c) << c.error().to_string();
   EXPECT_EQ(c->store.kind, StoreKind::sqlite);
@@ -28,6 +29,7 @@ TEST(StoreConfig, SqliteIsTheDefaultAndTheNodeIsNamedAfterTheHost) {
 
 TEST(StoreConfig, PostgresWithUrlNodeAndLease) {
   TempDir dir;
+  std::filesystem::create_directories(dir.path() / "bassod-machines");
   auto c = parse_config(R"({"node_name": "shop-pc-2", "store": {"kind": "postgres",
       "url": "postgresql://basso@db.local:5432/basso", "lease_ms": 5000}})",
                         dir.path(), "bassod.json");
