@@ -261,7 +261,8 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
     errors.push_back(config_error(f, "node_name", "must be 1..64 of [A-Za-z0-9_-]"));
   if (c.store.kind == StoreKind::postgres) {
     const auto& u = c.store.url;
-    if (u.empty()) errors.push_back(config_error(f, "store.url", "is required for kind \"postgres\""));
+    if (u.empty())
+      errors.push_back(config_error(f, "store.url", "is required for kind \"postgres\""));
     else if (!u.starts_with("postgresql://") && !u.starts_with("postgres://"))
       errors.push_back(config_error(f, "store.url", "must be a postgresql:// URI"));
     if (c.store.lease_ms < 500 || c.store.lease_ms > 3'600'000)
@@ -282,16 +283,20 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
 
 namespace {
 
-void read_store(const json& j, const std::string& file, std::vector<Error>& errors, StoreConfig& s) {
+void read_store(const json& j, const std::string& file, std::vector<Error>& errors,
+                StoreConfig& s) {
   FieldReader r(j, file, "store", errors);
   std::string kind = "sqlite";
   r.read("kind", kind);
   r.read("url", s.url);
   r.read("lease_ms", s.lease_ms);
   r.reject_unknown();
-  if (kind == "sqlite") s.kind = StoreKind::sqlite;
-  else if (kind == "postgres") s.kind = StoreKind::postgres;
-  else r.error("kind", "'" + kind + "' is not \"sqlite\" or \"postgres\"");
+  if (kind == "sqlite")
+    s.kind = StoreKind::sqlite;
+  else if (kind == "postgres")
+    s.kind = StoreKind::postgres;
+  else
+    r.error("kind", "'" + kind + "' is not \"sqlite\" or \"postgres\"");
 }
 
 // The host name with characters outside [A-Za-z0-9_-] replaced by '-'; "local" when empty.

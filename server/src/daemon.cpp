@@ -21,8 +21,9 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
       return fail(ErrorCode::io_error, "cannot create the data directory: " + ec.message(),
                   (config.data_dir / sub).string());
   }
-  auto store = config.store.kind == StoreKind::postgres ? open_postgres(config.store.url, config.node_name)
-                                                       : JobStore::open(config.data_dir / "basso.db");
+  auto store = config.store.kind == StoreKind::postgres
+                   ? open_postgres(config.store.url, config.node_name)
+                   : JobStore::open(config.data_dir / "basso.db");
   if (!store) return std::unexpected(store.error());
   d->store_ = std::move(*store);
   // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus.

@@ -109,8 +109,10 @@ void JobManager::publish(JobEvent event) const {
 void JobManager::enqueue_generation(std::int64_t id) {
   {
     std::lock_guard lock(mutex_);
-    if (store_.shared()) ++wakeups_;  // the job is in the shared queue already
-    else generation_queue_.push_back(id);
+    if (store_.shared())
+      ++wakeups_;  // the job is in the shared queue already
+    else
+      generation_queue_.push_back(id);
   }
   work_cv_.notify_one();
 }

@@ -50,7 +50,8 @@ void JobManager::claim_loop() {
 // Several nodes: heartbeat, lease renewal (a lost lease cancels the local work, e.g. after an
 // operator's cancel on another node), and expired leases of dead nodes back to the queue.
 void JobManager::lease_loop() {
-  const auto period = std::chrono::milliseconds(std::max<std::int64_t>(100, config_.store.lease_ms / 3));
+  const auto period =
+      std::chrono::milliseconds(std::max<std::int64_t>(100, config_.store.lease_ms / 3));
   std::unique_lock lock(mutex_);
   while (!stopping_) {
     std::map<std::int64_t, CancelToken> generating = cancel_flags_;
@@ -75,15 +76,16 @@ void JobManager::generate(std::int64_t id) {
     cancel_flags_[id] = cancel;
     if (stopping_) cancel.cancel();
   }
-  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating, "worker picked it up",
-                                    [](Job& j) {
+  auto job = store_.transition_from(id, {JobState::queued}, JobState::generating,
+                                    "worker picked it up", [](Job& j) {
                                       j.error.reset();
                                       j.warnings.clear();
                                       j.stage_timings.clear();
                                     });
   if (!job) {  // cancelled or deleted meanwhile
     std::lock_guard lock(mutex_);
-    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel)
+      cancel_flags_.erase(it);
     return;
   }
   {
@@ -107,21 +109,19 @@ void JobManager::run_generation(const Job& claimed, CancelToken cancel) {
   const auto forget_token = [&] {
     std::lock_guard lock(mutex_);
     // A retry may already run a newer generation of this job with its own token: keep that one.
-    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel) cancel_flags_.erase(it);
+    if (auto it = cancel_flags_.find(id); it != cancel_flags_.end() && it->second == cancel)
+      cancel_flags_.erase(it);
   };
   // The end of a generation: on a shared store only while this node still holds the lease.
-  const auto finish = [&](JobState to, const std::string& reason, const std::function<void(Job&)>& mutate = {}) {
+  const auto finish = [&](JobState to, const std::string& reason,
+                          const std::function<void(Job&)>& mutate = {}) {
     return store_.shared() ? store_.finish_generation(id, config_.node_name, to, reason, mutate)
                            : store_.transition(id, to, reason, mutate);
   };
   publish(JobChanged{*job, "generating"});
   const auto t0 = clock_.now();
-  GenerationRequest request{*job,
-                            data_path(job->input_file),
-                            job_dir(id),
-                            config_.limits,
-                            machine(job->machine),
-                            config_.tools_file,
+  GenerationRequest request{*job,           data_path(job->input_file), job_dir(id),
+                            config_.limits, machine(job->machine),      config_.tools_file,
                             cancel};
   Result<GenerationResult> result = fail(ErrorCode::internal, "generation did not run");
   try {
@@ -145,7 +145,7 @@ void JobManager::run_generation(const Job& claimed, CancelToken cancel) {
   }
   if (!result) {
     auto failed = finish(JobState::failed, "generation failed: " + result.error().message,
-                                    [&](Job& j) { j.error = result.error(); });
+                         [&](Job& j) { j.error = result.error(); });
     if (failed) publish(JobChanged{*failed, "generation failed"});
     return;
   }

@@ -5,8 +5,8 @@
 
 #include "basso/server/job_store.h"
 
-#include <nlohmann/json.hpp>
 #include <sqlite3.h>
+#include <nlohmann/json.hpp>
 
 namespace basso::server {
 namespace {
@@ -34,14 +34,17 @@ CREATE TABLE IF NOT EXISTS uploads (
 
 constexpr const char* job_columns =
     "id, name, machine, state, input_kind, input_file, spec_json, dry_run, start_requested, "
-    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, last_acked_line, "
+    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, "
+    "last_acked_line, "
     "resume_from_line, estimated_seconds, stage_timings, warnings, error_code, error_message, "
     "error_field";
 
 // RAII prepared statement.
 class Statement {
  public:
-  Statement(sqlite3* db, const char* sql) { rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); }
+  Statement(sqlite3* db, const char* sql) {
+    rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr);
+  }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
@@ -129,9 +132,12 @@ class SqliteJobStore final : public JobStore {
   // One node: nothing to register, and no other node to see a heartbeat.
   Result<void> join(const std::vector<std::string>&) override { return {}; }
   Result<void> heartbeat() override { return {}; }
-  Result<std::optional<Job>> claim_generation(const std::string& node, std::int64_t lease_ms) override;
-  Result<void> renew_lease(std::int64_t id, const std::string& node, std::int64_t lease_ms) override;
-  Result<Job> finish_generation(std::int64_t id, const std::string& node, JobState to, const std::string& reason,
+  Result<std::optional<Job>> claim_generation(const std::string& node,
+                                              std::int64_t lease_ms) override;
+  Result<void> renew_lease(std::int64_t id, const std::string& node,
+                           std::int64_t lease_ms) override;
+  Result<Job> finish_generation(std::int64_t id, const std::string& node, JobState to,
+                                const std::string& reason,
                                 const std::function<void(Job&)>& mutate) override;
   Result<int> requeue_expired_leases() override;
 
@@ -140,7 +146,8 @@ class SqliteJobStore final : public JobStore {
 
  protected:
   Result<Job> commit_change(std::int64_t id, std::optional<JobState> to, const std::string& reason,
-                            const Refusal& refusal, const std::function<void(Job&)>& mutate) override;
+                            const Refusal& refusal,
+                            const std::function<void(Job&)>& mutate) override;
 
  private:
   struct Lease {
@@ -153,7 +160,7 @@ class SqliteJobStore final : public JobStore {
   sqlite3* db_ = nullptr;
   // Lock order: write_mutex_ before cache_mutex_; callers may hold their own locks (the job
   // manager's) but the store never calls out while holding these.
-  mutable std::mutex write_mutex_;        // one writer at a time (SQLite connection); leases_
+  mutable std::mutex write_mutex_;         // one writer at a time (SQLite connection); leases_
   mutable std::shared_mutex cache_mutex_;  // readers of jobs_
   std::map<std::int64_t, Job> jobs_;
   // Generation leases: in memory, as a restart requeues every generating job anyway.
@@ -164,7 +171,8 @@ class SqliteJobStore final : public JobStore {
 
 Result<std::unique_ptr<JobStore>> JobStore::open(const std::filesystem::path& db_path) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+  if (sqlite3_open_v2(db_path.c_str(), &db,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
     std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
@@ -207,8 +215,10 @@ Result<void> SqliteJobStore::write_job(const Job& j, bool insert) {
                     ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
   Statement s(db_, sql.c_str());
   if (!s.ok()) return db_error(db_, "prepare job write");
-  if (insert) s.bind_null(1);
-  else s.bind(1, j.id);
+  if (insert)
+    s.bind_null(1);
+  else
+    s.bind(1, j.id);
   s.bind(2, j.name);
   s.bind(3, j.machine);
   s.bind(4, std::string(to_string(j.state)));
@@ -228,7 +238,8 @@ Result<void> SqliteJobStore::write_job(const Job& j, bool insert) {
   s.bind(18, j.resume_from_line);
   s.bind(19, j.estimated_seconds);
   json timings = json::array(), warnings = json::array();
-  for (const auto& t : j.stage_timings) timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+  for (const auto& t : j.stage_timings)
+    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
   for (const auto& w : j.warnings) warnings.push_back(w);
   s.bind(20, timings.dump());
   s.bind(21, warnings.dump());
@@ -246,7 +257,9 @@ Result<void> SqliteJobStore::write_job(const Job& j, bool insert) {
 }
 
 Result<void> SqliteJobStore::write_transition(const Transition& t) {
-  Statement s(db_, "INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) VALUES(?,?,?,?,?)");
+  Statement s(
+      db_,
+      "INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) VALUES(?,?,?,?,?)");
   s.bind(1, t.job_id);
   s.bind(2, t.from);
   s.bind(3, t.to);
@@ -285,7 +298,8 @@ std::vector<Job> SqliteJobStore::list(const JobQuery& q) const {
   std::vector<Job> out;
   std::shared_lock lock(cache_mutex_);
   int skipped = 0;
-  for (auto it = jobs_.rbegin(); it != jobs_.rend() && static_cast<int>(out.size()) < q.limit; ++it) {
+  for (auto it = jobs_.rbegin(); it != jobs_.rend() && static_cast<int>(out.size()) < q.limit;
+       ++it) {
     const Job& j = it->second;
     if (q.state && j.state != *q.state) continue;
     if (!q.machine.empty() && j.machine != q.machine) continue;
@@ -296,8 +310,8 @@ std::vector<Job> SqliteJobStore::list(const JobQuery& q) const {
 }
 
 Result<Job> SqliteJobStore::commit_change(std::int64_t id, std::optional<JobState> to,
-                                    const std::string& reason, const Refusal& refusal,
-                                    const std::function<void(Job&)>& mutate) {
+                                          const std::string& reason, const Refusal& refusal,
+                                          const std::function<void(Job&)>& mutate) {
   std::lock_guard lock(write_mutex_);
   auto current = get(id);
   if (!current) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
@@ -316,7 +330,8 @@ Result<Job> SqliteJobStore::commit_change(std::int64_t id, std::optional<JobStat
     (void)exec("ROLLBACK");
     return std::unexpected(r.error());
   }
-  if (to && *to != JobState::generating) leases_.erase(id);  // a lease lives as long as its generation
+  if (to && *to != JobState::generating)
+    leases_.erase(id);  // a lease lives as long as its generation
   std::unique_lock cache(cache_mutex_);
   jobs_[id] = job;
   return job;
@@ -352,9 +367,12 @@ Result<Job> SqliteJobStore::remove(std::int64_t id, const Refusal& refusal) {
 std::vector<Transition> SqliteJobStore::transitions(std::int64_t id) const {
   std::lock_guard lock(write_mutex_);
   std::vector<Transition> out;
-  Statement s(db_, "SELECT job_id, from_state, to_state, at_ms, reason FROM transitions WHERE job_id = ? ORDER BY seq");
+  Statement s(db_,
+              "SELECT job_id, from_state, to_state, at_ms, reason FROM transitions WHERE job_id = "
+              "? ORDER BY seq");
   s.bind(1, id);
-  while (s.step() == SQLITE_ROW) out.push_back({s.int64(0), s.text(1), s.text(2), s.int64(3), s.text(4)});
+  while (s.step() == SQLITE_ROW)
+    out.push_back({s.int64(0), s.text(1), s.text(2), s.int64(3), s.text(4)});
   return out;
 }
 
@@ -401,12 +419,13 @@ std::optional<Upload> SqliteJobStore::find_upload(const std::string& id) const {
   Statement s(db_, "SELECT id, path, kind, extension, bytes FROM uploads WHERE id = ?");
   s.bind(1, id);
   if (s.step() != SQLITE_ROW) return std::nullopt;
-  return Upload{s.text(0), s.text(1), input_kind_from(s.text(2)).value_or(InputKind::image), s.text(3),
-                s.int64(4)};
+  return Upload{s.text(0), s.text(1), input_kind_from(s.text(2)).value_or(InputKind::image),
+                s.text(3), s.int64(4)};
 }
 
 // Generation leases. The refusals run under write_mutex_, which also guards leases_.
-Result<std::optional<Job>> SqliteJobStore::claim_generation(const std::string& node, std::int64_t lease_ms) {
+Result<std::optional<Job>> SqliteJobStore::claim_generation(const std::string& node,
+                                                            std::int64_t lease_ms) {
   for (;;) {
     std::optional<std::int64_t> oldest;
     {
@@ -440,19 +459,24 @@ namespace {
 
 std::string lease_refusal(const Job& j, bool held) {
   if (j.state != JobState::generating || !held)
-    return "lease lost: job " + std::to_string(j.id) + " is no longer generating under this node's lease";
+    return "lease lost: job " + std::to_string(j.id) +
+           " is no longer generating under this node's lease";
   return {};
 }
 
 }  // namespace
 
-Result<void> SqliteJobStore::renew_lease(std::int64_t id, const std::string& node, std::int64_t lease_ms) {
-  auto r = commit_change(id, std::nullopt, "", [&](const Job& j) {
-    auto it = leases_.find(id);
-    const bool held = it != leases_.end() && it->second.node == node && it->second.until_ms > unix_ms_now();
-    if (held) it->second.until_ms = unix_ms_now() + lease_ms;
-    return lease_refusal(j, held);
-  }, {});
+Result<void> SqliteJobStore::renew_lease(std::int64_t id, const std::string& node,
+                                         std::int64_t lease_ms) {
+  auto r = commit_change(id, std::nullopt, "",
+                         [&](const Job& j) {
+                           auto it = leases_.find(id);
+                           const bool held = it != leases_.end() && it->second.node == node &&
+                                             it->second.until_ms > unix_ms_now();
+                           if (held) it->second.until_ms = unix_ms_now() + lease_ms;
+                           return lease_refusal(j, held);
+                         },
+                         {});
   if (!r) return std::unexpected(r.error());
   return {};
 }
@@ -460,12 +484,16 @@ Result<void> SqliteJobStore::renew_lease(std::int64_t id, const std::string& nod
 Result<Job> SqliteJobStore::finish_generation(std::int64_t id, const std::string& node, JobState to,
                                               const std::string& reason,
                                               const std::function<void(Job&)>& mutate) {
-  return commit_change(id, to, reason, [&](const Job& j) {
-    auto it = leases_.find(id);
-    const bool held = it != leases_.end() && it->second.node == node && it->second.until_ms > unix_ms_now();
-    if (std::string why = lease_refusal(j, held); !why.empty()) return why;
-    return transition_refusal(j, to);
-  }, mutate);
+  return commit_change(
+      id, to, reason,
+      [&](const Job& j) {
+        auto it = leases_.find(id);
+        const bool held =
+            it != leases_.end() && it->second.node == node && it->second.until_ms > unix_ms_now();
+        if (std::string why = lease_refusal(j, held); !why.empty()) return why;
+        return transition_refusal(j, to);
+      },
+      mutate);
 }
 
 Result<int> SqliteJobStore::requeue_expired_leases() {
@@ -477,12 +505,15 @@ Result<int> SqliteJobStore::requeue_expired_leases() {
   }
   int n = 0;
   for (std::int64_t id : expired) {
-    auto r = commit_change(id, JobState::queued, "lease expired: back to the queue", [&](const Job& j) {
-      auto it = leases_.find(id);
-      if (j.state != JobState::generating || it == leases_.end() || it->second.until_ms > unix_ms_now())
-        return std::string("lease still held");
-      return std::string();
-    }, {});
+    auto r = commit_change(id, JobState::queued, "lease expired: back to the queue",
+                           [&](const Job& j) {
+                             auto it = leases_.find(id);
+                             if (j.state != JobState::generating || it == leases_.end() ||
+                                 it->second.until_ms > unix_ms_now())
+                               return std::string("lease still held");
+                             return std::string();
+                           },
+                           {});
     if (r) ++n;
   }
   return n;

@@ -53,7 +53,9 @@ struct SqliteBackend {
   TempDir dir;
   static constexpr bool several_nodes = false;  // one process, one store object
   std::string setup() { return {}; }
-  Result<std::unique_ptr<JobStore>> open(const std::string&) { return JobStore::open(dir.path() / "jobs.db"); }
+  Result<std::unique_ptr<JobStore>> open(const std::string&) {
+    return JobStore::open(dir.path() / "jobs.db");
+  }
 };
 
 struct PostgresBackend {
@@ -66,7 +68,9 @@ struct PostgresBackend {
     url = pg.create_database();
     return url.empty() ? "cannot create a database" : "";
   }
-  Result<std::unique_ptr<JobStore>> open(const std::string& node) { return open_postgres(url, node); }
+  Result<std::unique_ptr<JobStore>> open(const std::string& node) {
+    return open_postgres(url, node);
+  }
 };
 
 template <class Backend>
@@ -151,7 +155,8 @@ TYPED_TEST(StoreSuite, RefusesTransitionsTheLifecycleDoesNotAllow) {
   EXPECT_EQ(missing.error().code, ErrorCode::not_found);
   auto from = s.transition_from(job->id, {JobState::waiting}, JobState::cancelled, "x");
   EXPECT_FALSE(from);
-  auto refused = s.update_if(job->id, [](const Job&) { return std::string("busy"); }, [](Job& j) { j.name = "x"; });
+  auto refused = s.update_if(
+      job->id, [](const Job&) { return std::string("busy"); }, [](Job& j) { j.name = "x"; });
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error().message, "busy");
   EXPECT_EQ(s.get(job->id)->name, "lion");
@@ -239,7 +244,8 @@ TYPED_TEST(StoreSuite, ClaimsTheOldestQueuedJobUnderALease) {
   auto other = s.finish_generation(first->id, "n2", JobState::ready, "generated");
   ASSERT_FALSE(other);
   EXPECT_EQ(other.error().code, ErrorCode::conflict);
-  auto done = s.finish_generation(first->id, "n1", JobState::ready, "generated", [](Job& j) { j.lines_total = 7; });
+  auto done = s.finish_generation(first->id, "n1", JobState::ready, "generated",
+                                  [](Job& j) { j.lines_total = 7; });
   ASSERT_TRUE(done) << done.error().to_string();
   EXPECT_EQ(done->lines_total, 7);
   EXPECT_FALSE(s.renew_lease(first->id, "n1", 60'000));  // finished: the lease is gone
@@ -260,11 +266,13 @@ TYPED_TEST(StoreSuite, LateWorkerNeverOverwritesAfterItsLeaseExpired) {
   auto again = other.claim_generation("n2", 60'000);
   ASSERT_TRUE(again && *again);
   EXPECT_EQ((*again)->id, job->id);
-  auto late = s.finish_generation(job->id, "n1", JobState::ready, "generated", [](Job& j) { j.lines_total = 1; });
+  auto late = s.finish_generation(job->id, "n1", JobState::ready, "generated",
+                                  [](Job& j) { j.lines_total = 1; });
   ASSERT_FALSE(late);
   EXPECT_NE(late.error().message.find("lease lost"), std::string::npos);
   EXPECT_FALSE(s.renew_lease(job->id, "n1", 60'000));
-  auto good = other.finish_generation(job->id, "n2", JobState::ready, "generated", [](Job& j) { j.lines_total = 2; });
+  auto good = other.finish_generation(job->id, "n2", JobState::ready, "generated",
+                                      [](Job& j) { j.lines_total = 2; });
   ASSERT_TRUE(good);
   EXPECT_EQ(s.get(job->id)->lines_total, 2);
   auto ts = s.transitions(job->id);
@@ -314,7 +322,8 @@ TEST(PostgresStore, AtMostOneActiveStreamPerMachine) {
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 2; ++i) {
     auto j = (*a)->create(sample("router1"), "x");
-    for (auto to : {JobState::generating, JobState::ready, JobState::waiting}) ASSERT_TRUE((*a)->transition(j->id, to, "w"));
+    for (auto to : {JobState::generating, JobState::ready, JobState::waiting})
+      ASSERT_TRUE((*a)->transition(j->id, to, "w"));
     ids.push_back(j->id);
   }
   ASSERT_TRUE((*a)->transition(ids[0], JobState::streaming, "start"));
@@ -323,7 +332,8 @@ TEST(PostgresStore, AtMostOneActiveStreamPerMachine) {
   EXPECT_EQ(second.error().code, ErrorCode::conflict);
   EXPECT_NE(second.error().message.find("router1"), std::string::npos);
   EXPECT_EQ((*b)->get(ids[1])->state, JobState::waiting);
-  ASSERT_TRUE((*a)->transition(ids[0], JobState::paused, "pause"));  // paused still holds the machine
+  ASSERT_TRUE(
+      (*a)->transition(ids[0], JobState::paused, "pause"));  // paused still holds the machine
   EXPECT_FALSE((*b)->transition(ids[1], JobState::streaming, "start"));
   ASSERT_TRUE((*a)->transition(ids[0], JobState::cancelled, "cancel"));
   EXPECT_TRUE((*b)->transition(ids[1], JobState::streaming, "start"));

@@ -22,12 +22,12 @@ std::string_view to_string(TransportKind kind);
 
 struct TransportConfig {
   TransportKind kind = TransportKind::sim;
-  std::string device;        // serial / modbus-rtu: "/dev/ttyUSB0"
-  int baud = 115200;         // serial / modbus-rtu: bits per second
-  std::string host;          // tcp / modbus-tcp
-  int port = 0;              // tcp / modbus-tcp: 1..65535
-  double sim_speedup = 20.0; // sim: simulated seconds per wall second (> 0); 20 = 20x real time
-  int unit_id = 1;           // modbus-tcp / modbus-rtu: Modbus unit (slave) id, 1..247
+  std::string device;         // serial / modbus-rtu: "/dev/ttyUSB0"
+  int baud = 115200;          // serial / modbus-rtu: bits per second
+  std::string host;           // tcp / modbus-tcp
+  int port = 0;               // tcp / modbus-tcp: 1..65535
+  double sim_speedup = 20.0;  // sim: simulated seconds per wall second (> 0); 20 = 20x real time
+  int unit_id = 1;            // modbus-tcp / modbus-rtu: Modbus unit (slave) id, 1..247
   // sim only: faults the simulated controller commits, as `basso sim grbl --fault` specs
   // (basso/sim/grbl_faults.h: "error@K:N", "alarm@K:N", "disconnect@K", ...). Default none.
   std::vector<std::string> sim_faults;
@@ -42,15 +42,15 @@ struct TravelLimits {
 
 // One machine the daemon can stream to (config/bassod-machines/<name>.json).
 struct MachineConfig {
-  std::string name;             // unique; [A-Za-z0-9_-]{1,64}; the file stem by default
+  std::string name;  // unique; [A-Za-z0-9_-]{1,64}; the file stem by default
   TransportConfig transport;
-  std::string dialect = "grbl"; // "grbl" | "linuxcnc" (the G-code writer's dialect)
-  std::string time_profile;     // a time-model profile name in profiles_dir (config/machines/)
+  std::string dialect = "grbl";  // "grbl" | "linuxcnc" (the G-code writer's dialect)
+  std::string time_profile;      // a time-model profile name in profiles_dir (config/machines/)
   std::filesystem::path time_profile_file;  // resolved file of that profile ("" = none)
   TravelLimits travel;
-  bool auto_start = false;      // start streaming without the operator's start (stock loaded)
-  double safe_z_mm = 5.0;       // clearance used by the resume-from-line preamble (> 0)
-  std::string source_file;      // where this machine was read from
+  bool auto_start = false;  // start streaming without the operator's start (stock loaded)
+  double safe_z_mm = 5.0;   // clearance used by the resume-from-line preamble (> 0)
+  std::string source_file;  // where this machine was read from
 };
 
 // Upload and queue limits (all > 0).
@@ -58,7 +58,8 @@ struct Limits {
   std::uint64_t max_upload_bytes = 64ull << 20;  // a request body larger than this is 413
   double max_megapixels = 40.0;                  // decoded images larger than this are refused
   int max_queued_jobs = 1000;                    // non-terminal jobs allowed at once
-  std::uint64_t max_mesh_bytes = 64ull << 20;    // mesh uploads larger than this are refused (>= 1024)
+  std::uint64_t max_mesh_bytes = 64ull
+                                 << 20;  // mesh uploads larger than this are refused (>= 1024)
   std::uint64_t max_mesh_triangles = 5'000'000;  // meshes with more triangles are refused (>= 1)
 };
 
@@ -66,7 +67,8 @@ struct Limits {
 enum class StoreKind { sqlite, postgres };
 
 struct StoreConfig {
-  StoreKind kind = StoreKind::sqlite;  // "sqlite" (default: data_dir/basso.db, one node) | "postgres"
+  StoreKind kind =
+      StoreKind::sqlite;  // "sqlite" (default: data_dir/basso.db, one node) | "postgres"
   // postgres: a libpq URI, "postgresql://user@host:port/dbname" (postgres:// too); required.
   std::string url;
   // postgres: how long a node's claim on a generation lasts without renewal, ms (500..3600000,
@@ -75,21 +77,21 @@ struct StoreConfig {
 };
 
 struct DaemonConfig {
-  std::string listen_host = "127.0.0.1";  // numeric IPv4/IPv6 address to bind
-  int listen_port = 8080;                 // 0 = an ephemeral port (tests)
+  std::string listen_host = "127.0.0.1";    // numeric IPv4/IPv6 address to bind
+  int listen_port = 8080;                   // 0 = an ephemeral port (tests)
   std::filesystem::path data_dir = "data";  // SQLite file, uploads, artifacts
-  int workers = 2;                        // generation threads (1..64)
-  int io_threads = 2;                     // HTTP I/O threads (1..64)
+  int workers = 2;                          // generation threads (1..64)
+  int io_threads = 2;                       // HTTP I/O threads (1..64)
   Limits limits;
   std::filesystem::path machines_dir = "bassod-machines";  // *.json machine definitions
   std::filesystem::path profiles_dir = "machines";         // time-model profiles (helper c's)
-  std::filesystem::path tools_file;       // tool library; "" = the spec's tools only
-  std::string api_token;                  // Bearer token; required for a non-loopback bind
-  StoreConfig store;                      // "store": the job store (docs/scale-out.md)
+  std::filesystem::path tools_file;  // tool library; "" = the spec's tools only
+  std::string api_token;             // Bearer token; required for a non-loopback bind
+  StoreConfig store;                 // "store": the job store (docs/scale-out.md)
   // This node's name among the nodes sharing a PostgreSQL store: [A-Za-z0-9_-]{1,64}, unique
   // per node; in a config file the default is the host name (sanitised), else "local".
   std::string node_name = "local";
-  std::vector<MachineConfig> machines;    // loaded from machines_dir
+  std::vector<MachineConfig> machines;  // loaded from machines_dir
   std::string source_file;
 
   bool is_loopback() const;

@@ -18,7 +18,8 @@ class Daemon {
  public:
   // Creates the data directory and opens the store (data_dir/basso.db, or PostgreSQL when
   // config.store says so).
-  static Result<std::unique_ptr<Daemon>> open(const DaemonConfig& config, LinkFactory links = make_machine_link);
+  static Result<std::unique_ptr<Daemon>> open(const DaemonConfig& config,
+                                              LinkFactory links = make_machine_link);
   ~Daemon();
 
   // Recovery, workers and runners, then the listener.

@@ -133,9 +133,9 @@ class JobManager {
   std::deque<std::int64_t> generation_queue_;
   std::map<std::int64_t, CancelToken> cancel_flags_;  // jobs generating now
   std::vector<std::thread> workers_;
-  int wakeups_ = 0;                 // shared store: local submits not yet seen by a claim loop
+  int wakeups_ = 0;  // shared store: local submits not yet seen by a claim loop
   std::condition_variable lease_cv_;
-  std::thread lease_thread_;        // shared store only
+  std::thread lease_thread_;  // shared store only
   bool stopping_ = false;
   bool started_ = false;
 };

@@ -111,9 +111,11 @@ class JobStore {
   virtual Result<void> heartbeat() = 0;
   // The oldest queued job, moved to generating under a lease of `node` for `lease_ms`;
   // nullopt when none is queued (or all are claimed by other nodes right now).
-  virtual Result<std::optional<Job>> claim_generation(const std::string& node, std::int64_t lease_ms) = 0;
+  virtual Result<std::optional<Job>> claim_generation(const std::string& node,
+                                                      std::int64_t lease_ms) = 0;
   // Extends the lease; conflict when `node` no longer holds it.
-  virtual Result<void> renew_lease(std::int64_t id, const std::string& node, std::int64_t lease_ms) = 0;
+  virtual Result<void> renew_lease(std::int64_t id, const std::string& node,
+                                   std::int64_t lease_ms) = 0;
   // Commits the end of a generation (ready / failed / queued) only while `node` holds an
   // unexpired lease on the job; conflict ("lease lost") otherwise. Clears the lease.
   virtual Result<Job> finish_generation(std::int64_t id, const std::string& node, JobState to,
@@ -127,8 +129,9 @@ class JobStore {
   Result<std::optional<Recovered>> recover_one(const Job& job);
   // One committed change: under the store's write lock / row lock, `refusal` (if any) is asked,
   // `mutate` applied, the state moved to `to` (if any) and a transition row written.
-  virtual Result<Job> commit_change(std::int64_t id, std::optional<JobState> to, const std::string& reason,
-                                    const Refusal& refusal, const std::function<void(Job&)>& mutate) = 0;
+  virtual Result<Job> commit_change(std::int64_t id, std::optional<JobState> to,
+                                    const std::string& reason, const Refusal& refusal,
+                                    const std::function<void(Job&)>& mutate) = 0;
 };
 
 // Connects to PostgreSQL at `url` (a libpq URI) as node `node` and creates the schema if absent.
