@@ -72,6 +72,19 @@ struct Limits {
   std::uint64_t max_data_bytes = 0;
 };
 
+// Where jobs, transitions, uploads and (for several nodes) the machine registry live.
+enum class StoreKind { sqlite, postgres };
+
+struct StoreConfig {
+  StoreKind kind =
+      StoreKind::sqlite;  // "sqlite" (default: data_dir/basso.db, one node) | "postgres"
+  // postgres: a libpq URI, "postgresql://user@host:port/dbname" (postgres:// too); required.
+  std::string url;
+  // postgres: how long a node's claim on a generation lasts without renewal, ms (500..3600000,
+  // default 30000). Renewed every third of it; a node silent that long loses the job to others.
+  std::int64_t lease_ms = 30000;
+};
+
 struct DaemonConfig {
   std::string listen_host = "127.0.0.1";    // numeric IPv4/IPv6 address to bind
   int listen_port = 8080;                   // 0 = an ephemeral port (tests)
@@ -81,8 +94,12 @@ struct DaemonConfig {
   Limits limits;
   std::filesystem::path machines_dir = "bassod-machines";  // *.json machine definitions
   std::filesystem::path profiles_dir = "machines";         // time-model profiles (helper c's)
-  std::filesystem::path tools_file;     // tool library; "" = the spec's tools only
-  std::string api_token;                // Bearer token; required for a non-loopback bind
+  std::filesystem::path tools_file;  // tool library; "" = the spec's tools only
+  std::string api_token;             // Bearer token; required for a non-loopback bind
+  StoreConfig store;                 // "store": the job store (docs/scale-out.md)
+  // This node's name among the nodes sharing a PostgreSQL store: [A-Za-z0-9_-]{1,64}, unique
+  // per node; in a config file the default is the host name (sanitised), else "local".
+  std::string node_name = "local";
   std::vector<MachineConfig> machines;  // loaded from machines_dir
   std::string source_file;
 

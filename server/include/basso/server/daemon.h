@@ -16,7 +16,8 @@ namespace basso::server {
 
 class Daemon {
  public:
-  // Creates the data directory and opens the store (data_dir/basso.db).
+  // Creates the data directory and opens the store (data_dir/basso.db, or PostgreSQL when
+  // config.store says so).
   static Result<std::unique_ptr<Daemon>> open(const DaemonConfig& config,
                                               LinkFactory links = make_machine_link);
   ~Daemon();
