@@ -8,13 +8,9 @@ using nlohmann::json;
 
 namespace {
 
-// A problem of the section: invalid_spec (a wrong type or name), or `code` (validate's
-// invalid_argument for a value out of range).
 void add(std::vector<Error>& problems, const std::string& field, std::string message,
          ErrorCode code = ErrorCode::invalid_spec) {
-  Error e{code, std::move(message)};
-  e.field = "mesh_relief" + (field.empty() ? std::string() : "." + field);
-  problems.push_back(std::move(e));
+  add_problem(problems, "mesh_relief", field, std::move(message), code);
 }
 
 // kind, method, view, up: the named choices of the section.

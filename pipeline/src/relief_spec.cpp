@@ -6,13 +6,9 @@ using nlohmann::json;
 
 namespace {
 
-// A problem of the section: invalid_spec (a wrong type or name), or `code` (validate's
-// invalid_argument for a value out of range).
 void add(std::vector<Error>& problems, const std::string& field, std::string message,
          ErrorCode code = ErrorCode::invalid_spec) {
-  Error e{code, std::move(message)};
-  e.field = "bas_relief" + (field.empty() ? std::string() : "." + field);
-  problems.push_back(std::move(e));
+  add_problem(problems, "bas_relief", field, std::move(message), code);
 }
 
 Result<DepthScaling> scaling_from(const json& value) {
@@ -116,6 +112,13 @@ std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& 
     return std::nullopt;
   }
   return out;
+}
+
+void add_problem(std::vector<Error>& problems, std::string_view section, const std::string& field,
+                 std::string message, ErrorCode code) {
+  Error e{code, std::move(message)};
+  e.field = std::string(section) + (field.empty() ? std::string() : "." + field);
+  problems.push_back(std::move(e));
 }
 
 }  // namespace basso::pipeline::detail

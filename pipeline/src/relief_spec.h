@@ -2,6 +2,8 @@
 // Private: the "bas_relief" and "mesh_relief" sections of a job document.
 
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +11,12 @@
 #include "basso/pipeline/job_document.h"
 
 namespace basso::pipeline::detail {
+
+// Appends a problem of `section` ("bas_relief", "mesh_relief"; field "section.field", or the
+// section itself when field is ""): invalid_spec for a wrong type or name, or `code` (validate's
+// invalid_argument for a value out of range).
+void add_problem(std::vector<Error>& problems, std::string_view section, const std::string& field,
+                 std::string message, ErrorCode code = ErrorCode::invalid_spec);
 
 // Reads doc["bas_relief"] (absent = defaults), appending every problem (invalid_spec, field
 // "bas_relief.<name>") to `problems`; nullopt when there was one.
