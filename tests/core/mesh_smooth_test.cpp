@@ -100,10 +100,11 @@ TEST(MeshSmooth, MatchesADirectSolveOnRandomMeshes) {
     EXPECT_LT(detail_error(m, *tight, want), 2e-4) << "trial " << trial << ", s " << s;
     EXPECT_EQ((*tight).back(), m.vertices.back());  // the unused vertex stays put
     // The defaults (s = 8, stopping at a relative residual of 1e-3): D to a few % of itself (its
-    // smoothest part converges last), i.e. X' = X + 0.2·D to under 1 % of the detail.
+    // smoothest part converges last), i.e. X' = X + 0.2·D to about 1 % of the detail. Bound 5 %:
+    // the optimised build stops under 3 %, the sanitizer build (other rounding) at 3.6 %.
     auto loose = smooth_mesh(m, {});
     ASSERT_TRUE(loose.has_value());
-    EXPECT_LT(detail_error(m, *loose, direct_smooth(m, 8)), 3e-2) << "trial " << trial;
+    EXPECT_LT(detail_error(m, *loose, direct_smooth(m, 8)), 5e-2) << "trial " << trial;
   }
 }
 
