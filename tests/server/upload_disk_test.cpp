@@ -45,7 +45,8 @@ TEST_F(UploadDisk, DeleteRemovesTheJobsInputAndArtifacts) {
   auto r = submit(test::square_program(), "text/x-gcode", "a.nc", R"({"machine": "router1"})");
   ASSERT_EQ(r.status, 201) << r.body;
   const auto id = json_of(r)["id"].get<std::int64_t>();
-  ASSERT_EQ(wait_state(id, "ready")["state"], "ready");
+  // A job for a machine passes through ready to waiting at once: wait for where it rests.
+  ASSERT_EQ(wait_state(id, "waiting")["state"], "waiting");
   ASSERT_EQ(files_under("uploads"), 1);
   ASSERT_GT(files_under("jobs/" + std::to_string(id)), 0);
   EXPECT_EQ(call("DELETE", "/api/jobs/" + std::to_string(id)).status, 204);
@@ -62,7 +63,8 @@ TEST_F(UploadDisk, DeleteKeepsAFileOfPostUploadsForOtherJobs) {
   auto job = call("POST", "/api/jobs", body, "application/json");
   ASSERT_EQ(job.status, 201) << job.body;
   const auto id = json_of(job)["id"].get<std::int64_t>();
-  ASSERT_EQ(wait_state(id, "ready")["state"], "ready");
+  // A job for a machine passes through ready to waiting at once: wait for where it rests.
+  ASSERT_EQ(wait_state(id, "waiting")["state"], "waiting");
   EXPECT_EQ(call("DELETE", "/api/jobs/" + std::to_string(id)).status, 204);
   EXPECT_EQ(files_under("uploads"), 1);
   EXPECT_EQ(call("POST", "/api/jobs", body, "application/json").status, 201);  // still usable
