@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "basso/server/job_store.h"
+#include "job_row.h"
 #include "pg_connection.h"
 
 namespace basso::server {
@@ -47,78 +48,30 @@ CREATE TABLE IF NOT EXISTS uploads (
 COMMIT;
 )SQL";
 
-constexpr const char* job_columns =
-    "id, name, machine, state, input_kind, input_file, spec_json, dry_run, start_requested, "
-    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, "
-    "last_acked_line, resume_from_line, estimated_seconds, stage_timings, warnings, error_code, "
-    "error_message, error_field";
-constexpr int job_column_count = 24;
+// Column c of row `row` of a result, as job_row::read reads a row.
+struct PgRow {
+  const pg::Rows& rows;
+  int row;
+  std::int64_t int64(int c) const { return rows.int64(row, c); }
+  double real(int c) const { return rows.real(row, c); }
+  std::string text(int c) const { return rows.text(row, c); }
+  bool null(int c) const { return rows.null(row, c); }
+};
 
-std::optional<ErrorCode> code_from(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(ErrorCode::internal); ++i)
-    if (to_string(static_cast<ErrorCode>(i)) == name) return static_cast<ErrorCode>(i);
-  return std::nullopt;
-}
+Job read_job(const pg::Rows& rows, int row) { return job_row::read(PgRow{rows, row}); }
 
-Job read_job(const pg::Rows& s, int row) {
-  Job j;
-  j.id = s.int64(row, 0);
-  j.name = s.text(row, 1);
-  j.machine = s.text(row, 2);
-  j.state = job_state_from(s.text(row, 3)).value_or(JobState::failed);
-  j.input_kind = input_kind_from(s.text(row, 4)).value_or(InputKind::image);
-  j.input_file = s.text(row, 5);
-  j.spec_json = s.text(row, 6);
-  j.dry_run = s.int64(row, 7) != 0;
-  j.start_requested = s.int64(row, 8) != 0;
-  std::int64_t* ints[] = {&j.created_ms,  &j.updated_ms,      &j.started_ms,
-                          &j.finished_ms, &j.lines_total,     &j.lines_sent,
-                          &j.lines_acked, &j.last_acked_line, &j.resume_from_line};
-  for (int i = 0; i < 9; ++i) *ints[i] = s.int64(row, 9 + i);
-  j.estimated_seconds = s.real(row, 18);
-  for (const auto& t : json::parse(s.text(row, 19), nullptr, false))
-    if (t.is_object()) j.stage_timings.push_back({t.value("stage", ""), t.value("seconds", 0.0)});
-  for (const auto& w : json::parse(s.text(row, 20), nullptr, false))
-    if (w.is_string()) j.warnings.push_back(w.get<std::string>());
-  if (!s.null(row, 21)) {
-    Error e{code_from(s.text(row, 21)).value_or(ErrorCode::internal), s.text(row, 22)};
-    e.field = s.text(row, 23);
-    j.error = e;
-  }
-  return j;
-}
-
-// $1..$23: every column but id, in job_columns order.
+// $1..$23: every column but id, in job_row::columns order, as text parameters.
 std::vector<Param> job_params(const Job& j) {
-  json timings = json::array(), warnings = json::array();
-  for (const auto& t : j.stage_timings)
-    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
-  for (const auto& w : j.warnings) warnings.push_back(w);
-  auto n = [](auto v) { return Param(std::to_string(v)); };
-  std::vector<Param> p{j.name,
-                       j.machine,
-                       std::string(to_string(j.state)),
-                       std::string(to_string(j.input_kind)),
-                       j.input_file,
-                       j.spec_json,
-                       n(int{j.dry_run}),
-                       n(int{j.start_requested}),
-                       n(j.created_ms),
-                       n(j.updated_ms),
-                       n(j.started_ms),
-                       n(j.finished_ms),
-                       n(j.lines_total),
-                       n(j.lines_sent),
-                       n(j.lines_acked),
-                       n(j.last_acked_line),
-                       n(j.resume_from_line),
-                       json(j.estimated_seconds).dump(),
-                       timings.dump(),
-                       warnings.dump()};
-  if (j.error) {
-    p.insert(p.end(), {std::string(to_string(j.error->code)), j.error->message, j.error->field});
-  } else {
-    p.insert(p.end(), {std::nullopt, std::nullopt, std::nullopt});
+  std::vector<Param> p;
+  for (const auto& v : job_row::values(j)) {
+    if (const auto* t = std::get_if<std::string>(&v))
+      p.emplace_back(*t);
+    else if (const auto* i = std::get_if<std::int64_t>(&v))
+      p.emplace_back(std::to_string(*i));
+    else if (const auto* d = std::get_if<double>(&v))
+      p.emplace_back(json(*d).dump());  // shortest text that reads back the same double
+    else
+      p.emplace_back(std::nullopt);
   }
   return p;
 }
@@ -155,9 +108,9 @@ class PgJobStore final : public JobStore {
     std::lock_guard lock(mutex_);
     job.created_ms = job.updated_ms = unix_ms_now();
     if (auto r = db_->exec("BEGIN"); !r) return std::unexpected(r.error());
-    std::string cols = std::string(job_columns).substr(4);  // without "id, "
+    std::string cols = std::string(job_row::written_columns);  // without "id, "
     auto id = db_->exec("INSERT INTO jobs(" + cols + ") VALUES(" +
-                            numbered(1, job_column_count - 1) + ") RETURNING id",
+                            numbered(1, job_row::column_count - 1) + ") RETURNING id",
                         job_params(job));
     if (!id) return abort(id.error());
     job.id = id->int64(0, 0);
@@ -171,7 +124,7 @@ class PgJobStore final : public JobStore {
 
   std::optional<Job> get(std::int64_t id) const override {
     std::lock_guard lock(mutex_);
-    auto r = db_->exec(std::string("SELECT ") + job_columns + " FROM jobs WHERE id = $1",
+    auto r = db_->exec(std::string("SELECT ") + job_row::columns + " FROM jobs WHERE id = $1",
                        {std::to_string(id)});
     if (!r || r->size() == 0) return std::nullopt;
     return read_job(*r, 0);
@@ -180,7 +133,7 @@ class PgJobStore final : public JobStore {
   std::vector<Job> list(const JobQuery& q) const override {
     std::lock_guard lock(mutex_);
     auto r = db_->exec(
-        std::string("SELECT ") + job_columns +
+        std::string("SELECT ") + job_row::columns +
             " FROM jobs WHERE ($1::text IS NULL OR state = $1) AND ($2 = '' OR machine = $2)"
             " ORDER BY id DESC LIMIT $3 OFFSET $4",
         {q.state ? Param(std::string(to_string(*q.state))) : std::nullopt, q.machine,
@@ -302,9 +255,10 @@ class PgJobStore final : public JobStore {
   }
   // Inside a transaction: the row, locked until COMMIT, and its lease.
   Result<std::pair<Job, LeaseRow>> lock_row(std::int64_t id) const {
-    auto r = db_->exec(std::string("SELECT ") + job_columns + ", lease_node, lease_until_ms > " +
-                           pg::now_ms + " FROM jobs WHERE id = $1 FOR UPDATE",
-                       {std::to_string(id)});
+    auto r =
+        db_->exec(std::string("SELECT ") + job_row::columns + ", lease_node, lease_until_ms > " +
+                      pg::now_ms + " FROM jobs WHERE id = $1 FOR UPDATE",
+                  {std::to_string(id)});
     if (!r) return std::unexpected(r.error());
     if (r->size() == 0) return fail(ErrorCode::not_found, "no job " + std::to_string(id));
     return std::pair{read_job(*r, 0), LeaseRow{r->text(0, 24), r->text(0, 25) == "t"}};
@@ -334,8 +288,8 @@ Result<Job> PgJobStore::locked_change(std::int64_t id, std::optional<JobState> t
   apply_change(job, to);
   auto params = job_params(job);
   params.push_back(std::to_string(id));
-  std::string sql = "UPDATE jobs SET (" + std::string(job_columns).substr(4) + ") = (" +
-                    numbered(1, job_column_count - 1) + ")";
+  std::string sql = "UPDATE jobs SET (" + std::string(job_row::written_columns) + ") = (" +
+                    numbered(1, job_row::column_count - 1) + ")";
   if (lease.what == LeaseChange::clear) sql += ", lease_node = NULL, lease_until_ms = NULL";
   if (lease.what == LeaseChange::take) {
     sql += ", lease_node = $25, lease_until_ms = " + std::string(pg::now_ms) + " + $26";

@@ -4,14 +4,12 @@
 #include <shared_mutex>
 
 #include "basso/server/job_store.h"
+#include "job_row.h"
 
 #include <sqlite3.h>
-#include <nlohmann/json.hpp>
 
 namespace basso::server {
 namespace {
-
-using nlohmann::json;
 
 constexpr const char* schema = R"SQL(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -32,13 +30,6 @@ CREATE TABLE IF NOT EXISTS uploads (
   bytes INTEGER NOT NULL);
 )SQL";
 
-constexpr const char* job_columns =
-    "id, name, machine, state, input_kind, input_file, spec_json, dry_run, start_requested, "
-    "created_ms, updated_ms, started_ms, finished_ms, lines_total, lines_sent, lines_acked, "
-    "last_acked_line, "
-    "resume_from_line, estimated_seconds, stage_timings, warnings, error_code, error_message, "
-    "error_field";
-
 // RAII prepared statement.
 class Statement {
  public:
@@ -55,6 +46,16 @@ class Statement {
     sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
   }
   void bind_null(int i) { sqlite3_bind_null(stmt_, i); }
+  void bind(int i, const job_row::Value& v) {
+    if (const auto* t = std::get_if<std::string>(&v))
+      bind(i, *t);
+    else if (const auto* n = std::get_if<std::int64_t>(&v))
+      bind(i, *n);
+    else if (const auto* d = std::get_if<double>(&v))
+      bind(i, *d);
+    else
+      bind_null(i);
+  }
   int step() { return sqlite3_step(stmt_); }
   std::int64_t int64(int c) const { return sqlite3_column_int64(stmt_, c); }
   double real(int c) const { return sqlite3_column_double(stmt_, c); }
@@ -62,7 +63,7 @@ class Statement {
     auto p = sqlite3_column_text(stmt_, c);
     return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
   }
-  bool is_null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  bool null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
 
  private:
   sqlite3_stmt* stmt_ = nullptr;
@@ -73,44 +74,8 @@ std::unexpected<Error> db_error(sqlite3* db, const std::string& what) {
   return fail(ErrorCode::io_error, what + ": " + sqlite3_errmsg(db));
 }
 
-std::optional<ErrorCode> code_from(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(ErrorCode::internal); ++i)
-    if (to_string(static_cast<ErrorCode>(i)) == name) return static_cast<ErrorCode>(i);
-  return std::nullopt;
-}
-
-Job read_job(const Statement& s) {
-  Job j;
-  j.id = s.int64(0);
-  j.name = s.text(1);
-  j.machine = s.text(2);
-  j.state = job_state_from(s.text(3)).value_or(JobState::failed);
-  j.input_kind = input_kind_from(s.text(4)).value_or(InputKind::image);
-  j.input_file = s.text(5);
-  j.spec_json = s.text(6);
-  j.dry_run = s.int64(7) != 0;
-  j.start_requested = s.int64(8) != 0;
-  j.created_ms = s.int64(9);
-  j.updated_ms = s.int64(10);
-  j.started_ms = s.int64(11);
-  j.finished_ms = s.int64(12);
-  j.lines_total = s.int64(13);
-  j.lines_sent = s.int64(14);
-  j.lines_acked = s.int64(15);
-  j.last_acked_line = s.int64(16);
-  j.resume_from_line = s.int64(17);
-  j.estimated_seconds = s.real(18);
-  for (const auto& t : json::parse(s.text(19), nullptr, false))
-    if (t.is_object()) j.stage_timings.push_back({t.value("stage", ""), t.value("seconds", 0.0)});
-  for (const auto& w : json::parse(s.text(20), nullptr, false))
-    if (w.is_string()) j.warnings.push_back(w.get<std::string>());
-  if (!s.is_null(21)) {
-    Error e{code_from(s.text(21)).value_or(ErrorCode::internal), s.text(22)};
-    e.field = s.text(23);
-    j.error = e;
-  }
-  return j;
-}
+// job_row::read reads the statement's current row.
+Job read_job(const Statement& s) { return job_row::read(s); }
 
 class SqliteJobStore final : public JobStore {
  public:
@@ -200,7 +165,7 @@ Result<void> SqliteJobStore::exec(const std::string& sql) {
 }
 
 Result<void> SqliteJobStore::load_all() {
-  Statement s(db_, (std::string("SELECT ") + job_columns + " FROM jobs").c_str());
+  Statement s(db_, (std::string("SELECT ") + job_row::columns + " FROM jobs").c_str());
   if (!s.ok()) return db_error(db_, "load jobs");
   std::unique_lock lock(cache_mutex_);
   while (s.step() == SQLITE_ROW) {
@@ -211,7 +176,7 @@ Result<void> SqliteJobStore::load_all() {
 }
 
 Result<void> SqliteJobStore::write_job(const Job& j, bool insert) {
-  std::string sql = std::string(insert ? "INSERT" : "REPLACE") + " INTO jobs(" + job_columns +
+  std::string sql = std::string(insert ? "INSERT" : "REPLACE") + " INTO jobs(" + job_row::columns +
                     ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
   Statement s(db_, sql.c_str());
   if (!s.ok()) return db_error(db_, "prepare job write");
@@ -219,39 +184,8 @@ Result<void> SqliteJobStore::write_job(const Job& j, bool insert) {
     s.bind_null(1);
   else
     s.bind(1, j.id);
-  s.bind(2, j.name);
-  s.bind(3, j.machine);
-  s.bind(4, std::string(to_string(j.state)));
-  s.bind(5, std::string(to_string(j.input_kind)));
-  s.bind(6, j.input_file);
-  s.bind(7, j.spec_json);
-  s.bind(8, std::int64_t{j.dry_run});
-  s.bind(9, std::int64_t{j.start_requested});
-  s.bind(10, j.created_ms);
-  s.bind(11, j.updated_ms);
-  s.bind(12, j.started_ms);
-  s.bind(13, j.finished_ms);
-  s.bind(14, j.lines_total);
-  s.bind(15, j.lines_sent);
-  s.bind(16, j.lines_acked);
-  s.bind(17, j.last_acked_line);
-  s.bind(18, j.resume_from_line);
-  s.bind(19, j.estimated_seconds);
-  json timings = json::array(), warnings = json::array();
-  for (const auto& t : j.stage_timings)
-    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
-  for (const auto& w : j.warnings) warnings.push_back(w);
-  s.bind(20, timings.dump());
-  s.bind(21, warnings.dump());
-  if (j.error) {
-    s.bind(22, std::string(to_string(j.error->code)));
-    s.bind(23, j.error->message);
-    s.bind(24, j.error->field);
-  } else {
-    s.bind_null(22);
-    s.bind_null(23);
-    s.bind_null(24);
-  }
+  int column = 2;
+  for (const auto& v : job_row::values(j)) s.bind(column++, v);
   if (s.step() != SQLITE_DONE) return db_error(db_, "write job");
   return {};
 }
