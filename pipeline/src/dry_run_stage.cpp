@@ -29,6 +29,9 @@ Result<DryRunStage> dry_run_stage(const Heightfield& relief, const cam::JobSpec&
   o.stock.origin_x_mm = placed.work_dx_mm;
   o.stock.origin_y_mm = placed.work_dy_mm;
   o.stock.top_z_mm = placed.work_dz_mm;
+  // The tool starts at work X/Y zero on the stock top, not at work Z 0: with origin z "table"
+  // that is the table, and the first move would carve a line through the stock from there.
+  o.start = {0.0, 0.0, placed.work_dz_mm};
   o.use_target_grid = true;
   o.cancel = control.cancel;  // polled every few thousand segments per band
   if (control.progress) control.progress(0.0, "dry run");

@@ -77,8 +77,11 @@ TEST(ToolpathStage, IsPlanJobAndTheWriterAndReportsProgress) {
 }
 
 TEST(DryRunStage, CarvesTheStockWherePlanJobPlacedTheRelief) {
+  // "z": "table" is the regression: the dry run started the tool at work Z 0, the table, so its
+  // first move cut through the stock and the report showed a gouge of about its thickness.
   for (const char* origin :
-       {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})"}) {
+       {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})",
+        R"("origin": {"xy": "center", "z": "table"})"}) {
     const JobDocument doc = emblem_document(origin);
     auto relief = relief_stage(emblem_input(doc));
     ASSERT_TRUE(relief);
@@ -90,6 +93,7 @@ TEST(DryRunStage, CarvesTheStockWherePlanJobPlacedTheRelief) {
     EXPECT_DOUBLE_EQ(dry->target.origin_x_mm, 5.0 + placed.work_dx_mm) << origin;
     EXPECT_DOUBLE_EQ(dry->options.stock.origin_x_mm, placed.work_dx_mm);
     EXPECT_DOUBLE_EQ(dry->options.stock.top_z_mm, placed.work_dz_mm);
+    EXPECT_DOUBLE_EQ(dry->options.start.z, placed.work_dz_mm);
     EXPECT_DOUBLE_EQ(dry->options.stock.size_x_mm, 70.0);
     // Placed right, the finishing pass carves the relief without gouging it.
     ASSERT_TRUE(dry->report.target);
