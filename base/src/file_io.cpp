@@ -1,13 +1,20 @@
-#include "basso/server/durable_file.h"
+#include "basso/base/file_io.h"
 
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <random>
+#include <string>
 
-namespace basso::server {
+namespace basso {
 namespace {
 
 Error io_error(const std::string& what, const std::filesystem::path& path, int err) {
@@ -30,16 +37,54 @@ void remove_all(const std::vector<std::filesystem::path>& temps) {
   for (const auto& t : temps) std::filesystem::remove(t, ec);
 }
 
+// "part-<random per process>-<serial>": unique among this process's calls and, with a random
+// 64-bit process token, among the processes sharing a data directory.
+std::string unique_tag() {
+  static const std::uint64_t process = [] {
+    std::random_device rd;
+    return (std::uint64_t{rd()} << 32) ^ rd() ^ static_cast<std::uint64_t>(::getpid());
+  }();
+  static std::atomic<std::uint64_t> serial{0};
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "part-%016llx-%llu", static_cast<unsigned long long>(process),
+                static_cast<unsigned long long>(serial.fetch_add(1)));
+  return buf;
+}
+
 }  // namespace
 
-std::filesystem::path temp_path_for(const std::filesystem::path& path) {
-  return path.parent_path() / (path.stem().string() + ".part" + path.extension().string());
+Result<std::string> read_whole_file(const std::filesystem::path& path, std::string_view what,
+                                    std::uint64_t max_bytes) {
+  const std::string name(what);
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
+    return fail(ErrorCode::file_not_found, name + " does not exist", path.string());
+  if (std::filesystem::is_directory(status))
+    return fail(ErrorCode::file_unreadable, "is a directory, not a " + name, path.string());
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    return fail(ErrorCode::too_large,
+                name + " is " + std::to_string(size) + " bytes, over the limit of " +
+                    std::to_string(max_bytes) + " bytes",
+                path.string());
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (!in || (text << in.rdbuf(), in.bad()))
+    return fail(ErrorCode::file_unreadable, "cannot read the " + name, path.string());
+  return std::move(text).str();
+}
+
+std::filesystem::path temp_path_for(const std::filesystem::path& path, std::string_view tag) {
+  return path.parent_path() /
+         (path.stem().string() + "." + std::string(tag) + path.extension().string());
 }
 
 Result<void> write_durably(const std::vector<std::filesystem::path>& paths,
                            const TempWriter& write) {
   std::vector<std::filesystem::path> temps;
-  for (const auto& p : paths) temps.push_back(temp_path_for(p));
+  const std::string tag = unique_tag();
+  for (const auto& p : paths) temps.push_back(temp_path_for(p, tag));
   auto fail_with = [&](Error e) -> Result<void> {
     remove_all(temps);
     return std::unexpected(std::move(e));
@@ -80,4 +125,4 @@ Result<void> write_durably(const std::filesystem::path& path, std::string_view b
       });
 }
 
-}  // namespace basso::server
+}  // namespace basso

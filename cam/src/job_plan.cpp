@@ -15,6 +15,7 @@
 namespace basso::cam {
 namespace {
 
+using detail::add_problem;
 using detail::mm;
 
 struct Stock {
@@ -66,34 +67,37 @@ Result<std::vector<Operation>> plan_vcarve(const Heightfield& relief, const Oper
 }  // namespace
 
 std::vector<Error> impossible_job_problems(const JobSpec& job, const Heightfield& relief) {
-  detail::Problems p;
+  std::vector<Error> p;
   const Stock stock = stock_of(job, relief);
   const double slack = 1e-6;
   if (job.relief_x_mm + relief.width_mm() > stock.width + slack)
-    p.add("relief.x_mm", "the relief (" + mm(relief.width_mm()) + " wide at x " +
-                             mm(job.relief_x_mm) + ") does not fit the stock width " +
-                             mm(stock.width));
+    add_problem(p, "relief.x_mm",
+                "the relief (" + mm(relief.width_mm()) + " wide at x " + mm(job.relief_x_mm) +
+                    ") does not fit the stock width " + mm(stock.width));
   if (job.relief_y_mm + relief.height_mm() > stock.height + slack)
-    p.add("relief.y_mm", "the relief (" + mm(relief.height_mm()) + " high at y " +
-                             mm(job.relief_y_mm) + ") does not fit the stock height " +
-                             mm(stock.height));
+    add_problem(p, "relief.y_mm",
+                "the relief (" + mm(relief.height_mm()) + " high at y " + mm(job.relief_y_mm) +
+                    ") does not fit the stock height " + mm(stock.height));
   const double depth = job.relief_top_offset_mm - static_cast<double>(height_range(relief).min);
   if (job.stock_thickness_mm > 0 && depth >= job.stock_thickness_mm)
-    p.add("stock.thickness_mm", "the relief is " + mm(depth) + " deep, deeper than the stock (" +
-                                    mm(job.stock_thickness_mm) + ")");
+    add_problem(p, "stock.thickness_mm",
+                "the relief is " + mm(depth) + " deep, deeper than the stock (" +
+                    mm(job.stock_thickness_mm) + ")");
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     const auto& op = job.operations[i];
     const std::string path = "operations[" + std::to_string(i) + "]";
     if (op.tool.diameter_mm > std::min(stock.width, stock.height) &&
         op.strategy != Strategy::vcarve)
-      p.add(path + ".tool", "is wider (" + mm(op.tool.diameter_mm) + ") than the stock (" +
-                                mm(std::min(stock.width, stock.height)) + ")");
+      add_problem(p, path + ".tool",
+                  "is wider (" + mm(op.tool.diameter_mm) + ") than the stock (" +
+                      mm(std::min(stock.width, stock.height)) + ")");
     if (depth > op.tool.flute_length_mm)
-      p.add(path + ".tool", "cuts " + mm(depth) + " deep but its flute_length_mm is " +
-                                mm(op.tool.flute_length_mm));
+      add_problem(
+          p, path + ".tool",
+          "cuts " + mm(depth) + " deep but its flute_length_mm is " + mm(op.tool.flute_length_mm));
   }
-  for (auto& e : p.list) e.code = ErrorCode::impossible_job;
-  return p.list;
+  for (auto& e : p) e.code = ErrorCode::impossible_job;
+  return p;
 }
 
 Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,

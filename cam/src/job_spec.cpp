@@ -44,16 +44,17 @@ Result<Strategy> strategy_from_string(std::string_view name) {
 
 namespace {
 
+using detail::add_problem;
 using detail::field_path;
-using detail::Problems;
 using detail::unknown_keys;
 using nlohmann::json;
 
 // Number field with a range check; `ok` says whether the value is acceptable.
-void number(const json& j, const char* key, const std::string& path, double& out, Problems& p,
-            bool (*ok)(double), const char* rule) {
+void number(const json& j, const char* key, const std::string& path, double& out,
+            std::vector<Error>& p, bool (*ok)(double), const char* rule) {
   if (!detail::read_number(j, key, path, out, p)) return;
-  if (!std::isfinite(out) || !ok(out)) p.add(field_path(path, key), std::string("must be ") + rule);
+  if (!std::isfinite(out) || !ok(out))
+    add_problem(p, field_path(path, key), std::string("must be ") + rule);
 }
 
 bool positive(double v) { return v > 0; }
@@ -61,32 +62,32 @@ bool non_negative(double v) { return v >= 0; }
 bool ramp_angle(double v) { return v > 0 && v <= 45; }
 
 template <class T>
-void choice(const json& j, const char* key, const std::string& path, T& out, Problems& p,
+void choice(const json& j, const char* key, const std::string& path, T& out, std::vector<Error>& p,
             const std::map<std::string, T, std::less<>>& names) {
   auto it = j.find(key);
   if (it == j.end()) return;
   const std::string field = field_path(path, key);
   std::string expected;
   for (const auto& [n, v] : names) expected += (expected.empty() ? "" : ", ") + n;
-  if (!it->is_string()) return p.add(field, "must be one of " + expected);
+  if (!it->is_string()) return add_problem(p, field, "must be one of " + expected);
   auto found = names.find(it->get<std::string>());
   if (found == names.end())
-    return p.add(field, "'" + it->get<std::string>() + "' is not one of " + expected);
+    return add_problem(p, field, "'" + it->get<std::string>() + "' is not one of " + expected);
   out = found->second;
 }
 
-Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& lib, Problems& p,
-                  const char* key = "tool") {
+Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& lib,
+                  std::vector<Error>& p, const char* key = "tool") {
   auto it = op.find(key);
   const std::string field = field_path(path, key);
   if (it == op.end()) {
-    p.add(field, "is required (a library tool name or a tool object)");
+    add_problem(p, field, "is required (a library tool name or a tool object)");
     return Tool{};
   }
   if (it->is_string()) {
     const std::string name = it->get<std::string>();
     if (const Tool* t = lib.find(name)) return *t;
-    p.add(field, "'" + name + "' is not in the tool library (" + lib.names() + ")");
+    add_problem(p, field, "'" + name + "' is not in the tool library (" + lib.names() + ")");
     return Tool{};
   }
   Tool t = detail::tool_from_json(*it, field, Tool{}, p);
@@ -96,14 +97,14 @@ Tool resolve_tool(const json& op, const std::string& path, const ToolLibrary& li
 
 // The vcarve keys (job_spec.h); they belong to that strategy only.
 void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& lib, OperationSpec& s,
-                  Problems& p) {
+                  std::vector<Error>& p) {
   const bool vcarve = s.strategy == Strategy::vcarve;
   for (const char* key : {"outline", "method", "max_depth_mm", "clearing_tool"})
     if (op.contains(key) && !vcarve)
-      p.add(field_path(path, key), "applies to the vcarve strategy only");
+      add_problem(p, field_path(path, key), "applies to the vcarve strategy only");
   if (!vcarve) return;
   if (op.contains("tool") && s.tool.kind != ToolKind::vbit)
-    p.add(path + ".tool", "vcarve needs a V-bit (kind vbit)");
+    add_problem(p, path + ".tool", "vcarve needs a V-bit (kind vbit)");
   choice<VcarveMethod>(op, "method", path, s.vcarve_method, p,
                        {{"vector", VcarveMethod::vector}, {"raster", VcarveMethod::raster}});
   number(op, "max_depth_mm", path, s.max_depth_mm, p, non_negative,
@@ -111,13 +112,13 @@ void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& li
   if (op.contains("clearing_tool")) {
     s.clearing_tool = resolve_tool(op, path, lib, p, "clearing_tool");
     if (s.clearing_tool->kind != ToolKind::flat)
-      p.add(path + ".clearing_tool", "must be a flat end mill");
+      add_problem(p, path + ".clearing_tool", "must be a flat end mill");
   }
   std::string d;
   if (!detail::read_string(op, "outline", path, d, p)) return;
   const auto problem = [&](const Error& e) {
-    p.add(path + ".outline",
-          (e.column > 0 ? "column " + std::to_string(e.column) + ": " : "") + e.message);
+    add_problem(p, path + ".outline",
+                (e.column > 0 ? "column " + std::to_string(e.column) + ": " : "") + e.message);
   };
   auto sub = parse_svg_path(d);
   if (!sub) return problem(sub.error());
@@ -128,10 +129,10 @@ void parse_vcarve(const json& op, const std::string& path, const ToolLibrary& li
 }
 
 OperationSpec parse_operation(const json& op, const std::string& path, const ToolLibrary& lib,
-                              Problems& p) {
+                              std::vector<Error>& p) {
   OperationSpec s;
   if (!op.is_object()) {
-    p.add(path, "must be an object");
+    add_problem(p, path, "must be an object");
     return s;
   }
   unknown_keys(op, path,
@@ -158,7 +159,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
                 "max_depth_mm",
                 "clearing_tool"},
                p);
-  if (!op.contains("strategy")) p.add(path + ".strategy", "is required");
+  if (!op.contains("strategy")) add_problem(p, path + ".strategy", "is required");
   choice<Strategy>(op, "strategy", path, s.strategy, p,
                    {{"raster-x", Strategy::raster_x},
                     {"raster-y", Strategy::raster_y},
@@ -177,15 +178,15 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   if (s.name.empty()) s.name = std::string(to_string(s.strategy)) + " " + s.tool.name;
   if (auto it = op.find("tool_number"); it != op.end()) {
     if (!it->is_number_integer() || it->get<long long>() < 1 || it->get<long long>() > 99)
-      p.add(path + ".tool_number", "must be an integer from 1 to 99");
+      add_problem(p, path + ".tool_number", "must be an integer from 1 to 99");
     else
       s.tool_number = static_cast<int>(it->get<long long>());
   }
   number(op, "stepover_mm", path, s.stepover_mm, p, positive,
          "> 0 (omit it for the tool's default)");
   if (s.stepover_mm > s.tool.diameter_mm && s.tool.diameter_mm > 0)
-    p.add(path + ".stepover_mm",
-          "must not exceed the tool diameter (" + detail::mm(s.tool.diameter_mm) + ")");
+    add_problem(p, path + ".stepover_mm",
+                "must not exceed the tool diameter (" + detail::mm(s.tool.diameter_mm) + ")");
   number(op, "scallop_mm", path, s.scallop_mm, p, positive, "> 0");
   number(op, "stepdown_mm", path, s.stepdown_mm, p, positive, "> 0");
   number(op, "stock_to_leave_mm", path, s.stock_to_leave_mm, p, non_negative, ">= 0");
@@ -207,22 +208,23 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   const bool raster = s.strategy == Strategy::raster_x || s.strategy == Strategy::raster_y ||
                       s.strategy == Strategy::raster_xy;
   if (op.contains("boundary") && !raster)
-    p.add(path + ".boundary",
-          "applies to the raster strategies only (roughing and waterline clear the background)");
+    add_problem(
+        p, path + ".boundary",
+        "applies to the raster strategies only (roughing and waterline clear the background)");
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
   parse_vcarve(op, path, lib, s, p);
   return s;
 }
 
-void parse_top(const json& doc, JobSpec& job, Problems& p) {
+void parse_top(const json& doc, JobSpec& job, std::vector<Error>& p) {
   unknown_keys(doc, "",
                {"stock", "relief", "origin", "border", "dialect", "safe_z_mm", "tolerance_mm",
                 "spindle_dwell_s", "comments", "operations"},
                p);
   if (auto it = doc.find("stock"); it != doc.end()) {
     if (!it->is_object())
-      p.add("stock", "must be an object");
+      add_problem(p, "stock", "must be an object");
     else {
       unknown_keys(*it, "stock", {"width_mm", "height_mm", "thickness_mm"}, p);
       number(*it, "width_mm", "stock", job.stock_width_mm, p, positive, "> 0");
@@ -232,7 +234,7 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
   }
   if (auto it = doc.find("relief"); it != doc.end()) {
     if (!it->is_object())
-      p.add("relief", "must be an object");
+      add_problem(p, "relief", "must be an object");
     else {
       unknown_keys(*it, "relief", {"x_mm", "y_mm", "top_offset_mm"}, p);
       number(*it, "x_mm", "relief", job.relief_x_mm, p, non_negative, ">= 0");
@@ -242,7 +244,7 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
   }
   if (auto it = doc.find("origin"); it != doc.end()) {
     if (!it->is_object())
-      p.add("origin", "must be an object");
+      add_problem(p, "origin", "must be an object");
     else {
       unknown_keys(*it, "origin", {"xy", "z"}, p);
       choice<XyOrigin>(*it, "xy", "origin", job.xy_origin, p,
@@ -264,7 +266,7 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
   number(doc, "spindle_dwell_s", "", job.spindle_dwell_s, p, non_negative, ">= 0");
   detail::read_bool(doc, "comments", "", job.comments, p);
   if (job.z_origin == ZOrigin::table && !(job.stock_thickness_mm > 0))
-    p.add("origin.z", "'table' needs stock.thickness_mm");
+    add_problem(p, "origin.z", "'table' needs stock.thickness_mm");
 }
 
 }  // namespace
@@ -272,19 +274,19 @@ void parse_top(const json& doc, JobSpec& job, Problems& p) {
 Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library,
                                const std::string& source, std::vector<Error>* problems_out,
                                std::span<const std::string_view> set_aside) {
-  Problems p;
+  std::vector<Error> p;
   JobSpec job;
   if (!doc.is_object()) {
-    p.add("", "the job spec must be a JSON object");
+    add_problem(p, "", "the job spec must be a JSON object");
   } else {
     parse_top(doc, job, p);
-    std::erase_if(p.list, [&](const Error& e) {  // the wrapping document's own keys
+    std::erase_if(p, [&](const Error& e) {  // the wrapping document's own keys
       return std::find(set_aside.begin(), set_aside.end(), e.field) != set_aside.end() &&
              doc.contains(e.field);
     });
     auto it = doc.find("operations");
     if (it == doc.end() || !it->is_array() || it->empty()) {
-      p.add("operations", "must be a non-empty array of operations");
+      add_problem(p, "operations", "must be a non-empty array of operations");
     } else {
       for (std::size_t i = 0; i < it->size(); ++i)
         job.operations.push_back(
@@ -297,12 +299,12 @@ Result<JobSpec> parse_job_spec(const json& doc, const ToolLibrary& library,
       // A V-carving bit cuts only with its tip's cone inside the outline: any width will do.
       if (narrow > 0 && job.operations[i].tool.diameter_mm > narrow &&
           job.operations[i].strategy != Strategy::vcarve)
-        p.add("operations[" + std::to_string(i) + "].tool",
-              "is wider (" + detail::mm(job.operations[i].tool.diameter_mm) + ") than the stock (" +
-                  detail::mm(narrow) + ")");
+        add_problem(p, "operations[" + std::to_string(i) + "].tool",
+                    "is wider (" + detail::mm(job.operations[i].tool.diameter_mm) +
+                        ") than the stock (" + detail::mm(narrow) + ")");
   }
-  if (problems_out) *problems_out = p.list;
-  if (!p.empty()) return std::unexpected(detail::combine(p.list, source, "job spec"));
+  if (problems_out) *problems_out = p;
+  if (!p.empty()) return std::unexpected(detail::combine(p, source, "job spec"));
   return job;
 }
 

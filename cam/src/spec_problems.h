@@ -1,24 +1,15 @@
 #pragma once
-// Private helpers for JSON validation that lists every problem at once (tool library, job spec).
+// Private helpers for JSON validation that lists every problem at once (tool library, job spec):
+// problems are Errors with their field path (json_fields::add_problem).
 
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "basso/base/error.h"
+#include "json_fields.h"
 
 namespace basso::cam::detail {
-
-// Collects problems as invalid_spec errors with a JSON field path.
-struct Problems {
-  std::vector<Error> list;
-  void add(std::string field, std::string message) {
-    Error e{ErrorCode::invalid_spec, std::move(message)};
-    e.field = std::move(field);
-    list.push_back(std::move(e));
-  }
-  bool empty() const { return list.empty(); }
-};
 
 // "6 mm", "0.25 mm": a length for messages (up to 4 significant digits).
 inline std::string mm(double v) {

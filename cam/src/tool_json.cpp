@@ -6,10 +6,10 @@
 namespace basso::cam::detail {
 
 Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool& defaults,
-                    Problems& problems) {
+                    std::vector<Error>& problems) {
   Tool tool = defaults;
   if (!j.is_object()) {
-    problems.add(path, "must be an object (a tool) or a library tool name");
+    add_problem(problems, path, "must be an object (a tool) or a library tool name");
     return tool;
   }
   unknown_keys(j, path,
@@ -20,17 +20,17 @@ Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool
   read_string(j, "name", path, tool.name, problems);
   if (auto it = j.find("kind"); it != j.end()) {
     if (!it->is_string()) {
-      problems.add(path + ".kind", "must be a string");
+      add_problem(problems, path + ".kind", "must be a string");
     } else if (auto kind = tool_kind_from_string(it->get<std::string>())) {
       tool.kind = *kind;
     } else {
-      problems.add(path + ".kind", kind.error().message);
+      add_problem(problems, path + ".kind", kind.error().message);
     }
   } else if (defaults.name.empty()) {
-    problems.add(path + ".kind", "is required (flat, ball, bull, vbit or tapered_ball)");
+    add_problem(problems, path + ".kind", "is required (flat, ball, bull, vbit or tapered_ball)");
   }
   if (defaults.name.empty() && !j.contains("diameter_mm"))
-    problems.add(path + ".diameter_mm", "is required");
+    add_problem(problems, path + ".diameter_mm", "is required");
   read_number(j, "diameter_mm", path, tool.diameter_mm, problems);
   read_number(j, "corner_radius_mm", path, tool.corner_radius_mm, problems);
   read_number(j, "included_angle_deg", path, tool.included_angle_deg, problems);
@@ -43,7 +43,7 @@ Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool
   read_number(j, "stepover_mm", path, tool.stepover_mm, problems);
   for (auto& e : tool_problems(tool)) {
     const auto dot = e.field.rfind('.');
-    problems.add(path + e.field.substr(dot), std::move(e.message));
+    add_problem(problems, path + e.field.substr(dot), std::move(e.message));
   }
   return tool;
 }

@@ -15,6 +15,6 @@ namespace basso::cam::detail {
 // supplies fields the object omits (used for "extends a library tool"). Returns the tool even when
 // problems were found; check `problems`.
 Tool tool_from_json(const nlohmann::json& j, const std::string& path, const Tool& defaults,
-                    Problems& problems);
+                    std::vector<Error>& problems);
 
 }  // namespace basso::cam::detail

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "basso/base/file_io.h"
 #include "tool_json.h"
 
 namespace basso::cam {
@@ -22,44 +23,39 @@ std::string ToolLibrary::names() const {
   return out;
 }
 
+using detail::add_problem;
+
 Result<ToolLibrary> parse_tool_library(std::string_view json, const std::string& source,
                                        std::vector<Error>* problems_out) {
   nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded())
     return fail(ErrorCode::parse_error, "tool library is not valid JSON", source);
-  detail::Problems problems;
+  std::vector<Error> problems;
   ToolLibrary library;
   if (!doc.is_object() || !doc.contains("tools") || !doc["tools"].is_array()) {
-    problems.add("tools", "must be an array of tool objects");
+    add_problem(problems, "tools", "must be an array of tool objects");
   } else {
     std::set<std::string> seen;
     const auto& arr = doc["tools"];
     for (std::size_t i = 0; i < arr.size(); ++i) {
       const std::string path = "tools[" + std::to_string(i) + "]";
       Tool tool = detail::tool_from_json(arr[i], path, Tool{}, problems);
-      if (arr[i].is_object() && tool.name.empty()) problems.add(path + ".name", "is required");
+      if (arr[i].is_object() && tool.name.empty())
+        add_problem(problems, path + ".name", "is required");
       if (!tool.name.empty() && !seen.insert(tool.name).second)
-        problems.add(path + ".name", "'" + tool.name + "' is used by an earlier tool");
+        add_problem(problems, path + ".name", "'" + tool.name + "' is used by an earlier tool");
       library.tools.push_back(std::move(tool));
     }
   }
-  if (problems_out) *problems_out = problems.list;
-  if (!problems.empty())
-    return std::unexpected(detail::combine(problems.list, source, "tool library"));
+  if (problems_out) *problems_out = problems;
+  if (!problems.empty()) return std::unexpected(detail::combine(problems, source, "tool library"));
   return library;
 }
 
 Result<ToolLibrary> load_tool_library(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    return fail(ErrorCode::file_not_found, "tool library not found", path);
-  if (std::filesystem::is_directory(path, ec))
-    return fail(ErrorCode::file_unreadable, "tool library path is a directory", path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  if (!in || (text << in.rdbuf(), in.bad()))
-    return fail(ErrorCode::file_unreadable, "cannot read the tool library", path);
-  return parse_tool_library(text.str(), path);
+  auto text = read_whole_file(path, "tool library");
+  if (!text) return std::unexpected(text.error());
+  return parse_tool_library(*text, path);
 }
 
 std::string default_tool_library_path() {

@@ -1,5 +1,7 @@
 #include "relief_spec.h"
 
+#include "basso/base/json_fields.h"
+
 namespace basso::pipeline::detail {
 
 using nlohmann::json;
@@ -64,40 +66,29 @@ std::optional<ReliefSpec> read_relief_spec(const json& doc, std::vector<Error>& 
                                                  {"boost_weak_gradients", &o.boost_weak_gradients},
                                                  {"tool_aware", &out.tool_aware},
                                                  {"edge_presmooth", &o.edge_presmooth}};
-  for (const auto& [key, value] : section->items()) {
-    bool known = false;
-    for (const auto& [name, target] : numbers)
-      if (key == name) {
-        known = true;
-        if (!value.is_number())
-          add(problems, key, "must be a number");
-        else
-          *target = value.get<double>();
-      }
-    for (const auto& [name, target] : flags)
-      if (key == name) {
-        known = true;
-        if (!value.is_boolean())
-          add(problems, key, "must be true or false");
-        else
-          *target = value.get<bool>();
-      }
-    if (key == "scaling") {
-      known = true;
-      if (auto m = scaling_from(value))
-        o.scaling = *m;
-      else
-        add(problems, key, m.error().message);
-    }
-    if (key == "mode") {
-      known = true;
-      if (auto m = mode_from(value))
-        o.mode = *m;
-      else
-        add(problems, key, m.error().message);
-    }
-    if (!known) add(problems, key, "unknown relief option (see docs/api.md)");
+  std::vector<std::string_view> known = {"scaling", "mode"};
+  for (const auto& [name, target] : numbers) {
+    json_fields::read_number(*section, name, "bas_relief", *target, problems);
+    known.emplace_back(name);
   }
+  for (const auto& [name, target] : flags) {
+    json_fields::read_bool(*section, name, "bas_relief", *target, problems);
+    known.emplace_back(name);
+  }
+  if (auto it = section->find("scaling"); it != section->end()) {
+    if (auto m = scaling_from(*it))
+      o.scaling = *m;
+    else
+      add(problems, "scaling", m.error().message);
+  }
+  if (auto it = section->find("mode"); it != section->end()) {
+    if (auto m = mode_from(*it))
+      o.mode = *m;
+    else
+      add(problems, "mode", m.error().message);
+  }
+  json_fields::unknown_keys(*section, "bas_relief", known, problems,
+                            "unknown relief option (see docs/api.md)");
   if (width > 0 && height > 0) add(problems, "height_mm", "give width_mm or height_mm, not both");
   if (width < 0 || height < 0) add(problems, width < 0 ? "width_mm" : "height_mm", "must be > 0");
   if (problems.size() > before) return std::nullopt;

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "basso/base/file_io.h"
+
 namespace basso::protocol {
 
 std::uint64_t StreamProgram::wire_bytes() const {
@@ -66,18 +68,9 @@ Result<StreamProgram> prepare_program(std::string_view text, std::string name,
 
 Result<StreamProgram> load_program_file(const std::filesystem::path& path,
                                         std::size_t max_line_bytes) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    return fail(ErrorCode::file_not_found, "no such G-code file", path.string());
-  if (std::filesystem::is_directory(path, ec))
-    return fail(ErrorCode::file_unreadable, "is a directory, not a G-code file", path.string());
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return fail(ErrorCode::file_unreadable, "cannot open the file for reading", path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return fail(ErrorCode::file_unreadable, "read failed", path.string());
-  return prepare_program(text.str(), path.string(), max_line_bytes);
+  auto text = read_whole_file(path, "G-code file");
+  if (!text) return std::unexpected(text.error());
+  return prepare_program(*text, path.string(), max_line_bytes);
 }
 
 }  // namespace basso::protocol

@@ -10,6 +10,8 @@
 #include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
+#include "basso/base/file_io.h"
+#include "basso/base/json_fields.h"
 #include "basso/sim/grbl_faults.h"
 
 namespace basso::server {
@@ -23,76 +25,7 @@ Error config_error(const std::string& file, const std::string& field, std::strin
   return e;
 }
 
-// Reads typed fields out of one JSON object, recording every problem instead of stopping.
-class FieldReader {
- public:
-  FieldReader(const json& object, std::string file, std::string prefix, std::vector<Error>& errors)
-      : object_(object), file_(std::move(file)), prefix_(std::move(prefix)), errors_(errors) {}
-
-  template <class T>
-  void read(const char* key, T& out) {
-    seen_.push_back(key);
-    auto it = object_.find(key);
-    if (it == object_.end()) return;
-    if constexpr (std::is_same_v<T, bool>) {
-      if (!it->is_boolean()) return wrong(key, "a boolean");
-      out = it->get<bool>();
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      if (!it->is_string()) return wrong(key, "a string");
-      out = it->get<std::string>();
-    } else if constexpr (std::is_integral_v<T>) {
-      if (!it->is_number_integer()) return wrong(key, "an integer");
-      if (std::is_unsigned_v<T> && !it->is_number_unsigned())
-        return wrong(key, "a non-negative integer");
-      out = it->get<T>();
-    } else {
-      if (!it->is_number()) return wrong(key, "a number");
-      out = it->get<T>();
-    }
-  }
-  const json* object(const char* key) {
-    seen_.push_back(key);
-    auto it = object_.find(key);
-    if (it == object_.end()) return nullptr;
-    if (!it->is_object()) {
-      wrong(key, "an object");
-      return nullptr;
-    }
-    return &*it;
-  }
-  // An array of strings (every element checked); absent leaves `out` alone.
-  void read_strings(const char* key, std::vector<std::string>& out) {
-    seen_.push_back(key);
-    auto it = object_.find(key);
-    if (it == object_.end()) return;
-    if (!it->is_array()) return wrong(key, "an array of strings");
-    out.clear();
-    for (std::size_t i = 0; i < it->size(); ++i) {
-      if (!(*it)[i].is_string())
-        return error(std::string(key) + "[" + std::to_string(i) + "]", "must be a string");
-      out.push_back((*it)[i].get<std::string>());
-    }
-  }
-  // Unknown keys are errors: a typo must not silently fall back to a default.
-  void reject_unknown() {
-    for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (std::find(seen_.begin(), seen_.end(), it.key()) == seen_.end())
-        errors_.push_back(config_error(file_, path(it.key()), "unknown field"));
-  }
-  std::string path(const std::string& key) const {
-    return prefix_.empty() ? key : prefix_ + "." + key;
-  }
-  void error(const std::string& key, std::string message) {
-    errors_.push_back(config_error(file_, path(key), std::move(message)));
-  }
-
- private:
-  void wrong(const char* key, const char* what) { error(key, std::string("must be ") + what); }
-  const json& object_;
-  std::string file_, prefix_;
-  std::vector<Error>& errors_;
-  std::vector<std::string> seen_;
-};
+using json_fields::FieldReader;
 
 std::optional<json> parse_json(const std::string& text, const std::string& file,
                                std::vector<Error>& errors) {
@@ -108,14 +41,6 @@ std::optional<json> parse_json(const std::string& text, const std::string& file,
     errors.push_back(err);
     return std::nullopt;
   }
-}
-
-std::optional<std::string> read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 bool valid_name(const std::string& name) {  // [A-Za-z0-9_-]{1,64}
@@ -135,7 +60,7 @@ std::optional<TransportKind> transport_from(const std::string& s) {
 
 void read_transport(const json& j, const std::string& file, std::vector<Error>& errors,
                     TransportConfig& t) {
-  FieldReader r(j, file, "transport", errors);
+  FieldReader r(j, "transport", errors, file);
   std::string kind = "sim";
   r.read("kind", kind);
   r.read("device", t.device);
@@ -144,27 +69,28 @@ void read_transport(const json& j, const std::string& file, std::vector<Error>& 
   r.read("port", t.port);
   r.read("sim_speedup", t.sim_speedup);
   r.read("unit_id", t.unit_id);
-  r.read_strings("faults", t.sim_faults);
+  r.read("faults", t.sim_faults);
   r.reject_unknown();
   auto k = transport_from(kind);
   if (!k)
-    return r.error("kind", "'" + kind + "' is not one of sim, serial, tcp, modbus-tcp, modbus-rtu");
+    return r.problem("kind",
+                     "'" + kind + "' is not one of sim, serial, tcp, modbus-tcp, modbus-rtu");
   t.kind = *k;
   const bool needs_device = t.kind == TransportKind::serial || t.kind == TransportKind::modbus_rtu;
   const bool needs_host = t.kind == TransportKind::tcp || t.kind == TransportKind::modbus_tcp;
-  if (needs_device && t.device.empty()) r.error("device", "required for transport " + kind);
-  if (needs_device && t.baud <= 0) r.error("baud", "must be > 0");
-  if (needs_host && t.host.empty()) r.error("host", "required for transport " + kind);
-  if (needs_host && (t.port < 1 || t.port > 65535)) r.error("port", "must be in 1..65535");
-  if (!(t.sim_speedup > 0 && t.sim_speedup <= 1e6)) r.error("sim_speedup", "must be in (0, 1e6]");
+  if (needs_device && t.device.empty()) r.problem("device", "required for transport " + kind);
+  if (needs_device && t.baud <= 0) r.problem("baud", "must be > 0");
+  if (needs_host && t.host.empty()) r.problem("host", "required for transport " + kind);
+  if (needs_host && (t.port < 1 || t.port > 65535)) r.problem("port", "must be in 1..65535");
+  if (!(t.sim_speedup > 0 && t.sim_speedup <= 1e6)) r.problem("sim_speedup", "must be in (0, 1e6]");
   const bool modbus = t.kind == TransportKind::modbus_tcp || t.kind == TransportKind::modbus_rtu;
-  if (modbus && (t.unit_id < 1 || t.unit_id > 247)) r.error("unit_id", "must be in 1..247");
+  if (modbus && (t.unit_id < 1 || t.unit_id > 247)) r.problem("unit_id", "must be in 1..247");
   if (!t.sim_faults.empty() && t.kind != TransportKind::sim)
-    r.error("faults", "fault injection is only for transport sim");
+    r.problem("faults", "fault injection is only for transport sim");
   sim::GrblFaults faults;
   for (std::size_t i = 0; i < t.sim_faults.size(); ++i)
     if (auto ok = sim::apply_fault_spec(t.sim_faults[i], faults); !ok)
-      r.error("faults[" + std::to_string(i) + "]", ok.error().message);
+      r.problem("faults[" + std::to_string(i) + "]", ok.error().message);
 }
 
 }  // namespace
@@ -203,7 +129,7 @@ MachineConfig parse_machine(const std::string& json_text, const std::string& sou
   m.source_file = source_name;
   auto j = parse_json(json_text, source_name, errors);
   if (!j) return m;
-  FieldReader r(*j, source_name, "", errors);
+  FieldReader r(*j, "", errors, source_name);
   r.read("name", m.name);
   r.read("dialect", m.dialect);
   r.read("time_profile", m.time_profile);
@@ -211,20 +137,20 @@ MachineConfig parse_machine(const std::string& json_text, const std::string& sou
   r.read("safe_z_mm", m.safe_z_mm);
   if (const json* t = r.object("transport")) read_transport(*t, source_name, errors, m.transport);
   if (const json* t = r.object("travel")) {
-    FieldReader tr(*t, source_name, "travel", errors);
+    FieldReader tr(*t, "travel", errors, source_name);
     tr.read("x_mm", m.travel.x_mm);
     tr.read("y_mm", m.travel.y_mm);
     tr.read("z_mm", m.travel.z_mm);
     tr.reject_unknown();
     if (!(m.travel.x_mm > 0) || !(m.travel.y_mm > 0) || !(m.travel.z_mm > 0))
-      tr.error("", "travel limits must all be > 0 mm");
+      tr.problem("", "travel limits must all be > 0 mm");
   }
   r.reject_unknown();
-  if (!valid_name(m.name)) r.error("name", "must be 1-64 characters of A-Z a-z 0-9 _ -");
+  if (!valid_name(m.name)) r.problem("name", "must be 1-64 characters of A-Z a-z 0-9 _ -");
   if (m.dialect != "grbl" && m.dialect != "linuxcnc")
-    r.error("dialect", "'" + m.dialect + "' is not one of grbl, linuxcnc");
+    r.problem("dialect", "'" + m.dialect + "' is not one of grbl, linuxcnc");
   if (!(m.safe_z_mm > 0 && m.safe_z_mm <= m.travel.z_mm))
-    r.error("safe_z_mm", "must be > 0 and within travel.z_mm");
+    r.problem("safe_z_mm", "must be > 0 and within travel.z_mm");
   return m;
 }
 
@@ -294,7 +220,7 @@ namespace {
 
 void read_store(const json& j, const std::string& file, std::vector<Error>& errors,
                 StoreConfig& s) {
-  FieldReader r(j, file, "store", errors);
+  FieldReader r(j, "store", errors, file);
   std::string kind = "sqlite";
   r.read("kind", kind);
   r.read("url", s.url);
@@ -305,7 +231,7 @@ void read_store(const json& j, const std::string& file, std::vector<Error>& erro
   else if (kind == "postgres")
     s.kind = StoreKind::postgres;
   else
-    r.error("kind", "'" + kind + "' is not \"sqlite\" or \"postgres\"");
+    r.problem("kind", "'" + kind + "' is not \"sqlite\" or \"postgres\"");
 }
 
 // The host name with characters outside [A-Za-z0-9_-] replaced by '-'; "local" when empty.
@@ -361,10 +287,9 @@ void load_machines(DaemonConfig& c, std::vector<Error>& errors) {
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   for (const auto& file : files) {
-    auto text = read_text(file);
+    auto text = read_whole_file(file, "machine file");
     if (!text) {
-      errors.push_back(
-          Error{ErrorCode::file_unreadable, "cannot read machine file", file.string()});
+      errors.push_back(text.error());
       continue;
     }
     std::vector<Error> local;
@@ -392,7 +317,7 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
   c.source_file = source_name;
   auto j = parse_json(json_text, source_name, errors);
   if (!j) return std::unexpected(ConfigErrors{errors});
-  FieldReader r(*j, source_name, "", errors);
+  FieldReader r(*j, "", errors, source_name);
   std::string listen = "127.0.0.1:8080", data_dir = "data", machines_dir = c.machines_dir.string(),
               profiles_dir = c.profiles_dir.string(), tools_file;
   r.read("listen", listen);
@@ -408,7 +333,7 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
   r.read("node_name", node_name ? *node_name : c.node_name);
   if (const json* st = r.object("store")) read_store(*st, source_name, errors, c.store);
   if (const json* l = r.object("limits")) {
-    FieldReader lr(*l, source_name, "limits", errors);
+    FieldReader lr(*l, "limits", errors, source_name);
     lr.read("max_upload_bytes", c.limits.max_upload_bytes);
     lr.read("max_megapixels", c.limits.max_megapixels);
     lr.read("max_queued_jobs", c.limits.max_queued_jobs);
@@ -423,7 +348,7 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
   r.reject_unknown();
   c.node_name = node_name ? *node_name : host_node_name();
   if (!split_listen(listen, c.listen_host, c.listen_port))
-    r.error("listen", "'" + listen + "' is not ADDRESS:PORT");
+    r.problem("listen", "'" + listen + "' is not ADDRESS:PORT");
   if (const char* token = std::getenv("BASSO_API_TOKEN"); token && *token) c.api_token = token;
   c.data_dir = resolve(base_dir, data_dir);
   c.machines_dir = resolve(base_dir, machines_dir);
@@ -436,10 +361,8 @@ std::expected<DaemonConfig, ConfigErrors> parse_config(const std::string& json_t
 }
 
 std::expected<DaemonConfig, ConfigErrors> load_config(const std::filesystem::path& path) {
-  auto text = read_text(path);
-  if (!text)
-    return std::unexpected(
-        ConfigErrors{{Error{ErrorCode::file_not_found, "cannot read config file", path.string()}}});
+  auto text = read_whole_file(path, "config file");
+  if (!text) return std::unexpected(ConfigErrors{{text.error()}});
   return parse_config(*text, path.parent_path(), path.string());
 }
 

@@ -11,7 +11,7 @@
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_io.h"
 #include "basso/pipeline/job_document_json.h"
-#include "basso/server/durable_file.h"
+#include "basso/base/file_io.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
 #include "json_depth.h"

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "basso/base/file_io.h"
 #include "basso/server/resume.h"
 
 namespace basso::server {
@@ -13,14 +14,6 @@ namespace basso::server {
 using namespace std::chrono_literals;
 
 namespace {
-
-std::optional<std::string> read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Streamable lines (not blank, not comment-only) among program lines [1, before_line).
 std::int64_t streamable_before(const std::string& text, std::int64_t before_line) {
@@ -188,10 +181,9 @@ std::optional<MachineRunner::Claim> MachineRunner::claim_next() {
     notify();  // look at the next job
     return std::nullopt;
   };
-  auto program = read_text(ctx_.jobs_dir / std::to_string(job->id) / "program.nc");
-  if (!program)
-    return failed("program.nc missing",
-                  Error{ErrorCode::file_not_found, "program.nc is missing from the job directory"});
+  auto program =
+      read_whole_file(ctx_.jobs_dir / std::to_string(job->id) / "program.nc", "job's program.nc");
+  if (!program) return failed("program.nc missing", program.error());
   auto plan = plan_resume(*program, job->resume_from_line, machine_);
   if (!plan) return failed("cannot resume", plan.error());
   Claim claim{*job, std::move(plan->text), plan->preamble_lines,

@@ -5,8 +5,8 @@
 #include <future>
 #include <sstream>
 
+#include "basso/base/file_io.h"
 #include "basso/base/parallel.h"
-#include "basso/server/durable_file.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -16,14 +16,6 @@ using nlohmann::json;
 namespace {
 
 bool cancelled(const GenerationRequest& r) { return r.cancel.cancelled(); }
-
-Result<std::string> read_all(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return fail(ErrorCode::file_not_found, "cannot read the job input", p.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The relief files written on a thread of their own while the toolpath and the dry run run; the
 // destructor waits, so no path out of generate() leaves it writing.
@@ -125,7 +117,7 @@ Result<GenerationResult> LibraryPipeline::generate(const GenerationRequest& requ
   json report{{"job", request.job.id},
               {"input_kind", std::string(to_string(request.job.input_kind))}};
   auto program = request.job.input_kind == InputKind::gcode
-                     ? read_all(request.input)
+                     ? read_whole_file(request.input, "job input")
                      : generate_program(request, report, out);
   if (!program) return std::unexpected(program.error());
   if (cancelled(request))

@@ -1,13 +1,11 @@
 // The relief artifacts of LibraryPipeline: report["relief"] (and report["mesh"]), the relief
 // files, and relief.stl made on demand.
-#include <atomic>
 #include <functional>
-#include <thread>
 
+#include "basso/base/file_io.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
-#include "basso/server/durable_file.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {
@@ -67,7 +65,7 @@ Result<void> write_relief_files(const Heightfield& relief, const std::filesystem
   // relief.stl is made on its first GET (make_relief_stl); one from an earlier run is stale.
   std::error_code ec;
   std::filesystem::remove(dir / "relief.stl", ec);
-  // The heightmap's sidecar follows its PNG's name: relief.part.png -> relief.part.json.
+  // The heightmap's sidecar follows its PNG's name: relief.<tag>.png -> relief.<tag>.json.
   if (auto ok =
           write_durably({dir / "relief.png", dir / "relief.json"},
                         [&](const Temps& t) { return save_heightmap(relief, t[0].string()); });
@@ -95,22 +93,11 @@ Result<void> make_relief_stl(const std::filesystem::path& job_dir) {
     return fail(ErrorCode::file_not_found, "the job has no relief (yet)", png.string());
   auto relief = load_heightmap(png.string());
   if (!relief) return std::unexpected(relief.error());
-  // A name no other request uses: this thread's id and a counter.
-  static std::atomic<unsigned long long> serial{0};
-  const fs::path tmp =
-      job_dir / ("relief.stl.tmp-" + std::to_string(serial.fetch_add(1)) + "-" +
-                 std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
-  if (auto ok = write_stl(*relief, tmp.string()); !ok) {
-    fs::remove(tmp, ec);
-    return std::unexpected(ok.error());
-  }
-  fs::rename(tmp, stl, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return fail(ErrorCode::io_error, "cannot move the STL into place: " + ec.message(),
-                stl.string());
-  }
-  return {};
+  // Two GETs may make it at once: each writes its own temporary, the last rename wins.
+  return write_durably({stl}, [&](const std::vector<fs::path>& t) -> Result<void> {
+    if (auto w = write_stl(*relief, t[0].string()); !w) return std::unexpected(w.error());
+    return {};
+  });
 }
 
 }  // namespace basso::server

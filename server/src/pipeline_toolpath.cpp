@@ -2,7 +2,7 @@
 #include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
-#include "basso/server/durable_file.h"
+#include "basso/base/file_io.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {

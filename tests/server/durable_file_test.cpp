@@ -1,7 +1,7 @@
 // Issue 18 item 9: artifacts are complete or absent — written to a temporary, fsynced, renamed,
 // the directory fsynced. What a test can see: the file complete, no temporary left, a reader never
 // seeing part of a file while it is replaced, a failed write leaving the old file as it was.
-#include "basso/server/durable_file.h"
+#include "basso/base/file_io.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include "basso/core/heightmap_io.h"
 #include "support/temp_dir.h"
 
-namespace basso::server {
+namespace basso {
 namespace {
 
 std::string read(const std::filesystem::path& p) {
@@ -38,7 +38,7 @@ TEST(DurableFile, WritesTheWholeFileAndLeavesNoTemporary) {
   ASSERT_TRUE(write_durably(dir.path() / "program.nc", bytes));
   EXPECT_EQ(read(dir.path() / "program.nc"), bytes);
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"program.nc"});
-  EXPECT_EQ(temp_path_for(dir.path() / "relief.png"), dir.path() / "relief.part.png");
+  EXPECT_EQ(temp_path_for(dir.path() / "relief.png", "part-7"), dir.path() / "relief.part-7.png");
 }
 
 TEST(DurableFile, AReaderSeesTheOldFileOrTheNewOneNeverPartOfOne) {
@@ -83,8 +83,7 @@ TEST(DurableFile, AFailedWriterLeavesTheOldFileAndNoTemporary) {
                                });
   ASSERT_FALSE(missing);
   EXPECT_EQ(missing.error().code, ErrorCode::io_error);
-  EXPECT_NE(missing.error().file.find("b.part.stl"), std::string::npos)
-      << missing.error().to_string();
+  EXPECT_NE(missing.error().file.find("b.part-"), std::string::npos) << missing.error().to_string();
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"carved.png"});
   // A directory that does not exist.
   auto nodir = write_durably(dir.path() / "nope" / "x.nc", "x");
@@ -109,4 +108,4 @@ TEST(DurableFile, AHeightmapAndItsSidecarArriveTogether) {
 }
 
 }  // namespace
-}  // namespace basso::server
+}  // namespace basso

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "basso/base/file_io.h"
 #include "basso/cam/gcode/gcode_interpreter.h"
 
 namespace basso::cam {
@@ -124,22 +125,10 @@ Result<Toolpath> read_gcode(std::string_view text, const ReaderOptions& options)
 }
 
 Result<Toolpath> read_gcode_file(const std::filesystem::path& path, ReaderOptions options) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    return fail(ErrorCode::file_not_found, "G-code file does not exist", path.string());
-  if (std::filesystem::is_directory(path, ec))
-    return fail(ErrorCode::file_unreadable, "is a directory, not a G-code file", path.string());
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxFileBytes)
-    return fail(ErrorCode::too_large, "G-code file is over 512 MiB", path.string());
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(ErrorCode::file_unreadable, "cannot open the G-code file", path.string());
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad())
-    return fail(ErrorCode::file_unreadable, "reading the G-code file failed", path.string());
+  auto text = read_whole_file(path, "G-code file", kMaxFileBytes);
+  if (!text) return std::unexpected(text.error());
   if (options.file.empty()) options.file = path.string();
-  return read_gcode(buffer.str(), options);
+  return read_gcode(*text, options);
 }
 
 }  // namespace basso::cam

@@ -6,58 +6,60 @@
 #include <sstream>
 #include <vector>
 
+#include "basso/base/file_io.h"
 #include "json_fields.h"
 
 namespace basso::cam {
 namespace {
 
-using detail::Problems;
+using detail::add_problem;
 using nlohmann::json;
 
 // One invalid_spec Error: "machine profile: <field> <message>; ..." naming the first field.
-std::unexpected<Error> profile_error(const Problems& p, std::string_view file) {
+std::unexpected<Error> profile_error(const std::vector<Error>& p, std::string_view file) {
   std::string message;
-  for (const auto& problem : p.list) {
+  for (const auto& problem : p) {
     if (!message.empty()) message += "; ";
     message += problem.field + " " + problem.message;
   }
   Error e{ErrorCode::invalid_spec, "machine profile: " + message, std::string(file)};
-  e.field = p.list.front().field;
+  e.field = p.front().field;
   return std::unexpected(std::move(e));
 }
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-void check_axes(Problems& p, const char* field, const std::array<double, 3>& values) {
+void check_axes(std::vector<Error>& p, const char* field, const std::array<double, 3>& values) {
   for (std::size_t i = 0; i < 3; ++i)
     if (!positive(values[i]))
-      p.add(std::string(field) + "[" + std::to_string(i) + "]", "must be a number > 0");
+      add_problem(p, std::string(field) + "[" + std::to_string(i) + "]", "must be a number > 0");
 }
 
-void validate_into(Problems& p, const MachineProfile& m) {
-  if (m.name.empty()) p.add("name", "must not be empty");
+void validate_into(std::vector<Error>& p, const MachineProfile& m) {
+  if (m.name.empty()) add_problem(p, "name", "must not be empty");
   check_axes(p, "max_rate_mm_per_min", m.max_rate_mm_per_min);
   check_axes(p, "accel_mm_per_s2", m.accel_mm_per_s2);
   check_axes(p, "travel_mm", m.travel_mm);
-  if (!positive(m.junction_deviation_mm)) p.add("junction_deviation_mm", "must be a number > 0");
-  if (!positive(m.arc_tolerance_mm)) p.add("arc_tolerance_mm", "must be a number > 0");
+  if (!positive(m.junction_deviation_mm))
+    add_problem(p, "junction_deviation_mm", "must be a number > 0");
+  if (!positive(m.arc_tolerance_mm)) add_problem(p, "arc_tolerance_mm", "must be a number > 0");
   if (m.planner_blocks < 1 || m.planner_blocks > 1000)
-    p.add("planner_blocks", "must be between 1 and 1000");
+    add_problem(p, "planner_blocks", "must be between 1 and 1000");
   if (m.rx_buffer_bytes < 16 || m.rx_buffer_bytes > 1 << 20)
-    p.add("rx_buffer_bytes", "must be between 16 and 1048576");
+    add_problem(p, "rx_buffer_bytes", "must be between 16 and 1048576");
   if (!positive(m.minimum_feed_mm_per_min))
-    p.add("minimum_feed_mm_per_min", "must be a number > 0");
+    add_problem(p, "minimum_feed_mm_per_min", "must be a number > 0");
   if (!std::isfinite(m.minimum_junction_speed_mm_per_min) ||
       m.minimum_junction_speed_mm_per_min < 0)
-    p.add("minimum_junction_speed_mm_per_min", "must be a number >= 0");
+    add_problem(p, "minimum_junction_speed_mm_per_min", "must be a number >= 0");
 }
 
 }  // namespace
 
 Result<MachineProfile> validate(MachineProfile profile) {
-  Problems p;
+  std::vector<Error> p;
   validate_into(p, profile);
-  if (!p.list.empty()) return profile_error(p, {});
+  if (!p.empty()) return profile_error(p, {});
   return profile;
 }
 
@@ -72,7 +74,7 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
   if (!j.is_object())
     return fail(ErrorCode::invalid_spec, "machine profile must be a JSON object",
                 std::string(file));
-  Problems p;
+  std::vector<Error> p;
   detail::unknown_keys(
       j, "",
       {"name", "max_rate_mm_per_min", "accel_mm_per_s2", "junction_deviation_mm",
@@ -92,20 +94,14 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
   detail::read_number(j, "minimum_junction_speed_mm_per_min", "",
                       m.minimum_junction_speed_mm_per_min, p);
   validate_into(p, m);
-  if (!p.list.empty()) return profile_error(p, file);
+  if (!p.empty()) return profile_error(p, file);
   return m;
 }
 
 Result<MachineProfile> load_machine_profile(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    return fail(ErrorCode::file_not_found, "machine profile does not exist", path.string());
-  std::ifstream in(path);
-  if (!in || std::filesystem::is_directory(path, ec))
-    return fail(ErrorCode::file_unreadable, "cannot read the machine profile", path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_machine_profile(text.str(), path.string());
+  auto text = read_whole_file(path, "machine profile");
+  if (!text) return std::unexpected(text.error());
+  return parse_machine_profile(*text, path.string());
 }
 
 std::string to_json(const MachineProfile& m) {
