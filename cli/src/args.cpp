@@ -1,5 +1,6 @@
 #include "args.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -149,6 +150,22 @@ ParsedOrExit ArgParser::parse_or_help(std::span<const std::string> args, std::st
   auto parsed = parse(args);
   if (!parsed) return std::unexpected(report_error(command, parsed.error(), err));
   return std::move(*parsed);
+}
+
+std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
+  Error e{ErrorCode::invalid_argument, message};
+  e.field = "--" + option;
+  return std::unexpected(e);
+}
+
+void print_written(std::string_view command,
+                   const std::vector<std::pair<std::string, std::string>>& written) {
+  std::cout << "basso " << command << ": wrote\n";
+  for (const auto& [path, what] : written) {
+    std::string left = "  " + path;
+    left.resize(std::max<std::size_t>(left.size() + 2, 40), ' ');
+    std::cout << left << what << "\n";
+  }
 }
 
 int report_error(std::string_view command, const Error& error) {

@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "basso/base/error.h"
@@ -71,6 +72,13 @@ class ArgParser {
   std::map<std::string, std::string, std::less<>> aliases_;  // "-o" -> "output"
   int min_positional_ = 0, max_positional_ = -1;
 };
+
+// An invalid_argument error about option `--<option>` (Error::field "--<option>").
+std::unexpected<Error> bad_option(const std::string& option, const std::string& message);
+
+// Prints "basso <command>: wrote" and one line per written file: its path, then what it is.
+void print_written(std::string_view command,
+                   const std::vector<std::pair<std::string, std::string>>& written);
 
 // Prints "basso <command>: error: <error>" to stderr and returns the exit status for it.
 int report_error(std::string_view command, const Error& error);

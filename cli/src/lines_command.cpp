@@ -44,12 +44,6 @@ ArgParser lines_parser() {
   return p;
 }
 
-std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
-  Error e{ErrorCode::invalid_argument, message};
-  e.field = "--" + option;
-  return std::unexpected(e);
-}
-
 Result<LineDrawingOptions> options_from(const ParsedArgs& a) {
   LineDrawingOptions o;
   const std::string detector = a.get("detector").value_or("xdog");

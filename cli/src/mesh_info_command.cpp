@@ -9,6 +9,7 @@
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_io.h"
 #include "basso/core/mesh_repair.h"
+#include "model_options.h"
 
 namespace basso::cli {
 
@@ -17,27 +18,15 @@ int run_mesh_info(std::span<const std::string> args) {
       "basso mesh-info MODEL [options]   (MODEL: .stl, .obj, .ply or .off)",
       "Loads a 3D model as `basso relief` does (welds vertices, drops zero-area triangles) and\n"
       "prints what it found: triangles, welded vertices, boundary loops, non-manifold edges.");
-  p.positionals(1, 1)
-      .option("weld-tolerance", "T",
-              "weld vertices closer than T x the bounding-box diagonal (default 1e-6)")
-      .option("max-triangles", "N", "refuse models with more triangles (default 20000000)")
-      .flag("repair",
-            "also repair with CGAL (orient, stitch, fill holes, count self-intersections)");
+  add_model_load_options(p);
+  p.positionals(1, 1).flag(
+      "repair", "also repair with CGAL (orient, stitch, fill holes, count self-intersections)");
   auto a = p.parse_or_help(args, "mesh-info");
   if (!a) return a.error();
   MeshCleanOptions clean;
   MeshLoadOptions load;
-  auto tol = a->number("weld-tolerance", clean.weld_tolerance);
-  if (!tol) return report_error("mesh-info", tol.error());
-  clean.weld_tolerance = *tol;
-  auto max_triangles = a->number("max-triangles", static_cast<double>(load.max_triangles));
-  if (!max_triangles) return report_error("mesh-info", max_triangles.error());
-  if (*max_triangles < 1) {
-    Error e{ErrorCode::invalid_argument, "must be >= 1"};
-    e.field = "--max-triangles";
-    return report_error("mesh-info", e);
-  }
-  load.max_triangles = static_cast<std::uint64_t>(*max_triangles);
+  if (auto read = read_model_load_options(*a, load, clean); !read)
+    return report_error("mesh-info", read.error());
   const std::string& path = a->positional[0];
   auto mesh = load_mesh(path, load);
   if (!mesh) return report_error("mesh-info", mesh.error());

@@ -15,6 +15,7 @@
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "mesh_cli.h"
+#include "model_options.h"
 
 namespace basso::cli {
 namespace {
@@ -30,46 +31,27 @@ ArgParser mesh_relief_parser() {
       "with OUT_PREFIX.json, and with --stl / --preview OUT_PREFIX.stl and "
       "OUT_PREFIX-preview.png.\n"
       "Heights: 0 = stock top, the relief spans [-depth, 0] mm; the background is at -depth.");
+  add_size_options(p, "relief");
+  add_view_options(p, "relief");
+  add_model_load_options(p);
   p.positionals(1, 1)
       .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
       .option("kind", "KIND", "bas (default, SF 0.02) or high (SF 0.6)")
       .option("method", "METHOD",
               "unsharp (default, 3D unsharp masking) or gradient (z-buffer as a depth map)")
-      .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
-      .option("height-mm", "H", "relief height in mm (instead of --width-mm)")
-      .option("pitch-mm", "P", "distance between samples in mm (default 0.1)")
       .option("depth-mm", "D", "relief depth in mm (instead of --sf)")
       .option("sf", "SF", "relief depth as a fraction of the model's depth (bas 0.02, high 0.6)")
-      .option("view", "DIR",
-              "view direction from the model to the viewer: +z (default), -z, +x, ..., or AZ,EL "
-              "degrees")
-      .option("up", "DIR", "up in the relief (default +y for views near z, else +z)")
       .option("lambda", "L", "3D unsharp-mask strength, [0, 10] (default 0.2)")
       .option("smoothing", "S", "smoothing time in squared mean edge lengths (default 8)")
       .option("beta", "B", "height compression exponent, (0, 1] (default 0.9; 1 = linear)")
       .option("a", "A", "compression threshold as a fraction of the height range (default 0.1)")
-      .option("weld-tolerance", "T",
-              "weld vertices closer than T x the bounding-box diagonal (default 1e-6)")
-      .option("max-triangles", "N", "refuse models with more triangles (default 20000000)")
       .option("base-mm", "B", "STL base thickness under the deepest point, mm (default 2)")
       .option("threads", "N", "worker threads, 0 = all cores (default 0)")
       .flag("repair", "repair the model first with CGAL (orient, stitch, fill holes)")
       .flag("stl", "also write OUT_PREFIX.stl (closed solid with side walls and base)")
       .flag("preview", "also write OUT_PREFIX-preview.png (shaded, light from the upper left)");
   return p;
-}
-
-std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
-  Error e{ErrorCode::invalid_argument, message};
-  e.field = "--" + option;
-  return std::unexpected(e);
-}
-
-Result<Vec3d> direction(const ParsedArgs& a, const char* name) {
-  auto d = parse_view_direction(a.get(name).value_or(""), name);
-  if (!d) return bad_option(name, d.error().message);
-  return d;
 }
 
 struct MeshJob {
@@ -86,9 +68,11 @@ Result<MeshJob> job_from_args(const ParsedArgs& a) {
   job.prefix = a.get("output").value_or("");
   if (job.prefix.empty()) return bad_option("output", "give the output prefix with -o OUT_PREFIX");
   if (job.prefix.ends_with(".png")) job.prefix.resize(job.prefix.size() - 4);
-  if (a.has("width-mm") && a.has("height-mm"))
-    return bad_option("height-mm", "give --width-mm or --height-mm, not both");
   MeshReliefOptions& o = job.relief;
+  for (auto read :
+       {read_size_options(a, o.width_mm, o.height_mm, o.pitch_mm),
+        read_view_options(a, o.view, o.up), read_model_load_options(a, job.load, o.clean)})
+    if (!read) return std::unexpected(read.error());
   const std::string kind = a.get("kind").value_or("bas");
   if (kind != "bas" && kind != "high")
     return bad_option("kind", "'" + kind + "' is not a kind (bas or high)");
@@ -97,43 +81,21 @@ Result<MeshJob> job_from_args(const ParsedArgs& a) {
   if (method != "unsharp" && method != "gradient")
     return bad_option("method", "'" + method + "' is not a method (unsharp or gradient)");
   o.method = method == "unsharp" ? MeshReliefMethod::unsharp : MeshReliefMethod::gradient;
-  if (a.has("height-mm")) o.width_mm = 0;
-  const std::pair<const char*, double*> numbers[] = {{"width-mm", &o.width_mm},
-                                                     {"height-mm", &o.height_mm},
-                                                     {"pitch-mm", &o.pitch_mm},
-                                                     {"depth-mm", &o.depth_mm},
+  const std::pair<const char*, double*> numbers[] = {{"depth-mm", &o.depth_mm},
                                                      {"sf", &o.sf},
                                                      {"lambda", &o.lambda},
                                                      {"smoothing", &o.smoothing},
                                                      {"beta", &o.beta},
                                                      {"a", &o.a},
-                                                     {"weld-tolerance", &o.clean.weld_tolerance},
                                                      {"base-mm", &job.stl.base_thickness_mm}};
   for (const auto& [name, out] : numbers) {
     auto v = a.number(name, *out);
     if (!v) return std::unexpected(v.error());
     *out = *v;
   }
-  if (a.has("view")) {
-    auto v = direction(a, "view");
-    if (!v) return std::unexpected(v.error());
-    o.view = *v;
-  }
-  if (a.has("up")) {
-    auto u = direction(a, "up");
-    if (!u) return std::unexpected(u.error());
-    o.up = *u;
-  }
   auto threads = a.integer("threads", 0);
   if (!threads) return std::unexpected(threads.error());
   o.threads = *threads;
-  auto max_triangles = a.number("max-triangles", static_cast<double>(job.load.max_triangles));
-  if (!max_triangles) return std::unexpected(max_triangles.error());
-  if (*max_triangles < 1) return bad_option("max-triangles", "must be >= 1");
-  job.load.max_triangles = static_cast<std::uint64_t>(*max_triangles);
-  if (!(o.clean.weld_tolerance >= 0 && o.clean.weld_tolerance <= 1e-2))
-    return bad_option("weld-tolerance",
-                      "must be in [0, 0.01] (a fraction of the bounding-box diagonal)");
   if (!(job.stl.base_thickness_mm > 0 && job.stl.base_thickness_mm <= 10000))
     return bad_option("base-mm", "must be in (0, 10000] mm");
   if (auto v = validate(o); !v) {
@@ -199,12 +161,7 @@ int run_job(const MeshJob& job) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "basso relief: wrote\n";
-  for (const auto& [path, what] : written) {
-    std::string left = "  " + path;
-    left.resize(std::max<std::size_t>(left.size() + 2, 40), ' ');
-    std::cout << left << what << "\n";
-  }
+  print_written("relief", written);
   const MeshReport& r = clean->report;
   char line[512];
   std::snprintf(line, sizeof line,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "args.h"
+#include "model_options.h"
 #include "basso/cam/relief_tool.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
@@ -38,6 +39,7 @@ ArgParser relief_parser() {
       "and --preview a binary STL solid OUT_PREFIX.stl and a shaded OUT_PREFIX-preview.png.\n"
       "Heights: 0 = stock top, the relief spans [-depth, 0] mm. A 3D model (.stl, .obj, .ply,\n"
       ".off) takes the mesh options instead: see `basso relief MODEL.stl --help`.");
+  add_size_options(p, "relief");
   p.positionals(1, 1)
       .alias("-o", "output")
       .option("output", "OUT_PREFIX", "output path prefix (also -o); folders are created")
@@ -45,9 +47,6 @@ ArgParser relief_parser() {
               "gradient (default), linear (gray level to depth) or depth (depth map)")
       .option("kind", "K",
               "bas (default), sunken-lines (lines engraved -depth deep) or sunken (--mode depth)")
-      .option("width-mm", "W", "relief width in mm (default 100 unless --height-mm)")
-      .option("height-mm", "H", "relief height in mm (instead of --width-mm)")
-      .option("pitch-mm", "P", "distance between samples in mm (default 0.1)")
       .option("depth-mm", "D", "relief depth in mm (default 5)")
       .option("base-mm", "B", "STL base thickness under the deepest point, mm (default 2)")
       .flag("invert", "dark is high (depth mode: dark is near)")
@@ -78,12 +77,6 @@ ArgParser relief_parser() {
       .option("light-azimuth-deg", "AZ", "preview light azimuth, clockwise from up (default 315)")
       .option("light-elevation-deg", "EL", "preview light elevation, (0, 90] (default 45)");
   return p;
-}
-
-std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
-  Error e{ErrorCode::invalid_argument, message};
-  e.field = "--" + option;
-  return std::unexpected(e);
 }
 
 // A number option that must be finite and > 0 (or >= 0 with allow_zero).
@@ -269,12 +262,7 @@ int run_job(const ReliefJob& job) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::cout << "basso relief: wrote\n";
-  for (const auto& [path, what] : written) {
-    std::string left = "  " + path;
-    left.resize(std::max<std::size_t>(left.size() + 2, 40), ' ');
-    std::cout << left << what << "\n";
-  }
+  print_written("relief", written);
   const HeightRange range = height_range(*relief);
   char line[256];
   std::snprintf(line, sizeof line,

@@ -67,12 +67,6 @@ ArgParser simulate_parser() {
   return p;
 }
 
-std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
-  Error e{ErrorCode::invalid_argument, message};
-  e.field = "--" + option;
-  return std::unexpected(e);
-}
-
 Result<std::vector<double>> numbers(const ParsedArgs& a, const std::string& name, char sep,
                                     std::size_t n) {
   std::vector<double> out;

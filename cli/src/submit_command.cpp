@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "args.h"
+#include "basso/base/file_io.h"
 #include "basso/cli/api_client.h"
 #include "progress_bar.h"
 
@@ -20,14 +21,6 @@ namespace {
 
 using nlohmann::json;
 constexpr const char* kName = "submit";
-
-Result<std::string> read_input(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(ErrorCode::file_not_found, "cannot read", path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 bool final_state(const std::string& s, bool dry_run) {
   return s == "done" || s == "failed" || s == "cancelled" || s == "interrupted" ||
@@ -120,11 +113,11 @@ int run_submit(std::span<const std::string> args) {
   auto a = parser.parse_or_help(args, kName);
   if (!a) return a.error();
   const std::string input = a->positional[0];
-  auto bytes = read_input(input);
+  auto bytes = read_whole_file(input, "job input");
   if (!bytes) return report_error(kName, bytes.error());
   std::string spec = "{}";
   if (auto path = a->get("spec")) {
-    auto text = read_input(*path);
+    auto text = read_whole_file(*path, "job spec");
     if (!text) return report_error(kName, text.error());
     spec = *text;
   }

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "args.h"
+#include "basso/base/file_io.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
 #include "basso/cam/strategy/svg_path.h"
@@ -72,23 +73,6 @@ ArgParser toolpath_parser() {
   return p;
 }
 
-std::unexpected<Error> bad_option(const std::string& option, const std::string& message) {
-  Error e{ErrorCode::invalid_argument, message};
-  e.field = "--" + option;
-  return std::unexpected(e);
-}
-
-Result<std::string> read_text(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    return fail(ErrorCode::file_not_found, "file not found", path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  if (!in || std::filesystem::is_directory(path, ec) || (s << in.rdbuf(), in.bad()))
-    return fail(ErrorCode::file_unreadable, "cannot read the file", path);
-  return s.str();
-}
-
 Result<Heightfield> load_relief(const std::string& path, const ParsedArgs& a) {
   std::error_code ec;
   if (std::filesystem::exists(heightmap_sidecar_path(path), ec)) return load_heightmap(path);
@@ -111,7 +95,7 @@ bool is_svg(const std::string& path) {
 // the "relief" is a flat field over the outline's bounding box at --pitch-mm (stock top, no mask).
 Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs& a,
                                        cam::JobSpec& job) {
-  auto text = read_text(path);
+  auto text = read_whole_file(path, "SVG outline");
   if (!text) return std::unexpected(text.error());
   auto sub = cam::parse_svg_document(*text, path);
   if (!sub) return std::unexpected(sub.error());
@@ -269,7 +253,7 @@ Result<void> run(const ParsedArgs& a) {
           "max-depth-mm", "clearing-tool", "vcarve-method"})
       if (a.has(single))
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
-    auto text = read_text(*spec_path);
+    auto text = read_whole_file(*spec_path, "job spec");
     if (!text) return std::unexpected(text.error());
     job = job_from_document(*text, *spec_path, *library, quiet);
   } else {
