@@ -2,10 +2,12 @@
 // a brute-force oracle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include "basso/base/parallel.h"
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_smooth.h"
 #include "basso/core/zbuffer.h"
@@ -54,6 +56,101 @@ TEST(MeshClean, WeldsWithinTheToleranceOnly) {
   ASSERT_TRUE(exact.has_value());
   EXPECT_GT(exact->report.vertices, c->report.vertices);
   EXPECT_GT(exact->report.boundary_edges, 0u);
+}
+
+// The weld's rule by brute force: distinct bit patterns in order of first occurrence, then each
+// one merged into the smallest earlier kept point within tol (O(n²)); triangles with a repeated
+// corner dropped, vertices numbered by first use.
+Mesh brute_force_clean(const Mesh& m, double tol) {
+  std::vector<Vec3f> unique;
+  std::vector<std::uint32_t> exact;
+  for (const Vec3f& v : m.vertices) {
+    auto key = [](Vec3f p) {
+      for (float& x : p) x = x == 0.0f ? 0.0f : x;
+      return p;
+    };
+    const auto at = std::find(unique.begin(), unique.end(), key(v));
+    exact.push_back(static_cast<std::uint32_t>(at - unique.begin()));
+    if (at == unique.end()) unique.push_back(key(v));
+  }
+  std::vector<std::uint32_t> near(unique.size());
+  for (std::size_t i = 0; i < unique.size(); ++i) {
+    near[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t j = 0; j < i; ++j) {
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k)
+        d2 += (double(unique[i][k]) - unique[j][k]) * (double(unique[i][k]) - unique[j][k]);
+      if (near[j] == j && d2 <= tol * tol) {
+        near[i] = static_cast<std::uint32_t>(j);
+        break;
+      }
+    }
+  }
+  Mesh out;
+  std::vector<std::uint32_t> index(unique.size(), 0xFFFFFFFFu);
+  for (const Triangle& t : m.triangles) {
+    Triangle w{near[exact[t[0]]], near[exact[t[1]]], near[exact[t[2]]]};
+    if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
+    const Vec3f &a = unique[w[0]], &b = unique[w[1]], &c = unique[w[2]];
+    double cross = 0;  // |(b − a) × (c − a)|², zero for collinear corners
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      const double x = (double(b[k1]) - a[k1]) * (double(c[k2]) - a[k2]) -
+                       (double(b[k2]) - a[k2]) * (double(c[k1]) - a[k1]);
+      cross += x * x;
+    }
+    if (cross == 0) continue;
+    for (std::uint32_t& i : w) {
+      if (index[i] == 0xFFFFFFFFu) {
+        index[i] = static_cast<std::uint32_t>(out.vertices.size());
+        out.vertices.push_back(unique[i]);
+      }
+      i = index[i];
+    }
+    out.triangles.push_back(w);
+  }
+  return out;
+}
+
+// Regression for the parallel weld: the same output whatever the thread count, and the serial
+// rule's output (brute force), on a soup with exact repeats, ±0, near-duplicates and chains of
+// near-duplicates (a within tol of b within tol of c, a and c farther apart).
+TEST(MeshClean, ParallelWeldMatchesBruteForceForEveryThreadCount) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> coord(-1, 1);
+  std::uniform_int_distribution<int> pick(0, 399);
+  std::vector<Vec3f> points(400);
+  for (Vec3f& p : points) p = {coord(rng), coord(rng), coord(rng)};
+  points[0] = {0.0f, -0.0f, 0.5f};
+  points[1] = {-0.0f, 0.0f, 0.5f};
+  const double step = 0.6e-3 * 2 * std::sqrt(3.0);  // 0.6 tol (weld_tolerance 1e-3)
+  for (int k = 0; k < 60; ++k) {                    // chains along x in steps of 0.6 tol
+    Vec3f p = points[static_cast<std::size_t>(pick(rng))];
+    for (int s = 0; s < 4; ++s) {
+      p[0] += static_cast<float>(step);
+      points.push_back(p);
+    }
+  }
+  Mesh m;
+  points.push_back({-1, -1, -1});  // fix the bounding box
+  points.push_back({1, 1, 1});
+  m.vertices = points;
+  std::uniform_int_distribution<int> any(0, static_cast<int>(points.size()) - 1);
+  for (int t = 0; t < 30000; ++t) {  // 90 000 corners: several parallel bands and buckets
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    for (int k = 0; k < 3; ++k) m.vertices.push_back(points[static_cast<std::size_t>(any(rng))]);
+    m.triangles.push_back({base, base + 1, base + 2});
+  }
+  const MeshCleanOptions options{.weld_tolerance = 1e-3, .area_tolerance = 0};
+  const Mesh expected = brute_force_clean(m, 1e-3 * bounding_box(m).diagonal());
+  for (int threads : {1, 2, 3, 8}) {
+    const ThreadExecutor executor(threads);
+    const ExecutorScope scope(executor);
+    auto c = clean_mesh(m, "soup", options);
+    ASSERT_TRUE(c.has_value()) << c.error().to_string();
+    EXPECT_EQ(c->mesh.vertices, expected.vertices) << threads << " threads";
+    EXPECT_EQ(c->mesh.triangles, expected.triangles) << threads << " threads";
+  }
 }
 
 TEST(MeshClean, CountsBoundaryLoopsAndNonManifoldEdges) {
