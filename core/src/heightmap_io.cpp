@@ -1,12 +1,15 @@
 // Heightmap PNG + sidecar JSON (see heightmap_io.h for the file convention) and depth pictures.
 #include "basso/core/heightmap_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #include <nlohmann/json.hpp>
 
+#include "basso/base/parallel.h"
 #include "basso/base/text_position.h"
 #include "basso/core/png_file.h"
 #include "image_decode.h"
@@ -15,6 +18,11 @@ namespace basso {
 namespace {
 
 constexpr double kLevels = 65535.0;
+
+// Rows per worker for a parallel pass over a field `cols` wide: at least ~64 k samples each.
+constexpr std::size_t rows_per_worker(int cols) {
+  return std::max<std::size_t>(1, (std::size_t{1} << 16) / static_cast<std::size_t>(cols));
+}
 constexpr const char* kFormatName = "basso-heightmap";
 
 struct Scale {
@@ -38,17 +46,36 @@ Result<Scale> check_field(const Heightfield& f, const std::string& path) {
     return field_error(ErrorCode::invalid_argument, path, "pitch_mm", "must be > 0");
   if (!std::isfinite(f.origin_x_mm) || !std::isfinite(f.origin_y_mm))
     return field_error(ErrorCode::invalid_argument, path, "origin", "must be finite");
+  // Range and first non-finite sample per row band, merged in band order (min and max do not
+  // depend on it; the first bad sample is the one with the smallest index).
   Scale s{INFINITY, -INFINITY};
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const float z = f.heights[i];
-    if (!std::isfinite(z))
-      return fail(ErrorCode::invalid_argument,
-                  "height at row " + std::to_string(i / f.cols) + ", column " +
-                      std::to_string(i % f.cols) + " is not finite",
-                  path);
-    s.z_min = std::min<double>(s.z_min, z);
-    s.z_max = std::max<double>(s.z_max, z);
-  }
+  std::size_t bad = f.size();
+  std::mutex merge;
+  parallel_for(f.rows,
+               [&](int r0, int r1, int) {
+                 Scale band{INFINITY, -INFINITY};
+                 std::size_t band_bad = f.size();
+                 const std::size_t end = static_cast<std::size_t>(r1) * f.cols;
+                 for (std::size_t i = static_cast<std::size_t>(r0) * f.cols; i < end; ++i) {
+                   const float z = f.heights[i];
+                   if (!std::isfinite(z)) {
+                     band_bad = i;
+                     break;
+                   }
+                   band.z_min = std::min<double>(band.z_min, z);
+                   band.z_max = std::max<double>(band.z_max, z);
+                 }
+                 const std::scoped_lock lock(merge);
+                 s.z_min = std::min(s.z_min, band.z_min);
+                 s.z_max = std::max(s.z_max, band.z_max);
+                 bad = std::min(bad, band_bad);
+               },
+               {.min_items_per_worker = rows_per_worker(f.cols)});
+  if (bad < f.size())
+    return fail(ErrorCode::invalid_argument,
+                "height at row " + std::to_string(bad / f.cols) + ", column " +
+                    std::to_string(bad % f.cols) + " is not finite",
+                path);
   return s;
 }
 
@@ -65,19 +92,24 @@ PngImage encode_png_pixels(const Heightfield& f, const Scale& s) {
   const bool mask = f.has_mask();
   PngImage m{f.cols, f.rows, mask ? 4 : 1, 16, {}};
   m.samples.resize(f.size() * m.channels);
-  for (int r = 0; r < f.rows; ++r) {
-    std::uint16_t* row =
-        m.samples.data() + static_cast<std::size_t>(f.rows - 1 - r) * f.cols * m.channels;
-    for (int c = 0; c < f.cols; ++c) {
-      const std::uint16_t v = encode(f.at(r, c), s);
-      if (!mask) {
-        row[c] = v;
-      } else {
-        row[4 * c] = row[4 * c + 1] = row[4 * c + 2] = v;
-        row[4 * c + 3] = f.inside(r, c) ? 65535 : 0;
-      }
-    }
-  }
+  parallel_for(f.rows,
+               [&](int r0, int r1, int) {
+                 for (int r = r0; r < r1; ++r) {
+                   std::uint16_t* row =
+                       m.samples.data() +
+                       static_cast<std::size_t>(f.rows - 1 - r) * f.cols * m.channels;
+                   for (int c = 0; c < f.cols; ++c) {
+                     const std::uint16_t v = encode(f.at(r, c), s);
+                     if (!mask) {
+                       row[c] = v;
+                     } else {
+                       row[4 * c] = row[4 * c + 1] = row[4 * c + 2] = v;
+                       row[4 * c + 3] = f.inside(r, c) ? 65535 : 0;
+                     }
+                   }
+                 }
+               },
+               {.min_items_per_worker = rows_per_worker(f.cols)});
   return m;
 }
 

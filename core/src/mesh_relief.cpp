@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <mutex>
 #include <string>
 
+#include "basso/base/parallel.h"
 #include "basso/core/bas_relief.h"
 #include "basso/core/mesh_smooth.h"
 
@@ -54,6 +57,18 @@ Result<Fit> fit_grid(const ViewExtent& e, const MeshReliefOptions& o) {
   return f;
 }
 
+// body(begin, end) over contiguous bands of [0, n) on the current executor's workers (at most
+// `threads`, 0 = no limit); every sample's result depends on that sample alone, so the split
+// does not change it.
+template <class Body>
+void for_each_band(std::size_t n, int threads, const Body& body) {
+  parallel_for(static_cast<int>(n),
+               [&](int begin, int end, int) {
+                 body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+               },
+               {.max_workers = threads, .min_items_per_worker = 1 << 16});
+}
+
 double default_sf(MeshReliefKind kind) { return kind == MeshReliefKind::bas ? 0.02 : 0.6; }
 
 }  // namespace
@@ -92,10 +107,12 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
     auto smooth =
         smooth_mesh(mesh, {.s = o.smoothing, .threads = o.threads, .cancel = o.cancel}, &stats);
     if (!smooth) return std::unexpected(smooth.error());
-    for (std::size_t i = 0; i < sharp.size(); ++i)
-      for (int k = 0; k < 3; ++k)
-        sharp[i][k] = static_cast<float>(
-            mesh.vertices[i][k] + o.lambda * (double(mesh.vertices[i][k]) - (*smooth)[i][k]));
+    for_each_band(sharp.size(), o.threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        for (int k = 0; k < 3; ++k)
+          sharp[i][k] = static_cast<float>(
+              mesh.vertices[i][k] + o.lambda * (double(mesh.vertices[i][k]) - (*smooth)[i][k]));
+    });
     out.cg_iterations = *std::max_element(stats.iterations.begin(), stats.iterations.end());
   }
   if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after smoothing");
@@ -105,15 +122,21 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   if (!fit) return std::unexpected(fit.error());
   const DepthBuffer depth = render_depth(sharp, mesh.triangles, *frame, fit->grid, o.threads);
   if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after the z-buffer");
-  float lo = 0, hi = 0;
-  bool any = false;
-  for (std::size_t i = 0; i < depth.height.size(); ++i)
-    if (depth.triangle[i] >= 0) {
-      lo = any ? std::min(lo, depth.height[i]) : depth.height[i];
-      hi = any ? std::max(hi, depth.height[i]) : depth.height[i];
-      any = true;
-    }
-  if (!any)
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  std::mutex merge;
+  for_each_band(depth.height.size(), o.threads, [&](std::size_t begin, std::size_t end) {
+    float band_lo = std::numeric_limits<float>::max(),
+          band_hi = std::numeric_limits<float>::lowest();
+    for (std::size_t i = begin; i < end; ++i)
+      if (depth.triangle[i] >= 0) {
+        band_lo = std::min(band_lo, depth.height[i]);
+        band_hi = std::max(band_hi, depth.height[i]);
+      }
+    const std::scoped_lock lock(merge);  // min and max: the same in any order
+    lo = std::min(lo, band_lo);
+    hi = std::max(hi, band_hi);
+  });
+  if (lo > hi)
     return fail(ErrorCode::bad_format,
                 "the view sees nothing: no sample of the grid covers the model (empty mask)");
   out.mm_per_unit = fit->mm_per_unit;
@@ -128,8 +151,10 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   Heightfield& field = out.field;
   field =
       Heightfield(fit->grid.rows, fit->grid.cols, fit->pitch_mm, static_cast<float>(-out.depth_mm));
-  field.mask.assign(field.size(), 0);
-  for (std::size_t i = 0; i < field.size(); ++i) field.mask[i] = depth.triangle[i] >= 0;
+  field.mask.resize(field.size());
+  for_each_band(field.size(), o.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) field.mask[i] = depth.triangle[i] >= 0;
+  });
   out.foreground = depth.covered();
   const double range = double(hi) - lo;
 
@@ -152,16 +177,16 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   }
   // §4.4: h' = SF·sgn(h)·a^(1−β)·|h|^β about the middle of the range, h in units of the range, so
   // the result spans exactly depth_mm; the highest point at 0.
-  const double mid = 0.5 * (double(hi) + lo);
-  auto f = [&](double h) {
-    return (h < 0 ? -1.0 : 1.0) * std::pow(o.a, 1 - o.beta) * std::pow(std::abs(h), o.beta);
-  };
+  const double mid = 0.5 * (double(hi) + lo), a_power = std::pow(o.a, 1 - o.beta);
+  auto f = [&](double h) { return (h < 0 ? -1.0 : 1.0) * a_power * std::pow(std::abs(h), o.beta); };
   const double f_top = f(0.5), f_span = 2 * f_top;
-  for (std::size_t i = 0; i < field.size(); ++i) {
-    if (!field.mask[i]) continue;
-    const double h = range > 0 ? (double(depth.height[i]) - mid) / range : 0.5;
-    field.heights[i] = static_cast<float>(out.depth_mm * (f(h) - f_top) / f_span);
-  }
+  for_each_band(field.size(), o.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!field.mask[i]) continue;
+      const double h = range > 0 ? (double(depth.height[i]) - mid) / range : 0.5;
+      field.heights[i] = static_cast<float>(out.depth_mm * (f(h) - f_top) / f_span);
+    }
+  });
   return out;
 }
 

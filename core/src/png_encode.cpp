@@ -7,11 +7,13 @@
 
 #include <libdeflate.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "basso/base/parallel.h"
 #include "basso/core/png_file.h"
 
 namespace basso {
@@ -41,23 +43,28 @@ std::vector<unsigned char> filtered_rows(const PngImage& image) {
   const std::size_t row_bytes = row_samples * bytes;
   const std::size_t bpp = static_cast<std::size_t>(image.channels) * bytes;
   std::vector<unsigned char> out((row_bytes + 1) * image.height);
-  std::vector<unsigned char> raw(row_bytes);
-  for (int r = 0; r < image.height; ++r) {
-    const std::uint16_t* s = image.samples.data() + r * row_samples;
-    if (bytes == 2) {
-      for (std::size_t i = 0; i < row_samples; ++i) {
-        raw[2 * i] = static_cast<unsigned char>(s[i] >> 8);
-        raw[2 * i + 1] = static_cast<unsigned char>(s[i] & 0xFF);
-      }
-    } else {
-      for (std::size_t i = 0; i < row_samples; ++i) raw[i] = static_cast<unsigned char>(s[i]);
-    }
-    unsigned char* line = out.data() + r * (row_bytes + 1);
-    line[0] = 1;  // Sub
-    for (std::size_t i = 0; i < bpp && i < row_bytes; ++i) line[1 + i] = raw[i];
-    for (std::size_t i = bpp; i < row_bytes; ++i)
-      line[1 + i] = static_cast<unsigned char>(raw[i] - raw[i - bpp]);
-  }
+  parallel_for(
+      image.height,
+      [&](int r0, int r1, int) {
+        std::vector<unsigned char> raw(row_bytes);
+        for (int r = r0; r < r1; ++r) {
+          const std::uint16_t* s = image.samples.data() + r * row_samples;
+          if (bytes == 2) {
+            for (std::size_t i = 0; i < row_samples; ++i) {
+              raw[2 * i] = static_cast<unsigned char>(s[i] >> 8);
+              raw[2 * i + 1] = static_cast<unsigned char>(s[i] & 0xFF);
+            }
+          } else {
+            for (std::size_t i = 0; i < row_samples; ++i) raw[i] = static_cast<unsigned char>(s[i]);
+          }
+          unsigned char* line = out.data() + r * (row_bytes + 1);
+          line[0] = 1;  // Sub
+          for (std::size_t i = 0; i < bpp && i < row_bytes; ++i) line[1 + i] = raw[i];
+          for (std::size_t i = bpp; i < row_bytes; ++i)
+            line[1 + i] = static_cast<unsigned char>(raw[i] - raw[i - bpp]);
+        }
+      },
+      {.min_items_per_worker = std::max<std::size_t>(1, (std::size_t{1} << 18) / (row_bytes + 1))});
   return out;
 }
 
