@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "basso/base/parallel.h"
 #include "parallel_rows.h"
 #include "sparse_pcg.h"
 
@@ -38,85 +39,148 @@ Result<void> check(const MeshSmoothOptions& o) {
   return {};
 }
 
-// A = M + t·L_c and the lumped masses; `mean_edge` gets ē.
-detail::CsrMatrix assemble(const Mesh& mesh, double s, std::vector<double>& mass, double& mean_edge,
-                           double& t) {
-  const std::size_t n = mesh.vertices.size();
+// One triangle's share: twice its area, its edge lengths and ½·cot of its corner angles (clamped
+// to [0, kMaxCot]; 0 on a zero-area triangle).
+struct TriangleTerms {
+  double twice_area;
+  double edge[3];     // |corner k+1 − corner k|
+  float half_cot[3];  // at corner k, weight of the edge opposite it
+};
+
+TriangleTerms triangle_terms(const Mesh& mesh, const Triangle& tri) {
   auto p = [&](std::uint32_t i, int k) { return double(mesh.vertices[i][k]); };
+  TriangleTerms out;
+  for (int k = 0; k < 3; ++k) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a)
+      d2 += (p(tri[k], a) - p(tri[(k + 1) % 3], a)) * (p(tri[k], a) - p(tri[(k + 1) % 3], a));
+    out.edge[k] = std::sqrt(d2);
+  }
+  double e[3][3];  // e[k] = corner k+2 - corner k+1 (the edge opposite corner k)
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a) e[k][a] = p(tri[(k + 2) % 3], a) - p(tri[(k + 1) % 3], a);
+  const double cx = e[0][1] * e[1][2] - e[0][2] * e[1][1],
+               cy = e[0][2] * e[1][0] - e[0][0] * e[1][2],
+               cz = e[0][0] * e[1][1] - e[0][1] * e[1][0];
+  out.twice_area = std::sqrt(cx * cx + cy * cy + cz * cz);
+  for (int k = 0; k < 3; ++k) {
+    // Angle at corner k between the edges to corners k+1 and k+2: -e[k+2] and e[k+1].
+    const double* u = e[(k + 2) % 3];
+    const double* v = e[(k + 1) % 3];
+    const double dot = -(u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
+    const double cot = out.twice_area > 0 ? std::clamp(dot / out.twice_area, 0.0, kMaxCot) : 0.0;
+    out.half_cot[k] = static_cast<float>(0.5 * cot);
+  }
+  return out;
+}
+
+// A = M + t·L_c and the lumped masses on `threads` workers at most (0 = the executor's);
+// `mean_edge` gets ē. Three parallel passes: the triangles'
+// terms; then each row of A from its vertex's triangles (in triangle order, so every sum is
+// taken in the same order whatever the thread count), sorted and merged in place; then the rows
+// packed. The edge lengths are summed serially in triangle order.
+detail::CsrMatrix assemble(const Mesh& mesh, double s, int threads, std::vector<double>& mass,
+                           double& mean_edge, double& t) {
+  const std::size_t n = mesh.vertices.size();
+  const int triangles = static_cast<int>(mesh.triangles.size());
+  const ParallelOptions rows{.max_workers = threads, .min_items_per_worker = 1 << 14};
+  std::vector<TriangleTerms> terms(mesh.triangles.size());
+  parallel_for(
+      triangles,
+      [&](int begin, int end, int) {
+        for (int i = begin; i < end; ++i)
+          terms[std::size_t(i)] = triangle_terms(mesh, mesh.triangles[std::size_t(i)]);
+      },
+      rows);
   double edge_sum = 0;
-  for (const Triangle& tri : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      double d2 = 0;
-      for (int a = 0; a < 3; ++a)
-        d2 += (p(tri[k], a) - p(tri[(k + 1) % 3], a)) * (p(tri[k], a) - p(tri[(k + 1) % 3], a));
-      edge_sum += std::sqrt(d2);
-    }
+  for (const TriangleTerms& x : terms)
+    for (double e : x.edge) edge_sum += e;
   mean_edge = edge_sum / (3.0 * static_cast<double>(mesh.triangles.size()));
   t = s * mean_edge * mean_edge;
 
-  std::vector<int> start(n + 1, 0);
+  // The triangles at each vertex, in increasing order (a counting sort).
+  std::vector<std::uint32_t> first(n + 1, 0);
   for (const Triangle& tri : mesh.triangles)
-    for (std::uint32_t i : tri) start[i + 1] += 2;
-  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<Entry> entries(static_cast<std::size_t>(start[n]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  mass.assign(n, 0.0);
-  for (const Triangle& tri : mesh.triangles) {
-    double e[3][3];  // e[k] = corner k+2 - corner k+1 (the edge opposite corner k)
-    for (int k = 0; k < 3; ++k)
-      for (int a = 0; a < 3; ++a) e[k][a] = p(tri[(k + 2) % 3], a) - p(tri[(k + 1) % 3], a);
-    const double cx = e[0][1] * e[1][2] - e[0][2] * e[1][1],
-                 cy = e[0][2] * e[1][0] - e[0][0] * e[1][2],
-                 cz = e[0][0] * e[1][1] - e[0][1] * e[1][0];
-    const double twice_area = std::sqrt(cx * cx + cy * cy + cz * cz);
-    for (int k = 0; k < 3; ++k) {
-      mass[tri[k]] += twice_area / 6.0;
-      // Angle at corner k between the edges to corners k+1 and k+2: -e[k+2] and e[k+1].
-      const double* u = e[(k + 2) % 3];
-      const double* v = e[(k + 1) % 3];
-      const double dot = -(u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
-      const double cot = twice_area > 0 ? std::clamp(dot / twice_area, 0.0, kMaxCot) : 0.0;
-      const std::uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
-      entries[static_cast<std::size_t>(fill[a]++)] = {b, static_cast<float>(0.5 * cot)};
-      entries[static_cast<std::size_t>(fill[b]++)] = {a, static_cast<float>(0.5 * cot)};
-    }
+    for (std::uint32_t i : tri) ++first[i + 1];
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
+  std::vector<std::uint32_t> around(first[n]);
+  {
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
+      for (std::uint32_t i : mesh.triangles[f]) around[fill[i]++] = f;
   }
+  // Row i's capacity: 2 entries per corner at i plus the diagonal, at 2·first[i] + i.
+  std::vector<std::uint32_t> col(2 * std::size_t{first[n]} + n);
+  std::vector<double> value(col.size());
+  std::vector<std::uint32_t> length(n);
+  mass.assign(n, 0.0);
+  parallel_for(
+      static_cast<int>(n),
+      [&](int begin, int end, int) {
+        std::vector<Entry> entries;
+        for (auto i = static_cast<std::uint32_t>(begin); i < static_cast<std::uint32_t>(end); ++i) {
+          entries.clear();
+          double m = 0;
+          for (std::uint32_t q = first[i]; q < first[i + 1]; ++q) {
+            if (q > first[i] && around[q] == around[q - 1]) continue;  // a repeated corner
+            const Triangle& tri = mesh.triangles[around[q]];
+            const TriangleTerms& x = terms[around[q]];
+            for (int k = 0; k < 3; ++k) {
+              if (tri[k] == i) m += x.twice_area / 6.0;
+              const std::uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
+              if (a == i) entries.push_back({b, x.half_cot[k]});
+              if (b == i) entries.push_back({a, x.half_cot[k]});
+            }
+          }
+          mass[i] = m;
+          std::sort(entries.begin(), entries.end(),
+                    [](const Entry& x, const Entry& y) { return x.col < y.col; });
+          const std::size_t row = 2 * std::size_t{first[i]} + i;
+          std::size_t nz = row, diagonal_at = 0;
+          double diagonal = m;
+          bool diagonal_written = false;
+          for (auto q = entries.begin(); q != entries.end();) {
+            double w = 0;
+            const std::uint32_t c = q->col;
+            for (; q != entries.end() && q->col == c; ++q) w += q->w;
+            diagonal += t * w;
+            if (!diagonal_written && c > i) {
+              col[nz] = i;
+              diagonal_at = nz++;
+              diagonal_written = true;
+            }
+            col[nz] = c;
+            value[nz++] = -t * w;
+          }
+          if (!diagonal_written) {
+            col[nz] = i;
+            diagonal_at = nz++;
+          }
+          value[diagonal_at] = diagonal;
+          length[i] = static_cast<std::uint32_t>(nz - row);
+        }
+      },
+      rows);
   detail::CsrMatrix A;
   A.n = static_cast<int>(n);
   A.start.resize(n + 1);
-  A.col.resize(entries.size() + n);
-  A.value.resize(entries.size() + n);
-  std::size_t nz = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    A.start[i] = static_cast<int>(nz);
-    Entry* first = entries.data() + start[i];
-    Entry* last = entries.data() + start[i + 1];
-    std::sort(first, last, [](const Entry& x, const Entry& y) { return x.col < y.col; });
-    double diagonal = mass[i];
-    std::size_t diagonal_at = 0;
-    bool diagonal_written = false;
-    for (Entry* q = first; q != last;) {
-      double w = 0;
-      const std::uint32_t col = q->col;
-      for (; q != last && q->col == col; ++q) w += q->w;
-      diagonal += t * w;
-      if (!diagonal_written && col > i) {
-        A.col[nz] = static_cast<std::uint32_t>(i);
-        diagonal_at = nz++;
-        diagonal_written = true;
-      }
-      A.col[nz] = col;
-      A.value[nz++] = -t * w;
-    }
-    if (!diagonal_written) {
-      A.col[nz] = static_cast<std::uint32_t>(i);
-      diagonal_at = nz++;
-    }
-    A.value[diagonal_at] = diagonal;
-  }
-  A.start[n] = static_cast<int>(nz);
-  A.col.resize(nz);
-  A.value.resize(nz);
+  A.start[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) A.start[i + 1] = A.start[i] + static_cast<int>(length[i]);
+  A.col.resize(static_cast<std::size_t>(A.start[n]));
+  A.value.resize(A.col.size());
+  parallel_for(
+      static_cast<int>(n),
+      [&](int begin, int end, int) {
+        for (auto i = static_cast<std::size_t>(begin); i < static_cast<std::size_t>(end); ++i) {
+          const std::size_t from = 2 * std::size_t{first[i]} + i;
+          const auto to = static_cast<std::size_t>(A.start[i]);
+          std::copy_n(col.begin() + std::ptrdiff_t(from), length[i],
+                      A.col.begin() + std::ptrdiff_t(to));
+          std::copy_n(value.begin() + std::ptrdiff_t(from), length[i],
+                      A.value.begin() + std::ptrdiff_t(to));
+        }
+      },
+      rows);
   return A;
 }
 
@@ -133,7 +197,8 @@ Result<std::vector<Vec3f>> smooth_mesh(const Mesh& mesh, const MeshSmoothOptions
   if (mesh.triangles.empty()) return mesh.vertices;
   std::vector<double> mass;
   MeshSmoothStats local;
-  const detail::CsrMatrix A = assemble(mesh, options.s, mass, local.mean_edge, local.t);
+  const detail::CsrMatrix A =
+      assemble(mesh, options.s, options.threads, mass, local.mean_edge, local.t);
   const Box3 box = bounding_box(mesh);
   const std::size_t n = mesh.vertices.size();
   // Warm start at X, written as a solve for the detail layer D = X − X_s from 0:

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "basso/base/parallel.h"
 #include "basso/core/mesh_smooth.h"
 #include "support/mesh_fixtures.h"
 
@@ -111,8 +112,17 @@ TEST(MeshSmooth, MatchesADirectSolveOnRandomMeshes) {
 TEST(MeshSmooth, SameResultOnOneThreadAndOnMany) {
   // 2·400·169 triangles, ~68 k vertices: two preconditioner blocks.
   const Mesh m = test::bumpy_sphere(400, 170, 0.02, 9);
-  auto one = smooth_mesh(m, {.threads = 1});
-  auto many = smooth_mesh(m, {.threads = 4});
+  Result<std::vector<Vec3f>> one, many;
+  {
+    const SerialExecutor serial;  // the assembly on one thread too
+    const ExecutorScope scope(serial);
+    one = smooth_mesh(m, {.threads = 1});
+  }
+  {
+    const ThreadExecutor threads(4);  // the assembly's rows and triangles in 4 bands
+    const ExecutorScope scope(threads);
+    many = smooth_mesh(m, {.threads = 4});
+  }
   ASSERT_TRUE(one.has_value() && many.has_value());
   EXPECT_EQ(*one, *many);
 }
