@@ -3,7 +3,7 @@
 // triangles, 1024 samples wide), each stage on its own, and real meshes from Debian packages
 // (assimp-testmodels, opencv-doc, linuxcnc-uspace: open, non-manifold, multi-part). assimp's
 // ReadFile (Triangulate | JoinIdenticalVertices) on the same files is the peer for parse + weld.
-// Results: docs/performance.md. Run with
+// CPU times are the process's, every thread's. Results: docs/performance.md. Run with
 //   bench_mesh_relief --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -65,6 +65,7 @@ BENCHMARK(BM_bumpy_sphere_end_to_end)
     ->Arg(1000)
     ->ArgName("ktriangles")
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // The stages one by one on the bumpy spheres.
@@ -105,6 +106,7 @@ BENCHMARK(BM_stage)
     ->ArgsProduct({{143, 1000}, {0, 1, 2, 3, 4}})
     ->ArgNames({"ktriangles", "stage"})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // Real meshes shipped by Debian packages (scripts/deps.sh installs them).
@@ -152,20 +154,25 @@ const int kRegistered = [] {
     benchmark::RegisterBenchmark(("BM_real_end_to_end/" + name).c_str(), BM_real_end_to_end,
                                  std::string(p))
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_basso_read/" + name).c_str(), BM_basso_read, std::string(p))
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_assimp_read/" + name).c_str(), BM_assimp_read, std::string(p))
         ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
   }
   // The 1 M-triangle sphere through both readers too.
   benchmark::RegisterBenchmark("BM_basso_read/bumpy_1M.stl", BM_basso_read, sphere_file(1000))
       ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime()
       ->UseRealTime();
   benchmark::RegisterBenchmark("BM_assimp_read/bumpy_1M.stl", BM_assimp_read, sphere_file(1000))
       ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime()
       ->UseRealTime();
   return 0;
 }();
