@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "basso/base/heap.h"
 #include "commands.h"
 
 namespace {
@@ -23,6 +24,7 @@ void print_usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  basso::keep_freed_memory();  // one command, then exit (basso/base/heap.h)
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage();

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "basso/base/heap.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/mesh_io.h"
 #include "basso/core/mesh_relief.h"
@@ -179,4 +180,12 @@ const int kRegistered = [] {
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As the basso command does (basso/base/heap.h), so the figures are the command's.
+int main(int argc, char** argv) {
+  basso::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
