@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "args.h"
+#include "basso/base/parallel.h"
 #include "basso/core/heightmap_io.h"
 #include "basso/core/mesh_io.h"
 #include "basso/core/mesh_relief.h"
@@ -152,6 +153,9 @@ Result<MeshJob> job_from_args(const ParsedArgs& a) {
 
 int run_job(const MeshJob& job) {
   const auto start = std::chrono::steady_clock::now();
+  // --threads for every stage (the weld and the PNG rows too), 0 = every core.
+  const ThreadExecutor executor(job.relief.threads);
+  const ExecutorScope scope(executor);
   auto mesh = load_mesh(job.input, job.load);
   if (!mesh) return report_error(kName, mesh.error());
   if (job.repair) {

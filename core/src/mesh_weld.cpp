@@ -163,7 +163,8 @@ void weld_tolerance(const std::vector<Vec3f>& v, const Box3& box, double tol,
   auto cells = [&](const Vec3f& p) {
     Cells s;
     for (int k = 0; k < 3; ++k) {
-      const double g = (double(p[k]) - box.min[k]) / cell;
+      // Clamped so the cell index fits (a tolerance 1e-300 of the diagonal would overflow it).
+      const double g = std::clamp((double(p[k]) - box.min[k]) / cell, -0x1p62, 0x1p62);
       s.c[k] = static_cast<std::int64_t>(std::floor(g));
       const double f = g - double(s.c[k]);
       s.lo[k] = f < near_face ? -1 : 0;
