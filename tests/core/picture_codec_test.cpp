@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "basso/base/parallel.h"
 #include "basso/core/image_io.h"
 #include "basso/core/png_file.h"
 #include "core/image_files.h"
@@ -184,6 +185,41 @@ TEST(PictureCodecs, WritePngDeflatesSmoothPictures) {
   TempDir dir;
   ASSERT_TRUE(write_png(ramp, dir.file("ramp.png")));
   EXPECT_EQ(test::read_file(dir.file("ramp.png")), *png);
+}
+
+// Regression for the parallel scanline filtering: a 16-bit RGBA image of 6 MiB (several row bands)
+// gives the same bytes on 1, 2 and 5 threads, and reads back sample for sample.
+TEST(PictureCodecs, WritePngIsTheSameOnEveryThreadCountAndRoundTrips) {
+  PngImage big{1024, 768, 4, 16, {}};
+  for (int r = 0; r < big.height; ++r)
+    for (int c = 0; c < big.width; ++c) {
+      const auto v = static_cast<std::uint16_t>((r * 131 + c * c * 7) & 0xFFFF);
+      for (int k = 0; k < 3; ++k) big.samples.push_back(v);
+      big.samples.push_back((r + c) % 3 == 0 ? 0 : 65535);
+    }
+  std::vector<std::string> bytes;
+  for (int threads : {1, 2, 5}) {
+    const ThreadExecutor executor(threads);
+    const ExecutorScope scope(executor);
+    auto png = encode_png(big, {.compression_level = 1});
+    ASSERT_TRUE(png) << png.error().to_string();
+    bytes.push_back(*png);
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  EXPECT_EQ(bytes[0], bytes[2]);
+  auto back = decode(bytes[0]);
+  ASSERT_TRUE(back) << back.error().to_string();
+  ASSERT_EQ(back->rows, big.height);
+  ASSERT_EQ(back->cols, big.width);
+  for (int r = 0; r < big.height; r += 37)
+    for (int c = 0; c < big.width; c += 11) {
+      const std::size_t at = 4 * (static_cast<std::size_t>(r) * big.width + c);
+      ASSERT_EQ(back->mask[static_cast<std::size_t>(big.height - 1 - r) * big.width + c],
+                big.samples[at + 3] ? 1 : 0);
+      if (big.samples[at + 3]) {
+        ASSERT_NEAR(back->at(big.height - 1 - r, c), big.samples[at] / 65535.0, 1e-6);
+      }
+    }
 }
 
 TEST(PictureCodecs, WritePngRefusesBadImagesNamingTheProblem) {
