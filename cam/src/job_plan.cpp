@@ -135,6 +135,7 @@ Result<Toolpath> plan_job(const Heightfield& relief_in, const JobSpec& job,
         o.stepover_mm = s.stepover_mm;
         o.scallop_height_mm = s.scallop_mm;
         o.boundary = s.boundary;
+        o.corner_split_rad = s.corner_split_rad;
         o.tolerance_mm = tol;
         o.stock_to_leave_mm = s.stock_to_leave_mm;
         o.border = border;

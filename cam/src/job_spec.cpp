@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <map>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -58,6 +59,7 @@ void number(const json& j, const char* key, const std::string& path, double& out
 
 bool positive(double v) { return v > 0; }
 bool non_negative(double v) { return v >= 0; }
+bool corner_turn(double v) { return v >= 0 && v < std::numbers::pi; }
 bool ramp_angle(double v) { return v > 0 && v <= 45; }
 
 template <class T>
@@ -150,6 +152,7 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
                 "clear",
                 "pattern",
                 "boundary",
+                "corner_split_rad",
                 "feed_mm_per_min",
                 "plunge_mm_per_min",
                 "spindle_rpm",
@@ -209,6 +212,9 @@ OperationSpec parse_operation(const json& op, const std::string& path, const Too
   if (op.contains("boundary") && !raster)
     p.add(path + ".boundary",
           "applies to the raster strategies only (roughing and waterline clear the background)");
+  number(op, "corner_split_rad", path, s.corner_split_rad, p, corner_turn, ">= 0 and < pi");
+  if (op.contains("corner_split_rad") && !raster)
+    p.add(path + ".corner_split_rad", "applies to the raster strategies only");
   choice<RoughEntry>(op, "entry", path, s.entry, p,
                      {{"plunge", RoughEntry::plunge}, {"ramp", RoughEntry::ramp}});
   parse_vcarve(op, path, lib, s, p);

@@ -60,6 +60,9 @@ ArgParser toolpath_parser() {
               "raster: stock (default, whole field) or relief (only near the mask's part)")
       .option("dialect", "D", "grbl (default) or linuxcnc; overrides the spec's")
       .option("tolerance-mm", "T", "chord tolerance (default 0.01)")
+      .option(
+          "corner-split-rad", "R",
+          "raster: split pass corners turning more than R rad (faster junctions; default 0: off)")
       .option("safe-z-mm", "Z", "retract height above the stock top (default 5)")
       .option("origin", "O", "X/Y zero: lower-left (default) or center")
       .option("z-zero", "Z", "Z zero: stock-top (default) or table (needs --stock-thickness-mm)")
@@ -146,11 +149,11 @@ Result<Heightfield> svg_outline_relief(const std::string& path, const ParsedArgs
 Result<std::string> spec_from_flags(const ParsedArgs& a) {
   nlohmann::json op = {{"strategy", a.get("strategy").value_or("raster-x")},
                        {"tool", a.get("tool").value_or("ball3.175")}};
-  const std::pair<const char*, const char*> numbers[] = {
-      {"stepover-mm", "stepover_mm"},
-      {"scallop-mm", "scallop_mm"},
-      {"stepdown-mm", "stepdown_mm"},
-      {"stock-to-leave-mm", "stock_to_leave_mm"}};
+  const std::pair<const char*, const char*> numbers[] = {{"stepover-mm", "stepover_mm"},
+                                                         {"scallop-mm", "scallop_mm"},
+                                                         {"stepdown-mm", "stepdown_mm"},
+                                                         {"stock-to-leave-mm", "stock_to_leave_mm"},
+                                                         {"corner-split-rad", "corner_split_rad"}};
   for (auto [flag, key] : numbers)
     if (a.has(flag)) {
       auto v = a.number(flag, 0);
@@ -266,7 +269,7 @@ Result<void> run(const ParsedArgs& a) {
     for (const char* single :
          {"tool", "strategy", "stepover-mm", "scallop-mm", "stepdown-mm", "stock-to-leave-mm",
           "cut", "boundary", "tolerance-mm", "safe-z-mm", "origin", "z-zero", "stock-thickness-mm",
-          "max-depth-mm", "clearing-tool", "vcarve-method"})
+          "max-depth-mm", "clearing-tool", "vcarve-method", "corner-split-rad"})
       if (a.has(single))
         return bad_option(single, "is for jobs without --spec; put it in the spec instead");
     auto text = read_text(*spec_path);

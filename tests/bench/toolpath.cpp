@@ -40,6 +40,7 @@
 #include "basso/cam/strategy/raster.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
+#include "cam/toolpath_checks.h"
 
 using namespace basso;
 using namespace basso::cam;
@@ -75,6 +76,9 @@ const Heightfield& relief() {
   return field;
 }
 
+// BM_PhotoJob/corners:1: RasterOptions::corner_split_rad (GRBL's default $11 = 0.01 mm).
+constexpr double kCornerSplitRad = 0.15;
+
 JobSpec peer_job(GcodeDialect dialect) {
   JobSpec job;
   job.dialect = dialect;
@@ -106,25 +110,6 @@ std::size_t count_lines(const std::string& s) {
   return n;
 }
 
-bool is_arc(const Move& m) { return m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw; }
-
-// The straight pieces a controller cuts for move m from `at`: the move itself, or an arc as GRBL's
-// mc_arc chords (arc_tolerance 0.002 mm) followed by fine chords of the ideal arc (0.1 um).
-std::vector<std::pair<Point3, Point3>> pieces(const Point3& at, const Move& m) {
-  if (!is_arc(m)) return {{at, m.end}};
-  std::vector<std::pair<Point3, Point3>> out;
-  const std::size_t n = std::max<std::size_t>(1, grbl_arc_segments(at, m, 0.002));
-  Point3 p = at;
-  for (std::size_t k = 1; k <= n; ++k) {
-    const Point3 q = k == n ? m.end : arc_point(at, m, double(k) / double(n));
-    out.push_back({p, q});
-    p = q;
-  }
-  p = at;
-  for (const Point3& q : arc_chords(at, m, 1e-4)) out.push_back({p, q}), p = q;
-  return out;
-}
-
 // Deepest gouge of the program into the sampled relief, by the exact swept-envelope criterion the
 // strategies and the dry run use (cam/gouge_check.h), arcs as GRBL and the ideal arc cut them: 0
 // means no move cuts below any sample.
@@ -133,7 +118,7 @@ double max_gouge_mm(const Toolpath& tp, const Heightfield& field) {
   for (const auto& op : tp.operations) {
     const GougeChecker checker(field, op.tool);
     for (std::size_t i = 1; i < op.moves.size(); ++i)
-      for (const auto& [a, b] : pieces(op.moves[i - 1].end, op.moves[i]))
+      for (const auto& [a, b] : test::move_pieces(op.moves[i - 1].end, op.moves[i]))
         worst = std::max(worst, checker.gouge_mm(a, b));
   }
   return worst;
@@ -255,7 +240,7 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
     for (std::size_t i = 1; i < op.moves.size(); ++i) {
       const Point3 a = op.moves[i - 1].end, b = op.moves[i].end;
       const Move& m = op.moves[i];
-      if ((m.kind != MoveKind::feed && !is_arc(m)) || std::abs(a.y - b.y) > 1e-9 ||
+      if ((m.kind != MoveKind::feed && !test::is_arc(m)) || std::abs(a.y - b.y) > 1e-9 ||
           std::abs(a.x - b.x) < 1e-9)
         continue;
       const double rf = (a.y - field.origin_y_mm) / field.pitch_mm;
@@ -269,7 +254,7 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
           std::floor((std::max(a.x, b.x) - field.origin_x_mm) / field.pitch_mm + 1e-6));
       // Arcs: fine chords, interpolated like the lines.
       std::vector<Point3> path{a};
-      if (is_arc(m))
+      if (test::is_arc(m))
         for (const Point3& q : arc_chords(a, m, 1e-5)) path.push_back(q);
       else
         path.push_back(b);
@@ -321,8 +306,10 @@ void program_counters(benchmark::State& state, const std::string& text, const st
 void BM_PhotoJob(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   const GcodeDialect dialect = state.range(1) == 0 ? GcodeDialect::grbl : GcodeDialect::linuxcnc;
+  const bool corners = state.range(2) != 0;
   const Heightfield& field = photo(which);
-  const JobSpec job = peer_job(dialect);
+  JobSpec job = peer_job(dialect);
+  if (corners) job.operations[0].corner_split_rad = kCornerSplitRad;
   std::string gcode;
   Toolpath tp;
   double cpu_s = 0;
@@ -347,17 +334,17 @@ void BM_PhotoJob(benchmark::State& state) {
   state.counters["mean_dev_um"] = mean_deviation_mm(tp, field, job.operations[0].tool) * 1000.0;
   std::size_t arcs = 0;
   for (const auto& op : tp.operations)
-    for (const Move& m : op.moves) arcs += is_arc(m);
+    for (const Move& m : op.moves) arcs += test::is_arc(m);
   state.counters["arcs"] = static_cast<double>(arcs);
   program_counters(state, gcode, "");
   if (dialect == GcodeDialect::linuxcnc) {
-    auto& mine = basso_photo_figures()[which];
+    auto& mine = basso_photo_figures()[2 * which + (corners ? 1 : 0)];
     for (const auto& [name, counter] : state.counters) mine[name] = counter.value;
   }
 }
 BENCHMARK(BM_PhotoJob)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
-    ->ArgNames({"photo", "linuxcnc"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"photo", "linuxcnc", "corners"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -398,16 +385,19 @@ void BM_ImageToGcodePhoto(benchmark::State& state) {
   program_counters(state, program.str(), "");
   // basso (BM_PhotoJob, linuxcnc dialect, same run) divided by the peer: bytes and planned times;
   // speed = the peer's convert() CPU over basso's plan + G-code CPU.
-  if (auto it = basso_photo_figures().find(which); it != basso_photo_figures().end()) {
+  // "corners_": the same with split corners (BM_PhotoJob/corners:1).
+  for (const int corners : {0, 1}) {
+    const auto it = basso_photo_figures().find(2 * which + corners);
+    if (it == basso_photo_figures().end()) continue;
     auto& mine = it->second;
+    const std::string tag = corners ? "corners_" : "";
     for (const char* key :
          {"bytes", "planned_s_grbl-defaults", "planned_s_hobby-router", "cutting_mm", "rapid_mm"})
       if (state.counters.count(key) && state.counters[key].value > 0)
-        state.counters[std::string("basso_over_peer_") + key] =
-            mine[key] / state.counters[key].value;
-    state.counters["basso_retracts"] = mine["retracts"];
+        state.counters[tag + "basso_over_peer_" + key] = mine[key] / state.counters[key].value;
+    state.counters[tag + "basso_retracts"] = mine["retracts"];
     if (mine["process_cpu_ms"] > 0)
-      state.counters["speedup_cpu"] =
+      state.counters[tag + "speedup_cpu"] =
           state.counters["process_cpu_ms"].value / mine["process_cpu_ms"];
   }
 }

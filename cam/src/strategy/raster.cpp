@@ -70,6 +70,9 @@ Result<void> check_options(const Heightfield& field, const RasterOptions& o) {
   if (!std::isfinite(o.arc_chord_allowance_mm) || o.arc_chord_allowance_mm < 0)
     return bad("arc_chord_allowance_mm must be >= 0");
   if (o.arc_min_segments < 2) return bad("arc_min_segments must be >= 2");
+  if (!std::isfinite(o.corner_split_rad) || o.corner_split_rad < 0 ||
+      o.corner_split_rad >= std::numbers::pi)
+    return bad("corner_split_rad must be >= 0 and < pi");
   return {};
 }
 
@@ -95,7 +98,8 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                                 .limit_to_mask = options.boundary == MachiningBoundary::relief,
                                 .arcs = options.arcs,
                                 .arc_chord_allowance_mm = options.arc_chord_allowance_mm,
-                                .arc_min_segments = options.arc_min_segments};
+                                .arc_min_segments = options.arc_min_segments,
+                                .corner_split_rad = options.corner_split_rad};
   const bool do_x = options.axis != RasterAxis::y;
   const bool do_y = options.axis != RasterAxis::x;
   pass.progress_scale = do_x && do_y ? 0.5 : 1.0;

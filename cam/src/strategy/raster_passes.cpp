@@ -12,6 +12,7 @@
 #include "basso/cam/strategy/path_simplify.h"
 #include "strategy/distance_transform.h"
 #include "strategy/pass_arcs.h"
+#include "strategy/pass_corners.h"
 
 namespace basso::cam::detail {
 
@@ -177,29 +178,36 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   }
   Section sec;
   const auto real = [&](const Point3& p) { return o.along_y ? Point3{p.y, p.x, p.z} : p; };
+  std::vector<PassVertex> fitted;
   if (o.arcs) {
     const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
                               .lift_mm = lift,
                               .chord_allowance_mm = o.arc_chord_allowance_mm,
                               .min_segments = o.arc_min_segments};
-    const auto fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
-    const Plane plane = o.along_y ? Plane::yz : Plane::xz;
-    for (std::size_t k = 0; k < fitted.size(); ++k) {
-      const PassVertex& v = fitted[k];
-      sec.points.push_back(real(v.p));
-      if (k == 0) continue;
-      SectionArc shape;
-      if (v.arc) {
-        shape.center = real(v.center), shape.plane = plane;
-        shape.kind =
-            pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0)
-                .kind;
-      }
-      sec.arcs.push_back(shape);
-    }
+    fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
   } else {
-    sec.points.reserve(pts.size());
-    for (const auto& p : pts) sec.points.push_back(real(p));
+    fitted.reserve(pts.size());
+    for (const auto& p : pts) fitted.push_back({.p = p});
+  }
+  if (o.corner_split_rad > 0)
+    fitted =
+        split_pass_corners(fitted, cl_line, first, work, check,
+                           {.min_turn_rad = o.corner_split_rad, .tolerance_mm = o.tolerance_mm});
+  const Plane plane = o.along_y ? Plane::yz : Plane::xz;
+  const bool any_arc = std::any_of(fitted.begin(), fitted.end(), [](auto& v) { return v.arc; });
+  sec.points.reserve(fitted.size());
+  for (std::size_t k = 0; k < fitted.size(); ++k) {
+    const PassVertex& v = fitted[k];
+    sec.points.push_back(real(v.p));
+    if (k == 0 || !any_arc) continue;
+    SectionArc shape;
+    if (v.arc) {
+      shape.center = real(v.center), shape.plane = plane;
+      shape.kind =
+          pass_arc_move(sec.points[k - 1], sec.points[k], shape.center, plane, real(v.mid), 1.0)
+              .kind;
+    }
+    sec.arcs.push_back(shape);
   }
   // One-way: with an M3 spindle the not-yet-cut side (next pass, +Y for X passes, +X for Y
   // passes) must be on the cutter's right for climb milling: X passes run -X, Y passes run +Y.

@@ -23,6 +23,7 @@ struct PassGroupOptions {
   bool arcs = false;           // refit passes with arcs in the pass plane (pass_arcs.h)
   double arc_chord_allowance_mm = 0.002;  // PassArcOptions::chord_allowance_mm
   int arc_min_segments = 3;               // PassArcOptions::min_segments
+  double corner_split_rad = 0.0;          // CornerSplitOptions::min_turn_rad (0 = off)
 };
 
 struct PassGroup {

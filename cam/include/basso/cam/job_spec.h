@@ -48,8 +48,9 @@ struct OperationSpec {
   bool offset_loops = false;    // rough: "pattern": "offset" (offset loops) or "raster" (default)
   double ramp_angle_deg = 3.0;  // rough ramps, degrees (0 < a <= 45)
   MachiningBoundary boundary = MachiningBoundary::stock;  // raster: "boundary": "stock" | "relief"
-  bool clear_levels = false;  // waterline: contour-parallel clearing at each level (spacing:
-                              // stepover_mm or the tool's default)
+  double corner_split_rad = 0.0;  // raster: RasterOptions::corner_split_rad (0 = off, [0, pi))
+  bool clear_levels = false;      // waterline: contour-parallel clearing at each level (spacing:
+                                  // stepover_mm or the tool's default)
   std::optional<double> tolerance_mm;  // overrides the job's tolerance
   // vcarve (vcarve.h): the closed outline from "outline" (SVG path data in mm, y up after the
   // flip, placed with its bounding box's lower-left at the relief's corner); none = the relief's
