@@ -25,8 +25,8 @@ class Splitter {
       : cl_(cl), first_(first), work_(work), check_(check), o_(o) {}
 
   // The chamfer of the corner p -> v -> q (both straight), when it passes the checks; with
-  // `may_move`, a corner whose chamfer leaves the band (valley) or gouges (hill) is tried once more
-  // with v moved by that much (pass_corners.h).
+  // `may_move`, a chamfer that leaves the band (valley) or gouges (hill) is tried again with v
+  // moved by that much (pass_corners.h), at each distance.
   std::optional<Chamfer> split(const Point3& p, const Point3& v, const Point3& q,
                                bool may_move) const {
     const double l1 = std::hypot(v.x - p.x, v.z - p.z), l2 = std::hypot(q.x - v.x, q.z - v.z);
@@ -46,31 +46,28 @@ class Splitter {
     };
     for (double t = t0; t >= kMinChamfer; t *= 0.5) {  // 0.02, 0.01, 0.005 mm: the longest
       const Chamfer c = chamfer(v, t);
-      if (ordered(c) && excess(c.t1, c.t2) <= 0 && check_.gouge_mm(c.t1, c.t2) <= kGougeTolMm)
-        return c;
+      if (!ordered(c)) continue;
+      if (excess(c.t1, c.t2) <= 0 && check_.gouge_mm(c.t1, c.t2) <= kGougeTolMm) return c;
+      if (!may_move) continue;
+      // The chamfer moves by about (1 - t / l) of the vertex's move; 1 um more for the rounding.
+      const double share = 1.0 - t / std::min(l1, l2);
+      Point3 w = v;
+      if (cross > 0) {  // valley: lowered by the chamfer's excess over the band
+        const double e = excess(c.t1, c.t2);
+        if (!(e > 0)) continue;
+        w.z -= e / share + kGrid;
+        if (check_.gouge_mm(p, w) > kGougeTolMm || check_.gouge_mm(w, q) > kGougeTolMm) continue;
+      } else {  // hill: raised by the chamfer's gouge, p -> w and w -> q kept in the band
+        const double g = check_.gouge_mm(c.t1, c.t2);
+        if (!(g > kGougeTolMm)) continue;
+        w.z += g / share + kGrid;
+        if (excess(p, w) > 0 || excess(w, q) > 0) continue;
+      }
+      const Chamfer m = chamfer(w, t);
+      if (ordered(m) && excess(m.t1, m.t2) <= 0 && check_.gouge_mm(m.t1, m.t2) <= kGougeTolMm)
+        return Chamfer{m.t1, m.t2, true};
     }
-    if (!may_move || t0 < kMinChamfer) return std::nullopt;
-    // The chamfer moves by about (1 - t / l) of the vertex's move; 1 um more for the rounding.
-    const Chamfer c = chamfer(v, t0);
-    if (!ordered(c)) return std::nullopt;
-    const double share = 1.0 - t0 / std::min(l1, l2);
-    Point3 w = v;
-    if (cross > 0) {  // valley: lowered by the chamfer's excess over the band
-      const double e = excess(c.t1, c.t2);
-      if (!(e > 0)) return std::nullopt;
-      w.z -= e / share + kGrid;
-      if (check_.gouge_mm(p, w) > kGougeTolMm || check_.gouge_mm(w, q) > kGougeTolMm)
-        return std::nullopt;
-    } else {  // hill: raised by the chamfer's gouge, p -> w and w -> q kept in the band
-      const double g = check_.gouge_mm(c.t1, c.t2);
-      if (!(g > kGougeTolMm)) return std::nullopt;
-      w.z += g / share + kGrid;
-      if (excess(p, w) > 0 || excess(w, q) > 0) return std::nullopt;
-    }
-    const Chamfer m = chamfer(w, t0);
-    if (!ordered(m) || excess(m.t1, m.t2) > 0 || check_.gouge_mm(m.t1, m.t2) > kGougeTolMm)
-      return std::nullopt;
-    return Chamfer{m.t1, m.t2, true};
+    return std::nullopt;
   }
 
  private:

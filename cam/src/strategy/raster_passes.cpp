@@ -189,10 +189,11 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
     fitted.reserve(pts.size());
     for (const auto& p : pts) fitted.push_back({.p = p});
   }
-  if (o.corner_split_rad > 0)
-    fitted =
-        split_pass_corners(fitted, cl_line, first, work, check,
-                           {.min_turn_rad = o.corner_split_rad, .tolerance_mm = o.tolerance_mm});
+  // Twice: a corner turning more than 2 x the limit leaves two sharp ones after the first round.
+  for (int round = 0; round < 2 && o.corner_split_rad > 0; ++round)
+    fitted = split_pass_corners(
+        fitted, cl_line, first, work, check,
+        {.min_turn_rad = (round + 1) * o.corner_split_rad, .tolerance_mm = o.tolerance_mm});
   const Plane plane = o.along_y ? Plane::yz : Plane::xz;
   const bool any_arc = std::any_of(fitted.begin(), fitted.end(), [](auto& v) { return v.arc; });
   sec.points.reserve(fitted.size());
