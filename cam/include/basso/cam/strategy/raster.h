@@ -45,7 +45,8 @@ struct RasterOptions {
   // Corners between two straight pass segments that turn more than this are split in two, rad:
   // the vertex is replaced by a short chamfer (two corners of half the turn, each taken twice as
   // fast by a GRBL-style planner: less machine time, about one line more per corner), where the
-  // chamfer stays in the band and passes the exact gouge check (strategy/pass_corners.h).
+  // chamfer stays in the band and passes the exact gouge check (strategy/pass_corners.h); a
+  // second round splits what still turns more than twice this.
   // 0 = off (default); >= 0 and < pi. 0.15 suits GRBL's default $11 = 0.01 mm.
   double corner_split_rad = 0.0;
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
