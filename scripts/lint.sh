@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
-# Style and static checks (scripts/test.sh runs the format check first):
+# Style and static checks (scripts/test.sh runs both):
 #   scripts/lint.sh format            clang-format --dry-run --Werror over every C++ file
 #   scripts/lint.sh tidy [BASE]       clang-tidy (.clang-tidy) on the .cpp files changed since BASE
-#                                     (a git revision), or on every .cpp file without BASE
+#                                     (a git revision; default: the one in .ci/tidy-base), or on
+#                                     every .cpp file with BASE "all"
 #   scripts/lint.sh [BASE]            both
-# clang-tidy reads build/release/compile_commands.json (scripts/build.sh release makes it).
-# It needs clang-tidy-19 (Debian 12's bookworm-updates; deps.sh installs it): Debian 12's default
-# clang-tidy is clang 14, which rejects libstdc++ 12's std::expected of a non-trivial type
-# ("attempt to use a deleted function"). The tree is not tidy-clean yet, so CI runs only the
-# format check.
+# clang-tidy reads the compile database of build/sanitize or build/release (scripts/build.sh makes
+# them; BASSO_TIDY_DB=DIR picks one). It needs clang-tidy-19 (Debian 12's bookworm-updates;
+# deps.sh installs it): Debian 12's default clang-tidy is clang 14, which rejects libstdc++ 12's
+# std::expected of a non-trivial type ("attempt to use a deleted function").
+# Why a base: tidy parses each file again (5-20 s of CPU a file here), ~30 min for the whole tree on
+# 2 cores; CI checks the files changed since .ci/tidy-base, the last commit at which every file
+# changed before it was checked clean. Move it forward after a clean whole-tree run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
-base=${2:-}
+base=${2:-$(cat .ci/tidy-base 2>/dev/null || true)}
 case "$what" in format | tidy | all) ;; *) base=$what; what=all ;; esac
 
 sources() { git ls-files '*.cpp' '*.h' | grep -v '^build/'; }
@@ -23,16 +26,19 @@ run_format() {
 }
 
 run_tidy() {
-  local db=build/release
-  [[ -f $db/compile_commands.json ]] || { echo "lint: no $db/compile_commands.json (run scripts/build.sh release)" >&2; exit 2; }
+  local db=${BASSO_TIDY_DB:-}
+  if [[ -z $db ]]; then
+    for d in build/sanitize build/release; do [[ -f $d/compile_commands.json ]] && { db=$d; break; }; done
+  fi
+  [[ -n $db && -f $db/compile_commands.json ]] || { echo "lint: no compile_commands.json (run scripts/build.sh)" >&2; exit 2; }
   local files
-  if [[ -n $base ]]; then
+  if [[ -n $base && $base != all ]]; then
     files=$(git diff --name-only --diff-filter=d "$base" -- '*.cpp' | grep -v '^tests/bench/' || true)
   else
     files=$(git ls-files '*.cpp' | grep -v '^tests/bench/')
   fi
   [[ -z $files ]] && { echo "lint: no C++ files changed since $base"; return 0; }
-  echo "lint: clang-tidy on $(echo "$files" | wc -l) files"
+  echo "lint: clang-tidy on $(echo "$files" | wc -l) files (${base:-all}, $db)"
   local tidy=clang-tidy-19
   command -v $tidy >/dev/null || { echo "lint: $tidy is missing (scripts/deps.sh installs it)" >&2; exit 2; }
   # -Wno-unknown-warning-option: the database holds GCC's warning flags (-Wno-restrict, ...).

@@ -6,12 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "api_json.h"
+#include "basso/base/file_io.h"
 #include "basso/base/text_position.h"
 #include "basso/core/image_io.h"
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_io.h"
 #include "basso/pipeline/job_document_json.h"
-#include "basso/base/file_io.h"
 #include "basso/server/multipart.h"
 #include "http_api.h"
 #include "json_depth.h"
