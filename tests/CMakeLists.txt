@@ -26,7 +26,10 @@ basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json
 # The server tests also unit-test private parts (the Api without a socket: server/src/http_api.h).
 target_include_directories(basso_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 basso_test_binary(basso_cli_tests cli basso_cli nlohmann_json::nlohmann_json)
-basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json)
+# The e2e tests open the daemon's SQLite file themselves (PRAGMA integrity_check after each kill).
+find_package(SQLite3 REQUIRED)
+basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json
+                  SQLite::SQLite3)
 
 # Fuzz harnesses (tests/fuzz): the corpus replay runs in ctest; basso_fuzz runs one target longer.
 add_library(basso_fuzz_targets STATIC fuzz/fuzz_targets.cpp)

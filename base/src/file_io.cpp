@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 namespace basso {
@@ -51,6 +51,27 @@ std::string unique_tag() {
   return buf;
 }
 
+// Below this many free bytes a failed write is put down to a full file system.
+constexpr std::uintmax_t nearly_full_bytes = 1 << 20;
+
+// A writer's error as a client should read it: the final name instead of the temporary, and the
+// cause when the file system is full (the image and mesh writers say only that writing failed).
+// Called before the temporaries are removed, while they still take the space.
+Error explained(Error e, const std::vector<std::filesystem::path>& paths,
+                const std::vector<std::filesystem::path>& temps) {
+  for (std::size_t i = 0; i < temps.size(); ++i)
+    if (e.file == temps[i].string()) e.file = paths[i].string();
+  if (paths.empty()) return e;
+  const std::string full = std::strerror(ENOSPC);
+  std::error_code ec;
+  const auto dir = paths.front().has_parent_path() ? paths.front().parent_path() : ".";
+  const auto space = std::filesystem::space(dir, ec);
+  if (!ec && space.available < nearly_full_bytes && e.message.find(full) == std::string::npos)
+    e.message += ": " + full + " (" + std::to_string(space.available) +
+                 " bytes free on the file system of " + dir.string() + ")";
+  return e;
+}
+
 }  // namespace
 
 Result<std::string> read_whole_file(const std::filesystem::path& path, std::string_view what,
@@ -86,6 +107,7 @@ Result<void> write_durably(const std::vector<std::filesystem::path>& paths,
   const std::string tag = unique_tag();
   for (const auto& p : paths) temps.push_back(temp_path_for(p, tag));
   auto fail_with = [&](Error e) -> Result<void> {
+    e = explained(std::move(e), paths, temps);
     remove_all(temps);
     return std::unexpected(std::move(e));
   };

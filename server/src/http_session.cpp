@@ -13,6 +13,7 @@
 
 #include "basso/base/version.h"
 #include "http_api.h"
+#include "http_request.h"
 
 namespace basso::server {
 
@@ -24,14 +25,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Requests whose handling parses and checks an upload (up to limits.max_upload_bytes): they run
-// on the handler pool, never on an I/O thread.
-bool heavy_request(const ApiRequest& r) {
-  if (r.method != "POST") return false;
-  const std::string path = r.target.substr(0, r.target.find('?'));
-  return path == "/api/jobs" || path == "/api/uploads";
-}
-
 std::string over_cap_message(const Limits& limits) {
   return "the server is at its limit of " + std::to_string(limits.max_connections) +
          " connections (limits.max_connections); retry later";
@@ -39,46 +32,6 @@ std::string over_cap_message(const Limits& limits) {
 
 std::string sse_frame(const Event& e) {
   return "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
-}
-
-// The answer to a request that does not parse, or nullopt when `ec` is no parse error.
-std::optional<ApiResponse> malformed_request(beast::error_code ec) {
-  if (ec.category() != beast::http::make_error_code(http::error::bad_method).category())
-    return std::nullopt;
-  int status = 400;
-  ErrorCode code = ErrorCode::parse_error;
-  std::string what;
-  switch (static_cast<http::error>(ec.value())) {
-    case http::error::header_limit:
-      status = 431;
-      code = ErrorCode::too_large;
-      what = "request header over the limit of 16384 bytes";
-      break;
-    case http::error::bad_content_length:
-      what = "bad Content-Length header";
-      break;
-    case http::error::bad_transfer_encoding:
-      what = "bad Transfer-Encoding header";
-      break;
-    case http::error::bad_chunk:
-    case http::error::bad_chunk_extension:
-      what = "bad chunk size line in a chunked body";
-      break;
-    case http::error::bad_line_ending:
-    case http::error::bad_method:
-    case http::error::bad_target:
-    case http::error::bad_version:
-    case http::error::bad_field:
-    case http::error::bad_value:
-    case http::error::bad_obs_fold:
-      what = "malformed request header";
-      break;
-    default:
-      return std::nullopt;  // end_of_stream, partial_message: the client went away
-  }
-  auto r = Api::error(Error{code, what + " (" + ec.message() + ")"}, status);
-  r.close = true;
-  return r;
 }
 
 class Session : public std::enable_shared_from_this<Session> {
@@ -103,30 +56,13 @@ class Session : public std::enable_shared_from_this<Session> {
  private:
   void read_header() {
     parser_.emplace();
-    parser_->header_limit(16 * 1024);
-    // No body limit while reading the header: Beast would refuse a large Content-Length before
-    // precheck() could answer it with a JSON 413. The real limit is set after the header.
-    parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
+    prepare_parser(*parser_);
     // Idle keep-alive connections are closed after a minute; one past the connection cap gets
     // five seconds to say what it wants.
     stream_.expires_after(over_cap_ ? 5s : 60s);
     http::async_read_header(
         stream_, buffer_, *parser_,
         [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
-  }
-
-  ApiRequest request_of(const http::request<http::string_body>& h) const {
-    ApiRequest r;
-    r.method = std::string(h.method_string());
-    r.target = std::string(h.target());
-    r.content_type = std::string(h[http::field::content_type]);
-    r.authorization = std::string(h[http::field::authorization]);
-    r.if_none_match = std::string(h[http::field::if_none_match]);
-    r.cookie = std::string(h[http::field::cookie]);
-    r.origin = std::string(h[http::field::origin]);
-    r.sec_fetch_site = std::string(h["Sec-Fetch-Site"]);
-    r.host = std::string(h[http::field::host]);
-    return r;
   }
 
   void on_header(beast::error_code ec) {

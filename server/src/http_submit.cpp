@@ -270,6 +270,9 @@ std::optional<Error> over_data_budget(const DaemonConfig& c, std::uint64_t incom
                    " bytes (limits.max_data_bytes); delete finished jobs to make room"};
 }
 
+// store_bytes's refusal for a full file system is a 507 like the budget's; others as their code.
+int stored_status(const Error& e) { return e.code == ErrorCode::too_large ? 507 : 0; }
+
 // The stored upload of a request that was refused after all: removed, so a refusal leaves nothing.
 void discard_stored(const std::filesystem::path& data_dir, const std::string& relative) {
   std::error_code ec;
@@ -281,8 +284,17 @@ Result<std::string> store_bytes(const std::filesystem::path& data_dir, const std
   std::error_code ec;
   std::filesystem::create_directories(data_dir / "uploads", ec);
   const std::string relative = "uploads/" + id + ext;
-  if (auto ok = write_durably(data_dir / relative, bytes); !ok)  // complete or absent, and on disk
+  if (auto ok = write_durably(data_dir / relative, bytes); !ok) {  // complete or absent, on disk
+    // A full file system is the client's to know about (507, like the budget), not a 502.
+    const auto space = std::filesystem::space(data_dir, ec);
+    if (!ec && space.available < bytes.size() + 65536)
+      return fail(ErrorCode::too_large,
+                  "the data directory's file system is full (" + std::to_string(space.available) +
+                      " bytes free, the upload has " + std::to_string(bytes.size()) +
+                      "): delete finished jobs to make room",
+                  data_dir.string());
     return fail(ErrorCode::io_error, "cannot store the upload: " + ok.error().message);
+  }
   return relative;
 }
 
@@ -334,7 +346,7 @@ ApiResponse Api::submit_multipart(const ApiRequest& req) {
     return error(ok.error());
   if (auto over = over_data_budget(jobs_.config(), file->body.size())) return error(*over, 507);
   auto stored = store_bytes(jobs_.config().data_dir, random_id(), detected->extension, file->body);
-  if (!stored) return error(stored.error());
+  if (!stored) return error(stored.error(), stored_status(stored.error()));
   SubmitRequest s{
       detected->kind, *stored,
       spec->dump(),   keys->name.empty() ? display_name(utf8_lossy(file->filename)) : keys->name,
@@ -405,7 +417,7 @@ ApiResponse Api::upload(const ApiRequest& req) {
   if (auto over = over_data_budget(jobs_.config(), req.body.size())) return error(*over, 507);
   const std::string id = random_id();
   auto stored = store_bytes(jobs_.config().data_dir, id, detected->extension, req.body);
-  if (!stored) return error(stored.error());
+  if (!stored) return error(stored.error(), stored_status(stored.error()));
   Upload u{id, *stored, detected->kind, detected->extension,
            static_cast<std::int64_t>(req.body.size())};
   if (auto r = jobs_.store().add_upload(u); !r) {

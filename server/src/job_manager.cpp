@@ -34,15 +34,31 @@ Result<void> JobManager::start() {
                               clock_, actions_mutex_, config_.data_dir / "jobs"};
   for (const auto& m : config_.machines)
     runners_[m.name] = std::make_unique<MachineRunner>(m, link_factory_(m), context);
-  std::lock_guard lock(mutex_);
-  started_ = true;
-  if (!store_.shared())  // a shared store is its own queue (claim_loop)
-    for (const Job& j : store_.list({.state = JobState::queued, .limit = 1 << 30}))
-      generation_queue_.push_front(j.id);  // list is newest first: push_front keeps oldest first
-  if (store_.shared()) lease_thread_ = std::thread([this] { lease_loop(); });
-  for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
-  for (auto& [name, r] : runners_) r->start();
+  if (!store_.shared()) queue_stranded_ready_jobs();  // before any worker makes new ready jobs
+  {
+    std::lock_guard lock(mutex_);
+    started_ = true;
+    if (!store_.shared())  // a shared store is its own queue (claim_loop)
+      for (const Job& j : store_.list({.state = JobState::queued, .limit = 1 << 30}))
+        generation_queue_.push_front(j.id);  // list is newest first: push_front keeps oldest first
+    if (store_.shared()) lease_thread_ = std::thread([this] { lease_loop(); });
+    for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
+    for (auto& [name, r] : runners_) r->start();
+  }
   return {};
+}
+
+// A generation ends with two commits, `ready` then `waiting` (after_generated); a crash between
+// them (issue 18, crash loop) left a machine job at ready, where nothing moves it on and `start`
+// refuses it. Recovery finishes the step. (On a shared store a ready job may be another node's
+// to move on, so only the single-node store does this.)
+void JobManager::queue_stranded_ready_jobs() {
+  for (const Job& j : store_.list({.state = JobState::ready, .limit = 1 << 30})) {
+    if (j.dry_run) continue;  // a dry run stops at ready
+    after_generated(j);
+    if (auto now = store_.get(j.id); now && now->state == JobState::waiting)
+      recovered_.push_back(Recovered{j.id, JobState::ready, JobState::waiting});
+  }
 }
 
 void JobManager::shutdown() {

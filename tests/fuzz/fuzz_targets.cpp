@@ -1,21 +1,35 @@
 // The fuzz harnesses (fuzz_targets.h).
 #include "fuzz_targets.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
+#include <boost/asio/buffer.hpp>
 #include <nlohmann/json.hpp>
 
 #include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/tool_library.h"
+#include "basso/core/heightmap_io.h"
 #include "basso/core/image_io.h"
 #include "basso/core/mesh_io.h"
 #include "basso/pipeline/job_document_json.h"
 #include "basso/protocol/grbl_reply.h"
 #include "basso/protocol/modbus_register_map.h"
+#include "basso/server/event_bus.h"
+#include "basso/server/job_manager.h"
+#include "basso/server/job_store.h"
+#include "basso/server/metrics.h"
 #include "basso/server/multipart.h"
+#include "basso/server/pipeline.h"
+#include "http_api.h"
+#include "http_request.h"
 #include "json_depth.h"
 #include "json_text.h"
 
@@ -99,6 +113,126 @@ void mesh(Bytes b) {
         "mesh");
 }
 
+// A scratch directory of this process's own, removed when the process exits normally.
+struct Scratch {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("basso-fuzz-" + std::to_string(::getpid()));
+  Scratch() { std::filesystem::create_directories(path); }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+const std::filesystem::path& scratch() {
+  static const Scratch s;
+  return s.path;
+}
+
+// A real Api over a JobManager on SQLite in the scratch directory, never started (precheck and
+// the limits need no worker); a token is set so the access check runs.
+struct ApiRig {
+  server::DaemonConfig config = [] {
+    auto c = server::parse_config(
+        R"({"listen": "127.0.0.1:0", "data_dir": "api-data", "api_token": "fuzz-token",
+            "limits": {"max_upload_bytes": 65536}})",
+        scratch(), "fuzz.json");
+    if (!c) std::abort();
+    return *c;
+  }();
+  std::unique_ptr<server::JobStore> store = [this] {
+    std::filesystem::create_directories(config.data_dir);
+    auto s = server::JobStore::open(config.data_dir / "basso.db");
+    if (!s) std::abort();
+    return std::move(*s);
+  }();
+  server::LibraryPipeline pipeline{1};
+  server::Metrics metrics;
+  server::EventBus bus;
+  server::JobManager jobs{config, *store, pipeline, server::make_machine_link, {}, metrics};
+  server::Api api{jobs, bus, metrics};
+};
+
+// An answer the daemon would write for a refused request: a 4xx status and a JSON error body
+// with a message.
+void require_refusal(const server::ApiResponse& r, const char* where) {
+  const auto body = nlohmann::json::parse(r.body, nullptr, false);
+  if (r.status < 400 || r.status > 499 || body.is_discarded() ||
+      body["error"].value("message", std::string()).empty()) {
+    std::fprintf(stderr, "fuzz http_request: %s answered %d %s\n", where, r.status, r.body.c_str());
+    std::abort();
+  }
+}
+
+// The HTTP request path up to the handler, as a session runs it (http_request.h): Beast's parser
+// with the session's limits reads the header; a parse error must get its 4xx answer; the header
+// becomes an ApiRequest and Api::precheck runs (token, media type, declared length); then the
+// body is read under Api::body_limit, its overrun being the 413 path. The handlers themselves
+// have targets of their own (job_document, multipart, picture, mesh, heightmap).
+void http_request(Bytes b) {
+  namespace http = boost::beast::http;
+  static ApiRig rig;
+  std::string_view data = text_of(b);
+  server::RequestParser parser;
+  server::prepare_parser(parser);
+  parser.eager(false);
+  boost::beast::error_code ec;
+  const auto feed = [&] {  // everything the client sent, as one read would see it
+    while (!ec && !data.empty() && !parser.is_done()) {
+      const bool header_was_done = parser.is_header_done();
+      const auto n = parser.put(boost::asio::buffer(data.data(), data.size()), ec);
+      data.remove_prefix(n);
+      if (ec == http::error::need_more) ec = {};
+      if (n == 0 || (!header_was_done && parser.is_header_done())) break;
+    }
+  };
+  feed();
+  if (!ec && !parser.is_header_done()) parser.put_eof(ec);
+  if (ec) {
+    if (auto r = server::malformed_request(ec)) require_refusal(*r, "a malformed header");
+    return;
+  }
+  const server::ApiRequest request = server::request_of(parser.get());
+  std::optional<std::uint64_t> length;
+  if (auto l = parser.content_length()) length = *l;
+  if (auto refused = rig.api.precheck(request, length))
+    return require_refusal(*refused, "precheck");
+  parser.body_limit(rig.api.body_limit(request.method, request.target));
+  parser.eager(true);
+  feed();
+  if (!ec && !parser.is_done()) parser.put_eof(ec);
+  if (ec == http::error::body_limit) return;  // the session's 413 (tests/server)
+  if (ec) {
+    if (auto r = server::malformed_request(ec)) require_refusal(*r, "a malformed body");
+    return;
+  }
+  (void)server::heavy_request(request);
+}
+
+// A heightmap upload as the loader sees it: two files. The input's first line is the sidecar
+// (`<name>.json`), the rest the PNG, written to a directory of this process's own; what loads must
+// be the size the sidecar says, with finite heights and a mask of the right size.
+void heightmap(Bytes b) {
+  const auto& dir = scratch();
+  const auto all = text_of(b);
+  const auto eol = std::min(all.find('\n'), all.size());
+  const std::string png = (dir / "h.png").string();
+  std::ofstream(heightmap_sidecar_path(png), std::ios::binary | std::ios::trunc)
+      << all.substr(0, eol);
+  std::ofstream(png, std::ios::binary | std::ios::trunc)
+      << all.substr(std::min(eol + 1, all.size()));
+  auto field = load_heightmap(png, {.max_megapixels = 4.0});
+  require_message(field, "heightmap");
+  if (!field) return;
+  const auto n = static_cast<std::size_t>(field->rows) * static_cast<std::size_t>(field->cols);
+  bool whole = field->rows > 0 && field->cols > 0 && field->heights.size() == n &&
+               (field->mask.empty() || field->mask.size() == n);
+  for (float z : field->heights) whole = whole && std::isfinite(z);
+  if (!whole) {
+    std::fprintf(stderr, "fuzz heightmap: a loaded field of the wrong size or with a NaN\n");
+    std::abort();
+  }
+}
+
 void grbl_reply(Bytes b) {
   const auto text = text_of(b);
   std::size_t start = 0;
@@ -133,8 +267,10 @@ const std::vector<Target>& targets() {
       {"gcode_grbl", gcode_grbl},
       {"job_document", job_document},
       {"multipart", multipart},
+      {"http_request", http_request},
       {"picture", picture},
       {"mesh", mesh},
+      {"heightmap", heightmap},
       {"grbl_reply", grbl_reply},
       {"modbus_registers", modbus_registers},
   };

@@ -18,6 +18,7 @@
 #include "basso/cli/http_client.h"
 #include "basso/server/daemon.h"
 #include "server/test_util.h"
+#include "support/peak_rss.h"
 
 namespace basso::server {
 // The daemon's tests talk to it with the CLI's client.
@@ -53,6 +54,7 @@ class DaemonFixture : public ::testing::Test {
                        (extra_config.empty() ? "" : ", " + extra_config) + "}";
     auto c = parse_config(text, dir.path(), "test-bassod.json");
     ASSERT_TRUE(c) << c.error().to_string();
+    basso::test::reset_peak_rss();
     config = *c;
     auto d = Daemon::open(config);
     ASSERT_TRUE(d) << d.error().to_string();
@@ -67,6 +69,7 @@ class DaemonFixture : public ::testing::Test {
     if (daemon) {
       daemon->events().unsubscribe(subscription);
       daemon->stop();
+      basso::test::report_peak_rss();  // the daemon and this test's clients: one process
     }
   }
 

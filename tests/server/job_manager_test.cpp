@@ -97,3 +97,25 @@ TEST_F(JobManagerTest, ConcurrentStartAndDeleteNeverStreamADeletedJob) {
 
 }  // namespace
 }  // namespace basso::server
+
+// Found by the crash loop (tests/e2e/daemon_crash_loop_test.cpp): a kill between a generation's
+// `ready` and `waiting` commits left the machine job at ready for good (start refuses it there).
+TEST_F(JobManagerTest, RegressionCrashBetweenReadyAndWaitingIsQueuedOnRestart) {
+  const auto id = submit_program("G0 X1\n");
+  const auto dry = submit_program("G0 X2\n", true);
+  ASSERT_TRUE(log.wait_state(id, JobState::waiting));
+  ASSERT_TRUE(log.wait_state(dry, JobState::ready));
+  jobs->shutdown();
+  jobs.reset();
+  // What the crash left: the job's last commit was `ready`.
+  ASSERT_TRUE(store->transition(id, JobState::ready, "generated"));
+  jobs = std::make_unique<JobManager>(config, *store, pipeline, make_machine_link, log.sink(),
+                                      metrics, clock);
+  ASSERT_TRUE(jobs->start());
+  EXPECT_EQ(store->get(id)->state, JobState::waiting);
+  EXPECT_EQ(store->get(dry)->state, JobState::ready) << "a dry run stops at ready";
+  ASSERT_EQ(jobs->recovered().size(), 1u);
+  EXPECT_EQ(jobs->recovered()[0].job_id, id);
+  EXPECT_EQ(jobs->recovered()[0].from, JobState::ready);
+  EXPECT_EQ(jobs->recovered()[0].to, JobState::waiting);
+}

@@ -108,6 +108,7 @@ class JobManager {
   void generate(std::int64_t id);
   void run_generation(const Job& claimed, CancelToken cancel);
   void after_generated(const Job& job);
+  void queue_stranded_ready_jobs();  // recovery: ready machine jobs a crash left → waiting
   void enqueue_generation(std::int64_t id);
   void notify_runner(const std::string& machine);
   void publish(JobEvent event) const;
