@@ -152,6 +152,8 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     const TextPosition at = text_position(*text, e.byte);
     return fail(ErrorCode::parse_error, "not valid JSON", path, at.line, at.column);
+  } catch (const nlohmann::json::out_of_range&) {  // e.g. 1e400 (found by fuzzing, issue 18)
+    return fail(ErrorCode::parse_error, "a number out of the range of a double", path);
   }
   if (!j.is_object()) return fail(ErrorCode::invalid_spec, "expected a JSON object", path);
   auto number = [&](const char* key, double& out) -> Result<void> {

@@ -132,11 +132,16 @@ const std::filesystem::path& scratch() {
 // the limits need no worker); a token is set so the access check runs.
 struct ApiRig {
   server::DaemonConfig config = [] {
+    std::filesystem::create_directories(scratch() / "machines");
     auto c = server::parse_config(
-        R"({"listen": "127.0.0.1:0", "data_dir": "api-data", "api_token": "fuzz-token",
+        R"({"listen": "127.0.0.1:0", "data_dir": "api-data", "machines_dir": "machines",
+            "api_token": "fuzz-token-0123456789",
             "limits": {"max_upload_bytes": 65536}})",
         scratch(), "fuzz.json");
-    if (!c) std::abort();
+    if (!c) {
+      std::fprintf(stderr, "fuzz http_request: config: %s\n", c.error().to_string().c_str());
+      std::abort();
+    }
     return *c;
   }();
   std::unique_ptr<server::JobStore> store = [this] {

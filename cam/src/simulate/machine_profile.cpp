@@ -70,6 +70,9 @@ Result<MachineProfile> parse_machine_profile(std::string_view text, std::string_
   } catch (const json::parse_error& e) {
     return fail(ErrorCode::parse_error,
                 std::string("machine profile is not valid JSON: ") + e.what(), std::string(file));
+  } catch (const json::out_of_range&) {  // a number like 1e400 (issue 18, as the heightmap sidecar)
+    return fail(ErrorCode::parse_error, "machine profile has a number out of the range of a double",
+                std::string(file));
   }
   if (!j.is_object())
     return fail(ErrorCode::invalid_spec, "machine profile must be a JSON object",
