@@ -113,10 +113,16 @@ void mesh(Bytes b) {
         "mesh");
 }
 
-// A scratch directory of this process's own, removed when the process exits normally.
+// A scratch directory of this process's own, removed when the process exits normally. In /dev/shm
+// where there is one: the heightmap target writes two files per input, and a disk-backed /tmp on
+// a busy machine made the replay wait on write-back (105 s wall for 9 s of CPU).
+std::filesystem::path scratch_parent() {
+  std::error_code ec;
+  if (std::filesystem::is_directory("/dev/shm", ec)) return "/dev/shm";
+  return std::filesystem::temp_directory_path();
+}
 struct Scratch {
-  std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("basso-fuzz-" + std::to_string(::getpid()));
+  std::filesystem::path path = scratch_parent() / ("basso-fuzz-" + std::to_string(::getpid()));
   Scratch() { std::filesystem::create_directories(path); }
   ~Scratch() {
     std::error_code ec;

@@ -3,7 +3,7 @@
 // harness returns normally for every input (a refusal is a Result error, never a throw, a crash,
 // a hang or a sanitizer report) and checks what must hold of an error (it says what is wrong).
 // Run by the corpus replay (fuzz_replay_test.cpp, ctest), the standalone mutation driver
-// (fuzz_driver.cpp) and, with clang, libFuzzer (BASSO_LIBFUZZER; docs/reliability.md).
+// (fuzz_driver.cpp); a libFuzzer build is not wired yet (docs/reliability.md).
 
 #include <cstdint>
 #include <span>
