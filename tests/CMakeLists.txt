@@ -17,17 +17,19 @@ function(basso_test_binary name folder)
 endfunction()
 
 find_package(nlohmann_json 3 REQUIRED)
+# The server and e2e tests open the daemon's SQLite file themselves (a state a crash leaves;
+# PRAGMA integrity_check after each kill).
+find_package(SQLite3 REQUIRED)
 basso_test_binary(basso_base_tests base basso_base)
 basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
 basso_test_binary(basso_pipeline_tests pipeline basso_pipeline)
-basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json)
+basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json
+                  SQLite::SQLite3)
 # The server tests also unit-test private parts (the Api without a socket: server/src/http_api.h).
 target_include_directories(basso_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 basso_test_binary(basso_cli_tests cli basso_cli nlohmann_json::nlohmann_json)
-# The e2e tests open the daemon's SQLite file themselves (PRAGMA integrity_check after each kill).
-find_package(SQLite3 REQUIRED)
 basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json
                   SQLite::SQLite3)
 

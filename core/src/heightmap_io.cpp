@@ -136,6 +136,8 @@ struct Sidecar {
   bool mask = false;
 };
 
+constexpr double kMaxAbsHeightMm = 1e6;  // z_min_mm / z_max_mm bound, mm
+
 Result<Sidecar> parse_sidecar(const std::string& path) {
   auto text = read_file_bytes(path, 1 << 20);
   if (!text) {
@@ -187,6 +189,12 @@ Result<Sidecar> parse_sidecar(const std::string& path) {
   if (s.pitch_mm <= 0) return field_error(ErrorCode::invalid_spec, path, "pitch_mm", "must be > 0");
   if (s.scale.z_max < s.scale.z_min)
     return field_error(ErrorCode::invalid_spec, path, "z_max_mm", "must be >= z_min_mm");
+  // Heights are floats: a finite double such as 2.5e40 would load as -inf (found by fuzzing,
+  // issue 18). A kilometre either way is far past any machine.
+  for (auto [key, z] : {std::pair{"z_min_mm", s.scale.z_min}, {"z_max_mm", s.scale.z_max}})
+    if (std::abs(z) > kMaxAbsHeightMm)
+      return field_error(ErrorCode::invalid_spec, path, key,
+                         "must be within ±1000000 mm (heights are stored as floats)");
   if (j.contains("mask")) {
     if (!j["mask"].is_boolean())
       return field_error(ErrorCode::invalid_spec, path, "mask", "must be true or false");

@@ -86,7 +86,7 @@ class DaemonFullDisk : public ::testing::Test {
   }
   json wait_settled(HttpClient& c, std::int64_t id) {
     json j;
-    for (int i = 0; i < 3000; ++i) {
+    for (int i = 0; i < 6000; ++i) {  // at most 2 minutes (a sanitizer build is slow)
       auto r = c.request("GET", "/api/jobs/" + std::to_string(id));
       if (!r || r->status != 200) break;
       j = json::parse(r->body);

@@ -2,6 +2,8 @@
 // pipeline and the real simulated machine, with the injected seams — a ManualClock that never
 // moves unless told and a recording event sink the test waits on (condition variable). The
 // manager's events are values (job_events.h), not JSON.
+#include <sqlite3.h>
+
 #include <barrier>
 #include <thread>
 
@@ -95,11 +97,8 @@ TEST_F(JobManagerTest, ConcurrentStartAndDeleteNeverStreamADeletedJob) {
   EXPECT_EQ(std::count(lines.begin(), lines.end(), "G0X99.25Y0"), 1);
 }
 
-}  // namespace
-}  // namespace basso::server
-
-// Found by the crash loop (tests/e2e/daemon_crash_loop_test.cpp): a kill between a generation's
-// `ready` and `waiting` commits left the machine job at ready for good (start refuses it there).
+// Found while writing the crash loop (tests/e2e/daemon_crash_loop_test.cpp): a kill between a
+// generation's `ready` and `waiting` commits left the machine job at ready for good.
 TEST_F(JobManagerTest, RegressionCrashBetweenReadyAndWaitingIsQueuedOnRestart) {
   const auto id = submit_program("G0 X1\n");
   const auto dry = submit_program("G0 X2\n", true);
@@ -107,8 +106,18 @@ TEST_F(JobManagerTest, RegressionCrashBetweenReadyAndWaitingIsQueuedOnRestart) {
   ASSERT_TRUE(log.wait_state(dry, JobState::ready));
   jobs->shutdown();
   jobs.reset();
-  // What the crash left: the job's last commit was `ready`.
-  ASSERT_TRUE(store->transition(id, JobState::ready, "generated"));
+  store.reset();
+  {  // What the crash left: the job's last commit was `ready` (no action leads back there).
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((config.data_dir / "basso.db").c_str(), &db), SQLITE_OK);
+    const std::string sql = "UPDATE jobs SET state = 'ready' WHERE id = " + std::to_string(id);
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  auto reopened = JobStore::open(config.data_dir / "basso.db");
+  ASSERT_TRUE(reopened);
+  store = std::move(*reopened);
+  ASSERT_EQ(store->get(id)->state, JobState::ready);
   jobs = std::make_unique<JobManager>(config, *store, pipeline, make_machine_link, log.sink(),
                                       metrics, clock);
   ASSERT_TRUE(jobs->start());
@@ -119,3 +128,6 @@ TEST_F(JobManagerTest, RegressionCrashBetweenReadyAndWaitingIsQueuedOnRestart) {
   EXPECT_EQ(jobs->recovered()[0].from, JobState::ready);
   EXPECT_EQ(jobs->recovered()[0].to, JobState::waiting);
 }
+
+}  // namespace
+}  // namespace basso::server
