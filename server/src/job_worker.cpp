@@ -1,10 +1,27 @@
 // JobManager's generation side: the worker pool.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <vector>
 
 #include "basso/server/job_manager.h"
 
 namespace basso::server {
+
+namespace {
+
+// A write's temporaries (base/file_io.h: `name.part-<process tag>-<n>.ext`) that a kill left in the
+// job's directory: the next generation writes under a new tag, so nothing would overwrite them
+// (issue 18, crash loop). The job is this worker's now, so any temporary there is stale.
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().filename().string().find(".part-") != std::string::npos) stale.push_back(e.path());
+  for (const auto& p : stale) std::filesystem::remove(p, ec);
+}
+
+}  // namespace
 
 void JobManager::worker_loop() {
   if (store_.shared()) return claim_loop();
@@ -127,6 +144,7 @@ void JobManager::run_generation(const Job& claimed, CancelToken cancel) {
   try {
     std::error_code ec;
     std::filesystem::create_directories(request.out_dir, ec);
+    remove_stale_temporaries(request.out_dir);
     result = pipeline_.generate(request);
   } catch (const std::exception& e) {  // a bug in a library: the job fails, the daemon survives
     result = fail(ErrorCode::internal, std::string("generation crashed: ") + e.what());
