@@ -75,7 +75,7 @@ TEST(DurableFile, AFailedWriterLeavesTheOldFileAndNoTemporary) {
   EXPECT_EQ(r.error().message, "disk full");
   EXPECT_EQ(read(path), "old");
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"carved.png"});
-  // A writer that forgot a file: io_error naming the temporary, nothing renamed.
+  // A writer that forgot a file: io_error naming the file (not its temporary), nothing renamed.
   auto missing = write_durably({dir.path() / "a.stl", dir.path() / "b.stl"},
                                [](const std::vector<std::filesystem::path>& t) -> Result<void> {
                                  std::ofstream(t[0]) << "only a";
@@ -83,7 +83,7 @@ TEST(DurableFile, AFailedWriterLeavesTheOldFileAndNoTemporary) {
                                });
   ASSERT_FALSE(missing);
   EXPECT_EQ(missing.error().code, ErrorCode::io_error);
-  EXPECT_NE(missing.error().file.find("b.part-"), std::string::npos) << missing.error().to_string();
+  EXPECT_EQ(missing.error().file, (dir.path() / "b.stl").string()) << missing.error().to_string();
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"carved.png"});
   // A directory that does not exist.
   auto nodir = write_durably(dir.path() / "nope" / "x.nc", "x");
