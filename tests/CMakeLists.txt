@@ -22,6 +22,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 basso_test_binary(basso_base_tests base basso_base)
 basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
+# CGAL as the oracle of basso's curvatures and creases (core/mesh_features_cgal_test.cpp, the only
+# CGAL file of the tests; header-only, GMP/MPFR for CGAL's number types).
+target_link_libraries(basso_core_tests PRIVATE ${BASSO_MPFR} ${BASSO_GMP})
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
 basso_test_binary(basso_pipeline_tests pipeline basso_pipeline)

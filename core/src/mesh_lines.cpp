@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mesh_lines_geometry.h"
+#include "view_grid.h"
 
 namespace basso {
 namespace {
@@ -24,41 +25,6 @@ std::unexpected<Error> bad(const char* field, std::string message) {
 }
 
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-
-// The grid rule of the mesh relief (mesh_relief.cpp): the fitted side is exactly width_mm with
-// round(width / pitch) + 1 samples; then margin_px samples on every side.
-struct Fit {
-  DepthGrid grid;
-  double pitch_mm = 0, mm_per_unit = 0;
-};
-
-Result<Fit> fit_grid(const ViewExtent& e, const MeshLineOptions& o) {
-  const double eu = e.u_max - e.u_min, ev = e.v_max - e.v_min;
-  if (!(eu > 0) || !(ev > 0))
-    return fail(ErrorCode::bad_format,
-                "the view sees nothing: the model is flat or a line seen along this view");
-  const bool by_width = o.width_mm > 0;
-  const double size_mm = by_width ? o.width_mm : o.height_mm;
-  const double extent = by_width ? eu : ev;
-  const double n = std::round(size_mm / o.pitch_mm) + 2.0 * o.margin_px;
-  const double other = (by_width ? ev : eu) * (n / extent) + 2.0 * o.margin_px;
-  if ((n + 1) * (other + 1) > o.max_megasamples * 1e6 || n + 1 > 1e6 || other + 1 > 1e6)
-    return fail(ErrorCode::too_large,
-                "the drawing would have about " + std::to_string((n + 1) * (other + 1) / 1e6) +
-                    " million samples, over the limit of " + std::to_string(o.max_megasamples));
-  Fit f;
-  const int fitted = std::max(2, static_cast<int>(std::round(size_mm / o.pitch_mm)) + 1);
-  f.grid.pitch = extent / (fitted - 1);
-  const int rest =
-      std::max(1, static_cast<int>(std::round((by_width ? ev : eu) / f.grid.pitch)) + 1);
-  f.grid.cols = (by_width ? fitted : rest) + 2 * o.margin_px;
-  f.grid.rows = (by_width ? rest : fitted) + 2 * o.margin_px;
-  f.grid.origin_u = e.u_min - o.margin_px * f.grid.pitch;
-  f.grid.origin_v = e.v_min - o.margin_px * f.grid.pitch;
-  f.pitch_mm = size_mm / (fitted - 1);
-  f.mm_per_unit = f.pitch_mm / f.grid.pitch;
-  return f;
-}
 
 struct Projector {
   const ViewFrame& frame;
@@ -169,7 +135,12 @@ Result<MeshLineDrawing> mesh_line_drawing(const Mesh& mesh, const MeshLineOption
   if (!frame) return std::unexpected(frame.error());
   const std::vector<Vec3f> vertices = laplacian_smoothed(mesh, o.smoothing_passes);
   const Mesh shape{vertices, mesh.triangles};
-  auto fit = fit_grid(view_extent(vertices, *frame), o);
+  auto fit = fit_view_grid(view_extent(vertices, *frame), {.width_mm = o.width_mm,
+                                                           .height_mm = o.height_mm,
+                                                           .pitch_mm = o.pitch_mm,
+                                                           .max_megasamples = o.max_megasamples,
+                                                           .margin_px = o.margin_px,
+                                                           .what = "drawing"});
   if (!fit) return std::unexpected(fit.error());
   const DepthBuffer depth = render_depth(vertices, mesh.triangles, *frame, fit->grid, o.threads);
   if (depth.covered() == 0)

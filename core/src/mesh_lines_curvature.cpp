@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "basso/core/mesh_features.h"
 #include "mesh_lines_geometry.h"
 
 namespace basso::mesh_lines {
@@ -158,3 +159,38 @@ std::vector<Line3> suggestive_contours(const Mesh& mesh, const EdgeTable&, const
 }
 
 }  // namespace basso::mesh_lines
+
+namespace basso {
+
+// The tensor restricted to the tangent plane of the vertex normal, in an orthonormal frame (t, b),
+// and its eigen-decomposition: the principal curvatures and directions.
+std::vector<VertexCurvature> vertex_curvatures(const Mesh& mesh) {
+  using namespace mesh_lines;
+  const std::vector<Vec3d> vn = vertex_normals(mesh);
+  const std::vector<Sym3> tensor = curvature_tensors(mesh, vn);
+  std::vector<VertexCurvature> out(vn.size());
+  for (std::size_t v = 0; v < vn.size(); ++v) {
+    const Vec3d& n = vn[v];
+    if (length(n) == 0) continue;
+    const Vec3d axis = std::abs(n[0]) < 0.6 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0};
+    const Vec3d t = normalized(cross(axis, n)), b = cross(n, t);
+    auto bilinear = [&](const Vec3d& x, const Vec3d& y) {
+      const Sym3& s = tensor[v];
+      return s[0] * x[0] * y[0] + s[1] * x[1] * y[1] + s[2] * x[2] * y[2] +
+             s[3] * (x[0] * y[1] + x[1] * y[0]) + s[4] * (x[0] * y[2] + x[2] * y[0]) +
+             s[5] * (x[1] * y[2] + x[2] * y[1]);
+    };
+    Eigen::Matrix2d m;
+    m << bilinear(t, t), bilinear(t, b), bilinear(t, b), bilinear(b, b);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(m);  // ascending eigenvalues
+    VertexCurvature& c = out[v];
+    c.normal = n;
+    c.k1 = eig.eigenvalues()(1), c.k2 = eig.eigenvalues()(0);
+    const Eigen::Vector2d e1 = eig.eigenvectors().col(1);
+    c.d1 = normalized(add(scale(t, e1(0)), scale(b, e1(1))));
+    c.d2 = cross(n, c.d1);
+  }
+  return out;
+}
+
+}  // namespace basso

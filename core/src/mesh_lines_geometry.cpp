@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <numbers>
 
+#include "basso/core/mesh_features.h"
+
 namespace basso::mesh_lines {
 
 EdgeTable edge_table(const Mesh& mesh) {
@@ -91,10 +93,27 @@ std::vector<Line3> feature_edges(const Mesh& mesh, const EdgeTable& t, const Vec
     const Vec3d& n1 = n[e.faces[1]];
     if (o.contours && (dot(n0, toward) > 0) != (dot(n1, toward) > 0))
       out.push_back({a, b, MeshLineKind::contour});
-    else if (o.creases && dot(n0, n1) < cos_crease)
+    else if (o.creases && is_crease(n0, n1, cos_crease))
       out.push_back({a, b, MeshLineKind::crease});
   }
   return out;
 }
 
 }  // namespace basso::mesh_lines
+
+namespace basso {
+
+std::vector<std::array<std::uint32_t, 2>> crease_edges(const Mesh& mesh, double angle_deg) {
+  using namespace mesh_lines;
+  const EdgeTable t = edge_table(mesh);
+  const std::vector<Vec3d> n = face_normals(mesh);
+  const double cos_bound = std::cos(angle_deg * std::numbers::pi / 180);
+  std::vector<std::array<std::uint32_t, 2>> out;
+  for (const Edge& e : t.edges)
+    if (e.count == 2 && is_crease(n[e.faces[0]], n[e.faces[1]], cos_bound))
+      out.push_back({e.a, e.b});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace basso

@@ -54,6 +54,12 @@ std::vector<Vec3f> laplacian_smoothed(const Mesh& mesh, int passes);
 // Face normals (unit; zero for degenerate faces).
 std::vector<Vec3d> face_normals(const Mesh& mesh);
 
+// The crease test of crease_edges (mesh_features.h) and the drawing: unit normals more than the
+// bound apart.
+inline bool is_crease(const Vec3d& n0, const Vec3d& n1, double cos_bound) {
+  return dot(n0, n1) < cos_bound;
+}
+
 // Occluding contours, boundaries and creases, as the options ask.
 std::vector<Line3> feature_edges(const Mesh& mesh, const EdgeTable& edges, const Vec3d& toward,
                                  const MeshLineOptions& options);

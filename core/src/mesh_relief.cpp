@@ -10,6 +10,7 @@
 #include "basso/base/parallel.h"
 #include "basso/core/bas_relief.h"
 #include "basso/core/mesh_smooth.h"
+#include "view_grid.h"
 
 namespace basso {
 namespace {
@@ -21,41 +22,6 @@ std::unexpected<Error> bad(const char* field, std::string message) {
 }
 
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-
-// Grid fitting the projected extent to the requested size (the grid rule of resample.h: the
-// fitted side is exactly width_mm with round(width/pitch) + 1 samples).
-struct Fit {
-  DepthGrid grid;
-  double pitch_mm = 0, mm_per_unit = 0;
-};
-
-Result<Fit> fit_grid(const ViewExtent& e, const MeshReliefOptions& o) {
-  const double eu = e.u_max - e.u_min, ev = e.v_max - e.v_min;
-  if (!(eu > 0) || !(ev > 0))
-    return fail(ErrorCode::bad_format,
-                "the view sees nothing: the model is flat or a line seen along this view");
-  const bool by_width = o.width_mm > 0;
-  const double size_mm = by_width ? o.width_mm : o.height_mm;
-  const double extent = by_width ? eu : ev;
-  const double n = std::round(size_mm / o.pitch_mm);
-  const double other = (by_width ? ev : eu) * (n / extent);
-  if ((n + 1) * (other + 1) > o.max_megasamples * 1e6 || n + 1 > 1e6 || other + 1 > 1e6)
-    return fail(ErrorCode::too_large,
-                "the relief would have about " + std::to_string((n + 1) * (other + 1) / 1e6) +
-                    " million samples, over the limit of " + std::to_string(o.max_megasamples));
-  Fit f;
-  const int fitted = std::max(2, static_cast<int>(n) + 1);
-  f.grid.pitch = extent / (fitted - 1);
-  const int rest =
-      std::max(1, static_cast<int>(std::round((by_width ? ev : eu) / f.grid.pitch)) + 1);
-  f.grid.cols = by_width ? fitted : rest;
-  f.grid.rows = by_width ? rest : fitted;
-  f.grid.origin_u = e.u_min;
-  f.grid.origin_v = e.v_min;
-  f.pitch_mm = size_mm / (fitted - 1);
-  f.mm_per_unit = f.pitch_mm / f.grid.pitch;
-  return f;
-}
 
 // body(begin, end) over contiguous bands of [0, n) on the current executor's workers (at most
 // `threads`, 0 = no limit); every sample's result depends on that sample alone, so the split
@@ -118,7 +84,10 @@ Result<MeshReliefResult> make_mesh_relief(const Mesh& mesh, const MeshReliefOpti
   if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after smoothing");
 
   // §4.3: heights along the view.
-  auto fit = fit_grid(view_extent(sharp, *frame), o);
+  auto fit = fit_view_grid(view_extent(sharp, *frame), {.width_mm = o.width_mm,
+                                                        .height_mm = o.height_mm,
+                                                        .pitch_mm = o.pitch_mm,
+                                                        .max_megasamples = o.max_megasamples});
   if (!fit) return std::unexpected(fit.error());
   const DepthBuffer depth = render_depth(sharp, mesh.triangles, *frame, fit->grid, o.threads);
   if (o.cancel.cancelled()) return fail(ErrorCode::cancelled, "cancelled after the z-buffer");

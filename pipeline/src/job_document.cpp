@@ -103,7 +103,10 @@ Result<JobDocument> job_document_from_json(const json& doc, const DocumentOption
   std::vector<Error> cam_problems;
   if (kind != InputKind::gcode) {
     if (auto relief = detail::read_relief_spec(doc, own)) out.relief = *relief;
-    if (auto mesh = detail::read_mesh_relief_spec(doc, own)) out.mesh_relief = *mesh;
+    if (auto mesh = detail::read_mesh_relief_spec(doc, own)) {
+      out.mesh_relief = mesh->options;
+      out.mesh_sunken = mesh->sunken;
+    }
     if (!options.tools) return fail(ErrorCode::internal, "parse_job_document needs a tool library");
     auto job = cam::parse_job_spec(doc, *options.tools, options.source, &cam_problems, daemon_keys);
     if (job)

@@ -22,9 +22,16 @@ void add_problem(std::vector<Error>& problems, std::string_view section, const s
 // "bas_relief.<name>") to `problems`; nullopt when there was one.
 std::optional<ReliefSpec> read_relief_spec(const nlohmann::json& doc, std::vector<Error>& problems);
 
-// Reads doc["mesh_relief"] (absent = defaults) onto MeshReliefOptions, likewise (field
-// "mesh_relief.<name>"; view and up as "+z", "-x", ... or "AZ,EL" in degrees).
-std::optional<MeshReliefOptions> read_mesh_relief_spec(const nlohmann::json& doc,
+struct MeshReliefSection {
+  MeshReliefOptions options;             // kind bas or high (and the welding tolerance)
+  std::optional<MeshSunkenSpec> sunken;  // kind sunken-lines or sunken
+};
+
+// Reads doc["mesh_relief"] (absent = defaults) onto MeshReliefOptions or, for the sunken kinds,
+// MeshSunkenSpec, likewise (field "mesh_relief.<name>"; view and up as "+z", "-x", ... or "AZ,EL"
+// in degrees). A key of the other family of kinds (lambda with sunken, crease_deg with bas) is a
+// problem, not ignored.
+std::optional<MeshReliefSection> read_mesh_relief_spec(const nlohmann::json& doc,
                                                        std::vector<Error>& problems);
 
 }  // namespace basso::pipeline::detail

@@ -49,6 +49,7 @@ Result<Heightfield> make_relief(const GenerationRequest& request, const pipeline
     auto relief =
         pipeline::mesh_relief_stage({.model = request.input.string(),
                                      .options = doc.mesh_relief,
+                                     .sunken = doc.mesh_sunken,
                                      .load = {.max_bytes = request.limits.max_mesh_bytes,
                                               .max_triangles = request.limits.max_mesh_triangles},
                                      .max_megapixels = request.limits.max_megapixels},

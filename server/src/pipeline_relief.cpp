@@ -41,6 +41,17 @@ void mesh_relief_report(const pipeline::MeshReliefStage& stage, json& report) {
   r["depth_mm"] = relief.depth_mm;
   r["sf"] = relief.sf;
   r["model_depth_mm"] = relief.model_depth_mm;
+  if (const auto& sunken = stage.sunken) {  // the sunken kinds: their drawing and energies
+    r["kind"] = std::string(pipeline::to_string(sunken->kind));
+    const auto& shown = sunken->shown;
+    r["lines"] = {{"contour", shown[static_cast<int>(MeshLineKind::contour)]},
+                  {"boundary", shown[static_cast<int>(MeshLineKind::boundary)]},
+                  {"crease", shown[static_cast<int>(MeshLineKind::crease)]},
+                  {"suggestive", shown[static_cast<int>(MeshLineKind::suggestive)]}};
+    json energies = json::array();
+    for (const SunkenEnergies& e : sunken->energies) energies.push_back(e.total);
+    r["energies"] = std::move(energies);
+  }
   report["relief"] = std::move(r);
   const MeshReport& m = stage.mesh;
   report["mesh"] = {{"triangles", m.triangles},

@@ -30,8 +30,11 @@ export function mount(root, store) {
                  h('option', {value: 'heightmap'}, 'depth map (bright = near)'),
                  h('option', {value: 'mesh'}, '3D model (STL, OBJ, PLY, OFF)'), h('option', {value: 'gcode'}, 'G-code'));
   // Mesh jobs only (mesh_relief): the view points from the model to the viewer; bas relief
-  // (SF 0.02) or high relief (SF 0.6: empty depth = SF × the model's depth along the view).
-  const meshKind = h('select', {}, h('option', {value: 'bas'}, 'bas relief'), h('option', {value: 'high'}, 'high relief'));
+  // (SF 0.02) or high relief (SF 0.6: empty depth = SF × the model's depth along the view), or a
+  // sunken relief below the stock top: engraved lines or smooth (depth = the deepest cut).
+  const meshKind = h('select', {}, h('option', {value: 'bas'}, 'bas relief'), h('option', {value: 'high'}, 'high relief'),
+                     h('option', {value: 'sunken-lines'}, 'sunken: engraved lines'),
+                     h('option', {value: 'sunken'}, 'sunken: smooth'));
   const view = h('input', {type: 'text', list: 'views', value: '+z', placeholder: '+z, -x, … or AZ,EL'});
   const up = h('input', {type: 'text', list: 'views', placeholder: 'automatic'});
   const views = h('datalist', {id: 'views'}, ['+z', '-z', '+x', '-x', '+y', '-y', '0,45'].map((v) => h('option', {value: v})));

@@ -1,8 +1,15 @@
 // Mesh jobs over real HTTP: a 3D model (STL, OBJ, PLY, OFF by content type or extension) runs
 // relief → toolpath → dry run like a picture; every bad model is a 4xx with a JSON error naming
 // the problem, and the daemon keeps serving.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "basso/core/heightmap_io.h"
 
 #include "server/daemon_fixture.h"
 #include "support/mesh_fixtures.h"
@@ -52,6 +59,56 @@ TEST_F(ApiMeshJobs, StlJobRunsReliefToolpathAndDryRun) {
   for (const char* file : {"relief.png", "relief.stl", "preview.png", "program.nc", "carved.png"})
     EXPECT_EQ(call("GET", "/api/jobs/" + std::to_string(id) + "/files/" + file).status, 200)
         << file;
+}
+
+// Issue 15: the sunken kinds run relief → toolpath → dry run like a bas relief; the relief's
+// background is exactly 0 (the uncut stock top) and everything is <= 0.
+TEST_F(ApiMeshJobs, SunkenKindsRunReliefToolpathAndDryRun) {
+  const std::string model = basso::test::stl_binary(basso::test::torus(2.0, 0.6, 48, 24));
+  for (const char* kind : {"sunken-lines", "sunken"}) {
+    SCOPED_TRACE(kind);
+    auto created = submit(model, "model/stl", "torus.stl",
+                          spec(std::string(R"({"kind": ")") + kind +
+                               R"(", "width_mm": 40, "pitch_mm": 0.25, "depth_mm": 1.5})"));
+    ASSERT_EQ(created.status, 201) << created.body;
+    const std::string job = "/api/jobs/" + std::to_string(json_of(created)["id"].get<int>());
+    auto ready = wait_state(json_of(created)["id"], "ready", std::chrono::seconds(120));
+    ASSERT_EQ(ready["state"], "ready") << ready.dump();
+    auto report = json_of(call("GET", job + "/files/report.json"));
+    EXPECT_EQ(report["relief"]["kind"], kind);
+    EXPECT_EQ(report["relief"]["depth_mm"], 1.5);
+    EXPECT_GT(report["relief"]["lines"]["contour"].get<int>(), 0) << report.dump();
+    EXPECT_LE(report["relief"]["z_max_mm"].get<double>(), 0.0);
+    EXPECT_GE(report["relief"]["z_min_mm"].get<double>(), -1.5 - 1e-4);
+    EXPECT_TRUE(report.contains("dry_run")) << report.dump();
+    // The relief itself, as written: the corners (background) at exactly 0, nothing above.
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("basso-sunken-job-" + std::to_string(::getpid()) + "-" + kind);
+    std::filesystem::create_directories(dir);
+    for (const char* file : {"relief.png", "relief.json"}) {
+      auto r = call("GET", job + "/files/" + file);
+      ASSERT_EQ(r.status, 200) << file;
+      std::ofstream(dir / file, std::ios::binary) << r.body;
+    }
+    auto relief = load_heightmap((dir / "relief.png").string());
+    std::filesystem::remove_all(dir);
+    ASSERT_TRUE(relief) << relief.error().to_string();
+    EXPECT_EQ(relief->heights.front(), 0.0f);
+    EXPECT_EQ(relief->heights.back(), 0.0f);
+    EXPECT_LE(*std::max_element(relief->heights.begin(), relief->heights.end()), 0.0f);
+    EXPECT_EQ(call("GET", job + "/files/program.nc").status, 200);
+  }
+}
+
+TEST_F(ApiMeshJobs, ABadSunkenOptionIsRefusedWithItsField) {
+  const std::string model = basso::test::obj_text(basso::test::icosphere(1));
+  auto kind = submit(model, "model/obj", "a.obj", spec(R"({"kind": "intaglio"})"));
+  expect_refused(kind, "bas, high, sunken-lines or sunken");
+  EXPECT_EQ(json_of(kind)["error"]["field"], "mesh_relief.kind");
+  auto crease =
+      submit(model, "model/obj", "a.obj", spec(R"({"kind": "sunken-lines", "crease_deg": 0})"));
+  expect_refused(crease, "(0, 180)");
+  EXPECT_EQ(json_of(crease)["error"]["field"], "mesh_relief.crease_deg");
 }
 
 TEST_F(ApiMeshJobs, ObjPlyAndOffByTypeOrExtension) {
@@ -121,13 +178,18 @@ TEST_F(ApiMeshJobs, EveryBadModelIsRefusedWithItsReason) {
 
 TEST_F(ApiMeshJobs, AViewThatSeesNothingFailsTheJobAndTheDaemonGoesOn) {
   const std::string plate = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
-  auto r = submit(plate, "model/obj", "plate.obj", spec(R"({"view": "+x", "width_mm": 40})"));
-  ASSERT_EQ(r.status, 201) << r.body;
-  auto failed = wait_state(json_of(r)["id"], "failed", std::chrono::seconds(60));
-  ASSERT_EQ(failed["state"], "failed") << failed.dump();
-  EXPECT_NE(failed["error"]["message"].get<std::string>().find("the view sees nothing"),
-            std::string::npos)
-      << failed.dump();
+  for (const char* kind : {"bas", "sunken-lines", "sunken"}) {
+    SCOPED_TRACE(kind);
+    auto r =
+        submit(plate, "model/obj", "plate.obj",
+               spec(std::string(R"({"view": "+x", "width_mm": 40, "kind": ")") + kind + "\"}"));
+    ASSERT_EQ(r.status, 201) << r.body;
+    auto failed = wait_state(json_of(r)["id"], "failed", std::chrono::seconds(60));
+    ASSERT_EQ(failed["state"], "failed") << failed.dump();
+    EXPECT_NE(failed["error"]["message"].get<std::string>().find("the view sees nothing"),
+              std::string::npos)
+        << failed.dump();
+  }
   auto next = submit(test::square_program(), "text/x-gcode", "a.nc", R"({"dry_run": true})");
   EXPECT_EQ(wait_state(json_of(next)["id"], "ready")["state"], "ready");
 }

@@ -192,6 +192,10 @@ class WebPageTest(PageTest):
         self.assertEqual(self.css("#kind")[0].get_property("value"), "mesh", "a .stl file is a 3D model")
         self.assertTrue(self.css("#mesh-view")[0].is_displayed(), "mesh fields shown for a model")
         from selenium.webdriver.support.ui import Select
+        Select(self.css("#mesh-kind")[0]).select_by_value("sunken-lines")
+        self.assertNotEqual(self.css("#depth")[0].get_property("value"), "", "sunken: the deepest cut")
+        sunken = json.loads(self.css("#spec")[0].get_property("value"))["mesh_relief"]
+        self.assertEqual(sunken["kind"], "sunken-lines", "the kind reaches the spec")
         Select(self.css("#mesh-kind")[0]).select_by_value("high")
         self.assertEqual(self.css("#depth")[0].get_property("value"), "", "high relief: depth from SF")
         for field, value in (("width", "24"), ("stepover", "1.2"), ("mesh-view", "0,80")):

@@ -14,6 +14,7 @@
 #include "basso/cam/job_spec.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
+#include "basso/core/mesh_lines.h"
 #include "basso/core/mesh_relief.h"
 #include "basso/core/resample.h"
 
@@ -33,6 +34,24 @@ struct ReliefSpec {
   bool tool_aware = true;
 };
 
+// The sunken kinds of the "mesh_relief" section (Wang 2011 ch. 5; core's mesh_lines.h and
+// sunken_relief.h), as `basso relief MODEL --kind sunken-lines|sunken`: the model's line drawing
+// engraved depth_mm deep (sunken-lines, §5.4), or the smooth sunken relief of its z-buffer with the
+// drawing cut in (sunken, §5.5). Background exactly 0 (the stock top), everything <= 0.
+enum class MeshSunkenKind {
+  lines,   // "sunken-lines"
+  smooth,  // "sunken"
+};
+std::string_view to_string(MeshSunkenKind kind);  // "sunken-lines", "sunken"
+
+struct MeshSunkenSpec {
+  MeshSunkenKind kind = MeshSunkenKind::lines;
+  double depth_mm = 2.0;  // mesh_relief.depth_mm: the deepest cut, mm, (0, 1000]; default 2
+  // view, up, width_mm, height_mm, pitch_mm and the line keys of the section (crease_deg,
+  // suggestive_threshold, smoothing_passes, stroke_width_px, contours, creases, suggestive).
+  MeshLineOptions lines;
+};
+
 // The top-level keys that belong to the daemon, not to the cam job spec, in document order.
 inline constexpr std::string_view daemon_keys[] = {"machine",    "name",       "dry_run",
                                                    "input_kind", "bas_relief", "mesh_relief"};
@@ -44,6 +63,9 @@ struct JobDocument {
   std::optional<InputKind> input_kind;  // "input_kind": what the input file is
   ReliefSpec relief;                    // "bas_relief" (absent = defaults)
   MeshReliefOptions mesh_relief;  // "mesh_relief" (absent = defaults; view/up "+z" or "AZ,EL")
+  // "mesh_relief" with kind "sunken-lines" or "sunken": the sunken relief to make instead of a bas
+  // or high one (mesh_relief then only gives the welding tolerance, mesh_relief.clean).
+  std::optional<MeshSunkenSpec> mesh_sunken;
   std::optional<cam::JobSpec> toolpath;  // everything else, tools resolved; absent for G-code input
   std::vector<std::string> present_daemon_keys;  // which daemon_keys the text had, in that order
 };

@@ -5,7 +5,9 @@
 // reports its progress. They write no files: the front ends decide the artifacts (bassod's job
 // directory, `basso toolpath -o`).
 
+#include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,7 +23,9 @@
 #include "basso/core/heightfield.h"
 #include "basso/core/mesh_clean.h"
 #include "basso/core/mesh_io.h"
+#include "basso/core/mesh_lines.h"
 #include "basso/core/mesh_relief.h"
+#include "basso/core/sunken_relief.h"
 #include "basso/pipeline/job_document.h"
 
 namespace basso::pipeline {
@@ -56,21 +60,35 @@ struct ReliefStage {
 Result<ReliefStage> relief_stage(const ReliefInput& input, const StageControl& control = {});
 
 struct MeshReliefInput {
-  std::string model;             // path of the STL, OBJ, PLY or OFF file
-  MeshReliefOptions options;     // the document's mesh_relief section
-  MeshLoadOptions load;          // byte and triangle limits
-  double max_megapixels = 64.0;  // grid size limit
+  std::string model;          // path of the STL, OBJ, PLY or OFF file
+  MeshReliefOptions options;  // the document's mesh_relief section (options.clean: welding)
+  std::optional<MeshSunkenSpec> sunken;  // the document's mesh_sunken: a sunken relief instead
+  MeshLoadOptions load;                  // byte and triangle limits
+  double max_megapixels = 64.0;          // grid size limit
+};
+
+// What the sunken kinds add to the stage's report.
+struct MeshSunkenReport {
+  MeshSunkenKind kind = MeshSunkenKind::lines;
+  std::array<std::size_t, kMeshLineKinds> shown{};  // visible line pieces per MeshLineKind
+  std::vector<SunkenEnergies> energies;  // smooth: per outer step, non-increasing; lines: none
 };
 
 struct MeshReliefStage {
-  MeshReliefResult relief;  // the heightfield, its depth, sf and CG iterations
-  MeshReport mesh;          // the model's counts after cleaning (triangles, welds, boundaries, ...)
-  double decode_s = 0.0;    // read, parse and weld, wall seconds
+  // The heightfield, its depth, sf and CG iterations. Sunken kinds: field in [−depth_mm, 0] with
+  // the background exactly 0, model_depth_mm the figure's depth along the view, sf 0.
+  MeshReliefResult relief;
+  MeshReport mesh;        // the model's counts after cleaning (triangles, welds, boundaries, ...)
+  double decode_s = 0.0;  // read, parse and weld, wall seconds
   double relief_s = 0.0;
+  std::optional<MeshSunkenReport> sunken;  // set for the sunken kinds
 };
 
 // Loads and cleans the model (clean_mesh) and makes its relief by 3D unsharp masking
-// (make_mesh_relief, Wang 2011 ch. 4).
+// (make_mesh_relief, Wang 2011 ch. 4) or, with input.sunken, its sunken relief (ch. 5: the line
+// drawing, then engraved_line_relief or smooth_sunken_relief). Errors besides the loaders':
+// bad_format "the view sees nothing" (no figure from this view) and "the line drawing is empty"
+// (sunken-lines with no visible line).
 Result<MeshReliefStage> mesh_relief_stage(const MeshReliefInput& input,
                                           const StageControl& control = {});
 
