@@ -44,7 +44,7 @@ std::vector<std::set<std::uint32_t>> one_rings(const Mesh& m) {
   return ring;
 }
 
-// The vertices within `rings` edges of v (v included).
+// The vertices within `rings` edges of v, v first: CGAL's jet is centred on the first point.
 std::vector<std::uint32_t> k_ring(const std::vector<std::set<std::uint32_t>>& ring, std::uint32_t v,
                                   int rings) {
   std::set<std::uint32_t> seen{v};
@@ -56,7 +56,10 @@ std::vector<std::uint32_t> k_ring(const std::vector<std::set<std::uint32_t>>& ri
         if (seen.insert(w).second) next.push_back(w);
     front = std::move(next);
   }
-  return {seen.begin(), seen.end()};
+  std::vector<std::uint32_t> out{v};
+  for (std::uint32_t u : seen)
+    if (u != v) out.push_back(u);
+  return out;
 }
 
 struct Principal {
@@ -112,13 +115,13 @@ struct Agreement {
   double median = 0, p95 = 0;  // of max_i |k_i(basso) − k_i(CGAL)| / scale over the vertices
 };
 
-// Vertices whose 3-ring stays `rings` away from the border (none on a closed mesh).
+// The agreement over the vertices with use[v] (on the bump: those whose 3-ring has no border).
 Agreement compare_with_jets(const Mesh& m, double scale, const std::vector<bool>& use) {
   const auto ring = one_rings(m);
   const std::vector<VertexCurvature> ours = vertex_curvatures(m);
   std::vector<double> err;
   for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
-    if (!use[v]) continue;
+    if (!use[v] || v % 3 != 0) continue;  // a third of the vertices: the fits dominate the time
     const Principal jet = jet_fit(m, k_ring(ring, v, 3), ours[v].normal);
     err.push_back(std::max(std::abs(ours[v].k1 - jet.k1), std::abs(ours[v].k2 - jet.k2)) / scale);
   }
@@ -126,6 +129,15 @@ Agreement compare_with_jets(const Mesh& m, double scale, const std::vector<bool>
   EXPECT_GT(err.size(), 100u);
   return {err[err.size() / 2], err[err.size() * 95 / 100]};
 }
+
+// Tolerances, relative to the model's largest curvature: the two estimators agree to a median of
+// 0.02–0.14 % and a 95th percentile of 0.03–0.17 % on these meshes (measured); both converge with
+// the edge length h on smooth surfaces (the degree-4 jet as h⁴, Cazals & Pouget 2005; basso's is
+// within 0.05 % median of the analytic curvatures of the 160 × 48 torus), so what remains is
+// discretisation error. 0.5 % / 1 % leave a 3–6× margin for the random radii, rotations
+// and float vertices, and still fail a wrong sign convention, swapped principal directions, or a
+// jet not centred on its vertex (7 % median here: the bug this test caught in its own first draft).
+constexpr double kMedian = 0.005, kP95 = 0.01;
 
 TEST(MeshFeaturesCgal, CurvaturesMatchJetFittingOnASphereOfRandomRadius) {
   std::mt19937 rng(1504);
@@ -135,11 +147,11 @@ TEST(MeshFeaturesCgal, CurvaturesMatchJetFittingOnASphereOfRandomRadius) {
     const Mesh m = rotated(test::icosphere(4, r), rng);
     const Agreement a = compare_with_jets(m, 1 / r, std::vector<bool>(m.vertices.size(), true));
     std::printf("sphere R %.3g: median %.4f, p95 %.4f\n", r, a.median, a.p95);
-    EXPECT_LE(a.median, 0.02) << "R " << r;
-    EXPECT_LE(a.p95, 0.05) << "R " << r;
+    EXPECT_LE(a.median, kMedian) << "R " << r;
+    EXPECT_LE(a.p95, kP95) << "R " << r;
     for (const VertexCurvature& c : vertex_curvatures(m)) {  // and the truth: k1 = k2 = 1/R
-      EXPECT_NEAR(c.k1 * r, 1.0, 0.05);
-      EXPECT_NEAR(c.k2 * r, 1.0, 0.05);
+      EXPECT_NEAR(c.k1 * r, 1.0, 0.02);
+      EXPECT_NEAR(c.k2 * r, 1.0, 0.02);
     }
   }
 }
@@ -152,8 +164,8 @@ TEST(MeshFeaturesCgal, CurvaturesMatchJetFittingOnARandomTorus) {
     const Mesh m = rotated(test::torus(R, r, 160, 48), rng);
     const Agreement a = compare_with_jets(m, 1 / r, std::vector<bool>(m.vertices.size(), true));
     std::printf("torus R %.3g r %.3g: median %.4f, p95 %.4f\n", R, r, a.median, a.p95);
-    EXPECT_LE(a.median, 0.02);
-    EXPECT_LE(a.p95, 0.05);
+    EXPECT_LE(a.median, kMedian);
+    EXPECT_LE(a.p95, kP95);
   }
 }
 
@@ -169,8 +181,8 @@ TEST(MeshFeaturesCgal, CurvaturesMatchJetFittingOnARandomGaussianBump) {
       for (int i = 0; i < n; ++i) use[j * n + i] = std::min({i, j, n - 1 - i, n - 1 - j}) >= 4;
     const Agreement a = compare_with_jets(m, h / (s * s), use);  // |κ| <= h/σ² at the top
     std::printf("bump h %.3g s %.3g: median %.4f, p95 %.4f\n", h, s, a.median, a.p95);
-    EXPECT_LE(a.median, 0.02);
-    EXPECT_LE(a.p95, 0.05);
+    EXPECT_LE(a.median, kMedian);
+    EXPECT_LE(a.p95, kP95);
   }
 }
 
