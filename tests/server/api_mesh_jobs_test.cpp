@@ -82,16 +82,16 @@ TEST_F(ApiMeshJobs, SunkenKindsRunReliefToolpathAndDryRun) {
     EXPECT_GE(report["relief"]["z_min_mm"].get<double>(), -1.5 - 1e-4);
     EXPECT_TRUE(report.contains("dry_run")) << report.dump();
     // The relief itself, as written: the corners (background) at exactly 0, nothing above.
-    const auto dir = std::filesystem::temp_directory_path() /
+    const auto files = std::filesystem::temp_directory_path() /
                      ("basso-sunken-job-" + std::to_string(::getpid()) + "-" + kind);
-    std::filesystem::create_directories(dir);
+    std::filesystem::create_directories(files);
     for (const char* file : {"relief.png", "relief.json"}) {
       auto r = call("GET", job + "/files/" + file);
       ASSERT_EQ(r.status, 200) << file;
-      std::ofstream(dir / file, std::ios::binary) << r.body;
+      std::ofstream(files / file, std::ios::binary) << r.body;
     }
-    auto relief = load_heightmap((dir / "relief.png").string());
-    std::filesystem::remove_all(dir);
+    auto relief = load_heightmap((files / "relief.png").string());
+    std::filesystem::remove_all(files);
     ASSERT_TRUE(relief) << relief.error().to_string();
     EXPECT_EQ(relief->heights.front(), 0.0f);
     EXPECT_EQ(relief->heights.back(), 0.0f);
