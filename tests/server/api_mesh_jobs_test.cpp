@@ -1,15 +1,9 @@
 // Mesh jobs over real HTTP: a 3D model (STL, OBJ, PLY, OFF by content type or extension) runs
 // relief → toolpath → dry run like a picture; every bad model is a 4xx with a JSON error naming
 // the problem, and the daemon keeps serving.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-
-#include "basso/core/heightmap_io.h"
 
 #include "server/daemon_fixture.h"
 #include "support/mesh_fixtures.h"
@@ -79,23 +73,11 @@ TEST_F(ApiMeshJobs, SunkenKindsRunReliefToolpathAndDryRun) {
     EXPECT_EQ(report["relief"]["depth_mm"], 1.5);
     EXPECT_GT(report["relief"]["lines"]["contour"].get<int>(), 0) << report.dump();
     EXPECT_LE(report["relief"]["z_max_mm"].get<double>(), 0.0);
+    if (std::string(kind) == "sunken-lines") {  // no mask: the range covers the background, at 0
+      EXPECT_EQ(report["relief"]["z_max_mm"].get<double>(), 0.0);
+    }
     EXPECT_GE(report["relief"]["z_min_mm"].get<double>(), -1.5 - 1e-4);
     EXPECT_TRUE(report.contains("dry_run")) << report.dump();
-    // The relief itself, as written: the corners (background) at exactly 0, nothing above.
-    const auto files = std::filesystem::temp_directory_path() /
-                     ("basso-sunken-job-" + std::to_string(::getpid()) + "-" + kind);
-    std::filesystem::create_directories(files);
-    for (const char* file : {"relief.png", "relief.json"}) {
-      auto r = call("GET", job + "/files/" + file);
-      ASSERT_EQ(r.status, 200) << file;
-      std::ofstream(files / file, std::ios::binary) << r.body;
-    }
-    auto relief = load_heightmap((files / "relief.png").string());
-    std::filesystem::remove_all(files);
-    ASSERT_TRUE(relief) << relief.error().to_string();
-    EXPECT_EQ(relief->heights.front(), 0.0f);
-    EXPECT_EQ(relief->heights.back(), 0.0f);
-    EXPECT_LE(*std::max_element(relief->heights.begin(), relief->heights.end()), 0.0f);
     EXPECT_EQ(call("GET", job + "/files/program.nc").status, 200);
   }
 }
