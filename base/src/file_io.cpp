@@ -104,6 +104,7 @@ std::filesystem::path temp_path_for(const std::filesystem::path& path, std::stri
 Result<void> write_durably(const std::vector<std::filesystem::path>& paths,
                            const TempWriter& write) {
   std::vector<std::filesystem::path> temps;
+  temps.reserve(paths.size());
   const std::string tag = unique_tag();
   for (const auto& p : paths) temps.push_back(temp_path_for(p, tag));
   auto fail_with = [&](Error e) -> Result<void> {

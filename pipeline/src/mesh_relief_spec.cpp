@@ -5,6 +5,7 @@
 #include <span>
 #include <string_view>
 
+#include "basso/base/json_fields.h"
 #include "basso/core/zbuffer.h"
 #include "relief_spec.h"
 
@@ -138,25 +139,19 @@ std::optional<MeshReliefSection> read_mesh_relief_spec(const json& doc,
                                                      {"weld_tolerance", &o.clean.weld_tolerance}};
   if (section->contains("height_mm") && !section->contains("width_mm")) o.width_mm = 0;
   std::optional<MeshSunkenKind> sunken;
-  for (const auto& [key, value] : section->items()) {
-    bool known = one_of(key, kSunkenOnly);  // read by sunken_spec
-    for (const auto& [name, target] : numbers)
-      if (key == name) {
-        known = true;
-        if (!value.is_number())
-          add(problems, key, "must be a number");
-        else
-          *target = value.get<double>();
-      }
-    if (key == "kind" || key == "method" || key == "view" || key == "up") {
-      known = true;
-      if (!value.is_string())
-        add(problems, key, "must be a string");
-      else
-        read_choice(key, value.get<std::string>(), o, sunken, problems);
-    }
-    if (!known) add(problems, key, "unknown mesh relief option (see docs/api.md)");
+  std::vector<std::string_view> known(std::begin(kSunkenOnly), std::end(kSunkenOnly));
+  for (const auto& [name, target] : numbers) {
+    json_fields::read_number(*section, name, "mesh_relief", *target, problems);
+    known.emplace_back(name);
   }
+  for (const char* key : {"kind", "method", "view", "up"}) {
+    std::string value;
+    if (json_fields::read_string(*section, key, "mesh_relief", value, problems))
+      read_choice(key, value, o, sunken, problems);
+    known.emplace_back(key);
+  }
+  json_fields::unknown_keys(*section, "mesh_relief", known, problems,
+                            "unknown mesh relief option (see docs/api.md)");
   if (!(o.clean.weld_tolerance >= 0 && o.clean.weld_tolerance <= 1e-2))
     add(problems, "weld_tolerance", "must be in [0, 0.01]");
   if (problems.size() > before) return std::nullopt;
