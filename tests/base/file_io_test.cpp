@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 TEST(ReadWholeFile, ReturnsTheBytesOfAFileEmptyOrNot) {
   test::TempDir dir;
-  const std::string bytes = std::string("G0 X1\n\0binary\xff", 15);
+  const std::string bytes = std::string("G0 X1\n\0binary\xff", 14);
   { std::ofstream(dir.path() / "a.nc", std::ios::binary) << bytes; }
   { std::ofstream(dir.path() / "empty.nc", std::ios::binary); }
   EXPECT_EQ(read_whole_file(dir.path() / "a.nc").value(), bytes);
@@ -51,6 +51,7 @@ TEST(WriteDurably, ConcurrentWritersOfOnePathEachLeaveAWholeFileAndNoTemporary) 
   test::TempDir dir;
   const fs::path target = dir.path() / "relief.stl";
   std::vector<std::thread> writers;
+  writers.reserve(4);
   for (int w = 0; w < 4; ++w)
     writers.emplace_back([&, w] {
       const std::string bytes(200'000 + w, static_cast<char>('a' + w));
