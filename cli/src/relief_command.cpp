@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "args.h"
-#include "model_options.h"
 #include "basso/cam/relief_tool.h"
 #include "basso/cam/tool_library.h"
 #include "basso/core/bas_relief.h"
@@ -22,6 +21,7 @@
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 #include "mesh_cli.h"
+#include "model_options.h"
 #include "relief_sunken.h"
 
 namespace basso::cli {

@@ -1,8 +1,8 @@
 // The dry-run artifacts of LibraryPipeline, and the daemon's tool library.
+#include "basso/base/file_io.h"
 #include "basso/cam/simulate/dry_run_output.h"
 #include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
-#include "basso/base/file_io.h"
 #include "pipeline_stages.h"
 
 namespace basso::server {

@@ -98,8 +98,8 @@ TEST(JobDocument, EveryReliefAndMeshReliefOptionReachesItsOptions) {
   EXPECT_EQ(m.clean.weld_tolerance, 0.001);
   auto bad = parse(R"("mesh_relief": {"kind": "deep", "view": 3}, )" + std::string(kOps));
   ASSERT_FALSE(bad);
-  for (const char* line :
-       {"\n  mesh_relief.kind must be bas, high, sunken-lines or sunken", "\n  mesh_relief.view must be a string"})
+  for (const char* line : {"\n  mesh_relief.kind must be bas, high, sunken-lines or sunken",
+                           "\n  mesh_relief.view must be a string"})
     EXPECT_NE(bad.error().message.find(line), std::string::npos)
         << line << " in " << bad.error().message;
 }

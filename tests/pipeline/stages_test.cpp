@@ -79,9 +79,8 @@ TEST(ToolpathStage, IsPlanJobAndTheWriterAndReportsProgress) {
 TEST(DryRunStage, CarvesTheStockWherePlanJobPlacedTheRelief) {
   // "z": "table" is the regression: the dry run started the tool at work Z 0, the table, so its
   // first move cut through the stock and the report showed a gouge of about its thickness.
-  for (const char* origin :
-       {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})",
-        R"("origin": {"xy": "center", "z": "table"})"}) {
+  for (const char* origin : {R"("origin": {"xy": "lower_left"})", R"("origin": {"xy": "center"})",
+                             R"("origin": {"xy": "center", "z": "table"})"}) {
     const JobDocument doc = emblem_document(origin);
     auto relief = relief_stage(emblem_input(doc));
     ASSERT_TRUE(relief);

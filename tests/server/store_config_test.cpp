@@ -47,7 +47,8 @@ TEST(StoreConfig, RejectsBadStoreKeysNamingEachField) {
   ASSERT_FALSE(c);
   EXPECT_TRUE(has_error(c.error(), "node_name", "[A-Za-z0-9_-]")) << c.error().to_string();
   EXPECT_TRUE(has_error(c.error(), "store.kind", "'mysql' is not")) << c.error().to_string();
-  EXPECT_TRUE(has_error(c.error(), "store.colour", "is not a known field")) << c.error().to_string();
+  EXPECT_TRUE(has_error(c.error(), "store.colour", "is not a known field"))
+      << c.error().to_string();
 
   auto no_url =
       parse_config(R"({"store": {"kind": "postgres", "lease_ms": 10}})", dir.path(), "bassod.json");

@@ -12,8 +12,8 @@
 // survives a power cut. A failed write removes its temporaries and leaves an existing file as it
 // was.
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <string>
@@ -31,7 +31,6 @@ namespace basso {
 Result<std::string> read_whole_file(
     const std::filesystem::path& path, std::string_view what = "file",
     std::uint64_t max_bytes = std::numeric_limits<std::uint64_t>::max());
-
 
 // `relief.png` -> `relief.<tag>.png`: same directory and extension, so a writer that picks its
 // format or a sidecar's name from the path does the same for the temporary (relief.<tag>.png's
