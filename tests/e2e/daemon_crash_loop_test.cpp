@@ -57,24 +57,9 @@ std::string integrity_check(const fs::path& db) {
   return out;
 }
 
-std::string program_of(int moves) {
-  std::string p = "G21 G90\nM3 S12000\nG0 Z5\nG0 X0 Y0\nG1 Z-1 F600\n";
-  const char* corners[] = {"X10 Y0", "X10 Y10", "X0 Y10", "X0 Y0"};
-  for (int i = 0; i < moves; ++i) p += std::string("G1 ") + corners[i % 4] + " F1200\n";
-  return p + "G0 Z5\nM5\n";
-}
-
 class CrashLoop : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir.write("machines/slow.json",
-              R"({"name": "slow", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 40}})");
-    config = dir.write("bassod.json",
-                       R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
-        "profiles_dir": ")" BASSO_SOURCE_DIR
-                       R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
-                       R"(/config/tools.json", "workers": 1})");
-  }
+  void SetUp() override { config = write_slow_machine_config(dir); }
 
   json get(HttpClient& c, const std::string& target) {
     auto r = c.request("GET", target);
@@ -194,7 +179,7 @@ class CrashLoop : public ::testing::Test {
 
   server::test::TempDir dir;
   fs::path config;
-  const std::string program = program_of(200);
+  const std::string program = square_moves_program(200);
   const std::string emblem = slurp(BASSO_SOURCE_DIR "/examples/emblem.png");
   const std::string image_spec =
       R"({"machine": "slow", "bas_relief": {"width_mm": 40, "pitch_mm": 0.2, "depth_mm": 2},

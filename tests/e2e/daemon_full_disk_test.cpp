@@ -76,13 +76,7 @@ class DaemonFullDisk : public ::testing::Test {
   void SetUp() override {
     const char* opt = std::getenv("BASSO_FULL_DISK_TEST");
     if (opt && std::string(opt) == "off") GTEST_SKIP() << "BASSO_FULL_DISK_TEST=off: skipped";
-    dir.write("machines/slow.json",
-              R"({"name": "slow", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 40}})");
-    config = dir.write("bassod.json",
-                       R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
-        "profiles_dir": ")" BASSO_SOURCE_DIR
-                       R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
-                       R"(/config/tools.json", "workers": 1})");
+    config = write_slow_machine_config(dir);
   }
   json wait_settled(HttpClient& c, std::int64_t id) {
     json j;

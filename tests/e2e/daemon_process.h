@@ -16,6 +16,28 @@
 
 namespace basso::e2e {
 
+// The daemon the recovery, crash-loop and full-disk tests start: machines/slow.json (a simulated
+// GRBL at 40x real time, no baud delay) and bassod.json (loopback, data/ under `dir`, one worker)
+// written into `dir` (a TempDir); the config's path.
+template <class Dir>
+std::filesystem::path write_slow_machine_config(Dir& dir) {
+  dir.write("machines/slow.json",
+            R"({"name": "slow", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 40}})");
+  return dir.write("bassod.json",
+                   R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
+        "profiles_dir": ")" BASSO_SOURCE_DIR
+                   R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
+                   R"(/config/tools.json", "workers": 1})");
+}
+
+// A 10 mm square traced `moves` segments long at 1200 mm/min: a job that streams for a while.
+inline std::string square_moves_program(int moves) {
+  std::string p = "G21 G90\nM3 S12000\nG0 Z5\nG0 X0 Y0\nG1 Z-1 F600\n";
+  const char* corners[] = {"X10 Y0", "X10 Y10", "X0 Y10", "X0 Y0"};
+  for (int i = 0; i < moves; ++i) p += std::string("G1 ") + corners[i % 4] + " F1200\n";
+  return p + "G0 Z5\nM5\n";
+}
+
 class DaemonProcess {
  public:
   DaemonProcess(std::filesystem::path config, std::filesystem::path dir)

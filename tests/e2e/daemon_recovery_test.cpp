@@ -23,24 +23,9 @@ std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
-std::string long_program(int moves) {
-  std::string p = "G21 G90\nM3 S12000\nG0 Z5\nG0 X0 Y0\nG1 Z-1 F600\n";
-  const char* corners[] = {"X10 Y0", "X10 Y10", "X0 Y10", "X0 Y0"};
-  for (int i = 0; i < moves; ++i) p += std::string("G1 ") + corners[i % 4] + " F1200\n";
-  return p + "G0 Z5\nM5\n";
-}
-
 class DaemonRecovery : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir.write("machines/slow.json",
-              R"({"name": "slow", "transport": {"kind": "sim", "baud": 0, "sim_speedup": 40}})");
-    config = dir.write("bassod.json",
-                       R"({"listen": "127.0.0.1:0", "data_dir": "data", "machines_dir": "machines",
-        "profiles_dir": ")" BASSO_SOURCE_DIR
-                       R"(/config/machines", "tools_file": ")" BASSO_SOURCE_DIR
-                       R"(/config/tools.json", "workers": 1})");
-  }
+  void SetUp() override { config = write_slow_machine_config(dir); }
   HttpClient connect(int port) { return HttpClient(ServerUrl{"127.0.0.1", port}); }
   json get(HttpClient& c, const std::string& target) {
     auto r = c.request("GET", target);
@@ -77,7 +62,7 @@ class DaemonRecovery : public ::testing::Test {
 };
 
 TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine) {
-  const std::string program = long_program(300);
+  const std::string program = square_moves_program(300);
   std::int64_t id = 0;
   {
     DaemonProcess d(config, dir.path());
@@ -180,7 +165,7 @@ TEST_F(DaemonRecovery, SigtermWhileStreamingHoldsAndMarksTheJobInterrupted) {
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   auto c = connect(port);
-  const auto id = submit(c, long_program(300), "text/x-gcode", R"({"machine": "slow"})");
+  const auto id = submit(c, square_moves_program(300), "text/x-gcode", R"({"machine": "slow"})");
   wait_for(c, id, [](const json& j) { return j["state"] == "waiting"; });
   post(c, "/api/jobs/" + std::to_string(id) + "/start");
   wait_for(c, id, [](const json& x) { return x["lines_acked"] > 5; });
