@@ -84,7 +84,8 @@ class DaemonFullDisk : public ::testing::Test {
       auto r = c.request("GET", "/api/jobs/" + std::to_string(id));
       if (!r || r->status != 200) break;
       j = json::parse(r->body);
-      if (j["state"] != "queued" && j["state"] != "generating") break;
+      // ready is transient for a machine job (it moves on to waiting at once).
+      if (j["state"] != "queued" && j["state"] != "generating" && j["state"] != "ready") break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return j;
