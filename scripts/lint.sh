@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
-# Style and static checks (scripts/test.sh runs both):
+# Style and static checks:
 #   scripts/lint.sh format            clang-format --dry-run --Werror over every C++ file
 #   scripts/lint.sh tidy [BASE]       clang-tidy (.clang-tidy) on the .cpp files changed since BASE
 #                                     (a git revision), or on every .cpp file without BASE
+#   scripts/lint.sh tidy recent       the same, BASE read from scripts/tidy-clean-at: the commit at
+#                                     which the whole tree last passed clang-tidy (scripts/test.sh
+#                                     runs this, after the tests)
 #   scripts/lint.sh [BASE]            both
 # clang-tidy reads the compile database of build/sanitize or build/release (scripts/build.sh makes
 # them; BASSO_TIDY_DB=DIR picks one). It needs clang-tidy-19 (Debian 12's bookworm-updates;
 # deps.sh installs it): Debian 12's default clang-tidy is clang 14, which rejects libstdc++ 12's
 # std::expected of a non-trivial type ("attempt to use a deleted function"). Files that include
 # CGAL are left out: clang 19 rejects CGAL 5.5's boost/graph/iterator.h ("no member named
-# 'base'"). Tidy parses every file again (5-20 s of CPU each here, ~40 min for the 74 files one
-# session changed on a shared machine), and the tree is not tidy-clean yet, so CI runs only the
-# format check.
+# 'base'"). Tidy parses every file again (5-20 s of CPU each here; the whole tree is about an
+# hour of CPU), which is why the test run checks only what changed since the last whole-tree pass.
+# After a whole-tree run is clean, write that commit into scripts/tidy-clean-at.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -32,6 +35,14 @@ run_tidy() {
   fi
   [[ -n $db && -f $db/compile_commands.json ]] || { echo "lint: no compile_commands.json (run scripts/build.sh)" >&2; exit 2; }
   local files
+  if [[ $base == recent ]]; then
+    base=$(tr -d '[:space:]' <scripts/tidy-clean-at)
+    if ! git cat-file -e "$base^{commit}" 2>/dev/null; then
+      # A shallow clone lacks the history to diff against: say so rather than pass silently.
+      echo "lint: tidy base $base (scripts/tidy-clean-at) is not in this clone; a shallow clone?" >&2
+      exit 2
+    fi
+  fi
   if [[ -n $base && $base != all ]]; then
     git cat-file -e "$base^{commit}" 2>/dev/null ||
       { echo "lint: tidy base '$base' is not a commit of this clone (a shallow clone?)" >&2; exit 2; }
@@ -45,7 +56,10 @@ run_tidy() {
   local tidy=clang-tidy-19
   command -v $tidy >/dev/null || { echo "lint: $tidy is missing (scripts/deps.sh installs it)" >&2; exit 2; }
   # -Wno-unknown-warning-option: the database holds GCC's warning flags (-Wno-restrict, ...).
-  echo "$files" | xargs -P "$(nproc)" -n 4 $tidy -p "$db" --quiet --extra-arg=-Wno-unknown-warning-option
+  # -Wno-deprecated-declarations: clang 19 flags libstdc++ 12's own use of get_temporary_buffer
+  # inside std::stable_sort; the GCC build (-Werror) still reports any deprecated call of ours.
+  echo "$files" | xargs -P "$(nproc)" -n 4 $tidy -p "$db" --quiet \
+    --extra-arg=-Wno-unknown-warning-option --extra-arg=-Wno-deprecated-declarations
 }
 
 [[ $what == format || $what == all ]] && run_format

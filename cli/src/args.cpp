@@ -80,7 +80,7 @@ Result<ParsedArgs> ArgParser::parse(std::span<const std::string> args) const {
   ParsedArgs out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string a = expand(args[i]);
-    if (a.size() < 3 || a.rfind("--", 0) != 0) {
+    if (a.size() < 3 || !a.starts_with("--")) {
       out.positional.push_back(a);
       continue;
     }
@@ -129,7 +129,7 @@ bool ArgParser::asks_help(std::span<const std::string> args) const {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string a = expand(args[i]);
     if (a == "--help" || a == "-h") return true;
-    if (a.size() < 3 || a.rfind("--", 0) != 0 || a.find('=') != std::string::npos) continue;
+    if (a.size() < 3 || !a.starts_with("--") || a.find('=') != std::string::npos) continue;
     if (const Spec* spec = find(std::string_view(a).substr(2)); spec && spec->takes_value)
       ++i;  // skip its value
   }

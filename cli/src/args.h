@@ -25,6 +25,9 @@ struct ParsedArgs {
 
   bool has(const std::string& name) const { return values.count(name) || flags.count(name); }
   std::optional<std::string> get(const std::string& name) const;
+  // The value of an option known to be given (has() said so, or the parser requires it);
+  // asking for an absent one is a bug in the command and throws std::out_of_range.
+  const std::string& value(const std::string& name) const { return values.at(name); }
   // A finite number (or `fallback` when absent); the error names the option.
   Result<double> number(const std::string& name, double fallback) const;
   Result<int> integer(const std::string& name, int fallback) const;

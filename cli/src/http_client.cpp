@@ -22,7 +22,7 @@ Result<ServerUrl> parse_server_url(const std::string& url) {
     return fail(ErrorCode::invalid_argument,
                 "'" + url + "' is not a server URL like http://127.0.0.1:8080");
   };
-  if (url.rfind("http://", 0) != 0) return bad();
+  if (!url.starts_with("http://")) return bad();
   std::string rest = url.substr(7);
   rest = rest.substr(0, rest.find('/'));
   ServerUrl out;
@@ -192,7 +192,7 @@ Result<void> HttpClient::follow_events(
     if (!header_done) {
       auto end = pending.find("\r\n\r\n");
       if (end == std::string::npos) continue;
-      if (pending.rfind("HTTP/1.1 200", 0) != 0)
+      if (!pending.starts_with("HTTP/1.1 200"))
         return fail(ErrorCode::protocol_error,
                     "event stream refused: " + pending.substr(0, pending.find("\r\n")));
       pending.erase(0, end + 4);
@@ -206,9 +206,9 @@ Result<void> HttpClient::follow_events(
         if (!data.empty() && !on_event(type.empty() ? "message" : type, data)) return {};
         type.clear();
         data.clear();
-      } else if (line.rfind("event: ", 0) == 0) {
+      } else if (line.starts_with("event: ")) {
         type = line.substr(7);
-      } else if (line.rfind("data: ", 0) == 0) {
+      } else if (line.starts_with("data: ")) {
         data += line.substr(6);
       }
     }

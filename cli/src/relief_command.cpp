@@ -212,7 +212,7 @@ Error as_cli_error(Error e) {
       {"max_megapixels", "max-megapixels"},
       {"elevation_deg", "light-elevation-deg"},
       {"presmooth_sigma_px", "presmooth-px"}};
-  if (!e.field.empty() && e.field.rfind("--", 0) != 0) {
+  if (!e.field.empty() && !e.field.starts_with("--")) {
     std::string name = e.field;
     for (const auto& [field, option] : names)
       if (name == field) name = option;

@@ -50,7 +50,7 @@ Result<sim::GrblSimulatorOptions> sim_options(const ParsedArgs& a) {
   sim::GrblSimulatorOptions o;
   if (a.has("tcp")) {
     if (a.has("pty")) return fail(ErrorCode::invalid_argument, "give --pty or --tcp, not both");
-    const std::string text = *a.get("tcp");
+    const std::string text = a.value("tcp");
     auto colon = text.rfind(':');
     ParsedArgs port;
     port.values["tcp"] = colon == std::string::npos ? "" : text.substr(colon + 1);

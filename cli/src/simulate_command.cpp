@@ -70,7 +70,7 @@ ArgParser simulate_parser() {
 Result<std::vector<double>> numbers(const ParsedArgs& a, const std::string& name, char sep,
                                     std::size_t n) {
   std::vector<double> out;
-  std::stringstream s(*a.get(name));
+  std::stringstream s(a.value(name));
   std::string part;
   while (std::getline(s, part, sep)) {
     char* end = nullptr;
@@ -92,9 +92,9 @@ std::vector<std::string> tool_values(std::span<const std::string> args) {
     const std::string& t = args[i];
     if (t == "--tool" && i + 1 < args.size())
       out.push_back(args[++i]);
-    else if (t.rfind("--tool=", 0) == 0)
+    else if (t.starts_with("--tool="))
       out.push_back(t.substr(7));
-    else if (t.rfind("--", 0) == 0 && t.find('=') == std::string::npos && !kFlags.count(t))
+    else if (t.starts_with("--") && t.find('=') == std::string::npos && !kFlags.count(t))
       ++i;
   }
   return out;
@@ -222,7 +222,7 @@ std::string tools_used(const cam::DryRunReport& r) {
 }
 
 Result<Heightfield> load_target(const ParsedArgs& a) {
-  const std::string path = *a.get("target");
+  const std::string path = a.value("target");
   std::error_code ec;
   if (std::filesystem::exists(heightmap_sidecar_path(path), ec)) return load_heightmap(path);
   DepthImageOptions o;
@@ -257,7 +257,7 @@ Result<cam::DryRunOptions> dry_run_options(const ParsedArgs& a, bool has_target)
   o.stock.pitch_mm = *pitch, o.tolerance_mm = *tol, o.plunge_limit_mm = *plunge;
   o.use_target_grid = has_target && o.use_target_grid;
   if (a.has("machine")) {
-    auto m = cam::load_machine_profile(*a.get("machine"));
+    auto m = cam::load_machine_profile(a.value("machine"));
     if (!m) return std::unexpected(m.error());
     o.machine = *m;
     cam::Point3 origin{-m->travel_mm[0], -m->travel_mm[1], -m->travel_mm[2] + o.stock.thickness_mm};
@@ -357,7 +357,7 @@ int run_simulate(std::span<const std::string> args) {
   if (auto p = a.get("preview"))
     if (auto w = cam::write_carved_preview(report->stock, *p); !w)
       return report_error(kName, w.error());
-  if (auto p = a.get("error-map")) {
+  if (auto p = a.get("error-map"); p && target) {  // --error-map without --target: refused above
     auto img = cam::error_map_image(report->stock, *target, options->tolerance_mm);
     if (!img) return report_error(kName, img.error());
     if (auto w = cam::write_png(*img, *p); !w) return report_error(kName, w.error());

@@ -2,6 +2,7 @@
 // controller and prints a final report; the driver loop (keys, signals, progress bar, the
 // controller-error policy) is cli/stream_driver.h, shared with the Modbus branch
 // (--modbus-tcp / --modbus-rtu, stream_modbus.cpp).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -78,18 +79,18 @@ Result<std::unique_ptr<pr::ByteStream>> open_link(const ParsedArgs& a) {
   if (a.has("port") == a.has("tcp"))
     return fail(ErrorCode::invalid_argument, "give exactly one of --port DEV or --tcp HOST:PORT");
   if (a.has("tcp")) {
-    auto address = pr::parse_host_port(*a.get("tcp"));
+    auto address = pr::parse_host_port(a.value("tcp"));
     if (!address) return std::unexpected(address.error());
     return pr::connect_tcp(*address);
   }
   auto baud = a.integer("baud", 115200);
   if (!baud) return std::unexpected(baud.error());
   if (*baud <= 0) return fail(ErrorCode::invalid_argument, "--baud must be positive");
-  return pr::open_serial_port(*a.get("port"), {.baud = static_cast<unsigned>(*baud)});
+  return pr::open_serial_port(a.value("port"), {.baud = static_cast<unsigned>(*baud)});
 }
 
 std::string clock_text(double seconds) {
-  long s = static_cast<long>(seconds + 0.5);
+  const long s = std::lround(seconds);
   char text[32];
   std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
   return text;

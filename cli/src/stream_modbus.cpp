@@ -76,7 +76,7 @@ Result<mb::ModbusMasterOptions> options_from(const ParsedArgs& a) {
     if (!endpoint) return std::unexpected(endpoint.error());
     o.endpoint = *endpoint;
   } else {
-    o.endpoint = mb::modbus_rtu_endpoint(*a.get("modbus-rtu"), *baud, *unit);
+    o.endpoint = mb::modbus_rtu_endpoint(a.value("modbus-rtu"), *baud, *unit);
   }
   o.response_timeout = std::chrono::milliseconds(*timeout);
   o.max_attempts = *retries;

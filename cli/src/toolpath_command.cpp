@@ -207,7 +207,10 @@ Result<cam::JobSpec> job_from_document(std::string_view text, const std::string&
                  "(docs/job-spec.md)\n",
                  path.c_str(), list.c_str());
   }
-  return std::move(*doc->toolpath);
+  std::optional<cam::JobSpec>& toolpath = doc->toolpath;
+  if (!toolpath)  // parse_job_document gives every picture or model job one
+    return fail(ErrorCode::internal, "the job document has no toolpath part");
+  return std::move(*toolpath);
 }
 
 std::string clock_text(double seconds) {

@@ -131,7 +131,7 @@ Result<StlSummary> write_stl(const Heightfield& field, const std::string& path,
                              const StlOptions& options) {
   if (auto ok = check(field, options, path); !ok) return std::unexpected(ok.error());
   const auto [lo, hi] = std::ranges::minmax(field.heights);
-  const float base_z = static_cast<float>(lo - options.base_thickness_mm);
+  const auto base_z = static_cast<float>(lo - options.base_thickness_mm);
 
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (!file)
@@ -139,10 +139,9 @@ Result<StlSummary> write_stl(const Heightfield& field, const std::string& path,
                 std::string("cannot create the STL file: ") + std::strerror(errno), path);
   std::array<char, 80> header{};
   std::string text = options.header;
-  if (text.rfind("solid", 0) == 0) text = "basso " + text;
+  if (text.starts_with("solid")) text = "basso " + text;
   std::memcpy(header.data(), text.data(), std::min<std::size_t>(text.size(), header.size()));
-  const std::uint32_t count =
-      static_cast<std::uint32_t>(stl_triangle_count(field.rows, field.cols));
+  const auto count = static_cast<std::uint32_t>(stl_triangle_count(field.rows, field.cols));
   bool ok = std::fwrite(header.data(), 1, header.size(), file) == header.size() &&
             std::fwrite(&count, sizeof count, 1, file) == 1;
   TriangleWriter writer(file);

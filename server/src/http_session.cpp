@@ -5,6 +5,7 @@
 #include <chrono>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include <boost/asio.hpp>
@@ -55,7 +56,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   void read_header() {
-    parser_.emplace();
+    parser_ = std::make_unique<http::request_parser<http::string_body>>();
     prepare_parser(*parser_);
     // Idle keep-alive connections are closed after a minute; one past the connection cap gets
     // five seconds to say what it wants.
@@ -196,13 +197,14 @@ class Session : public std::enable_shared_from_this<Session> {
 
   template <class Response>
   void write(std::shared_ptr<Response> res, bool keep_alive) {
-    http::async_write(
-        stream_, *res,
-        [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
-          if (ec) return self->close_quietly(ec);
-          if (keep_alive) return self->read_header();
-          self->linger_close();
-        });
+    Response& message = *res;  // kept alive by the handler's copy of `res`
+    http::async_write(stream_, message,
+                      [self = shared_from_this(), res = std::move(res), keep_alive](
+                          beast::error_code ec, std::size_t) {
+                        if (ec) return self->close_quietly(ec);
+                        if (keep_alive) return self->read_header();
+                        self->linger_close();
+                      });
   }
 
   // After an early refusal the client may still be sending its body: stop sending, drain what
@@ -302,7 +304,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
-  std::optional<http::request_parser<http::string_body>> parser_;
+  // A fresh parser per request (a Beast parser reads one message); set from the first read_header.
+  std::unique_ptr<http::request_parser<http::string_body>> parser_;
   ApiRequest request_;
   bool keep_alive_ = true;
   unsigned version_ = 11;

@@ -26,7 +26,7 @@ class SseHub {
   using Sink = std::function<void(const Event&)>;
   void add(std::weak_ptr<void> owner, Sink sink) {
     std::lock_guard lock(mutex_);
-    sinks_.push_back({std::move(owner), std::move(sink)});
+    sinks_.emplace_back(std::move(owner), std::move(sink));
   }
   void clear() {
     std::lock_guard lock(mutex_);

@@ -283,7 +283,7 @@ Result<std::string> store_bytes(const std::filesystem::path& data_dir, const std
                                 const std::string& ext, std::string_view bytes) {
   std::error_code ec;
   std::filesystem::create_directories(data_dir / "uploads", ec);
-  const std::string relative = "uploads/" + id + ext;
+  std::string relative = "uploads/" + id + ext;
   if (auto ok = write_durably(data_dir / relative, bytes); !ok) {  // complete or absent, on disk
     // A full file system is the client's to know about (507, like the budget), not a 502.
     const auto space = std::filesystem::space(data_dir, ec);
@@ -384,12 +384,12 @@ ApiResponse Api::submit_json(const ApiRequest& req) {
   auto keys = take_job_keys(spec);
   if (!keys) return error(keys.error());
   InputKind kind = upload->kind;
-  if (keys->input_kind) {
+  if (const std::optional<InputKind> wanted = keys->input_kind) {
     auto family = [](InputKind k) { return k == InputKind::heightmap ? InputKind::image : k; };
-    if (family(kind) != family(*keys->input_kind))
+    if (family(kind) != family(*wanted))
       return error(
           field_error(ErrorCode::invalid_spec, "input_kind", "does not match the uploaded file"));
-    kind = *keys->input_kind;
+    kind = *wanted;
   }
   if (auto ok = check_job_document(spec, kind, jobs_.config().tools_file); !ok)
     return error(ok.error());

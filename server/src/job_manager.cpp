@@ -25,6 +25,7 @@ JobManager::~JobManager() { shutdown(); }
 
 Result<void> JobManager::start() {
   std::vector<std::string> names;
+  names.reserve(config_.machines.size());
   for (const auto& m : config_.machines) names.push_back(m.name);
   if (auto joined = store_.join(names); !joined) return joined;
   auto rec = store_.recover();
@@ -118,7 +119,7 @@ std::shared_ptr<StreamCommands> JobManager::commands_for(std::int64_t id) const 
   return nullptr;
 }
 
-void JobManager::publish(JobEvent event) const {
+void JobManager::publish(const JobEvent& event) const {
   if (events_) events_(event);
 }
 

@@ -48,14 +48,15 @@ void JobManager::claim_loop() {
       if (stopping_) return;
     }
     auto claimed = store_.claim_generation(config_.node_name, config_.store.lease_ms);
-    if (claimed && *claimed) {
+    // A store error is retried like an empty queue, after the wait below.
+    if (const std::optional<Job> job = claimed ? std::move(*claimed) : std::nullopt) {
       CancelToken cancel;
       {
         std::lock_guard lock(mutex_);
-        cancel_flags_[(*claimed)->id] = cancel;
+        cancel_flags_[job->id] = cancel;
         if (stopping_) cancel.cancel();
       }
-      run_generation(**claimed, cancel);
+      run_generation(*job, cancel);
       continue;
     }
     std::unique_lock lock(mutex_);

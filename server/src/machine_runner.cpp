@@ -53,7 +53,7 @@ std::optional<std::int64_t> next_for(const JobStore& store, const std::string& m
 
 MachineRunner::MachineRunner(const MachineConfig& machine,
                              Result<std::unique_ptr<MachineLink>> link, RunnerContext context)
-    : machine_(machine), ctx_(context) {
+    : machine_(machine), ctx_(std::move(context)) {
   if (link)
     link_ = std::move(*link);
   else
@@ -85,7 +85,7 @@ void MachineRunner::notify() {
   wake_cv_.notify_all();
 }
 
-void MachineRunner::publish(JobEvent event) const {
+void MachineRunner::publish(const JobEvent& event) const {
   if (ctx_.events) ctx_.events(event);
 }
 

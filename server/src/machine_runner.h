@@ -76,7 +76,7 @@ class MachineRunner {
   void stream(const Claim& claim);
   void finish(const Job& job, const StreamOutcome& outcome);  // under the actions mutex
   void publish_machine();
-  void publish(JobEvent event) const;
+  void publish(const JobEvent& event) const;
 
   const MachineConfig& machine_;
   std::unique_ptr<MachineLink> link_;

@@ -287,7 +287,7 @@ Result<Job> PgJobStore::locked_change(std::int64_t id, std::optional<JobState> t
   if (mutate) mutate(job);
   apply_change(job, to);
   auto params = job_params(job);
-  params.push_back(std::to_string(id));
+  params.emplace_back(std::to_string(id));
   std::string sql = "UPDATE jobs SET (" + std::string(job_row::written_columns) + ") = (" +
                     numbered(1, job_row::column_count - 1) + ")";
   if (lease.what == LeaseChange::clear) sql += ", lease_node = NULL, lease_until_ms = NULL";
@@ -434,7 +434,7 @@ Result<std::vector<Recovered>> PgJobStore::recover() {
     if (!job) continue;
     auto rec = recover_one(*job);
     if (!rec) return std::unexpected(rec.error());
-    if (*rec) out.push_back(**rec);
+    if (const auto found = *rec) out.push_back(*found);
   }
   if (auto n = requeue_expired_leases(); !n) return std::unexpected(n.error());
   return out;

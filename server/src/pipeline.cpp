@@ -83,18 +83,22 @@ Result<std::string> generate_program(const GenerationRequest& request, json& rep
       request.job.spec_json,
       {.kind = request.job.input_kind, .tools = &*library, .source = "spec"});
   if (!doc) return std::unexpected(doc.error());
+  const pipeline::JobDocument& document = *doc;
+  if (!document.toolpath)  // parse_job_document gives every picture or model job one
+    return fail(ErrorCode::internal, "the job document has no toolpath part");
+  const cam::JobSpec& job = *document.toolpath;
   const pipeline::StageControl control{.cancel = request.cancel};
-  auto relief = make_relief(request, *doc, control, report, out);
+  auto relief = make_relief(request, document, control, report, out);
   if (!relief) return std::unexpected(relief.error());
   if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled after the relief stage");
   BackgroundFiles files(*relief, request.out_dir, request.cancel);
-  auto planned = pipeline::toolpath_stage(*relief, *doc->toolpath, control);
+  auto planned = pipeline::toolpath_stage(*relief, job, control);
   if (!planned) return std::unexpected(planned.error());
   out.timings.push_back({"toolpath", planned->toolpath_s});
   out.timings.push_back({"gcode", planned->gcode_s});
   if (cancelled(request)) return fail(ErrorCode::cancelled, "cancelled before the dry run");
   const auto t0 = std::chrono::steady_clock::now();
-  auto dry = pipeline::dry_run_stage(*relief, *doc->toolpath, planned->toolpath, control);
+  auto dry = pipeline::dry_run_stage(*relief, job, planned->toolpath, control);
   if (!dry) return std::unexpected(dry.error());
   if (auto w = write_dry_run_files(*dry, planned->toolpath, request.out_dir, report); !w)
     return std::unexpected(w.error());

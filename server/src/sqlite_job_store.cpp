@@ -331,7 +331,7 @@ Result<std::vector<Recovered>> SqliteJobStore::recover() {
   for (const Job& j : list({.limit = 1 << 30})) {
     auto r = recover_one(j);
     if (!r) return std::unexpected(r.error());
-    if (*r) out.push_back(**r);
+    if (const auto found = *r) out.push_back(*found);
   }
   return out;
 }

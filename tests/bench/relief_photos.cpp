@@ -269,7 +269,7 @@ void BM_photo_tool_aware(benchmark::State& state, const Inputs& in) {
 // "default,lambda=3,sigma=4" (keys: lambda sigma presmooth floor alpha beta gamma tail boost
 // minmax robust bilateral bspace bgray keep base).
 BasReliefOptions parse_setting(const std::string& text) {
-  BasReliefOptions o = text.rfind("thesis", 0) == 0 ? wang2011_options() : BasReliefOptions{};
+  BasReliefOptions o = text.starts_with("thesis") ? wang2011_options() : BasReliefOptions{};
   std::size_t pos = text.find(',');
   while (pos != std::string::npos) {
     const std::size_t next = text.find(',', pos + 1);

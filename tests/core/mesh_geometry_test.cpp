@@ -123,8 +123,8 @@ TEST(MeshClean, ParallelWeldMatchesBruteForceForEveryThreadCount) {
   for (Vec3f& p : points) p = {coord(rng), coord(rng), coord(rng)};
   points[0] = {0.0f, -0.0f, 0.5f};
   points[1] = {-0.0f, 0.0f, 0.5f};
-  const double step = 0.6e-3 * 2 * std::sqrt(3.0);  // 0.6 tol (weld_tolerance 1e-3)
-  for (int k = 0; k < 60; ++k) {                    // chains along x in steps of 0.6 tol
+  const double step = 0.6e-3 * 2 * std::numbers::sqrt3;  // 0.6 tol (weld_tolerance 1e-3)
+  for (int k = 0; k < 60; ++k) {                         // chains along x in steps of 0.6 tol
     Vec3f p = points[static_cast<std::size_t>(pick(rng))];
     for (int s = 0; s < 4; ++s) {
       p[0] += static_cast<float>(step);

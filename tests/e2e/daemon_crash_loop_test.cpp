@@ -10,7 +10,6 @@
 //
 // BASSO_CRASH_KILLS (default 100) and BASSO_CRASH_SEED (default 18) change the run.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <cstdlib>
 #include <map>
@@ -21,7 +20,9 @@
 #include "basso/cli/http_client.h"
 #include "basso/server/job_store.h"
 #include "e2e/artifact_check.h"
+#include "e2e/daemon_api.h"
 #include "e2e/daemon_process.h"
+#include "e2e/sqlite_check.h"
 #include "server/test_util.h"
 
 namespace basso::e2e {
@@ -38,58 +39,14 @@ std::uint64_t env_or(const char* name, std::uint64_t fallback) {
   return v && *v ? std::strtoull(v, nullptr, 10) : fallback;
 }
 
-// "ok", or SQLite's list of problems (or why the file would not open).
-std::string integrity_check(const fs::path& db) {
-  sqlite3* h = nullptr;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
-    std::string e = h ? sqlite3_errmsg(h) : "cannot open";
-    sqlite3_close(h);
-    return e;
-  }
-  std::string out;
-  auto collect = [](void* o, int n, char** values, char**) {
-    for (int i = 0; i < n; ++i) *static_cast<std::string*>(o) += values[i] ? values[i] : "NULL";
-    return 0;
-  };
-  if (sqlite3_exec(h, "PRAGMA integrity_check", collect, &out, nullptr) != SQLITE_OK)
-    out = sqlite3_errmsg(h);
-  sqlite3_close(h);
-  return out;
-}
-
 class CrashLoop : public ::testing::Test {
  protected:
   void SetUp() override { config = write_slow_machine_config(dir); }
 
-  json get(HttpClient& c, const std::string& target) {
-    auto r = c.request("GET", target);
-    EXPECT_TRUE(r && r->status == 200) << target << ": " << (r ? r->body : r.error().to_string());
-    return r && r->status == 200 ? json::parse(r->body, nullptr, false) : json();
-  }
-  json job(HttpClient& c, std::int64_t id) { return get(c, "/api/jobs/" + std::to_string(id)); }
-  int post(HttpClient& c, std::int64_t id, const std::string& action, const std::string& body) {
-    auto r = c.request("POST", "/api/jobs/" + std::to_string(id) + "/" + action, body,
-                       body.empty() ? "" : "application/json");
-    return r ? r->status : 0;
-  }
-  std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type,
-                      const std::string& spec) {
-    auto [body, ctype] =
-        cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
-    auto r = c.request("POST", "/api/jobs", body, ctype);
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : r.error().to_string());
-    return r && r->status == 201 ? json::parse(r->body)["id"].get<std::int64_t>() : 0;
-  }
   // Polls job `id` (every 2 ms, at most 10 s) until `pred` holds; the last state seen.
   template <class Pred>
   json poll(HttpClient& c, std::int64_t id, Pred pred) {
-    json j;
-    for (int i = 0; i < 5000; ++i) {
-      j = job(c, id);
-      if (j.is_null() || pred(j)) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return j;
+    return poll_job(c, id, pred, std::chrono::seconds(10), std::chrono::milliseconds(2));
   }
 
   // The operator: keeps one G-code job streaming (retry an interrupted one from the line after
@@ -97,10 +54,11 @@ class CrashLoop : public ::testing::Test {
   // generation. Returns the stream's job id.
   std::int64_t keep_streaming(HttpClient& c) {
     if (stream_id != 0) {
-      const json j = job(c, stream_id);
+      const json j = get_job(c, stream_id);
       if (j["state"] == "interrupted") {
         const std::int64_t from = j["last_acked_line"].get<std::int64_t>() + 1;
-        const int s = post(c, stream_id, "retry", R"({"from_line": )" + std::to_string(from) + "}");
+        const int s =
+            post_action(c, stream_id, "retry", R"({"from_line": )" + std::to_string(from) + "}");
         if (s == 200) ++resumes;
         if (s != 200) stream_id = 0;  // past the last line, or a line the preamble cannot make safe
       } else if (j["state"] != "waiting" && j["state"] != "streaming") {
@@ -108,22 +66,22 @@ class CrashLoop : public ::testing::Test {
       }
     }
     if (stream_id == 0) {
-      stream_id = submit(c, program, "text/x-gcode", R"({"machine": "slow"})");
+      stream_id = submit_job(c, program, "text/x-gcode", R"({"machine": "slow"})");
       programs[stream_id] = program;
       accepted.insert(stream_id);
       poll(c, stream_id,
            [](const json& j) { return j["state"] != "queued" && j["state"] != "generating"; });
     }
-    if (job(c, stream_id)["state"] == "waiting") post(c, stream_id, "start", "");
+    if (get_job(c, stream_id)["state"] == "waiting") post_action(c, stream_id, "start");
     return stream_id;
   }
   void keep_generating(HttpClient& c) {
     if (image_id != 0) {
-      const json j = job(c, image_id);
+      const json j = get_job(c, image_id);
       if (j["state"] == "queued" || j["state"] == "generating") return;
       ++generated;
     }
-    image_id = submit(c, emblem, "image/png", image_spec);
+    image_id = submit_job(c, emblem, "image/png", image_spec);
     accepted.insert(image_id);
   }
 
@@ -142,7 +100,7 @@ class CrashLoop : public ::testing::Test {
     for (const std::int64_t id : accepted) {
       const auto it = before.find(id);
       ASSERT_NE(it, before.end()) << "kill " << kill << ": job " << id << " lost";
-      const json j = job(c, id);
+      const json j = get_job(c, id);
       const std::string now = j["state"];
       const JobState was = it->second.state;
       const std::string was_s(to_string(was));

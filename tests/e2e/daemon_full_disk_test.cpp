@@ -7,7 +7,6 @@
 // Mounting a tmpfs needs CAP_SYS_ADMIN (scripts/test.sh and CI run as root). Without it the test
 // fails and says so; BASSO_FULL_DISK_TEST=off in the environment skips it explicitly.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/mount.h>
 #include <sys/statvfs.h>
 
@@ -17,7 +16,9 @@
 
 #include "basso/cli/http_client.h"
 #include "e2e/artifact_check.h"
+#include "e2e/daemon_api.h"
 #include "e2e/daemon_process.h"
+#include "e2e/sqlite_check.h"
 #include "server/test_util.h"
 
 namespace basso::e2e {
@@ -54,23 +55,6 @@ void fill_until(const fs::path& file, std::uint64_t keep) {
     out.flush();
 }
 
-std::string integrity_check(const fs::path& db) {
-  sqlite3* h = nullptr;
-  std::string out;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK)
-    sqlite3_exec(
-        h, "PRAGMA integrity_check",
-        [](void* o, int n, char** v, char**) {
-          for (int i = 0; i < n; ++i) *static_cast<std::string*>(o) += v[i] ? v[i] : "NULL";
-          return 0;
-        },
-        &out, nullptr);
-  else
-    out = h ? sqlite3_errmsg(h) : "cannot open";
-  sqlite3_close(h);
-  return out;
-}
-
 class DaemonFullDisk : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -78,17 +62,15 @@ class DaemonFullDisk : public ::testing::Test {
     if (opt && std::string(opt) == "off") GTEST_SKIP() << "BASSO_FULL_DISK_TEST=off: skipped";
     config = write_slow_machine_config(dir);
   }
-  json wait_settled(HttpClient& c, std::int64_t id) {
-    json j;
-    for (int i = 0; i < 6000; ++i) {  // at most 2 minutes (a sanitizer build is slow)
-      auto r = c.request("GET", "/api/jobs/" + std::to_string(id));
-      if (!r || r->status != 200) break;
-      j = json::parse(r->body);
-      // ready is transient for a machine job (it moves on to waiting at once).
-      if (j["state"] != "queued" && j["state"] != "generating" && j["state"] != "ready") break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return j;
+  // Polls until the job is past generation, at most 2 minutes (a sanitizer build is slow).
+  // ready is transient for a machine job (it moves on to waiting at once).
+  static json wait_settled(HttpClient& c, std::int64_t id) {
+    return poll_job(
+        c, id,
+        [](const json& j) {
+          return j["state"] != "queued" && j["state"] != "generating" && j["state"] != "ready";
+        },
+        std::chrono::minutes(2));
   }
 
   server::test::TempDir dir;

@@ -6,6 +6,8 @@
 
 #include "basso/cli/http_client.h"
 #include "basso/server/job_store.h"
+#include "e2e/artifact_check.h"
+#include "e2e/daemon_api.h"
 #include "e2e/daemon_process.h"
 #include "server/test_util.h"
 
@@ -16,46 +18,10 @@ using cli::HttpClient;
 using cli::ServerUrl;
 using nlohmann::json;
 
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class DaemonRecovery : public ::testing::Test {
  protected:
   void SetUp() override { config = write_slow_machine_config(dir); }
   HttpClient connect(int port) { return HttpClient(ServerUrl{"127.0.0.1", port}); }
-  json get(HttpClient& c, const std::string& target) {
-    auto r = c.request("GET", target);
-    EXPECT_TRUE(r) << r.error().to_string();
-    return r ? json::parse(r->body, nullptr, false) : json();
-  }
-  json post(HttpClient& c, const std::string& target, const std::string& body = {}) {
-    auto r = c.request("POST", target, body, body.empty() ? "" : "application/json");
-    EXPECT_TRUE(r && r->status == 200) << (r ? r->body : r.error().to_string());
-    return r ? json::parse(r->body, nullptr, false) : json();
-  }
-  std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type,
-                      const std::string& spec) {
-    auto [body, ctype] =
-        cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
-    auto r = c.request("POST", "/api/jobs", body, ctype);
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : r.error().to_string());
-    return r ? json::parse(r->body)["id"].get<std::int64_t>() : 0;
-  }
-  // Polls until `pred(job)` or 60 s.
-  template <class Pred>
-  json wait_for(HttpClient& c, std::int64_t id, Pred pred, int poll_ms = 20) {
-    json j;
-    for (int i = 0; i < 60000 / poll_ms; ++i) {
-      j = get(c, "/api/jobs/" + std::to_string(id));
-      if (pred(j)) return j;
-      std::this_thread::sleep_for(std::chrono::milliseconds(poll_ms));
-    }
-    return j;
-  }
 
   server::test::TempDir dir;
   std::filesystem::path config;
@@ -69,24 +35,24 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
     const int port = d.start();
     ASSERT_GT(port, 0) << d.log();
     auto c = connect(port);
-    id = submit(c, program, "text/x-gcode", R"({"machine": "slow"})");
-    wait_for(c, id, [](const json& j) { return j["state"] == "waiting"; });
-    post(c, "/api/jobs/" + std::to_string(id) + "/start");
+    id = submit_job(c, program, "text/x-gcode", R"({"machine": "slow"})");
+    poll_job(c, id, [](const json& j) { return j["state"] == "waiting"; });
+    EXPECT_EQ(post_action(c, id, "start"), 200);
     // Wait for a progress checkpoint with acknowledged lines, then kill without warning.
-    auto j = wait_for(
+    auto j = poll_job(
         c, id, [](const json& x) { return x["state"] == "streaming" && x["lines_acked"] > 10; });
     ASSERT_EQ(j["state"], "streaming") << j.dump();
     d.signal(SIGKILL);
     EXPECT_EQ(d.wait(), 128 + SIGKILL);
   }
   const std::string stored_program =
-      read_file(dir.path() / "data/jobs" / std::to_string(id) / "program.nc");
+      slurp(dir.path() / "data/jobs" / std::to_string(id) / "program.nc");
   EXPECT_EQ(stored_program, program);  // the artifact survived intact
   DaemonProcess d(config, dir.path());
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   auto c = connect(port);
-  auto j = get(c, "/api/jobs/" + std::to_string(id));
+  auto j = get_job(c, id);
   EXPECT_EQ(j["state"], "interrupted") << j.dump();
   const std::int64_t last = j["last_acked_line"];
   EXPECT_GT(last, 10);
@@ -99,13 +65,13 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
             std::string::npos);
   // Nothing resumes by itself; the operator retries from the line after the last acknowledged.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_EQ(get(c, "/api/jobs/" + std::to_string(id))["state"], "interrupted");
-  auto r = post(c, "/api/jobs/" + std::to_string(id) + "/retry",
-                R"({"from_line": )" + std::to_string(last + 1) + "}");
-  EXPECT_EQ(r["state"], "waiting");
-  post(c, "/api/jobs/" + std::to_string(id) + "/start");
-  auto done = wait_for(
-      c, id, [](const json& x) { return x["state"] == "done" || x["state"] == "failed"; }, 50);
+  EXPECT_EQ(get_job(c, id)["state"], "interrupted");
+  EXPECT_EQ(post_action(c, id, "retry", R"({"from_line": )" + std::to_string(last + 1) + "}"), 200);
+  EXPECT_EQ(get_job(c, id)["state"], "waiting");
+  EXPECT_EQ(post_action(c, id, "start"), 200);
+  auto done = poll_job(
+      c, id, [](const json& x) { return x["state"] == "done" || x["state"] == "failed"; },
+      std::chrono::seconds(60), std::chrono::milliseconds(50));
   EXPECT_EQ(done["state"], "done") << done.dump();
   EXPECT_EQ(done["lines_acked"], done["lines_total"]);
   d.signal(SIGTERM);
@@ -113,7 +79,7 @@ TEST_F(DaemonRecovery, KilledWhileStreamingTheJobIsInterruptedAtItsLastAckedLine
 }
 
 TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
-  const std::string png = read_file(BASSO_SOURCE_DIR "/examples/portrait.png");
+  const std::string png = slurp(BASSO_SOURCE_DIR "/examples/portrait.png");
   // Fine enough that generation takes a while (relief + raster + dry run at 0.1 mm).
   const std::string spec =
       R"({"machine": "slow", "bas_relief": {"width_mm": 60, "pitch_mm": 0.1, "depth_mm": 3},
@@ -124,9 +90,10 @@ TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
     const int port = d.start();
     ASSERT_GT(port, 0) << d.log();
     auto c = connect(port);
-    id = submit(c, png, "image/png", spec);
-    auto j = wait_for(
-        c, id, [](const json& x) { return x["state"] != "queued"; }, 2);
+    id = submit_job(c, png, "image/png", spec);
+    auto j = poll_job(
+        c, id, [](const json& x) { return x["state"] != "queued"; }, std::chrono::seconds(60),
+        std::chrono::milliseconds(2));
     ASSERT_EQ(j["state"], "generating") << j.dump();
     d.signal(SIGKILL);
     d.wait();
@@ -140,8 +107,9 @@ TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   auto c = connect(port);
-  auto j = wait_for(
-      c, id, [](const json& x) { return x["state"] == "waiting" || x["state"] == "failed"; }, 50);
+  auto j = poll_job(
+      c, id, [](const json& x) { return x["state"] == "waiting" || x["state"] == "failed"; },
+      std::chrono::seconds(60), std::chrono::milliseconds(50));
   ASSERT_EQ(j["state"], "waiting") << j.dump();
   auto r = c.request("GET", "/api/jobs/" + std::to_string(id) + "/transitions");
   ASSERT_TRUE(r);
@@ -153,8 +121,8 @@ TEST_F(DaemonRecovery, KilledWhileGeneratingTheJobIsRegenerated) {
     ASSERT_TRUE(file);
     EXPECT_EQ(file->status, 200) << f;
   }
-  auto report = json::parse(
-      read_file(dir.path() / "data/jobs" / std::to_string(id) / "report.json"), nullptr, false);
+  auto report = json::parse(slurp(dir.path() / "data/jobs" / std::to_string(id) / "report.json"),
+                            nullptr, false);
   EXPECT_FALSE(report.is_discarded());
   d.signal(SIGINT);
   EXPECT_EQ(d.wait(), 0);
@@ -165,10 +133,11 @@ TEST_F(DaemonRecovery, SigtermWhileStreamingHoldsAndMarksTheJobInterrupted) {
   const int port = d.start();
   ASSERT_GT(port, 0) << d.log();
   auto c = connect(port);
-  const auto id = submit(c, square_moves_program(300), "text/x-gcode", R"({"machine": "slow"})");
-  wait_for(c, id, [](const json& j) { return j["state"] == "waiting"; });
-  post(c, "/api/jobs/" + std::to_string(id) + "/start");
-  wait_for(c, id, [](const json& x) { return x["lines_acked"] > 5; });
+  const auto id =
+      submit_job(c, square_moves_program(300), "text/x-gcode", R"({"machine": "slow"})");
+  poll_job(c, id, [](const json& j) { return j["state"] == "waiting"; });
+  EXPECT_EQ(post_action(c, id, "start"), 200);
+  poll_job(c, id, [](const json& x) { return x["lines_acked"] > 5; });
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(), 0) << d.log();
   EXPECT_NE(d.log().find("shutting down"), std::string::npos);

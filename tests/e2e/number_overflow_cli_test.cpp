@@ -16,6 +16,7 @@ using e2e::expect_cli_failure;
 using e2e::run_basso;
 
 const std::string kPortrait = BASSO_SOURCE_DIR "/examples/portrait.png";
+const std::string kTools = BASSO_SOURCE_DIR "/config/tools.json";
 
 TEST(NumberOverflowCli, RegressionSidecarNumberOutOfRangeIsAParseErrorNamingTheFile) {
   test::TempDir dir;
@@ -27,9 +28,8 @@ TEST(NumberOverflowCli, RegressionSidecarNumberOutOfRangeIsAParseErrorNamingTheF
   ASSERT_NE(at, std::string::npos) << sidecar;
   sidecar.insert(sidecar.find_first_of(",}", at), "e400");
   test::write_file(dir.file("relief.json"), sidecar);
-  r = run_basso({"toolpath", dir.file("relief.png"), "--tools",
-                 BASSO_SOURCE_DIR "/config/tools.json", "--tool", "ball3.175", "--quiet", "-o",
-                 dir.file("out.nc")});
+  r = run_basso({"toolpath", dir.file("relief.png"), "--tools", kTools, "--tool", "ball3.175",
+                 "--quiet", "-o", dir.file("out.nc")});
   expect_cli_failure(r, 2, "out of the range of a double");
   EXPECT_NE(r.output.find(dir.file("relief.json")), std::string::npos) << r.output;
 }

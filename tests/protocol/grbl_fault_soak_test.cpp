@@ -110,7 +110,7 @@ TEST(GrblFaultSoak, HundredThousandLinesWithRandomFaultsAndResumesExactlyOnce) {
   std::vector<std::string> expected;
   for (std::size_t i = 0; i < program.lines.size(); ++i)
     if (!rejected.count(static_cast<int>(i + 1))) expected.push_back(program.lines[i].text);
-  expected.push_back("G4P0.01");  // the end-of-job sync
+  expected.emplace_back("G4P0.01");  // the end-of-job sync
   const auto executed = sim.executed_lines();
   // The first difference, if any, says where a line was lost or repeated.
   std::size_t first = 0;

@@ -77,7 +77,11 @@ TEST_F(JobManagerTest, ConcurrentStartAndDeleteNeverStreamADeletedJob) {
           << "streaming job " << *current << " that the store no longer has";
     }
     if (removed) {
-      deleted.push_back(round + 1);
+      // Deleted while still waiting: it must never stream. (When the start won and the short
+      // program ran to the end before the delete came, the delete removed a finished job.)
+      if (removed->state == JobState::waiting) deleted.push_back(round + 1);
+      EXPECT_TRUE(removed->state == JobState::waiting || removed->state == JobState::done)
+          << to_string(removed->state);
       EXPECT_FALSE(store->get(id));
     } else {
       EXPECT_EQ(removed.error().code, ErrorCode::conflict) << removed.error().message;

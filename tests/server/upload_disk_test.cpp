@@ -100,6 +100,7 @@ TEST_F(UploadDisk, HealthIsAnsweredWhileBigUploadsAreChecked) {
       basso::test::stl_binary(basso::test::icosphere(7));  // 16 MB, 327 680 triangles
   std::vector<int> statuses(2, 0);
   std::vector<std::thread> senders;
+  senders.reserve(2);
   for (int i = 0; i < 2; ++i)
     senders.emplace_back([&, i] {
       HttpClient c(ServerUrl{"127.0.0.1", daemon->port()});

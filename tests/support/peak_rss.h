@@ -20,7 +20,7 @@ inline void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 inline long peak_rss_kib() {
   std::ifstream in("/proc/self/status");
   for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+    if (line.starts_with("VmHWM:")) return std::stol(line.substr(6));
   return 0;
 }
 

@@ -68,7 +68,7 @@ struct Parser {
                                    int column) const {
     return std::unexpected(line_error(code, number, std::move(message), options, line, column));
   }
-  std::unexpected<LineError> unsupported(const Word& w, std::string why = {}) const {
+  std::unexpected<LineError> unsupported(const Word& w, const std::string& why = {}) const {
     std::string m = "unsupported word " + word_text(w);
     if (!why.empty()) m += " (" + why + ")";
     return error(ErrorCode::unsupported, grbl::unsupported_command, std::move(m), w.column);

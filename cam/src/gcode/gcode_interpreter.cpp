@@ -381,7 +381,7 @@ std::expected<void, LineError> Executor::arc(Block& b, const Point3& target, Mov
             delta / std::max(r0, r1) > options.arc_relative_tolerance;
     }
     if (bad)
-      return error(ErrorCode::invalid_argument, grbl ? grbl::invalid_target : grbl::invalid_target,
+      return error(ErrorCode::invalid_argument, grbl::invalid_target,
                    "arc end point does not lie on the arc: radius to start " + std::to_string(r0) +
                        " mm, to end " + std::to_string(r1) + " mm",
                    column);

@@ -70,8 +70,7 @@ Result<SkippedLines> run_skipped_lines(const std::vector<std::string_view>& line
   for (std::size_t k = 0; k < 6; ++k)
     for (std::size_t a = 0; a < 3; ++a)
       if (s.frames.work_line[k][a]) s.changed_work[k][a] = s.frames.work_line[k][a];
-  for (std::size_t n = static_cast<std::size_t>(from_line); n <= lines.size() && !s.plunge_feed;
-       ++n) {
+  for (auto n = static_cast<std::size_t>(from_line); n <= lines.size() && !s.plunge_feed; ++n) {
     const Point3 from = in.state().position;  // no plunge before the line: the first one after it
     auto moves = in.execute_line(lines[n - 1], static_cast<int>(n));
     if (!moves) break;

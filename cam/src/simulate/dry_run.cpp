@@ -226,15 +226,16 @@ BandResult carve_band(Heightfield& stock, const std::vector<CutterShape>& shapes
 }
 
 // Per segment, the largest depth over all bands; then the first hit of each move.
-std::vector<Hit> merge_hits(std::vector<std::vector<Hit>> per_band) {
+std::vector<Hit> merge_hits(const std::vector<std::vector<Hit>>& per_band) {
   std::map<std::size_t, Hit> by_segment;
-  for (auto& band : per_band)
+  for (const auto& band : per_band)
     for (const Hit& h : band) {
       auto [it, inserted] = by_segment.try_emplace(h.segment, h);
       if (!inserted && h.depth > it->second.depth) it->second = h;
     }
   std::vector<Hit> out;
-  for (auto& [seg, h] : by_segment) out.push_back(h);
+  out.reserve(by_segment.size());
+  for (const auto& [seg, h] : by_segment) out.push_back(h);
   return out;
 }
 
@@ -358,7 +359,7 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
     plunge_bands.push_back(std::move(r.plunge_hits));
   }
   std::uint32_t last_move = UINT32_MAX;
-  for (const Hit& h : merge_hits(std::move(rapid_bands))) {
+  for (const Hit& h : merge_hits(rapid_bands)) {
     if (segments[h.segment].move == last_move) continue;
     last_move = segments[h.segment].move;
     Point3 at = h.at;
@@ -372,7 +373,7 @@ Result<DryRunReport> carve_program(const Toolpath& toolpath, const Tool* overrid
                    -h.depth, at.x, at.y));
   }
   last_move = UINT32_MAX;
-  for (const Hit& h : merge_hits(std::move(plunge_bands))) {
+  for (const Hit& h : merge_hits(plunge_bands)) {
     if (h.depth <= options.plunge_limit_mm || segments[h.segment].move == last_move) continue;
     last_move = segments[h.segment].move;
     Point3 at = h.at;

@@ -201,7 +201,7 @@ std::vector<PassVertex> Fitter::run() {
     for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
       if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
       if (const auto fit = band_fit(i, j, tangent))
-        feasible.push_back({j, *fit}), misses = 0;
+        feasible.emplace_back(j, *fit), misses = 0;
       else if (++misses >= 3)
         break;
     }
@@ -214,12 +214,14 @@ std::vector<PassVertex> Fitter::run() {
     }
     std::optional<PassVertex> v;
     int to = i + 1;
-    for (const std::size_t t : tries)
-      if ((v = verified(i, feasible[t].first, feasible[t].second))) {
+    for (const std::size_t t : tries) {
+      v = verified(i, feasible[t].first, feasible[t].second);
+      if (v) {
         to = feasible[t].first;
         tangent = feasible[t].second.end_tangent;
         break;
       }
+    }
     if (!v) {
       v = PassVertex{.p = pts_[i + 1]};
       tangent = std::atan2(pts_[i + 1].z - pts_[i].z, pts_[i + 1].x - pts_[i].x);

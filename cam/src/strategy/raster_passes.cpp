@@ -235,7 +235,7 @@ std::vector<std::pair<int, int>> cut_runs(std::span<const unsigned char> reach, 
     if (!runs.empty() && from - runs.back().second <= bridge)
       runs.back().second = to;
     else
-      runs.push_back({from, to});
+      runs.emplace_back(from, to);
     k = end + 1;
   }
   return runs;

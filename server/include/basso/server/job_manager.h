@@ -111,7 +111,7 @@ class JobManager {
   void queue_stranded_ready_jobs();  // recovery: ready machine jobs a crash left → waiting
   void enqueue_generation(std::int64_t id);
   void notify_runner(const std::string& machine);
-  void publish(JobEvent event) const;
+  void publish(const JobEvent& event) const;
   Result<Job> do_act(const Job& job, JobAction action, std::optional<std::int64_t> from_line);
   Result<Job> retry(const Job& job, std::optional<std::int64_t> from_line);
   std::shared_ptr<StreamCommands> commands_for(std::int64_t id) const;  // under actions_mutex_
