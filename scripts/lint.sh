@@ -3,9 +3,8 @@
 #   scripts/lint.sh format            clang-format --dry-run --Werror over every C++ file
 #   scripts/lint.sh tidy [BASE]       clang-tidy (.clang-tidy) on the .cpp files changed since BASE
 #                                     (a git revision), or on every .cpp file without BASE
-#   scripts/lint.sh tidy recent       the same, BASE read from scripts/tidy-clean-at: the commit at
-#                                     which the whole tree last passed clang-tidy (scripts/test.sh
-#                                     runs this, after the tests)
+#   scripts/lint.sh tidy recent       the same, BASE read from scripts/tidy-since (scripts/test.sh
+#                                     runs this after the tests)
 #   scripts/lint.sh [BASE]            both
 # clang-tidy reads the compile database of build/sanitize or build/release (scripts/build.sh makes
 # them; BASSO_TIDY_DB=DIR picks one). It needs clang-tidy-19 (Debian 12's bookworm-updates;
@@ -13,8 +12,9 @@
 # std::expected of a non-trivial type ("attempt to use a deleted function"). Files that include
 # CGAL are left out: clang 19 rejects CGAL 5.5's boost/graph/iterator.h ("no member named
 # 'base'"). Tidy parses every file again (5-20 s of CPU each here; the whole tree is about an
-# hour of CPU), which is why the test run checks only what changed since the last whole-tree pass.
-# After a whole-tree run is clean, write that commit into scripts/tidy-clean-at.
+# hour of CPU), so the test run is a ratchet: every file changed since scripts/tidy-since must pass,
+# and older files come in as they are touched. Move that commit on only after a whole-tree run of
+# `scripts/lint.sh tidy` is clean.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -36,10 +36,10 @@ run_tidy() {
   [[ -n $db && -f $db/compile_commands.json ]] || { echo "lint: no compile_commands.json (run scripts/build.sh)" >&2; exit 2; }
   local files
   if [[ $base == recent ]]; then
-    base=$(tr -d '[:space:]' <scripts/tidy-clean-at)
+    base=$(tr -d '[:space:]' <scripts/tidy-since)
     if ! git cat-file -e "$base^{commit}" 2>/dev/null; then
       # A shallow clone lacks the history to diff against: say so rather than pass silently.
-      echo "lint: tidy base $base (scripts/tidy-clean-at) is not in this clone; a shallow clone?" >&2
+      echo "lint: tidy base $base (scripts/tidy-since) is not in this clone; a shallow clone?" >&2
       exit 2
     fi
   fi

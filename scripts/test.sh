@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, checks that every C++ file is formatted (.clang-format), builds basso
 # with AddressSanitizer + UndefinedBehaviorSanitizer, runs every test with ctest, then clang-tidy on
-# the files changed since the tree was last tidy-clean (scripts/lint.sh tidy recent). The exit
+# the files changed since scripts/tidy-since (scripts/lint.sh tidy recent). The exit
 # status is the format check's when it fails, else ctest's when it fails, else clang-tidy's.
 # BASSO_TEST_BUILD=release runs the tests on the optimised build instead.
 set -euo pipefail
