@@ -90,10 +90,43 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double s1 = std::clamp(std::max(ta, tb) + rho, 0.0, sweep.length);
     return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
   };
+  // A ball moving along X (every raster pass move in its working field): across is the row's
+  // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
+  // the arithmetic per sample is height_below's, in the same order (the same values).
+  const bool ball_along_x = shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0;
+  const auto visit_row_x = [&](int r, int k0, int k1, double p, double rho) {
+    const double p_sq = p * p, floor = sweep.z_low + shape.radius - rho;
+    const double w_free = sweep.ball_factor * rho;
+    constexpr double eps = 1e-9;
+    for (int c = k0; c <= k1; ++c) {
+      const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
+      if (!in && !stock_top) continue;
+      const double fq = (in ? f.at(r, c) : 0.0) + s;
+      if (floor >= fq) continue;  // height_below's early exit: it cannot come below fq here
+      const double t = (f.x_mm(c) - sweep.x0) * sweep.ux;
+      if (t <= lo_a || t >= hi_a) continue;
+      const double lo = std::max(-t, -rho);
+      double hi = std::min(sweep.length - t, rho);
+      if (lo > hi + eps) continue;
+      hi = std::max(lo, hi);
+      const double w = std::clamp(w_free, lo, hi);
+      const double r_sq = w * w + p_sq;
+      const double z = sweep.z0 + sweep.slope * (t + w) + shape.radius -
+                       std::sqrt(std::max(0.0, shape.radius_sq - r_sq));
+      if (z < fq) worst = std::max(worst, fq - z);
+    }
+  };
   for (int r = r0; r <= r1; ++r) {
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
     const double y = f.y_mm(r);
+    double row_p = 0.0, row_rho = 0.0;
+    if (ball_along_x) {
+      row_p = (y - sweep.y0) * sweep.ux;
+      const double rho_sq = shape.radius_sq - row_p * row_p;
+      if (rho_sq < -1e-9) continue;  // no sample of the row is within reach
+      row_rho = std::sqrt(std::max(0.0, rho_sq));
+    }
     for (int blk = static_cast<int>(std::floor(static_cast<double>(col_lo) / kBlock));
          blk * kBlock <= col_hi; ++blk) {
       const int k0 = std::max(col_lo, blk * kBlock),
@@ -111,6 +144,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       // pass that cheap test) the lowest tip within reach of the block.
       if (top + s <= sweep.z_low + h_d - 1e-9) continue;
       if (top + s <= local_floor(f.x_mm(k0), f.x_mm(k1), y) + h_d - 1e-9) continue;
+      if (ball_along_x) {
+        visit_row_x(r, k0, k1, row_p, row_rho);
+        continue;
+      }
       for (int c = k0; c <= k1; ++c) {
         const bool in = row_in && c >= 0 && c < f.cols;
         if (!in && !stock_top) continue;

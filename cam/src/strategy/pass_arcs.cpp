@@ -10,7 +10,6 @@
 namespace basso::cam::detail {
 namespace {
 
-constexpr double kGougeTolMm = 3e-7;   // as raster_passes.cpp: float CL rounding
 constexpr double kGrid = 1e-3;         // centres on the 1 um grid (both dialects write it exactly)
 constexpr double kMaxTilt = 1.2217;    // 70 degrees: steepest tangent of an arc
 constexpr double kMaxRadius = 1000.0;  // mm: flatter arcs are lines
@@ -49,7 +48,7 @@ constexpr double kStraightEnough = 0.03;
 class Fitter {
  public:
   Fitter(std::span<const Point3> pts, std::span<const float> cl, int first, const Heightfield& work,
-         const GougeChecker& check, const PassArcOptions& o)
+         const PassCheck& check, const PassArcOptions& o)
       : pts_(pts), cl_(cl), first_(first), work_(work), check_(check), o_(o) {}
 
   std::vector<PassVertex> run();
@@ -59,7 +58,7 @@ class Fitter {
   std::span<const float> cl_;
   int first_;
   const Heightfield& work_;
-  const GougeChecker& check_;
+  const PassCheck& check_;
   const PassArcOptions& o_;
 
   // Samples strictly between x0 and x1 (indices into cl_).
@@ -129,7 +128,7 @@ std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
 std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const Point3 &p0 = pts_[i], &p1 = pts_[j];
   if (fit.line) {
-    if (check_.gouge_between_clear_ends_mm(p0, p1) > kGougeTolMm) return std::nullopt;
+    if (!check_.clear_between_clear_ends(p0, p1)) return std::nullopt;
     return PassVertex{.p = p1};
   }
   const Chord c(p0, p1);
@@ -183,7 +182,7 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   for (int k = 1; k <= n; ++k) {
     Point3 q = arc_point(p0, m, static_cast<double>(k) / n);
     q.z -= delta;
-    if (check_.gouge_mm(prev, q) > kGougeTolMm) return std::nullopt;
+    if (!check_.clear(prev, q)) return std::nullopt;
     prev = q;
   }
   return PassVertex{.p = p1, .arc = true, .center = center, .mid = arc_point(p0, m, 0.5)};
@@ -233,7 +232,7 @@ std::vector<PassVertex> Fitter::run() {
 }  // namespace
 
 std::vector<PassVertex> fit_pass_arcs(std::span<const Point3> pts, std::span<const float> cl,
-                                      int first, const Heightfield& work, const GougeChecker& check,
+                                      int first, const Heightfield& work, const PassCheck& check,
                                       const PassArcOptions& options) {
   return Fitter(pts, cl, first, work, check, options).run();
 }

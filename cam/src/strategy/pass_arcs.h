@@ -17,15 +17,16 @@
 // (s only on valley arcs, whose chords lie above the arc; the factor covers the radial-to-
 // vertical conversion). L lies below M at every x over the same x range, and raising positions
 // only raises the swept envelope, so swept(M) >= swept(L) >= f wherever
-// GougeChecker::gouge_mm(L_k, L_k+1) == 0 for every segment of L. Straight replacements are
-// checked as they are cut (gouge_between_clear_ends_mm: their ends are pass vertices).
+// GougeChecker::gouge_mm(L_k, L_k+1) == 0 for every segment of L (PassCheck: the lattice proof,
+// then the scan). Straight replacements are checked as they are cut (between clear ends: their
+// ends are pass vertices).
 
 #include <span>
 #include <vector>
 
-#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/toolpath.h"
 #include "basso/core/heightfield.h"
+#include "strategy/pass_check.h"
 
 namespace basso::cam::detail {
 
@@ -51,7 +52,7 @@ struct PassVertex {
 // last vertices are kept; every returned segment is gouge-free by the exact check above and lies
 // at or below CL + tolerance at the samples it spans.
 std::vector<PassVertex> fit_pass_arcs(std::span<const Point3> pts, std::span<const float> cl,
-                                      int first, const Heightfield& work, const GougeChecker& check,
+                                      int first, const Heightfield& work, const PassCheck& check,
                                       const PassArcOptions& options);
 
 // The arc move from `start` through the vertex's arc in `plane` (xz or yz), its direction chosen

@@ -7,7 +7,7 @@
 namespace basso::cam::detail {
 namespace {
 
-constexpr double kGougeTolMm = 3e-7;  // as raster_passes.cpp: float CL rounding
+constexpr double kGougeTolMm = kPassGougeTolMm;
 constexpr double kGrid = 1e-3;        // the writer's G1 resolution, mm
 constexpr double kMinChamfer = 5e-3;  // shorter chamfers are lost in the 1 um rounding, mm
 constexpr double kMaxShare = 0.45;    // of a segment one chamfer may take (two never overlap)
@@ -20,7 +20,7 @@ struct Chamfer {
 
 class Splitter {
  public:
-  Splitter(std::span<const float> cl, int first, const Heightfield& work, const GougeChecker& check,
+  Splitter(std::span<const float> cl, int first, const Heightfield& work, const PassCheck& check,
            const CornerSplitOptions& o)
       : cl_(cl), first_(first), work_(work), check_(check), o_(o) {}
 
@@ -47,7 +47,7 @@ class Splitter {
     for (double t = t0; t >= kMinChamfer; t *= 0.5) {  // 0.02, 0.01, 0.005 mm: the longest
       const Chamfer c = chamfer(v, t);
       if (!ordered(c)) continue;
-      if (excess(c.t1, c.t2) <= 0 && check_.gouge_mm(c.t1, c.t2) <= kGougeTolMm) return c;
+      if (excess(c.t1, c.t2) <= 0 && check_.clear(c.t1, c.t2)) return c;
       if (!may_move) continue;
       // The chamfer moves by about (1 - t / l) of the vertex's move; 1 um more for the rounding.
       const double share = 1.0 - t / std::min(l1, l2);
@@ -56,7 +56,7 @@ class Splitter {
         const double e = excess(c.t1, c.t2);
         if (!(e > 0)) continue;
         w.z -= e / share + kGrid;
-        if (check_.gouge_mm(p, w) > kGougeTolMm || check_.gouge_mm(w, q) > kGougeTolMm) continue;
+        if (!check_.clear(p, w) || !check_.clear(w, q)) continue;
       } else {  // hill: raised by the chamfer's gouge, p -> w and w -> q kept in the band
         const double g = check_.gouge_mm(c.t1, c.t2);
         if (!(g > kGougeTolMm)) continue;
@@ -64,7 +64,7 @@ class Splitter {
         if (excess(p, w) > 0 || excess(w, q) > 0) continue;
       }
       const Chamfer m = chamfer(w, t);
-      if (ordered(m) && excess(m.t1, m.t2) <= 0 && check_.gouge_mm(m.t1, m.t2) <= kGougeTolMm)
+      if (ordered(m) && excess(m.t1, m.t2) <= 0 && check_.clear(m.t1, m.t2))
         return Chamfer{m.t1, m.t2, true};
     }
     return std::nullopt;
@@ -74,7 +74,7 @@ class Splitter {
   std::span<const float> cl_;
   int first_;
   const Heightfield& work_;
-  const GougeChecker& check_;
+  const PassCheck& check_;
   const CornerSplitOptions& o_;
 
   // The point of segment a -> b (a.x < b.x) at x, on the 1 um grid: x to nearest, z rounded up.
@@ -104,7 +104,7 @@ class Splitter {
 
 std::vector<PassVertex> split_pass_corners(std::span<const PassVertex> pass,
                                            std::span<const float> cl, int first,
-                                           const Heightfield& work, const GougeChecker& check,
+                                           const Heightfield& work, const PassCheck& check,
                                            const CornerSplitOptions& options) {
   std::vector<PassVertex> out(pass.begin(), pass.end());
   if (!(options.min_turn_rad > 0) || pass.size() < 3) return out;

@@ -13,7 +13,7 @@
 // so the writer emits them unchanged, and keep the pass a graph over x. The trimmed segments
 // P -> T1 and T2 -> Q then lie at or above the verified segments P -> V and V -> Q over the same x
 // (z linear between ends at or above them), and raising positions only raises the swept envelope,
-// so they stay gouge-free. The chamfer T1 -> T2 itself is verified by GougeChecker::gouge_mm and
+// so they stay gouge-free. The chamfer T1 -> T2 itself is verified by PassCheck::clear and
 // must stay at or below CL + tolerance at the samples it spans; one that fails is tried at half
 // the distance, down to 5 um. A valley chamfer that still leaves the band is tried with V lowered
 // by the excess (P -> V' and V' -> Q then verified by gouge_mm: the trimmed segments lie at or
@@ -24,7 +24,6 @@
 #include <span>
 #include <vector>
 
-#include "basso/cam/cl/gouge_check.h"
 #include "basso/core/heightfield.h"
 #include "strategy/pass_arcs.h"
 
@@ -42,7 +41,7 @@ struct CornerSplitOptions {
 // their ends are kept as they are, and so is every corner whose chamfer fails a check.
 std::vector<PassVertex> split_pass_corners(std::span<const PassVertex> pass,
                                            std::span<const float> cl, int first,
-                                           const Heightfield& work, const GougeChecker& check,
+                                           const Heightfield& work, const PassCheck& check,
                                            const CornerSplitOptions& options);
 
 }  // namespace basso::cam::detail

@@ -12,6 +12,7 @@
 #include "basso/cam/strategy/path_simplify.h"
 #include "strategy/distance_transform.h"
 #include "strategy/pass_arcs.h"
+#include "strategy/pass_check.h"
 #include "strategy/pass_corners.h"
 
 namespace basso::cam::detail {
@@ -55,18 +56,16 @@ Result<std::vector<float>> cl_column(const Heightfield& field, const Tool& tool,
 
 namespace {
 
-// Largest gouge (mm) a pass or link move may have: the CL values are float (about 2e-7 mm of
-// rounding at a few mm depth), so the exact swept test is compared with this.
-constexpr double kGougeTolMm = 3e-7;
+constexpr double kGougeTolMm = kPassGougeTolMm;
 
-// Least t in [0, t_max] with gouge(t) <= tolerance, for gouge non-increasing in t and
-// gouge(t_max) <= tolerance (bisection to 5e-5 mm of lift, far below the 1 um G-code resolution,
-// keeping the verified side).
-template <class Gouge>
-double least_lift(const Gouge& gouge, double t_max) {
+// Least t in [0, t_max] with clear(t), for clear monotone in t (once clear, clear above) and
+// clear(t_max) (bisection to 5e-5 mm of lift, far below the 1 um G-code resolution, keeping the
+// verified side).
+template <class Clear>
+double least_lift(const Clear& clear, double t_max) {
   double lo = 0.0, hi = t_max;
   while (hi - lo > 5e-5)
-    if (const double mid = 0.5 * (lo + hi); gouge(mid) <= kGougeTolMm)
+    if (const double mid = 0.5 * (lo + hi); clear(mid))
       hi = mid;
     else
       lo = mid;
@@ -84,9 +83,9 @@ double least_lift(const Gouge& gouge, double t_max) {
 //     end: the vertical part sits over a sample where the tool is at or above the CL, and the full
 //     lift (level with the higher end) is gouge-free because along a lattice line every sample's
 //     constraint peaks at a lattice point, so the CL between two samples never exceeds the larger.
-void append_repaired(const GougeChecker& check, const Point3& prev, const Point3& next,
+void append_repaired(const PassCheck& check, const Point3& prev, const Point3& next,
                      std::vector<Point3>& out) {
-  if (check.gouge_between_clear_ends_mm(prev, next) <= kGougeTolMm) return out.push_back(next);
+  if (check.clear_between_clear_ends(prev, next)) return out.push_back(next);
   const bool ascent = next.z >= prev.z;
   if (check.tool().kind == ToolKind::flat) {
     // A flat end mill's CL between samples is a staircase whose step can lie anywhere between
@@ -98,17 +97,17 @@ void append_repaired(const GougeChecker& check, const Point3& prev, const Point3
   const auto mid_at = [&](double t) {
     return Point3{0.5 * (prev.x + next.x), 0.5 * (prev.y + next.y), chord + t};
   };
-  const auto split_gouge = [&](double t) {
+  const auto split_clear = [&](double t) {
     const Point3 m = mid_at(t);
-    return std::max(check.gouge_mm(prev, m), check.gouge_mm(m, next));
+    return check.clear(prev, m) && check.clear(m, next);
   };
-  if (split_gouge(top - chord) <= kGougeTolMm) {
-    out.push_back(mid_at(least_lift(split_gouge, top - chord)));
+  if (split_clear(top - chord)) {
+    out.push_back(mid_at(least_lift(split_clear, top - chord)));
     return out.push_back(next);
   }
   const auto lifted = [&](double t) {
-    return ascent ? check.gouge_between_clear_ends_mm({prev.x, prev.y, prev.z + t}, next)
-                  : check.gouge_between_clear_ends_mm(prev, {next.x, next.y, next.z + t});
+    return ascent ? check.clear_between_clear_ends({prev.x, prev.y, prev.z + t}, next)
+                  : check.clear_between_clear_ends(prev, {next.x, next.y, next.z + t});
   };
   const double t = least_lift(lifted, std::abs(next.z - prev.z));
   out.push_back(ascent ? Point3{prev.x, prev.y, prev.z + t} : Point3{next.x, next.y, next.z + t});
@@ -134,7 +133,12 @@ double band_lift_mm(const Tool& tool, double pitch_mm, double tolerance_mm) {
 // swept criterion; one that gouges (a steep wall between samples) is replaced by the CL polyline
 // it bridged, each step repaired.
 Section make_pass(std::span<const float> cl_line, int first, int line, const Heightfield& work,
-                  const GougeChecker& check, const PassGroupOptions& o) {
+                  const GougeChecker& scan, const PassGroupOptions& o) {
+  const PassCheck check(scan, {.cl = cl_line,
+                               .first = first,
+                               .origin_x_mm = work.origin_x_mm,
+                               .pitch_mm = work.pitch_mm,
+                               .y_mm = work.y_mm(line)});
   const int n = static_cast<int>(cl_line.size());
   // The band is [CL + lift, CL + tolerance]: the lift covers the CL's rise above the chord between
   // samples on smooth surfaces, so few segments need repair (the repair keeps it exact anyway).
@@ -156,8 +160,8 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
       const double z0 = a.z + slope * (k - a.index), z1 = a.z + slope * (k + 1 - a.index);
       steps_clear = std::min(z0, z1) >= std::max<double>(cl_line[k], cl_line[k + 1]);
     }
-    return steps_clear ||
-           check.gouge_between_clear_ends_mm(at(a.index, a.z), at(b.index, b.z)) <= kGougeTolMm;
+    return steps_clear || scan.gouge_between_clear_ends_mm(at(a.index, a.z), at(b.index, b.z)) <=
+                              kGougeTolMm;
   };
   std::vector<Point3> pts;  // working-field coordinates
   pts.reserve(kept.size());
