@@ -18,7 +18,8 @@ CutterShape::CutterShape(const Tool& t) : tool(&t), kind(t.kind), radius(t.radiu
 SegmentSweep::SegmentSweep(const CutterShape& s, const Point3& p0, const Point3& p1)
     : shape(&s), x0(p0.x), y0(p0.y), z0(p0.z) {
   const double dx = p1.x - p0.x, dy = p1.y - p0.y;
-  length = std::hypot(dx, dy);
+  // Axis-aligned moves (raster passes, links) skip hypot: exactly |dx| or |dy| either way.
+  length = dy == 0.0 ? std::abs(dx) : dx == 0.0 ? std::abs(dy) : std::hypot(dx, dy);
   if (length < 1e-9) {
     vertical = true;
     length = 0.0;

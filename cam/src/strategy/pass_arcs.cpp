@@ -30,7 +30,8 @@ struct Chord {
   double bulge_through(double x, double h) const {
     const double qx = x - mx, qz = h - mz, d = nx * qx + nz * qz;
     if (std::abs(d) < 1e-15) return 0.0;
-    const double s = (qx * qx + qz * qz - a * a) / (2.0 * d), root = std::hypot(s, a);
+    // sqrt, not hypot (no overflow here: |s| < 1e300), in the innermost loop of the band fit.
+    const double s = (qx * qx + qz * qz - a * a) / (2.0 * d), root = std::sqrt(s * s + a * a);
     if (d > 0) return s >= 0 ? s + root : a * a / (root - s);
     return s <= 0 ? s - root : -a * a / (root + s);
   }
