@@ -90,6 +90,14 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double s1 = std::clamp(std::max(ta, tb) + rho, 0.0, sweep.length);
     return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
   };
+  // local_floor for a ball along X: the block's |across| is the row's, so its reach is rho.
+  const auto floor_along_x = [&](double xa, double xb, double rho) {
+    const double ta = (xa - sweep.x0) * sweep.ux, tb = (xb - sweep.x0) * sweep.ux;
+    const double reach = rho + 1e-6;
+    const double s0 = std::clamp(std::min(ta, tb) - reach, 0.0, sweep.length);
+    const double s1 = std::clamp(std::max(ta, tb) + reach, 0.0, sweep.length);
+    return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
+  };
   // A ball moving along X (every raster pass move in its working field): across is the row's
   // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
   // the arithmetic per sample is height_below's, in the same order (the same values).
@@ -132,9 +140,12 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       const int k0 = std::max(col_lo, blk * kBlock),
                 k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
-      const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
+      // Along X, a block over the move's x range is at the row's distance: h_d = R - rho there.
+      const double xk0 = f.x_mm(k0), xk1 = f.x_mm(k1);
+      const bool over = ball_along_x && xk0 <= bx1 && bx0 <= xk1;
+      const double d = over ? std::abs(y - by0) : box_distance(bx0, bx1, by0, by1, xk0, xk1, y, y);
       if (d > R + 1e-6) continue;
-      const double h_d = shape.h(std::min(d, R));
+      const double h_d = over ? shape.radius - row_rho : shape.h(std::min(d, R));
       const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
       const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
       double top = -1e30;
@@ -143,7 +154,9 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       // Nothing here can be touched: first the move's lowest end, then (only for blocks that
       // pass that cheap test) the lowest tip within reach of the block.
       if (top + s <= sweep.z_low + h_d - 1e-9) continue;
-      if (top + s <= local_floor(f.x_mm(k0), f.x_mm(k1), y) + h_d - 1e-9) continue;
+      if (top + s <= (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) +
+                         h_d - 1e-9)
+        continue;
       if (ball_along_x) {
         visit_row_x(r, k0, k1, row_p, row_rho);
         continue;
