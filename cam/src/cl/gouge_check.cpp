@@ -37,7 +37,49 @@ double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& 
   return scan(a, b, true);
 }
 
-double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) const {
+std::vector<FieldSample> GougeChecker::gouging_samples(const Point3& a, const Point3& b) const {
+  std::vector<FieldSample> out;
+  scan(a, b, false, &out);
+  return out;
+}
+
+namespace {
+// The along-move window (lo, hi) outside which a move with gouge-free ends cannot gouge
+// (gouge_between_clear_ends_mm); unbounded without clear ends.
+std::pair<double, double> clear_ends_window(const detail::CutterShape& shape,
+                                            const detail::SegmentSweep& sweep, bool clear_ends) {
+  if (!clear_ends) return {-1e300, 1e300};
+  const double m = sweep.slope, R = shape.radius;
+  const bool ball = shape.kind == ToolKind::ball;
+  return {m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0),
+          m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length)};
+}
+}  // namespace
+
+double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_ends,
+                                 std::span<const FieldSample> samples) const {
+  const Heightfield& f = *field_;
+  const detail::CutterShape shape(tool_);
+  const detail::SegmentSweep sweep(shape, a, b);
+  if (clear_ends && sweep.vertical) return 0.0;
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  const bool stock_top = options_.border == BorderMode::stock_top;
+  double worst = kNothing;
+  for (const auto [r, c] : samples) {
+    const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
+    if (!in && !stock_top) continue;
+    const double fq = (in ? f.at(r, c) : 0.0) + options_.stock_to_leave_mm;
+    const double qx = f.x_mm(c), qy = f.y_mm(r);
+    const double along = sweep.along(qx, qy);
+    if (along <= lo_a || along >= hi_a) continue;
+    const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
+    if (z < fq) worst = std::max(worst, fq - z);
+  }
+  return worst;
+}
+
+double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
+                          std::vector<FieldSample>* gouging) const {
   const Heightfield& f = *field_;
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
@@ -50,14 +92,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
   const int r1 = static_cast<int>(std::ceil((by1 + R - f.origin_y_mm) / pitch)) + 1;
   const bool stock_top = options_.border == BorderMode::stock_top;
   // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
-  double lo_a = -1e300, hi_a = 1e300;
-  if (clear_ends) {
-    if (sweep.vertical) return 0.0;  // its lowest point is its lower end
-    const double m = sweep.slope;
-    const bool ball = shape.kind == ToolKind::ball;
-    lo_a = m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0);
-    hi_a = m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length);
-  }
+  if (clear_ends && sweep.vertical) return 0.0;  // its lowest point is its lower end
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
   int col_lo = c0, col_hi = c1;  // along X, the window is a column range
   if (clear_ends && std::abs(sweep.uy) < 1e-12) {
     // Clamped to the scan range before converting (the window may be unbounded).
@@ -75,7 +111,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double along = sweep.along(qx, qy);
     if (along <= lo_a || along >= hi_a) return;
     const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
-    if (z < fq) worst = std::max(worst, fq - z);
+    if (z < fq) {
+      worst = std::max(worst, fq - z);
+      if (gouging) gouging->push_back({r, c});
+    }
   };
   // Lowest tip height of the positions that can reach a sample of the row block x in [xa, xb] at
   // y: along the move those within the reach rho = sqrt(R^2 - p^2) of the block's along range,
@@ -121,7 +160,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       const double r_sq = w * w + p_sq;
       const double z = sweep.z0 + sweep.slope * (t + w) + shape.radius -
                        std::sqrt(std::max(0.0, shape.radius_sq - r_sq));
-      if (z < fq) worst = std::max(worst, fq - z);
+      if (z < fq) {
+        worst = std::max(worst, fq - z);
+        if (gouging) gouging->push_back({r, c});
+      }
     }
   };
   for (int r = r0; r <= r1; ++r) {

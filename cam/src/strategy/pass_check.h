@@ -14,6 +14,7 @@
 // answer is the scan's: the proof never accepts a move the scan rejects (pass_check_test.cpp).
 
 #include <span>
+#include <vector>
 
 #include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/toolpath.h"
@@ -50,6 +51,17 @@ class PassCheck {
   bool clear_between_clear_ends(const Point3& a, const Point3& b) const {
     return line_.proves_clear(a, b) ||
            check_->gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm;
+  }
+  // A move and its raised versions (same XY ends, heights at or above): the samples the move
+  // gouges, then clear() / clear_between_clear_ends() of any raised version over those only
+  // (GougeChecker::gouging_samples): the same answers, for the cost of one scan.
+  std::vector<FieldSample> gouging(const Point3& a, const Point3& b) const {
+    return check_->gouging_samples(a, b);
+  }
+  bool raised_clear(const Point3& a, const Point3& b, bool clear_ends,
+                    std::span<const FieldSample> gouging) const {
+    return line_.proves_clear(a, b) ||
+           check_->gouge_on_mm(a, b, clear_ends, gouging) <= kPassGougeTolMm;
   }
   // The scan's value (no proof): for callers that use how deep a move gouges.
   double gouge_mm(const Point3& a, const Point3& b) const { return check_->gouge_mm(a, b); }

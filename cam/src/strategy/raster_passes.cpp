@@ -97,17 +97,21 @@ void append_repaired(const PassCheck& check, const Point3& prev, const Point3& n
   const auto mid_at = [&](double t) {
     return Point3{0.5 * (prev.x + next.x), 0.5 * (prev.y + next.y), chord + t};
   };
+  // Each lift is tested over the samples its lowest version gouges (PassCheck::gouging).
+  const auto under_a = check.gouging(prev, mid_at(0.0)), under_b = check.gouging(mid_at(0.0), next);
   const auto split_clear = [&](double t) {
     const Point3 m = mid_at(t);
-    return check.clear(prev, m) && check.clear(m, next);
+    return check.raised_clear(prev, m, false, under_a) &&
+           check.raised_clear(m, next, false, under_b);
   };
   if (split_clear(top - chord)) {
     out.push_back(mid_at(least_lift(split_clear, top - chord)));
     return out.push_back(next);
   }
+  const auto under = check.gouging(prev, next);
   const auto lifted = [&](double t) {
-    return ascent ? check.clear_between_clear_ends({prev.x, prev.y, prev.z + t}, next)
-                  : check.clear_between_clear_ends(prev, {next.x, next.y, next.z + t});
+    return ascent ? check.raised_clear({prev.x, prev.y, prev.z + t}, next, true, under)
+                  : check.raised_clear(prev, {next.x, next.y, next.z + t}, true, under);
   };
   const double t = least_lift(lifted, std::abs(next.z - prev.z));
   out.push_back(ascent ? Point3{prev.x, prev.y, prev.z + t} : Point3{next.x, next.y, next.z + t});

@@ -13,6 +13,7 @@
 // plus the profile at the block's least distance from the move), so only samples that could be
 // touched reach the kernel.
 
+#include <span>
 #include <vector>
 
 #include "basso/cam/cl/cl_map.h"
@@ -29,6 +30,11 @@ struct GougeCheckOptions {
   // Every sample counts as f(q) + stock_to_leave_mm (the real tool must stay that far above it
   // vertically), mm, >= 0, default 0.
   double stock_to_leave_mm = 0.0;
+};
+
+// A lattice point of the field (it may lie outside the field, under BorderMode::stock_top).
+struct FieldSample {
+  int row = 0, col = 0;
 };
 
 // Checks many moves against one field (keeps block maxima of the field; holds references to the
@@ -48,6 +54,18 @@ class GougeChecker {
   // for a ball (h'(r) >= r / R) also beyond the upper end by more than slope * R.
   double gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const;
 
+  // The samples at which the move a -> b gouges (f(q) > swept(q)), for testing raised versions
+  // of it: a move with the same XY ends whose heights are at or above a -> b's at every XY point
+  // (an end or a vertex lifted) can gouge only there, since raising positions only raises the
+  // swept envelope.
+  std::vector<FieldSample> gouging_samples(const Point3& a, const Point3& b) const;
+
+  // gouge_mm(a, b) (or gouge_between_clear_ends_mm with clear_ends) over `samples` only: the same
+  // value, up to float rounding, when a -> b is a raised version of the move `samples` came from
+  // (every other sample has f <= swept there). Lifting by bisection then costs one scan.
+  double gouge_on_mm(const Point3& a, const Point3& b, bool clear_ends,
+                     std::span<const FieldSample> samples) const;
+
   const Tool& tool() const { return tool_; }
 
  private:
@@ -57,7 +75,8 @@ class GougeChecker {
   std::vector<float> block_max_;  // per row, max height over blocks of kBlock samples
   int blocks_per_row_ = 0;
   static constexpr int kBlock = 16;
-  double scan(const Point3& a, const Point3& b, bool clear_ends) const;
+  double scan(const Point3& a, const Point3& b, bool clear_ends,
+              std::vector<FieldSample>* gouging = nullptr) const;
 };
 
 // One move: GougeChecker(field, tool).gouge_mm(a, b) (builds the block maxima each call).
