@@ -26,6 +26,8 @@ basso_test_binary(basso_core_tests core basso_core nlohmann_json::nlohmann_json)
 # CGAL file of the tests; header-only, GMP/MPFR for CGAL's number types).
 target_link_libraries(basso_core_tests PRIVATE ${BASSO_MPFR} ${BASSO_GMP})
 basso_test_binary(basso_cam_tests cam basso_cam nlohmann_json::nlohmann_json)
+# pass_check_test.cpp tests a private header of the raster passes (cam/src/strategy).
+target_include_directories(basso_cam_tests PRIVATE ${PROJECT_SOURCE_DIR}/cam/src)
 basso_test_binary(basso_protocol_tests protocol basso_protocol basso_sim basso_cam)
 basso_test_binary(basso_pipeline_tests pipeline basso_pipeline)
 basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json::nlohmann_json
