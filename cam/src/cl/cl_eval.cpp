@@ -126,6 +126,58 @@ __attribute__((target("avx512f"))) void sweep_chord_avx512(const Chord& ch) {
 }
 #pragma GCC diagnostic pop
 
+// The same with AVX2: two 8-lane registers per output vector. max(v, a) keeps a when they are
+// equal, as std::max(a, v) does, so the results are the portable path's bit for bit (+0 / -0 too).
+struct Lanes16 {
+  __m256 lo, hi;
+};
+
+__attribute__((target("avx2"))) inline Lanes16 max_bound_avx2(const float* m, float g_min,
+                                                              Lanes16 a, bool* any_greater) {
+  const __m256 gm = _mm256_set1_ps(g_min);
+  const __m256 lo = _mm256_sub_ps(_mm256_loadu_ps(m), gm);
+  const __m256 hi = _mm256_sub_ps(_mm256_loadu_ps(m + 8), gm);
+  *any_greater = _mm256_movemask_ps(_mm256_or_ps(_mm256_cmp_ps(lo, a.lo, _CMP_GT_OQ),
+                                                 _mm256_cmp_ps(hi, a.hi, _CMP_GT_OQ))) != 0;
+  return {_mm256_max_ps(lo, a.lo), _mm256_max_ps(hi, a.hi)};
+}
+
+__attribute__((target("avx2"))) inline Lanes16 sweep_block_avx2(const Chord& ch, std::size_t b,
+                                                                int c0, Lanes16 a) {
+  bool any = false;
+  const Lanes16 flat = max_bound_avx2(ch.m + c0 + ch.first[b], ch.g_min[b], a, &any);
+  if (ch.flat[b]) return flat;
+  if (!any) return a;
+  const float* f = ch.f + c0;
+  for (int dx = ch.first[b]; dx < ch.end[b]; ++dx) {
+    const __m256 g = _mm256_set1_ps(ch.g[dx]);
+    a.lo = _mm256_max_ps(_mm256_sub_ps(_mm256_loadu_ps(f + dx), g), a.lo);
+    a.hi = _mm256_max_ps(_mm256_sub_ps(_mm256_loadu_ps(f + dx + 8), g), a.hi);
+  }
+  return a;
+}
+
+__attribute__((target("avx2"))) void sweep_chord_avx2(const Chord& ch) {
+  for (int v = 0; v < ch.vectors; ++v) {
+    const int c0 = v * kClBlock;
+    Lanes16 a{_mm256_loadu_ps(ch.acc + c0), _mm256_loadu_ps(ch.acc + c0 + 8)};
+    for (std::size_t j = 0; j < ch.groups; ++j) {
+      bool any = false;
+      const Lanes16 flat = max_bound_avx2(ch.mg + c0 + ch.group_first[j], ch.group_min[j], a, &any);
+      if (ch.group_flat[j]) {
+        a = flat;
+        continue;
+      }
+      if (!any) continue;
+      const std::size_t b1 = ch.group_block[j + 1] - ch.block_base;
+      for (std::size_t b = ch.group_block[j] - ch.block_base; b < b1; ++b)
+        a = sweep_block_avx2(ch, b, c0, a);
+    }
+    _mm256_storeu_ps(ch.acc + c0, a.lo);
+    _mm256_storeu_ps(ch.acc + c0 + 8, a.hi);
+  }
+}
+
 // Chord offsets in visiting order: 0, 1, -1, 2, -2, ...
 std::vector<int> chord_order(int reach) {
   std::vector<int> order{0};
@@ -138,7 +190,11 @@ std::vector<int> chord_order(int reach) {
 void cl_eval_rows(const PaddedField& field, const ClKernel& k, int r0, int r1, float* out,
                   bool simd) {
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  const auto sweep = simd && avx512 ? sweep_chord_avx512 : sweep_chord_generic;
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const auto sweep = !simd    ? sweep_chord_generic
+                     : avx512 ? sweep_chord_avx512
+                     : avx2   ? sweep_chord_avx2
+                              : sweep_chord_generic;
   // Column tiles keep the 2R + rows source rows of one tile (heights and both maxima) in L2.
   constexpr int kTileVectors = 16;
   const int cols = field.cols;

@@ -196,8 +196,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
       // Nothing here can be touched: first the move's lowest end, then (only for blocks that
       // pass that cheap test) the lowest tip within reach of the block.
       if (top + s <= sweep.z_low + h_d - 1e-9) continue;
-      if (top + s <= (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) +
-                         h_d - 1e-9)
+      if (top + s <=
+          (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) + h_d - 1e-9)
         continue;
       if (ball_along_x) {
         visit_row_x(r, k0, k1, row_p, row_rho);

@@ -49,8 +49,7 @@ class PassCheck {
   }
   // gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm (a and b gouge-free positions).
   bool clear_between_clear_ends(const Point3& a, const Point3& b) const {
-    return line_.proves_clear(a, b) ||
-           check_->gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm;
+    return line_.proves_clear(a, b) || check_->gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm;
   }
   // A move and its raised versions (same XY ends, heights at or above): the samples the move
   // gouges, then clear() / clear_between_clear_ends() of any raised version over those only

@@ -54,7 +54,8 @@ struct ClMapOptions {
   BorderMode border = BorderMode::open_air;  // what lies beyond the field's edges
   double stock_to_leave_mm = 0.0;  // offset surface: the cutter is enlarged by this (>= 0)
   int threads = 0;                 // worker threads; 0 = all hardware threads (>= 0)
-  bool simd = true;  // AVX-512 where the CPU has it; false = the portable path (same results)
+  bool simd =
+      true;  // AVX-512 or AVX2 where the CPU has it; false = the portable path (same results)
   // Polled per chunk of 8 rows of a full map and before each single row: once cancelled, the
   // functions below return ErrorCode::cancelled. Default: a token nobody cancels.
   CancelToken cancel;
