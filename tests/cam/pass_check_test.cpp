@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include "basso/cam/cl/cl_map.h"
@@ -100,6 +101,9 @@ TEST(PassCheck, LineClProvesNothingOffItsLineOrBeyondItsSamples) {
   EXPECT_FALSE(lcl.proves_clear({x0 - 0.01, y, high}, {x1, y, high}));  // before the first sample
   EXPECT_FALSE(lcl.proves_clear({x0, y, high}, {x1 + 0.01, y, high}));  // past the last
   EXPECT_FALSE(lcl.proves_clear({x0, y, -high}, {x1, y, high}));        // below the CL
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(lcl.proves_clear({nan, y, high}, {x1, y, high}));
+  EXPECT_FALSE(lcl.proves_clear({x0, y, high}, {x1, y, nan}));
 }
 
 TEST(GougeChecker, GougingSamplesGiveTheScanOfEveryRaisedMove) {

@@ -11,7 +11,7 @@ bool LineCl::proves_clear(const Point3& a, const Point3& b) const {
   const Point3& l = a.x <= b.x ? a : b;
   const Point3& r = a.x <= b.x ? b : a;
   const auto x_at = [&](int k) { return origin_x_mm + (first + k) * pitch_mm; };
-  if (l.x < x_at(0) || r.x > x_at(n - 1)) return false;
+  if (!(l.x >= x_at(0) && r.x <= x_at(n - 1))) return false;  // NaN too: nothing proven
   // The intervals [x_k, x_k+1], k in [k0, k1], cover [l.x, r.x] (checked, not assumed: the
   // division rounds).
   int k0 = std::clamp(static_cast<int>(std::floor((l.x - x_at(0)) / pitch_mm)), 0, n - 2);
@@ -28,7 +28,7 @@ bool LineCl::proves_clear(const Point3& a, const Point3& b) const {
     const double lo = std::max(l.x, x_at(k)), hi = std::min(r.x, x_at(k + 1));
     if (lo > hi) continue;
     const double z = std::min(z_at(lo), z_at(hi));
-    if (z < std::max<double>(cl[k], cl[k + 1])) return false;
+    if (!(z >= std::max<double>(cl[k], cl[k + 1]))) return false;  // NaN: not proven
   }
   return true;
 }
