@@ -37,7 +37,49 @@ double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& 
   return scan(a, b, true);
 }
 
-double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) const {
+std::vector<FieldSample> GougeChecker::gouging_samples(const Point3& a, const Point3& b) const {
+  std::vector<FieldSample> out;
+  scan(a, b, false, &out);
+  return out;
+}
+
+namespace {
+// The along-move window (lo, hi) outside which a move with gouge-free ends cannot gouge
+// (gouge_between_clear_ends_mm); unbounded without clear ends.
+std::pair<double, double> clear_ends_window(const detail::CutterShape& shape,
+                                            const detail::SegmentSweep& sweep, bool clear_ends) {
+  if (!clear_ends) return {-1e300, 1e300};
+  const double m = sweep.slope, R = shape.radius;
+  const bool ball = shape.kind == ToolKind::ball;
+  return {m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0),
+          m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length)};
+}
+}  // namespace
+
+double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_ends,
+                                 std::span<const FieldSample> samples) const {
+  const Heightfield& f = *field_;
+  const detail::CutterShape shape(tool_);
+  const detail::SegmentSweep sweep(shape, a, b);
+  if (clear_ends && sweep.vertical) return 0.0;
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  const bool stock_top = options_.border == BorderMode::stock_top;
+  double worst = kNothing;
+  for (const auto [r, c] : samples) {
+    const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
+    if (!in && !stock_top) continue;
+    const double fq = (in ? f.at(r, c) : 0.0) + options_.stock_to_leave_mm;
+    const double qx = f.x_mm(c), qy = f.y_mm(r);
+    const double along = sweep.along(qx, qy);
+    if (along <= lo_a || along >= hi_a) continue;
+    const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
+    if (z < fq) worst = std::max(worst, fq - z);
+  }
+  return worst;
+}
+
+double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
+                          std::vector<FieldSample>* gouging) const {
   const Heightfield& f = *field_;
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
@@ -50,14 +92,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
   const int r1 = static_cast<int>(std::ceil((by1 + R - f.origin_y_mm) / pitch)) + 1;
   const bool stock_top = options_.border == BorderMode::stock_top;
   // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
-  double lo_a = -1e300, hi_a = 1e300;
-  if (clear_ends) {
-    if (sweep.vertical) return 0.0;  // its lowest point is its lower end
-    const double m = sweep.slope;
-    const bool ball = shape.kind == ToolKind::ball;
-    lo_a = m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0);
-    hi_a = m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length);
-  }
+  if (clear_ends && sweep.vertical) return 0.0;  // its lowest point is its lower end
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
   int col_lo = c0, col_hi = c1;  // along X, the window is a column range
   if (clear_ends && std::abs(sweep.uy) < 1e-12) {
     // Clamped to the scan range before converting (the window may be unbounded).
@@ -75,7 +111,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double along = sweep.along(qx, qy);
     if (along <= lo_a || along >= hi_a) return;
     const double z = sweep.height_below(along, sweep.across(qx, qy), fq);
-    if (z < fq) worst = std::max(worst, fq - z);
+    if (z < fq) {
+      worst = std::max(worst, fq - z);
+      if (gouging) gouging->push_back({r, c});
+    }
   };
   // Lowest tip height of the positions that can reach a sample of the row block x in [xa, xb] at
   // y: along the move those within the reach rho = sqrt(R^2 - p^2) of the block's along range,
@@ -90,18 +129,65 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
     const double s1 = std::clamp(std::max(ta, tb) + rho, 0.0, sweep.length);
     return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
   };
+  // local_floor for a ball along X: the block's |across| is the row's, so its reach is rho.
+  const auto floor_along_x = [&](double xa, double xb, double rho) {
+    const double ta = (xa - sweep.x0) * sweep.ux, tb = (xb - sweep.x0) * sweep.ux;
+    const double reach = rho + 1e-6;
+    const double s0 = std::clamp(std::min(ta, tb) - reach, 0.0, sweep.length);
+    const double s1 = std::clamp(std::max(ta, tb) + reach, 0.0, sweep.length);
+    return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
+  };
+  // A ball moving along X (every raster pass move in its working field): across is the row's
+  // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
+  // the arithmetic per sample is height_below's, in the same order (the same values).
+  const bool ball_along_x = shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0;
+  const auto visit_row_x = [&](int r, int k0, int k1, double p, double rho) {
+    const double p_sq = p * p, floor = sweep.z_low + shape.radius - rho;
+    const double w_free = sweep.ball_factor * rho;
+    constexpr double eps = 1e-9;
+    for (int c = k0; c <= k1; ++c) {
+      const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
+      if (!in && !stock_top) continue;
+      const double fq = (in ? f.at(r, c) : 0.0) + s;
+      if (floor >= fq) continue;  // height_below's early exit: it cannot come below fq here
+      const double t = (f.x_mm(c) - sweep.x0) * sweep.ux;
+      if (t <= lo_a || t >= hi_a) continue;
+      const double lo = std::max(-t, -rho);
+      double hi = std::min(sweep.length - t, rho);
+      if (lo > hi + eps) continue;
+      hi = std::max(lo, hi);
+      const double w = std::clamp(w_free, lo, hi);
+      const double r_sq = w * w + p_sq;
+      const double z = sweep.z0 + sweep.slope * (t + w) + shape.radius -
+                       std::sqrt(std::max(0.0, shape.radius_sq - r_sq));
+      if (z < fq) {
+        worst = std::max(worst, fq - z);
+        if (gouging) gouging->push_back({r, c});
+      }
+    }
+  };
   for (int r = r0; r <= r1; ++r) {
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
     const double y = f.y_mm(r);
+    double row_p = 0.0, row_rho = 0.0;
+    if (ball_along_x) {
+      row_p = (y - sweep.y0) * sweep.ux;
+      const double rho_sq = shape.radius_sq - row_p * row_p;
+      if (rho_sq < -1e-9) continue;  // no sample of the row is within reach
+      row_rho = std::sqrt(std::max(0.0, rho_sq));
+    }
     for (int blk = static_cast<int>(std::floor(static_cast<double>(col_lo) / kBlock));
          blk * kBlock <= col_hi; ++blk) {
       const int k0 = std::max(col_lo, blk * kBlock),
                 k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
-      const double d = box_distance(bx0, bx1, by0, by1, f.x_mm(k0), f.x_mm(k1), y, y);
+      // Along X, a block over the move's x range is at the row's distance: h_d = R - rho there.
+      const double xk0 = f.x_mm(k0), xk1 = f.x_mm(k1);
+      const bool over = ball_along_x && xk0 <= bx1 && bx0 <= xk1;
+      const double d = over ? std::abs(y - by0) : box_distance(bx0, bx1, by0, by1, xk0, xk1, y, y);
       if (d > R + 1e-6) continue;
-      const double h_d = shape.h(std::min(d, R));
+      const double h_d = over ? shape.radius - row_rho : shape.h(std::min(d, R));
       const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
       const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
       double top = -1e30;
@@ -110,7 +196,13 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends) con
       // Nothing here can be touched: first the move's lowest end, then (only for blocks that
       // pass that cheap test) the lowest tip within reach of the block.
       if (top + s <= sweep.z_low + h_d - 1e-9) continue;
-      if (top + s <= local_floor(f.x_mm(k0), f.x_mm(k1), y) + h_d - 1e-9) continue;
+      if (top + s <=
+          (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) + h_d - 1e-9)
+        continue;
+      if (ball_along_x) {
+        visit_row_x(r, k0, k1, row_p, row_rho);
+        continue;
+      }
       for (int c = k0; c <= k1; ++c) {
         const bool in = row_in && c >= 0 && c < f.cols;
         if (!in && !stock_top) continue;
