@@ -64,12 +64,25 @@ ArgParser relief_parser() {
             "Wang 2011's own settings (min/max scaling, alpha 0.1, gamma 2.5, no noise handling)")
       .option("silhouette", "T",
               "depth mode: gradients above T are cut as silhouettes (default 0.05)")
-      .flag("bilateral", "edge-preserving pre-smoothing of noisy photos")
+      .flag("bilateral", "full 2-D bilateral pre-smoothing instead of the separable one")
+      .flag("no-edge-presmooth", "gradient mode: no separable bilateral pre-smoothing")
+      .option("bilateral-sigma-space-px", "S",
+              "bilateral pre-smoothing reach, grid samples, (0, 50] (default 6)")
+      .option("bilateral-sigma-gray", "R",
+              "bilateral pre-smoothing: gray difference still smoothed across (default 0.1)")
       .option("presmooth-px", "S",
-              "Gaussian pre-smoothing of the picture, pixels, 0 = off (default 3)")
+              "Gaussian pre-smoothing, picture pixels, [0, 20], 0 = off (default 0.65)")
+      .option("noise-floor-factor", "K",
+              "gradients near K x the measured noise fade out, [0, 100] (default 0 = off)")
+      .option("noise-threshold", "E", "gradients below E per pixel are flat (default 1e-5)")
+      .flag("boost-weak-gradients", "boost slopes below the knee as the thesis does")
+      .option("base-gain", "G",
+              "share of the broad forms kept, [0, 1]; smaller = more depth for detail (default 1)")
+      .option("base-sigma-px", "S", "scale of those broad forms, pixels, (0, 1000] (default 32)")
       .option("tail-percent", "T",
-              "robust depth scaling: % of samples in each soft tail (default 8)")
+              "robust depth scaling: % of samples in each soft tail, (0, 25) (default 14)")
       .flag("min-max", "scale by the extremes (the thesis) instead of robust percentiles")
+      .flag("no-deblock", "decode JPEG pictures without smoothing their 8x8 block edges")
       .option("threads", "N", "worker threads, 0 = all cores (default 0)")
       .option("max-megapixels", "N", "refuse pictures over N megapixels (default 64)")
       .flag("stl", "also write OUT_PREFIX.stl (closed solid with side walls and base)")
@@ -149,7 +162,10 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
   if (!kind) return std::unexpected(kind.error());
   job.kind = *kind;
   job.relief.invert = a.has("invert");
-  job.relief.bilateral = a.has("bilateral");
+  if (a.has("bilateral")) job.relief.bilateral = true;
+  if (a.has("no-edge-presmooth")) job.relief.edge_presmooth = false;
+  if (a.has("boost-weak-gradients")) job.relief.boost_weak_gradients = true;
+  if (a.has("no-deblock")) job.image.jpeg_deblock = false;
   if (a.has("min-max")) job.relief.scaling = DepthScaling::min_max;
   struct NumberOption {
     const char* name;
@@ -172,6 +188,12 @@ Result<ReliefJob> job_from_args(const ParsedArgs& a) {
       {"silhouette", &job.relief.silhouette_threshold, false},
       {"presmooth-px", &job.relief.presmooth_sigma_px, true},
       {"tail-percent", &job.relief.tail_percent, false},
+      {"bilateral-sigma-space-px", &job.relief.bilateral_sigma_space_px, false},
+      {"bilateral-sigma-gray", &job.relief.bilateral_sigma_gray, false},
+      {"noise-floor-factor", &job.relief.noise_floor_factor, true},
+      {"noise-threshold", &job.relief.noise_threshold, false},
+      {"base-gain", &job.relief.base_gain, true},
+      {"base-sigma-px", &job.relief.base_sigma_px, false},
       {"max-megapixels", &job.image.max_megapixels, false},
       {"light-elevation-deg", &job.shade.elevation_deg, false},
   };
@@ -213,6 +235,12 @@ Error as_cli_error(Error e) {
       {"elevation_deg", "light-elevation-deg"},
       {"presmooth_sigma_px", "presmooth-px"}};
   if (!e.field.empty() && e.field.rfind("--", 0) != 0) {
+    // "sigma_px is 200, must be in (0, 100]" → "must be in (0, 100] (got 200)", as the CLI's own.
+    const std::string prefix = e.field + " is ";
+    const std::size_t must = e.message.find(", must be ");
+    if (e.message.rfind(prefix, 0) == 0 && must != std::string::npos)
+      e.message = e.message.substr(must + 2) + " (got " +
+                  e.message.substr(prefix.size(), must - prefix.size()) + ")";
     std::string name = e.field;
     for (const auto& [field, option] : names)
       if (name == field) name = option;

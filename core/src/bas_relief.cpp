@@ -58,6 +58,7 @@ std::optional<std::unexpected<Error>> check(const BasReliefOptions& o) {
       {"bilateral_sigma_gray", o.bilateral_sigma_gray, inf, "> 0"},
       {"pitch_mm", o.pitch_mm, inf, "> 0"},
       {"base_sigma_px", o.base_sigma_px, 1000.0, "in (0, 1000]"},
+      {"picture_scale", o.picture_scale, 1000.0, "in (0, 1000]"},
   };
   for (const Positive& p : positives)
     if (!std::isfinite(p.value) || !(p.value > 0.0) || p.value > p.max)
@@ -371,7 +372,9 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
   }
   if (options.presmooth_sigma_px > 0.0 && options.mode == ReliefMode::gradient) {
     blurred.emplace(samples);
-    detail::gaussian_blur(values, rows, cols, options.presmooth_sigma_px, workers, blurred->data());
+    // σ in picture pixels (the noise's own pitch), as grid samples.
+    const double sigma = options.presmooth_sigma_px * std::max(1.0, options.picture_scale);
+    detail::gaussian_blur(values, rows, cols, sigma, workers, blurred->data());
     values = blurred->data();
     edge_smoothed.reset();
     if (options.cancel.cancelled()) return stopped();

@@ -1,5 +1,7 @@
 #include "basso/core/relief_from_picture.h"
 
+#include <cmath>
+
 namespace basso {
 
 Result<Heightfield> relief_from_picture(const GrayImage& picture, const GridRequest& grid_request,
@@ -8,6 +10,9 @@ Result<Heightfield> relief_from_picture(const GrayImage& picture, const GridRequ
   auto grid = grid_for_picture(picture.rows, picture.cols, grid_request);
   if (!grid) return std::unexpected(grid.error());
   options.pitch_mm = grid->pitch_mm;
+  // Samples per picture pixel (geometric mean of the two axes): the pre-smoothing's unit.
+  options.picture_scale = std::sqrt(static_cast<double>(grid->rows) * grid->cols /
+                                    (static_cast<double>(picture.rows) * picture.cols));
   auto valid = validate(std::move(options));
   if (!valid) return std::unexpected(valid.error());
   auto samples = resample(picture, grid->rows, grid->cols);

@@ -198,6 +198,7 @@ struct Measured {
 
 struct Inputs {
   GrayImage clean, jpeg;  // on the relief grid
+  double scale = 1;       // relief samples per picture pixel
 };
 
 std::optional<Inputs> load_photo(const Photo& photo) {
@@ -208,7 +209,10 @@ std::optional<Inputs> load_photo(const Photo& photo) {
   const std::string q40 = gray_jpeg(eight, 40);
   auto decoded = decode_gray_image(std::as_bytes(std::span(q40)), "q40.jpg");
   if (!decoded) return std::nullopt;
-  return Inputs{on_grid(eight), on_grid(*decoded)};
+  Inputs in{on_grid(eight), on_grid(*decoded)};
+  in.scale = std::sqrt(static_cast<double>(in.clean.rows) * in.clean.cols /
+                       (static_cast<double>(picture->rows) * picture->cols));
+  return in;
 }
 
 BasReliefOptions with_depth(BasReliefOptions o) {
@@ -220,7 +224,8 @@ BasReliefOptions with_depth(BasReliefOptions o) {
 Measured measure(const Inputs& in, const BasReliefOptions& gradient, bool carve) {
   BasReliefOptions linear = with_depth({});
   linear.mode = ReliefMode::linear;
-  const BasReliefOptions g = with_depth(gradient);
+  BasReliefOptions g = with_depth(gradient);
+  g.picture_scale = in.scale;  // as relief_from_picture sets it
   const Heightfield hg = *make_bas_relief(in.clean, g), hl = *make_bas_relief(in.clean, linear);
   Measured m;
   m.detail_gradient = detail_energy(hg);
@@ -237,7 +242,8 @@ Measured measure(const Inputs& in, const BasReliefOptions& gradient, bool carve)
 }
 
 void BM_photo(benchmark::State& state, const Photo& photo, const Inputs& in) {
-  const BasReliefOptions options = with_depth({});
+  BasReliefOptions options = with_depth({});
+  options.picture_scale = in.scale;
   for (auto _ : state) {
     auto relief = make_bas_relief(in.clean, options);
     benchmark::DoNotOptimize(relief->heights.data());
@@ -258,6 +264,7 @@ void BM_photo(benchmark::State& state, const Photo& photo, const Inputs& in) {
 
 void BM_photo_tool_aware(benchmark::State& state, const Inputs& in) {
   BasReliefOptions options = with_depth({});
+  options.picture_scale = in.scale;
   options.tool_radius_mm = 0.5;
   for (auto _ : state) {
     auto relief = make_bas_relief(in.clean, options);
@@ -326,10 +333,11 @@ void sweep(const std::vector<std::pair<Photo, Inputs>>& photos,
   for (const auto& [photo, in] : photos) std::printf("%s ", photo.kind);
   std::printf("\n");
   for (const std::string& name : settings) {
-    const BasReliefOptions o = parse_setting(name);
+    const BasReliefOptions setting = parse_setting(name);
     std::printf("%-44s", name.c_str());
     double worst_detail = 1e9, worst_noise = 0;
     for (const auto& [photo, in] : photos) {
+      const BasReliefOptions& o = setting;
       const Measured m = measure(in, o, false);
       const double d = m.detail_gradient / m.detail_linear, n = m.noise_gradient / m.noise_linear;
       worst_detail = std::min(worst_detail, d);
@@ -375,8 +383,11 @@ int jpeg_report(int quality) {
     auto raw = decode_gray_image(std::as_bytes(std::span(jpeg)), "raw.jpg", raw_options);
     auto smooth = decode_gray_image(std::as_bytes(std::span(jpeg)), "deblocked.jpg");
     if (!raw || !smooth) return 1;
-    const BasReliefOptions o = with_depth({});
-    const Heightfield clean = *make_bas_relief(on_grid(eight), o);
+    BasReliefOptions o = with_depth({});
+    const GrayImage grid = on_grid(eight);
+    o.picture_scale = std::sqrt(static_cast<double>(grid.rows) * grid.cols /
+                                (static_cast<double>(eight.rows) * eight.cols));
+    const Heightfield clean = *make_bas_relief(grid, o);
     const double e_raw = noise_percent(clean, *make_bas_relief(on_grid(*raw), o));
     const double e_smooth = noise_percent(clean, *make_bas_relief(on_grid(*smooth), o));
     std::printf("%-13s %5.2f / %5.2f   %5.2f / %5.2f\n", p.kind, blockiness(*raw),

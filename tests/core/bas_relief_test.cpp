@@ -275,7 +275,8 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
                         {"bilateral_sigma_gray", &BasReliefOptions::bilateral_sigma_gray},
                         {"pitch_mm", &BasReliefOptions::pitch_mm},
                         {"tail_percent", &BasReliefOptions::tail_percent},
-                        {"base_sigma_px", &BasReliefOptions::base_sigma_px}};
+                        {"base_sigma_px", &BasReliefOptions::base_sigma_px},
+                        {"picture_scale", &BasReliefOptions::picture_scale}};
   const GrayImage image(4, 4, 0.5f);
   for (const Case& c : cases) {
     for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(),
@@ -321,6 +322,9 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
   EXPECT_TRUE(validate(options));
   options.base_sigma_px = 1001.0;
   EXPECT_EQ(validate(options).error().field, "base_sigma_px");
+  options = {};
+  options.picture_scale = 1001.0;
+  EXPECT_EQ(validate(options).error().field, "picture_scale");
   options = {};
   options.tail_percent = 25.0;
   EXPECT_EQ(validate(options).error().field, "tail_percent");

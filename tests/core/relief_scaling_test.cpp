@@ -153,6 +153,40 @@ TEST(ReliefScaling, PresmoothingAndNoiseFloorCalmSensorNoiseAgainstAnEdge) {
   EXPECT_LT(e_floor, 0.7 * e_none);
 }
 
+TEST(ReliefScaling, PreSmoothingIsInPicturePixels) {
+  // picture_scale s makes the Gaussian pre-smoothing σ·s grid samples: the relief of a picture
+  // enlarged 2.5× with σ = 0.8 picture pixels is the relief with σ = 2 samples at scale 1, to
+  // float rounding; a shrunk picture (s < 1) keeps σ in samples; and the scale changes nothing
+  // where there is no Gaussian (σ = 0, the thesis, or linear and depth mode).
+  const GrayImage image = dome_with_a_line(64);
+  BasReliefOptions enlarged, direct;
+  enlarged.presmooth_sigma_px = 0.8;
+  enlarged.picture_scale = 2.5;
+  direct.presmooth_sigma_px = 2.0;
+  const Heightfield a = relief(image, enlarged), b = relief(image, direct);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a.heights[i], b.heights[i], 1e-5) << i;
+  BasReliefOptions unscaled = enlarged;
+  unscaled.picture_scale = 1.0;
+  const Heightfield u = relief(image, unscaled);
+  double change = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    change = std::max(change, double(std::fabs(u.heights[i] - a.heights[i])));
+  EXPECT_GT(change, 0.01 * enlarged.depth_mm);  // the scale does something
+  BasReliefOptions shrunk = unscaled;
+  shrunk.picture_scale = 0.25;
+  EXPECT_EQ(relief(image, shrunk).heights, u.heights);
+  for (BasReliefOptions o : {wang2011_options(), wang2011_options(ReliefMode::depth)}) {
+    BasReliefOptions scaled = o;
+    scaled.picture_scale = 3.0;
+    EXPECT_EQ(relief(image, scaled).heights, relief(image, o).heights);
+  }
+  BasReliefOptions linear, linear_scaled;
+  linear.mode = linear_scaled.mode = ReliefMode::linear;
+  linear_scaled.picture_scale = 3.0;
+  EXPECT_EQ(relief(image, linear_scaled).heights, relief(image, linear).heights);
+}
+
 TEST(ReliefScaling, ToolAwareReliefIsClosedUnderTheBall) {
   // A relief made for a 1.5 mm ball has no hollow the ball's paraboloid cannot fill: at every
   // sample, a paraboloid of radius R touching it from above stays above the surface. Checked the

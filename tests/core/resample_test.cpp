@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "basso/core/bas_relief.h"
+#include "basso/core/relief_from_picture.h"
 
 namespace basso {
 namespace {
@@ -141,6 +142,35 @@ TEST(Resample, SmoothRampEnlargedHasNoPeriodicComponentAtTheSourcePitch) {
   RecordProperty("amplitude_repeated_mm", std::to_string(a_stepped));
   EXPECT_LT(a_smooth, 1e-3 * o.depth_mm);
   EXPECT_GT(a_stepped, 10 * a_smooth);
+}
+
+TEST(Resample, ReliefFromPictureSmoothsInPicturePixels) {
+  // relief_from_picture tells make_bas_relief how much it enlarged the picture (picture_scale =
+  // samples per picture pixel), so that the pre-smoothing's σ is in picture pixels: its relief is
+  // make_bas_relief of the resampled picture with that scale, exactly.
+  const int rows = 40, cols = 50;
+  GrayImage picture(rows, cols);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      picture.at(r, c) = 0.5f + 0.3f * std::sin(0.4f * c) * std::cos(0.3f * r) +
+                         ((r / 5 + c / 5) % 2 == 0 ? 0.1f : 0.0f);
+  GridRequest request;
+  request.width_mm = 12.4;  // 125 samples across: 2.5× the picture
+  request.pitch_mm = 0.1;
+  BasReliefOptions o;
+  o.depth_mm = 2.0;
+  auto made = relief_from_picture(picture, request, o);
+  ASSERT_TRUE(made) << made.error().to_string();
+  const SampleGrid grid = *grid_for_picture(rows, cols, request);
+  ASSERT_EQ(grid.cols, 125);
+  o.pitch_mm = grid.pitch_mm;
+  o.picture_scale = std::sqrt(double(grid.rows) * grid.cols / (rows * cols));
+  EXPECT_NEAR(o.picture_scale, 2.5, 0.02);
+  auto expected = make_bas_relief(*resample(picture, grid.rows, grid.cols), o);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(made->heights, expected->heights);
+  o.picture_scale = 1.0;  // σ in samples instead: a different relief
+  EXPECT_NE(make_bas_relief(*resample(picture, grid.rows, grid.cols), o)->heights, made->heights);
 }
 
 }  // namespace

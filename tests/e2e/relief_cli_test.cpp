@@ -136,6 +136,21 @@ TEST(ReliefCliErrors, BadOptionsNameTheOption) {
   expect_failure(basso("relief " + kPortrait), 2, "-o OUT_PREFIX");
   expect_failure(basso(base + "--tail-percent 30"), 2, "--tail-percent");
   expect_failure(basso(base + "--presmooth-px -1"), 2, "--presmooth-px");
+  expect_failure(basso(base + "--presmooth-px 21"), 2,
+                 "--presmooth-px: must be in [0, 20] (got 21)");
+  expect_failure(basso(base + "--bilateral-sigma-space-px 0"), 2,
+                 "--bilateral-sigma-space-px: must be > 0");
+  expect_failure(basso(base + "--bilateral-sigma-space-px 51"), 2,
+                 "--bilateral-sigma-space-px: must be in (0, 50] (got 51)");
+  expect_failure(basso(base + "--bilateral-sigma-gray x"), 2,
+                 "--bilateral-sigma-gray: 'x' is not a finite number");
+  expect_failure(basso(base + "--noise-floor-factor -1"), 2, "--noise-floor-factor: must be >= 0");
+  expect_failure(basso(base + "--noise-floor-factor 101"), 2,
+                 "--noise-floor-factor: must be in [0, 100] (got 101)");
+  expect_failure(basso(base + "--noise-threshold 0"), 2, "--noise-threshold: must be > 0");
+  expect_failure(basso(base + "--base-gain 1.5"), 2, "--base-gain: must be in [0, 1] (got 1.5)");
+  expect_failure(basso(base + "--base-sigma-px 2000"), 2,
+                 "--base-sigma-px: must be in (0, 1000] (got 2000)");
   const std::string tools = " --tools " BASSO_SOURCE_DIR "/config/tools.json";
   expect_failure(basso(base + "--tool nosuch" + tools), 2, "no tool 'nosuch' in the library");
   expect_failure(basso(base + "--tool flat6" + tools), 2,
@@ -144,6 +159,39 @@ TEST(ReliefCliErrors, BadOptionsNameTheOption) {
   expect_failure(basso(base + "--tools " BASSO_SOURCE_DIR "/config/tools.json"), 2,
                  "--tools only names the library");
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.png")));
+}
+
+TEST(ReliefCli, PreSmoothingAndBaseOptionsChangeTheRelief) {
+  // Each relief option the CLI offers reaches the relief: the same picture with it differs from
+  // the default relief, and still spans exactly the depth.
+  test::TempDir dir;
+  const std::string base = "relief " + kPortrait + " --width-mm 30 --pitch-mm 0.2 --depth-mm 2 -o ";
+  ASSERT_EQ(basso(base + dir.file("plain")).exit_status, 0);
+  auto plain = load_heightmap(dir.file("plain.png"));
+  ASSERT_TRUE(plain);
+  const char* variants[] = {"--no-edge-presmooth",
+                            "--bilateral-sigma-space-px 2",
+                            "--bilateral-sigma-gray 0.3",
+                            "--presmooth-px 2",
+                            "--noise-floor-factor 20",
+                            "--noise-threshold 0.01",
+                            "--boost-weak-gradients",
+                            "--base-gain 0.3",
+                            "--base-gain 0.3 --base-sigma-px 8"};
+  int k = 0;
+  for (const char* variant : variants) {
+    const std::string out = dir.file("v" + std::to_string(k++));
+    const CliRun run = basso(base + out + " " + variant);
+    ASSERT_EQ(run.exit_status, 0) << variant << ": " << run.output;
+    auto other = load_heightmap(out + ".png");
+    ASSERT_TRUE(other) << variant;
+    const HeightRange range = height_range(*other);
+    EXPECT_NEAR(range.max - range.min, 2.0, 1e-3) << variant;
+    double change = 0;
+    for (std::size_t i = 0; i < other->size(); ++i)
+      change = std::max(change, double(std::fabs(other->heights[i] - plain->heights[i])));
+    EXPECT_GT(change, 0.02) << variant << " left the relief as it was";
+  }
 }
 
 TEST(ReliefCli, ToolAwareReliefForALibraryBall) {

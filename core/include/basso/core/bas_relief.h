@@ -91,14 +91,22 @@ struct BasReliefOptions {
   // Step 6 mapping (see DepthScaling). Default robust; min_max is the thesis.
   DepthScaling scaling = DepthScaling::robust;
   // robust: percentage of the part's samples in each tail (below the low / above the high
-  // percentile), compressed softly. Percent, default 10 (measured), range (0, 25).
-  double tail_percent = 10.0;
+  // percentile), compressed softly. Percent, default 14 (measured), range (0, 25).
+  double tail_percent = 14.0;
 
-  // Gaussian pre-smoothing of the picture before the gradients, σ in pixels: removes JPEG block
-  // edges and sensor noise at the finest scale that the unsharp mask would otherwise boost
-  // sixfold. Gradient mode only (a depth map's jumps must stay one pixel wide for the silhouette
-  // test). 0 = off (thesis). Pixels, default 2 (measured, after edge_presmooth), range [0, 20].
-  double presmooth_sigma_px = 2.0;
+  // Gaussian pre-smoothing of the picture before the gradients, σ in pixels of the *picture*
+  // (see picture_scale): removes JPEG block edges and sensor noise at the finest scale that the
+  // unsharp mask would otherwise boost ninefold. Gradient mode only (a depth map's jumps must stay
+  // one pixel wide for the silhouette test). 0 = off (thesis). Picture pixels, default 0.65
+  // (measured on photographs, after edge_presmooth), range [0, 20].
+  double presmooth_sigma_px = 0.65;
+
+  // Grid samples per pixel of the original picture: the enlargement the caller's resampling
+  // applied (relief_from_picture sets it from the grid; 1 = the image is the picture). JPEG blocks
+  // and sensor noise live at the picture's own pixel pitch, so the Gaussian pre-smoothing runs at
+  // σ = presmooth_sigma_px × max(1, picture_scale) grid samples; a shrunk picture (< 1) has been
+  // area-averaged already and keeps σ in samples. Unitless, default 1, range (0, 1000].
+  double picture_scale = 1.0;
 
   // Noise floor of the gradients as a multiple of the picture's measured noise σ (Immerkær 1996,
   // after pre-smoothing): G is scaled by |G|²/(|G|² + (k·σ)²), so gradients at the noise level
@@ -131,8 +139,9 @@ struct BasReliefOptions {
   // needed. Ignored when `bilateral` is set (the full filter runs instead). Default true
   // (measured on photographs, docs/relief.md); the thesis has none.
   bool edge_presmooth = true;
-  // Bilateral spatial standard deviation, pixels. Default 3, range (0, 50].
-  double bilateral_sigma_space_px = 3.0;
+  // Bilateral spatial standard deviation, grid samples. Default 6 (measured on photographs: a
+  // wider reach calms fur and print texture that JPEG disturbs, edges stay), range (0, 50].
+  double bilateral_sigma_space_px = 6.0;
   // Bilateral range (gray-level) standard deviation, gray levels in [0, 1]. Default 0.1,
   // range (0, ∞).
   double bilateral_sigma_gray = 0.1;
