@@ -221,6 +221,7 @@ TEST(BasRelief, BilateralPreSmoothingCalmsNoiseButKeepsTheRange) {
   // Thesis settings: no Gaussian pre-smoothing already calming the noise, min/max scaling.
   BasReliefOptions smoothed = wang2011_options();
   smoothed.bilateral = true;
+  smoothed.bilateral_sigma_space_px = 3.0;  // a 60-pixel picture: a reach of 3 (default 6)
   const Heightfield rough = relief(noisy, wang2011_options()), calm = relief(noisy, smoothed);
   EXPECT_NEAR(height_range(calm).min, -5.0, 0.05);
   EXPECT_LT(detail_energy(calm, 4, 1.0), 0.8 * detail_energy(rough, 4, 1.0));
