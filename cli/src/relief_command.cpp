@@ -238,7 +238,7 @@ Error as_cli_error(Error e) {
     // "sigma_px is 200, must be in (0, 100]" → "must be in (0, 100] (got 200)", as the CLI's own.
     const std::string prefix = e.field + " is ";
     const std::size_t must = e.message.find(", must be ");
-    if (e.message.rfind(prefix, 0) == 0 && must != std::string::npos)
+    if (e.message.starts_with(prefix) && must != std::string::npos)
       e.message = e.message.substr(must + 2) + " (got " +
                   e.message.substr(prefix.size(), must - prefix.size()) + ")";
     std::string name = e.field;
