@@ -221,6 +221,7 @@ TEST(BasRelief, BilateralPreSmoothingCalmsNoiseButKeepsTheRange) {
   // Thesis settings: no Gaussian pre-smoothing already calming the noise, min/max scaling.
   BasReliefOptions smoothed = wang2011_options();
   smoothed.bilateral = true;
+  smoothed.bilateral_sigma_space_px = 3.0;  // a 60-pixel picture: a reach of 3 (default 6)
   const Heightfield rough = relief(noisy, wang2011_options()), calm = relief(noisy, smoothed);
   EXPECT_NEAR(height_range(calm).min, -5.0, 0.05);
   EXPECT_LT(detail_energy(calm, 4, 1.0), 0.8 * detail_energy(rough, 4, 1.0));
@@ -275,7 +276,8 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
                         {"bilateral_sigma_gray", &BasReliefOptions::bilateral_sigma_gray},
                         {"pitch_mm", &BasReliefOptions::pitch_mm},
                         {"tail_percent", &BasReliefOptions::tail_percent},
-                        {"base_sigma_px", &BasReliefOptions::base_sigma_px}};
+                        {"base_sigma_px", &BasReliefOptions::base_sigma_px},
+                        {"picture_scale", &BasReliefOptions::picture_scale}};
   const GrayImage image(4, 4, 0.5f);
   for (const Case& c : cases) {
     for (const double bad : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(),
@@ -321,6 +323,9 @@ TEST(BasRelief, BadOptionsAreInvalidArgumentsNamingTheField) {
   EXPECT_TRUE(validate(options));
   options.base_sigma_px = 1001.0;
   EXPECT_EQ(validate(options).error().field, "base_sigma_px");
+  options = {};
+  options.picture_scale = 1001.0;
+  EXPECT_EQ(validate(options).error().field, "picture_scale");
   options = {};
   options.tail_percent = 25.0;
   EXPECT_EQ(validate(options).error().field, "tail_percent");
