@@ -202,6 +202,10 @@ void validate_config(const DaemonConfig& c, std::vector<Error>& errors) {
       errors.push_back(config_error(f, "store.url", "must be a postgresql:// URI"));
     if (c.store.lease_ms < 500 || c.store.lease_ms > 3'600'000)
       errors.push_back(config_error(f, "store.lease_ms", "must be in 500..3600000"));
+    if (c.store.dead_after_leases < 2 || c.store.dead_after_leases > 100)
+      errors.push_back(config_error(f, "store.dead_after_leases", "must be in 2..100"));
+    if (c.store.command_wait_ms < 0 || c.store.command_wait_ms > 30'000)
+      errors.push_back(config_error(f, "store.command_wait_ms", "must be in 0..30000"));
   } else if (!c.store.url.empty()) {
     errors.push_back(config_error(f, "store.url", "only applies to kind \"postgres\""));
   }
@@ -225,6 +229,8 @@ void read_store(const json& j, const std::string& file, std::vector<Error>& erro
   r.read("kind", kind);
   r.read("url", s.url);
   r.read("lease_ms", s.lease_ms);
+  r.read("dead_after_leases", s.dead_after_leases);
+  r.read("command_wait_ms", s.command_wait_ms);
   r.reject_unknown();
   if (kind == "sqlite")
     s.kind = StoreKind::sqlite;

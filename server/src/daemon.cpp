@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "api_json.h"
+#include "pg_event_log.h"
 
 namespace basso::server {
 
@@ -26,10 +27,19 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
                    : JobStore::open(config.data_dir / "basso.db");
   if (!store) return std::unexpected(store.error());
   d->store_ = std::move(*store);
-  // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus.
-  auto to_bus = [bus = &d->events_](const JobEvent& e) {
+  // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus: at once
+  // on one node, through the shared numbered events table on several (pg_event_log.h).
+  if (config.store.kind == StoreKind::postgres) {
+    auto log = PgEventLog::open(config.store.url, config.node_name, d->events_);
+    if (!log) return std::unexpected(log.error());
+    d->event_log_ = std::move(*log);
+  }
+  auto to_bus = [bus = &d->events_, log = d->event_log_.get()](const JobEvent& e) {
     auto [type, data] = sse_event(e);
-    bus->publish(std::move(type), std::move(data));
+    if (log)
+      log->append(std::move(type), std::move(data));
+    else
+      bus->publish(std::move(type), std::move(data));
   };
   d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links),
                                           to_bus, d->metrics_);
@@ -40,6 +50,7 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
 Daemon::~Daemon() { stop(); }
 
 Result<void> Daemon::start() {
+  if (event_log_) event_log_->start([jobs = jobs_.get()] { jobs->wake_commands(); });
   if (auto r = jobs_->start(); !r) return r;
   return http_->start();
 }
@@ -49,6 +60,7 @@ void Daemon::stop() {
   stopped_ = true;
   http_->stop();
   jobs_->shutdown();
+  if (event_log_) event_log_->stop();  // after the manager's last events
 }
 
 }  // namespace basso::server

@@ -244,9 +244,28 @@ ApiResponse Api::get_job(std::int64_t id) {
 
 ApiResponse Api::machines() {
   json list = json::array();
-  for (const auto& m : jobs_.config().machines)
-    list.push_back(
-        machine_json(m, jobs_.machine_status(m.name), jobs_.machine_current_job(m.name)));
+  const std::string& self = jobs_.config().node_name;
+  for (const auto& m : jobs_.config().machines) {
+    json one = machine_json(m, jobs_.machine_status(m.name), jobs_.machine_current_job(m.name));
+    one["node"] = self;
+    list.push_back(std::move(one));
+  }
+  // Several nodes: the machines other nodes own, as the registry knows them (their live status
+  // comes from the owner's "machine" events).
+  for (const auto& o : jobs_.store().machine_owners()) {
+    if (jobs_.machine(o.machine)) continue;
+    std::optional<std::int64_t> current;
+    for (JobState s : {JobState::streaming, JobState::paused})
+      for (const Job& j : jobs_.store().list({.state = s, .machine = o.machine, .limit = 1}))
+        current = j.id;
+    list.push_back({{"name", o.machine},
+                    {"node", o.node},
+                    {"node_heartbeat_ms", o.heartbeat_ms},
+                    {"link", "remote"},
+                    {"transport", {{"kind", "remote"}}},
+                    {"dialect", nullptr},
+                    {"current_job", current ? json(*current) : json(nullptr)}});
+  }
   return json_response(200, {{"machines", list}});
 }
 

@@ -29,6 +29,7 @@ struct ApiRequest {
   std::string origin;          // Origin, Sec-Fetch-Site, Host: the Origin check of
   std::string sec_fetch_site;  // state-changing requests
   std::string host;
+  std::string last_event_id;  // SSE reconnect: the id of the last event the client saw
   std::string body;
 };
 

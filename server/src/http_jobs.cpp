@@ -96,7 +96,7 @@ ApiResponse Api::job_action(std::int64_t id, const std::string& action, const Ap
       from_line = body["from_line"].get<std::int64_t>();
     }
   }
-  auto r = jobs_.act(id, *a, from_line);
+  auto r = jobs_.request(id, *a, from_line);
   if (!r) return error(r.error());
   if (*a == JobAction::remove) {
     ApiResponse gone;
@@ -105,8 +105,12 @@ ApiResponse Api::job_action(std::int64_t id, const std::string& action, const Ap
     return gone;
   }
   ApiResponse ok;
-  ok.status = 200;
-  ok.body = job_json(*r, jobs_.live(id)).dump();
+  ok.status = r->pending ? 202 : 200;
+  json body = job_json(r->job, jobs_.live(id));
+  if (r->command_id > 0)  // carried out (or being carried out) by the machine's node
+    body["command"] = {
+        {"id", r->command_id}, {"node", r->node}, {"state", r->pending ? "running" : "done"}};
+  ok.body = body.dump();
   return ok;
 }
 

@@ -24,6 +24,7 @@ ApiRequest request_of(const http::request<http::string_body>& h) {
   r.origin = std::string(h[http::field::origin]);
   r.sec_fetch_site = std::string(h["Sec-Fetch-Site"]);
   r.host = std::string(h[http::field::host]);
+  r.last_event_id = std::string(h["Last-Event-ID"]);
   return r;
 }
 

@@ -2,6 +2,7 @@
 #include "http_session.h"
 
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <deque>
 #include <limits>
@@ -28,6 +29,15 @@ namespace {
 std::string over_cap_message(const Limits& limits) {
   return "the server is at its limit of " + std::to_string(limits.max_connections) +
          " connections (limits.max_connections); retry later";
+}
+
+// The Last-Event-ID header as an event id; nullopt when absent or not a number (a fresh stream).
+std::optional<std::uint64_t> last_event_id(const std::string& header) {
+  std::uint64_t id = 0;
+  auto [p, ec] = std::from_chars(header.data(), header.data() + header.size(), id);
+  if (header.empty() || ec != std::errc{} || p != header.data() + header.size())
+    return std::nullopt;
+  return id;
 }
 
 std::string sse_frame(const Event& e) {
@@ -245,16 +255,29 @@ class Session : public std::enable_shared_from_this<Session> {
     sse_ = true;
     api_.metrics().count_request(200);
     stream_.expires_never();
+    // A reconnect gets what it missed after Last-Event-ID first, as one frame, then the live
+    // events: both under the bus lock (EventBus::subscribe_after), so none twice, none lost. The
+    // stream is subscribed before its header goes out: nothing published after it is missed.
     std::weak_ptr<Session> weak = shared_from_this();
     auto executor = stream_.get_executor();
-    hub_.add(weak, [weak, executor](const Event& e) {
-      if (auto self = weak.lock())
-        net::post(executor,
-                  [self, frame = sse_frame(e)]() mutable { self->queue_frame(std::move(frame)); });
-    });
+    std::string missed_frames;
+    api_.events().subscribe_after(
+        last_event_id(request_.last_event_id),
+        [&](const std::vector<Event>& missed) {
+          for (const Event& e : missed) missed_frames += sse_frame(e);
+        },
+        [&] {
+          hub_.add(weak, [weak, executor](const Event& e) {
+            if (auto self = weak.lock())
+              net::post(executor, [self, frame = sse_frame(e)]() mutable {
+                self->queue_frame(std::move(frame));
+              });
+          });
+        });
     queue_frame(
         "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-cache\r\n"
         "Connection: close\r\nX-Accel-Buffering: no\r\n\r\n: bassod events\nretry: 2000\n\n");
+    if (!missed_frames.empty()) queue_frame(std::move(missed_frames));
     watch_peer();
     heartbeat();
   }

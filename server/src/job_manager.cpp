@@ -41,7 +41,10 @@ Result<void> JobManager::start() {
     if (!store_.shared())  // a shared store is its own queue (claim_loop)
       for (const Job& j : store_.list({.state = JobState::queued, .limit = 1 << 30}))
         generation_queue_.push_front(j.id);  // list is newest first: push_front keeps oldest first
-    if (store_.shared()) lease_thread_ = std::thread([this] { lease_loop(); });
+    if (store_.shared()) {
+      lease_thread_ = std::thread([this] { lease_loop(); });
+      command_thread_ = std::thread([this] { command_loop(); });
+    }
     for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
     for (auto& [name, r] : runners_) r->start();
   }
@@ -74,8 +77,10 @@ void JobManager::shutdown() {
   }
   work_cv_.notify_all();
   lease_cv_.notify_all();
+  command_cv_.notify_all();
   for (auto& w : workers_) w.join();
   if (lease_thread_.joinable()) lease_thread_.join();
+  if (command_thread_.joinable()) command_thread_.join();
   for (auto& [name, r] : runners_) r->join();
 }
 

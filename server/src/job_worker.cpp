@@ -79,6 +79,11 @@ void JobManager::lease_loop() {
           !r && r.error().code == ErrorCode::conflict)
         token.cancel();
     if (auto n = store_.requeue_expired_leases(); n && *n > 0) work_cv_.notify_all();
+    // A node silent for dead_after_leases leases died: its streams are interrupted.
+    if (auto dead =
+            store_.interrupt_dead_nodes(config_.store.dead_after_leases * config_.store.lease_ms))
+      for (const Job& j : *dead) publish(JobChanged{j, "interrupted: its node went silent"});
+    stop_streams_ended_elsewhere();
     lock.lock();
     lease_cv_.wait_for(lock, period, [this] { return stopping_; });
   }

@@ -1,5 +1,7 @@
 #include "pg_connection.h"
 
+#include <poll.h>
+
 namespace basso::server::pg {
 
 std::int64_t Rows::affected() const {
@@ -49,6 +51,27 @@ Result<void> Connection::script(const std::string& sql) {
   PQclear(r);
   if (!ok) return fail(ErrorCode::io_error, "PostgreSQL schema: " + msg);
   return {};
+}
+
+Result<std::vector<Notification>> Connection::notifications(std::chrono::milliseconds timeout) {
+  std::vector<Notification> out;
+  const auto take = [&] {
+    while (PGnotify* n = PQnotifies(conn_)) {
+      out.push_back({n->relname, n->extra ? n->extra : ""});
+      PQfreemem(n);
+    }
+  };
+  take();  // heard during the last exec()
+  if (!out.empty()) return out;
+  const int fd = PQsocket(conn_);
+  if (fd < 0 || PQstatus(conn_) != CONNECTION_OK)
+    return fail(ErrorCode::io_error, "PostgreSQL: the connection is lost");
+  pollfd p{fd, POLLIN, 0};
+  if (::poll(&p, 1, static_cast<int>(timeout.count())) < 0) return out;  // EINTR: nothing yet
+  if (PQconsumeInput(conn_) == 0)
+    return fail(ErrorCode::io_error, std::string("PostgreSQL: ") + PQerrorMessage(conn_));
+  take();
+  return out;
 }
 
 }  // namespace basso::server::pg

@@ -2,6 +2,7 @@
 // A libpq connection for the PostgreSQL job store (pg_job_store.cpp): RAII results, text-mode
 // parameters, errors as Result. Private to the server library; libpq stays out of public headers.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,6 +38,11 @@ class Rows {
 // A parameter: text, or SQL NULL.
 using Param = std::optional<std::string>;
 
+// One NOTIFY this connection heard (it LISTENs to `channel`).
+struct Notification {
+  std::string channel, payload;
+};
+
 class Connection {
  public:
   static Result<std::unique_ptr<Connection>> open(const std::string& url);
@@ -50,6 +56,10 @@ class Connection {
   // Several statements without parameters (the schema).
   Result<void> script(const std::string& sql);
   void rollback() { (void)exec("ROLLBACK"); }
+  // The notifications of the channels this connection LISTENs to, waiting up to `timeout` for
+  // the first; empty after the timeout; io_error when the connection is lost (LISTEN again after
+  // the next exec() reconnects).
+  Result<std::vector<Notification>> notifications(std::chrono::milliseconds timeout);
 
  private:
   explicit Connection(PGconn* c) : conn_(c) {}

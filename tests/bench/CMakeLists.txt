@@ -21,3 +21,7 @@ target_include_directories(bench_mesh_relief PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_include_directories(bench_toolpath PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The claims benchmark starts a real PostgreSQL (tests/support/pg_server.h).
 target_include_directories(bench_store_claims PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# The scale-out benchmark starts a real PostgreSQL and bassod processes (tests/e2e/daemon_process.h).
+target_include_directories(bench_scale_out PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_scale_out PRIVATE BASSO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(bench_scale_out bassod)

@@ -51,10 +51,16 @@ TEST(StoreConfig, RejectsBadStoreKeysNamingEachField) {
       << c.error().to_string();
 
   auto no_url =
-      parse_config(R"({"store": {"kind": "postgres", "lease_ms": 10}})", dir.path(), "bassod.json");
+      parse_config(R"({"store": {"kind": "postgres", "lease_ms": 10, "dead_after_leases": 1,
+        "command_wait_ms": -5}})",
+                   dir.path(), "bassod.json");
   ASSERT_FALSE(no_url);
   EXPECT_TRUE(has_error(no_url.error(), "store.url", "is required")) << no_url.error().to_string();
   EXPECT_TRUE(has_error(no_url.error(), "store.lease_ms", "500..3600000"))
+      << no_url.error().to_string();
+  EXPECT_TRUE(has_error(no_url.error(), "store.dead_after_leases", "2..100"))
+      << no_url.error().to_string();
+  EXPECT_TRUE(has_error(no_url.error(), "store.command_wait_ms", "0..30000"))
       << no_url.error().to_string();
 
   auto bad_url = parse_config(R"({"store": {"kind": "postgres", "url": "mysql://x"}})", dir.path(),

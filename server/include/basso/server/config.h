@@ -83,6 +83,13 @@ struct StoreConfig {
   // postgres: how long a node's claim on a generation lasts without renewal, ms (500..3600000,
   // default 30000). Renewed every third of it; a node silent that long loses the job to others.
   std::int64_t lease_ms = 30000;
+  // postgres: a node whose heartbeat is older than this many leases is dead; another node moves
+  // its streaming/paused jobs to interrupted (never resumed by itself). 2..100, default 3.
+  int dead_after_leases = 3;
+  // postgres: how long an operator action sent to a node that does not own the job's machine
+  // waits for the owner's answer before 202 (pending) or 504 (not taken up), ms (0..30000,
+  // default 2000).
+  std::int64_t command_wait_ms = 2000;
 };
 
 struct DaemonConfig {

@@ -14,6 +14,8 @@
 
 namespace basso::server {
 
+class PgEventLog;
+
 class Daemon {
  public:
   // Creates the data directory and opens the store (data_dir/basso.db, or PostgreSQL when
@@ -41,6 +43,7 @@ class Daemon {
   Metrics metrics_;
   LibraryPipeline pipeline_;
   std::unique_ptr<JobStore> store_;
+  std::unique_ptr<PgEventLog> event_log_;  // several nodes: the shared, numbered events
   std::unique_ptr<JobManager> jobs_;
   std::unique_ptr<HttpServer> http_;
   bool stopped_ = false;

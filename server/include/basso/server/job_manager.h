@@ -58,6 +58,14 @@ struct SubmitRequest {
   bool dry_run = false;
 };
 
+// What an operator action came to (JobManager::request).
+struct ActOutcome {
+  Job job;                      // as committed; when pending, as it is now
+  std::int64_t command_id = 0;  // > 0: carried out by the node owning the machine (a command)
+  std::string node;             // the node that carried it out (or is to)
+  bool pending = false;         // the owner took the command but had not answered in time
+};
+
 class JobManager {
  public:
   // `clock` must outlive the manager (default: the steady clock).
@@ -80,6 +88,15 @@ class JobManager {
   // start, pause, resume, cancel, retry, remove. `from_line` only for retry (1-based program.nc
   // line; nullopt = from the start). conflict with the reason when the state does not allow it.
   Result<Job> act(std::int64_t id, JobAction action, std::optional<std::int64_t> from_line = {});
+  // act(), from any node (job_commands.cpp): on a shared store, start/pause/resume/cancel of a
+  // job whose machine another node owns is stored as a command for that node, which carries it
+  // out; the answer is the owner's (waiting up to store.command_wait_ms), pending when it took
+  // the command but has not answered yet, or unavailable when it never took it (then the
+  // command is expired, never carried out later). Every other action is act().
+  Result<ActOutcome> request(std::int64_t id, JobAction action,
+                             std::optional<std::int64_t> from_line = {});
+  // A command for this node was stored: the command loop looks now (else within 500 ms).
+  void wake_commands();
 
   std::filesystem::path job_dir(std::int64_t id) const;
   std::filesystem::path data_path(const std::string& relative) const {
@@ -103,8 +120,11 @@ class JobManager {
 
  private:
   void worker_loop();
-  void claim_loop();  // shared store: claim from it under a lease
-  void lease_loop();  // shared store: heartbeat, renewals, expired leases
+  void claim_loop();    // shared store: claim from it under a lease
+  void lease_loop();    // shared store: heartbeat, renewals, expired leases, dead nodes
+  void command_loop();  // shared store: this node's commands; runners look for started jobs
+  void run_commands();
+  void stop_streams_ended_elsewhere();  // shared store: a stream another node interrupted
   void generate(std::int64_t id);
   void run_generation(const Job& claimed, CancelToken cancel);
   void after_generated(const Job& job);
@@ -137,6 +157,9 @@ class JobManager {
   int wakeups_ = 0;  // shared store: local submits not yet seen by a claim loop
   std::condition_variable lease_cv_;
   std::thread lease_thread_;  // shared store only
+  std::condition_variable command_cv_;
+  bool command_wake_ = false;   // guarded by mutex_
+  std::thread command_thread_;  // shared store only
   bool stopping_ = false;
   bool started_ = false;
 };

@@ -56,6 +56,23 @@ struct Upload {
   std::int64_t bytes = 0;
 };
 
+// An operator action stored for the node that owns the job's machine (docs/scale-out.md).
+struct Command {
+  std::int64_t id = 0;
+  std::string node;  // the owner, who carries it out
+  std::int64_t job_id = 0;
+  std::string action;          // "start", "pause", "resume", "cancel"
+  std::string from_node;       // who stored it
+  std::string state;           // "pending", "running", "done", "failed", "expired"
+  std::optional<Error> error;  // failed: the owner's refusal
+};
+
+// A machine of the registry, with its owning node and that node's last heartbeat.
+struct MachineOwner {
+  std::string machine, node;
+  std::int64_t heartbeat_ms = 0;  // Unix ms, the database's clock
+};
+
 class JobStore {
  public:
   // Opens or creates the SQLite store `db_path` (WAL mode) and loads all jobs.
@@ -123,6 +140,38 @@ class JobStore {
                                         const std::function<void(Job&)>& mutate = {}) = 0;
   // Generating jobs whose lease expired go back to queued; returns how many.
   virtual Result<int> requeue_expired_leases() = 0;
+  // Streaming/paused jobs on machines owned by another node whose heartbeat is older than
+  // `silent_ms` become interrupted (never resumed by themselves); the jobs as committed.
+  virtual Result<std::vector<Job>> interrupt_dead_nodes(std::int64_t silent_ms) {
+    (void)silent_ms;
+    return std::vector<Job>{};  // one node: nobody else to die
+  }
+
+  // --- operator commands between nodes (PostgreSQL; one node never needs them) ---
+  // Every machine of the registry (empty on one node: its config is the registry).
+  virtual std::vector<MachineOwner> machine_owners() const { return {}; }
+  // Stores `command` (state pending) for command.node and wakes that node; the command's id.
+  virtual Result<std::int64_t> send_command(const Command& command) {
+    (void)command;
+    return fail(ErrorCode::unsupported, "one node: operator actions are carried out at once");
+  }
+  // This node's pending commands, oldest first, now marked running.
+  virtual std::vector<Command> take_commands() { return {}; }
+  // The owner's outcome: done, or failed with `error`.
+  virtual Result<void> finish_command(std::int64_t id, const std::optional<Error>& error) {
+    (void)id, (void)error;
+    return {};
+  }
+  // A pending command not taken up becomes expired (never carried out later); false when the
+  // owner took it already.
+  virtual Result<bool> expire_command(std::int64_t id) {
+    (void)id;
+    return false;
+  }
+  virtual std::optional<Command> command(std::int64_t id) const {
+    (void)id;
+    return std::nullopt;
+  }
 
  protected:
   // Recovery of one job as recover() describes it; nullopt when its state needs none.

@@ -1,0 +1,199 @@
+// The shared event log on PostgreSQL (pg_event_log.h, docs/scale-out.md).
+#include "pg_event_log.h"
+
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "pg_connection.h"
+
+namespace basso::server {
+
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr std::size_t max_batch = 200;      // events per INSERT
+constexpr std::size_t max_queued = 100000;  // beyond it (database away) the oldest are dropped
+constexpr const char* prune_sql =
+    "DELETE FROM events WHERE at_ms < (extract(epoch from clock_timestamp()) * 1000)::bigint - "
+    "3600000";
+
+std::vector<Event> read_events(const pg::Rows& r) {
+  std::vector<Event> out;
+  for (int i = 0; i < r.size(); ++i)
+    out.push_back({static_cast<std::uint64_t>(r.int64(i, 0)), r.text(i, 1), r.text(i, 2)});
+  return out;
+}
+
+}  // namespace
+
+struct PgEventLog::Impl {
+  std::unique_ptr<pg::Connection> writer_db, listener_db;
+  std::string node;
+  EventBus& bus;
+  std::function<void()> commands;
+
+  std::mutex writer_mutex;  // writer_db: the writer thread's batches and the bus's replays
+  std::mutex mutex;         // queue and stopping
+  std::condition_variable cv;
+  std::deque<std::pair<std::string, std::string>> queue;
+  bool stopping = false;
+  std::thread writer, listener;
+
+  Impl(std::unique_ptr<pg::Connection> w, std::unique_ptr<pg::Connection> l, std::string n,
+       EventBus& b)
+      : writer_db(std::move(w)), listener_db(std::move(l)), node(std::move(n)), bus(b) {}
+
+  // Stored events with after < seq < before (EventBus::ReplaySource).
+  std::vector<Event> replay(std::uint64_t after, std::uint64_t before) {
+    std::lock_guard lock(writer_mutex);
+    auto r = writer_db->exec(
+        "SELECT seq, type, data FROM events WHERE seq > $1 AND seq < $2 ORDER BY seq DESC "
+        "LIMIT $3",
+        {std::to_string(after), std::to_string(before), std::to_string(EventBus::max_replay)});
+    if (!r) return {};
+    auto out = read_events(*r);
+    std::reverse(out.begin(), out.end());
+    return out;
+  }
+
+  // One batch in one transaction, numbered under the advisory lock; NOTIFY the newest number.
+  Result<void> write(const std::vector<std::pair<std::string, std::string>>& batch) {
+    std::lock_guard lock(writer_mutex);
+    std::string sql = "INSERT INTO events(type, data, at_ms) VALUES ";
+    std::vector<pg::Param> params;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      sql += (i ? ", ($" : "($") + std::to_string(2 * i + 1) + ", $" + std::to_string(2 * i + 2) +
+             ", " + pg::now_ms + ")";
+      params.emplace_back(batch[i].first);
+      params.emplace_back(batch[i].second);
+    }
+    sql += " RETURNING seq";
+    if (auto b = writer_db->exec("BEGIN"); !b) return std::unexpected(b.error());
+    auto fail_with = [&](const Error& e) -> Result<void> {
+      writer_db->rollback();
+      return std::unexpected(e);
+    };
+    if (auto l = writer_db->exec("SELECT pg_advisory_xact_lock(1718)"); !l)
+      return fail_with(l.error());
+    auto rows = writer_db->exec(sql, params);
+    if (!rows) return fail_with(rows.error());
+    const std::string newest = rows->text(rows->size() - 1, 0);
+    if (auto n = writer_db->exec("SELECT pg_notify('basso_events', $1)", {newest}); !n)
+      return fail_with(n.error());
+    if (auto c = writer_db->exec("COMMIT"); !c) return fail_with(c.error());
+    return {};
+  }
+
+  void writer_loop() {
+    auto last_prune = std::chrono::steady_clock::now();
+    std::unique_lock lock(mutex);
+    for (;;) {
+      cv.wait_for(lock, 10s, [&] { return stopping || !queue.empty(); });
+      if (queue.empty() && stopping) return;
+      std::vector<std::pair<std::string, std::string>> batch;
+      while (!queue.empty() && batch.size() < max_batch) {
+        batch.push_back(std::move(queue.front()));
+        queue.pop_front();
+      }
+      lock.unlock();
+      bool written = batch.empty() || write(batch).has_value();
+      if (std::chrono::steady_clock::now() - last_prune > 60s) {
+        std::lock_guard w(writer_mutex);
+        (void)writer_db->exec(prune_sql);
+        last_prune = std::chrono::steady_clock::now();
+      }
+      lock.lock();
+      if (!written) {  // the database is away: keep the batch, try again shortly
+        for (auto it = batch.rbegin(); it != batch.rend(); ++it) queue.push_front(std::move(*it));
+        if (stopping) return;  // a stop does not wait for a database that is gone
+        cv.wait_for(lock, 200ms, [&] { return stopping; });
+      }
+    }
+  }
+
+  bool stopped() {
+    std::lock_guard lock(mutex);
+    return stopping;
+  }
+
+  // LISTEN (again after a lost connection), then deliver what is new after each wake or poll.
+  void listener_loop() {
+    bool listening = false;
+    while (!stopped()) {
+      if (!listening)
+        listening =
+            listener_db->exec("LISTEN basso_events") && listener_db->exec("LISTEN basso_commands");
+      auto heard =
+          listening ? listener_db->notifications(250ms) : Result<std::vector<pg::Notification>>{};
+      if (!heard) listening = false;
+      if (heard)
+        for (const auto& n : *heard)
+          if (n.channel == "basso_commands" && n.payload == node && commands) commands();
+      deliver_new();
+      if (!listening) std::this_thread::sleep_for(250ms);
+    }
+  }
+
+  void deliver_new() {
+    for (;;) {
+      auto r = listener_db->exec(
+          "SELECT seq, type, data FROM events WHERE seq > $1 ORDER BY seq LIMIT 1000",
+          {std::to_string(bus.last_id())});
+      if (!r) return;
+      for (Event& e : read_events(*r)) bus.deliver(std::move(e));
+      if (r->size() < 1000) return;
+    }
+  }
+};
+
+PgEventLog::PgEventLog(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+PgEventLog::~PgEventLog() { stop(); }
+
+Result<std::unique_ptr<PgEventLog>> PgEventLog::open(const std::string& url,
+                                                     const std::string& node, EventBus& bus) {
+  auto w = pg::Connection::open(url);
+  if (!w) return std::unexpected(w.error());
+  auto l = pg::Connection::open(url);
+  if (!l) return std::unexpected(l.error());
+  auto newest = (*w)->exec("SELECT coalesce(max(seq), 0) FROM events");
+  if (!newest) return std::unexpected(newest.error());
+  auto impl = std::make_unique<Impl>(std::move(*w), std::move(*l), node, bus);
+  bus.start_at(static_cast<std::uint64_t>(newest->int64(0, 0)),
+               [i = impl.get()](std::uint64_t after, std::uint64_t before) {
+                 return i->replay(after, before);
+               });
+  return std::unique_ptr<PgEventLog>(new PgEventLog(std::move(impl)));
+}
+
+void PgEventLog::append(std::string type, std::string data) {
+  {
+    std::lock_guard lock(impl_->mutex);
+    if (impl_->queue.size() >= max_queued) impl_->queue.pop_front();
+    impl_->queue.emplace_back(std::move(type), std::move(data));
+  }
+  impl_->cv.notify_one();
+}
+
+void PgEventLog::start(std::function<void()> commands) {
+  impl_->commands = std::move(commands);
+  impl_->writer = std::thread([i = impl_.get()] { i->writer_loop(); });
+  impl_->listener = std::thread([i = impl_.get()] { i->listener_loop(); });
+}
+
+void PgEventLog::stop() {
+  impl_->bus.start_at(0, {});  // the bus may outlive the log: no more replays from the table
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  impl_->cv.notify_all();
+  if (impl_->writer.joinable()) impl_->writer.join();
+  if (impl_->listener.joinable()) impl_->listener.join();
+}
+
+}  // namespace basso::server
