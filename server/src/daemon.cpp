@@ -28,16 +28,19 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
   if (!store) return std::unexpected(store.error());
   d->store_ = std::move(*store);
   // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus: at once
-  // on one node, through the shared numbered events table on several (pg_event_log.h).
+  // on one node; on several through the shared numbered events table (pg_event_log.h), where
+  // the store writes job events in the transaction of their change and the rest is appended.
   if (config.store.kind == StoreKind::postgres) {
     auto log = PgEventLog::open(config.store.url, config.node_name, d->events_);
     if (!log) return std::unexpected(log.error());
     d->event_log_ = std::move(*log);
   }
   auto to_bus = [bus = &d->events_, log = d->event_log_.get()](const JobEvent& e) {
+    if (log && (std::holds_alternative<JobChanged>(e) || std::holds_alternative<JobDeleted>(e)))
+      return;  // in the table already
     auto [type, data] = sse_event(e);
     if (log)
-      log->append(std::move(type), std::move(data));
+      (void)log->append(type, data);  // a database away loses the progress event, not a state
     else
       bus->publish(std::move(type), std::move(data));
   };
@@ -60,7 +63,7 @@ void Daemon::stop() {
   stopped_ = true;
   http_->stop();
   jobs_->shutdown();
-  if (event_log_) event_log_->stop();  // after the manager's last events
+  if (event_log_) event_log_->stop();
 }
 
 }  // namespace basso::server

@@ -2,12 +2,11 @@
 #include "pg_event_log.h"
 
 #include <algorithm>
-#include <condition_variable>
-#include <deque>
 #include <mutex>
 #include <thread>
 
 #include "pg_connection.h"
+#include "pg_events.h"
 
 namespace basso::server {
 
@@ -15,8 +14,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr std::size_t max_batch = 200;      // events per INSERT
-constexpr std::size_t max_queued = 100000;  // beyond it (database away) the oldest are dropped
 constexpr const char* prune_sql =
     "DELETE FROM events WHERE at_ms < (extract(epoch from clock_timestamp()) * 1000)::bigint - "
     "3600000";
@@ -36,12 +33,11 @@ struct PgEventLog::Impl {
   EventBus& bus;
   std::function<void()> commands;
 
-  std::mutex writer_mutex;  // writer_db: the writer thread's batches and the bus's replays
-  std::mutex mutex;         // queue and stopping
-  std::condition_variable cv;
-  std::deque<std::pair<std::string, std::string>> queue;
+  std::mutex writer_mutex;  // writer_db: appends and the bus's replays
+  std::chrono::steady_clock::time_point last_prune = std::chrono::steady_clock::now();
+  std::mutex mutex;  // stopping
   bool stopping = false;
-  std::thread writer, listener;
+  std::thread listener;
 
   Impl(std::unique_ptr<pg::Connection> w, std::unique_ptr<pg::Connection> l, std::string n,
        EventBus& b)
@@ -60,59 +56,23 @@ struct PgEventLog::Impl {
     return out;
   }
 
-  // One batch in one transaction, numbered under the advisory lock; NOTIFY the newest number.
-  Result<void> write(const std::vector<std::pair<std::string, std::string>>& batch) {
+  // One event in its own transaction (pg_events.h); prunes old rows now and then.
+  Result<void> write(const std::string& type, const std::string& data) {
     std::lock_guard lock(writer_mutex);
-    std::string sql = "INSERT INTO events(type, data, at_ms) VALUES ";
-    std::vector<pg::Param> params;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      sql += (i ? ", ($" : "($") + std::to_string(2 * i + 1) + ", $" + std::to_string(2 * i + 2) +
-             ", " + pg::now_ms + ")";
-      params.emplace_back(batch[i].first);
-      params.emplace_back(batch[i].second);
+    if (std::chrono::steady_clock::now() - last_prune > 60s) {
+      (void)writer_db->exec(prune_sql);
+      last_prune = std::chrono::steady_clock::now();
     }
-    sql += " RETURNING seq";
     if (auto b = writer_db->exec("BEGIN"); !b) return std::unexpected(b.error());
-    auto fail_with = [&](const Error& e) -> Result<void> {
+    if (auto e = pg_events::insert(*writer_db, type, data); !e) {
       writer_db->rollback();
-      return std::unexpected(e);
-    };
-    if (auto l = writer_db->exec("SELECT pg_advisory_xact_lock(1718)"); !l)
-      return fail_with(l.error());
-    auto rows = writer_db->exec(sql, params);
-    if (!rows) return fail_with(rows.error());
-    const std::string newest = rows->text(rows->size() - 1, 0);
-    if (auto n = writer_db->exec("SELECT pg_notify('basso_events', $1)", {newest}); !n)
-      return fail_with(n.error());
-    if (auto c = writer_db->exec("COMMIT"); !c) return fail_with(c.error());
-    return {};
-  }
-
-  void writer_loop() {
-    auto last_prune = std::chrono::steady_clock::now();
-    std::unique_lock lock(mutex);
-    for (;;) {
-      cv.wait_for(lock, 10s, [&] { return stopping || !queue.empty(); });
-      if (queue.empty() && stopping) return;
-      std::vector<std::pair<std::string, std::string>> batch;
-      while (!queue.empty() && batch.size() < max_batch) {
-        batch.push_back(std::move(queue.front()));
-        queue.pop_front();
-      }
-      lock.unlock();
-      bool written = batch.empty() || write(batch).has_value();
-      if (std::chrono::steady_clock::now() - last_prune > 60s) {
-        std::lock_guard w(writer_mutex);
-        (void)writer_db->exec(prune_sql);
-        last_prune = std::chrono::steady_clock::now();
-      }
-      lock.lock();
-      if (!written) {  // the database is away: keep the batch, try again shortly
-        for (auto it = batch.rbegin(); it != batch.rend(); ++it) queue.push_front(std::move(*it));
-        if (stopping) return;  // a stop does not wait for a database that is gone
-        cv.wait_for(lock, 200ms, [&] { return stopping; });
-      }
+      return std::unexpected(e.error());
     }
+    if (auto c = writer_db->exec("COMMIT"); !c) {
+      writer_db->rollback();
+      return std::unexpected(c.error());
+    }
+    return {};
   }
 
   bool stopped() {
@@ -170,18 +130,12 @@ Result<std::unique_ptr<PgEventLog>> PgEventLog::open(const std::string& url,
   return std::unique_ptr<PgEventLog>(new PgEventLog(std::move(impl)));
 }
 
-void PgEventLog::append(std::string type, std::string data) {
-  {
-    std::lock_guard lock(impl_->mutex);
-    if (impl_->queue.size() >= max_queued) impl_->queue.pop_front();
-    impl_->queue.emplace_back(std::move(type), std::move(data));
-  }
-  impl_->cv.notify_one();
+Result<void> PgEventLog::append(const std::string& type, const std::string& data) {
+  return impl_->write(type, data);
 }
 
 void PgEventLog::start(std::function<void()> commands) {
   impl_->commands = std::move(commands);
-  impl_->writer = std::thread([i = impl_.get()] { i->writer_loop(); });
   impl_->listener = std::thread([i = impl_.get()] { i->listener_loop(); });
 }
 
@@ -191,8 +145,6 @@ void PgEventLog::stop() {
     std::lock_guard lock(impl_->mutex);
     impl_->stopping = true;
   }
-  impl_->cv.notify_all();
-  if (impl_->writer.joinable()) impl_->writer.join();
   if (impl_->listener.joinable()) impl_->listener.join();
 }
 

@@ -82,6 +82,14 @@ Result<Job> PgJobStore::locked_change(std::int64_t id, std::optional<JobState> t
                                    std::string(to_string(*to)), job.updated_ms, reason});
         !t)
       return std::unexpected(t.error());
+  // The SSE event of a state change (or of a start request) in the same transaction: events of
+  // one job are numbered in the order of its changes, whichever nodes made them.
+  const bool started = job.start_requested && !current.start_requested;
+  if (to || started)
+    if (auto e =
+            pg_events::insert(*db_, "job", job_event_json(job, to ? reason : "start requested"));
+        !e)
+      return std::unexpected(e.error());
   return job;
 }
 

@@ -14,10 +14,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api_json.h"
 #include "basso/server/job_store.h"
 #include "job_row.h"
 #include "pg_commands.h"
 #include "pg_connection.h"
+#include "pg_events.h"
 
 namespace basso::server::pg_store {
 
@@ -94,6 +96,8 @@ class PgJobStore final : public JobStore {
             {job.id, "", std::string(to_string(job.state)), job.created_ms, reason});
         !t)
       return abort(t.error());
+    if (auto e = pg_events::insert(*db_, "job", job_event_json(job, reason)); !e)
+      return abort(e.error());
     if (auto c = db_->exec("COMMIT"); !c) return abort(c.error());
     return job;
   }
@@ -131,6 +135,8 @@ class PgJobStore final : public JobStore {
     for (const char* sql :
          {"DELETE FROM jobs WHERE id = $1", "DELETE FROM transitions WHERE job_id = $1"})
       if (auto d = db_->exec(sql, {std::to_string(id)}); !d) return abort(d.error());
+    if (auto e = pg_events::insert(*db_, "job", json{{"id", id}, {"state", "deleted"}}.dump()); !e)
+      return abort(e.error());
     if (auto c = db_->exec("COMMIT"); !c) return abort(c.error());
     return current->first;
   }

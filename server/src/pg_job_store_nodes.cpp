@@ -98,15 +98,23 @@ Result<Job> PgJobStore::finish_generation(std::int64_t id, const std::string& no
 Result<int> PgJobStore::requeue_expired_leases() {
   std::lock_guard lock(mutex_);
   const std::string now = pg::now_ms;
+  if (auto b = db_->exec("BEGIN"); !b) return std::unexpected(b.error());
   auto r = db_->exec(
       "WITH r AS (UPDATE jobs SET state = 'queued', lease_node = NULL, lease_until_ms = NULL, "
       "updated_ms = " +
-      now + " WHERE state = 'generating' AND lease_until_ms <= " + now +
-      " RETURNING id, updated_ms) INSERT INTO transitions(job_id, from_state, to_state, at_ms, "
-      "reason) "
-      "SELECT id, 'generating', 'queued', updated_ms, 'lease expired: back to the queue' FROM r");
-  if (!r) return std::unexpected(r.error());
-  return static_cast<int>(r->affected());
+      now + " WHERE state = 'generating' AND lease_until_ms <= " + now + " RETURNING " +
+      job_row::columns +
+      "), t AS (INSERT INTO transitions(job_id, from_state, to_state, at_ms, reason) "
+      "SELECT id, 'generating', 'queued', updated_ms, 'lease expired: back to the queue' FROM r) "
+      "SELECT * FROM r ORDER BY id");
+  if (!r) return abort(r.error());
+  for (int i = 0; i < r->size(); ++i)  // their events, after the row locks (pg_events.h)
+    if (auto e = pg_events::insert(
+            *db_, "job", job_event_json(read_job(*r, i), "lease expired: back to the queue"));
+        !e)
+      return abort(e.error());
+  if (auto c = db_->exec("COMMIT"); !c) return abort(c.error());
+  return r->size();
 }
 
 Result<std::vector<Recovered>> PgJobStore::recover() {

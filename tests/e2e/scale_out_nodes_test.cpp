@@ -129,7 +129,7 @@ std::int64_t acked_after(SseReader& sse, std::int64_t id, int count) {
       [&](const auto& ev) {
         for (std::size_t i = from + seen; i < ev.size(); ++i, ++seen)
           if (ev[i].type == "progress") {
-            auto j = json::parse(ev[i].data);
+            const json j = json::parse(ev[i].data);
             if (j["id"] == id) {
               acked = j["lines_acked"].get<std::int64_t>();
               if (--count <= 0) return true;
@@ -150,10 +150,12 @@ TEST_F(ScaleOut, ActionsSentToANodeThatDoesNotOwnTheMachineReachTheOwner) {
   HttpClient ca(ServerUrl{"127.0.0.1", pa}), cb(ServerUrl{"127.0.0.1", pb});
   // Node b lists node a's machine with its owner.
   std::map<std::string, std::string> owners;
-  for (const auto& m : get(cb, "/api/machines")["machines"]) owners[m["name"]] = m["node"];
+  const json machines = get(cb, "/api/machines");
+  for (const auto& m : machines["machines"]) owners[m["name"]] = m["node"];
   EXPECT_EQ(owners, (std::map<std::string, std::string>{{"a-router", "a"}, {"b-router", "b"}}));
 
-  const auto id = submit(cb, square_moves_program(2000), "text/x-gcode",
+  // Submitted where the machine is (its node checks the program against it); acted on from b.
+  const auto id = submit(ca, square_moves_program(2000), "text/x-gcode",
                          R"({"machine": "a-router", "name": "long"})");
   ASSERT_EQ(wait_state(cb, id, "waiting")["state"], "waiting");
   SseReader sse(pb);  // node b's stream shows node a's progress
@@ -217,7 +219,7 @@ TEST_F(ScaleOut, AnActionTheOwnerNeverTakesUpIsRefusedAndNeverCarriedOutLater) {
   ASSERT_GT(pa, 0) << a.log();
   ASSERT_GT(pb, 0) << b.log();
   HttpClient ca(ServerUrl{"127.0.0.1", pa}), cb(ServerUrl{"127.0.0.1", pb});
-  const auto id = submit(cb, tiny_program(1), "text/x-gcode", R"({"machine": "a-router"})");
+  const auto id = submit(ca, tiny_program(1), "text/x-gcode", R"({"machine": "a-router"})");
   ASSERT_EQ(wait_state(cb, id, "waiting")["state"], "waiting");
   a.signal(SIGSTOP);  // the owner is frozen: it takes up no command
   auto r =
