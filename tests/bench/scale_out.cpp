@@ -3,9 +3,10 @@
 //   `nodes` bassod processes on one PostgreSQL (started here, tests/support/pg_server.h), timed
 //   from the first submit until the store counts all ready; nodes = 0 is the single-box SQLite
 //   daemon, the baseline.
-// - BM_PauseAcrossNodes: a job streams on node a's simulated machine; node b is asked to pause
-//   it (a command for a, carried out by a) and to resume it; the time of each POST is one sample,
-//   so the median is the end-to-end latency of an operator action across nodes.
+// - BM_PauseAcrossNodes/1: a job streams on node a's simulated machine; node b is asked to pause
+//   it (a command for a, carried out by a) and to resume it, by turns; the time of each POST is
+//   one sample, so median_ms is the end-to-end latency of an operator action across nodes.
+//   /0 asks node a itself (no command): the same action's latency on its own node.
 // Results: docs/performance.md.
 #include <benchmark/benchmark.h>
 
@@ -115,8 +116,9 @@ void BM_PauseAcrossNodes(benchmark::State& state) {
   auto a = start_node(dir, "a", url, R"({"kind": "sim", "baud": 0, "sim_speedup": 20})");
   auto b = start_node(dir, "b", url, R"({"kind": "sim"})");
   if (a.port <= 0 || b.port <= 0) return state.SkipWithError("a node did not start");
-  HttpClient cb(ServerUrl{"127.0.0.1", b.port});
-  const auto id = submit(cb, basso::e2e::square_moves_program(20000), R"({"machine": "a-router"})");
+  HttpClient ca(ServerUrl{"127.0.0.1", a.port}), cb(ServerUrl{"127.0.0.1", b.port});
+  // Submitted on the machine's node; every action below goes to b, the other node.
+  const auto id = submit(ca, basso::e2e::square_moves_program(20000), R"({"machine": "a-router"})");
   const std::string job = "/api/jobs/" + std::to_string(id);
   for (int i = 0; i < 1000; ++i) {  // generated, then started through b (a command for a)
     auto r = cb.request("GET", job);
@@ -130,11 +132,12 @@ void BM_PauseAcrossNodes(benchmark::State& state) {
     if (r && json::parse(r->body)["state"] == "streaming") break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  HttpClient& asked = state.range(0) ? cb : ca;  // 1: across nodes; 0: the owner itself
   bool pause = true;
   std::vector<double> ms;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto r = cb.request("POST", job + (pause ? "/pause" : "/resume"), "{}", "application/json");
+    auto r = asked.request("POST", job + (pause ? "/pause" : "/resume"), "{}", "application/json");
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (!r || r->status != 200) return state.SkipWithError("an action failed");
@@ -150,6 +153,8 @@ void BM_PauseAcrossNodes(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PauseAcrossNodes)
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(20)
