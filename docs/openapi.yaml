@@ -302,16 +302,26 @@ paths:
                 from_line: {type: integer, minimum: 1, description: "retry only: program.nc line to resume at"}
       responses:
         "200":
-          description: the job after the action
+          description: "the job after the action; on several nodes, when another node owns the machine, with command: {id, node, state: done} (docs/scale-out.md)"
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "202":
+          description: "several nodes: the owning node took the command but has not answered within store.command_wait_ms; the job as it is now, command.state running"
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Job"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
         "422": {$ref: "#/components/responses/Error"}
+        "504":
+          description: "several nodes: the owning node never took the command up (it is expired, never carried out later)"
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/ErrorBody"}
   /api/machines:
     get:
-      summary: Configured machines with their link state
+      summary: "Configured machines with their link state and owning node; on several nodes also the other nodes' machines (link: remote)"
       responses:
         "200":
           description: machines
@@ -357,7 +367,9 @@ paths:
         "422": {$ref: "#/components/responses/Error"}
   /api/events:
     get:
-      summary: Server-Sent Events (event types job, progress)
+      summary: "Server-Sent Events (event types job, progress, machine); id: increases, the same on every node of a shared store"
+      parameters:
+        - {name: Last-Event-ID, in: header, required: false, schema: {type: string}, description: "resume: the events after this id are sent first, once (docs/api.md)"}
       responses:
         "200":
           description: an endless event stream
