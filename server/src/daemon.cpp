@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "api_json.h"
+#include "pg_event_log.h"
 
 namespace basso::server {
 
@@ -26,10 +27,22 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
                    : JobStore::open(config.data_dir / "basso.db");
   if (!store) return std::unexpected(store.error());
   d->store_ = std::move(*store);
-  // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus.
-  auto to_bus = [bus = &d->events_](const JobEvent& e) {
+  // The manager speaks typed events; the HTTP side hears them as SSE JSON on the bus: at once
+  // on one node; on several through the shared numbered events table (pg_event_log.h), where
+  // the store writes job events in the transaction of their change and the rest is appended.
+  if (config.store.kind == StoreKind::postgres) {
+    auto log = PgEventLog::open(config.store.url, config.node_name, d->events_);
+    if (!log) return std::unexpected(log.error());
+    d->event_log_ = std::move(*log);
+  }
+  auto to_bus = [bus = &d->events_, log = d->event_log_.get()](const JobEvent& e) {
+    if (log && (std::holds_alternative<JobChanged>(e) || std::holds_alternative<JobDeleted>(e)))
+      return;  // in the table already
     auto [type, data] = sse_event(e);
-    bus->publish(std::move(type), std::move(data));
+    if (log)
+      (void)log->append(type, data);  // a database away loses the progress event, not a state
+    else
+      bus->publish(std::move(type), std::move(data));
   };
   d->jobs_ = std::make_unique<JobManager>(d->config_, *d->store_, d->pipeline_, std::move(links),
                                           to_bus, d->metrics_);
@@ -40,6 +53,7 @@ Result<std::unique_ptr<Daemon>> Daemon::open(const DaemonConfig& config, LinkFac
 Daemon::~Daemon() { stop(); }
 
 Result<void> Daemon::start() {
+  if (event_log_) event_log_->start([jobs = jobs_.get()] { jobs->wake_commands(); });
   if (auto r = jobs_->start(); !r) return r;
   return http_->start();
 }
@@ -49,6 +63,7 @@ void Daemon::stop() {
   stopped_ = true;
   http_->stop();
   jobs_->shutdown();
+  if (event_log_) event_log_->stop();
 }
 
 }  // namespace basso::server
