@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -241,7 +242,7 @@ Mapping make_mapping(const float* u, const std::uint8_t* mask, std::size_t n, Ra
   m.robust = true;
   m.low = p.min;
   m.scale = 1.0f / (p.max - p.min);
-  m.tail_rate = static_cast<float>((1.0 - 2.0 * m.margin) / (m.margin * std::log(2.0)));
+  m.tail_rate = static_cast<float>((1.0 - 2.0 * m.margin) / (m.margin * std::numbers::ln2));
   m.n_scale = 1.0f;
   m.n_lo = 0.0f;
   m.u_min = -std::numeric_limits<float>::infinity();  // unsnapped while measuring the ends
@@ -259,12 +260,12 @@ Mapping make_mapping(const float* u, const std::uint8_t* mask, std::size_t n, Ra
 void normalise_to_depth(const float* u, const std::uint8_t* mask, int rows, int cols,
                         const BasReliefOptions& o, double gamma, int workers, float* z) {
   const Range range = part_range(u, mask, rows, cols, workers);
-  const float depth = static_cast<float>(o.depth_mm);
+  const auto depth = static_cast<float>(o.depth_mm);
   const float span = range.max - range.min;
   const bool flat = !(span > 0.0f) || !std::isfinite(span);
   const std::size_t n = static_cast<std::size_t>(rows) * cols;
   const Mapping map = flat ? Mapping{} : make_mapping(u, mask, n, range, o);
-  const float exponent = static_cast<float>(1.0 / gamma);
+  const auto exponent = static_cast<float>(1.0 / gamma);
   detail::parallel_rows(rows, workers, [&](int r0, int r1, int) {
     const std::size_t begin = static_cast<std::size_t>(r0) * cols;
     const std::size_t end = static_cast<std::size_t>(r1) * cols;
@@ -294,7 +295,7 @@ float close_scaled(const std::vector<float>& z0, float s, Heightfield& f, const 
 // result is stretched by the last ≤ 0.1 % and the background put at −depth. (Repeated
 // close-and-stretch rounds stall on pictures whose forms are all narrower than the ball.)
 void fit_to_tool(Heightfield& f, const BasReliefOptions& o, int workers) {
-  const float depth = static_cast<float>(o.depth_mm);
+  const auto depth = static_cast<float>(o.depth_mm);
   const std::vector<float> z0 = f.heights;
   float lo = 1.0f, hi = 1.0f;
   float span = close_scaled(z0, hi, f, o, workers);
@@ -398,7 +399,7 @@ Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptio
     // ν = k·σ_noise·√2: a forward difference of white noise σ has standard deviation σ√2.
     const double noise_floor =
         options.noise_floor_factor > 0.0 && options.mode == ReliefMode::gradient
-            ? options.noise_floor_factor * std::sqrt(2.0) *
+            ? options.noise_floor_factor * std::numbers::sqrt2 *
                   detail::noise_sigma(values, mask, rows, cols)
             : 0.0;
     detail::Scratch relief(samples);

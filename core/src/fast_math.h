@@ -43,11 +43,15 @@ float lane_sum(int begin, int end, F&& f) {
   return total;
 }
 
+// The literals below are the series' own coefficients, written to float precision; some only
+// resemble std::numbers constants (0.577078016 is not the Euler–Mascheroni constant).
+// NOLINTBEGIN(modernize-use-std-numbers)
+
 // log2(x) for normal, finite x > 0 (no denormals, zero, NaN or infinity).
 inline float fast_log2(float x) {
-  const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
+  const auto bits = std::bit_cast<std::uint32_t>(x);
   int exponent = static_cast<int>((bits >> 23) & 0xffu) - 127;
-  float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);  // mantissa in [1, 2)
+  auto m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);  // mantissa in [1, 2)
   const bool high = m > 1.41421356f;  // reduce to [√½, √2): |t| ≤ 0.1716 below
   m = high ? m * 0.5f : m;
   exponent += high ? 1 : 0;
@@ -74,6 +78,7 @@ inline float fast_exp2(float y) {
                                                     z * (0.00138888889f + z * 0.000198412698f))))));
   return p * std::bit_cast<float>(static_cast<std::uint32_t>(n + 127) << 23);
 }
+// NOLINTEND(modernize-use-std-numbers)
 
 // x^e for normal x > 0.
 inline float fast_pow(float x, float e) { return fast_exp2(e * fast_log2(x)); }

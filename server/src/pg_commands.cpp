@@ -103,6 +103,7 @@ Result<std::vector<std::pair<std::int64_t, std::string>>> jobs_of_dead_nodes(
                    {node, std::to_string(silent_ms)});
   if (!r) return std::unexpected(r.error());
   std::vector<std::pair<std::int64_t, std::string>> out;
+  out.reserve(static_cast<std::size_t>(r->size()));
   for (int i = 0; i < r->size(); ++i) out.emplace_back(r->int64(i, 0), r->text(i, 1));
   return out;
 }

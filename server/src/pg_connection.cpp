@@ -28,6 +28,7 @@ Result<std::unique_ptr<Connection>> Connection::open(const std::string& url) {
 Result<Rows> Connection::exec(const std::string& sql, const std::vector<Param>& params) {
   if (PQstatus(conn_) != CONNECTION_OK) PQreset(conn_);  // one reconnect after a lost server
   std::vector<const char*> values;
+  values.reserve(params.size());
   for (const auto& p : params) values.push_back(p ? p->c_str() : nullptr);
   PGresult* r = PQexecParams(conn_, sql.c_str(), static_cast<int>(values.size()), nullptr,
                              values.data(), nullptr, nullptr, 0);

@@ -20,6 +20,7 @@ constexpr const char* prune_sql =
 
 std::vector<Event> read_events(const pg::Rows& r) {
   std::vector<Event> out;
+  out.reserve(static_cast<std::size_t>(r.size()));
   for (int i = 0; i < r.size(); ++i)
     out.push_back({static_cast<std::uint64_t>(r.int64(i, 0)), r.text(i, 1), r.text(i, 2)});
   return out;

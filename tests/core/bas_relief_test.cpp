@@ -202,6 +202,7 @@ TEST(BasRelief, ConcurrentCallsGiveTheSerialResult) {
   std::vector<Heightfield> got(6);
   {
     std::vector<std::jthread> pool;
+    pool.reserve(got.size());
     for (std::size_t t = 0; t < got.size(); ++t)
       pool.emplace_back([&, t] { got[t] = t % 2 ? relief(b) : relief(a, depth); });
   }

@@ -176,7 +176,7 @@ TEST(ReliefScaling, PreSmoothingIsInPicturePixels) {
   BasReliefOptions shrunk = unscaled;
   shrunk.picture_scale = 0.25;
   EXPECT_EQ(relief(image, shrunk).heights, u.heights);
-  for (BasReliefOptions o : {wang2011_options(), wang2011_options(ReliefMode::depth)}) {
+  for (const BasReliefOptions& o : {wang2011_options(), wang2011_options(ReliefMode::depth)}) {
     BasReliefOptions scaled = o;
     scaled.picture_scale = 3.0;
     EXPECT_EQ(relief(image, scaled).heights, relief(image, o).heights);

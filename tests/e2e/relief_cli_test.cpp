@@ -70,8 +70,10 @@ TEST(ReliefCli, AlphaBecomesTheHeightmapMaskAndModesRun) {
   test::TempDir dir;
   for (const char* mode : {"gradient", "linear", "depth"}) {
     const std::string prefix = dir.file(std::string("emblem-") + mode);
-    const CliRun run = basso("relief " + kEmblem + " -o " + prefix +
-                             " --height-mm 20 --pitch-mm 0.25 --mode " + mode);
+    std::string command = "relief ";
+    command.append(kEmblem).append(" -o ").append(prefix);
+    command.append(" --height-mm 20 --pitch-mm 0.25 --mode ").append(mode);
+    const CliRun run = basso(command);
     ASSERT_EQ(run.exit_status, 0) << run.output;
     auto field = load_heightmap(prefix + ".png");
     ASSERT_TRUE(field) << field.error().to_string();

@@ -13,6 +13,7 @@
 
 #include "basso/cli/http_client.h"
 #include "basso/server/job_store.h"
+#include "e2e/daemon_api.h"
 #include "e2e/daemon_process.h"
 #include "server/test_util.h"
 #include "support/pg_server.h"
@@ -52,14 +53,6 @@ class ScaleOut : public ::testing::Test {
             url + R"(", "lease_ms": )" + std::to_string(lease_ms) + "}}");
     nodes.push_back(std::make_unique<DaemonProcess>(config, home));
     return *nodes.back();
-  }
-  static std::int64_t submit(HttpClient& c, const std::string& file, const std::string& type,
-                             const std::string& spec) {
-    auto [body, ctype] =
-        cli::multipart_form({{"spec", spec, "", "application/json"}, {"file", file, "in", type}});
-    auto r = c.request("POST", "/api/jobs", body, ctype);
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : r.error().to_string());
-    return r && r->status == 201 ? json::parse(r->body)["id"].get<std::int64_t>() : 0;
   }
   std::unique_ptr<server::JobStore> inspect() {
     auto s = server::open_postgres(url, "inspector");

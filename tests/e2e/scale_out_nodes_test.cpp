@@ -76,13 +76,13 @@ TEST_F(ScaleOut, SseOnOneNodeSeesAnotherNodesJobsAndResumesOnAnyNodeWithoutLossO
     SseReader first(pa);
     ASSERT_TRUE(first.ok());
     for (int i = 0; i < 5; ++i)
-      ids.push_back(submit(cb, tiny_program(i), "text/x-gcode", R"({"dry_run": true})"));
+      ids.push_back(submit_job(cb, tiny_program(i), "text/x-gcode", R"({"dry_run": true})"));
     ASSERT_TRUE(first.read_until([](const auto& ev) { return ev.size() >= 3; }, 20s));
     resumed = first.events();
     last_seen = resumed.back().id;
   }  // disconnected; the work goes on
   for (int i = 5; i < 10; ++i)
-    ids.push_back(submit(cb, tiny_program(i), "text/x-gcode", R"({"dry_run": true})"));
+    ids.push_back(submit_job(cb, tiny_program(i), "text/x-gcode", R"({"dry_run": true})"));
   ASSERT_TRUE(continuous.read_until([&](const auto& ev) { return all_ready(ev, ids); }, 30s))
       << "node a's stream did not see every job of node b ready\n"
       << a.log();
@@ -155,8 +155,8 @@ TEST_F(ScaleOut, ActionsSentToANodeThatDoesNotOwnTheMachineReachTheOwner) {
   EXPECT_EQ(owners, (std::map<std::string, std::string>{{"a-router", "a"}, {"b-router", "b"}}));
 
   // Submitted where the machine is (its node checks the program against it); acted on from b.
-  const auto id = submit(ca, square_moves_program(2000), "text/x-gcode",
-                         R"({"machine": "a-router", "name": "long"})");
+  const auto id = submit_job(ca, square_moves_program(2000), "text/x-gcode",
+                             R"({"machine": "a-router", "name": "long"})");
   ASSERT_EQ(wait_state(cb, id, "waiting")["state"], "waiting");
   SseReader sse(pb);  // node b's stream shows node a's progress
   ASSERT_TRUE(sse.ok());
@@ -219,7 +219,7 @@ TEST_F(ScaleOut, AnActionTheOwnerNeverTakesUpIsRefusedAndNeverCarriedOutLater) {
   ASSERT_GT(pa, 0) << a.log();
   ASSERT_GT(pb, 0) << b.log();
   HttpClient ca(ServerUrl{"127.0.0.1", pa}), cb(ServerUrl{"127.0.0.1", pb});
-  const auto id = submit(ca, tiny_program(1), "text/x-gcode", R"({"machine": "a-router"})");
+  const auto id = submit_job(ca, tiny_program(1), "text/x-gcode", R"({"machine": "a-router"})");
   ASSERT_EQ(wait_state(cb, id, "waiting")["state"], "waiting");
   a.signal(SIGSTOP);  // the owner is frozen: it takes up no command
   auto r =
@@ -253,9 +253,9 @@ TEST_F(ScaleOut, NodeKilledWhileStreamingLeavesItsJobInterruptedAndTheOtherGoesO
   ASSERT_GT(pb, 0) << b.log();
   HttpClient ca(ServerUrl{"127.0.0.1", pa}), cb(ServerUrl{"127.0.0.1", pb});
   const auto on_a =
-      submit(ca, square_moves_program(2000), "text/x-gcode", R"({"machine": "a-router"})");
+      submit_job(ca, square_moves_program(2000), "text/x-gcode", R"({"machine": "a-router"})");
   const auto on_b =
-      submit(cb, square_moves_program(2000), "text/x-gcode", R"({"machine": "b-router"})");
+      submit_job(cb, square_moves_program(2000), "text/x-gcode", R"({"machine": "b-router"})");
   for (auto [c, id] : {std::pair{&ca, on_a}, std::pair{&cb, on_b}}) {
     ASSERT_EQ(wait_state(*c, id, "waiting")["state"], "waiting");
     auto r =

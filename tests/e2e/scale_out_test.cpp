@@ -29,14 +29,15 @@ void expect_each_generated_once(server::JobStore& s, const std::vector<std::int6
   }
 }
 
-void scale_out_run(std::vector<DaemonProcess*> procs, std::vector<int> ports, int jobs,
-                   std::unique_ptr<server::JobStore> store) {
+void scale_out_run(const std::vector<DaemonProcess*>& procs, const std::vector<int>& ports,
+                   int jobs, std::unique_ptr<server::JobStore> store) {
   std::vector<HttpClient> clients;
+  clients.reserve(ports.size());
   for (int p : ports) clients.emplace_back(ServerUrl{"127.0.0.1", p});
   std::vector<std::int64_t> ids;
   for (int i = 0; i < jobs; ++i) {  // round robin over the nodes
-    const auto id = ScaleOut::submit(clients[i % clients.size()], tiny_program(i), "text/x-gcode",
-                                     R"({"dry_run": true, "name": "tiny"})");
+    const auto id = submit_job(clients[i % clients.size()], tiny_program(i), "text/x-gcode",
+                               R"({"dry_run": true, "name": "tiny"})");
     ASSERT_GT(id, 0);
     ids.push_back(id);
   }
@@ -89,7 +90,7 @@ TEST_F(ScaleOut, NodeKilledWhileGeneratingLosesItsLeaseAndAnotherFinishes) {
   const int pa = a.start();
   ASSERT_GT(pa, 0) << a.log();
   HttpClient ca(ServerUrl{"127.0.0.1", pa});
-  const auto id = submit(ca, png, "image/png", spec);
+  const auto id = submit_job(ca, png, "image/png", spec);
   ASSERT_GT(id, 0);
   auto store = inspect();
   for (int i = 0; i < 2000 && store->get(id)->state != server::JobState::generating; ++i)

@@ -38,6 +38,7 @@ class SseResume : public DaemonFixture {
 
 std::vector<std::uint64_t> ids(const std::vector<SseEvent>& events) {
   std::vector<std::uint64_t> out;
+  out.reserve(events.size());
   for (const auto& e : events) out.push_back(e.id);
   return out;
 }

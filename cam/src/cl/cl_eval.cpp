@@ -201,7 +201,7 @@ void cl_eval_rows(const PaddedField& field, const ClKernel& k, int r0, int r1, f
   const int vectors = (cols + kClBlock - 1) / kClBlock;
   std::vector<float> acc(static_cast<std::size_t>(kTileVectors) * kClBlock);
   const std::vector<int> order = chord_order(k.reach);
-  const std::size_t mid = static_cast<std::size_t>(k.reach);
+  const auto mid = static_cast<std::size_t>(k.reach);
   const float g00 = k.g[k.chord_start[mid] + static_cast<std::size_t>(k.half_width[mid])];
   for (int v0 = 0; v0 < vectors; v0 += kTileVectors) {
     const int tile_vectors = std::min(kTileVectors, vectors - v0);
@@ -212,7 +212,7 @@ void cl_eval_rows(const PaddedField& field, const ClKernel& k, int r0, int r1, f
       const float* centre = field.row(r, 0) + c0;
       for (int c = 0; c < tile_vectors * kClBlock; ++c) acc[c] = centre[c] - g00;
       for (int dy : order) {
-        const std::size_t i = static_cast<std::size_t>(dy + k.reach);
+        const auto i = static_cast<std::size_t>(dy + k.reach);
         const std::size_t b0 = k.block_start[i];
         const std::size_t g0 = k.group_start[i];
         const Chord chord{field.row(r, dy) + c0,

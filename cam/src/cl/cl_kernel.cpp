@@ -104,7 +104,7 @@ std::shared_ptr<const ClKernel> build(const Tool& tool, double pitch, double s) 
   k->chord_start.assign(static_cast<std::size_t>(2 * P + 1), 0);
   k->block_start.assign(static_cast<std::size_t>(2 * P + 2), 0);
   for (int dy = -P; dy <= P; ++dy) {
-    const std::size_t i = static_cast<std::size_t>(dy + P);
+    const auto i = static_cast<std::size_t>(dy + P);
     int w = -1;
     while (w + 1 <= P && inside_disc(1LL * (w + 1) * (w + 1) + 1LL * dy * dy, pitch, reach_mm)) ++w;
     k->half_width[i] = w;

@@ -91,7 +91,7 @@ class EventBus {
   }
 
  private:
-  void dispatch(Event e) {  // under mutex_
+  void dispatch(const Event& e) {  // under mutex_
     last_id_ = e.id;
     ring_.push_back(e);
     if (ring_.size() > ring_size) ring_.pop_front();
