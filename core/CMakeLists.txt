@@ -28,6 +28,13 @@ find_library(BASSO_GMP gmp REQUIRED)
 find_library(BASSO_MPFR mpfr REQUIRED)
 target_link_libraries(basso_core PRIVATE ${BASSO_MPFR} ${BASSO_GMP})
 set_source_files_properties(src/mesh_repair_cgal.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math")
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # clang 19 rejects CGAL 5.5's graph iterators when it parses their templates (`this->base()`,
+  # never instantiated); parsing template bodies at instantiation only lets the file build (the
+  # fuzz build, BASSO_FUZZ, compiles every library with clang).
+  set_property(SOURCE src/mesh_repair_cgal.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -fdelayed-template-parsing -Wno-delayed-template-parsing-in-cxx20 -Wno-deprecated-declarations)
+endif()
 # The relief pipeline's per-sample loops (sqrt, selects, fast pow) vectorise only when sqrt need
 # not set errno and FP selects may be if-converted; results are unchanged (no -ffast-math).
 set_source_files_properties(src/gradient_relief.cpp src/bas_relief.cpp src/dct_rows.cpp src/smoothing.cpp

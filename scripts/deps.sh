@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache git
   clang-format clang-tidy-19          # scripts/lint.sh (the format check runs in scripts/test.sh)
+  clang-19 libclang-rt-19-dev         # the libFuzzer build of tests/fuzz (scripts/build.sh fuzz)
   libeigen3-dev libfftw3-dev
   libpng-dev libjpeg62-turbo-dev libtiff-dev libdeflate-dev   # picture codecs of basso_core
   libopencv-dev                       # only the relief benchmark's plain-OpenCV peer uses it

@@ -53,6 +53,26 @@ add_executable(basso_fuzz fuzz/fuzz_driver.cpp)
 target_link_libraries(basso_fuzz PRIVATE basso_fuzz_targets)
 target_compile_definitions(basso_fuzz PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 basso_warnings(basso_fuzz)
+# The coverage-guided build (BASSO_FUZZ, clang): one libFuzzer executable per target, fuzz_<target>,
+# over the same harnesses; `basso_fuzzers` builds them all (scripts/build.sh fuzz). Not in ctest.
+# The target names are read from the table of targets() in fuzz_targets.cpp.
+if(BASSO_FUZZ)
+  file(STRINGS fuzz/fuzz_targets.cpp fuzz_table REGEX "^ +{\"[a-z_]+\", [a-z_]+},$")
+  list(TRANSFORM fuzz_table REPLACE "^ +{\"([a-z_]+)\".*" "\\1" OUTPUT_VARIABLE fuzz_names)
+  if(NOT fuzz_names)
+    message(FATAL_ERROR "BASSO_FUZZ: no targets found in tests/fuzz/fuzz_targets.cpp")
+  endif()
+  add_custom_target(basso_fuzzers)
+  foreach(target IN LISTS fuzz_names)
+    add_executable(fuzz_${target} fuzz/fuzz_libfuzzer.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE basso_fuzz_targets)
+    target_compile_definitions(fuzz_${target} PRIVATE BASSO_FUZZ_TARGET="${target}")
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    basso_warnings(fuzz_${target})
+    add_dependencies(basso_fuzzers fuzz_${target})
+  endforeach()
+endif()
 
 # The include rules of docs/architecture.md (layers, and cam's folders: gcode/ and simulate/ never
 # include strategy/).

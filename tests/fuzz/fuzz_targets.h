@@ -3,7 +3,9 @@
 // harness returns normally for every input (a refusal is a Result error, never a throw, a crash,
 // a hang or a sanitizer report) and checks what must hold of an error (it says what is wrong).
 // Run by the corpus replay (fuzz_replay_test.cpp, ctest), the standalone mutation driver
-// (fuzz_driver.cpp); a libFuzzer build is not wired yet (docs/reliability.md).
+// (fuzz_driver.cpp) and libFuzzer (fuzz_libfuzzer.cpp, the fuzz build: scripts/build.sh fuzz,
+// scripts/fuzz.sh; docs/reliability.md). A new target goes into the table of targets() in
+// fuzz_targets.cpp, one `{"name", function},` per line (tests/CMakeLists.txt reads it from there).
 
 #include <cstdint>
 #include <span>
