@@ -4,6 +4,7 @@
 //
 // Exits 2 when the configuration has problems (all of them are printed), 3 when it cannot listen
 // or open its store, 0 after a graceful SIGINT/SIGTERM shutdown.
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "basso/server/daemon.h"
+#include "upload_temporaries.h"
 
 namespace {
 
@@ -84,6 +86,16 @@ int main(int argc, char** argv) {
     std::cerr << "bassod: " << daemon.error().to_string() << "\n";
     return 3;
   }
+  // What a kill during an upload left (upload_temporaries.h), before anything new is written: on
+  // a single-node store only this process writes the data directory, so every temporary is
+  // stale; on a shared one (PostgreSQL scale-out) other nodes may be writing theirs now.
+  const bool shared = config->store.kind == StoreKind::postgres;
+  if (const int n = remove_stale_upload_temporaries(
+          config->data_dir / "uploads",
+          shared ? shared_store_temporary_age : std::chrono::minutes{0});
+      n > 0)
+    std::cout << "bassod: removed " << n << " upload temporar" << (n == 1 ? "y" : "ies")
+              << " an earlier process left in uploads/\n";
   if (auto r = (*daemon)->start(); !r) {
     std::cerr << "bassod: " << r.error().to_string() << "\n";
     return 3;
