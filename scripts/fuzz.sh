@@ -5,7 +5,8 @@
 # ctest or CI (minutes per target); the committed corpus is replayed there (basso_fuzz_tests).
 #
 # usage: scripts/fuzz.sh [RUNS] [TARGET...]     (default 1000000, every target)
-# env:   PARALLEL (default 2), OUT (default build/fuzz/runs)
+# env:   BIN (the executables' folder, default build/fuzz/tests), PARALLEL (default 2), OUT (default build/fuzz/runs), MAX_TIME (seconds per target, 0 =
+#        no limit: a target stopped by it shows fewer executions than RUNS)
 #
 # Each target starts from a copy of tests/fuzz/corpus/<target>/ in OUT/<target>/corpus (what
 # libFuzzer adds stays there, never in the tree); a crash, hang (-timeout=10 s per input), leak
@@ -22,26 +23,25 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 out=${OUT:-build/fuzz/runs}
 parallel=${PARALLEL:-2}
+max_time=${MAX_TIME:-0}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 run_one() {
   local t=$1 dir="$out/$1"
-  local exe=build/fuzz/tests/fuzz_$t
+  local exe=${BIN:-build/fuzz/tests}/fuzz_$t
   [ -x "$exe" ] || { echo "fuzz.sh: $exe missing (scripts/build.sh fuzz)" >&2; return 2; }
   rm -rf "$dir" && mkdir -p "$dir/corpus"
   cp tests/fuzz/corpus/"$t"/* "$dir/corpus/"
   local start rc=0
   start=$(date +%s.%N)
-  "$exe" -runs="$runs" -timeout=10 -print_final_stats=1 -artifact_prefix="$dir/" \
+  "$exe" -runs="$runs" -max_total_time="$max_time" -timeout=10 -print_final_stats=1 -artifact_prefix="$dir/" \
     "$dir/corpus" >"$dir/log" 2>&1 || rc=$?
   echo "$rc $(date +%s.%N) $start" >"$dir/status"
 }
 
-pids=()
 for t in "${targets[@]}"; do
   run_one "$t" &
-  pids+=($!)
   while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do sleep 1; done
 done
 wait
@@ -54,12 +54,12 @@ for t in "${targets[@]}"; do
   read -r rc end start <"$dir/status"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log")
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$dir/log")
-  last=$(grep -E '^#[0-9]+' "$dir/log" | tail -1)
+  last=$(grep -E '^#[0-9]+' "$dir/log" | tail -1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
   corp=$(sed -n 's/.* corp: \([0-9]*\/[0-9a-zA-Z]*\).*/\1/p' <<<"$last")
   wall=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.0f", b - a }')
-  rate=$(awk -v n="${execs:-0}" -v s="$wall" 'BEGIN { printf "%.0f", s > 0 ? n / s : 0 }')
+  rate=$(awk -v n="${execs:-0}" -v s="$wall" 'BEGIN { printf "%.0f", (s > 0 ? n / s : 0) }')
   result="ok"
   if [ "$rc" -ne 0 ]; then result="FAILED (exit $rc, $dir/log)"; failed=1; fi
   printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$t" "${execs:-?}" "$wall" "$rate" \

@@ -197,7 +197,12 @@ void http_request(Bytes b) {
     }
   };
   feed();
-  if (!ec && !parser.is_header_done()) parser.put_eof(ec);
+  // The client closed: Beast's read (the session's) ends the stream when nothing came, and gives
+  // the parser its end of file otherwise (put_eof asserts got_some).
+  if (!ec && !parser.is_header_done()) {
+    if (!parser.got_some()) return;
+    parser.put_eof(ec);
+  }
   if (ec) {
     if (auto r = server::malformed_request(ec)) require_refusal(*r, "a malformed header");
     return;
