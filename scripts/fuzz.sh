@@ -5,7 +5,7 @@
 # ctest or CI (minutes per target); the committed corpus is replayed there (basso_fuzz_tests).
 #
 # usage: scripts/fuzz.sh [RUNS] [TARGET...]     (default 1000000, every target)
-# env:   BIN (the executables' folder, default build/fuzz/tests), PARALLEL (default 2), OUT (default build/fuzz/runs), MAX_TIME (seconds per target, 0 =
+# env:   TABLE_ONLY=1 prints the table of the runs already in OUT; BIN (the executables' folder, default build/fuzz/tests), PARALLEL (default 2), OUT (default build/fuzz/runs), MAX_TIME (seconds per target, 0 =
 #        no limit: a target stopped by it shows fewer executions than RUNS)
 #
 # Each target starts from a copy of tests/fuzz/corpus/<target>/ in OUT/<target>/corpus (what
@@ -35,20 +35,27 @@ run_one() {
   cp tests/fuzz/corpus/"$t"/* "$dir/corpus/"
   local start rc=0
   start=$(date +%s.%N)
-  "$exe" -runs="$runs" -max_total_time="$max_time" -timeout=10 -print_final_stats=1 -artifact_prefix="$dir/" \
-    "$dir/corpus" >"$dir/log" 2>&1 || rc=$?
+  # In a subshell whose `times` then gives the fuzzer's CPU time (second line: children).
+  (
+    "$exe" -runs="$runs" -max_total_time="$max_time" -timeout=10 -print_final_stats=1 \
+      -artifact_prefix="$dir/" "$dir/corpus" >"$dir/log" 2>&1 || echo $? >"$dir/rc"
+    times >"$dir/times"
+  )
+  [ -f "$dir/rc" ] && rc=$(cat "$dir/rc")
   echo "$rc $(date +%s.%N) $start" >"$dir/status"
 }
 
-for t in "${targets[@]}"; do
-  run_one "$t" &
-  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do sleep 1; done
-done
-wait
+if [ -z "${TABLE_ONLY:-}" ]; then
+  for t in "${targets[@]}"; do
+    run_one "$t" &
+    while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do sleep 1; done
+  done
+  wait
+fi
 
 failed=0
-printf '| target | executions | wall s | exec/s | cov | ft | corpus | peak RSS MB | result |\n'
-printf '|---|---|---|---|---|---|---|---|---|\n'
+printf '| target | executions | wall s | CPU s | exec/s (wall) | cov | ft | corpus | peak RSS MB | result |\n'
+printf '|---|---|---|---|---|---|---|---|---|---|\n'
 for t in "${targets[@]}"; do
   dir="$out/$t"
   read -r rc end start <"$dir/status"
@@ -60,9 +67,11 @@ for t in "${targets[@]}"; do
   corp=$(sed -n 's/.* corp: \([0-9]*\/[0-9a-zA-Z]*\).*/\1/p' <<<"$last")
   wall=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.0f", b - a }')
   rate=$(awk -v n="${execs:-0}" -v s="$wall" 'BEGIN { printf "%.0f", (s > 0 ? n / s : 0) }')
+  # `times`' children line, "0m12.340s 0m0.560s": user + system.
+  cpu=$([ -f "$dir/times" ] && awk 'NR == 2 { split($1, u, /[ms]/); split($2, k, /[ms]/); printf "%.1f", u[1] * 60 + u[2] + k[1] * 60 + k[2] }' "$dir/times" || true)
   result="ok"
   if [ "$rc" -ne 0 ]; then result="FAILED (exit $rc, $dir/log)"; failed=1; fi
-  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$t" "${execs:-?}" "$wall" "$rate" \
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$t" "${execs:-?}" "$wall" "${cpu:-?}" "$rate" \
     "${cov:-?}" "${ft:-?}" "${corp:-?}" "${rss:-?}" "$result"
 done
 exit $failed

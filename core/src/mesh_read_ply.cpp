@@ -3,7 +3,7 @@
 // (or `vertex_index`); any other elements and properties are skipped. Every element's declared
 // count is checked against the bytes left after the header before anything is allocated: each
 // binary row takes at least its fixed-size properties plus one count per list, each ASCII row at
-// least two characters per property.
+// least two characters per property; an element with rows but no properties is refused.
 #include <bit>
 #include <cstring>
 
@@ -124,6 +124,13 @@ Result<Header> read_header(std::string_view b, const std::string& name) {
 Result<void> check_counts(const Header& h, std::size_t bytes_left, const std::string& name) {
   long double need = 0;
   for (const Element& e : h.elements) {
+    // Rows of no properties take no bytes, so no file size bounds their count, and reading them
+    // was a loop of up to 2^64 empty rows (found by libFuzzer: a 300-byte upload hung a worker).
+    if (e.properties.empty() && e.count > 0)
+      return mesh_error(name,
+                        "element '" + e.name + "' declares " + std::to_string(e.count) +
+                            " rows but no properties (corrupt file)",
+                        e.line);
     std::size_t row = 0;
     for (const Property& p : e.properties)
       row += h.encoding == Encoding::ascii ? 2 : (p.list ? size_of(p.count_type) : size_of(p.type));

@@ -126,6 +126,18 @@ TEST(MeshIo, HugeDeclaredCountsAreRefusedBeforeAllocating) {
   EXPECT_LT(peak_rss_kb() - before, 200 * 1024);
 }
 
+// libFuzzer's mesh target (docs/reliability.md): rows of an element without properties take no
+// bytes, so the size check let any count through and the reader looped over 10^14 empty rows.
+TEST(MeshIo, RegressionPlyElementWithRowsButNoPropertiesHung) {
+  for (const char* format : {"ascii", "binary_little_endian"})
+    expect_error(parse(std::string("ply\nformat ") + format +
+                           " 1.0\nelement junk 100000000000000\nelement vertex 3\nproperty float "
+                           "x\nproperty float y\nproperty float z\nelement face 1\nproperty list "
+                           "uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                       MeshFormat::ply),
+                 "element 'junk' declares 100000000000000 rows but no properties");
+}
+
 TEST(MeshIo, ObjIndexErrors) {
   const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
   auto zero = parse(v + "f 0 1 2\n", MeshFormat::obj);
