@@ -51,6 +51,8 @@ run_tidy() {
     files=$(git ls-files '*.cpp' | grep -v '^tests/bench/')
   fi
   files=$(for f in $files; do grep -q '<CGAL/' "$f" || echo "$f"; done)
+  # Only what this build compiles (tests/fuzz/fuzz_libfuzzer.cpp is in build/fuzz's database only).
+  files=$(for f in $files; do grep -q "\"file\": \"$PWD/$f\"" "$db/compile_commands.json" && echo "$f"; done || true)
   [[ -z $files ]] && { echo "lint: no C++ files changed since $base"; return 0; }
   echo "lint: clang-tidy on $(echo "$files" | wc -l) files (${base:-all}, $db)"
   local tidy=clang-tidy-19

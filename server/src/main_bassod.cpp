@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
                                : config->listen_host;
   std::cout << "bassod: listening on http://" << host << ":" << (*daemon)->port()
             << "/api  (data in " << config->data_dir.string() << ", " << config->machines.size()
-            << " machines)" << std::endl;
+            << " machines)" << '\n'
+            << std::flush;
   if (!port_file.empty()) {
     std::ofstream tmp(port_file + ".tmp");
     tmp << (*daemon)->port() << "\n";
@@ -117,9 +118,9 @@ int main(int argc, char** argv) {
   }
   int sig = 0;
   sigwait(&stop_signals, &sig);
-  std::cout << "bassod: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", shutting down"
-            << std::endl;
+  std::cout << "bassod: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", shutting down" << '\n'
+            << std::flush;
   (*daemon)->stop();
-  std::cout << "bassod: stopped" << std::endl;
+  std::cout << "bassod: stopped" << '\n' << std::flush;
   return 0;
 }

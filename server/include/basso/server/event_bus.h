@@ -70,9 +70,9 @@ class EventBus {
   }
   // Several nodes: an event numbered by the shared table; ids must increase (older ones are
   // dropped as already seen).
-  void deliver(Event e) {
+  void deliver(const Event& e) {
     std::lock_guard lock(mutex_);
-    if (e.id > last_id_) dispatch(std::move(e));
+    if (e.id > last_id_) dispatch(e);
   }
   // Several nodes: where this node's view of the shared table starts (its newest id at start),
   // and where older events are read from.
