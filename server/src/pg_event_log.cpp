@@ -105,7 +105,7 @@ struct PgEventLog::Impl {
           "SELECT seq, type, data FROM events WHERE seq > $1 ORDER BY seq LIMIT 1000",
           {std::to_string(bus.last_id())});
       if (!r) return;
-      for (Event& e : read_events(*r)) bus.deliver(std::move(e));
+      for (const Event& e : read_events(*r)) bus.deliver(e);
       if (r->size() < 1000) return;
     }
   }
