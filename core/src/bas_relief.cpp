@@ -171,9 +171,15 @@ struct Mapping {
   float margin = 0.05f, tail_rate = 0, n_lo = 0, n_scale = 1;
 };
 
-inline float map_value(float u, const Mapping& m) {
+// min_max's map: t clamped to [0, 1], the highest sample exactly 1.
+inline float map_min_max(float u, const Mapping& m) {
   const float t = (u - m.low) * m.scale;
-  if (!m.robust) return u >= m.u_max ? 1.0f : detail::clamp_value(t, 0.0f, 1.0f);
+  return u >= m.u_max ? 1.0f : detail::clamp_value(t, 0.0f, 1.0f);
+}
+
+// robust's map, branch-free (both tails are computed, one is selected).
+inline float map_robust(float u, const Mapping& m) {
+  const float t = (u - m.low) * m.scale;
   const float below = m.margin * detail::fast_exp2(m.tail_rate * detail::min_value(t, 0.0f));
   const float above =
       1.0f - m.margin * detail::fast_exp2(-m.tail_rate * detail::max_value(t - 1.0f, 0.0f));
@@ -183,37 +189,58 @@ inline float map_value(float u, const Mapping& m) {
   return u >= m.u_max ? 1.0f : (u <= m.u_min ? 0.0f : stretched);
 }
 
+inline float map_value(float u, const Mapping& m) {
+  return m.robust ? map_robust(u, m) : map_min_max(u, m);
+}
+
+// depth·(n^(1/g) − 1), the power skipped for n ≈ 0.
+inline float gamma_depth(float n, float depth, float exponent) {
+  const float h = detail::fast_pow(detail::max_value(n, 1e-30f), exponent);
+  return depth * (detail::min_value(n > 1e-30f ? h : 0.0f, 1.0f) - 1.0f);
+}
+
 // z = depth·(n^(1/g) − 1) with n = map(u) on [begin, end) (eq. 3.8); g = 1 skips the power.
+// One loop per mapping and power, so that each is free of branches and vectorises.
 BASSO_VECTOR_CLONES
 void depth_span(const float* __restrict u, std::size_t begin, std::size_t end,
                 const Mapping& mapping, float depth, float exponent, bool apply_gamma,
                 float* __restrict z) {
   const Mapping map = mapping;  // a local copy: z cannot alias it, so the loops vectorise
-  if (apply_gamma) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const float n = map_value(u[i], map);
-      const float h = detail::fast_pow(detail::max_value(n, 1e-30f), exponent);
-      z[i] = depth * (detail::min_value(n > 1e-30f ? h : 0.0f, 1.0f) - 1.0f);
-    }
+  if (map.robust && apply_gamma) {
+    for (std::size_t i = begin; i < end; ++i)
+      z[i] = gamma_depth(map_robust(u[i], map), depth, exponent);
+  } else if (map.robust) {
+    for (std::size_t i = begin; i < end; ++i) z[i] = depth * (map_robust(u[i], map) - 1.0f);
+  } else if (apply_gamma) {
+    for (std::size_t i = begin; i < end; ++i)
+      z[i] = gamma_depth(map_min_max(u[i], map), depth, exponent);
   } else {
-    for (std::size_t i = begin; i < end; ++i) z[i] = depth * (map_value(u[i], map) - 1.0f);
+    for (std::size_t i = begin; i < end; ++i) z[i] = depth * (map_min_max(u[i], map) - 1.0f);
   }
 }
 
 // The values at fractions `tail` and 1 − `tail` of the part's sorted samples, from a 4096-bin
 // histogram over [range.min, range.max] (linear inside a bin: within 1/4096 of the range).
-Range tail_percentiles(const float* u, const std::uint8_t* mask, std::size_t n, Range range,
-                       double tail) {
+Range tail_percentiles(const float* u, const std::uint8_t* mask, int rows, int cols, Range range,
+                       double tail, int workers) {
   constexpr int bins = 4096;
-  std::vector<std::uint32_t> count(bins, 0);
   const float width = (range.max - range.min) / bins;
+  // One histogram per row band, summed: counts, so the sum does not depend on the bands.
+  std::vector<std::vector<std::uint32_t>> bands(static_cast<std::size_t>(workers));
+  detail::parallel_rows(rows, workers, [&](int r0, int r1, int w) {
+    std::vector<std::uint32_t>& count = bands[static_cast<std::size_t>(w)];
+    count.assign(bins, 0);
+    const std::size_t end = static_cast<std::size_t>(r1) * cols;
+    for (std::size_t i = static_cast<std::size_t>(r0) * cols; i < end; ++i) {
+      if (mask != nullptr && mask[i] == 0) continue;
+      const int b = std::min(bins - 1, static_cast<int>((u[i] - range.min) / width));
+      ++count[static_cast<std::size_t>(std::max(b, 0))];
+    }
+  });
+  std::vector<std::uint32_t> count(bins, 0);
   std::size_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (mask != nullptr && mask[i] == 0) continue;
-    const int b = std::min(bins - 1, static_cast<int>((u[i] - range.min) / width));
-    ++count[static_cast<std::size_t>(std::max(b, 0))];
-    ++total;
-  }
+  for (const auto& band : bands)
+    for (std::size_t b = 0; b < band.size(); ++b) count[b] += band[b], total += band[b];
   auto quantile = [&](double q) {
     const double target = q * static_cast<double>(total);
     double seen = 0;
@@ -229,15 +256,15 @@ Range tail_percentiles(const float* u, const std::uint8_t* mask, std::size_t n, 
   return {quantile(tail), quantile(1.0 - tail)};
 }
 
-Mapping make_mapping(const float* u, const std::uint8_t* mask, std::size_t n, Range range,
-                     const BasReliefOptions& o) {
+Mapping make_mapping(const float* u, const std::uint8_t* mask, int rows, int cols, Range range,
+                     const BasReliefOptions& o, int workers) {
   Mapping m;
   m.u_min = range.min;
   m.u_max = range.max;
   m.low = range.min;
   m.scale = 1.0f / (range.max - range.min);
   if (o.scaling != DepthScaling::robust) return m;
-  const Range p = tail_percentiles(u, mask, n, range, o.tail_percent / 100.0);
+  const Range p = tail_percentiles(u, mask, rows, cols, range, o.tail_percent / 100.0, workers);
   if (!(p.max > p.min)) return m;  // (almost) all samples equal: min/max it is
   m.robust = true;
   m.low = p.min;
@@ -263,8 +290,7 @@ void normalise_to_depth(const float* u, const std::uint8_t* mask, int rows, int 
   const auto depth = static_cast<float>(o.depth_mm);
   const float span = range.max - range.min;
   const bool flat = !(span > 0.0f) || !std::isfinite(span);
-  const std::size_t n = static_cast<std::size_t>(rows) * cols;
-  const Mapping map = flat ? Mapping{} : make_mapping(u, mask, n, range, o);
+  const Mapping map = flat ? Mapping{} : make_mapping(u, mask, rows, cols, range, o, workers);
   const auto exponent = static_cast<float>(1.0 / gamma);
   detail::parallel_rows(rows, workers, [&](int r0, int r1, int) {
     const std::size_t begin = static_cast<std::size_t>(r0) * cols;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "basso/base/parallel.h"
+
 namespace basso {
 namespace {
 
@@ -40,16 +42,32 @@ void deblock_8x8(std::span<float> samples, int width, int height, int channels,
   if (width < 1 || height < 1 || channels < 1 || o.step_limit <= 0.0f) return;
   if (samples.size() < static_cast<std::size_t>(width) * height * channels) return;
   const std::ptrdiff_t pixel = channels, row = static_cast<std::ptrdiff_t>(width) * channels;
+  float* data = samples.data();
+  // Row bands in parallel: each vertical boundary lies inside one row.
+  const ParallelOptions rows_per_worker{.min_items_per_worker = 64};
   // Vertical boundaries: between columns 8k − 1 and 8k, with 4 samples either side.
-  for (int y = 0; y < height; ++y)
-    for (int x = 8; x + 4 <= width; x += 8)
-      for (int k = 0; k < channels; ++k)
-        filter_boundary(samples.data() + y * row + (x - 1) * pixel + k, pixel, o);
-  // Horizontal boundaries: between rows 8k − 1 and 8k.
-  for (int y = 8; y + 4 <= height; y += 8)
-    for (int x = 0; x < width; ++x)
-      for (int k = 0; k < channels; ++k)
-        filter_boundary(samples.data() + (y - 1) * row + x * pixel + k, row, o);
+  parallel_for(
+      height,
+      [&](int y0, int y1, int) {
+        for (int y = y0; y < y1; ++y)
+          for (int x = 8; x + 4 <= width; x += 8)
+            for (int k = 0; k < channels; ++k)
+              filter_boundary(data + y * row + (x - 1) * pixel + k, pixel, o);
+      },
+      rows_per_worker);
+  // Horizontal boundaries: between rows 8k − 1 and 8k. Boundary k changes rows 8k − 4 .. 8k + 3
+  // only, so the boundaries are independent and run in parallel too.
+  const int boundaries = height >= 12 ? (height - 4) / 8 : 0;  // y = 8k with y + 4 <= height
+  parallel_for(boundaries,
+               [&](int b0, int b1, int) {
+                 for (int b = b0; b < b1; ++b) {
+                   const int y = 8 * (b + 1);
+                   for (int x = 0; x < width; ++x)
+                     for (int k = 0; k < channels; ++k)
+                       filter_boundary(data + (y - 1) * row + x * pixel + k, row, o);
+                 }
+               },
+               {.min_items_per_worker = 8});
 }
 
 }  // namespace basso

@@ -227,10 +227,9 @@ std::string heightmap_sidecar_path(const std::string& png_path) {
 Result<void> save_heightmap(const Heightfield& field, const std::string& png_path) {
   auto scale = check_field(field, png_path);
   if (!scale) return std::unexpected(scale.error());
-  // zlib level 1 with run-length matching: lossless like any level, several times faster than
-  // the default level on a 1 MP relief for a somewhat larger file (docs/performance.md).
-  if (auto ok = write_png(encode_png_pixels(field, *scale), png_path,
-                          {.compression_level = 1, .run_length = true});
+  // Huffman-only deflate on every core: lossless like any level, as small as level 6 on a
+  // relief's noisy low bytes and several times faster than level 1 (docs/performance.md).
+  if (auto ok = write_png(encode_png_pixels(field, *scale), png_path, {.huffman_only = true});
       !ok) {
     Error e = ok.error();
     if (e.code == ErrorCode::io_error) e.message = "cannot write the heightmap PNG";

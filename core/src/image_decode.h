@@ -15,9 +15,13 @@
 
 namespace basso::detail {
 
-// A decoded picture as stored: samples interleaved gray / gray+alpha / RGB / RGBA, top row first,
-// each the raw stored value (0..255, 0..65535, or a float sample) held in a float (exact for
-// integers up to 2^24). `full_scale` is the value of white / opaque (255, 65535 or 1).
+// Rec. 709 luma weights (ITU-R BT.709-6, item 3.2): a colour picture's gray level.
+inline constexpr float kWeightR = 0.2126f, kWeightG = 0.7152f, kWeightB = 0.0722f;
+
+// A decoded picture as stored (a colour JPEG as its luminance, see decode_jpeg): samples
+// interleaved gray / gray+alpha / RGB / RGBA, top row first, each the raw stored value (0..255,
+// 0..65535, or a float sample) held in a float (exact for integers up to 2^24). `full_scale` is the
+// value of white / opaque (255, 65535 or 1).
 struct DecodedPicture {
   ImageHeader header;
   int width = 0, height = 0;
@@ -44,6 +48,9 @@ struct DecodeLimits {
 Result<void> check_pixel_limit(std::string_view name, double width, double height, double limit);
 
 Result<DecodedPicture> decode_png(std::span<const std::byte> bytes, const DecodeLimits& limits);
+// A colour JPEG comes back as one channel, its luminance in 0..255 (the Rec. 709 weights of the
+// decoded RGB): the only thing callers read of it, converted while decoding (no RGB copy), and
+// the channel the deblocking thresholds (from the luminance quantiser) are meant for.
 Result<DecodedPicture> decode_jpeg(std::span<const std::byte> bytes, const DecodeLimits& limits);
 Result<DecodedPicture> decode_tiff(std::span<const std::byte> bytes, const DecodeLimits& limits);
 Result<DecodedPicture> decode_bmp(std::span<const std::byte> bytes, const DecodeLimits& limits);

@@ -9,13 +9,11 @@
 #include <fstream>
 #include <system_error>
 
+#include "basso/base/parallel.h"
 #include "image_decode.h"
 
 namespace basso {
 namespace {
-
-// Rec. 709 luma weights (ITU-R BT.709-6, item 3.2).
-constexpr float kWeightR = 0.2126f, kWeightG = 0.7152f, kWeightB = 0.0722f;
 
 // Copies a decoded 1..4-channel picture into a GrayImage, flipping rows (row 0 = bottom).
 GrayImage to_gray(const detail::DecodedPicture& p) {
@@ -28,17 +26,24 @@ GrayImage to_gray(const detail::DecodedPicture& p) {
     return is_float ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : v * unit;
   };
   if (alpha) out.mask.assign(out.size(), 0);
-  for (int r = 0; r < p.height; ++r) {
-    const float* src = p.samples.data() + static_cast<std::size_t>(r) * p.width * channels;
-    const int dst_row = p.height - 1 - r;
-    float* dst = out.values.data() + out.index(dst_row, 0);
-    for (int c = 0; c < p.width; ++c, src += channels) {
-      dst[c] = channels <= 2
-                   ? value(src[0])
-                   : kWeightR * value(src[0]) + kWeightG * value(src[1]) + kWeightB * value(src[2]);
-      if (alpha) out.mask[out.index(dst_row, c)] = value(src[channels - 1]) >= 0.5f ? 1 : 0;
-    }
-  }
+  parallel_for(p.height,
+               [&](int r0, int r1, int) {
+                 for (int r = r0; r < r1; ++r) {
+                   const float* src =
+                       p.samples.data() + static_cast<std::size_t>(r) * p.width * channels;
+                   const int dst_row = p.height - 1 - r;
+                   float* dst = out.values.data() + out.index(dst_row, 0);
+                   for (int c = 0; c < p.width; ++c, src += channels) {
+                     dst[c] = channels <= 2 ? value(src[0])
+                                            : detail::kWeightR * value(src[0]) +
+                                                  detail::kWeightG * value(src[1]) +
+                                                  detail::kWeightB * value(src[2]);
+                     if (alpha)
+                       out.mask[out.index(dst_row, c)] = value(src[channels - 1]) >= 0.5f ? 1 : 0;
+                   }
+                 }
+               },
+               {.min_items_per_worker = 64});
   return out;
 }
 

@@ -84,16 +84,37 @@ bool read_header(jpeg_decompress_struct& cinfo, ErrorManager& err, const std::by
   return true;
 }
 
-bool read_pixels(jpeg_decompress_struct& cinfo, ErrorManager& err, unsigned char* out,
-                 std::size_t row_bytes) {
+// Decodes every scanline, up to kBatchRows at a time into `rows` (row_bytes each), and hands
+// each batch to take(first_row, count, rows) before the next.
+constexpr int kBatchRows = 16;
+
+template <class Take>
+bool read_pixels(jpeg_decompress_struct& cinfo, ErrorManager& err, unsigned char* rows,
+                 std::size_t row_bytes, Take& take) {
   if (setjmp(err.jump)) return false;
   jpeg_start_decompress(&cinfo);
+  JSAMPROW pointers[kBatchRows];
+  for (int k = 0; k < kBatchRows; ++k) pointers[k] = rows + k * row_bytes;
   while (cinfo.output_scanline < cinfo.output_height) {
-    JSAMPROW row = out + cinfo.output_scanline * row_bytes;
-    jpeg_read_scanlines(&cinfo, &row, 1);
+    const JDIMENSION first = cinfo.output_scanline;
+    JDIMENSION got = 0;
+    while (got < kBatchRows && cinfo.output_scanline < cinfo.output_height)
+      got += jpeg_read_scanlines(&cinfo, pointers + got, kBatchRows - got);
+    take(first, got, rows);
   }
   jpeg_finish_decompress(&cinfo);
   return true;
+}
+
+// One channel per pixel in 0..255: gray as stored, RGB as its Rec. 709 luminance.
+void to_luminance(const unsigned char* in, int channels, std::size_t pixels, float* out) {
+  if (channels == 1) {
+    for (std::size_t i = 0; i < pixels; ++i) out[i] = in[i];
+    return;
+  }
+  for (std::size_t i = 0; i < pixels; ++i, in += 3)
+    out[i] = kWeightR * static_cast<float>(in[0]) + kWeightG * static_cast<float>(in[1]) +
+             kWeightB * static_cast<float>(in[2]);
 }
 
 // The stored pixels turned the way EXIF orientation `o` says the picture is meant to be seen:
@@ -164,14 +185,18 @@ Result<DecodedPicture> decode_jpeg(std::span<const std::byte> bytes, const Decod
       !ok)
     return std::unexpected(ok.error());
   const std::size_t row_bytes = static_cast<std::size_t>(layout.width) * layout.channels;
-  std::vector<unsigned char> raw(row_bytes * layout.height);
-  if (!read_pixels(cinfo, err, raw.data(), row_bytes))
-    return fail(ErrorCode::bad_format, std::string("corrupt JPEG data: ") + err.message, name);
   const int w = static_cast<int>(layout.width), h = static_cast<int>(layout.height);
-  std::vector<float> stored(raw.begin(), raw.end());
-  std::vector<unsigned char>().swap(raw);
+  std::vector<unsigned char> batch(row_bytes * kBatchRows);
+  std::vector<float> stored(static_cast<std::size_t>(w) * h);
+  auto take = [&](JDIMENSION first, JDIMENSION count, const unsigned char* rows) {
+    to_luminance(rows, layout.channels, static_cast<std::size_t>(count) * w,
+                 stored.data() + static_cast<std::size_t>(first) * w);
+  };
+  if (!read_pixels(cinfo, err, batch.data(), row_bytes, take))
+    return fail(ErrorCode::bad_format, std::string("corrupt JPEG data: ") + err.message, name);
   if (limits.jpeg_deblock && layout.dc_quantiser > 0)  // in the coded orientation: blocks at (0, 0)
-    deblock_8x8(stored, w, h, layout.channels, jpeg_deblock_limits(layout.dc_quantiser));
+    deblock_8x8(stored, w, h, 1, jpeg_deblock_limits(layout.dc_quantiser));
+  layout.channels = 1;
   DecodedPicture out;
   if (layout.orientation == 1) {
     out.width = w, out.height = h, out.channels = layout.channels;

@@ -1,9 +1,9 @@
 // encode_png (basso/core/png_file.h): PNG (ISO/IEC 15948) written directly — signature, IHDR, one
 // IDAT holding the zlib stream of the filtered scanlines, IEND, each chunk with its CRC-32 —
 // with libdeflate compressing the whole image in one call (about 3× faster than zlib at the same
-// level on 16-bit heightmaps). Every scanline uses the Sub filter (§9.2: each byte minus the
-// same byte of the pixel to its left), the cheapest filter and the best single one for smooth
-// fields and previews.
+// level on 16-bit heightmaps), or with the parallel Huffman-only deflate of deflate_huffman.h.
+// Every scanline uses the Sub filter (§9.2: each byte minus the same byte of the pixel to its
+// left), the cheapest filter and the best single one for smooth fields and previews.
 
 #include <libdeflate.h>
 
@@ -15,6 +15,7 @@
 
 #include "basso/base/parallel.h"
 #include "basso/core/png_file.h"
+#include "deflate_huffman.h"
 
 namespace basso {
 namespace {
@@ -94,16 +95,22 @@ Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) 
       if (v > 255) return bad("PNG 8-bit sample " + std::to_string(v) + " over 255");
 
   const std::vector<unsigned char> lines = filtered_rows(image);
-  // zlib levels 0–9 onto libdeflate's 0–12 (0 stored, 1 fastest, 6 default, 9 → 12 smallest).
-  const int level =
-      o.compression_level <= 6 ? o.compression_level : 6 + 2 * (o.compression_level - 6);
-  std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(
-      libdeflate_alloc_compressor(level));
-  if (!compressor) return fail(ErrorCode::internal, "libdeflate could not start");
-  std::vector<unsigned char> idat(libdeflate_zlib_compress_bound(compressor.get(), lines.size()));
-  const std::size_t idat_size = libdeflate_zlib_compress(compressor.get(), lines.data(),
-                                                         lines.size(), idat.data(), idat.size());
-  if (idat_size == 0) return fail(ErrorCode::internal, "PNG encoding failed: deflate overflowed");
+  std::vector<unsigned char> idat;
+  if (o.huffman_only) {
+    idat = detail::zlib_huffman_only(lines.data(), lines.size());
+  } else {
+    // zlib levels 0–9 onto libdeflate's 0–12 (0 stored, 1 fastest, 6 default, 9 → 12 smallest).
+    const int level =
+        o.compression_level <= 6 ? o.compression_level : 6 + 2 * (o.compression_level - 6);
+    std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(
+        libdeflate_alloc_compressor(level));
+    if (!compressor) return fail(ErrorCode::internal, "libdeflate could not start");
+    idat.resize(libdeflate_zlib_compress_bound(compressor.get(), lines.size()));
+    idat.resize(libdeflate_zlib_compress(compressor.get(), lines.data(), lines.size(), idat.data(),
+                                         idat.size()));
+    if (idat.empty()) return fail(ErrorCode::internal, "PNG encoding failed: deflate overflowed");
+  }
+  const std::size_t idat_size = idat.size();
 
   static const int color_types[] = {0, 0, 4, 2, 6};  // gray, gray+alpha, RGB, RGBA (§11.2.2)
   unsigned char ihdr[13] = {};

@@ -166,7 +166,7 @@ TEST(PictureCodecs, WritePngRoundTripsSixteenBitGrayAndEightBitRgba) {
     for (int c = 0; c < 7; ++c) EXPECT_NEAR(back->at(4 - t, c), (t * 7 + c) * 1873 / 65535.0, 1e-7);
 
   PngImage rgba{2, 1, 4, 8, {255, 0, 0, 255, 0, 0, 255, 0}};  // opaque red, transparent blue
-  auto with_alpha = decode(*encode_png(rgba, {.compression_level = 1, .run_length = true}));
+  auto with_alpha = decode(*encode_png(rgba, {.compression_level = 1, .huffman_only = true}));
   ASSERT_TRUE(with_alpha);
   EXPECT_EQ(with_alpha->mask, (std::vector<std::uint8_t>{1, 0}));
   EXPECT_NEAR(with_alpha->at(0, 0), 0.2126, 1e-6);

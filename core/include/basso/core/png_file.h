@@ -1,6 +1,7 @@
 #pragma once
 // PNG output for every picture basso writes (heightmaps, shaded previews, dry-run error maps):
-// 8- or 16-bit gray, gray+alpha, RGB or RGBA, deflate-compressed by libpng/zlib.
+// 8- or 16-bit gray, gray+alpha, RGB or RGBA, deflate-compressed by libdeflate (or basso's own
+// parallel Huffman-only deflate).
 
 #include <cstdint>
 #include <string>
@@ -24,9 +25,10 @@ struct PngWriteOptions {
   // zlib compression level: 0 = stored, 1 = fastest, 9 = smallest. Default 6 (zlib's default),
   // range [0, 9].
   int compression_level = 6;
-  // Deflate with run-length matching only (Z_RLE): much faster on smooth 16-bit heightmaps for
-  // somewhat larger files. Default false.
-  bool run_length = false;
+  // Deflate with Huffman codes only, no LZ77 matches, coded on every core
+  // (core/src/deflate_huffman.h): on the noisy low bytes of 16-bit heightmaps about as small as
+  // level 6 and many times faster; compression_level is then unused. Default false.
+  bool huffman_only = false;
 };
 
 // The PNG file's bytes. Errors: invalid_argument (empty image, wrong sample count, channels or
