@@ -35,46 +35,126 @@ void accumulate_tap(const float* centre, const float* shifted, int cols, float s
   }
 }
 
+// w[c] = w_s · w_r(shifted[c] − centre[c]): the weight of one tap, the same both ways (the range
+// weight depends on d² and (−d)² = d² exactly), so one pass serves the pair.
+BASSO_VECTOR_CLONES
+void tap_weights(const float* centre, const float* shifted, int cols, float spatial,
+                 float range_scale, float* w) {
+  for (int c = 0; c < cols; ++c) {
+    const float d = shifted[c] - centre[c];
+    w[c] = spatial * fast_exp2(range_scale * d * d);
+  }
+}
+
+// acc += w · v and norm += w (weights already known).
+BASSO_VECTOR_CLONES
+void accumulate_weighted(const float* w, const float* v, int cols, float* acc, float* norm) {
+  for (int c = 0; c < cols; ++c) {
+    acc[c] += w[c] * v[c];
+    norm[c] += w[c];
+  }
+}
+
+// The centre tap: its range weight is 2^0 = 1.
+void accumulate_centre(const float* v, int cols, float spatial, float* acc, float* norm) {
+  for (int c = 0; c < cols; ++c) {
+    acc[c] += spatial * v[c];
+    norm[c] += spatial;
+  }
+}
+
+// Each sample's weight to its neighbour k to the right, k = 1..radius, is computed once and used
+// by both. Taps are summed in the order −radius … radius for every sample, so the result is the
+// same as one exp2 per tap, bit for bit.
+struct SymmetricTaps {
+  int radius;
+  std::vector<float> spatial;  // 2·radius + 1, centre at [radius]
+  float range_scale;
+};
+
+// One row of the pass along x: `row` (cols) and its reflect-101 padded copy (cols + 2·radius).
+void filter_row_x(const float* row, const float* padded, int cols, const SymmetricTaps& t,
+                  std::vector<float>& weights, float* acc, float* norm, float* out) {
+  const int radius = t.radius;
+  const auto at = [&](int k) { return weights.data() + static_cast<std::size_t>(k - 1) * cols; };
+  for (int k = 1; k <= radius; ++k)  // weight between c and c + k (reflected past the end)
+    tap_weights(row, padded + radius + k, cols, t.spatial[radius + k], t.range_scale, at(k));
+  std::fill(acc, acc + cols, 0.0f);
+  std::fill(norm, norm + cols, 0.0f);
+  for (int k = radius; k >= 1; --k) {  // tap −k: the weight of (c − k, c), reflected before 0
+    const int inside = std::min(k, cols);
+    for (int c = 0; c < inside; ++c)
+      accumulate_tap(row + c, padded + radius + c - k, 1, t.spatial[radius - k], t.range_scale,
+                     acc + c, norm + c);
+    if (cols > k) accumulate_weighted(at(k), row, cols - k, acc + k, norm + k);
+  }
+  accumulate_centre(row, cols, t.spatial[radius], acc, norm);
+  for (int k = 1; k <= radius; ++k) accumulate_weighted(at(k), padded + radius + k, cols, acc, norm);
+  for (int c = 0; c < cols; ++c) out[c] = acc[c] / norm[c];
+}
+
+// The pass along y over rows [r0, r1) of `in`: the weights between row a and row a + k live in a
+// ring of radius + 1 rows (a − radius … a), each row's computed once by this band.
+void filter_rows_y(const float* in, int rows, int cols, int r0, int r1, const SymmetricTaps& t,
+                   float* out) {
+  const int radius = t.radius;
+  const std::size_t row_size = static_cast<std::size_t>(cols);
+  std::vector<float> ring(static_cast<std::size_t>(radius + 1) * radius * row_size);
+  std::vector<float> acc(row_size), norm(row_size);
+  const auto row = [&](int r) { return in + static_cast<std::size_t>(reflect101(r, rows)) * cols; };
+  const auto weights = [&](int a, int k) {  // between rows a and a + k
+    return ring.data() + (static_cast<std::size_t>(a % (radius + 1)) * radius + (k - 1)) * row_size;
+  };
+  const auto compute = [&](int a) {
+    for (int k = 1; k <= radius; ++k)
+      tap_weights(row(a), row(a + k), cols, t.spatial[radius + k], t.range_scale, weights(a, k));
+  };
+  for (int a = std::max(0, r0 - radius); a < r0; ++a) compute(a);
+  for (int a = r0; a < r1; ++a) {
+    compute(a);
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    std::fill(norm.begin(), norm.end(), 0.0f);
+    const float* centre = row(a);
+    for (int k = radius; k >= 1; --k) {
+      if (a - k >= 0)
+        accumulate_weighted(weights(a - k, k), row(a - k), cols, acc.data(), norm.data());
+      else  // reflected above the first row: a tap of its own
+        accumulate_tap(centre, row(a - k), cols, t.spatial[radius - k], t.range_scale, acc.data(),
+                       norm.data());
+    }
+    accumulate_centre(centre, cols, t.spatial[radius], acc.data(), norm.data());
+    for (int k = 1; k <= radius; ++k)
+      accumulate_weighted(weights(a, k), row(a + k), cols, acc.data(), norm.data());
+    float* dst = out + static_cast<std::size_t>(a) * cols;
+    for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
+  }
+}
+
 }  // namespace
 
 void separable_bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
                                 double sigma_gray, int workers, float* out) {
-  const int radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));
-  const float range_scale =
-      static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::log(2.0));
-  std::vector<float> spatial(static_cast<std::size_t>(2 * radius + 1));
-  for (int k = -radius; k <= radius; ++k)
-    spatial[static_cast<std::size_t>(k + radius)] =
-        static_cast<float>(std::exp(-k * k / (2.0 * sigma_space_px * sigma_space_px)));
+  SymmetricTaps t;
+  t.radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));
+  t.range_scale = static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::log(2.0));
+  for (int k = -t.radius; k <= t.radius; ++k)
+    t.spatial.push_back(
+        static_cast<float>(std::exp(-k * k / (2.0 * sigma_space_px * sigma_space_px))));
+  const int radius = t.radius;
   Scratch across(static_cast<std::size_t>(rows) * cols);  // after the pass along x
   parallel_rows(rows, workers, [&](int r0, int r1, int) {
     std::vector<float> padded(static_cast<std::size_t>(cols + 2 * radius));
     std::vector<float> acc(static_cast<std::size_t>(cols)), norm(static_cast<std::size_t>(cols));
+    std::vector<float> weights(static_cast<std::size_t>(radius) * cols);
     for (int r = r0; r < r1; ++r) {
       const float* row = values + static_cast<std::size_t>(r) * cols;
       for (int p = 0; p < cols + 2 * radius; ++p) padded[p] = row[reflect101(p - radius, cols)];
-      std::fill(acc.begin(), acc.end(), 0.0f);
-      std::fill(norm.begin(), norm.end(), 0.0f);
-      for (int k = 0; k <= 2 * radius; ++k)
-        accumulate_tap(row, padded.data() + k, cols, spatial[k], range_scale, acc.data(),
-                       norm.data());
-      float* dst = across.data() + static_cast<std::size_t>(r) * cols;
-      for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
+      filter_row_x(row, padded.data(), cols, t, weights, acc.data(), norm.data(),
+                   across.data() + static_cast<std::size_t>(r) * cols);
     }
   });
   parallel_rows(rows, workers, [&](int r0, int r1, int) {
-    std::vector<float> acc(static_cast<std::size_t>(cols)), norm(static_cast<std::size_t>(cols));
-    for (int r = r0; r < r1; ++r) {
-      const float* centre = across.data() + static_cast<std::size_t>(r) * cols;
-      std::fill(acc.begin(), acc.end(), 0.0f);
-      std::fill(norm.begin(), norm.end(), 0.0f);
-      for (int k = -radius; k <= radius; ++k)
-        accumulate_tap(
-            centre, across.data() + static_cast<std::size_t>(reflect101(r + k, rows)) * cols, cols,
-            spatial[static_cast<std::size_t>(k + radius)], range_scale, acc.data(), norm.data());
-      float* dst = out + static_cast<std::size_t>(r) * cols;
-      for (int c = 0; c < cols; ++c) dst[c] = acc[c] / norm[c];
-    }
+    filter_rows_y(across.data(), rows, cols, r0, r1, t, out);
   });
 }
 
