@@ -8,37 +8,49 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 
 #include "basso/base/parallel.h"
 
 namespace basso::detail {
 namespace {
 
+static_assert(std::endian::native == std::endian::little, "BitWriter stores words as bytes");
+
 constexpr int kSymbols = 257;  // literals 0–255 and end-of-block (256)
 constexpr int kEndOfBlock = 256;
 constexpr int kMaxBits = 15;
 
-// Deflate's bit order: values packed from the least significant bit up, bytes in order.
+// Deflate's bit order: values packed from the least significant bit up, bytes in order. The
+// output must have 8 bytes of room past what is written (whole words are stored).
 class BitWriter {
  public:
   explicit BitWriter(unsigned char* out) : out_(out) {}
   // n <= 32 bits of value.
   void put(std::uint32_t value, int n) {
+    add(value, n);
+    flush();
+  }
+  // Up to 56 bits may be added between flushes (three deflate codes of <= 15 bits).
+  void add(std::uint32_t value, int n) {
     acc_ |= static_cast<std::uint64_t>(value) << bits_;
     bits_ += n;
-    if (bits_ >= 32) {
-      for (int k = 0; k < 4; ++k) *out_++ = static_cast<unsigned char>(acc_ >> (8 * k));
-      acc_ >>= 32;
-      bits_ -= 32;
-    }
+  }
+  // Stores the whole bytes pending (a full word, advancing by the bytes it holds).
+  void flush() {
+    std::memcpy(out_, &acc_, sizeof acc_);  // little-endian x86-64: lowest bits first
+    const int bytes = bits_ >> 3;  // < 8: at most 7 + 45 bits are pending
+    out_ += bytes;
+    acc_ >>= 8 * bytes;
+    bits_ &= 7;
   }
   // Pads with zero bits to a whole byte and writes what is pending.
   void align() {
-    for (; bits_ > 0; bits_ -= 8, acc_ >>= 8) *out_++ = static_cast<unsigned char>(acc_);
-    bits_ = 0;
-    acc_ = 0;
+    if (bits_ > 0) bits_ = 8;
+    flush();
   }
   void byte(unsigned char b) { *out_++ = b; }  // only when aligned
   unsigned char* end() const { return out_; }
@@ -144,7 +156,14 @@ void write_block(const unsigned char* data, std::size_t size, bool final, BitWri
   for (int s = 0; s < kSymbols; ++s) put_length(length[s]);
   put_length(1);
   put_length(1);
-  for (std::size_t i = 0; i < size; ++i) out.put(code[data[i]], length[data[i]]);
+  std::size_t i = 0;
+  for (; i + 3 <= size; i += 3) {  // three codes (<= 45 bits) on top of < 8 pending, one flush
+    out.add(code[data[i]], length[data[i]]);
+    out.add(code[data[i + 1]], length[data[i + 1]]);
+    out.add(code[data[i + 2]], length[data[i + 2]]);
+    out.flush();
+  }
+  for (; i < size; ++i) out.put(code[data[i]], length[data[i]]);
   out.put(code[kEndOfBlock], length[kEndOfBlock]);
 }
 
@@ -155,7 +174,11 @@ std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::siz
   const std::size_t parts = std::max<std::size_t>(1, (size + part_bytes - 1) / part_bytes);
   // A block's header is under 150 bytes; a literal takes at most 15 bits.
   constexpr std::size_t header_bound = 160;
-  std::vector<std::vector<unsigned char>> coded(parts);
+  struct Coded {
+    std::unique_ptr<unsigned char[]> bytes;  // uninitialised: only what is written is touched
+    std::size_t size = 0;
+  };
+  std::vector<Coded> coded(parts);
   parallel_for(
       static_cast<int>(parts),
       [&](int p0, int p1, int) {
@@ -163,9 +186,11 @@ std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::siz
           const std::size_t begin = static_cast<std::size_t>(p) * part_bytes;
           const std::size_t end = std::min(size, begin + part_bytes);
           const bool last = static_cast<std::size_t>(p) + 1 == parts;
-          std::vector<unsigned char>& bytes = coded[static_cast<std::size_t>(p)];
-          bytes.resize((end - begin) * 2 + (kBlocksPerPart + 1) * header_bound);
-          BitWriter out(bytes.data());
+          Coded& part = coded[static_cast<std::size_t>(p)];
+          // NOLINTNEXTLINE(cppcoreguidelines-avoid-c-arrays,modernize-avoid-c-arrays)
+          part.bytes.reset(new unsigned char[(end - begin) * 2 +
+                                             (kBlocksPerPart + 1) * header_bound + 8]);
+          BitWriter out(part.bytes.get());
           if (begin == end) {  // empty input: one final empty stored block
             out.put(1, 3);
             out.align();
@@ -181,17 +206,17 @@ std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::siz
             for (const unsigned char b : {0x00, 0x00, 0xFF, 0xFF}) out.byte(b);
           }
           out.align();
-          bytes.resize(static_cast<std::size_t>(out.end() - bytes.data()));
+          part.size = static_cast<std::size_t>(out.end() - part.bytes.get());
         }
       },
       {.chunk = 1});
   std::size_t total = 2 + 4;
-  for (const auto& c : coded) total += c.size();
+  for (const Coded& c : coded) total += c.size;
   std::vector<unsigned char> stream;
   stream.reserve(total);
   stream.push_back(0x78);  // CM 8 (deflate), CINFO 7 (32 KiB window)
   stream.push_back(0x01);  // FLEVEL 0, FCHECK so that 0x7801 % 31 == 0
-  for (const auto& c : coded) stream.insert(stream.end(), c.begin(), c.end());
+  for (const Coded& c : coded) stream.insert(stream.end(), c.bytes.get(), c.bytes.get() + c.size);
   const std::uint32_t adler = libdeflate_adler32(1, data, size);
   for (int k = 3; k >= 0; --k) stream.push_back(static_cast<unsigned char>(adler >> (8 * k)));
   return stream;
