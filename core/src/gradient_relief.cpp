@@ -296,11 +296,13 @@ bool gradient_domain_relief(const float* values, const std::uint8_t* mask, int r
     return true;
   }
   const size_t samples = static_cast<size_t>(rows) * static_cast<size_t>(cols);
-  Scratch gx(samples), gy(samples);
-  attenuated_gradients(grid, alpha, o, noise_floor, workers, cancel, gx.data(), gy.data());
-  if (cancel.cancelled()) return false;
-  sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, cancel, out);
-  if (cancel.cancelled()) return false;
+  {
+    Scratch gx(samples), gy(samples);  // back to the pool before the solve, which reuses one
+    attenuated_gradients(grid, alpha, o, noise_floor, workers, cancel, gx.data(), gy.data());
+    if (cancel.cancelled()) return false;
+    sharpened_divergence(grid, gx.data(), gy.data(), o.sigma_px, o.lambda, workers, cancel, out);
+    if (cancel.cancelled()) return false;
+  }
   return solve_poisson_in_place(out, rows, cols, workers, cancel, o.base_sigma_px,
                                 o.base_gain);  // eq. 3.7
 }

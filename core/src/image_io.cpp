@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+#include <utility>
 
 #include "basso/base/parallel.h"
 #include "image_decode.h"
@@ -15,16 +16,50 @@
 namespace basso {
 namespace {
 
-// Copies a decoded 1..4-channel picture into a GrayImage, flipping rows (row 0 = bottom).
-GrayImage to_gray(const detail::DecodedPicture& p) {
+// A decoded sample as a gray value in [0, 1]: scaled from full_scale, or (float samples) NaN → 0
+// and clamped.
+struct GrayValue {
+  bool is_float;
+  float unit;
+  explicit GrayValue(float full_scale) : is_float(full_scale == 1.0f), unit(1.0f / full_scale) {}
+  float operator()(float v) const {
+    return is_float ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : v * unit;
+  }
+};
+
+// A one-channel picture becomes a GrayImage in its own buffer: rows r and height − 1 − r swap
+// (row 0 = bottom) and every sample is scaled — no second picture-sized buffer.
+GrayImage gray_in_place(detail::DecodedPicture&& p) {
+  GrayImage out;
+  out.rows = p.height;
+  out.cols = p.width;
+  out.values = std::move(p.samples);
+  const GrayValue value(p.full_scale);
+  const int width = p.width, height = p.height;
+  parallel_for(
+      (height + 1) / 2,
+      [&](int r0, int r1, int) {
+        for (int r = r0; r < r1; ++r) {
+          float* top = out.values.data() + static_cast<std::size_t>(r) * width;
+          float* bottom = out.values.data() + static_cast<std::size_t>(height - 1 - r) * width;
+          for (int c = 0; c < width; ++c) {
+            const float a = value(top[c]), b = value(bottom[c]);
+            top[c] = b;
+            bottom[c] = a;  // the middle row of an odd height: top == bottom, a == b
+          }
+        }
+      },
+      {.min_items_per_worker = 32});
+  return out;
+}
+
+// A decoded 1..4-channel picture as a GrayImage, flipping rows (row 0 = bottom).
+GrayImage to_gray(detail::DecodedPicture&& p) {
+  if (p.channels == 1) return gray_in_place(std::move(p));
   GrayImage out(p.height, p.width);
   const int channels = p.channels;
   const bool alpha = channels == 2 || channels == 4;
-  const bool is_float = p.full_scale == 1.0f;
-  const float unit = 1.0f / p.full_scale;
-  auto value = [&](float v) {
-    return is_float ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : v * unit;
-  };
+  const GrayValue value(p.full_scale);
   if (alpha) out.mask.assign(out.size(), 0);
   parallel_for(p.height,
                [&](int r0, int r1, int) {
@@ -152,7 +187,7 @@ Result<GrayImage> decode_gray_image(std::span<const std::byte> bytes, std::strin
                                     const ImageLoadOptions& options) {
   auto decoded = detail::decode_checked(bytes, name, options);
   if (!decoded) return std::unexpected(decoded.error());
-  GrayImage image = to_gray(*decoded);
+  GrayImage image = to_gray(std::move(*decoded));
   if (!image.mask.empty() &&
       std::ranges::none_of(image.mask, [](std::uint8_t v) { return v != 0; }))
     return fail(ErrorCode::bad_format,

@@ -1,6 +1,8 @@
 #include "basso/core/relief_from_picture.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 namespace basso {
 
@@ -15,10 +17,17 @@ Result<Heightfield> relief_from_picture(const GrayImage& picture, const GridRequ
                                     (static_cast<double>(picture.rows) * picture.cols));
   auto valid = validate(std::move(options));
   if (!valid) return std::unexpected(valid.error());
-  auto samples = resample(picture, grid->rows, grid->cols);
-  if (!samples) return std::unexpected(samples.error());
+  // A picture already at the grid's size is used as it is (no copy: one picture-sized buffer
+  // less to fault in).
+  std::optional<GrayImage> resampled;
+  if (grid->rows != picture.rows || grid->cols != picture.cols) {
+    auto samples = resample(picture, grid->rows, grid->cols);
+    if (!samples) return std::unexpected(samples.error());
+    resampled = std::move(*samples);
+  }
+  const GrayImage& samples = resampled ? *resampled : picture;
   if (done) done("resampled");
-  auto relief = make ? make(*samples, *valid) : make_bas_relief(*samples, *valid);
+  auto relief = make ? make(samples, *valid) : make_bas_relief(samples, *valid);
   if (relief && done) done("relief");
   return relief;
 }

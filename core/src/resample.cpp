@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "basso/base/parallel.h"
+
 namespace basso {
 namespace {
 
@@ -135,31 +137,43 @@ Result<GrayImage> resample(const GrayImage& image, int rows, int cols) {
   if (rows == image.rows && cols == image.cols) return image;
 
   const Taps across = axis_taps(image.cols, cols), down = axis_taps(image.rows, rows);
-  // Pass 1 along rows: image.rows × cols.
+  // Pass 1 along rows: image.rows × cols. Both passes split by rows over the executor
+  // (basso/base/parallel.h); each output row is a fixed sum, so any split gives the same result.
   std::vector<float> wide(static_cast<std::size_t>(image.rows) * cols);
-  for (int r = 0; r < image.rows; ++r) {
-    const float* src = image.values.data() + image.index(r, 0);
-    float* dst = wide.data() + static_cast<std::size_t>(r) * cols;
-    for (int j = 0; j < cols; ++j) {
-      const float* w = across.weight.data() + static_cast<std::size_t>(j) * across.width;
-      const float* s = src + across.first[j];
-      float sum = 0.0f;
-      for (int k = 0; k < across.width; ++k) sum += w[k] * s[k];
-      dst[j] = sum;
-    }
-  }
+  const ParallelOptions bands{.min_items_per_worker = 32};
+  parallel_for(
+      image.rows,
+      [&](int r0, int r1, int) {
+        for (int r = r0; r < r1; ++r) {
+          const float* src = image.values.data() + image.index(r, 0);
+          float* dst = wide.data() + static_cast<std::size_t>(r) * cols;
+          for (int j = 0; j < cols; ++j) {
+            const float* w = across.weight.data() + static_cast<std::size_t>(j) * across.width;
+            const float* s = src + across.first[j];
+            float sum = 0.0f;
+            for (int k = 0; k < across.width; ++k) sum += w[k] * s[k];
+            dst[j] = sum;
+          }
+        }
+      },
+      bands);
   // Pass 2 down the columns (whole rows at a time, so the inner loop runs along memory).
   GrayImage out(rows, cols);
-  for (int i = 0; i < rows; ++i) {
-    float* dst = out.values.data() + out.index(i, 0);
-    const float* w = down.weight.data() + static_cast<std::size_t>(i) * down.width;
-    for (int k = 0; k < down.width; ++k) {
-      if (w[k] == 0.0f) continue;
-      const float* src = wide.data() + static_cast<std::size_t>(down.first[i] + k) * cols;
-      for (int c = 0; c < cols; ++c) dst[c] += w[k] * src[c];
-    }
-    for (int c = 0; c < cols; ++c) dst[c] = std::clamp(dst[c], 0.0f, 1.0f);  // cubic overshoot
-  }
+  parallel_for(
+      rows,
+      [&](int i0, int i1, int) {
+        for (int i = i0; i < i1; ++i) {
+          float* dst = out.values.data() + out.index(i, 0);
+          const float* w = down.weight.data() + static_cast<std::size_t>(i) * down.width;
+          for (int k = 0; k < down.width; ++k) {
+            if (w[k] == 0.0f) continue;
+            const float* src = wide.data() + static_cast<std::size_t>(down.first[i] + k) * cols;
+            for (int c = 0; c < cols; ++c) dst[c] += w[k] * src[c];
+          }
+          for (int c = 0; c < cols; ++c) dst[c] = std::clamp(dst[c], 0.0f, 1.0f);  // overshoot
+        }
+      },
+      bands);
   if (!image.mask.empty()) {  // nearest neighbour keeps the mask 0/1
     out.mask.resize(out.size());
     for (int i = 0; i < rows; ++i) {
