@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "basso/base/parallel.h"
 
@@ -42,7 +44,7 @@ class BitWriter {
   // Stores the whole bytes pending (a full word, advancing by the bytes it holds).
   void flush() {
     std::memcpy(out_, &acc_, sizeof acc_);  // little-endian x86-64: lowest bits first
-    const int bytes = bits_ >> 3;  // < 8: at most 7 + 45 bits are pending
+    const int bytes = bits_ >> 3;           // < 8: at most 7 + 45 bits are pending
     out_ += bytes;
     acc_ >>= 8 * bytes;
     bits_ &= 7;
@@ -169,7 +171,7 @@ void write_block(const unsigned char* data, std::size_t size, bool final, BitWri
 
 }  // namespace
 
-std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::size_t size) {
+void append_zlib_huffman_only(const unsigned char* data, std::size_t size, std::string& out) {
   constexpr std::size_t part_bytes = kHuffmanBlockBytes * kBlocksPerPart;
   const std::size_t parts = std::max<std::size_t>(1, (size + part_bytes - 1) / part_bytes);
   // A block's header is under 150 bytes; a literal takes at most 15 bits.
@@ -188,38 +190,49 @@ std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::siz
           const bool last = static_cast<std::size_t>(p) + 1 == parts;
           Coded& part = coded[static_cast<std::size_t>(p)];
           // NOLINTNEXTLINE(cppcoreguidelines-avoid-c-arrays,modernize-avoid-c-arrays)
-          part.bytes.reset(new unsigned char[(end - begin) * 2 +
-                                             (kBlocksPerPart + 1) * header_bound + 8]);
-          BitWriter out(part.bytes.get());
+          part.bytes.reset(
+              new unsigned char[(end - begin) * 2 + (kBlocksPerPart + 1) * header_bound + 8]);
+          BitWriter bits(part.bytes.get());
           if (begin == end) {  // empty input: one final empty stored block
-            out.put(1, 3);
-            out.align();
-            for (const unsigned char b : {0x00, 0x00, 0xFF, 0xFF}) out.byte(b);
+            bits.put(1, 3);
+            bits.align();
+            for (const unsigned char b : {0x00, 0x00, 0xFF, 0xFF}) bits.byte(b);
           }
           for (std::size_t b = begin; b < end; b += kHuffmanBlockBytes) {
             const std::size_t n = std::min(kHuffmanBlockBytes, end - b);
-            write_block(data + b, n, last && b + n == end, out);
+            write_block(data + b, n, last && b + n == end, bits);
           }
           if (!last) {  // an empty stored block (BTYPE 00) ends the part on a byte boundary
-            out.put(0, 3);
-            out.align();
-            for (const unsigned char b : {0x00, 0x00, 0xFF, 0xFF}) out.byte(b);
+            bits.put(0, 3);
+            bits.align();
+            for (const unsigned char b : {0x00, 0x00, 0xFF, 0xFF}) bits.byte(b);
           }
-          out.align();
-          part.size = static_cast<std::size_t>(out.end() - part.bytes.get());
+          bits.align();
+          part.size = static_cast<std::size_t>(bits.end() - part.bytes.get());
         }
       },
       {.chunk = 1});
-  std::size_t total = 2 + 4;
-  for (const Coded& c : coded) total += c.size;
-  std::vector<unsigned char> stream;
-  stream.reserve(total);
-  stream.push_back(0x78);  // CM 8 (deflate), CINFO 7 (32 KiB window)
-  stream.push_back(0x01);  // FLEVEL 0, FCHECK so that 0x7801 % 31 == 0
-  for (const Coded& c : coded) stream.insert(stream.end(), c.bytes.get(), c.bytes.get() + c.size);
+  // Header, the parts at their offsets (copied in parallel), Adler-32 big-endian.
+  std::vector<std::size_t> offset(parts + 1, 0);
+  for (std::size_t p = 0; p < parts; ++p) offset[p + 1] = offset[p] + coded[p].size;
   const std::uint32_t adler = libdeflate_adler32(1, data, size);
-  for (int k = 3; k >= 0; --k) stream.push_back(static_cast<unsigned char>(adler >> (8 * k)));
-  return stream;
+  const std::size_t start = out.size();
+  out.resize_and_overwrite(start + 2 + offset[parts] + 4, [&](char* text, std::size_t n) {
+    auto* bytes = reinterpret_cast<unsigned char*>(text) + start;
+    bytes[0] = 0x78;  // CM 8 (deflate), CINFO 7 (32 KiB window)
+    bytes[1] = 0x01;  // FLEVEL 0, FCHECK so that 0x7801 % 31 == 0
+    parallel_for(static_cast<int>(parts),
+                 [&](int p0, int p1, int) {
+                   for (int p = p0; p < p1; ++p)
+                     std::memcpy(bytes + 2 + offset[static_cast<std::size_t>(p)],
+                                 coded[static_cast<std::size_t>(p)].bytes.get(),
+                                 coded[static_cast<std::size_t>(p)].size);
+                 },
+                 {.min_items_per_worker = 2});
+    unsigned char* tail = bytes + 2 + offset[parts];
+    for (int k = 0; k < 4; ++k) tail[k] = static_cast<unsigned char>(adler >> (24 - 8 * k));
+    return n;
+  });
 }
 
 }  // namespace basso::detail

@@ -8,7 +8,7 @@
 // and simply concatenated).
 
 #include <cstddef>
-#include <vector>
+#include <string>
 
 namespace basso::detail {
 
@@ -17,8 +17,8 @@ namespace basso::detail {
 inline constexpr std::size_t kHuffmanBlockBytes = std::size_t{1} << 16;
 inline constexpr std::size_t kBlocksPerPart = 4;
 
-// The zlib stream of data[0, size): any inflater (zlib, libpng, libdeflate) restores the bytes
-// exactly. Uses the current executor (basso/base/parallel.h).
-std::vector<unsigned char> zlib_huffman_only(const unsigned char* data, std::size_t size);
+// Appends the zlib stream of data[0, size) to `out`: any inflater (zlib, libpng, libdeflate)
+// restores the bytes exactly. Uses the current executor (basso/base/parallel.h).
+void append_zlib_huffman_only(const unsigned char* data, std::size_t size, std::string& out);
 
 }  // namespace basso::detail

@@ -79,19 +79,24 @@ Result<Scale> check_field(const Heightfield& f, const std::string& path) {
   return s;
 }
 
-// Encoded sample for a height: the nearest of the 65536 levels between z_min and z_max.
-std::uint16_t encode(float z, const Scale& s) {
-  const double range = s.z_max - s.z_min;
-  if (range <= 0) return 0;
-  return static_cast<std::uint16_t>(
-      std::lround(std::clamp((z - s.z_min) / range, 0.0, 1.0) * kLevels));
-}
+// Encoded samples for heights: the nearest of the 65536 levels between z_min and z_max (t + ½
+// truncated is round-half-up, for t >= 0 the same as lround; no library call, so it vectorises).
+struct Encoder {
+  double z_min, levels_per_mm;
+  explicit Encoder(const Scale& s)
+      : z_min(s.z_min), levels_per_mm(s.z_max > s.z_min ? kLevels / (s.z_max - s.z_min) : 0.0) {}
+  std::uint16_t operator()(float z) const {
+    const double t = std::clamp((z - z_min) * levels_per_mm, 0.0, kLevels);
+    return static_cast<std::uint16_t>(t + 0.5);
+  }
+};
 
 // 16-bit gray, or RGBA with R = G = B = v and alpha from the mask; PNG top = field's highest row.
 PngImage encode_png_pixels(const Heightfield& f, const Scale& s) {
   const bool mask = f.has_mask();
   PngImage m{f.cols, f.rows, mask ? 4 : 1, 16, {}};
   m.samples.resize(f.size() * m.channels);
+  const Encoder encode(s);
   parallel_for(f.rows,
                [&](int r0, int r1, int) {
                  for (int r = r0; r < r1; ++r) {
@@ -99,7 +104,7 @@ PngImage encode_png_pixels(const Heightfield& f, const Scale& s) {
                        m.samples.data() +
                        static_cast<std::size_t>(f.rows - 1 - r) * f.cols * m.channels;
                    for (int c = 0; c < f.cols; ++c) {
-                     const std::uint16_t v = encode(f.at(r, c), s);
+                     const std::uint16_t v = encode(f.at(r, c));
                      if (!mask) {
                        row[c] = v;
                      } else {

@@ -36,20 +36,20 @@ GrayImage gray_in_place(detail::DecodedPicture&& p) {
   out.values = std::move(p.samples);
   const GrayValue value(p.full_scale);
   const int width = p.width, height = p.height;
-  parallel_for(
-      (height + 1) / 2,
-      [&](int r0, int r1, int) {
-        for (int r = r0; r < r1; ++r) {
-          float* top = out.values.data() + static_cast<std::size_t>(r) * width;
-          float* bottom = out.values.data() + static_cast<std::size_t>(height - 1 - r) * width;
-          for (int c = 0; c < width; ++c) {
-            const float a = value(top[c]), b = value(bottom[c]);
-            top[c] = b;
-            bottom[c] = a;  // the middle row of an odd height: top == bottom, a == b
-          }
-        }
-      },
-      {.min_items_per_worker = 32});
+  parallel_for((height + 1) / 2,
+               [&](int r0, int r1, int) {
+                 for (int r = r0; r < r1; ++r) {
+                   float* top = out.values.data() + static_cast<std::size_t>(r) * width;
+                   float* bottom =
+                       out.values.data() + static_cast<std::size_t>(height - 1 - r) * width;
+                   for (int c = 0; c < width; ++c) {
+                     const float a = value(top[c]), b = value(bottom[c]);
+                     top[c] = b;
+                     bottom[c] = a;  // the middle row of an odd height: top == bottom, a == b
+                   }
+                 }
+               },
+               {.min_items_per_worker = 32});
   return out;
 }
 

@@ -37,32 +37,39 @@ void put_chunk(std::string& out, const char type[4], const unsigned char* data, 
 }
 
 // The scanlines as PNG stores them: a filter-type byte (1 = Sub) and the row's bytes, 16-bit
-// samples big-endian, each byte minus the one `bpp` bytes before it (0 before the row).
-std::vector<unsigned char> filtered_rows(const PngImage& image) {
-  const int bytes = image.bit_depth / 8;
-  const std::size_t row_samples = static_cast<std::size_t>(image.width) * image.channels;
-  const std::size_t row_bytes = row_samples * bytes;
-  const std::size_t bpp = static_cast<std::size_t>(image.channels) * bytes;
-  std::vector<unsigned char> out((row_bytes + 1) * image.height);
+// samples big-endian, each byte minus the same byte of the pixel before it (0 before the row).
+// Uninitialised storage: every byte is written (a fresh picture-sized buffer costs page faults,
+// not a second pass).
+struct Scanlines {
+  std::unique_ptr<unsigned char[]> bytes;
+  std::size_t size = 0;
+};
+
+Scanlines filtered_rows(const PngImage& image) {
+  const std::size_t channels = static_cast<std::size_t>(image.channels);
+  const std::size_t row_samples = static_cast<std::size_t>(image.width) * channels;
+  const std::size_t row_bytes = row_samples * static_cast<std::size_t>(image.bit_depth / 8);
+  Scanlines out;
+  out.size = (row_bytes + 1) * static_cast<std::size_t>(image.height);
+  // NOLINTNEXTLINE(cppcoreguidelines-avoid-c-arrays,modernize-avoid-c-arrays)
+  out.bytes.reset(new unsigned char[out.size]);
+  const bool wide = image.bit_depth == 16;
   parallel_for(
       image.height,
       [&](int r0, int r1, int) {
-        std::vector<unsigned char> raw(row_bytes);
         for (int r = r0; r < r1; ++r) {
-          const std::uint16_t* s = image.samples.data() + r * row_samples;
-          if (bytes == 2) {
-            for (std::size_t i = 0; i < row_samples; ++i) {
-              raw[2 * i] = static_cast<unsigned char>(s[i] >> 8);
-              raw[2 * i + 1] = static_cast<unsigned char>(s[i] & 0xFF);
+          const std::uint16_t* s = image.samples.data() + static_cast<std::size_t>(r) * row_samples;
+          unsigned char* line = out.bytes.get() + static_cast<std::size_t>(r) * (row_bytes + 1);
+          *line++ = 1;  // Sub
+          for (std::size_t i = 0; i < row_samples; ++i) {
+            const std::uint16_t left = i >= channels ? s[i - channels] : 0;
+            if (wide) {
+              line[2 * i] = static_cast<unsigned char>((s[i] >> 8) - (left >> 8));
+              line[2 * i + 1] = static_cast<unsigned char>((s[i] & 0xFF) - (left & 0xFF));
+            } else {
+              line[i] = static_cast<unsigned char>(s[i] - left);
             }
-          } else {
-            for (std::size_t i = 0; i < row_samples; ++i) raw[i] = static_cast<unsigned char>(s[i]);
           }
-          unsigned char* line = out.data() + r * (row_bytes + 1);
-          line[0] = 1;  // Sub
-          for (std::size_t i = 0; i < bpp && i < row_bytes; ++i) line[1 + i] = raw[i];
-          for (std::size_t i = bpp; i < row_bytes; ++i)
-            line[1 + i] = static_cast<unsigned char>(raw[i] - raw[i - bpp]);
         }
       },
       {.min_items_per_worker = std::max<std::size_t>(1, (std::size_t{1} << 18) / (row_bytes + 1))});
@@ -94,24 +101,6 @@ Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) 
     for (const std::uint16_t v : image.samples)
       if (v > 255) return bad("PNG 8-bit sample " + std::to_string(v) + " over 255");
 
-  const std::vector<unsigned char> lines = filtered_rows(image);
-  std::vector<unsigned char> idat;
-  if (o.huffman_only) {
-    idat = detail::zlib_huffman_only(lines.data(), lines.size());
-  } else {
-    // zlib levels 0–9 onto libdeflate's 0–12 (0 stored, 1 fastest, 6 default, 9 → 12 smallest).
-    const int level =
-        o.compression_level <= 6 ? o.compression_level : 6 + 2 * (o.compression_level - 6);
-    std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(
-        libdeflate_alloc_compressor(level));
-    if (!compressor) return fail(ErrorCode::internal, "libdeflate could not start");
-    idat.resize(libdeflate_zlib_compress_bound(compressor.get(), lines.size()));
-    idat.resize(libdeflate_zlib_compress(compressor.get(), lines.data(), lines.size(), idat.data(),
-                                         idat.size()));
-    if (idat.empty()) return fail(ErrorCode::internal, "PNG encoding failed: deflate overflowed");
-  }
-  const std::size_t idat_size = idat.size();
-
   static const int color_types[] = {0, 0, 4, 2, 6};  // gray, gray+alpha, RGB, RGBA (§11.2.2)
   unsigned char ihdr[13] = {};
   for (int k = 0; k < 4; ++k) {
@@ -123,10 +112,39 @@ Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) 
   ihdr[9] = static_cast<unsigned char>(color_types[image.channels]);  // compression, filter
   // method and interlace (bytes 10–12) are 0: deflate, adaptive filtering, no interlace.
   std::string out;
-  out.reserve(idat_size + 64);
   out.append("\x89PNG\r\n\x1a\n", 8);
   put_chunk(out, "IHDR", ihdr, sizeof ihdr);
-  put_chunk(out, "IDAT", idat.data(), idat_size);
+
+  // IDAT: its length is known once the zlib stream is written in place after it.
+  const Scanlines lines = filtered_rows(image);
+  const std::size_t length_at = out.size();
+  out.append(4, '\0');
+  out.append("IDAT", 4);
+  const std::size_t data_at = out.size();
+  if (o.huffman_only) {
+    detail::append_zlib_huffman_only(lines.bytes.get(), lines.size, out);
+  } else {
+    // zlib levels 0–9 onto libdeflate's 0–12 (0 stored, 1 fastest, 6 default, 9 → 12 smallest).
+    const int level =
+        o.compression_level <= 6 ? o.compression_level : 6 + 2 * (o.compression_level - 6);
+    std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(
+        libdeflate_alloc_compressor(level));
+    if (!compressor) return fail(ErrorCode::internal, "libdeflate could not start");
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), lines.size);
+    std::size_t written = 0;
+    out.resize_and_overwrite(data_at + bound, [&](char* p, std::size_t) {
+      written = libdeflate_zlib_compress(compressor.get(), lines.bytes.get(), lines.size,
+                                         p + data_at, bound);
+      return data_at + written;
+    });
+    if (written == 0) return fail(ErrorCode::internal, "PNG encoding failed: deflate overflowed");
+  }
+  const std::size_t data_size = out.size() - data_at;
+  for (int k = 0; k < 4; ++k)
+    out[length_at + static_cast<std::size_t>(k)] =
+        static_cast<char>(static_cast<std::uint32_t>(data_size) >> (24 - 8 * k));
+  put_u32(out,
+          static_cast<std::uint32_t>(libdeflate_crc32(0, out.data() + data_at - 4, data_size + 4)));
   put_chunk(out, "IEND", nullptr, 0);
   return out;
 }
