@@ -89,7 +89,8 @@ void filter_row_x(const float* row, const float* padded, int cols, const Symmetr
     if (cols > k) accumulate_weighted(at(k), row, cols - k, acc + k, norm + k);
   }
   accumulate_centre(row, cols, t.spatial[radius], acc, norm);
-  for (int k = 1; k <= radius; ++k) accumulate_weighted(at(k), padded + radius + k, cols, acc, norm);
+  for (int k = 1; k <= radius; ++k)
+    accumulate_weighted(at(k), padded + radius + k, cols, acc, norm);
   for (int c = 0; c < cols; ++c) out[c] = acc[c] / norm[c];
 }
 
