@@ -77,7 +77,9 @@ Result<LineDrawingOptions> options_from(const ParsedArgs& a) {
 
 // Writes PREFIX.png and PREFIX.svg and prints what they hold.
 Result<void> write_outputs(const std::string& prefix, const GrayImage& lines, double pitch_mm) {
-  const auto outlines = stroke_outlines(lines);
+  const auto traced = stroke_outlines(lines);
+  if (!traced) return std::unexpected(traced.error());
+  const auto& outlines = *traced;
   std::error_code ec;
   if (const auto dir = std::filesystem::path(prefix).parent_path(); !dir.empty())
     std::filesystem::create_directories(dir, ec);

@@ -7,10 +7,8 @@
 #include <numbers>
 #include <string>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "mesh_lines_geometry.h"
+#include "opencv_kernels.h"
 #include "view_grid.h"
 
 namespace basso {
@@ -66,23 +64,6 @@ void visible_pieces(const Vec3d& a, const Vec3d& b, MeshLineKind kind, const Dep
       start = -1;
     }
   }
-}
-
-GrayImage render_strokes(const std::vector<MeshLineSegment>& segments, int rows, int cols,
-                         double width_px) {
-  cv::Mat ink(rows, cols, CV_8U, cv::Scalar(0));
-  const int thickness = std::max(1, static_cast<int>(std::lround(width_px)));
-  constexpr int kShift = 4;  // sub-pixel end points, 1/16 pixel
-  auto fixed = [](const PixelPoint& p) {
-    return cv::Point(static_cast<int>(std::lround(p.x * 16)),
-                     static_cast<int>(std::lround(p.y * 16)));
-  };
-  for (const MeshLineSegment& s : segments)
-    cv::line(ink, fixed(s.a), fixed(s.b), cv::Scalar(255), thickness, cv::LINE_AA, kShift);
-  GrayImage lines(rows, cols, 0.0f);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) lines.at(r, c) = ink.at<std::uint8_t>(r, c) / 255.0f;
-  return lines;
 }
 
 Heightfield depth_field(const DepthBuffer& d, double pitch_mm, double mm_per_unit) {
@@ -168,7 +149,10 @@ Result<MeshLineDrawing> mesh_line_drawing(const Mesh& mesh, const MeshLineOption
     visible_pieces(project(l.a), project(l.b), l.kind, depth, tol, out.segments);
     out.shown[static_cast<int>(l.kind)] += out.segments.size() - before;
   }
-  out.lines = render_strokes(out.segments, fit->grid.rows, fit->grid.cols, o.stroke_width_px);
+  auto kernels = detail::opencv_kernels();
+  if (!kernels) return std::unexpected(kernels.error());
+  out.lines =
+      (*kernels)->render_strokes(out.segments, fit->grid.rows, fit->grid.cols, o.stroke_width_px);
   out.depth = depth_field(depth, fit->pitch_mm, fit->mm_per_unit);
   out.mm_per_unit = fit->mm_per_unit;
   return out;

@@ -39,7 +39,8 @@ TEST(LineDrawing, XdogFindsTheDiscEdge) {
   ASSERT_TRUE(lines) << lines.error().to_string();
   check_ring(*lines, 50);
   auto loops = stroke_outlines(*lines);
-  EXPECT_EQ(loops.size(), 2u);  // the ring stroke: its outer edge and its hole
+  ASSERT_TRUE(loops) << loops.error().to_string();
+  EXPECT_EQ(loops->size(), 2u);  // the ring stroke: its outer edge and its hole
 }
 
 TEST(LineDrawing, CannyWithHysteresisFindsTheDiscEdge) {
@@ -58,7 +59,7 @@ TEST(LineDrawing, CleanUpRemovesSpecksAndAFlatPictureHasNoStrokes) {
   auto lines = line_drawing(g, o);
   ASSERT_TRUE(lines);
   EXPECT_EQ(stroke_fraction(*lines), 0.0);
-  EXPECT_TRUE(stroke_outlines(*lines).empty());
+  EXPECT_TRUE(stroke_outlines(*lines)->empty());
   o.min_area_px = 0;
   auto kept = line_drawing(g, o);
   ASSERT_TRUE(kept);

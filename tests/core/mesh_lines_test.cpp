@@ -195,7 +195,9 @@ TEST(MeshLines, DrawingFeedsTheSunkenReliefs) {
     carved += z < 0;
   }
   EXPECT_GT(carved, 100u);
-  EXPECT_FALSE(stroke_outlines(d.lines).empty());
+  auto outlines = stroke_outlines(d.lines);
+  ASSERT_TRUE(outlines) << outlines.error().to_string();
+  EXPECT_FALSE(outlines->empty());
   SunkenReliefOptions so;
   so.depth_mm = 2;
   auto smooth = smooth_sunken_relief(d.depth, d.lines, so);

@@ -1,9 +1,11 @@
 // End to end: `basso lines` writes a PNG and an SVG whose closed outlines V-carve with `basso
 // toolpath`; `basso relief --kind sunken-lines` and `--kind sunken --mode depth` write heightmaps
 // with the background exactly at 0 and nothing above it; bad kinds, a sunken relief of a picture
-// without --mode depth and a model without triangles are clear errors (exit 2).
+// without --mode depth and a model without triangles are clear errors (exit 2), and so is a line
+// drawing without basso's OpenCV module.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -73,6 +75,21 @@ TEST(SunkenCli, BadKindsAndInputsAreClearErrors) {
   expect_cli_failure(run_basso({"lines", kEmblem, "-o", out, "--erode-px", "4"}), 2, "erode");
   expect_cli_failure(run_basso({"lines", kEmblem, "-o", out, "--detector", "sobel"}), 2,
                      "xdog or canny");
+}
+
+// OpenCV is a module loaded on first use (core/src/opencv_kernels.h): without it a line drawing is
+// a clear error naming the module, and everything that draws no lines still works.
+TEST(SunkenCli, WithoutTheOpenCvModuleLineDrawingsFailClearlyAndOtherReliefsWork) {
+  test::TempDir dir;
+  const std::string missing = dir.file("no-such-module.so");
+  ::setenv("BASSO_OPENCV_MODULE", missing.c_str(), 1);
+  const CliResult lines = run_basso({"lines", kPortrait, "-o", dir.file("lines")});
+  const CliResult relief = run_basso({"relief", kPortrait, "-o", dir.file("relief")});
+  ::unsetenv("BASSO_OPENCV_MODULE");
+  expect_cli_failure(lines, 2, "OpenCV module");
+  EXPECT_NE(lines.output.find(missing), std::string::npos) << lines.output;
+  EXPECT_EQ(relief.exit_status, 0) << relief.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("relief.png")));
 }
 
 }  // namespace

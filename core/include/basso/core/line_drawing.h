@@ -47,7 +47,8 @@ struct LineDrawingOptions {
 Result<void> validate(const LineDrawingOptions& options);
 
 // The cleaned line image of a picture (same size; the picture's mask is kept and strokes outside
-// it are dropped). Errors: invalid_argument for bad options or an empty picture.
+// it are dropped). Errors: invalid_argument for bad options or an empty picture; unsupported
+// when basso's OpenCV module (libbasso_opencv.so, loaded on first use) cannot be loaded.
 Result<GrayImage> line_drawing(const GrayImage& picture, const LineDrawingOptions& options = {});
 
 // Fraction of pixels on a stroke (L >= 0.5).
@@ -61,8 +62,9 @@ struct PixelPoint {
 // The strokes' outlines as closed polylines (first point not repeated): the boundaries of the
 // regions where L >= 0.5 — outer boundaries and holes — simplified by Douglas–Peucker within
 // tolerance_px. Closed by construction, so they V-carve directly. Empty when there is no stroke.
-std::vector<std::vector<PixelPoint>> stroke_outlines(const GrayImage& lines,
-                                                     double tolerance_px = 0.5);
+// Error: unsupported when basso's OpenCV module cannot be loaded (as line_drawing).
+Result<std::vector<std::vector<PixelPoint>>> stroke_outlines(const GrayImage& lines,
+                                                             double tolerance_px = 0.5);
 
 }  // namespace basso
 
