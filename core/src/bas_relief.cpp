@@ -373,6 +373,8 @@ BasReliefOptions wang2011_options(ReliefMode mode) {
   return o;
 }
 
+void release_relief_buffers() { detail::release_scratch_pool(); }
+
 Result<BasReliefOptions> validate(BasReliefOptions options) {
   if (auto error = check(options)) return *error;
   return options;

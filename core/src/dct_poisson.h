@@ -37,6 +37,9 @@ class Scratch {
   std::size_t count_ = 0;
 };
 
+// Frees every buffer the calling thread's pool holds (release_relief_buffers).
+void release_scratch_pool();
+
 // data (rows × cols) holds the divergence on entry and the zero-mean solution u of L u = div
 // (Neumann Laplacian, see basso/core/poisson.h) on return. threads: workers (>= 1). Thread-safe.
 // Returns false, `data` left half-transformed, when `cancel` was cancelled (polled between the

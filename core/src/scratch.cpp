@@ -49,6 +49,8 @@ std::vector<PooledBuffer>& pool() {
 
 void ScratchDeleter::operator()(float* p) const { std::free(p); }
 
+void release_scratch_pool() { pool().clear(); }
+
 Scratch::Scratch(std::size_t count) : count_(count) {
   auto& buffers = pool();
   // The smallest pooled buffer that is large enough, else a new one.

@@ -194,6 +194,18 @@ TEST(BasRelief, ThreadCountDoesNotChangeTheResult) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a.heights[i], b.heights[i], 1e-4);
 }
 
+// The pooled buffers are uninitialised scratch: a relief made from fresh buffers after
+// release_relief_buffers() is the same, sample for sample, as one made from reused ones.
+TEST(BasRelief, ReleasingTheKeptBuffersChangesNoResult) {
+  const GrayImage image = dome_with_bumps(150, 170, true);
+  const Heightfield warm = relief(image, {});
+  const Heightfield reused = relief(image, {});
+  release_relief_buffers();
+  const Heightfield fresh = relief(image, {});
+  EXPECT_EQ(warm.heights, reused.heights);
+  EXPECT_EQ(warm.heights, fresh.heights);
+}
+
 TEST(BasRelief, ConcurrentCallsGiveTheSerialResult) {
   const GrayImage a = dome_with_bumps(120, 90, true), b = random_image(64, 77, 4);
   BasReliefOptions depth;

@@ -181,4 +181,9 @@ Result<BasReliefOptions> validate(BasReliefOptions options);
 // Thread-safe: may be called from several threads at once.
 Result<Heightfield> make_bas_relief(const GrayImage& image, const BasReliefOptions& options);
 
+// Frees the picture-sized buffers make_bas_relief keeps on the calling thread for its next call
+// (which then touches no fresh memory). A one-shot caller — `basso relief` — calls it before
+// writing its files, so that they reuse those pages instead of faulting in new ones.
+void release_relief_buffers();
+
 }  // namespace basso
