@@ -46,10 +46,10 @@ struct Grid {
 void zero_masked_edges(const Grid& g, int r, float* gx, float* gy) {
   const std::uint8_t* m = g.mask_row(r);
   const int last = g.cols - 1;
-  for (int c = 0; c < last; ++c) gx[c] = (m[c] != 0) & (m[c + 1] != 0) ? gx[c] : 0.0f;
+  for (int c = 0; c < last; ++c) gx[c] = ((m[c] != 0) & (m[c + 1] != 0)) != 0 ? gx[c] : 0.0f;
   if (r + 1 < g.rows) {
     const std::uint8_t* mb = g.mask_row(r + 1);
-    for (int c = 0; c < g.cols; ++c) gy[c] = (m[c] != 0) & (mb[c] != 0) ? gy[c] : 0.0f;
+    for (int c = 0; c < g.cols; ++c) gy[c] = ((m[c] != 0) & (mb[c] != 0)) != 0 ? gy[c] : 0.0f;
   }
 }
 
@@ -143,11 +143,11 @@ void attenuate_row(float* gx, float* gy, int cols, float log2_alpha_sq, float ha
 void attenuated_gradients(const Grid& g, double alpha, const BasReliefOptions& o,
                           double noise_floor, int workers, const CancelToken& cancel, float* out_x,
                           float* out_y) {
-  const float log2_alpha_sq = static_cast<float>(2.0 * std::log2(alpha));
-  const float half_exponent = static_cast<float>((o.beta - 1.0) / 2.0);
+  const auto log2_alpha_sq = static_cast<float>(2.0 * std::log2(alpha));
+  const auto half_exponent = static_cast<float>((o.beta - 1.0) / 2.0);
   const float knee =
       o.boost_weak_gradients ? -std::numeric_limits<float>::infinity() : log2_alpha_sq;
-  const float noise_sq = static_cast<float>(noise_floor * noise_floor);
+  const auto noise_sq = static_cast<float>(noise_floor * noise_floor);
   parallel_rows(g.rows, workers, [&](int r0, int r1, int) {
     for (int r = r0; r < r1 && !cancel.cancelled(); ++r) {
       float* gx = out_x + static_cast<size_t>(r) * g.cols;
@@ -263,7 +263,7 @@ void sharpened_divergence(const Grid& g, const float* gx, const float* gy, doubl
                           double lambda, int workers, const CancelToken& cancel, float* out) {
   const std::vector<float> weights = gaussian_kernel(sigma_px);
   const int radius = static_cast<int>(weights.size() / 2);
-  const float lam = static_cast<float>(lambda);
+  const auto lam = static_cast<float>(lambda);
   parallel_rows(g.rows, workers, [&](int r0, int r1, int) {
     RowScratch s(g.cols, radius);
     if (r0 > 0)

@@ -87,6 +87,7 @@ struct Encoder {
       : z_min(s.z_min), levels_per_mm(s.z_max > s.z_min ? kLevels / (s.z_max - s.z_min) : 0.0) {}
   std::uint16_t operator()(float z) const {
     const double t = std::clamp((z - z_min) * levels_per_mm, 0.0, kLevels);
+    // NOLINTNEXTLINE(bugprone-incorrect-roundings): t >= 0, where t + ½ truncated rounds
     return static_cast<std::uint16_t>(t + 0.5);
   }
 };

@@ -51,7 +51,7 @@ int exif_orientation(const jpeg_saved_marker_ptr markers) {
     };
     const std::size_t ifd = u32(4);
     if (ifd + 2 > n) return 1;
-    const std::size_t entries = static_cast<std::size_t>(u16(ifd));
+    const auto entries = static_cast<std::size_t>(u16(ifd));
     for (std::size_t i = 0; i < entries && ifd + 2 + i * 12 + 12 <= n; ++i) {
       const std::size_t e = ifd + 2 + i * 12;
       if (u16(e) == 0x0112 && u16(e + 2) == 3) {

@@ -46,7 +46,7 @@ struct Scanlines {
 };
 
 Scanlines filtered_rows(const PngImage& image) {
-  const std::size_t channels = static_cast<std::size_t>(image.channels);
+  const auto channels = static_cast<std::size_t>(image.channels);
   const std::size_t row_samples = static_cast<std::size_t>(image.width) * channels;
   const std::size_t row_bytes = row_samples * static_cast<std::size_t>(image.bit_depth / 8);
   Scanlines out;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "dct_poisson.h"
@@ -99,7 +100,7 @@ void filter_row_x(const float* row, const float* padded, int cols, const Symmetr
 void filter_rows_y(const float* in, int rows, int cols, int r0, int r1, const SymmetricTaps& t,
                    float* out) {
   const int radius = t.radius;
-  const std::size_t row_size = static_cast<std::size_t>(cols);
+  const auto row_size = static_cast<std::size_t>(cols);
   std::vector<float> ring(static_cast<std::size_t>(radius + 1) * radius * row_size);
   std::vector<float> acc(row_size), norm(row_size);
   const auto row = [&](int r) { return in + static_cast<std::size_t>(reflect101(r, rows)) * cols; };
@@ -137,7 +138,7 @@ void separable_bilateral_filter(const float* values, int rows, int cols, double 
                                 double sigma_gray, int workers, float* out) {
   SymmetricTaps t;
   t.radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));
-  t.range_scale = static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::log(2.0));
+  t.range_scale = static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::numbers::ln2);
   for (int k = -t.radius; k <= t.radius; ++k)
     t.spatial.push_back(
         static_cast<float>(std::exp(-k * k / (2.0 * sigma_space_px * sigma_space_px))));
@@ -162,8 +163,8 @@ void separable_bilateral_filter(const float* values, int rows, int cols, double 
 void bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
                       double sigma_gray, int workers, float* out) {
   const int radius = std::max(1, static_cast<int>(std::lround(1.5 * sigma_space_px)));
-  const float range_scale =
-      static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::log(2.0));
+  const auto range_scale =
+      static_cast<float>(-1.0 / (2.0 * sigma_gray * sigma_gray) / std::numbers::ln2);
   struct Tap {
     int dy, dx;
     float spatial;

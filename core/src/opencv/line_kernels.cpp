@@ -3,6 +3,7 @@
 // libbasso_opencv.so, the only code of basso that links OpenCV.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -32,7 +33,7 @@ cv::Mat canny(const cv::Mat& img, const LineDrawingOptions& o) {
   cv::GaussianBlur(img, blurred, cv::Size(), o.sigma_px, o.sigma_px, cv::BORDER_REPLICATE);
   blurred.convertTo(u8, CV_8U, 255.0);
   // Sobel 3x3 of a unit step is 4 per axis: a 0..255 step has L2 magnitude up to 4·√2·255.
-  const double full = 4.0 * std::sqrt(2.0) * 255.0;
+  const double full = 4.0 * std::numbers::sqrt2 * 255.0;
   cv::Canny(u8, edges, o.canny_low * full, o.canny_high * full, 3, true);
   return edges;
 }
@@ -101,6 +102,7 @@ std::vector<std::vector<PixelPoint>> stroke_outlines(const GrayImage& lines, dou
     cv::approxPolyDP(contour, simple, std::max(tolerance_px, 0.0), true);
     if (simple.size() < 3 || std::abs(cv::contourArea(simple)) < 0.5) continue;
     std::vector<PixelPoint> loop;
+    loop.reserve(simple.size());
     for (const auto& p : simple) loop.push_back({p.x - 1.0, p.y - 1.0});
     out.push_back(std::move(loop));
   }
