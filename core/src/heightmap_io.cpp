@@ -233,8 +233,8 @@ std::string heightmap_sidecar_path(const std::string& png_path) {
 Result<void> save_heightmap(const Heightfield& field, const std::string& png_path) {
   auto scale = check_field(field, png_path);
   if (!scale) return std::unexpected(scale.error());
-  // Huffman-only deflate on every core: lossless like any level, as small as level 6 on a
-  // relief's noisy low bytes and several times faster than level 1 (docs/performance.md).
+  // Huffman-only deflate on every core: lossless like any level, within a few % of level 1's
+  // size on a relief's noisy low bytes and several times faster (docs/performance.md).
   if (auto ok = write_png(encode_png_pixels(field, *scale), png_path, {.huffman_only = true});
       !ok) {
     Error e = ok.error();

@@ -1,13 +1,17 @@
 // Output stages of `basso relief` at relief sizes: binary STL of a closed solid (the issue asks
-// for a 1000 x 1000 field in well under 2 s), heightmap PNG + sidecar, shaded preview, and the
-// picture decode of the bundled 600 x 600 16-bit example. Files go to the system temp folder
+// for a 1000 x 1000 field in well under 2 s), heightmap PNG + sidecar, shaded preview, the
+// picture decode of the bundled 600 x 600 16-bit example, and the heightmap PNG's deflate on the
+// reliefs of real photographs (Huffman-only in parallel parts against libdeflate's level 1). Files go to the system temp folder
 // (page cache on these VMs; the numbers include the write() calls, not a disk sync).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 
+#include "basso/core/bas_relief.h"
 #include "basso/core/heightmap_io.h"
+#include "basso/core/png_file.h"
+#include "basso/core/relief_from_picture.h"
 #include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
@@ -76,6 +80,48 @@ void BM_LoadExamplePicture(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LoadExamplePicture)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 16-bit gray PNG image of the default relief of a photograph on a 1024-column grid.
+basso::PngImage relief_png(const std::string& photo) {
+  auto picture = basso::load_gray_image(photo);
+  if (!picture) return {};
+  basso::GridRequest grid;
+  grid.width_mm = 102.3;
+  grid.pitch_mm = 0.1;
+  auto relief = basso::relief_from_picture(*picture, grid, {});
+  if (!relief) return {};
+  basso::PngImage m{relief->cols, relief->rows, 1, 16, {}};
+  for (const float z : relief->heights)  // z in [−depth, 0]
+    m.samples.push_back(static_cast<std::uint16_t>(std::lround((z / 5.0 + 1.0) * 65535.0)));
+  return m;
+}
+
+void BM_ReliefPngDeflate(benchmark::State& state, const std::string& photo, bool huffman) {
+  const basso::PngImage m = relief_png(photo);
+  if (m.samples.empty()) {
+    state.SkipWithError(("cannot read " + photo).c_str());
+    return;
+  }
+  const basso::PngWriteOptions o{.compression_level = 1, .huffman_only = huffman};
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    auto png = basso::encode_png(m, o);
+    if (!png) state.SkipWithError(png.error().to_string().c_str());
+    bytes = png ? png->size() : 0;
+    benchmark::DoNotOptimize(png);
+  }
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+const std::string kOpencvData = "/usr/share/doc/opencv-doc/examples/data/";
+const std::string kSkimageData = "/usr/lib/python3/dist-packages/skimage/data/";
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, baboon_huffman, kOpencvData + "baboon.jpg", true);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, baboon_level1, kOpencvData + "baboon.jpg", false);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, building_huffman, kOpencvData + "building.jpg", true);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, building_level1, kOpencvData + "building.jpg", false);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, astronaut_huffman, kSkimageData + "astronaut.png", true);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, astronaut_level1, kSkimageData + "astronaut.png", false);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, coins_huffman, kSkimageData + "coins.png", true);
+BENCHMARK_CAPTURE(BM_ReliefPngDeflate, coins_level1, kSkimageData + "coins.png", false);
 
 }  // namespace
 
