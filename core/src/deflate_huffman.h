@@ -1,9 +1,9 @@
 #pragma once
 // A zlib stream (RFC 1950) whose deflate blocks (RFC 1951 §3.2.7) code literals only, with a
 // dynamic Huffman code per 64 KiB block and no LZ77 matches, written in parallel parts. On the
-// Sub-filtered scanlines of a 16-bit heightmap — noise in the low bytes, few repeats — it is as
-// small as zlib's level 6 and many times faster than libdeflate's level 1, because each part is
-// coded on its own core (the "Huffman only" strategy of zlib's Z_HUFFMAN_ONLY, split as pigz
+// Sub-filtered scanlines of a 16-bit heightmap — noise in the low bytes, few repeats — it is about
+// as small as zlib's level 6 (within 2.5 % of libdeflate's level 1, bench_stl_export) for 3–5×
+// less CPU than libdeflate's level 1, and each part is coded on its own core (the "Huffman only" strategy of zlib's Z_HUFFMAN_ONLY, split as pigz
 // splits: every part but the last ends with an empty stored block, so the parts are byte-aligned
 // and simply concatenated).
 

@@ -26,8 +26,8 @@ struct PngWriteOptions {
   // range [0, 9].
   int compression_level = 6;
   // Deflate with Huffman codes only, no LZ77 matches, coded on every core
-  // (core/src/deflate_huffman.h): on the noisy low bytes of 16-bit heightmaps about as small as
-  // level 6 and many times faster; compression_level is then unused. Default false.
+  // (core/src/deflate_huffman.h): on the noisy low bytes of 16-bit heightmaps within a few % of
+  // level 1's size for 3–5× less CPU; compression_level is then unused. Default false.
   bool huffman_only = false;
 };
 
