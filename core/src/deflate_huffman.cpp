@@ -1,5 +1,5 @@
-// zlib_huffman_only (deflate_huffman.h): RFC 1951 dynamic-Huffman blocks of literals, one code
-// per block from its byte histogram (length-limited to 15 bits, §3.2.7), parts coded in
+// append_zlib_huffman_only (deflate_huffman.h): RFC 1951 dynamic-Huffman blocks of literals, one
+// code per block from its byte histogram (length-limited to 15 bits, §3.2.7), parts coded in
 // parallel and joined at byte boundaries, then RFC 1950's header and Adler-32.
 
 #include "deflate_huffman.h"
@@ -36,7 +36,8 @@ class BitWriter {
     add(value, n);
     flush();
   }
-  // Up to 56 bits may be added between flushes (three deflate codes of <= 15 bits).
+  // At most 57 bits may be added after a flush, which leaves < 8 pending (three deflate codes
+  // of <= 15 bits are 45).
   void add(std::uint32_t value, int n) {
     acc_ |= static_cast<std::uint64_t>(value) << bits_;
     bits_ += n;

@@ -98,8 +98,15 @@ bool read_pixels(jpeg_decompress_struct& cinfo, ErrorManager& err, unsigned char
   while (cinfo.output_scanline < cinfo.output_height) {
     const JDIMENSION first = cinfo.output_scanline;
     JDIMENSION got = 0;
-    while (got < kBatchRows && cinfo.output_scanline < cinfo.output_height)
-      got += jpeg_read_scanlines(&cinfo, pointers + got, kBatchRows - got);
+    while (got < kBatchRows && cinfo.output_scanline < cinfo.output_height) {
+      const JDIMENSION n = jpeg_read_scanlines(&cinfo, pointers + got, kBatchRows - got);
+      if (n == 0) {  // only a suspending source stops; a memory source never should
+        std::snprintf(err.message, sizeof err.message, "the decoder stopped at row %u",
+                      first + got);
+        return false;
+      }
+      got += n;
+    }
     take(first, got, rows);
   }
   jpeg_finish_decompress(&cinfo);
