@@ -172,7 +172,8 @@ void write_block(const unsigned char* data, std::size_t size, bool final, BitWri
 
 }  // namespace
 
-void append_zlib_huffman_only(const unsigned char* data, std::size_t size, std::string& out) {
+void append_zlib_huffman_only(const unsigned char* data, std::size_t size, std::string& out,
+                              std::size_t room_after) {
   constexpr std::size_t part_bytes = kHuffmanBlockBytes * kBlocksPerPart;
   const std::size_t parts = std::max<std::size_t>(1, (size + part_bytes - 1) / part_bytes);
   // A block's header is under 150 bytes; a literal takes at most 15 bits.
@@ -218,6 +219,7 @@ void append_zlib_huffman_only(const unsigned char* data, std::size_t size, std::
   for (std::size_t p = 0; p < parts; ++p) offset[p + 1] = offset[p] + coded[p].size;
   const std::uint32_t adler = libdeflate_adler32(1, data, size);
   const std::size_t start = out.size();
+  out.reserve(start + 2 + offset[parts] + 4 + room_after);
   out.resize_and_overwrite(start + 2 + offset[parts] + 4, [&](char* text, std::size_t n) {
     auto* bytes = reinterpret_cast<unsigned char*>(text) + start;
     bytes[0] = 0x78;  // CM 8 (deflate), CINFO 7 (32 KiB window)

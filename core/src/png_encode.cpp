@@ -121,8 +121,9 @@ Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) 
   out.append(4, '\0');
   out.append("IDAT", 4);
   const std::size_t data_at = out.size();
+  constexpr std::size_t trailer = 4 + 12;  // IDAT's CRC and the IEND chunk, appended after it
   if (o.huffman_only) {
-    detail::append_zlib_huffman_only(lines.bytes.get(), lines.size, out);
+    detail::append_zlib_huffman_only(lines.bytes.get(), lines.size, out, trailer);
   } else {
     // zlib levels 0–9 onto libdeflate's 0–12 (0 stored, 1 fastest, 6 default, 9 → 12 smallest).
     const int level =
@@ -132,6 +133,7 @@ Result<std::string> encode_png(const PngImage& image, const PngWriteOptions& o) 
     if (!compressor) return fail(ErrorCode::internal, "libdeflate could not start");
     const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), lines.size);
     std::size_t written = 0;
+    out.reserve(data_at + bound + trailer);
     out.resize_and_overwrite(data_at + bound, [&](char* p, std::size_t) {
       written = libdeflate_zlib_compress(compressor.get(), lines.bytes.get(), lines.size,
                                          p + data_at, bound);
