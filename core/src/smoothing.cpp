@@ -132,6 +132,16 @@ void filter_rows_y(const float* in, int rows, int cols, int r0, int r1, const Sy
   }
 }
 
+// padded[p] = row[reflect101(p − radius)] for p in [0, cols + 2·radius): the row copied whole,
+// only the 2·radius border samples reflected.
+void pad_reflect101(const float* row, int cols, int radius, float* padded) {
+  std::copy(row, row + cols, padded + radius);
+  for (int p = 0; p < radius; ++p) {
+    padded[p] = row[reflect101(p - radius, cols)];
+    padded[radius + cols + p] = row[reflect101(cols + p, cols)];
+  }
+}
+
 }  // namespace
 
 void separable_bilateral_filter(const float* values, int rows, int cols, double sigma_space_px,
@@ -150,7 +160,7 @@ void separable_bilateral_filter(const float* values, int rows, int cols, double 
     std::vector<float> weights(static_cast<std::size_t>(radius) * cols);
     for (int r = r0; r < r1; ++r) {
       const float* row = values + static_cast<std::size_t>(r) * cols;
-      for (int p = 0; p < cols + 2 * radius; ++p) padded[p] = row[reflect101(p - radius, cols)];
+      pad_reflect101(row, cols, radius, padded.data());
       filter_row_x(row, padded.data(), cols, t, weights, acc.data(), norm.data(),
                    across.data() + static_cast<std::size_t>(r) * cols);
     }
@@ -185,7 +195,7 @@ void bilateral_filter(const float* values, int rows, int cols, double sigma_spac
       for (int k = -radius; k <= radius; ++k) {
         const float* src = values + static_cast<std::size_t>(reflect101(r + k, rows)) * cols;
         float* dst = padded.data() + static_cast<std::size_t>(k + radius) * padded_cols;
-        for (int p = 0; p < padded_cols; ++p) dst[p] = src[reflect101(p - radius, cols)];
+        pad_reflect101(src, cols, radius, dst);
       }
       const float* centre = values + static_cast<std::size_t>(r) * cols;
       std::fill(acc.begin(), acc.end(), 0.0f);
@@ -220,8 +230,7 @@ void gaussian_blur(const float* values, int rows, int cols, double sigma_px, int
         const float wk = w[static_cast<std::size_t>(k + radius)];
         for (int c = 0; c < cols; ++c) vertical[c] += wk * src[c];
       }
-      for (int p = 0; p < cols + 2 * radius; ++p)
-        padded[p] = vertical[reflect101(p - radius, cols)];
+      pad_reflect101(vertical.data(), cols, radius, padded.data());
       float* dst = out + static_cast<std::size_t>(r) * cols;
       for (int c = 0; c < cols; ++c) dst[c] = 0.0f;
       for (int k = 0; k <= 2 * radius; ++k)
