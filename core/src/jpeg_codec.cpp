@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "basso/core/deblock.h"
+#include "fast_math.h"
 #include "image_decode.h"
 
 namespace basso::detail {
@@ -65,8 +66,8 @@ int exif_orientation(const jpeg_saved_marker_ptr markers) {
 
 struct Layout {
   JDIMENSION width = 0, height = 0;
-  int channels = 0, orientation = 1;
-  int dc_quantiser = 0;  // the luminance table's DC step, 0 when the file has none
+  int channels = 0, orientation = 1;  // channels: bytes per decoded pixel, 1 (gray) or 4 (RGBX)
+  int dc_quantiser = 0;               // the luminance table's DC step, 0 when the file has none
 };
 
 bool read_header(jpeg_decompress_struct& cinfo, ErrorManager& err, const std::byte* data,
@@ -76,10 +77,12 @@ bool read_header(jpeg_decompress_struct& cinfo, ErrorManager& err, const std::by
                static_cast<unsigned long>(size));
   jpeg_save_markers(&cinfo, JPEG_APP0 + 1, 0xFFFF);
   jpeg_read_header(&cinfo, TRUE);
-  // Gray stays gray; everything else (YCbCr, RGB, CMYK/YCCK as RGB where libjpeg-turbo can) → RGB.
-  cinfo.out_color_space = cinfo.jpeg_color_space == JCS_GRAYSCALE ? JCS_GRAYSCALE : JCS_RGB;
+  // Gray stays gray; everything else (YCbCr, RGB, CMYK/YCCK as RGB where libjpeg-turbo can) → RGB,
+  // as libjpeg-turbo's 4-byte RGBX pixels (a power-of-two stride, which the luminance loop
+  // vectorises).
+  cinfo.out_color_space = cinfo.jpeg_color_space == JCS_GRAYSCALE ? JCS_GRAYSCALE : JCS_EXT_RGBX;
   const JQUANT_TBL* luma = cinfo.quant_tbl_ptrs[0];
-  out = {cinfo.image_width, cinfo.image_height, cinfo.out_color_space == JCS_GRAYSCALE ? 1 : 3,
+  out = {cinfo.image_width, cinfo.image_height, cinfo.out_color_space == JCS_GRAYSCALE ? 1 : 4,
          exif_orientation(cinfo.marker_list), luma != nullptr ? luma->quantval[0] : 0};
   return true;
 }
@@ -113,15 +116,19 @@ bool read_pixels(jpeg_decompress_struct& cinfo, ErrorManager& err, unsigned char
   return true;
 }
 
-// One channel per pixel in 0..255: gray as stored, RGB as its Rec. 709 luminance.
-void to_luminance(const unsigned char* in, int channels, std::size_t pixels, float* out) {
-  if (channels == 1) {
+// One channel per pixel in 0..255: gray (1 byte a pixel) as stored, RGBX (4) as its Rec. 709
+// luminance.
+BASSO_VECTOR_CLONES
+void to_luminance(const unsigned char* __restrict in, int bytes_per_pixel, std::size_t pixels,
+                  float* __restrict out) {
+  if (bytes_per_pixel == 1) {
     for (std::size_t i = 0; i < pixels; ++i) out[i] = in[i];
     return;
   }
-  for (std::size_t i = 0; i < pixels; ++i, in += 3)
-    out[i] = kWeightR * static_cast<float>(in[0]) + kWeightG * static_cast<float>(in[1]) +
-             kWeightB * static_cast<float>(in[2]);
+  for (std::size_t i = 0; i < pixels; ++i)
+    out[i] = kWeightR * static_cast<float>(in[4 * i]) +
+             kWeightG * static_cast<float>(in[4 * i + 1]) +
+             kWeightB * static_cast<float>(in[4 * i + 2]);
 }
 
 // The stored pixels turned the way EXIF orientation `o` says the picture is meant to be seen:
