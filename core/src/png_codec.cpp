@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "basso/base/parallel.h"
 #include "basso/core/png_file.h"
 #include "image_decode.h"
 
@@ -111,12 +112,22 @@ Result<DecodedPicture> decode_png(std::span<const std::byte> bytes, const Decode
   out.channels = h.channels;
   out.full_scale = h.bit_depth == 16 ? 65535.0f : 255.0f;
   out.samples.resize(static_cast<std::size_t>(h.width) * h.height * h.channels);
-  if (h.bit_depth == 16) {
-    for (std::size_t i = 0; i < out.samples.size(); ++i)
-      out.samples[i] = static_cast<float>((raw[2 * i] << 8) | raw[2 * i + 1]);
-  } else {
-    for (std::size_t i = 0; i < out.samples.size(); ++i) out.samples[i] = raw[i];
-  }
+  const std::size_t row_samples = static_cast<std::size_t>(h.width) * h.channels;
+  const bool wide = h.bit_depth == 16;
+  parallel_for(
+      static_cast<int>(h.height),
+      [&](int r0, int r1, int) {
+        const std::size_t begin = static_cast<std::size_t>(r0) * row_samples;
+        const std::size_t end = static_cast<std::size_t>(r1) * row_samples;
+        float* samples = out.samples.data();
+        if (wide) {
+          for (std::size_t i = begin; i < end; ++i)
+            samples[i] = static_cast<float>((raw[2 * i] << 8) | raw[2 * i + 1]);
+        } else {
+          for (std::size_t i = begin; i < end; ++i) samples[i] = raw[i];
+        }
+      },
+      {.min_items_per_worker = 64});
   return out;
 }
 
