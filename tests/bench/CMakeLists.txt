@@ -13,6 +13,9 @@ foreach(src ${bench_sources})
   target_compile_definitions(bench_${stem} PRIVATE BASSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   basso_warnings(bench_${stem})
 endforeach()
+# The output-stage benchmark times libpng's own decode as the PNG reader's peer.
+find_package(PNG REQUIRED)
+target_link_libraries(bench_stl_export PRIVATE PNG::PNG)
 # The mesh benchmark also times assimp's readers as the peer (bench only: basso does not link it).
 find_package(assimp REQUIRED)
 target_link_libraries(bench_mesh_relief PRIVATE assimp::assimp)

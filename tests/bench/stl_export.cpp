@@ -1,18 +1,22 @@
 // Output stages of `basso relief` at relief sizes: binary STL of a closed solid (the issue asks
 // for a 1000 x 1000 field in well under 2 s), heightmap PNG + sidecar, shaded preview, the
-// picture decode of the bundled 600 x 600 16-bit example, and the heightmap PNG's deflate on the
-// reliefs of real photographs (Huffman-only in parallel parts against libdeflate's level 1). Files go to the system temp folder
-// (page cache on these VMs; the numbers include the write() calls, not a disk sync).
+// picture decode of the bundled 600 x 600 16-bit example and of a gray photograph (against libpng
+// alone), and the heightmap PNG's deflate on the
+// reliefs of real photographs (Huffman-only in parallel parts against libdeflate's level 1). Files
+// go to the system temp folder (page cache on these VMs; the numbers include the write() calls, not
+// a disk sync).
 #include <benchmark/benchmark.h>
+#include <png.h>
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "basso/core/bas_relief.h"
 #include "basso/core/heightmap_io.h"
+#include "basso/core/image_io.h"
 #include "basso/core/png_file.h"
 #include "basso/core/relief_from_picture.h"
-#include "basso/core/image_io.h"
 #include "basso/core/shaded_preview.h"
 #include "basso/core/stl_export.h"
 
@@ -80,6 +84,35 @@ void BM_LoadExamplePicture(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LoadExamplePicture)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A real 8-bit gray photograph as PNG (opencv-doc's aloeGT.png, 1282 x 1110): basso's whole load
+// (libpng, float samples, luminance) against libpng's decode of the same file alone.
+const std::string kGrayPhotoPng = "/usr/share/doc/opencv-doc/examples/data/aloeGT.png";
+
+void BM_LoadGrayPhotoPng(benchmark::State& state) {
+  for (auto _ : state) {
+    auto image = basso::load_gray_image(kGrayPhotoPng);
+    if (!image) state.SkipWithError(image.error().to_string().c_str());
+    benchmark::DoNotOptimize(image);
+  }
+}
+BENCHMARK(BM_LoadGrayPhotoPng)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_LibpngDecodeGrayPhoto(benchmark::State& state) {
+  for (auto _ : state) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&image, kGrayPhotoPng.c_str())) {
+      state.SkipWithError("libpng cannot read the photograph");
+      return;
+    }
+    image.format = PNG_FORMAT_GRAY;
+    std::vector<png_byte> pixels(PNG_IMAGE_SIZE(image));
+    png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr);
+    benchmark::DoNotOptimize(pixels);
+  }
+}
+BENCHMARK(BM_LibpngDecodeGrayPhoto)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The 16-bit gray PNG image of the default relief of a photograph on a 1024-column grid.
 basso::PngImage relief_png(const std::string& photo) {
