@@ -114,20 +114,19 @@ Result<DecodedPicture> decode_png(std::span<const std::byte> bytes, const Decode
   out.samples.resize(static_cast<std::size_t>(h.width) * h.height * h.channels);
   const std::size_t row_samples = static_cast<std::size_t>(h.width) * h.channels;
   const bool wide = h.bit_depth == 16;
-  parallel_for(
-      static_cast<int>(h.height),
-      [&](int r0, int r1, int) {
-        const std::size_t begin = static_cast<std::size_t>(r0) * row_samples;
-        const std::size_t end = static_cast<std::size_t>(r1) * row_samples;
-        float* samples = out.samples.data();
-        if (wide) {
-          for (std::size_t i = begin; i < end; ++i)
-            samples[i] = static_cast<float>((raw[2 * i] << 8) | raw[2 * i + 1]);
-        } else {
-          for (std::size_t i = begin; i < end; ++i) samples[i] = raw[i];
-        }
-      },
-      {.min_items_per_worker = 64});
+  parallel_for(static_cast<int>(h.height),
+               [&](int r0, int r1, int) {
+                 const std::size_t begin = static_cast<std::size_t>(r0) * row_samples;
+                 const std::size_t end = static_cast<std::size_t>(r1) * row_samples;
+                 float* samples = out.samples.data();
+                 if (wide) {
+                   for (std::size_t i = begin; i < end; ++i)
+                     samples[i] = static_cast<float>((raw[2 * i] << 8) | raw[2 * i + 1]);
+                 } else {
+                   for (std::size_t i = begin; i < end; ++i) samples[i] = raw[i];
+                 }
+               },
+               {.min_items_per_worker = 64});
   return out;
 }
 
