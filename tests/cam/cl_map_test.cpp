@@ -285,6 +285,51 @@ TEST(ClMap, RowMatchesTheFullMapAndThreadCountDoesNotMatter) {
   }
 }
 
+// cutter_location_rows shares padded bands between rows: every row equals the single-row CL, bit
+// for bit, whatever the rows' order, spacing (inside a band, across bands) and thread count.
+TEST(ClMap, RowsMatchSingleRowsInAnyOrderAndBand) {
+  std::mt19937 rng(23);
+  for (ToolKind kind : kAllKinds) {
+    const Tool t = make_tool(kind, 1.6, rng);
+    const Heightfield f = random_field(150, 23, 0.1, rng);
+    for (int trial = 0; trial < 4; ++trial) {
+      std::vector<int> rows;
+      std::uniform_int_distribution<int> pick(0, f.rows - 1), count(1, 30);
+      for (int n = count(rng); n > 0; --n) rows.push_back(pick(rng));
+      if (trial % 2 == 0) std::sort(rows.begin(), rows.end());  // the raster's case
+      const ClMapOptions o{.border = trial < 2 ? BorderMode::stock_top : BorderMode::open_air,
+                           .stock_to_leave_mm = 0.1 * trial,
+                           .threads = 1 + trial % 2};
+      const auto many = cutter_location_rows(f, t, rows, o);
+      ASSERT_TRUE(many);
+      ASSERT_EQ(many->size(), rows.size());
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto one = cutter_location_row(f, t, rows[i], o);
+        ASSERT_TRUE(one);
+        EXPECT_EQ((*many)[i], *one) << "row " << rows[i];
+      }
+    }
+  }
+}
+
+TEST(ClMap, RowsRejectBadRowsAndHeights) {
+  Tool ball;
+  ball.kind = ToolKind::ball;
+  ball.diameter_mm = 1.0;
+  Heightfield f(40, 5, 0.1, 0.0f);
+  const std::vector<int> outside{3, 40};
+  const auto far = cutter_location_rows(f, ball, outside);
+  ASSERT_FALSE(far);
+  EXPECT_EQ(far.error().code, ErrorCode::invalid_argument);
+  EXPECT_NE(far.error().message.find("row 40"), std::string::npos);
+  f.at(30, 2) = std::numeric_limits<float>::infinity();
+  const std::vector<int> near_bad{2, 28}, clear_of_it{2, 10};
+  const auto bad = cutter_location_rows(f, ball, near_bad);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("row 30, col 2"), std::string::npos);
+  EXPECT_TRUE(cutter_location_rows(f, ball, clear_of_it));  // beyond the reach of both rows
+}
+
 TEST(ClMap, RejectsBadInput) {
   Tool ball;
   ball.kind = ToolKind::ball;

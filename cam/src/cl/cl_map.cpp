@@ -106,4 +106,54 @@ Result<std::vector<float>> cutter_location_row(const Heightfield& field, const T
   return out;
 }
 
+Result<std::vector<std::vector<float>>> cutter_location_rows(const Heightfield& field,
+                                                             const Tool& tool,
+                                                             std::span<const int> rows,
+                                                             const ClMapOptions& options) {
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "CL rows cancelled");
+  auto kernel = checked_kernel(field, tool, options);
+  if (!kernel) return std::unexpected(kernel.error());
+  const detail::ClKernel& k = **kernel;
+  for (const int row : rows) {  // in `rows` order, so the first bad row is the one reported
+    if (row < 0 || row >= field.rows)
+      return fail(ErrorCode::invalid_argument, "row " + std::to_string(row) + " is outside [0, " +
+                                                   std::to_string(field.rows) + ")");
+  }
+  // Finite heights within reach of each row, each field row tested once.
+  std::vector<unsigned char> tested(static_cast<std::size_t>(field.rows), 0);
+  for (const int row : rows)
+    for (int r = std::max(0, row - k.reach); r <= std::min(field.rows - 1, row + k.reach); ++r) {
+      if (tested[r]) continue;
+      tested[r] = 1;
+      if (auto finite = check_finite(field, r, r + 1); !finite)
+        return std::unexpected(finite.error());
+    }
+  // Bands: runs of consecutive entries that ascend and stay within kBandRows of the run's first.
+  constexpr int kBandRows = 64;
+  std::vector<std::pair<std::size_t, std::size_t>> bands;  // [begin, end) into rows
+  for (std::size_t i = 0; i < rows.size();) {
+    std::size_t j = i + 1;
+    while (j < rows.size() && rows[j] >= rows[j - 1] && rows[j] - rows[i] < kBandRows) ++j;
+    bands.emplace_back(i, j);
+    i = j;
+  }
+  std::vector<std::vector<float>> out(rows.size());
+  const int threads = options.threads > 0 ? options.threads : current_executor().concurrency();
+  detail::parallel_chunks(static_cast<int>(bands.size()), 1, threads, [&](int b0, int b1) {
+    for (int b = b0; b < b1; ++b) {
+      if (options.cancel.cancelled()) return;
+      const auto [i, j] = bands[static_cast<std::size_t>(b)];
+      const detail::PaddedField padded =
+          detail::pad_field(field.heights.data(), field.rows, field.cols, k.reach, rows[i],
+                            rows[j - 1] + 1, border_value(options), 1);
+      for (std::size_t e = i; e < j; ++e) {
+        out[e].resize(static_cast<std::size_t>(field.cols));
+        detail::cl_eval_rows(padded, k, rows[e], rows[e] + 1, out[e].data(), options.simd);
+      }
+    }
+  });
+  if (options.cancel.cancelled()) return fail(ErrorCode::cancelled, "CL rows cancelled");
+  return out;
+}
+
 }  // namespace basso::cam

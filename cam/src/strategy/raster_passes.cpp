@@ -278,20 +278,22 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   std::mutex m;
   Error first_error;
   bool failed = false;
-  ClMapOptions one = cl;
-  one.threads = 1;
+  // The CL rows first: nearby lines share padded bands of the field (cutter_location_rows).
+  ClMapOptions rows_options = cl;
+  rows_options.threads = std::max(0, o.threads);
+  auto rows = cutter_location_rows(w, tool, lines, rows_options);
+  if (!rows) return std::unexpected(rows.error());
   const GougeCheckOptions gouge_options{.border = cl.border,
                                         .stock_to_leave_mm = cl.stock_to_leave_mm};
   const GougeChecker pass_check(w, tool, gouge_options);
-  // One pass line: its CL row, cut runs and sections (independent of every other line).
+  // One pass line: its cut runs and sections (independent of every other line).
   const auto one_line = [&](std::size_t i) {
-    auto row = cutter_location_row(w, tool, lines[i], one);
-    if (!row) {
+    if (cl.cancel.cancelled()) {
       std::lock_guard lock(m);
-      if (!failed) failed = true, first_error = row.error();
+      if (!failed) failed = true, first_error = Error{ErrorCode::cancelled, "CL row cancelled"};
       return;
     }
-    const std::span<const float> cl_line(*row);
+    const std::span<const float> cl_line((*rows)[i]);
     const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
                                    : std::span<const unsigned char>{};
     for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))

@@ -36,6 +36,7 @@
 // evaluated 16 outputs at a time with SIMD and pruned by exact upper bounds (sliding maxima of the
 // field minus the least profile value), so the result is the brute-force maximum.
 
+#include <span>
 #include <vector>
 
 #include "basso/base/cancel.h"
@@ -76,6 +77,17 @@ Result<Heightfield> cutter_location_map(const Heightfield& field, const Tool& to
 // row (3 mm ball at 0.1 mm, docs/performance.md): below ~40 % of the rows it is the cheaper way.
 Result<std::vector<float>> cutter_location_row(const Heightfield& field, const Tool& tool, int row,
                                                const ClMapOptions& options = {});
+
+// CL along several rows (out[i] for rows[i], each cols values, equal bit for bit to
+// cutter_location_row(field, tool, rows[i], options)): rows that lie close together share one
+// padded band of the field (rows[i] within 64 of the band's first row, in the given order), so a
+// raster whose passes are nearer than 2R + 1 rows pads each field row about once instead of once
+// per pass. Bands run on options.threads workers (0 = all). Same errors as cutter_location_row
+// (the first bad row in `rows` order is reported).
+Result<std::vector<std::vector<float>>> cutter_location_rows(const Heightfield& field,
+                                                             const Tool& tool,
+                                                             std::span<const int> rows,
+                                                             const ClMapOptions& options = {});
 
 // h_s(r) above: the profile of `tool` offset by stock_to_leave_mm (= Tool::profile when it is 0),
 // for 0 <= r_mm <= radius + stock_to_leave_mm (r is clamped to that range). The tool must be valid.
