@@ -96,5 +96,45 @@ TEST(Linking, NoisyRasterStaysDownBetweenPasses) {
       EXPECT_LE(checker.gouge_mm(a, b), 3e-7) << i;
 }
 
+// Links are decided on several workers (LinkOptions::check_threads) and passes on several
+// workers: the moves are the same, bit for bit, for any thread count.
+TEST(Linking, ThreadCountDoesNotChangeTheMoves) {
+  Heightfield f = test::random_relief(70, 90, 0.1, 11);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> noise(-0.3f, 0.0f);
+  for (float& z : f.heights) z += noise(rng);
+  const Tool tool = make_tool(ToolKind::ball, 3);
+  std::vector<std::vector<Move>> runs;
+  for (const int threads : {1, 2, 3, 0}) {
+    RasterOptions o{.stepover_mm = 0.4};
+    o.threads = threads;
+    o.arcs = true;
+    o.axis = RasterAxis::xy;
+    auto op = raster_finish(f, tool, o);
+    ASSERT_TRUE(op);
+    runs.push_back(op->moves);
+  }
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    ASSERT_EQ(runs[r].size(), runs[0].size()) << r;
+    for (std::size_t i = 0; i < runs[0].size(); ++i)
+      EXPECT_EQ(runs[0][i], runs[r][i]) << "run " << r << " move " << i;
+  }
+  // The links between sections decided on 2 workers are those of 1 worker (straight, lifted,
+  // retracted alike) for the ridge too.
+  const Ridge ridge;
+  const GougeChecker checker(ridge.field, ridge.tool);
+  const LinkCheck check = [&](const Point3& a, const Point3& b) {
+    return checker.gouge_between_clear_ends_mm(a, b) <= 1e-7;
+  };
+  std::vector<Section> many;
+  for (int k = 0; k < 12; ++k) many.push_back(ridge.sections()[k % 2]);
+  LinkOptions serial{.safe_z_mm = 5, .max_stay_down_mm = 3};
+  LinkOptions two = serial;
+  two.check_threads = 2;
+  const auto a = link_sections(many, serial, check), b = link_sections(many, two, check);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a, b);
+}
+
 }  // namespace
 }  // namespace basso::cam

@@ -5,6 +5,8 @@
 #include <limits>
 #include <optional>
 
+#include "basso/base/parallel.h"
+
 namespace basso::cam {
 namespace {
 
@@ -97,35 +99,73 @@ void order_sections(std::vector<Section>& sections, const Point3& start) {
   sections = std::move(out);
 }
 
+namespace {
+
+// How the tool gets from the end of one section to the next: straight at depth, lifted to a
+// height, or retracted to safe Z.
+struct LinkChoice {
+  bool stay = false;
+  std::optional<double> lift;
+};
+
+std::size_t entry_index(const Section& s) {
+  return std::min<std::size_t>(static_cast<std::size_t>(std::max(0, s.ramp_segments)),
+                               s.points.size() - 1);
+}
+
+// The link from `at` (the tool down at the end of the previous section) to section s.
+LinkChoice choose_link(const Point3& at, const Section& s, const LinkOptions& options,
+                       const LinkCheck& check) {
+  // Staying down on a section with an entry ramp skips the ramp: the link goes to its bottom.
+  const Point3& deep = s.points[entry_index(s)];
+  LinkChoice c;
+  c.stay = options.max_stay_down_mm > 0 && check &&
+           xy_distance(at, deep) <= options.max_stay_down_mm && check(at, deep);
+  // Else a lifted link: up at feed, across, down at plunge feed, all three checked.
+  const double lift_reach =
+      options.max_lifted_link_mm > 0 ? options.max_lifted_link_mm : options.max_stay_down_mm;
+  if (!c.stay && options.lift_links && lift_reach > 0 && check &&
+      xy_distance(at, deep) <= lift_reach)
+    c.lift = lifted_link_z(at, deep, options, check);
+  return c;
+}
+
+}  // namespace
+
 std::vector<Move> link_sections(const std::vector<Section>& sections, const LinkOptions& options,
                                 const LinkCheck& check) {
+  // The links first: link i enters the i-th non-empty section from the end of the one before.
+  std::vector<const Section*> cut;
+  for (const auto& s : sections)
+    if (!s.points.empty()) cut.push_back(&s);
+  std::vector<LinkChoice> choices(cut.size());
+  parallel_for(static_cast<int>(cut.size()) - 1,
+               [&](int begin, int end, int) {
+                 for (int i = begin; i < end; ++i)
+                   choices[i + 1] = choose_link(cut[i]->points.back(), *cut[i + 1], options, check);
+               },
+               {.max_workers = std::max(0, options.check_threads), .chunk = 4});
   std::vector<Move> moves;
-  bool down = false;  // tool at the end of the previous section, not retracted
+  std::size_t total = 0;
+  for (const Section* s : cut) total += s->points.size() + 4;
+  moves.reserve(total + 1);
   Point3 at;
-  for (const auto& s : sections) {
-    if (s.points.empty()) continue;
-    // Staying down on a section with an entry ramp skips the ramp: the link goes to its bottom.
-    const std::size_t entry = std::min<std::size_t>(
-        static_cast<std::size_t>(std::max(0, s.ramp_segments)), s.points.size() - 1);
+  for (std::size_t i = 0; i < cut.size(); ++i) {
+    const Section& s = *cut[i];
+    const std::size_t entry = entry_index(s);
     const Point3& first = s.points.front();
     const Point3& deep = s.points[entry];
-    const bool stay = down && options.max_stay_down_mm > 0 && check &&
-                      xy_distance(at, deep) <= options.max_stay_down_mm && check(at, deep);
-    // Else a lifted link: up at feed, across, down at plunge feed, all three checked.
-    const double lift_reach =
-        options.max_lifted_link_mm > 0 ? options.max_lifted_link_mm : options.max_stay_down_mm;
-    const bool may_lift = !stay && down && options.lift_links && lift_reach > 0 && check &&
-                          xy_distance(at, deep) <= lift_reach;
-    const auto lift = may_lift ? lifted_link_z(at, deep, options, check) : std::nullopt;
+    const bool down = i > 0;  // tool at the end of the previous section, not retracted
+    const LinkChoice& c = choices[i];
     std::size_t k = 1;
-    if (stay) {  // a link that descends goes at plunge feed
+    if (c.stay) {  // a link that descends goes at plunge feed
       moves.push_back(
           feed(deep, deep.z < at.z - 1e-9 ? options.plunge_mm_per_min : options.feed_mm_per_min));
       k = entry + 1;
-    } else if (lift) {
-      if (*lift > at.z) moves.push_back(feed({at.x, at.y, *lift}, options.feed_mm_per_min));
-      moves.push_back(feed({deep.x, deep.y, *lift}, options.feed_mm_per_min));
-      if (*lift > deep.z) moves.push_back(feed(deep, options.plunge_mm_per_min));
+    } else if (c.lift) {
+      if (*c.lift > at.z) moves.push_back(feed({at.x, at.y, *c.lift}, options.feed_mm_per_min));
+      moves.push_back(feed({deep.x, deep.y, *c.lift}, options.feed_mm_per_min));
+      if (*c.lift > deep.z) moves.push_back(feed(deep, options.plunge_mm_per_min));
       k = entry + 1;
     } else {
       if (down) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));
@@ -147,9 +187,8 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
       moves.push_back(m);
     }
     at = s.points.back();
-    down = true;
   }
-  if (down) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));
+  if (!cut.empty()) moves.push_back(rapid({at.x, at.y, options.safe_z_mm}));
   return moves;
 }
 

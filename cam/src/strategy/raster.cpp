@@ -108,7 +108,8 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                    .max_stay_down_mm = options.max_stay_down_mm > 0 ? options.max_stay_down_mm
                                                                     : 2.0 * step * field.pitch_mm,
                    .feed_mm_per_min = tool.feed_mm_per_min,
-                   .plunge_mm_per_min = tool.plunge_mm_per_min};
+                   .plunge_mm_per_min = tool.plunge_mm_per_min,
+                   .check_threads = options.threads};  // the GougeChecker is const
   std::vector<Move> moves;
   Point3 at{field.origin_x_mm, field.origin_y_mm, options.safe_z_mm};
   for (int axis = 0; axis < 2; ++axis) {

@@ -51,6 +51,10 @@ struct LinkOptions {
   bool lift_links = true;
   // Longest lifted link (XY, mm): 0 = max_stay_down_mm. >= 0.
   double max_lifted_link_mm = 0.0;
+  // Workers that test the links (each link's choice depends only on its two ends, so the moves
+  // are the same for any count): 1 = the calling thread (default); 0 = the current executor's
+  // (base/parallel.h), > 1 at most that many. Above 1 the check must be safe to call concurrently.
+  int check_threads = 1;
 };
 
 // Greedy nearest-neighbour order starting from `start` (XY distance): each next section is the
@@ -59,7 +63,8 @@ struct LinkOptions {
 void order_sections(std::vector<Section>& sections, const Point3& start);
 
 // Moves for the sections in the given order, starting from an unknown position (first move: rapid
-// to safe Z) and ending retracted at safe Z. `check` may be empty (never stay down).
+// to safe Z) and ending retracted at safe Z. `check` may be empty (never stay down). The links are
+// decided first (on options.check_threads workers), then the moves written in order.
 std::vector<Move> link_sections(const std::vector<Section>& sections, const LinkOptions& options,
                                 const LinkCheck& check);
 
