@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <string>
+#include <string_view>
 
 namespace basso::cam {
 
@@ -26,25 +28,38 @@ class Writer {
     const auto q = static_cast<long long>(up ? std::ceil(s - 1e-6) : std::llround(s));
     return q * static_cast<long long>(scale_ / unit);
   }
+  // Appends q (units of 10^-decimals) in its shortest form: no trailing fraction zeros, no '.'
+  // for whole numbers ("-1.25", "3").
+  void append_number(std::string& out, long long q) const {
+    if (q < 0) out += '-', q = -q;
+    const auto unit = static_cast<long long>(scale_);
+    const long long whole = q / unit;
+    long long frac = q % unit;
+    char buf[24];
+    out.append(buf, std::to_chars(buf, buf + sizeof buf, whole).ptr);
+    if (frac == 0) return;
+    int digits = decimals_;
+    while (frac % 10 == 0) frac /= 10, --digits;  // drop trailing zeros
+    out += '.';
+    char* end = std::to_chars(buf, buf + sizeof buf, frac).ptr;
+    out.append(static_cast<std::size_t>(digits - (end - buf)), '0');  // leading zeros
+    out.append(buf, end);
+  }
   std::string number(long long q) const {
     std::string out;
-    if (q < 0) out += '-', q = -q;
-    const long long whole = q / static_cast<long long>(scale_);
-    long long frac = q % static_cast<long long>(scale_);
-    out += std::to_string(whole);
-    if (frac != 0) {
-      std::string f = std::to_string(frac);
-      f.insert(0, static_cast<std::size_t>(decimals_) - f.size(), '0');
-      while (f.back() == '0') f.pop_back();
-      out += '.' + f;
-    }
+    append_number(out, q);
     return out;
   }
   std::string plain(double v) const { return number(fixed(v, false)); }
 
-  void line(std::string text) {
-    if (o_.dialect == GcodeDialect::grbl && text.size() > kGrblMaxLine) text.resize(kGrblMaxLine);
-    out_ += text;
+  void line(std::string_view text) { line(text, {}); }
+  // One line `head` + `body` (GRBL: cut at its line limit).
+  void line(std::string_view head, std::string_view body) {
+    const std::size_t at = out_.size();
+    out_ += head;
+    out_ += body;
+    if (o_.dialect == GcodeDialect::grbl && out_.size() - at > kGrblMaxLine)
+      out_.resize(at + kGrblMaxLine);
     out_ += '\n';
   }
   void comment(std::string text) {
@@ -65,45 +80,55 @@ class Writer {
   double scale_ = 1000.0;
   std::string out_;
   std::string last_g_;  // modal motion word in effect ("G0", "G1", ...)
+  std::string words_;   // scratch: the words of the line being written, each after a space
+  // The motion line: its words (words_), led by g when g is not the modal word in effect.
+  void motion_line(std::string_view g);
   long long last_f_ = -1;
   long long pos_[3] = {0, 0, 0};
   bool have_ = false;  // pos_ known
   Plane plane_ = Plane::xy;
 };
 
+void Writer::motion_line(std::string_view g) {
+  if (g != last_g_) {
+    last_g_ = g;
+    line(g, words_);
+  } else {
+    line(std::string_view(words_).substr(1));
+  }
+}
+
 void Writer::motion(std::string_view g, const Point3& p, std::optional<double> feed) {
   const long long q[3] = {fixed(p.x, false, true), fixed(p.y, false, true), fixed(p.z, true, true)};
-  std::string words;
+  words_.clear();
   const bool first_rapid = !have_ && g == "G0";
   if (first_rapid) {  // unknown start: climb (or descend) in Z alone, then move over
-    line("G0 Z" + number(q[2]));
+    words_ = " Z";
+    append_number(words_, q[2]);
+    line("G0", words_);
+    words_.clear();
     last_g_ = "G0";
     pos_[2] = q[2];
   }
   static constexpr char kAxis[3] = {'X', 'Y', 'Z'};
   for (int a = 0; a < 3; ++a) {
     if ((have_ && q[a] == pos_[a]) || (first_rapid && a == 2)) continue;
-    words += ' ';
-    words += kAxis[a];
-    words += number(q[a]);
+    words_ += ' ';
+    words_ += kAxis[a];
+    append_number(words_, q[a]);
   }
   if (feed) {
     const long long f = std::llround(*feed * 10.0);  // 0.1 mm/min resolution
     if (f != last_f_) {
-      words += " F" + number(f * static_cast<long long>(scale_) / 10);
+      words_ += " F";
+      append_number(words_, f * static_cast<long long>(scale_) / 10);
       last_f_ = f;
     }
   }
   for (int a = 0; a < 3; ++a) pos_[a] = q[a];
   have_ = true;
-  if (words.empty()) return;  // no motion: nothing to say
-  if (g != last_g_) {
-    words.insert(0, g);
-    last_g_ = std::string(g);
-  } else {
-    words.erase(0, 1);
-  }
-  line(std::move(words));
+  if (words_.empty()) return;  // no motion: nothing to say
+  motion_line(g);
 }
 
 void Writer::set_plane(Plane p) {
@@ -140,33 +165,30 @@ Result<void> Writer::move(const Move& m) {
       set_plane(m.plane);
       const double start[3] = {pos_[0] / scale_, pos_[1] / scale_, pos_[2] / scale_};
       const double c[3] = {m.center.x, m.center.y, m.center.z};
-      std::string off;
+      have_ = true;
+      // Arcs always state their offsets; the axes follow the modal rule.
+      const long long q[3] = {fixed(e.x, false), fixed(e.y, false), fixed(e.z, true)};
+      words_.clear();
+      static constexpr char kAxis[3] = {'X', 'Y', 'Z'};
+      for (int a = 0; a < 3; ++a)
+        if (q[a] != pos_[a]) words_ += ' ', words_ += kAxis[a], append_number(words_, q[a]);
       const char* names = "IJK";
       for (int a = 0; a < 3; ++a) {
         const bool in_plane = m.plane == Plane::xy   ? a != 2
                               : m.plane == Plane::xz ? a != 1
                                                      : a != 0;
-        if (in_plane) off += std::string(" ") + names[a] + plain(c[a] - start[a]);
+        if (in_plane)
+          words_ += ' ', words_ += names[a], append_number(words_, fixed(c[a] - start[a], false));
       }
-      if (m.turns != 1) off += " P" + std::to_string(m.turns);
-      have_ = true;
-      // Arcs always state their offsets; the axes follow the modal rule.
-      const long long q[3] = {fixed(e.x, false), fixed(e.y, false), fixed(e.z, true)};
-      std::string words;
-      static constexpr char kAxis[3] = {'X', 'Y', 'Z'};
-      for (int a = 0; a < 3; ++a)
-        if (q[a] != pos_[a]) words += std::string(" ") + kAxis[a] + number(q[a]);
-      words += off;
+      if (m.turns != 1) words_ += " P" + std::to_string(m.turns);
       const long long f = std::llround(m.feed_mm_per_min * 10.0);
-      if (f != last_f_)
-        words += " F" + number(f * static_cast<long long>(scale_) / 10), last_f_ = f;
+      if (f != last_f_) {
+        words_ += " F";
+        append_number(words_, f * static_cast<long long>(scale_) / 10);
+        last_f_ = f;
+      }
       for (int a = 0; a < 3; ++a) pos_[a] = q[a];
-      const std::string g = m.kind == MoveKind::arc_cw ? "G2" : "G3";
-      if (g != last_g_)
-        words.insert(0, g), last_g_ = g;
-      else
-        words.erase(0, 1);
-      line(std::move(words));
+      motion_line(m.kind == MoveKind::arc_cw ? "G2" : "G3");
       return {};
     }
     case MoveKind::dwell:
