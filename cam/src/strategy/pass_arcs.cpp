@@ -16,12 +16,18 @@ constexpr double kMaxRadius = 1000.0;  // mm: flatter arcs are lines
 constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's chords
 constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
 constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
+// band_fit's trigonometry of the tilt limits (std::sin etc. are constexpr only from C++26).
+const double kSinTilt = std::sin(kMaxTilt), kCosTilt = std::cos(kMaxTilt);
+const double kTanSteepest = std::tan(kMaxTilt - 0.05);  // chords at least this steep: no arc
+const double kTanNominalTop = std::tan(kMaxTilt - 0.3);  // tilt + 0.3 reaches kMaxTilt
+const double kSin03 = std::sin(0.3), kCos03 = std::cos(0.3);
 
 // The chord from p0 to p1 in the pass plane (x, z), its unit normal n = (-t_z, t_x) (upwards).
 struct Chord {
   double mx, mz, a, tx, tz, nx, nz;
   Chord(const Point3& p0, const Point3& p1) {
-    const double dx = p1.x - p0.x, dz = p1.z - p0.z, c = std::hypot(dx, dz);
+    // sqrt, not hypot: pass coordinates are millimetres (no overflow), and it is 4x cheaper.
+    const double dx = p1.x - p0.x, dz = p1.z - p0.z, c = std::sqrt(dx * dx + dz * dz);
     mx = 0.5 * (p0.x + p1.x), mz = 0.5 * (p0.z + p1.z), a = 0.5 * c;
     tx = dx / c, tz = dz / c, nx = -tz, nz = tx;
   }
@@ -83,11 +89,17 @@ class Fitter {
 std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
   const Point3 &p0 = pts_[i], &p1 = pts_[j];
   const Chord c(p0, p1);
-  const double tilt = std::atan2(c.tz, c.tx);
-  if (std::abs(tilt) >= kMaxTilt - 0.05) return std::nullopt;
-  const double bmax = c.a * std::tan(0.5 * (kMaxTilt - std::abs(tilt)));
+  // The chord's tilt t = atan2(tz, tx) (tx > 0: x increases along a pass) enters through its
+  // sine |tz| and cosine tx only, so no trigonometric call is needed before the band is known:
+  //   bmax = a tan((A - t) / 2) = a sin(A - t) / (1 + cos(A - t)),  cos_nominal = cos(t + 0.3).
+  const double sin_t = std::abs(c.tz), cos_t = c.tx;
+  if (!(cos_t > 0) || sin_t >= kTanSteepest * cos_t) return std::nullopt;
+  const double sin_rest = kSinTilt * cos_t - kCosTilt * sin_t;  // sin(A - t)
+  const double cos_rest = kCosTilt * cos_t + kSinTilt * sin_t;  // cos(A - t)
+  const double bmax = c.a * sin_rest / (1.0 + cos_rest);
   const double bmin = c.a * c.a / (2.0 * kMaxRadius);
-  const double cos_nominal = std::cos(std::min(std::abs(tilt) + 0.3, kMaxTilt));
+  const double cos_nominal =
+      sin_t >= kTanNominalTop * cos_t ? kCosTilt : kCos03 * cos_t - kSin03 * sin_t;
   const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + kRounding) / cos_nominal;
   const double d_valley = 1.1 * (kCheckSag + 5e-4 + kRounding) / cos_nominal;
   double top = bmax, floor_line = -bmax, floor_hill = -bmax, floor_valley = -bmax;
@@ -101,6 +113,7 @@ std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
     if (top < floor_line && top < floor_valley) return std::nullopt;
   }
   const bool line = floor_line <= 0 && 0 <= top;
+  const double tilt = std::atan2(c.tz, c.tx);
   const bool have_in = std::isfinite(tangent_in);
   const auto start_tangent = [&](double b) { return tilt + 2.0 * std::atan(b / c.a); };
   const auto fit_of = [&](double b) {
