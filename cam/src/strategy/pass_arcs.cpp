@@ -102,25 +102,32 @@ std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
       sin_t >= kTanNominalTop * cos_t ? kCosTilt : kCos03 * cos_t - kSin03 * sin_t;
   const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + kRounding) / cos_nominal;
   const double d_valley = 1.1 * (kCheckSag + 5e-4 + kRounding) / cos_nominal;
-  double top = bmax, floor_line = -bmax, floor_hill = -bmax, floor_valley = -bmax;
+  // First the line's band (top, floor_line): an empty one (top < floor_line) leaves no arc either
+  // (every arc floor is the line's raised, so at or above it); a line that continues the incoming
+  // direction is taken without the arcs' floors.
+  double top = bmax, floor_line = -bmax;
   const auto [k0, k1] = inner_samples(p0.x, p1.x);
   for (int k = k0; k <= k1; ++k) {
-    const double x = work_.x_mm(first_ + k), f = cl_[k] + o_.lift_mm;
+    const double x = work_.x_mm(first_ + k);
     top = std::min(top, c.bulge_through(x, cl_[k] + o_.tolerance_mm - 1e-6));
-    floor_line = std::max(floor_line, c.bulge_through(x, f));
-    floor_hill = std::max(floor_hill, c.bulge_through(x, f + d_hill));
-    floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
-    if (top < floor_line && top < floor_valley) return std::nullopt;
+    floor_line = std::max(floor_line, c.bulge_through(x, cl_[k] + o_.lift_mm));
+    if (top < floor_line) return std::nullopt;
   }
   const bool line = floor_line <= 0 && 0 <= top;
   const double tilt = std::atan2(c.tz, c.tx);
   const bool have_in = std::isfinite(tangent_in);
+  if (line && (!have_in || std::abs(tangent_in - tilt) <= kStraightEnough))
+    return Fit{.line = true, .end_tangent = tilt};
+  double floor_hill = -bmax, floor_valley = -bmax;
+  for (int k = k0; k <= k1; ++k) {
+    const double x = work_.x_mm(first_ + k), f = cl_[k] + o_.lift_mm;
+    floor_hill = std::max(floor_hill, c.bulge_through(x, f + d_hill));
+    floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
+  }
   const auto start_tangent = [&](double b) { return tilt + 2.0 * std::atan(b / c.a); };
   const auto fit_of = [&](double b) {
     return Fit{.bulge = b, .end_tangent = tilt - 2.0 * std::atan(b / c.a)};
   };
-  if (line && (!have_in || std::abs(tangent_in - tilt) <= kStraightEnough))
-    return Fit{.line = true, .end_tangent = tilt};
   std::optional<Fit> best;
   double best_turn = line ? std::abs(tangent_in - tilt) : 1e300;
   if (line) best = Fit{.line = true, .end_tangent = tilt};
