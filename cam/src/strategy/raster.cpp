@@ -120,7 +120,10 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
     if (!group) return std::unexpected(group.error());
     order_sections(group->sections, at);
     auto linked = link_sections(group->sections, link, group->link_check);
-    moves.insert(moves.end(), linked.begin(), linked.end());
+    if (moves.empty())
+      moves = std::move(linked);
+    else
+      moves.insert(moves.end(), linked.begin(), linked.end());
     if (!moves.empty()) at = moves.back().end;
   }
   Operation op;

@@ -285,7 +285,9 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   if (!rows) return std::unexpected(rows.error());
   const GougeCheckOptions gouge_options{.border = cl.border,
                                         .stock_to_leave_mm = cl.stock_to_leave_mm};
-  const GougeChecker pass_check(w, tool, gouge_options);
+  // X passes check links on the same field as the passes: one checker (block maxima) for both.
+  auto pass_checker = std::make_shared<const GougeChecker>(w, tool, gouge_options);
+  const GougeChecker& pass_check = *pass_checker;
   // One pass line: its cut runs and sections (independent of every other line).
   const auto one_line = [&](std::size_t i) {
     if (cl.cancel.cancelled()) {
@@ -322,7 +324,8 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const double pitch = field.pitch_mm;
   const double fixed_lo = along_y ? field.origin_y_mm : field.origin_x_mm;
   const double fixed_hi = fixed_lo + (along_y ? field.rows - 1 : field.cols - 1) * pitch;
-  auto field_check = std::make_shared<const GougeChecker>(field, tool, gouge_options);
+  auto field_check = along_y ? std::make_shared<const GougeChecker>(field, tool, gouge_options)
+                             : std::move(pass_checker);
   group.link_check = [=](const Point3& a, const Point3& b) {
     const double fa = along_y ? a.y : a.x, fb = along_y ? b.y : b.x;
     if (std::abs(fa - fb) > 1e-9) return false;
