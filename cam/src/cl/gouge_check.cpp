@@ -29,6 +29,13 @@ GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
       float& m = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + c / kBlock];
       m = std::max(m, field.at(r, c));
     }
+  const int tiles = (field.rows + kTileRows - 1) / kTileRows;
+  tile_max_.assign(static_cast<std::size_t>(tiles) * blocks_per_row_, -1e30f);
+  for (int r = 0; r < field.rows; ++r)
+    for (int b = 0; b < blocks_per_row_; ++b) {
+      float& m = tile_max_[static_cast<std::size_t>(r / kTileRows) * blocks_per_row_ + b];
+      m = std::max(m, block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + b]);
+    }
 }
 
 double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const { return scan(a, b, false); }
@@ -141,9 +148,14 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
   // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
   // the arithmetic per sample is height_below's, in the same order (the same values).
   const bool ball_along_x = shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0;
+  // The parabola bound of a ball along X (gouge_check.h): at a sample at along t, across p,
+  // swept >= z(t) + quad(p), z(t) = z0 + slope t extended linearly; kept only 1e-9 mm clear of
+  // f, far above the kernel's rounding, so a skipped sample is one the kernel finds uncut too.
+  const double quad_slope = 0.5 * sweep.slope * sweep.slope * shape.radius;
+  const auto quad = [&](double p_sq) { return p_sq / (2.0 * shape.radius) - quad_slope - 1e-9; };
   const auto visit_row_x = [&](int r, int k0, int k1, double p, double rho) {
     const double p_sq = p * p, floor = sweep.z_low + shape.radius - rho;
-    const double w_free = sweep.ball_factor * rho;
+    const double w_free = sweep.ball_factor * rho, z_quad = sweep.z0 + quad(p_sq);
     constexpr double eps = 1e-9;
     for (int c = k0; c <= k1; ++c) {
       const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
@@ -151,6 +163,7 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
       const double fq = (in ? f.at(r, c) : 0.0) + s;
       if (floor >= fq) continue;  // height_below's early exit: it cannot come below fq here
       const double t = (f.x_mm(c) - sweep.x0) * sweep.ux;
+      if (z_quad + sweep.slope * t >= fq) continue;  // the parabola bound
       if (t <= lo_a || t >= hi_a) continue;
       const double lo = std::max(-t, -rho);
       double hi = std::min(sweep.length - t, rho);
@@ -166,7 +179,33 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
       }
     }
   };
+  // Rows ra..rb of one tile (inside the field) of a ball along X, all at once: the tile's maximum
+  // against the lower bounds at the least |across| of its rows (gouge_check.h).
+  const auto tile_clear = [&](int tile, int ra, int rb) {
+    if (stock_top && (col_lo < 0 || col_hi >= f.cols)) return false;  // lattice points outside
+    const int k0 = std::max(col_lo, 0), k1 = std::min(col_hi, f.cols - 1);
+    if (k0 > k1) return true;  // no sample of the field in the window
+    const double pa = f.y_mm(ra) - sweep.y0, pb = f.y_mm(rb) - sweep.y0;
+    const double p = pa <= 0 && pb >= 0 ? 0.0 : std::min(std::abs(pa), std::abs(pb));
+    if (p > R + 1e-6) return true;  // out of reach
+    float top = -1e30f;
+    for (int blk = k0 / kBlock; blk <= k1 / kBlock; ++blk)
+      top = std::max(top, tile_max_[static_cast<std::size_t>(tile) * blocks_per_row_ + blk]);
+    const double ta = (f.x_mm(k0) - sweep.x0) * sweep.ux, tb = (f.x_mm(k1) - sweep.x0) * sweep.ux;
+    const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
+    const double lowest_end = sweep.z_low + shape.h(std::min(p, R)) - 1e-9;
+    const double parabola = sweep.z0 + sweep.slope * t_low + quad(p * p);
+    return top + s <= std::max(lowest_end, parabola);
+  };
   for (int r = r0; r <= r1; ++r) {
+    if (ball_along_x && r >= 0 && r < f.rows && (r == r0 || r % kTileRows == 0)) {
+      const int tile = r / kTileRows;
+      const int rb = std::min({r1, f.rows - 1, tile * kTileRows + kTileRows - 1});
+      if (tile_clear(tile, r, rb)) {
+        r = rb;
+        continue;
+      }
+    }
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
     const double y = f.y_mm(r);
@@ -200,6 +239,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
           (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) + h_d - 1e-9)
         continue;
       if (ball_along_x) {
+        // The parabola bound at the block's lowest z(t) (z is linear along the move).
+        const double ta = (xk0 - sweep.x0) * sweep.ux, tb = (xk1 - sweep.x0) * sweep.ux;
+        const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
+        if (top + s <= sweep.z0 + sweep.slope * t_low + quad(row_p * row_p)) continue;
         visit_row_x(r, k0, k1, row_p, row_rho);
         continue;
       }

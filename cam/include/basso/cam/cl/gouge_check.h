@@ -11,7 +11,14 @@
 // repaired by lifting it. Cost: samples are skipped in blocks of 16 along a row with an exact
 // lower bound (the lowest tip height of the positions along the move within reach of the block,
 // plus the profile at the block's least distance from the move), so only samples that could be
-// touched reach the kernel.
+// touched reach the kernel. For a ball of radius R moving along X (every raster pass move) a
+// second exact bound prunes blocks and samples: h(r) = R - sqrt(R^2 - r^2) >= r^2 / 2R, so at a
+// sample at along t and across p the swept height is at least
+//     min over w of [z(t + w) + (p^2 + w^2) / 2R] = z(t) + p^2 / 2R - m^2 R / 2
+// (z(t) = z0 + m t, the move's height extended linearly; the minimum is at w = -m R). Unlike the
+// lowest-end bound it follows the move's slope, so samples under a sloped move near the surface
+// are skipped too; only those near the contact reach the kernel. Both bounds are tried first on
+// tiles of 8 rows (their maximum height, their least |across|), then per row and block.
 
 #include <span>
 #include <vector>
@@ -73,8 +80,10 @@ class GougeChecker {
   Tool tool_;
   GougeCheckOptions options_;
   std::vector<float> block_max_;  // per row, max height over blocks of kBlock samples
+  std::vector<float> tile_max_;   // per kTileRows rows, the max of their block maxima
   int blocks_per_row_ = 0;
   static constexpr int kBlock = 16;
+  static constexpr int kTileRows = 8;
   double scan(const Point3& a, const Point3& b, bool clear_ends,
               std::vector<FieldSample>* gouging = nullptr) const;
 };
