@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "basso/cam/arc_geometry.h"
 
@@ -152,6 +155,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
     if (!check_.clear_between_clear_ends(p0, p1)) return std::nullopt;
     return PassVertex{.p = p1};
   }
+  // Too short an arc for the controller's chords (below): rejected before any geometry.
+  if (o_.chord_allowance_mm > 0 && j - i < o_.min_segments) return std::nullopt;
   const Chord c(p0, p1);
   const double b = fit.bulge, s = (b * b - c.a * c.a) / (2.0 * b);
   const double cx = c.mx + s * c.nx, cz = c.mz + s * c.nz;
@@ -192,7 +197,6 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   if (o_.chord_allowance_mm > 0) {
     const std::size_t segs =
         std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
-    if (j - i < o_.min_segments) return std::nullopt;
     machine = std::max(o_.chord_allowance_mm,
                        r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
   }
@@ -213,10 +217,13 @@ std::vector<PassVertex> Fitter::run() {
   const int n = static_cast<int>(pts_.size());
   std::vector<PassVertex> out;
   if (n == 0) return out;
+  out.reserve(pts_.size());
   out.push_back({.p = pts_[0]});
   double tangent = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<int, Fit>> feasible;  // reused: one vertex's band fits
+  feasible.reserve(kMaxSpan);
   for (int i = 0; i + 1 < n;) {
-    std::vector<std::pair<int, Fit>> feasible;
+    feasible.clear();
     int misses = 0;
     for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
       if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
@@ -226,15 +233,15 @@ std::vector<PassVertex> Fitter::run() {
         break;
     }
     // The longest band fit first, then half as long, then the shortest.
-    std::vector<std::size_t> tries;
+    std::size_t tries[3], n_tries = 0;
     if (const std::size_t m = feasible.size(); m > 0) {
-      tries.push_back(m - 1);
-      if ((m - 1) / 2 < m - 1) tries.push_back((m - 1) / 2);
-      if (0 < (m - 1) / 2) tries.push_back(0);
+      tries[n_tries++] = m - 1;
+      if ((m - 1) / 2 < m - 1) tries[n_tries++] = (m - 1) / 2;
+      if (0 < (m - 1) / 2) tries[n_tries++] = 0;
     }
     std::optional<PassVertex> v;
     int to = i + 1;
-    for (const std::size_t t : tries) {
+    for (const std::size_t t : std::span(tries, n_tries)) {
       v = verified(i, feasible[t].first, feasible[t].second);
       if (v) {
         to = feasible[t].first;
