@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <utility>
 
 namespace basso::cam {
@@ -52,9 +53,9 @@ struct SlopePolygon {
     std::vector<V>& scratch = out.v;
     scratch.clear();
     const auto f = [&](const V& p) { return sign * (p.u + p.m * d - c); };
-    for (std::size_t i = 0; i < v.size(); ++i) {
+    for (std::size_t i = 0, n = v.size(); i < n; ++i) {
       const V& a = v[i];
-      const V& b = v[(i + 1) % v.size()];
+      const V& b = v[i + 1 == n ? 0 : i + 1];
       const double fa = f(a), fb = f(b);
       if (fa >= 0) scratch.push_back(a);
       if ((fa >= 0) != (fb >= 0)) {
@@ -71,11 +72,11 @@ struct SlopePolygon {
   }
   // The middle of the slopes m with (h - m * d, m) in the polygon, i.e. lines through height h at
   // distance d; returns that line's (u, m). h must lie in range(d).
-  V through(double h, double d) const {
+  static V through(std::span<const V> v, double h, double d) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t i = 0; i < v.size(); ++i) {  // where the line u = h - m d crosses the edges
+    for (std::size_t i = 0, n = v.size(); i < n; ++i) {  // where u = h - m d crosses the edges
       const V& a = v[i];
-      const V& b = v[(i + 1) % v.size()];
+      const V& b = v[i + 1 == n ? 0 : i + 1];
       const double fa = a.u + a.m * d - h, fb = b.u + b.m * d - h;
       if (fa == 0) lo = std::min(lo, a.m), hi = std::max(hi, a.m);
       if ((fa < 0) != (fb < 0) && fa != fb) {
@@ -107,9 +108,10 @@ std::vector<BandVertex> simplify_in_band(std::span<const double> s, std::span<co
   constexpr double kSteep = 1e9;  // slope bound of the initial polygon (mm/mm)
   struct Piece {
     int anchor, end;
-    SlopePolygon poly;
+    std::size_t first, count;  // its polygon: vertices[first, first + count)
   };
   std::vector<Piece> pieces;
+  std::vector<SlopePolygon::V> vertices;  // every piece's polygon, one after another
   SlopePolygon poly, once, twice;  // the current polygon and two clipping buffers
   int anchor = 0;
   double start_lo = z[0], start_hi = z[0] + tol;  // heights allowed at the anchor
@@ -134,7 +136,8 @@ std::vector<BandVertex> simplify_in_band(std::span<const double> s, std::span<co
     start_lo = std::max(z[end], lo), start_hi = std::min(z[end] + tol, hi);
     if (start_lo > start_hi)
       start_lo = start_hi = std::clamp(0.5 * (lo + hi), z[end], z[end] + tol);
-    pieces.push_back({anchor, end, poly});
+    pieces.push_back({anchor, end, vertices.size(), poly.v.size()});
+    vertices.insert(vertices.end(), poly.v.begin(), poly.v.end());
     anchor = end;
   }
   // Heights, from the last vertex back: each piece's line through its chosen end height, in the
@@ -143,7 +146,9 @@ std::vector<BandVertex> simplify_in_band(std::span<const double> s, std::span<co
   double h = n > 1 ? 0.5 * (start_lo + start_hi) : z[0];
   rev.push_back({n - 1, h});
   for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) {
-    h = it->poly.through(h, s[it->end] - s[it->anchor]).u;
+    h = SlopePolygon::through(std::span(vertices).subspan(it->first, it->count), h,
+                              s[it->end] - s[it->anchor])
+            .u;
     h = std::clamp(h, z[it->anchor], z[it->anchor] + tol);
     rev.push_back({it->anchor, h});
   }
