@@ -1,5 +1,5 @@
 // GougeChecker's pruning bounds (the lowest-end bound per block, the parabola bound of a ball
-// along X per sample, block and 8-row tile; gouge_check.h) against brute force: the swept kernel
+// along X per sample, block and 4-row tile; gouge_check.h) against brute force: the swept kernel
 // (SegmentSweep) at every lattice point around the move. On smooth, photograph-like and plane
 // fields, balls of several radii, moves along X on a row and between rows at and below the CL,
 // level and steep, with and without an allowance, under both border modes, the checker's gouge is

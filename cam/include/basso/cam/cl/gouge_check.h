@@ -18,7 +18,7 @@
 // (z(t) = z0 + m t, the move's height extended linearly; the minimum is at w = -m R). Unlike the
 // lowest-end bound it follows the move's slope, so samples under a sloped move near the surface
 // are skipped too; only those near the contact reach the kernel. Both bounds are tried first on
-// tiles of 8 rows (their maximum height, their least |across|), then per row and block.
+// tiles of 4 rows (their maximum height, their least |across|), then per row and block.
 
 #include <span>
 #include <vector>
@@ -83,7 +83,7 @@ class GougeChecker {
   std::vector<float> tile_max_;   // per kTileRows rows, the max of their block maxima
   int blocks_per_row_ = 0;
   static constexpr int kBlock = 16;
-  static constexpr int kTileRows = 8;
+  static constexpr int kTileRows = 4;
   double scan(const Point3& a, const Point3& b, bool clear_ends,
               std::vector<FieldSample>* gouging = nullptr) const;
 };
