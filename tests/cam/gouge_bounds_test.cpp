@@ -101,5 +101,48 @@ TEST(GougeBounds, BallAlongXMatchesBruteForce) {
   EXPECT_GT(clear_moves, 30);
 }
 
+// From a gouge-free start (at or above the CL at a lattice point) to any end, in any direction,
+// steep, vertical, below the CL: the one-sided window gives the full scan's gouge.
+TEST(GougeBounds, ClearStartVariantEqualsTheFullScan) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(0, 1);
+  Heightfield f = random_relief(50, 80, 0.1, 13);
+  for (float& h : f.heights) h = static_cast<float>(std::min(0.0, h - 0.2 * u(rng)));
+  int gouging = 0;
+  for (const ToolKind kind : {ToolKind::ball, ToolKind::flat, ToolKind::vbit, ToolKind::bull}) {
+    const Tool tool = make_tool(kind, 3.0);
+    for (int trial = 0; trial < 50; ++trial) {
+      const GougeCheckOptions o{
+          .border = trial % 2 == 0 ? BorderMode::open_air : BorderMode::stock_top,
+          .stock_to_leave_mm = trial % 3 == 0 ? 0.1 : 0.0};
+      const GougeChecker check(f, tool, o);
+      const int row = 3 + static_cast<int>(u(rng) * 44), col = 3 + static_cast<int>(u(rng) * 74);
+      auto cl = cutter_location_row(f, tool, row,
+                                    {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
+      ASSERT_TRUE(cl);
+      const Point3 a{f.x_mm(col), f.y_mm(row), (*cl)[col] + 0.01 * u(rng)};
+      // Along X (the arcs' check chords), any direction, or straight down.
+      const double len = 0.05 + 2.0 * u(rng), dir = u(rng) < 0.5 ? -1.0 : 1.0;
+      Point3 b{a.x + dir * len, a.y, a.z + 1.5 * (u(rng) - 0.6)};
+      if (trial % 4 == 1) b.y += 1.5 * (u(rng) - 0.5);
+      if (trial % 7 == 3) b = {a.x, a.y, a.z - 0.5 * u(rng)};
+      const double full = check.gouge_mm(a, b);
+      EXPECT_NEAR(check.gouge_from_clear_start_mm(a, b), full, 1e-7)
+          << "tool " << tool.name << " trial " << trial;
+      gouging += full > 1e-3;
+    }
+  }
+  EXPECT_GT(gouging, 40);
+  // A spike just beyond a low end: only the tool standing at the end reaches it, so a window
+  // bounded on the end's side too would miss it.
+  Heightfield flat(30, 60, 0.1, -1.0f);
+  flat.at(15, 43) = 0.0f;
+  const GougeChecker spike(flat, make_tool(ToolKind::ball, 3.0));
+  const Point3 a{flat.x_mm(20), flat.y_mm(15), -0.9}, b{flat.x_mm(40), flat.y_mm(15), -1.2};
+  EXPECT_NEAR(spike.gouge_mm(a, b), brute_force(flat, make_tool(ToolKind::ball, 3.0), {}, a, b).gouge, 1e-12);
+  EXPECT_GT(spike.gouge_mm(a, b), 1.0);
+  EXPECT_NEAR(spike.gouge_from_clear_start_mm(a, b), spike.gouge_mm(a, b), 1e-9);
+}
+
 }  // namespace
 }  // namespace basso::cam

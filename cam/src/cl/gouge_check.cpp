@@ -38,28 +38,38 @@ GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
     }
 }
 
-double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const { return scan(a, b, false); }
+double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const {
+  return scan(a, b, ClearEnds::none);
+}
 
 double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const {
-  return scan(a, b, true);
+  return scan(a, b, ClearEnds::both);
+}
+
+double GougeChecker::gouge_from_clear_start_mm(const Point3& a, const Point3& b) const {
+  return scan(a, b, ClearEnds::start);
 }
 
 std::vector<FieldSample> GougeChecker::gouging_samples(const Point3& a, const Point3& b) const {
   std::vector<FieldSample> out;
-  scan(a, b, false, &out);
+  scan(a, b, ClearEnds::none, &out);
   return out;
 }
 
 namespace {
 // The along-move window (lo, hi) outside which a move with gouge-free ends cannot gouge
-// (gouge_between_clear_ends_mm); unbounded without clear ends.
+// (gouge_between_clear_ends_mm): lo comes from the start (samples before it see the swept height
+// grow from the start on), hi from the end; unbounded on the side of an end not known clear. A
+// vertical move has no along direction: only both ends clear bound it (the caller's shortcut).
 std::pair<double, double> clear_ends_window(const detail::CutterShape& shape,
-                                            const detail::SegmentSweep& sweep, bool clear_ends) {
-  if (!clear_ends) return {-1e300, 1e300};
+                                            const detail::SegmentSweep& sweep, bool start,
+                                            bool end) {
   const double m = sweep.slope, R = shape.radius;
   const bool ball = shape.kind == ToolKind::ball;
-  return {m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0),
-          m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length)};
+  const bool along = !sweep.vertical;
+  return {start && along ? (m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0)) : -1e300,
+          end && along ? (m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length))
+                       : 1e300};
 }
 }  // namespace
 
@@ -69,7 +79,7 @@ double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_en
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
   if (clear_ends && sweep.vertical) return 0.0;
-  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends, clear_ends);
   const bool stock_top = options_.border == BorderMode::stock_top;
   double worst = kNothing;
   for (const auto [r, c] : samples) {
@@ -85,8 +95,9 @@ double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_en
   return worst;
 }
 
-double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
+double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
                           std::vector<FieldSample>* gouging) const {
+  const bool clear_ends = ends != ClearEnds::none;
   const Heightfield& f = *field_;
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
@@ -99,8 +110,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
   const int r1 = static_cast<int>(std::ceil((by1 + R - f.origin_y_mm) / pitch)) + 1;
   const bool stock_top = options_.border == BorderMode::stock_top;
   // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
-  if (clear_ends && sweep.vertical) return 0.0;  // its lowest point is its lower end
-  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  // Both ends clear: a vertical move's lowest point is its lower end.
+  if (ends == ClearEnds::both && sweep.vertical) return 0.0;
+  const auto [lo_a, hi_a] =
+      clear_ends_window(shape, sweep, clear_ends, ends == ClearEnds::both);
   int col_lo = c0, col_hi = c1;  // along X, the window is a column range
   if (clear_ends && std::abs(sweep.uy) < 1e-12) {
     // Clamped to the scan range before converting (the window may be unbounded).

@@ -204,10 +204,13 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const double delta = 1.1 * e / cos_min;
   Point3 prev = p0;
   prev.z -= delta;
+  // Each chord after the first starts where a gouge-free one ended: only its start is known clear
+  // (up to the check's tolerance, which the comparison covers), so its scan window is one-sided.
   for (int k = 1; k <= n; ++k) {
     Point3 q = arc_point(p0, m, static_cast<double>(k) / n);
     q.z -= delta;
-    if (!check_.clear(prev, q)) return std::nullopt;
+    if (!(k == 1 ? check_.clear(prev, q) : check_.clear_from_clear_start(prev, q)))
+      return std::nullopt;
     prev = q;
   }
   return PassVertex{.p = p1, .arc = true, .center = center, .mid = arc_point(p0, m, 0.5)};

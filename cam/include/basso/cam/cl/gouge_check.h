@@ -61,6 +61,11 @@ class GougeChecker {
   // for a ball (h'(r) >= r / R) also beyond the upper end by more than slope * R.
   double gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const;
 
+  // The same value for a move whose start a is known to be a gouge-free position (b need not be:
+  // the end of an arc's check chord whose predecessor passed): only the start's half of the
+  // window above bounds the samples visited.
+  double gouge_from_clear_start_mm(const Point3& a, const Point3& b) const;
+
   // The samples at which the move a -> b gouges (f(q) > swept(q)), for testing raised versions
   // of it: a move with the same XY ends whose heights are at or above a -> b's at every XY point
   // (an end or a vertex lifted) can gouge only there, since raising positions only raises the
@@ -84,7 +89,8 @@ class GougeChecker {
   int blocks_per_row_ = 0;
   static constexpr int kBlock = 16;
   static constexpr int kTileRows = 4;
-  double scan(const Point3& a, const Point3& b, bool clear_ends,
+  enum class ClearEnds { none, start, both };  // which ends are known gouge-free
+  double scan(const Point3& a, const Point3& b, ClearEnds ends,
               std::vector<FieldSample>* gouging = nullptr) const;
 };
 
