@@ -127,6 +127,7 @@ TEST(Linking, ThreadCountDoesNotChangeTheMoves) {
     return checker.gouge_between_clear_ends_mm(a, b) <= 1e-7;
   };
   std::vector<Section> many;
+  many.reserve(12);
   for (int k = 0; k < 12; ++k) many.push_back(ridge.sections()[k % 2]);
   LinkOptions serial{.safe_z_mm = 5, .max_stay_down_mm = 3};
   LinkOptions two = serial;
