@@ -78,8 +78,8 @@ TEST(GougeBounds, BallAlongXMatchesBruteForce) {
         const int ca = static_cast<int>(u(rng) * (f.cols - 1));
         const int cb = std::clamp(ca + static_cast<int>((u(rng) - 0.5) * 40), 0, f.cols - 1);
         if (ca == cb) continue;
-        auto cl = cutter_location_row(f, tool, row, {.border = o.border,
-                                                     .stock_to_leave_mm = o.stock_to_leave_mm});
+        auto cl = cutter_location_row(
+            f, tool, row, {.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
         ASSERT_TRUE(cl);
         // At the CL plus up to 0.02 mm (mostly clear), up to 0.02 or 0.3 mm below it (gouging), or
         // steep (one end lifted by up to 3 mm).
@@ -139,7 +139,8 @@ TEST(GougeBounds, ClearStartVariantEqualsTheFullScan) {
   flat.at(15, 43) = 0.0f;
   const GougeChecker spike(flat, make_tool(ToolKind::ball, 3.0));
   const Point3 a{flat.x_mm(20), flat.y_mm(15), -0.9}, b{flat.x_mm(40), flat.y_mm(15), -1.2};
-  EXPECT_NEAR(spike.gouge_mm(a, b), brute_force(flat, make_tool(ToolKind::ball, 3.0), {}, a, b).gouge, 1e-12);
+  EXPECT_NEAR(spike.gouge_mm(a, b),
+              brute_force(flat, make_tool(ToolKind::ball, 3.0), {}, a, b).gouge, 1e-12);
   EXPECT_GT(spike.gouge_mm(a, b), 1.0);
   EXPECT_NEAR(spike.gouge_from_clear_start_mm(a, b), spike.gouge_mm(a, b), 1e-9);
 }

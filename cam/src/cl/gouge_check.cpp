@@ -112,8 +112,7 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
   // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
   // Both ends clear: a vertical move's lowest point is its lower end.
   if (ends == ClearEnds::both && sweep.vertical) return 0.0;
-  const auto [lo_a, hi_a] =
-      clear_ends_window(shape, sweep, clear_ends, ends == ClearEnds::both);
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends, ends == ClearEnds::both);
   int col_lo = c0, col_hi = c1;  // along X, the window is a column range
   if (clear_ends && std::abs(sweep.uy) < 1e-12) {
     // Clamped to the scan range before converting (the window may be unbounded).

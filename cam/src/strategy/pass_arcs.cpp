@@ -21,7 +21,7 @@ constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and cent
 constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
 // band_fit's trigonometry of the tilt limits (std::sin etc. are constexpr only from C++26).
 const double kSinTilt = std::sin(kMaxTilt), kCosTilt = std::cos(kMaxTilt);
-const double kTanSteepest = std::tan(kMaxTilt - 0.05);  // chords at least this steep: no arc
+const double kTanSteepest = std::tan(kMaxTilt - 0.05);   // chords at least this steep: no arc
 const double kTanNominalTop = std::tan(kMaxTilt - 0.3);  // tilt + 0.3 reaches kMaxTilt
 const double kSin03 = std::sin(0.3), kCos03 = std::cos(0.3);
 

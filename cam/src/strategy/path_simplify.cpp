@@ -112,7 +112,7 @@ std::vector<BandVertex> simplify_in_band(std::span<const double> s, std::span<co
   };
   std::vector<Piece> pieces;
   std::vector<SlopePolygon::V> vertices;  // every piece's polygon, one after another
-  SlopePolygon poly, once, twice;  // the current polygon and two clipping buffers
+  SlopePolygon poly, once, twice;         // the current polygon and two clipping buffers
   int anchor = 0;
   double start_lo = z[0], start_hi = z[0] + tol;  // heights allowed at the anchor
   while (anchor < n - 1) {
