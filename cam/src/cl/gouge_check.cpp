@@ -29,30 +29,47 @@ GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
       float& m = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + c / kBlock];
       m = std::max(m, field.at(r, c));
     }
+  const int tiles = (field.rows + kTileRows - 1) / kTileRows;
+  tile_max_.assign(static_cast<std::size_t>(tiles) * blocks_per_row_, -1e30f);
+  for (int r = 0; r < field.rows; ++r)
+    for (int b = 0; b < blocks_per_row_; ++b) {
+      float& m = tile_max_[static_cast<std::size_t>(r / kTileRows) * blocks_per_row_ + b];
+      m = std::max(m, block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + b]);
+    }
 }
 
-double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const { return scan(a, b, false); }
+double GougeChecker::gouge_mm(const Point3& a, const Point3& b) const {
+  return scan(a, b, ClearEnds::none);
+}
 
 double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const {
-  return scan(a, b, true);
+  return scan(a, b, ClearEnds::both);
+}
+
+double GougeChecker::gouge_from_clear_start_mm(const Point3& a, const Point3& b) const {
+  return scan(a, b, ClearEnds::start);
 }
 
 std::vector<FieldSample> GougeChecker::gouging_samples(const Point3& a, const Point3& b) const {
   std::vector<FieldSample> out;
-  scan(a, b, false, &out);
+  scan(a, b, ClearEnds::none, &out);
   return out;
 }
 
 namespace {
 // The along-move window (lo, hi) outside which a move with gouge-free ends cannot gouge
-// (gouge_between_clear_ends_mm); unbounded without clear ends.
+// (gouge_between_clear_ends_mm): lo comes from the start (samples before it see the swept height
+// grow from the start on), hi from the end; unbounded on the side of an end not known clear. A
+// vertical move has no along direction: only both ends clear bound it (the caller's shortcut).
 std::pair<double, double> clear_ends_window(const detail::CutterShape& shape,
-                                            const detail::SegmentSweep& sweep, bool clear_ends) {
-  if (!clear_ends) return {-1e300, 1e300};
+                                            const detail::SegmentSweep& sweep, bool start,
+                                            bool end) {
   const double m = sweep.slope, R = shape.radius;
   const bool ball = shape.kind == ToolKind::ball;
-  return {m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0),
-          m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length)};
+  const bool along = !sweep.vertical;
+  return {start && along ? (m < 0 && ball ? m * R : (m < 0 ? -1e300 : 0.0)) : -1e300,
+          end && along ? (m > 0 && ball ? sweep.length + m * R : (m > 0 ? 1e300 : sweep.length))
+                       : 1e300};
 }
 }  // namespace
 
@@ -62,7 +79,7 @@ double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_en
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
   if (clear_ends && sweep.vertical) return 0.0;
-  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends, clear_ends);
   const bool stock_top = options_.border == BorderMode::stock_top;
   double worst = kNothing;
   for (const auto [r, c] : samples) {
@@ -78,8 +95,9 @@ double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_en
   return worst;
 }
 
-double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
+double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
                           std::vector<FieldSample>* gouging) const {
+  const bool clear_ends = ends != ClearEnds::none;
   const Heightfield& f = *field_;
   const detail::CutterShape shape(tool_);
   const detail::SegmentSweep sweep(shape, a, b);
@@ -92,8 +110,9 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
   const int r1 = static_cast<int>(std::ceil((by1 + R - f.origin_y_mm) / pitch)) + 1;
   const bool stock_top = options_.border == BorderMode::stock_top;
   // With clear ends, the samples that matter have their position along the move in (lo_a, hi_a).
-  if (clear_ends && sweep.vertical) return 0.0;  // its lowest point is its lower end
-  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends);
+  // Both ends clear: a vertical move's lowest point is its lower end.
+  if (ends == ClearEnds::both && sweep.vertical) return 0.0;
+  const auto [lo_a, hi_a] = clear_ends_window(shape, sweep, clear_ends, ends == ClearEnds::both);
   int col_lo = c0, col_hi = c1;  // along X, the window is a column range
   if (clear_ends && std::abs(sweep.uy) < 1e-12) {
     // Clamped to the scan range before converting (the window may be unbounded).
@@ -141,9 +160,14 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
   // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
   // the arithmetic per sample is height_below's, in the same order (the same values).
   const bool ball_along_x = shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0;
+  // The parabola bound of a ball along X (gouge_check.h): at a sample at along t, across p,
+  // swept >= z(t) + quad(p), z(t) = z0 + slope t extended linearly; kept only 1e-9 mm clear of
+  // f, far above the kernel's rounding, so a skipped sample is one the kernel finds uncut too.
+  const double quad_slope = 0.5 * sweep.slope * sweep.slope * shape.radius;
+  const auto quad = [&](double p_sq) { return p_sq / (2.0 * shape.radius) - quad_slope - 1e-9; };
   const auto visit_row_x = [&](int r, int k0, int k1, double p, double rho) {
     const double p_sq = p * p, floor = sweep.z_low + shape.radius - rho;
-    const double w_free = sweep.ball_factor * rho;
+    const double w_free = sweep.ball_factor * rho, z_quad = sweep.z0 + quad(p_sq);
     constexpr double eps = 1e-9;
     for (int c = k0; c <= k1; ++c) {
       const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
@@ -151,6 +175,7 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
       const double fq = (in ? f.at(r, c) : 0.0) + s;
       if (floor >= fq) continue;  // height_below's early exit: it cannot come below fq here
       const double t = (f.x_mm(c) - sweep.x0) * sweep.ux;
+      if (z_quad + sweep.slope * t >= fq) continue;  // the parabola bound
       if (t <= lo_a || t >= hi_a) continue;
       const double lo = std::max(-t, -rho);
       double hi = std::min(sweep.length - t, rho);
@@ -166,7 +191,33 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
       }
     }
   };
+  // Rows ra..rb of one tile (inside the field) of a ball along X, all at once: the tile's maximum
+  // against the lower bounds at the least |across| of its rows (gouge_check.h).
+  const auto tile_clear = [&](int tile, int ra, int rb) {
+    if (stock_top && (col_lo < 0 || col_hi >= f.cols)) return false;  // lattice points outside
+    const int k0 = std::max(col_lo, 0), k1 = std::min(col_hi, f.cols - 1);
+    if (k0 > k1) return true;  // no sample of the field in the window
+    const double pa = f.y_mm(ra) - sweep.y0, pb = f.y_mm(rb) - sweep.y0;
+    const double p = pa <= 0 && pb >= 0 ? 0.0 : std::min(std::abs(pa), std::abs(pb));
+    if (p > R + 1e-6) return true;  // out of reach
+    float top = -1e30f;
+    for (int blk = k0 / kBlock; blk <= k1 / kBlock; ++blk)
+      top = std::max(top, tile_max_[static_cast<std::size_t>(tile) * blocks_per_row_ + blk]);
+    const double ta = (f.x_mm(k0) - sweep.x0) * sweep.ux, tb = (f.x_mm(k1) - sweep.x0) * sweep.ux;
+    const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
+    const double lowest_end = sweep.z_low + shape.h(std::min(p, R)) - 1e-9;
+    const double parabola = sweep.z0 + sweep.slope * t_low + quad(p * p);
+    return top + s <= std::max(lowest_end, parabola);
+  };
   for (int r = r0; r <= r1; ++r) {
+    if (ball_along_x && r >= 0 && r < f.rows && (r == r0 || r % kTileRows == 0)) {
+      const int tile = r / kTileRows;
+      const int rb = std::min({r1, f.rows - 1, tile * kTileRows + kTileRows - 1});
+      if (tile_clear(tile, r, rb)) {
+        r = rb;
+        continue;
+      }
+    }
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
     const double y = f.y_mm(r);
@@ -200,6 +251,10 @@ double GougeChecker::scan(const Point3& a, const Point3& b, bool clear_ends,
           (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) + h_d - 1e-9)
         continue;
       if (ball_along_x) {
+        // The parabola bound at the block's lowest z(t) (z is linear along the move).
+        const double ta = (xk0 - sweep.x0) * sweep.ux, tb = (xk1 - sweep.x0) * sweep.ux;
+        const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
+        if (top + s <= sweep.z0 + sweep.slope * t_low + quad(row_p * row_p)) continue;
         visit_row_x(r, k0, k1, row_p, row_rho);
         continue;
       }

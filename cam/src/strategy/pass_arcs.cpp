@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "basso/cam/arc_geometry.h"
 
@@ -16,12 +19,18 @@ constexpr double kMaxRadius = 1000.0;  // mm: flatter arcs are lines
 constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's chords
 constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
 constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
+// band_fit's trigonometry of the tilt limits (std::sin etc. are constexpr only from C++26).
+const double kSinTilt = std::sin(kMaxTilt), kCosTilt = std::cos(kMaxTilt);
+const double kTanSteepest = std::tan(kMaxTilt - 0.05);   // chords at least this steep: no arc
+const double kTanNominalTop = std::tan(kMaxTilt - 0.3);  // tilt + 0.3 reaches kMaxTilt
+const double kSin03 = std::sin(0.3), kCos03 = std::cos(0.3);
 
 // The chord from p0 to p1 in the pass plane (x, z), its unit normal n = (-t_z, t_x) (upwards).
 struct Chord {
   double mx, mz, a, tx, tz, nx, nz;
   Chord(const Point3& p0, const Point3& p1) {
-    const double dx = p1.x - p0.x, dz = p1.z - p0.z, c = std::hypot(dx, dz);
+    // sqrt, not hypot: pass coordinates are millimetres (no overflow), and it is 4x cheaper.
+    const double dx = p1.x - p0.x, dz = p1.z - p0.z, c = std::sqrt(dx * dx + dz * dz);
     mx = 0.5 * (p0.x + p1.x), mz = 0.5 * (p0.z + p1.z), a = 0.5 * c;
     tx = dx / c, tz = dz / c, nx = -tz, nz = tx;
   }
@@ -83,31 +92,45 @@ class Fitter {
 std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
   const Point3 &p0 = pts_[i], &p1 = pts_[j];
   const Chord c(p0, p1);
-  const double tilt = std::atan2(c.tz, c.tx);
-  if (std::abs(tilt) >= kMaxTilt - 0.05) return std::nullopt;
-  const double bmax = c.a * std::tan(0.5 * (kMaxTilt - std::abs(tilt)));
+  // The chord's tilt t = atan2(tz, tx) (tx > 0: x increases along a pass) enters through its
+  // sine |tz| and cosine tx only, so no trigonometric call is needed before the band is known:
+  //   bmax = a tan((A - t) / 2) = a sin(A - t) / (1 + cos(A - t)),  cos_nominal = cos(t + 0.3).
+  const double sin_t = std::abs(c.tz), cos_t = c.tx;
+  if (!(cos_t > 0) || sin_t >= kTanSteepest * cos_t) return std::nullopt;
+  const double sin_rest = kSinTilt * cos_t - kCosTilt * sin_t;  // sin(A - t)
+  const double cos_rest = kCosTilt * cos_t + kSinTilt * sin_t;  // cos(A - t)
+  const double bmax = c.a * sin_rest / (1.0 + cos_rest);
   const double bmin = c.a * c.a / (2.0 * kMaxRadius);
-  const double cos_nominal = std::cos(std::min(std::abs(tilt) + 0.3, kMaxTilt));
+  const double cos_nominal =
+      sin_t >= kTanNominalTop * cos_t ? kCosTilt : kCos03 * cos_t - kSin03 * sin_t;
   const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + kRounding) / cos_nominal;
   const double d_valley = 1.1 * (kCheckSag + 5e-4 + kRounding) / cos_nominal;
-  double top = bmax, floor_line = -bmax, floor_hill = -bmax, floor_valley = -bmax;
+  // First the line's band (top, floor_line): an empty one (top < floor_line) leaves no arc either
+  // (every arc floor is the line's raised, so at or above it); a line that continues the incoming
+  // direction is taken without the arcs' floors.
+  double top = bmax, floor_line = -bmax;
   const auto [k0, k1] = inner_samples(p0.x, p1.x);
   for (int k = k0; k <= k1; ++k) {
-    const double x = work_.x_mm(first_ + k), f = cl_[k] + o_.lift_mm;
+    const double x = work_.x_mm(first_ + k);
     top = std::min(top, c.bulge_through(x, cl_[k] + o_.tolerance_mm - 1e-6));
-    floor_line = std::max(floor_line, c.bulge_through(x, f));
-    floor_hill = std::max(floor_hill, c.bulge_through(x, f + d_hill));
-    floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
-    if (top < floor_line && top < floor_valley) return std::nullopt;
+    floor_line = std::max(floor_line, c.bulge_through(x, cl_[k] + o_.lift_mm));
+    if (top < floor_line) return std::nullopt;
   }
   const bool line = floor_line <= 0 && 0 <= top;
+  const double tilt = std::atan2(c.tz, c.tx);
   const bool have_in = std::isfinite(tangent_in);
+  if (line && (!have_in || std::abs(tangent_in - tilt) <= kStraightEnough))
+    return Fit{.line = true, .end_tangent = tilt};
+  double floor_hill = -bmax, floor_valley = -bmax;
+  for (int k = k0; k <= k1; ++k) {
+    const double x = work_.x_mm(first_ + k), f = cl_[k] + o_.lift_mm;
+    floor_hill = std::max(floor_hill, c.bulge_through(x, f + d_hill));
+    floor_valley = std::max(floor_valley, c.bulge_through(x, f + d_valley));
+  }
   const auto start_tangent = [&](double b) { return tilt + 2.0 * std::atan(b / c.a); };
   const auto fit_of = [&](double b) {
     return Fit{.bulge = b, .end_tangent = tilt - 2.0 * std::atan(b / c.a)};
   };
-  if (line && (!have_in || std::abs(tangent_in - tilt) <= kStraightEnough))
-    return Fit{.line = true, .end_tangent = tilt};
   std::optional<Fit> best;
   double best_turn = line ? std::abs(tangent_in - tilt) : 1e300;
   if (line) best = Fit{.line = true, .end_tangent = tilt};
@@ -132,6 +155,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
     if (!check_.clear_between_clear_ends(p0, p1)) return std::nullopt;
     return PassVertex{.p = p1};
   }
+  // Too short an arc for the controller's chords (below): rejected before any geometry.
+  if (o_.chord_allowance_mm > 0 && j - i < o_.min_segments) return std::nullopt;
   const Chord c(p0, p1);
   const double b = fit.bulge, s = (b * b - c.a * c.a) / (2.0 * b);
   const double cx = c.mx + s * c.nx, cz = c.mz + s * c.nz;
@@ -172,7 +197,6 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   if (o_.chord_allowance_mm > 0) {
     const std::size_t segs =
         std::max<std::size_t>(1, grbl_arc_segments(p0, m, o_.chord_allowance_mm));
-    if (j - i < o_.min_segments) return std::nullopt;
     machine = std::max(o_.chord_allowance_mm,
                        r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
   }
@@ -180,10 +204,13 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const double delta = 1.1 * e / cos_min;
   Point3 prev = p0;
   prev.z -= delta;
+  // Each chord after the first starts where a gouge-free one ended: only its start is known clear
+  // (up to the check's tolerance, which the comparison covers), so its scan window is one-sided.
   for (int k = 1; k <= n; ++k) {
     Point3 q = arc_point(p0, m, static_cast<double>(k) / n);
     q.z -= delta;
-    if (!check_.clear(prev, q)) return std::nullopt;
+    if (!(k == 1 ? check_.clear(prev, q) : check_.clear_from_clear_start(prev, q)))
+      return std::nullopt;
     prev = q;
   }
   return PassVertex{.p = p1, .arc = true, .center = center, .mid = arc_point(p0, m, 0.5)};
@@ -193,10 +220,13 @@ std::vector<PassVertex> Fitter::run() {
   const int n = static_cast<int>(pts_.size());
   std::vector<PassVertex> out;
   if (n == 0) return out;
+  out.reserve(pts_.size());
   out.push_back({.p = pts_[0]});
   double tangent = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<int, Fit>> feasible;  // reused: one vertex's band fits
+  feasible.reserve(kMaxSpan);
   for (int i = 0; i + 1 < n;) {
-    std::vector<std::pair<int, Fit>> feasible;
+    feasible.clear();
     int misses = 0;
     for (int j = i + 2; j < n && j - i <= kMaxSpan; ++j) {
       if (pts_[j - 1].x <= pts_[j - 2].x + 1e-9 || pts_[j].x <= pts_[j - 1].x + 1e-9) break;
@@ -206,15 +236,15 @@ std::vector<PassVertex> Fitter::run() {
         break;
     }
     // The longest band fit first, then half as long, then the shortest.
-    std::vector<std::size_t> tries;
+    std::size_t tries[3], n_tries = 0;
     if (const std::size_t m = feasible.size(); m > 0) {
-      tries.push_back(m - 1);
-      if ((m - 1) / 2 < m - 1) tries.push_back((m - 1) / 2);
-      if (0 < (m - 1) / 2) tries.push_back(0);
+      tries[n_tries++] = m - 1;
+      if ((m - 1) / 2 < m - 1) tries[n_tries++] = (m - 1) / 2;
+      if (0 < (m - 1) / 2) tries[n_tries++] = 0;
     }
     std::optional<PassVertex> v;
     int to = i + 1;
-    for (const std::size_t t : tries) {
+    for (const std::size_t t : std::span(tries, n_tries)) {
       v = verified(i, feasible[t].first, feasible[t].second);
       if (v) {
         to = feasible[t].first;

@@ -108,7 +108,8 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
                    .max_stay_down_mm = options.max_stay_down_mm > 0 ? options.max_stay_down_mm
                                                                     : 2.0 * step * field.pitch_mm,
                    .feed_mm_per_min = tool.feed_mm_per_min,
-                   .plunge_mm_per_min = tool.plunge_mm_per_min};
+                   .plunge_mm_per_min = tool.plunge_mm_per_min,
+                   .check_threads = options.threads};  // the GougeChecker is const
   std::vector<Move> moves;
   Point3 at{field.origin_x_mm, field.origin_y_mm, options.safe_z_mm};
   for (int axis = 0; axis < 2; ++axis) {
@@ -119,7 +120,10 @@ Result<Operation> raster_finish(const Heightfield& field, const Tool& tool,
     if (!group) return std::unexpected(group.error());
     order_sections(group->sections, at);
     auto linked = link_sections(group->sections, link, group->link_check);
-    moves.insert(moves.end(), linked.begin(), linked.end());
+    if (moves.empty())
+      moves = std::move(linked);
+    else
+      moves.insert(moves.end(), linked.begin(), linked.end());
     if (!moves.empty()) at = moves.back().end;
   }
   Operation op;

@@ -278,20 +278,24 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   std::mutex m;
   Error first_error;
   bool failed = false;
-  ClMapOptions one = cl;
-  one.threads = 1;
+  // The CL rows first: nearby lines share padded bands of the field (cutter_location_rows).
+  ClMapOptions rows_options = cl;
+  rows_options.threads = std::max(0, o.threads);
+  auto rows = cutter_location_rows(w, tool, lines, rows_options);
+  if (!rows) return std::unexpected(rows.error());
   const GougeCheckOptions gouge_options{.border = cl.border,
                                         .stock_to_leave_mm = cl.stock_to_leave_mm};
-  const GougeChecker pass_check(w, tool, gouge_options);
-  // One pass line: its CL row, cut runs and sections (independent of every other line).
+  // X passes check links on the same field as the passes: one checker (block maxima) for both.
+  auto pass_checker = std::make_shared<const GougeChecker>(w, tool, gouge_options);
+  const GougeChecker& pass_check = *pass_checker;
+  // One pass line: its cut runs and sections (independent of every other line).
   const auto one_line = [&](std::size_t i) {
-    auto row = cutter_location_row(w, tool, lines[i], one);
-    if (!row) {
+    if (cl.cancel.cancelled()) {
       std::lock_guard lock(m);
-      if (!failed) failed = true, first_error = row.error();
+      if (!failed) failed = true, first_error = Error{ErrorCode::cancelled, "CL row cancelled"};
       return;
     }
-    const std::span<const float> cl_line(*row);
+    const std::span<const float> cl_line((*rows)[i]);
     const auto reach_row = limited ? std::span(reach).subspan(w.index(lines[i], 0), w.cols)
                                    : std::span<const unsigned char>{};
     for (const auto& [from, to] : cut_runs(reach_row, w.cols, bridge))
@@ -320,7 +324,8 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
   const double pitch = field.pitch_mm;
   const double fixed_lo = along_y ? field.origin_y_mm : field.origin_x_mm;
   const double fixed_hi = fixed_lo + (along_y ? field.rows - 1 : field.cols - 1) * pitch;
-  auto field_check = std::make_shared<const GougeChecker>(field, tool, gouge_options);
+  auto field_check = along_y ? std::make_shared<const GougeChecker>(field, tool, gouge_options)
+                             : std::move(pass_checker);
   group.link_check = [=](const Point3& a, const Point3& b) {
     const double fa = along_y ? a.y : a.x, fb = along_y ? b.y : b.x;
     if (std::abs(fa - fb) > 1e-9) return false;
