@@ -262,7 +262,8 @@ int run_job(const ReliefJob& job) {
     };
   auto relief = relief_from_picture(*picture, job.grid, job.relief, {}, maker);
   if (!relief) return report_error(kName, as_cli_error(relief.error()));
-  release_relief_buffers();  // the files below reuse that memory
+  // The relief's kept buffers and the picture are done with: the files below reuse their memory.
+  release_relief_buffers();
   *picture = GrayImage{};
 
   const std::filesystem::path parent = std::filesystem::path(job.prefix).parent_path();
