@@ -35,6 +35,17 @@ std::vector<fs::path> temporaries(const fs::path& uploads) {
   return out;
 }
 
+// True once a temporary holds bytes: a kill before the first write would leave an empty file,
+// which proves less (the test once killed in that window and then found 0 bytes).
+bool temporary_has_bytes(const fs::path& uploads) {
+  for (const auto& p : temporaries(uploads)) {
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (!ec && size > 0) return true;
+  }
+  return false;
+}
+
 // A G-code upload (stored after a type check only, so the write is most of its handling).
 json upload(HttpClient& c, const std::string& program) {
   auto r = c.request("POST", "/api/uploads", program, "text/x-gcode");
@@ -62,7 +73,7 @@ TEST(DaemonUploadKill, RegressionKillDuringUploadLeftItsTemporaryForGood) {
     }
   }
 
-  // A 48 MB upload, killed as soon as its temporary is on disk. The rename may win the race
+  // A 48 MB upload, killed as soon as its temporary holds bytes on disk. The rename may win the race
   // between seeing the file and the kill; then the cycle is run again (at most 10 times).
   const std::string big = square_moves_program(3'000'000);
   ASSERT_GT(big.size(), 45u << 20);
@@ -79,7 +90,8 @@ TEST(DaemonUploadKill, RegressionKillDuringUploadLeftItsTemporaryForGood) {
       answered = true;
     });
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!answered && temporaries(uploads).empty() && std::chrono::steady_clock::now() < deadline)
+    while (!answered && !temporary_has_bytes(uploads) &&
+           std::chrono::steady_clock::now() < deadline)
       std::this_thread::yield();
     daemon.signal(SIGKILL);
     EXPECT_EQ(daemon.wait(), 128 + SIGKILL);
