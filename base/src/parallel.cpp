@@ -1,5 +1,7 @@
 #include "basso/base/parallel.h"
 
+#include "worker_pool.h"
+
 #include <algorithm>
 #include <atomic>
 #include <thread>
@@ -20,17 +22,8 @@ ThreadExecutor::ThreadExecutor(int threads)
     : threads_(threads > 0 ? threads : hardware_threads()) {}
 
 void ThreadExecutor::run(int workers, const std::function<void(int)>& work) const {
-  static const SerialExecutor serial;
-  std::vector<std::jthread> pool;
-  pool.reserve(static_cast<std::size_t>(std::max(0, workers - 1)));
-  for (int w = 1; w < workers; ++w)
-    pool.emplace_back([&work, w] {
-      ExecutorScope nested(serial);
-      work(w);
-    });
-  ExecutorScope nested(serial);
-  work(0);
-}  // the jthreads join here
+  detail::run_on_pool(workers, work);
+}
 
 void SerialExecutor::run(int workers, const std::function<void(int)>& work) const {
   for (int w = 0; w < workers; ++w) work(w);

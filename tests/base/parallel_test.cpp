@@ -1,12 +1,19 @@
 // parallel_for over an injected executor: every item exactly once, bands independent of timing,
-// the executor's share respected, nested loops serial.
+// the executor's share respected, nested loops serial; ThreadExecutor's kept worker threads:
+// reused, shared by concurrent callers, exceptions passed on, usable in a forked child.
 #include "basso/base/parallel.h"
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -120,6 +127,78 @@ TEST(SerialExecutor, RunsWorkersInOrderOnTheCaller) {
   EXPECT_EQ(order, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(ThreadExecutor(0).concurrency(),
             static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+}
+
+TEST(ThreadExecutor, KeepsItsThreadsAcrossRuns) {
+  // Every run after the first finds the same threads: the pool does not start one per loop.
+  ThreadExecutor three(3);
+  std::mutex m;
+  std::set<std::thread::id> seen;
+  for (int run = 0; run < 50; ++run)
+    three.run(3, [&](int) {
+      const std::lock_guard lock(m);
+      seen.insert(std::this_thread::get_id());
+    });
+  // The caller plus the workers this test needed at once; other tests' idle workers may serve
+  // too, but never one new thread per run.
+  EXPECT_GE(seen.size(), 2u);
+  EXPECT_LT(seen.size(), 10u);
+}
+
+TEST(ThreadExecutor, ConcurrentCallersEachGetEveryItemOnce) {
+  std::vector<std::thread> callers;
+  std::atomic<int> wrong{0};
+  for (int c = 0; c < 4; ++c)
+    callers.emplace_back([&, c] {
+      ThreadExecutor three(3);
+      for (int run = 0; run < 100; ++run) {
+        const int n = 50 + c * 7 + run;
+        std::vector<std::atomic<int>> hits(static_cast<std::size_t>(n));
+        parallel_for(n,
+                     [&](int b, int e, int) {
+                       for (int i = b; i < e; ++i) ++hits[static_cast<std::size_t>(i)];
+                     },
+                     {.executor = &three});
+        for (const auto& h : hits)
+          if (h != 1) ++wrong;
+      }
+    });
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(ThreadExecutor, RethrowsTheFirstExceptionAfterEveryWorkerReturned) {
+  ThreadExecutor four(4);
+  std::atomic<int> returned{0};
+  const auto run = [&] {
+    four.run(4, [&](int w) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(w == 3 ? 20 : 0));
+      ++returned;
+      if (w == 1 || w == 2) throw std::runtime_error("worker " + std::to_string(w));
+    });
+  };
+  EXPECT_THROW(run(), std::runtime_error);
+  EXPECT_EQ(returned, 4);  // the slow worker had returned before the exception came out
+  // The pool is whole afterwards.
+  std::atomic<int> sum{0};
+  parallel_for(1000, [&](int b, int e, int) { sum += e - b; }, {.executor = &four});
+  EXPECT_EQ(sum, 1000);
+}
+
+TEST(ThreadExecutor, WorksInAForkedChild) {
+  ThreadExecutor two(2);
+  two.run(2, [](int) {});  // the parent's pool has a thread, which the child lacks
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::atomic<int> sum{0};
+    parallel_for(1000, [&](int b, int e, int) { sum += e - b; }, {.executor = &two});
+    ::_exit(sum == 1000 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 }  // namespace

@@ -19,11 +19,14 @@ class Executor {
   // The most workers a loop should use (>= 1).
   virtual int concurrency() const = 0;
   // Runs work(0) .. work(workers - 1), each exactly once, work(0) on the calling thread and the
-  // others concurrently, and returns when all have returned. 1 <= workers <= concurrency().
+  // others concurrently, and returns when all have returned. An exception reaches the caller
+  // (ThreadExecutor: the first one, once every worker has returned). 1 <= workers <=
+  // concurrency().
   virtual void run(int workers, const std::function<void(int worker)>& work) const = 0;
 };
 
-// Starts `threads` - 1 std::jthreads per run (0 = one worker per hardware thread).
+// `threads` workers at most (0 = one per hardware thread): the caller and threads of a pool kept
+// for the whole process and shared by every ThreadExecutor (base/src/worker_pool.h says why).
 class ThreadExecutor final : public Executor {
  public:
   explicit ThreadExecutor(int threads = 0);
@@ -72,7 +75,7 @@ struct ParallelOptions {
 
 // Calls body(begin, end, worker) on disjoint ranges covering [0, n); returns when all are done.
 // worker is in [0, workers) and no two concurrent calls share it (for per-worker scratch).
-// Exceptions thrown by body are programming errors: they terminate (std::jthread).
+// The first exception a body throws is rethrown here once every range has returned.
 void parallel_for(int n, const std::function<void(int begin, int end, int worker)>& body,
                   const ParallelOptions& options = {});
 
