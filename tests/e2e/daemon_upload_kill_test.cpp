@@ -73,8 +73,8 @@ TEST(DaemonUploadKill, RegressionKillDuringUploadLeftItsTemporaryForGood) {
     }
   }
 
-  // A 48 MB upload, killed as soon as its temporary holds bytes on disk. The rename may win the race
-  // between seeing the file and the kill; then the cycle is run again (at most 10 times).
+  // A 48 MB upload, killed as soon as its temporary holds bytes on disk. The rename may win the
+  // race between seeing the file and the kill; then the cycle is run again (at most 10 times).
   const std::string big = square_moves_program(3'000'000);
   ASSERT_GT(big.size(), 45u << 20);
   std::vector<fs::path> left;
