@@ -147,6 +147,7 @@ TEST(ThreadExecutor, KeepsItsThreadsAcrossRuns) {
 
 TEST(ThreadExecutor, ConcurrentCallersEachGetEveryItemOnce) {
   std::vector<std::thread> callers;
+  callers.reserve(4);
   std::atomic<int> wrong{0};
   for (int c = 0; c < 4; ++c)
     callers.emplace_back([&, c] {
