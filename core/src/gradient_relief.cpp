@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -178,16 +179,41 @@ std::vector<float> gaussian_kernel(double sigma_px) {
   return weights;
 }
 
+// The tap sums below run over blocks of kTapBlock columns whose partial sums stay in registers
+// while every tap is added (explicit vectors: GCC 12 turns the plain loops into scalar code),
+// instead of a load and a store of `out` per tap. Each sum adds the taps in the same order as a
+// tap-by-tap loop, so the results are the same bit for bit.
+using Floats = float __attribute__((vector_size(32)));  // 8 floats
+constexpr int kLanesPerVector = 8, kVectors = 4, kTapBlock = kLanesPerVector * kVectors;
+
+// An unaligned load (by reference: a vector returned by value would change the ABI of the
+// clone compiled without AVX).
+void load(Floats& v, const float* p) { std::memcpy(&v, p, sizeof v); }
+
 // out = Σ_k w_k · source_rows[k] (the vertical half of the separable Gaussian; taps rows
 // already reflected at the borders).
 BASSO_VECTOR_CLONES
 void weighted_rows(const float* const* source_rows, const float* weights, int taps, int cols,
                    float* out) {
-  for (int c = 0; c < cols; ++c) out[c] = 0.0f;
+  int c0 = 0;
+  for (; c0 + kTapBlock <= cols; c0 += kTapBlock) {
+    Floats sum[kVectors], x;  // 0 + w·x = w·x exactly, so the first tap starts the sums
+    for (int v = 0; v < kVectors; ++v) {
+      load(x, source_rows[0] + c0 + v * kLanesPerVector);
+      sum[v] = weights[0] * x;
+    }
+    for (int k = 1; k < taps; ++k)
+      for (int v = 0; v < kVectors; ++v) {
+        load(x, source_rows[k] + c0 + v * kLanesPerVector);
+        sum[v] += weights[k] * x;
+      }
+    std::memcpy(out + c0, sum, sizeof sum);
+  }
+  for (int c = c0; c < cols; ++c) out[c] = 0.0f;
   for (int k = 0; k < taps; ++k) {
     const float w = weights[k];
     const float* src = source_rows[k];
-    for (int c = 0; c < cols; ++c) out[c] += w * src[c];
+    for (int c = c0; c < cols; ++c) out[c] += w * src[c];
   }
 }
 
@@ -197,11 +223,27 @@ void weighted_rows(const float* const* source_rows, const float* weights, int ta
 BASSO_VECTOR_CLONES
 void unsharp_row(const float* here, const float* padded, const float* weights, int taps, int cols,
                  float lambda, float* out) {
-  for (int c = 0; c < cols; ++c) out[c] = (1.0f + lambda) * here[c];
+  int c0 = 0;
+  for (; c0 + kTapBlock <= cols; c0 += kTapBlock) {
+    Floats sum[kVectors], x;
+    for (int v = 0; v < kVectors; ++v) {
+      load(x, here + c0 + v * kLanesPerVector);
+      sum[v] = (1.0f + lambda) * x;
+    }
+    for (int k = 0; k < taps; ++k) {
+      const float w = lambda * weights[k];
+      for (int v = 0; v < kVectors; ++v) {
+        load(x, padded + c0 + k + v * kLanesPerVector);
+        sum[v] -= w * x;
+      }
+    }
+    std::memcpy(out + c0, sum, sizeof sum);
+  }
+  for (int c = c0; c < cols; ++c) out[c] = (1.0f + lambda) * here[c];
   for (int k = 0; k < taps; ++k) {
     const float w = lambda * weights[k];
     const float* src = padded + k;
-    for (int c = 0; c < cols; ++c) out[c] -= w * src[c];
+    for (int c = c0; c < cols; ++c) out[c] -= w * src[c];
   }
 }
 
