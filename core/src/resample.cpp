@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "basso/base/parallel.h"
+#include "dct_poisson.h"
 
 namespace basso {
 namespace {
@@ -139,7 +140,8 @@ Result<GrayImage> resample(const GrayImage& image, int rows, int cols) {
   const Taps across = axis_taps(image.cols, cols), down = axis_taps(image.rows, rows);
   // Pass 1 along rows: image.rows × cols. Both passes split by rows over the executor
   // (basso/base/parallel.h); each output row is a fixed sum, so any split gives the same result.
-  std::vector<float> wide(static_cast<std::size_t>(image.rows) * cols);
+  // Uninitialised (pass 1 writes every sample) and pooled: no zeroing pass over fresh pages.
+  detail::Scratch wide(static_cast<std::size_t>(image.rows) * cols);
   const ParallelOptions bands{.min_items_per_worker = 32};
   parallel_for(
       image.rows,
