@@ -6,6 +6,7 @@
 // fits GRBL's rules. Bad options are rejected by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -131,6 +132,37 @@ INSTANTIATE_TEST_SUITE_P(Profiles, RasterCorners,
                                            CornerCase{RasterAxis::x, true, 3.0, 0.02},
                                            CornerCase{RasterAxis::y, true, 2.0, 0.1},
                                            CornerCase{RasterAxis::xy, true, 1.0, 0.05}));
+
+// Corner splitting replaces the arc refit (an arc's end corners cannot be split; on photographs the
+// all-line split passes plan faster, docs/performance.md "Session 8"): with corner_split_rad > 0
+// the moves are those of arcs = false, whatever `arcs` says, and contain no arc.
+TEST(RasterCorners, SplittingCornersReplacesTheArcRefit) {
+  const Tool tool = test::make_tool(ToolKind::ball, 3.0);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Heightfield f = noisy(40, 56, seed, 0.02);
+    RasterOptions o{.axis = RasterAxis::xy, .stepover_mm = 0.5, .tolerance_mm = 0.01};
+    auto arcs = raster_finish(f, tool, o);  // not vacuous: the unsplit passes do have arcs
+    ASSERT_TRUE(arcs) << arcs.error().to_string();
+    EXPECT_TRUE(std::any_of(arcs->moves.begin(), arcs->moves.end(), [](const Move& m) {
+      return m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw;
+    }));
+    o.corner_split_rad = 0.15;
+    auto with = raster_finish(f, tool, o);
+    o.arcs = false;
+    auto without = raster_finish(f, tool, o);
+    ASSERT_TRUE(with && without);
+    ASSERT_EQ(with->moves.size(), without->moves.size());
+    for (std::size_t i = 0; i < with->moves.size(); ++i) {
+      const Move &a = with->moves[i], &b = without->moves[i];
+      EXPECT_TRUE(a.kind == b.kind && a.end.x == b.end.x && a.end.y == b.end.y &&
+                  a.end.z == b.end.z)
+          << "move " << i;
+      EXPECT_NE(a.kind, MoveKind::arc_cw);
+      EXPECT_NE(a.kind, MoveKind::arc_ccw);
+    }
+  }
+}
 
 TEST(RasterCorners, GcodeKeepsGrblsRules) {
   const Heightfield f = noisy(40, 50, 7, 0.05);

@@ -8,10 +8,12 @@ namespace basso::cam::detail {
 namespace {
 
 constexpr double kGougeTolMm = kPassGougeTolMm;
-constexpr double kGrid = 1e-3;        // the writer's G1 resolution, mm
-constexpr double kMinChamfer = 5e-3;  // shorter chamfers are lost in the 1 um rounding, mm
-constexpr double kMaxShare = 0.45;    // of a segment one chamfer may take (two never overlap)
-constexpr double kMinDx = 0.2;        // |u.x| below this: a near-vertical step, left sharp
+constexpr double kGrid = 1e-3;  // the writer's G1 resolution, mm
+// Shortest chamfer tried, mm: 0.02 -> 0.01 -> 0.005 -> 0.0025. A 2.5 um chamfer is coarse on the
+// 1 um grid, but still splits the turn (measured: less machine time than leaving it sharp).
+constexpr double kMinChamfer = 2e-3;
+constexpr double kMaxShare = 0.45;  // of a segment one chamfer may take (two never overlap)
+constexpr double kMinDx = 0.2;      // |u.x| below this: a near-vertical step, left sharp
 
 struct Chamfer {
   Point3 t1, t2;
@@ -44,7 +46,7 @@ class Splitter {
     const auto ordered = [&](const Chamfer& c) {
       return c.t1.x > p.x && c.t1.x < v.x && c.t2.x > v.x && c.t2.x < q.x;
     };
-    for (double t = t0; t >= kMinChamfer; t *= 0.5) {  // 0.02, 0.01, 0.005 mm: the longest
+    for (double t = t0; t >= kMinChamfer; t *= 0.5) {  // 0.02 ... 0.0025 mm: the longest
       const Chamfer c = chamfer(v, t);
       if (!ordered(c)) continue;
       if (excess(c.t1, c.t2) <= 0 && check_.clear(c.t1, c.t2)) return c;

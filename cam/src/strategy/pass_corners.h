@@ -15,7 +15,7 @@
 // (z linear between ends at or above them), and raising positions only raises the swept envelope,
 // so they stay gouge-free. The chamfer T1 -> T2 itself is verified by PassCheck::clear and
 // must stay at or below CL + tolerance at the samples it spans; one that fails is tried at half
-// the distance, down to 5 um. A valley chamfer that still leaves the band is tried with V lowered
+// the distance, down to 2.5 um. A valley chamfer that still leaves the band is tried with V lowered
 // by the excess (P -> V' and V' -> Q then verified by gouge_mm: the trimmed segments lie at or
 // above them), a hill chamfer that gouges with V raised by the gouge (P -> V' and V' -> Q lie above
 // the verified segments and are checked against the band's top); never two moved vertices in a

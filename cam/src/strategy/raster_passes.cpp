@@ -187,7 +187,9 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   Section sec;
   const auto real = [&](const Point3& p) { return o.along_y ? Point3{p.y, p.x, p.z} : p; };
   std::vector<PassVertex> fitted;
-  if (o.arcs) {
+  // Corner splitting replaces the arc refit: an arc's end corners cannot be split, and with them
+  // sharp the passes plan slower than all-line passes split everywhere (docs/performance.md).
+  if (o.arcs && !(o.corner_split_rad > 0)) {
     const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
                               .lift_mm = lift,
                               .chord_allowance_mm = o.arc_chord_allowance_mm,

@@ -34,7 +34,8 @@ struct RasterOptions {
   double safe_z_mm = 5.0;         // retract height above the stock top, mm (> 0)
   double max_stay_down_mm = 0.0;  // longest link at depth, mm; 0 = 2 x stepover
   // Arcs in the pass plane (G2/G3 in G18 for X passes, G19 for Y passes) where they stay within
-  // the tolerance band and pass the exact swept gouge check, longer lines elsewhere. Default on.
+  // the tolerance band and pass the exact swept gouge check, longer lines elsewhere. Default on;
+  // not used when corner_split_rad > 0 (split corners take the machine time, arcs the bytes).
   bool arcs = true;
   // How far inside a programmed arc the controller's chords may run (GRBL's arc_tolerance, $12):
   // the gouge check covers every such execution. mm, >= 0, default 0.002 (GRBL's default).
@@ -46,7 +47,7 @@ struct RasterOptions {
   // the vertex is replaced by a short chamfer (two corners of half the turn, each taken twice as
   // fast by a GRBL-style planner: less machine time, about one line more per corner), where the
   // chamfer stays in the band and passes the exact gouge check (strategy/pass_corners.h); a
-  // second round splits what still turns more than twice this.
+  // second round splits what still turns more than twice this. Turns the arc refit off.
   // 0 = off (default); >= 0 and < pi. 0.15 suits GRBL's default $11 = 0.01 mm.
   double corner_split_rad = 0.0;
   int threads = 0;                       // CL worker threads, 0 = all hardware threads
