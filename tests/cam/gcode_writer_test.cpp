@@ -63,6 +63,25 @@ TEST(GcodeWriter, GrblExactText) {
             "M30\n");
 }
 
+// Move::fine: G0/G1 axis words at 0.1 um (Z rounded up there), in both dialects; the others at
+// 1 um; arcs keep the dialect's decimals.
+TEST(GcodeWriter, FineMovesAtATenthOfAMicrometre) {
+  for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::linuxcnc}) {
+    Operation op;
+    op.tool = ball3();
+    Move fine = feed(1.23456, 0, -0.12341, 1500);
+    fine.fine = true;
+    op.moves = {rapid(0, 0, 1), feed(0.5, 0, -0.12341, 1500), fine, feed(1.5, 0, -0.12341, 1500)};
+    Toolpath tp;
+    tp.operations.push_back(op);
+    auto text = write_gcode(tp, {.dialect = dialect, .spindle_dwell_s = 0});
+    ASSERT_TRUE(text) << text.error().to_string();
+    EXPECT_NE(text->find("G1 X0.5 Z-0.123 F1500\nX1.2346 Z-0.1234\nX1.5 Z-0.123\n"),
+              std::string::npos)
+        << *text;
+  }
+}
+
 TEST(GcodeWriter, LinuxcncExactTextWithToolChanges) {
   Toolpath tp = small_job();
   Operation rough;

@@ -98,6 +98,30 @@ TEST(Linking, NoisyRasterStaysDownBetweenPasses) {
 
 // Links are decided on several workers (LinkOptions::check_threads) and passes on several
 // workers: the moves are the same, bit for bit, for any thread count.
+// Section::fine follows its points: reversed with them, rotated with a loop, and each flagged
+// point's move is Move::fine.
+TEST(Linking, FinePointsFollowTheirPoints) {
+  Section s;
+  s.points = {{0, 0, -1}, {1, 0, -1}, {2, 0, -1}, {3, 0, -1}};
+  s.fine = {false, true, false, false};
+  reverse_section(s);
+  EXPECT_EQ(s.fine, (std::vector<bool>{false, false, true, false}));
+  const auto moves = link_sections({s}, {}, {});
+  std::vector<bool> fine_at_x2;
+  for (const Move& m : moves)
+    if (m.kind == MoveKind::feed) fine_at_x2.push_back(m.fine == (m.end.x == 1.0));
+  ASSERT_FALSE(fine_at_x2.empty());
+  for (const bool ok : fine_at_x2) EXPECT_TRUE(ok);
+  Section loop;
+  loop.closed = true;
+  loop.points = {{0, 0, -1}, {1, 0, -1}, {1, 1, -1}, {0, 0, -1}};
+  loop.fine = {false, false, true, false};
+  std::vector<Section> one{loop};
+  order_sections(one, {1.1, 1.1, 5});  // nearest point: (1, 1), index 2
+  EXPECT_EQ(one[0].points.front().y, 1.0);
+  EXPECT_EQ(one[0].fine, (std::vector<bool>{true, false, false, true}));
+}
+
 TEST(Linking, ThreadCountDoesNotChangeTheMoves) {
   Heightfield f = test::random_relief(70, 90, 0.1, 11);
   std::mt19937 rng(5);

@@ -14,6 +14,7 @@
 
 #include "basso/cam/arc_geometry.h"
 #include "basso/cam/cl/gouge_check.h"
+#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/gcode/grbl_check.h"
 #include "basso/cam/job_spec.h"
@@ -160,6 +161,47 @@ TEST(RasterCorners, SplittingCornersReplacesTheArcRefit) {
           << "move " << i;
       EXPECT_NE(a.kind, MoveKind::arc_cw);
       EXPECT_NE(a.kind, MoveKind::arc_ccw);
+    }
+  }
+}
+
+// The chamfer points are written at 0.1 um (Move::fine; at 1 um their short segments' directions
+// turn by up to 0.05 rad, and the planner reads them from the text), the other points at 1 um.
+// The program read back from its text, in both dialects, is the verified one: zero gouge by the
+// exact swept check of every move, never below the brute-force CL at a sample.
+TEST(RasterCorners, ProgramReadBackFromItsTextIsGougeFree) {
+  const Tool tool = test::make_tool(ToolKind::ball, 3.0);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    // The lattice on the 1 um grid, as a picture's is (origin 0, pitch 0.1): the writer rounds
+    // the other points' X and Y to 1 um, which moves them off an off-grid lattice's lines.
+    Heightfield f = noisy(40, 56, seed, 0.05);
+    f.origin_x_mm = f.origin_y_mm = 0.0;
+    auto op = raster_finish(f, tool,
+                            {.axis = RasterAxis::xy, .stepover_mm = 0.5, .corner_split_rad = 0.15});
+    ASSERT_TRUE(op) << op.error().to_string();
+    const auto fine =
+        std::count_if(op->moves.begin(), op->moves.end(), [](const Move& m) { return m.fine; });
+    EXPECT_GT(fine, 10);  // not vacuous: chamfers were made, and only they are fine
+    EXPECT_LT(fine, static_cast<std::ptrdiff_t>(op->moves.size()));
+    for (GcodeDialect dialect : {GcodeDialect::grbl, GcodeDialect::linuxcnc}) {
+      Toolpath tp;
+      tp.operations.push_back(*op);
+      auto text = write_gcode(tp, {.dialect = dialect});
+      ASSERT_TRUE(text) << text.error().to_string();
+      ReaderOptions reader;
+      reader.dialect = dialect;
+      auto back = read_gcode(*text, reader);
+      ASSERT_TRUE(back) << back.error().to_string();
+      Operation read;
+      read.tool = tool;
+      for (const auto& o : back->operations)
+        read.moves.insert(read.moves.end(), o.moves.begin(), o.moves.end());
+      ASSERT_GT(read.moves.size(), 2u);
+      const Quality q = quality(read, f);
+      EXPECT_LE(q.worst_gouge, 1e-6);
+      EXPECT_LE(q.worst_below, 1e-6);
+      EXPECT_GT(q.samples, 100);
     }
   }
 }

@@ -14,16 +14,16 @@ constexpr std::size_t kGrblMaxLine = 79;  // characters before '\n'
 
 class Writer {
  public:
-  Writer(const GcodeOptions& o) : o_(o), decimals_(o.dialect == GcodeDialect::grbl ? 3 : 4) {
-    scale_ = decimals_ == 3 ? 1000.0 : 10000.0;
-  }
+  Writer(const GcodeOptions& o)
+      : o_(o), unit_(o.dialect == GcodeDialect::grbl ? 1000.0 : 10000.0) {}
 
-  // Fixed-point value in units of 10^-decimals; Z rounds up (never deeper than asked). `linear`:
-  // a G0/G1 axis word, at 3 decimals (1 um) in both dialects — the shortest numbers at a
-  // resolution below any router's; arcs keep the dialect's decimals (LinuxCNC checks an arc's
-  // radii to 0.1 % of the radius).
-  long long fixed(double v, bool up, bool linear = false) const {
-    const double unit = linear ? 1000.0 : scale_;
+  // Fixed-point value in units of 10^-4 (scale_), at the resolution `unit` (1 / mm); Z rounds up
+  // (never deeper than asked). `linear`: a G0/G1 axis word, at 3 decimals (1 um) in both dialects
+  // — the shortest numbers at a resolution below any router's — or 4 (0.1 um) for a `fine` move;
+  // everything else at the dialect's decimals (GRBL 3, LinuxCNC 4: it checks an arc's radii to
+  // 0.1 % of the radius).
+  long long fixed(double v, bool up, bool linear = false, bool fine = false) const {
+    const double unit = linear ? (fine ? 10000.0 : 1000.0) : unit_;
     const double s = v * unit;
     const auto q = static_cast<long long>(up ? std::ceil(s - 1e-6) : std::llround(s));
     return q * static_cast<long long>(scale_ / unit);
@@ -69,15 +69,16 @@ class Writer {
   }
 
   Result<void> move(const Move& m);
-  void motion(std::string_view g, const Point3& p, std::optional<double> feed);
+  void motion(std::string_view g, const Point3& p, std::optional<double> feed, bool fine = false);
   void set_plane(Plane p);
   std::string take() { return std::move(out_); }
   void forget_motion() { last_g_.clear(); }
 
  private:
   const GcodeOptions& o_;
-  int decimals_;
-  double scale_ = 1000.0;
+  static constexpr int decimals_ = 4;    // of the fixed-point values (trailing zeros dropped)
+  static constexpr double scale_ = 1e4;  // fixed-point units per mm
+  double unit_;                          // the dialect's resolution, 1 / mm
   std::string out_;
   std::string last_g_;  // modal motion word in effect ("G0", "G1", ...)
   std::string words_;   // scratch: the words of the line being written, each after a space
@@ -98,8 +99,9 @@ void Writer::motion_line(std::string_view g) {
   }
 }
 
-void Writer::motion(std::string_view g, const Point3& p, std::optional<double> feed) {
-  const long long q[3] = {fixed(p.x, false, true), fixed(p.y, false, true), fixed(p.z, true, true)};
+void Writer::motion(std::string_view g, const Point3& p, std::optional<double> feed, bool fine) {
+  const long long q[3] = {fixed(p.x, false, true, fine), fixed(p.y, false, true, fine),
+                          fixed(p.z, true, true, fine)};
   words_.clear();
   const bool first_rapid = !have_ && g == "G0";
   if (first_rapid) {  // unknown start: climb (or descend) in Z alone, then move over
@@ -148,12 +150,12 @@ Result<void> Writer::move(const Move& m) {
                 "toolpath move with a non-finite or out-of-range coordinate, feed or dwell");
   switch (m.kind) {
     case MoveKind::rapid:
-      motion("G0", e, std::nullopt);
+      motion("G0", e, std::nullopt, m.fine);
       return {};
     case MoveKind::feed:
       if (!(m.feed_mm_per_min > 0) || !std::isfinite(m.feed_mm_per_min))
         return fail(ErrorCode::invalid_argument, "feed move without a positive feed rate");
-      motion("G1", e, m.feed_mm_per_min);
+      motion("G1", e, m.feed_mm_per_min, m.fine);
       return {};
     case MoveKind::arc_cw:
     case MoveKind::arc_ccw: {

@@ -25,6 +25,11 @@ void rotate_loop(Section& s, std::size_t k) {
   out.insert(out.end(), s.points.begin(), s.points.begin() + at + 1);
   s.points = std::move(out);
   if (!s.arcs.empty()) std::rotate(s.arcs.begin(), s.arcs.begin() + at, s.arcs.end());
+  if (!s.fine.empty()) {  // the repeated first point takes the new first point's flag
+    std::vector<bool> fine(s.fine.begin() + at, s.fine.end() - 1);
+    fine.insert(fine.end(), s.fine.begin(), s.fine.begin() + at + 1);
+    s.fine = std::move(fine);
+  }
 }
 
 // Least height z in [max(a.z, b.z), safe Z) at which the lifted link a -> (a, z) -> (b, z) -> b
@@ -55,6 +60,7 @@ std::optional<double> lifted_link_z(const Point3& a, const Point3& b, const Link
 void reverse_section(Section& s) {
   std::reverse(s.points.begin(), s.points.end());
   std::reverse(s.arcs.begin(), s.arcs.end());
+  std::reverse(s.fine.begin(), s.fine.end());
   for (auto& a : s.arcs)
     if (a.kind != MoveKind::feed)
       a.kind = a.kind == MoveKind::arc_cw ? MoveKind::arc_ccw : MoveKind::arc_cw;
@@ -182,6 +188,7 @@ std::vector<Move> link_sections(const std::vector<Section>& sections, const Link
     for (; k < s.points.size(); ++k) {
       const bool ramp = static_cast<int>(k) <= s.ramp_segments;
       Move m = feed(s.points[k], ramp ? options.plunge_mm_per_min : options.feed_mm_per_min);
+      m.fine = k < s.fine.size() && s.fine[k];
       if (k - 1 < s.arcs.size() && s.arcs[k - 1].kind != MoveKind::feed)
         m.kind = s.arcs[k - 1].kind, m.center = s.arcs[k - 1].center, m.plane = s.arcs[k - 1].plane;
       moves.push_back(m);

@@ -43,8 +43,9 @@ struct PassArcOptions {
 struct PassVertex {
   Point3 p;
   bool arc = false;
-  Point3 center;  // arcs: centre in the pass plane (y = the pass's y), on the 1 um grid
-  Point3 mid;     // arcs: the arc's point halfway (fixes its direction in any frame)
+  Point3 center;      // arcs: centre in the pass plane (y = the pass's y), on the 1 um grid
+  Point3 mid;         // arcs: the arc's point halfway (fixes its direction in any frame)
+  bool fine = false;  // p is on the 0.1 um grid and written there (Move::fine): split corners
 };
 
 // The refitted pass. `pts`: the verified polyline of one working-field row (y constant, x not

@@ -8,7 +8,7 @@ namespace basso::cam::detail {
 namespace {
 
 constexpr double kGougeTolMm = kPassGougeTolMm;
-constexpr double kGrid = 1e-3;  // the writer's G1 resolution, mm
+constexpr double kGrid = 1e-4;  // the writer's resolution of fine G1 words (Move::fine), mm
 // Shortest chamfer tried, mm: 0.02 -> 0.01 -> 0.005 -> 0.0025. A 2.5 um chamfer is coarse on the
 // 1 um grid, but still splits the turn (measured: less machine time than leaving it sharp).
 constexpr double kMinChamfer = 2e-3;
@@ -123,8 +123,8 @@ std::vector<PassVertex> split_pass_corners(std::span<const PassVertex> pass,
       out.push_back(pass[k]);
       continue;
     }
-    out.push_back({.p = c->t1});
-    out.push_back({.p = c->t2});
+    out.push_back({.p = c->t1, .fine = true});
+    out.push_back({.p = c->t2, .fine = true});
   }
   out.push_back(pass.back());
   return out;

@@ -206,10 +206,12 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
         {.min_turn_rad = (round + 1) * o.corner_split_rad, .tolerance_mm = o.tolerance_mm});
   const Plane plane = o.along_y ? Plane::yz : Plane::xz;
   const bool any_arc = std::any_of(fitted.begin(), fitted.end(), [](auto& v) { return v.arc; });
+  const bool any_fine = std::any_of(fitted.begin(), fitted.end(), [](auto& v) { return v.fine; });
   sec.points.reserve(fitted.size());
   for (std::size_t k = 0; k < fitted.size(); ++k) {
     const PassVertex& v = fitted[k];
     sec.points.push_back(real(v.p));
+    if (any_fine) sec.fine.push_back(v.fine);
     if (k == 0 || !any_arc) continue;
     SectionArc shape;
     if (v.arc) {

@@ -37,6 +37,9 @@ struct Move {
   double feed_mm_per_min = 0.0;  // feed, arcs
   double dwell_s = 0.0;          // dwell
   int source_line = 0;           // line in the G-code it was read from (0 = generated)
+  // G0/G1: the axis words at 0.1 um instead of the writer's 1 um (short segments whose direction
+  // the planner reads from the text: split pass corners). Default false.
+  bool fine = false;
 
   friend bool operator==(const Move&, const Move&) = default;
 };

@@ -31,6 +31,8 @@ struct Section {
   double clear_z_mm = 0.0;
   // Empty (every segment straight) or one per segment: arcs[k] shapes points[k] -> points[k + 1].
   std::vector<SectionArc> arcs;
+  // Empty (none) or one per point: points[k] is written at 0.1 um (Move::fine) when fine[k].
+  std::vector<bool> fine;
 };
 
 // The section cut end to start: points and segments reversed, arcs turning the other way.
