@@ -9,8 +9,8 @@ namespace {
 
 constexpr double kGougeTolMm = kPassGougeTolMm;
 constexpr double kGrid = 1e-4;  // the writer's resolution of fine G1 words (Move::fine), mm
-// Shortest chamfer tried, mm: 0.02 -> 0.01 -> 0.005 -> 0.0025. A 2.5 um chamfer is coarse on the
-// 1 um grid, but still splits the turn (measured: less machine time than leaving it sharp).
+// Shortest chamfer tried, mm: 0.02 -> 0.01 -> 0.005 -> 0.0025 (a 2.5 um chamfer still splits the
+// turn; measured: less machine time than leaving the corner sharp).
 constexpr double kMinChamfer = 2e-3;
 constexpr double kMaxShare = 0.45;  // of a segment one chamfer may take (two never overlap)
 constexpr double kMinDx = 0.2;      // |u.x| below this: a near-vertical step, left sharp
@@ -51,7 +51,8 @@ class Splitter {
       if (!ordered(c)) continue;
       if (excess(c.t1, c.t2) <= 0 && check_.clear(c.t1, c.t2)) return c;
       if (!may_move) continue;
-      // The chamfer moves by about (1 - t / l) of the vertex's move; 1 um more for the rounding.
+      // The chamfer moves by about (1 - t / l) of the vertex's move; one grid step more for the
+      // rounding.
       const double share = 1.0 - t / std::min(l1, l2);
       Point3 w = v;
       if (cross > 0) {  // valley: lowered by the chamfer's excess over the band
@@ -79,7 +80,7 @@ class Splitter {
   const PassCheck& check_;
   const CornerSplitOptions& o_;
 
-  // The point of segment a -> b (a.x < b.x) at x, on the 1 um grid: x to nearest, z rounded up.
+  // The point of segment a -> b (a.x < b.x) at x, on the 0.1 um grid: x to nearest, z rounded up.
   static Point3 on_grid(const Point3& a, const Point3& b, double x) {
     x = std::round(x / kGrid) * kGrid;
     const double z = a.z + (x - a.x) * (b.z - a.z) / (b.x - a.x);

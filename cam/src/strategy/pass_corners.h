@@ -9,17 +9,17 @@
 // between them the speed hardly changes (the chamfer is short), so the time lost at the corner
 // halves.
 //
-// Exactness. T1 = V - t u1 and T2 = V + t u2 are put on the 1 um grid (x to nearest, z rounded up)
-// so the writer emits them unchanged, and keep the pass a graph over x. The trimmed segments
-// P -> T1 and T2 -> Q then lie at or above the verified segments P -> V and V -> Q over the same x
-// (z linear between ends at or above them), and raising positions only raises the swept envelope,
-// so they stay gouge-free. The chamfer T1 -> T2 itself is verified by PassCheck::clear and
-// must stay at or below CL + tolerance at the samples it spans; one that fails is tried at half
-// the distance, down to 2.5 um. A valley chamfer that still leaves the band is tried with V lowered
-// by the excess (P -> V' and V' -> Q then verified by gouge_mm: the trimmed segments lie at or
-// above them), a hill chamfer that gouges with V raised by the gouge (P -> V' and V' -> Q lie above
-// the verified segments and are checked against the band's top); never two moved vertices in a
-// row, so every trimmed segment lies at or above a verified one.
+// Exactness. T1 = V - t u1 and T2 = V + t u2 are put on the 0.1 um grid (x to nearest, z rounded
+// up) and marked fine, so the writer emits them unchanged (Move::fine), and keep the pass a graph
+// over x. The trimmed segments P -> T1 and T2 -> Q then lie at or above the verified segments P ->
+// V and V -> Q over the same x (z linear between ends at or above them), and raising positions only
+// raises the swept envelope, so they stay gouge-free. The chamfer T1 -> T2 itself is verified by
+// PassCheck::clear and must stay at or below CL + tolerance at the samples it spans; one that fails
+// is tried at half the distance, down to 2.5 um. A valley chamfer that still leaves the band is
+// tried with V lowered by the excess (P -> V' and V' -> Q then verified by gouge_mm: the trimmed
+// segments lie at or above them), a hill chamfer that gouges with V raised by the gouge (P -> V'
+// and V' -> Q lie above the verified segments and are checked against the band's top); never two
+// moved vertices in a row, so every trimmed segment lies at or above a verified one.
 
 #include <span>
 #include <vector>
