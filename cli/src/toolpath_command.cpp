@@ -61,9 +61,9 @@ ArgParser toolpath_parser() {
               "raster: stock (default, whole field) or relief (only near the mask's part)")
       .option("dialect", "D", "grbl (default) or linuxcnc; overrides the spec's")
       .option("tolerance-mm", "T", "chord tolerance (default 0.01)")
-      .option(
-          "corner-split-rad", "R",
-          "raster: split pass corners turning more than R rad (faster junctions; default 0: off)")
+      .option("corner-split-rad", "R",
+              "raster: split pass corners turning more than R rad (faster GRBL junctions, no arcs; "
+              "0.15 suits $11 = 0.01; default 0: off)")
       .option("safe-z-mm", "Z", "retract height above the stock top (default 5)")
       .option("origin", "O", "X/Y zero: lower-left (default) or center")
       .option("z-zero", "Z", "Z zero: stock-top (default) or table (needs --stock-thickness-mm)")
