@@ -7,6 +7,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstdint>
 #endif
 
@@ -20,16 +21,16 @@ void keep_freed_memory() {
   // Grow the heap by its slack now and ask for transparent huge pages over it (what the tunable
   // glibc.malloc.hugetlb=1 does, which a running process cannot set): a fresh 2 MiB is then one
   // page fault instead of 512. Harmless where THP is off or the heap is not grown by brk.
-  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  char* const before = static_cast<char*>(sbrk(0));
+  // sbrk's error value. NOLINTNEXTLINE(performance-no-int-to-ptr)
+  if (before == reinterpret_cast<char*>(-1)) return;
   // Volatile, or the compiler may drop the pair. NOLINTNEXTLINE(cppcoreguidelines-no-malloc)
   void* volatile probe = std::malloc(1 << 20);
   std::free(probe);  // NOLINT(cppcoreguidelines-no-malloc): the heap keeps what it grew
-  const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  char* const after = static_cast<char*>(sbrk(0));
   const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const std::uintptr_t start = (before + page - 1) / page * page;
-  if (after > start)
-    madvise(reinterpret_cast<void*>(start), after - start,
-            MADV_HUGEPAGE);  // NOLINT(performance-no-int-to-ptr)
+  char* const start = before + (page - reinterpret_cast<std::uintptr_t>(before) % page) % page;
+  if (after > start) madvise(start, static_cast<std::size_t>(after - start), MADV_HUGEPAGE);
 #endif
 }
 
