@@ -2,8 +2,9 @@
 // Private: batched 1-D DCT-II / DCT-III along the rows of a row-major array, each computed with
 // an FFT of the same length (Makhoul 1980, "A fast cosine transform in one and two dimensions",
 // IEEE TASSP 28(1)), two real rows per complex FFT, on blocks of rows small enough to stay in
-// cache, split over worker threads. Used twice per direction (rows, then the transposed columns) for the 2-D
-// DCT of the Poisson solver: FFTW's own 2-D REDFT10 is several times slower (docs/performance.md).
+// cache, split over worker threads. Used twice per direction (rows, then the transposed columns)
+// for the 2-D DCT of the Poisson solver: FFTW's own 2-D REDFT10 is several times slower
+// (docs/performance.md).
 
 namespace basso::detail {
 
