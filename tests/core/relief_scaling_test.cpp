@@ -86,8 +86,9 @@ TEST(ReliefScaling, RobustScalingIsMonotoneInTheReconstructedRelief) {
 TEST(ReliefScaling, AlphaRatioChangesTheReliefWithTheKneeAndOnlyScalesWithoutIt) {
   // Thesis attenuation: α^(1−β) is one factor on every gradient, cancelled by the scaling —
   // heightmaps equal up to float rounding of the powers and the Poisson solve's FFTs, which its
-  // lowest modes amplify (measured 0.02–0.035 % of the depth; bound 0.05 %, 33 16-bit steps).
-  // With the knee (default) α decides which gradients are compressed, so the relief changes.
+  // lowest modes amplify: measured 0.035 % of the depth in the Release build (FMA) and 0.18 % in
+  // the sanitizer build (no FMA); bound 0.5 %. With the knee (default) α decides which gradients
+  // are compressed, so the relief changes: by at least 2 % (measured 3.6 %).
   const GrayImage image = dome_with_bumps(96, 96, true);
   auto worst_difference = [&](BasReliefOptions o, double a1, double a2) {
     o.alpha_ratio = a1;
@@ -99,7 +100,7 @@ TEST(ReliefScaling, AlphaRatioChangesTheReliefWithTheKneeAndOnlyScalesWithoutIt)
       worst = std::max(worst, double(std::fabs(h1.heights[i] - h2.heights[i])));
     return worst;
   };
-  EXPECT_LT(worst_difference(wang2011_options(), 0.01, 10.0), 5e-4 * 5.0);
+  EXPECT_LT(worst_difference(wang2011_options(), 0.01, 10.0), 5e-3 * 5.0);
   EXPECT_GT(worst_difference(BasReliefOptions{}, 0.1, 3.0), 0.02 * 5.0);
 }
 
