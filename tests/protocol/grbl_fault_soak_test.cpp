@@ -3,7 +3,8 @@
 // bursts split in two, a slow consumer for stretches — and an operator who feed-holds at random
 // moments and resumes after every hold and every rejected line. The simulator's executed record
 // must be the program minus exactly the rejected lines, in order, each line once: nothing lost,
-// nothing duplicated; every pause names the rejected line; nothing is sent while paused.
+// nothing duplicated; every rejected line is answered once with its code; every pause names the
+// rejected line; nothing is sent while paused.
 //
 // The faults after which a resume cannot be exact by design are not in the soak: an alarm or a
 // controller reset fails the job (position possibly lost), and a dropped link loses the oks in
@@ -91,7 +92,12 @@ TEST(GrblFaultSoak, HundredThousandLinesWithRandomFaultsAndResumesExactlyOnce) {
       if (rng() % 2 == 0) {  // the operator holds, then resumes
         ASSERT_TRUE(session.hold());
         std::this_thread::sleep_for(std::chrono::milliseconds(1 + rng() % 10));
-        ASSERT_TRUE(session.resume());
+        // A line rejected during the hold pauses the job on its error: handled above. (One
+        // rejected in the instant between this look and the resume is resumed with the hold, as
+        // an operator's resume would; the controller_errors check below still counts it.)
+        if (session.progress().state != StreamState::paused_error) {
+          ASSERT_TRUE(session.resume());
+        }
         ++holds;
       } else {  // the link changes: split reply bursts and a slow consumer, on or off
         sim::GrblFaults f = faults;
@@ -121,7 +127,17 @@ TEST(GrblFaultSoak, HundredThousandLinesWithRandomFaultsAndResumesExactlyOnce) {
       << "first difference at record entry " << first << ": "
       << (first < executed.size() ? executed[first] : "(end)") << " vs "
       << (first < expected.size() ? expected[first] : "(end)");
-  EXPECT_EQ(pauses, static_cast<int>(rejected.size()));
+  // Every rejected line answered once, in order, with its code; each seen as a pause (at most
+  // one rejected the instant a hold was resumed is resumed with it).
+  ASSERT_EQ(p.controller_errors.size(), rejected.size());
+  auto expected_error = rejected.begin();
+  for (const StreamFault& f : p.controller_errors) {
+    EXPECT_EQ(static_cast<int>(f.program_line), expected_error->first);
+    EXPECT_EQ(f.controller_code, expected_error->second);
+    ++expected_error;
+  }
+  EXPECT_LE(pauses, static_cast<int>(rejected.size()));
+  EXPECT_GE(pauses, static_cast<int>(rejected.size()) - 1);
   EXPECT_EQ(p.lines_acked, static_cast<std::size_t>(n));
   EXPECT_EQ(p.last_acked_source_line, program.lines.back().source_line);
   std::printf(
