@@ -32,6 +32,18 @@ void await(const std::atomic<std::uint32_t>& counter, Ready&& ready) {
   }
 }
 
+// work(index) with a serial current executor (no nested threads); its exception, if any, into
+// `error` unless that already holds one.
+void run_task(const std::function<void(int)>& work, int index, std::exception_ptr& error) {
+  static const SerialExecutor serial;
+  const ExecutorScope nested(serial);
+  try {
+    work(index);
+  } catch (...) {
+    if (!error) error = std::current_exception();
+  }
+}
+
 struct Worker {
   std::atomic<std::uint32_t> assigned{0};
   std::atomic<std::uint32_t> finished{0};
@@ -44,13 +56,7 @@ struct Worker {
     for (;;) {
       await(assigned, [&] { return assigned.load(std::memory_order_acquire) != done; });
       done = assigned.load(std::memory_order_acquire);
-      try {
-        static const SerialExecutor serial;
-        const ExecutorScope nested(serial);
-        (*work)(index);
-      } catch (...) {
-        error = std::current_exception();
-      }
+      run_task(*work, index, error);  // error is null: the owner cleared it
       finished.store(done, std::memory_order_release);
       finished.notify_one();
     }
@@ -124,18 +130,9 @@ void run_on_pool(int workers, const std::function<void(int)>& work) {
     w.assigned.notify_one();
   }
   std::exception_ptr error;
-  const auto run_here = [&](int index) {
-    try {
-      static const SerialExecutor serial;
-      const ExecutorScope nested(serial);
-      work(index);
-    } catch (...) {
-      if (!error) error = std::current_exception();
-    }
-  };
-  run_here(0);
+  run_task(work, 0, error);
   for (int index = static_cast<int>(helpers.size()) + 1; index < workers; ++index)
-    run_here(index);  // the pool is full: the rest here
+    run_task(work, index, error);  // the pool is full: the rest here
   for (std::size_t i = 0; i < helpers.size(); ++i) {
     Worker& w = *helpers[i];
     await(w.finished, [&] { return w.finished.load(std::memory_order_acquire) == tickets[i]; });
