@@ -46,6 +46,11 @@ double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& 
   return scan(a, b, ClearEnds::both);
 }
 
+bool GougeChecker::clear_between_clear_ends(const Point3& a, const Point3& b,
+                                            double tol_mm) const {
+  return scan(a, b, ClearEnds::both, nullptr, tol_mm) <= tol_mm;
+}
+
 double GougeChecker::gouge_from_clear_start_mm(const Point3& a, const Point3& b) const {
   return scan(a, b, ClearEnds::start);
 }
@@ -96,7 +101,7 @@ double GougeChecker::gouge_on_mm(const Point3& a, const Point3& b, bool clear_en
 }
 
 double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
-                          std::vector<FieldSample>* gouging) const {
+                          std::vector<FieldSample>* gouging, double decide_tol) const {
   const bool clear_ends = ends != ClearEnds::none;
   const Heightfield& f = *field_;
   const detail::CutterShape shape(tool_);
@@ -124,6 +129,13 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
     col_hi =
         std::min(c1, static_cast<int>(std::ceil((std::max(xa, xb) - f.origin_x_mm) / pitch)) + 1);
   }
+  // A ball moving along X (every raster pass move in its working field): gouge_scan_ball_x.cpp.
+  if (shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0)
+    return scan_ball_x(sweep, bx0, bx1,
+                       {.r0 = r0, .r1 = r1, .col_lo = col_lo, .col_hi = col_hi, .lo_a = lo_a,
+                        .hi_a = hi_a, .both_clear = ends == ClearEnds::both,
+                        .decide_tol = decide_tol},
+                       gouging);
   double worst = kNothing;
   const auto visit = [&](int r, int c, double fq) {
     const double qx = f.x_mm(c), qy = f.y_mm(r);
@@ -148,97 +160,19 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
     const double s1 = std::clamp(std::max(ta, tb) + rho, 0.0, sweep.length);
     return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
   };
-  // local_floor for a ball along X: the block's |across| is the row's, so its reach is rho.
-  const auto floor_along_x = [&](double xa, double xb, double rho) {
-    const double ta = (xa - sweep.x0) * sweep.ux, tb = (xb - sweep.x0) * sweep.ux;
-    const double reach = rho + 1e-6;
-    const double s0 = std::clamp(std::min(ta, tb) - reach, 0.0, sweep.length);
-    const double s1 = std::clamp(std::max(ta, tb) + reach, 0.0, sweep.length);
-    return sweep.z0 + sweep.slope * (sweep.slope > 0 ? s0 : s1);
-  };
-  // A ball moving along X (every raster pass move in its working field): across is the row's
-  // offset, so the row's reach rho and lowest conceivable height are hoisted out of the samples;
-  // the arithmetic per sample is height_below's, in the same order (the same values).
-  const bool ball_along_x = shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0;
-  // The parabola bound of a ball along X (gouge_check.h): at a sample at along t, across p,
-  // swept >= z(t) + quad(p), z(t) = z0 + slope t extended linearly; kept only 1e-9 mm clear of
-  // f, far above the kernel's rounding, so a skipped sample is one the kernel finds uncut too.
-  const double quad_slope = 0.5 * sweep.slope * sweep.slope * shape.radius;
-  const auto quad = [&](double p_sq) { return p_sq / (2.0 * shape.radius) - quad_slope - 1e-9; };
-  const auto visit_row_x = [&](int r, int k0, int k1, double p, double rho) {
-    const double p_sq = p * p, floor = sweep.z_low + shape.radius - rho;
-    const double w_free = sweep.ball_factor * rho, z_quad = sweep.z0 + quad(p_sq);
-    constexpr double eps = 1e-9;
-    for (int c = k0; c <= k1; ++c) {
-      const bool in = r >= 0 && r < f.rows && c >= 0 && c < f.cols;
-      if (!in && !stock_top) continue;
-      const double fq = (in ? f.at(r, c) : 0.0) + s;
-      if (floor >= fq) continue;  // height_below's early exit: it cannot come below fq here
-      const double t = (f.x_mm(c) - sweep.x0) * sweep.ux;
-      if (z_quad + sweep.slope * t >= fq) continue;  // the parabola bound
-      if (t <= lo_a || t >= hi_a) continue;
-      const double lo = std::max(-t, -rho);
-      double hi = std::min(sweep.length - t, rho);
-      if (lo > hi + eps) continue;
-      hi = std::max(lo, hi);
-      const double w = std::clamp(w_free, lo, hi);
-      const double r_sq = w * w + p_sq;
-      const double z = sweep.z0 + sweep.slope * (t + w) + shape.radius -
-                       std::sqrt(std::max(0.0, shape.radius_sq - r_sq));
-      if (z < fq) {
-        worst = std::max(worst, fq - z);
-        if (gouging) gouging->push_back({r, c});
-      }
-    }
-  };
-  // Rows ra..rb of one tile (inside the field) of a ball along X, all at once: the tile's maximum
-  // against the lower bounds at the least |across| of its rows (gouge_check.h).
-  const auto tile_clear = [&](int tile, int ra, int rb) {
-    if (stock_top && (col_lo < 0 || col_hi >= f.cols)) return false;  // lattice points outside
-    const int k0 = std::max(col_lo, 0), k1 = std::min(col_hi, f.cols - 1);
-    if (k0 > k1) return true;  // no sample of the field in the window
-    const double pa = f.y_mm(ra) - sweep.y0, pb = f.y_mm(rb) - sweep.y0;
-    const double p = pa <= 0 && pb >= 0 ? 0.0 : std::min(std::abs(pa), std::abs(pb));
-    if (p > R + 1e-6) return true;  // out of reach
-    float top = -1e30f;
-    for (int blk = k0 / kBlock; blk <= k1 / kBlock; ++blk)
-      top = std::max(top, tile_max_[static_cast<std::size_t>(tile) * blocks_per_row_ + blk]);
-    const double ta = (f.x_mm(k0) - sweep.x0) * sweep.ux, tb = (f.x_mm(k1) - sweep.x0) * sweep.ux;
-    const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
-    const double lowest_end = sweep.z_low + shape.h(std::min(p, R)) - 1e-9;
-    const double parabola = sweep.z0 + sweep.slope * t_low + quad(p * p);
-    return top + s <= std::max(lowest_end, parabola);
-  };
   for (int r = r0; r <= r1; ++r) {
-    if (ball_along_x && r >= 0 && r < f.rows && (r == r0 || r % kTileRows == 0)) {
-      const int tile = r / kTileRows;
-      const int rb = std::min({r1, f.rows - 1, tile * kTileRows + kTileRows - 1});
-      if (tile_clear(tile, r, rb)) {
-        r = rb;
-        continue;
-      }
-    }
     const bool row_in = r >= 0 && r < f.rows;
     if (!row_in && !stock_top) continue;
     const double y = f.y_mm(r);
-    double row_p = 0.0, row_rho = 0.0;
-    if (ball_along_x) {
-      row_p = (y - sweep.y0) * sweep.ux;
-      const double rho_sq = shape.radius_sq - row_p * row_p;
-      if (rho_sq < -1e-9) continue;  // no sample of the row is within reach
-      row_rho = std::sqrt(std::max(0.0, rho_sq));
-    }
     for (int blk = static_cast<int>(std::floor(static_cast<double>(col_lo) / kBlock));
          blk * kBlock <= col_hi; ++blk) {
       const int k0 = std::max(col_lo, blk * kBlock),
                 k1 = std::min(col_hi, blk * kBlock + kBlock - 1);
       // Lower bound of the swept envelope over the block's samples: lowest end + h(least distance).
-      // Along X, a block over the move's x range is at the row's distance: h_d = R - rho there.
       const double xk0 = f.x_mm(k0), xk1 = f.x_mm(k1);
-      const bool over = ball_along_x && xk0 <= bx1 && bx0 <= xk1;
-      const double d = over ? std::abs(y - by0) : box_distance(bx0, bx1, by0, by1, xk0, xk1, y, y);
+      const double d = box_distance(bx0, bx1, by0, by1, xk0, xk1, y, y);
       if (d > R + 1e-6) continue;
-      const double h_d = over ? shape.radius - row_rho : shape.h(std::min(d, R));
+      const double h_d = shape.h(std::min(d, R));
       const bool block_in = row_in && blk >= 0 && blk < blocks_per_row_;
       const bool has_outside = !row_in || k0 < 0 || k1 >= f.cols;
       double top = -1e30;
@@ -247,17 +181,7 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
       // Nothing here can be touched: first the move's lowest end, then (only for blocks that
       // pass that cheap test) the lowest tip within reach of the block.
       if (top + s <= sweep.z_low + h_d - 1e-9) continue;
-      if (top + s <=
-          (ball_along_x ? floor_along_x(xk0, xk1, row_rho) : local_floor(xk0, xk1, y)) + h_d - 1e-9)
-        continue;
-      if (ball_along_x) {
-        // The parabola bound at the block's lowest z(t) (z is linear along the move).
-        const double ta = (xk0 - sweep.x0) * sweep.ux, tb = (xk1 - sweep.x0) * sweep.ux;
-        const double t_low = sweep.slope > 0 ? std::min(ta, tb) : std::max(ta, tb);
-        if (top + s <= sweep.z0 + sweep.slope * t_low + quad(row_p * row_p)) continue;
-        visit_row_x(r, k0, k1, row_p, row_rho);
-        continue;
-      }
+      if (top + s <= local_floor(xk0, xk1, y) + h_d - 1e-9) continue;
       for (int c = k0; c <= k1; ++c) {
         const bool in = row_in && c >= 0 && c < f.cols;
         if (!in && !stock_top) continue;

@@ -49,7 +49,7 @@ class PassCheck {
   }
   // gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm (a and b gouge-free positions).
   bool clear_between_clear_ends(const Point3& a, const Point3& b) const {
-    return line_.proves_clear(a, b) || check_->gouge_between_clear_ends_mm(a, b) <= kPassGougeTolMm;
+    return line_.proves_clear(a, b) || check_->clear_between_clear_ends(a, b, kPassGougeTolMm);
   }
   // gouge_from_clear_start_mm(a, b) <= kPassGougeTolMm (a a gouge-free position).
   bool clear_from_clear_start(const Point3& a, const Point3& b) const {

@@ -164,8 +164,7 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
       const double z0 = a.z + slope * (k - a.index), z1 = a.z + slope * (k + 1 - a.index);
       steps_clear = std::min(z0, z1) >= std::max<double>(cl_line[k], cl_line[k + 1]);
     }
-    return steps_clear ||
-           scan.gouge_between_clear_ends_mm(at(a.index, a.z), at(b.index, b.z)) <= kGougeTolMm;
+    return steps_clear || scan.clear_between_clear_ends(at(a.index, a.z), at(b.index, b.z), kGougeTolMm);
   };
   std::vector<Point3> pts;  // working-field coordinates
   pts.reserve(kept.size());
@@ -334,7 +333,7 @@ Result<PassGroup> raster_pass_group(const Heightfield& field, const Tool& tool,
     const double fa = along_y ? a.y : a.x, fb = along_y ? b.y : b.x;
     if (std::abs(fa - fb) > 1e-9) return false;
     if (std::abs(fa - fixed_lo) >= 1e-9 && std::abs(fa - fixed_hi) >= 1e-9) return false;
-    return field_check->gouge_between_clear_ends_mm(a, b) <= kGougeTolMm;
+    return field_check->clear_between_clear_ends(a, b, kGougeTolMm);
   };
   return group;
 }

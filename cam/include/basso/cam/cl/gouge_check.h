@@ -30,6 +30,11 @@
 
 namespace basso::cam {
 
+namespace detail {
+struct CutterShape;
+struct SegmentSweep;
+}  // namespace detail
+
 struct GougeCheckOptions {
   // What lies beyond the field: stock_top = lattice points outside the field are material at z = 0;
   // open_air = nothing there. Default open_air.
@@ -61,6 +66,15 @@ class GougeChecker {
   // for a ball (h'(r) >= r / R) also beyond the upper end by more than slope * R.
   double gouge_between_clear_ends_mm(const Point3& a, const Point3& b) const;
 
+  // gouge_between_clear_ends_mm(a, b) <= tol_mm, the same answer, for ends that are gouge-free
+  // positions up to tol_mm (as every raster pass vertex is: at or above its float CL, or on a
+  // verified move). A ball moving along X is mostly decided without the scan: a sample whose
+  // lowest swept point is at an end is swept by the tool standing there (clear); at every other
+  // sample the swept height is the free minimum z(t) + R - sqrt(1 + m^2) rho exactly, so the move
+  // is clear when those samples clear it, and not when one of them is cut deeper than tol_mm
+  // (that sample's kernel value, which the scan would find too); otherwise the scan decides.
+  bool clear_between_clear_ends(const Point3& a, const Point3& b, double tol_mm) const;
+
   // The same value for a move whose start a is known to be a gouge-free position (b need not be:
   // the end of an arc's check chord whose predecessor passed): only the start's half of the
   // window above bounds the samples visited.
@@ -90,8 +104,21 @@ class GougeChecker {
   static constexpr int kBlock = 16;
   static constexpr int kTileRows = 4;
   enum class ClearEnds { none, start, both };  // which ends are known gouge-free
+  // decide_tol >= 0: only whether the value is <= decide_tol matters (any value on its side may
+  // be returned: clear_between_clear_ends).
   double scan(const Point3& a, const Point3& b, ClearEnds ends,
-              std::vector<FieldSample>* gouging = nullptr) const;
+              std::vector<FieldSample>* gouging = nullptr, double decide_tol = -1.0) const;
+  // The part of scan for a ball moving along X (gouge_scan_ball_x.cpp): rows r0..r1, columns
+  // col_lo..col_hi, along window (lo_a, hi_a); both_clear: both ends are gouge-free positions;
+  // decide_tol as scan's.
+  struct Window {
+    int r0 = 0, r1 = -1, col_lo = 0, col_hi = -1;
+    double lo_a = 0, hi_a = 0;
+    bool both_clear = false;
+    double decide_tol = -1.0;
+  };
+  double scan_ball_x(const detail::SegmentSweep& sweep, double bx0, double bx1, const Window& win,
+                     std::vector<FieldSample>* gouging) const;
 };
 
 // One move: GougeChecker(field, tool).gouge_mm(a, b) (builds the block maxima each call).
