@@ -51,6 +51,10 @@ bool GougeChecker::clear_between_clear_ends(const Point3& a, const Point3& b,
   return scan(a, b, ClearEnds::both, nullptr, tol_mm) <= tol_mm;
 }
 
+bool GougeChecker::clear_from_clear_start(const Point3& a, const Point3& b, double tol_mm) const {
+  return scan(a, b, ClearEnds::start, nullptr, tol_mm) <= tol_mm;
+}
+
 double GougeChecker::gouge_from_clear_start_mm(const Point3& a, const Point3& b) const {
   return scan(a, b, ClearEnds::start);
 }
@@ -133,7 +137,8 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
   if (shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0)
     return scan_ball_x(sweep, bx0, bx1,
                        {.r0 = r0, .r1 = r1, .col_lo = col_lo, .col_hi = col_hi, .lo_a = lo_a,
-                        .hi_a = hi_a, .both_clear = ends == ClearEnds::both,
+                        .hi_a = hi_a, .start_clear = clear_ends,
+                        .end_clear = ends == ClearEnds::both,
                         .decide_tol = decide_tol},
                        gouging);
   double worst = kNothing;

@@ -94,14 +94,22 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
     std::array<const float*, kMaxRows> rows;     // NOLINT(cppcoreguidelines-pro-type-member-init)
     std::array<int, kMaxRows> row_of;            // NOLINT(cppcoreguidelines-pro-type-member-init)
     std::array<double, kMaxRows> k_rho, lo, hi;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+    const double lift = R - s - kSpare, rhs_min = z_lowest(c0, c1) + lift;
     int n = 0;
     for (int r = std::max(win.r0, 0); r <= std::min(win.r1, f.rows - 1); ++r) {
       const double p = (f.y_mm(r) - sweep.y0) * sweep.ux, rho_sq = shape.radius_sq - p * p;
       if (rho_sq < -1e-9) continue;  // out of reach (the kernel's test)
-      if (n == kMaxRows) return {-2, 0};
       const double rho = std::sqrt(std::max(0.0, rho_sq)), w = sweep.ball_factor * rho;
+      // A row whose block maxima clear the lowest right side holds everywhere.
+      float top = -1e30f;
+      for (int blk = c0 / kBlock; blk <= c1 / kBlock; ++blk)
+        top = std::max(top, block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + blk]);
+      if (top + tilt * rho <= rhs_min) continue;
+      if (n == kMaxRows) return {-2, 0};
       rows[n] = &f.heights[f.index(r, 0)], row_of[n] = r;
-      lo[n] = -w - kSpare, hi[n] = sweep.length - w + kSpare;  // t + w on the move, widened
+      // t + w* on the move, widened; unbounded beyond an end not known clear.
+      lo[n] = win.start_clear ? -w - kSpare : -1e300;
+      hi[n] = win.end_clear ? sweep.length - w + kSpare : 1e300;
       k_rho[n++] = tilt * rho;
     }
     const auto miss = detail::free_bound_miss({.rows = rows.data(),
@@ -115,7 +123,7 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
                                                .ux = sweep.ux,
                                                .z0 = sweep.z0,
                                                .slope = m,
-                                               .lift = R - s - kSpare},
+                                               .lift = lift},
                                               c0, c1);
     return miss.col < 0 ? std::pair{-1, 0} : std::pair{row_of[miss.row], miss.col};
   };
@@ -129,14 +137,18 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
     if (rho_sq < -1e-9) return 0.0;
     return ball_x_cut(sweep, t, p, std::sqrt(std::max(0.0, rho_sq)), f.at(r, c) + s);
   };
-  if (win.both_clear && !gouging && win.decide_tol >= 0) {
-    // Both ends gouge-free (up to decide_tol): a sample whose minimiser is clamped to an end is
-    // swept by the tool standing there, so it is clear; every other sample is swept exactly at
-    // the free minimum. So the move is clear when those clear it (0 is on the right side), and it
-    // is not when the first that does not is cut deeper than decide_tol (the scan finds it too).
-    const double reach = std::abs(sweep.ball_factor) * R + 1e-6;  // the largest |w*|, widened
-    const int c0 = static_cast<int>(std::floor((bx0 - reach - f.origin_x_mm) / f.pitch_mm)) - 1;
-    const int c1 = static_cast<int>(std::ceil((bx1 + reach - f.origin_x_mm) / f.pitch_mm)) + 1;
+  if (win.start_clear && !gouging && win.decide_tol >= 0) {
+    // Clear ends (up to decide_tol): a sample whose minimiser is clamped to a clear end is swept
+    // by the tool standing there, so it is clear; every other sample is swept at or above the
+    // free minimum, exactly where the minimiser lies on the move. So the move is clear when those
+    // clear it (0 is on the right side), and it is not when the first that does not is cut
+    // deeper than decide_tol (its kernel value: the scan finds it too).
+    const double near = std::abs(sweep.ball_factor) * R + 1e-6;  // the largest |w*|, widened
+    const double t_min = -near, t_max = sweep.length + (win.end_clear ? near : R + 1e-6);
+    const double xa = sweep.x0 + sweep.ux * (sweep.ux > 0 ? t_min : t_max);
+    const double xb = sweep.x0 + sweep.ux * (sweep.ux > 0 ? t_max : t_min);
+    const int c0 = static_cast<int>(std::floor((xa - f.origin_x_mm) / f.pitch_mm)) - 1;
+    const int c1 = static_cast<int>(std::ceil((xb - f.origin_x_mm) / f.pitch_mm)) + 1;
     if (!(stock_top && (c0 < 0 || c1 >= f.cols))) {
       const auto [r, c] = free_bound_miss(std::max(c0, 0), std::min(c1, f.cols - 1), true);
       if (r == -1) return 0.0;
