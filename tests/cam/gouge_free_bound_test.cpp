@@ -1,12 +1,12 @@
-// The free-minimum decisions of GougeChecker (a ball moving along X: clear_between_clear_ends,
-// clear_from_clear_start) and its ball-along-X scan against a brute-force scan of every lattice
+// The free-minimum decision of GougeChecker (a ball moving along X: clear_between_clear_ends)
+// and its ball-along-X scan against a brute-force scan of every lattice
 // point, on photograph-like fields, with both borders and an allowance; and the AVX2 helpers
 // against their one-at-a-time versions.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iterator>
 #include <cstdint>
+#include <iterator>
 #include <random>
 #include <set>
 #include <utility>
@@ -70,7 +70,8 @@ std::vector<Setup> setups() {
     for (const double d : {1.0, 3.0, 6.0})
       for (const BorderMode border : {BorderMode::open_air, BorderMode::stock_top})
         for (const double allowance : {0.0, 0.2})
-          out.push_back({noisy_relief(48, 90, ++seed, noise), make_tool(ToolKind::ball, d),
+          out.push_back({noisy_relief(48, 90, ++seed, noise),
+                         make_tool(ToolKind::ball, d),
                          {.border = border, .stock_to_leave_mm = allowance}});
   return out;
 }
@@ -117,46 +118,6 @@ TEST(GougeFreeBound, ClearBetweenClearEndsDecidesAsTheBruteForceScan) {
   }
   EXPECT_GT(clear, 100);
   EXPECT_GT(cut, 100);
-}
-
-// Chords from a CL position to any point along X (the arcs' check chords: only the start is
-// gouge-free), above or below the CL: the decision equals the brute force's.
-TEST(GougeFreeBound, ClearFromClearStartDecidesAsTheBruteForceScan) {
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> u(0, 1);
-  int clear = 0, cut = 0;
-  for (const auto& [field, tool, options] : setups()) {
-    const GougeChecker check(field, tool, options);
-    const ClMapOptions cl_options{.border = options.border,
-                                  .stock_to_leave_mm = options.stock_to_leave_mm};
-    for (int trial = 0; trial < 25; ++trial) {
-      const int row = static_cast<int>(u(rng) * field.rows);
-      const auto cl = cutter_location_row(field, tool, row, cl_options);
-      ASSERT_TRUE(cl.has_value());
-      const int c0 = static_cast<int>(u(rng) * (field.cols - 1));
-      const Point3 a{field.x_mm(c0), field.y_mm(row), (*cl)[c0] + (trial % 2 ? 0.01 * u(rng) : 0)};
-      const double x1 = std::clamp(a.x + (u(rng) - 0.5) * (trial % 3 == 0 ? 8.0 : 1.0),
-                                   field.origin_x_mm, field.x_mm(field.cols - 1));
-      const int near = std::clamp(static_cast<int>((x1 - field.origin_x_mm) / field.pitch_mm), 0,
-                                  field.cols - 1);
-      const Point3 b{x1, a.y, (*cl)[near] + 0.06 * u(rng) - 0.05};
-      const double brute = brute_scan(field, tool, options, a, b).gouge;
-      const double start = brute_scan(field, tool, options, a, a).gouge;
-      ASSERT_LE(start, 3e-7);
-      for (const double tol : {3e-7, 5e-3}) {
-        const bool decided = check.clear_from_clear_start(a, b, tol);
-        EXPECT_EQ(decided, check.gouge_from_clear_start_mm(a, b) <= tol)
-            << tool.name << " trial " << trial << " brute " << brute << " tol " << tol;
-        if (decided)
-          EXPECT_LE(brute, tol + start) << tool.name << " trial " << trial;
-        else
-          EXPECT_GT(brute, tol) << tool.name << " trial " << trial;
-      }
-      (brute <= 3e-7 ? clear : cut) += 1;
-    }
-  }
-  EXPECT_GT(clear, 50);
-  EXPECT_GT(cut, 50);
 }
 
 // Any move along X (short and long, on a lattice row or between rows, any heights): the value and

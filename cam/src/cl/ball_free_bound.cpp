@@ -35,8 +35,8 @@ __attribute__((target("avx2"))) FreeBoundMiss miss_avx2(const FreeBoundColumns& 
     const __m256d rhs = _mm256_add_pd(_mm256_add_pd(z0, _mm256_mul_pd(slope, t)), lift);
     __m256d bad = _mm256_setzero_pd();
     for (int j = 0; j < b.n_rows; ++j) {
-      const __m256d v = _mm256_add_pd(_mm256_cvtps_pd(_mm_loadu_ps(b.rows[j] + c)),
-                                      _mm256_set1_pd(b.k_rho[j]));
+      const __m256d v =
+          _mm256_add_pd(_mm256_cvtps_pd(_mm_loadu_ps(b.rows[j] + c)), _mm256_set1_pd(b.k_rho[j]));
       __m256d fails = _mm256_cmp_pd(v, rhs, _CMP_NLE_UQ);  // not v <= rhs (NaN fails)
       if (b.t_lo) {
         const __m256d in = _mm256_and_pd(_mm256_cmp_pd(t, _mm256_set1_pd(b.t_lo[j]), _CMP_GE_OQ),

@@ -17,7 +17,7 @@ inline bool candidate(const BallRowFilter& f, float height, int c) {
 // Four samples per step with the same operations (no FMA: the target is AVX2 only, so nothing is
 // contracted); ordered comparisons are false for NaN, as the scalar ones.
 __attribute__((target("avx2"))) std::uint32_t candidates_avx2(const BallRowFilter& f,
-                                                               const float* row, int k0, int n) {
+                                                              const float* row, int k0, int n) {
   const __m256d stock = _mm256_set1_pd(f.stock), floor = _mm256_set1_pd(f.floor);
   const __m256d origin = _mm256_set1_pd(f.origin_x), pitch = _mm256_set1_pd(f.pitch);
   const __m256d x0 = _mm256_set1_pd(f.x0), ux = _mm256_set1_pd(f.ux);

@@ -29,6 +29,12 @@ GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
       float& m = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + c / kBlock];
       m = std::max(m, field.at(r, c));
     }
+  if (tool.kind == ToolKind::ball) {
+    const double R = tool.radius_mm();
+    for (int k = 0; (k * field.pitch_mm) * (k * field.pitch_mm) <= R * R + 1e-6; ++k)
+      ball_rho_.push_back(
+          std::sqrt(std::max(0.0, R * R - (k * field.pitch_mm) * (k * field.pitch_mm))) + 1e-7);
+  }
   const int tiles = (field.rows + kTileRows - 1) / kTileRows;
   tile_max_.assign(static_cast<std::size_t>(tiles) * blocks_per_row_, -1e30f);
   for (int r = 0; r < field.rows; ++r)
@@ -46,13 +52,8 @@ double GougeChecker::gouge_between_clear_ends_mm(const Point3& a, const Point3& 
   return scan(a, b, ClearEnds::both);
 }
 
-bool GougeChecker::clear_between_clear_ends(const Point3& a, const Point3& b,
-                                            double tol_mm) const {
+bool GougeChecker::clear_between_clear_ends(const Point3& a, const Point3& b, double tol_mm) const {
   return scan(a, b, ClearEnds::both, nullptr, tol_mm) <= tol_mm;
-}
-
-bool GougeChecker::clear_from_clear_start(const Point3& a, const Point3& b, double tol_mm) const {
-  return scan(a, b, ClearEnds::start, nullptr, tol_mm) <= tol_mm;
 }
 
 double GougeChecker::gouge_from_clear_start_mm(const Point3& a, const Point3& b) const {
@@ -136,9 +137,13 @@ double GougeChecker::scan(const Point3& a, const Point3& b, ClearEnds ends,
   // A ball moving along X (every raster pass move in its working field): gouge_scan_ball_x.cpp.
   if (shape.kind == ToolKind::ball && !sweep.vertical && sweep.uy == 0.0)
     return scan_ball_x(sweep, bx0, bx1,
-                       {.r0 = r0, .r1 = r1, .col_lo = col_lo, .col_hi = col_hi, .lo_a = lo_a,
-                        .hi_a = hi_a, .start_clear = clear_ends,
-                        .end_clear = ends == ClearEnds::both,
+                       {.r0 = r0,
+                        .r1 = r1,
+                        .col_lo = col_lo,
+                        .col_hi = col_hi,
+                        .lo_a = lo_a,
+                        .hi_a = hi_a,
+                        .both_clear = ends == ClearEnds::both,
                         .decide_tol = decide_tol},
                        gouging);
   double worst = kNothing;

@@ -76,7 +76,7 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
   const detail::CutterShape& shape = *sweep.shape;
   const double R = shape.radius, s = options_.stock_to_leave_mm, m = sweep.slope;
   const bool stock_top = options_.border == BorderMode::stock_top;
-  const double tilt = std::sqrt(1.0 + m * m);
+  const double tilt = std::sqrt(1.0 + m * m), inv_pitch = 1.0 / f.pitch_mm;
   const auto free_offset = [&](double rho) { return R - tilt * rho; };  // swept >= z(t) + this
   // z(t) at the block's end where it is lowest (z is linear along the move).
   const auto z_lowest = [&](int k0, int k1) {
@@ -94,23 +94,29 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
     std::array<const float*, kMaxRows> rows;     // NOLINT(cppcoreguidelines-pro-type-member-init)
     std::array<int, kMaxRows> row_of;            // NOLINT(cppcoreguidelines-pro-type-member-init)
     std::array<double, kMaxRows> k_rho, lo, hi;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-    const double lift = R - s - kSpare, rhs_min = z_lowest(c0, c1) + lift;
+    const double lift = R - s - kSpare;
     int n = 0;
-    for (int r = std::max(win.r0, 0); r <= std::min(win.r1, f.rows - 1); ++r) {
-      const double p = (f.y_mm(r) - sweep.y0) * sweep.ux, rho_sq = shape.radius_sq - p * p;
-      if (rho_sq < -1e-9) continue;  // out of reach (the kernel's test)
-      const double rho = std::sqrt(std::max(0.0, rho_sq)), w = sweep.ball_factor * rho;
-      // A row whose block maxima clear the lowest right side holds everywhere.
-      float top = -1e30f;
-      for (int blk = c0 / kBlock; blk <= c1 / kBlock; ++blk)
-        top = std::max(top, block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + blk]);
-      if (top + tilt * rho <= rhs_min) continue;
-      if (n == kMaxRows) return {-2, 0};
+    const auto add = [&](int r, double rho, double widen) {
+      const double w = sweep.ball_factor * rho;
       rows[n] = &f.heights[f.index(r, 0)], row_of[n] = r;
-      // t + w* on the move, widened; unbounded beyond an end not known clear.
-      lo[n] = win.start_clear ? -w - kSpare : -1e300;
-      hi[n] = win.end_clear ? sweep.length - w + kSpare : 1e300;
+      lo[n] = -w - widen, hi[n] = sweep.length - w + widen;  // t + w* on the move, widened
       k_rho[n++] = tilt * rho;
+    };
+    const int line = static_cast<int>(std::lround((sweep.y0 - f.origin_y_mm) / f.pitch_mm));
+    const int reach = static_cast<int>(ball_rho_.size()) - 1;
+    if (f.y_mm(line) == sweep.y0 && reach >= 0 && 2 * reach + 1 <= kMaxRows) {
+      // On a lattice row (every pass move): rho from the table, rounded up by 1e-7 (an upper
+      // bound of the kernel's, whose across differs from k pitch by rounding), every row the
+      // kernel could reach included, the along range widened to match.
+      for (int r = std::max(line - reach, 0); r <= std::min(line + reach, f.rows - 1); ++r)
+        add(r, ball_rho_[static_cast<std::size_t>(std::abs(r - line))], 1e-6);
+    } else {
+      for (int r = std::max(win.r0, 0); r <= std::min(win.r1, f.rows - 1); ++r) {
+        const double p = (f.y_mm(r) - sweep.y0) * sweep.ux, rho_sq = shape.radius_sq - p * p;
+        if (rho_sq < -1e-9) continue;  // out of reach (the kernel's test)
+        if (n == kMaxRows) return {-2, 0};
+        add(r, std::sqrt(std::max(0.0, rho_sq)), kSpare);
+      }
     }
     const auto miss = detail::free_bound_miss({.rows = rows.data(),
                                                .k_rho = k_rho.data(),
@@ -137,18 +143,15 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
     if (rho_sq < -1e-9) return 0.0;
     return ball_x_cut(sweep, t, p, std::sqrt(std::max(0.0, rho_sq)), f.at(r, c) + s);
   };
-  if (win.start_clear && !gouging && win.decide_tol >= 0) {
-    // Clear ends (up to decide_tol): a sample whose minimiser is clamped to a clear end is swept
-    // by the tool standing there, so it is clear; every other sample is swept at or above the
-    // free minimum, exactly where the minimiser lies on the move. So the move is clear when those
-    // clear it (0 is on the right side), and it is not when the first that does not is cut
-    // deeper than decide_tol (its kernel value: the scan finds it too).
+  if (win.both_clear && !gouging && win.decide_tol >= 0) {
+    // Both ends gouge-free (up to decide_tol): a sample whose minimiser is clamped to an end is
+    // swept by the tool standing there, so it is clear; every other sample is swept exactly at
+    // the free minimum. So the move is clear when those clear it (0 is on the right side), and it
+    // is not when the first that does not is cut deeper than decide_tol (its kernel value: the
+    // scan finds it too).
     const double near = std::abs(sweep.ball_factor) * R + 1e-6;  // the largest |w*|, widened
-    const double t_min = -near, t_max = sweep.length + (win.end_clear ? near : R + 1e-6);
-    const double xa = sweep.x0 + sweep.ux * (sweep.ux > 0 ? t_min : t_max);
-    const double xb = sweep.x0 + sweep.ux * (sweep.ux > 0 ? t_max : t_min);
-    const int c0 = static_cast<int>(std::floor((xa - f.origin_x_mm) / f.pitch_mm)) - 1;
-    const int c1 = static_cast<int>(std::ceil((xb - f.origin_x_mm) / f.pitch_mm)) + 1;
+    const int c0 = static_cast<int>(std::floor((bx0 - near - f.origin_x_mm) / f.pitch_mm)) - 1;
+    const int c1 = static_cast<int>(std::ceil((bx1 + near - f.origin_x_mm) / f.pitch_mm)) + 1;
     if (!(stock_top && (c0 < 0 || c1 >= f.cols))) {
       const auto [r, c] = free_bound_miss(std::max(c0, 0), std::min(c1, f.cols - 1), true);
       if (r == -1) return 0.0;
@@ -242,11 +245,11 @@ double GougeChecker::scan_ball_x(const detail::SegmentSweep& sweep, double bx0, 
       const double rho = std::sqrt(std::max(0.0, rho_sq));
       const double floor = sweep.z_low + R - rho, offset = free_offset(rho);
       // The row's samples within reach lie within rho of the move's x range.
-      const double pitch = f.pitch_mm;
-      const int kr0 = std::max(
-          col_lo, static_cast<int>(std::floor((bx0 - rho - f.origin_x_mm) / pitch)) - 1);
-      const int kr1 = std::min(
-          col_hi, static_cast<int>(std::ceil((bx1 + rho - f.origin_x_mm) / pitch)) + 1);
+      // (Truncated, two columns to spare either way: no floor, no division per row.)
+      const int kr0 =
+          std::max(col_lo, static_cast<int>((bx0 - rho - f.origin_x_mm) * inv_pitch) - 2);
+      const int kr1 =
+          std::min(col_hi, static_cast<int>((bx1 + rho - f.origin_x_mm) * inv_pitch) + 2);
       const bool tile_rows = r <= tile_last_row;
       for (int blk = floor_div(kr0, kBlock); blk * kBlock <= kr1; ++blk) {
         const int b = blk - blk_first;

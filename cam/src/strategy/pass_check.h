@@ -53,7 +53,7 @@ class PassCheck {
   }
   // gouge_from_clear_start_mm(a, b) <= kPassGougeTolMm (a a gouge-free position).
   bool clear_from_clear_start(const Point3& a, const Point3& b) const {
-    return line_.proves_clear(a, b) || check_->clear_from_clear_start(a, b, kPassGougeTolMm);
+    return line_.proves_clear(a, b) || check_->gouge_from_clear_start_mm(a, b) <= kPassGougeTolMm;
   }
   // A move and its raised versions (same XY ends, heights at or above): the samples the move
   // gouges, then clear() / clear_between_clear_ends() of any raised version over those only

@@ -164,7 +164,8 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
       const double z0 = a.z + slope * (k - a.index), z1 = a.z + slope * (k + 1 - a.index);
       steps_clear = std::min(z0, z1) >= std::max<double>(cl_line[k], cl_line[k + 1]);
     }
-    return steps_clear || scan.clear_between_clear_ends(at(a.index, a.z), at(b.index, b.z), kGougeTolMm);
+    return steps_clear ||
+           scan.clear_between_clear_ends(at(a.index, a.z), at(b.index, b.z), kGougeTolMm);
   };
   std::vector<Point3> pts;  // working-field coordinates
   pts.reserve(kept.size());

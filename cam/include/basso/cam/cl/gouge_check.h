@@ -80,11 +80,6 @@ class GougeChecker {
   // window above bounds the samples visited.
   double gouge_from_clear_start_mm(const Point3& a, const Point3& b) const;
 
-  // gouge_from_clear_start_mm(a, b) <= tol_mm, the same answer, for a start that is a gouge-free
-  // position up to tol_mm; decided as clear_between_clear_ends, with the samples clamped to b
-  // held to the free minimum too (a lower bound there).
-  bool clear_from_clear_start(const Point3& a, const Point3& b, double tol_mm) const;
-
   // The samples at which the move a -> b gouges (f(q) > swept(q)), for testing raised versions
   // of it: a move with the same XY ends whose heights are at or above a -> b's at every XY point
   // (an end or a vertex lifted) can gouge only there, since raising positions only raises the
@@ -106,6 +101,9 @@ class GougeChecker {
   std::vector<float> block_max_;  // per row, max height over blocks of kBlock samples
   std::vector<float> tile_max_;   // per kTileRows rows, the max of their block maxima
   int blocks_per_row_ = 0;
+  // Ball: rho = sqrt(R^2 - (k pitch)^2) + 1e-7 for rows k = 0, 1, ... pitches off a move on a
+  // lattice row (rounded up: gouge_scan_ball_x.cpp's proof takes it as an upper bound).
+  std::vector<double> ball_rho_;
   static constexpr int kBlock = 16;
   static constexpr int kTileRows = 4;
   enum class ClearEnds { none, start, both };  // which ends are known gouge-free
@@ -114,12 +112,12 @@ class GougeChecker {
   double scan(const Point3& a, const Point3& b, ClearEnds ends,
               std::vector<FieldSample>* gouging = nullptr, double decide_tol = -1.0) const;
   // The part of scan for a ball moving along X (gouge_scan_ball_x.cpp): rows r0..r1, columns
-  // col_lo..col_hi, along window (lo_a, hi_a); start_clear / end_clear: that end is a gouge-free
-  // position; decide_tol as scan's.
+  // col_lo..col_hi, along window (lo_a, hi_a); both_clear: both ends are gouge-free positions;
+  // decide_tol as scan's.
   struct Window {
     int r0 = 0, r1 = -1, col_lo = 0, col_hi = -1;
     double lo_a = 0, hi_a = 0;
-    bool start_clear = false, end_clear = false;
+    bool both_clear = false;
     double decide_tol = -1.0;
   };
   double scan_ball_x(const detail::SegmentSweep& sweep, double bx0, double bx1, const Window& win,
