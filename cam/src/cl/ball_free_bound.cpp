@@ -27,8 +27,12 @@ __attribute__((target("avx2"))) FreeBoundMiss miss_avx2(const FreeBoundColumns& 
   const __m256d x0 = _mm256_set1_pd(b.x0), ux = _mm256_set1_pd(b.ux);
   const __m256d z0 = _mm256_set1_pd(b.z0), slope = _mm256_set1_pd(b.slope);
   const __m256d lift = _mm256_set1_pd(b.lift);
+  if (c1 - c0 < 3) return scalar_from(b, c0, c1);
+  // Four columns a step; the last step is moved back to end at c1 (columns tested twice are
+  // harmless: every tested sample must hold, and the first miss is in the columns not yet seen).
   int c = c0;
-  for (; c + 3 <= c1; c += 4) {
+  for (bool last = false; !last; c += 4) {
+    if (c + 3 >= c1) c = c1 - 3, last = true;
     const __m256d cd = _mm256_cvtepi32_pd(_mm_setr_epi32(c, c + 1, c + 2, c + 3));
     const __m256d x = _mm256_add_pd(origin, _mm256_mul_pd(cd, pitch));
     const __m256d t = _mm256_mul_pd(_mm256_sub_pd(x, x0), ux);
@@ -45,9 +49,9 @@ __attribute__((target("avx2"))) FreeBoundMiss miss_avx2(const FreeBoundColumns& 
       }
       bad = _mm256_or_pd(bad, fails);
     }
-    if (_mm256_movemask_pd(bad) != 0) break;  // the sample: one column at a time from here
+    if (_mm256_movemask_pd(bad) != 0) return scalar_from(b, c, c1);  // the sample
   }
-  return scalar_from(b, c, c1);
+  return {};
 }
 }  // namespace
 

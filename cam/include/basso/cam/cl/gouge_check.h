@@ -11,14 +11,15 @@
 // repaired by lifting it. Cost: samples are skipped in blocks of 16 along a row with an exact
 // lower bound (the lowest tip height of the positions along the move within reach of the block,
 // plus the profile at the block's least distance from the move), so only samples that could be
-// touched reach the kernel. For a ball of radius R moving along X (every raster pass move) a
-// second exact bound prunes blocks and samples: h(r) = R - sqrt(R^2 - r^2) >= r^2 / 2R, so at a
-// sample at along t and across p the swept height is at least
-//     min over w of [z(t + w) + (p^2 + w^2) / 2R] = z(t) + p^2 / 2R - m^2 R / 2
-// (z(t) = z0 + m t, the move's height extended linearly; the minimum is at w = -m R). Unlike the
-// lowest-end bound it follows the move's slope, so samples under a sloped move near the surface
-// are skipped too; only those near the contact reach the kernel. Both bounds are tried first on
-// tiles of 4 rows (their maximum height, their least |across|), then per row and block.
+// touched reach the kernel. For a ball of radius R moving along X (every raster pass move) the
+// swept height at a sample at along t and across p, rho = sqrt(R^2 - p^2), is at least the free
+// minimum
+//     min over w of [z(t + w) + R - sqrt(rho^2 - w^2)] = z(t) + R - sqrt(1 + m^2) rho
+// (z(t) = z0 + m t, the move's height extended linearly; the minimiser is w* = -m rho /
+// sqrt(1 + m^2)), with equality where t + w* lies on the move. It follows the move's slope, so
+// samples under a sloped move near the surface are skipped too; only those near the contact reach
+// the kernel. The bounds are tried first on tiles of 4 rows and blocks of 16 (their maximum
+// height, their least |across|), then per row and block, then per sample (gouge_scan_ball_x.cpp).
 
 #include <span>
 #include <vector>
