@@ -29,7 +29,7 @@ GougeChecker::GougeChecker(const Heightfield& field, const Tool& tool,
       float& m = block_max_[static_cast<std::size_t>(r) * blocks_per_row_ + c / kBlock];
       m = std::max(m, field.at(r, c));
     }
-  if (tool.kind == ToolKind::ball) {
+  if (tool.kind == ToolKind::ball && field.pitch_mm > 0) {
     const double R = tool.radius_mm();
     for (int k = 0; (k * field.pitch_mm) * (k * field.pitch_mm) <= R * R + 1e-6; ++k)
       ball_rho_.push_back(
