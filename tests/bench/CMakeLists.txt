@@ -22,6 +22,7 @@ target_link_libraries(bench_mesh_relief PRIVATE assimp::assimp)
 target_include_directories(bench_mesh_relief PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The toolpath benchmark shares the property tests' checks (tests/cam/toolpath_checks.h).
 target_include_directories(bench_toolpath PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(bench_waterline_roughing PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The claims benchmark starts a real PostgreSQL (tests/support/pg_server.h).
 target_include_directories(bench_store_claims PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The scale-out benchmark starts a real PostgreSQL and bassod processes (tests/e2e/daemon_process.h).

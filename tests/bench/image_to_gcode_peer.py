@@ -10,6 +10,9 @@ its Tk dialog, for the side-by-side benchmark in tests/bench/toolpath.cpp.
 The job matches basso's bench: 0.1 mm/px, 3 mm ball, stepover 5 px, rows only (zig-zag),
 tolerance 0.01 mm, depth 3 mm, white = stock top. Only convert() is timed (the picture is decoded
 and the tool shape made before the clock starts), and the G-code goes to OUT.ngc.
+With --roughing-offset-mm and --roughing-depth-mm (both > 0) it runs image-to-gcode's roughing
+mode: the same tool and rows first rough the relief offset by that much, level by level that
+deep, then the finishing pass (tests/bench/waterline_roughing_photos.sh).
 Needs /usr/bin/python3 with python3-numpy and python3-pil (scripts/deps.sh).
 """
 import argparse
@@ -81,7 +84,8 @@ def run(args):
     try:
         i2g.convert(nim, "G21", tool, args.pixel_mm, args.step_px, args.safety_mm,
                     args.tolerance_mm, args.feed, rows, None, False,
-                    i2g.ArcEntryCut(args.plunge_feed, .125), args.rpm, 0, 0, args.feed)
+                    i2g.ArcEntryCut(args.plunge_feed, .125), args.rpm,
+                    args.roughing_offset_mm, args.roughing_depth_mm, args.feed)
     finally:
         sys.stdout = saved
     seconds = time.perf_counter() - start
@@ -116,6 +120,8 @@ def main():
     r.add_argument("--feed", type=float, default=1500.0)
     r.add_argument("--plunge-feed", type=float, default=400.0)
     r.add_argument("--rpm", type=int, default=18000)
+    r.add_argument("--roughing-offset-mm", type=float, default=0.0)  # 0 = no roughing
+    r.add_argument("--roughing-depth-mm", type=float, default=0.0)  # per roughing level
     a = p.parse_args()
     if a.cmd == "make-relief":
         make_relief(a.output, a.size)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/roughing.h"
 #include "toolpath_checks.h"
 
@@ -46,6 +47,16 @@ Heightfield simulate_flat(const Heightfield& f, const Tool& t, const Operation& 
   return z;
 }
 
+// Deepest gouge (mm) of any move by the exact swept test, into the relief plus `leave`.
+double max_gouge_mm(const Heightfield& f, const Tool& t, BorderMode border, double leave,
+                    const Operation& op) {
+  const GougeChecker check(f, t, {.border = border, .stock_to_leave_mm = leave});
+  double worst = 0.0;
+  for (std::size_t i = 1; i < op.moves.size(); ++i)
+    worst = std::max(worst, check.gouge_mm(op.moves[i - 1].end, op.moves[i].end));
+  return worst;
+}
+
 TEST(Roughing, LevelsStepDownToTheDeepestCL) {
   EXPECT_EQ(roughing_levels(-2.5, 1.0), (std::vector<double>{-1.0, -2.0, -2.5}));
   EXPECT_EQ(roughing_levels(-2.0, 1.0), (std::vector<double>{-1.0, -2.0}));
@@ -67,9 +78,10 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
                         .border = border};
       auto op = rough_z_level(f, t, o);
       ASSERT_TRUE(op) << op.error().to_string();
-      // No gouge: the path stays the stock to leave above the plain CL wherever it passes.
-      const auto cl0 = test::brute_map(f, t, border);
-      EXPECT_GE(test::lowest_clearance(cl0.cl, *op), 0.3 - 1e-6);
+      // No gouge: by the exact swept test every move, links included, keeps clear of the relief
+      // plus the stock to leave (the links are chosen by that test, not by the CL map's samples:
+      // beside a flat end mill's cliff the CL interpolated between samples is not the CL).
+      EXPECT_LE(max_gouge_mm(f, t, border, 0.3, *op), 1e-6);
       // Independent of any CL: the simulated stock never goes below the relief + skin.
       const Heightfield stock = simulate_flat(f, t, *op);
       double min_skin = 1e9;
@@ -93,15 +105,17 @@ TEST(Roughing, NeverCutsIntoTheSkinAndClearsEveryReachableSample) {
               ++checked;
             }
       EXPECT_GT(checked, 100);
-      // Cutting happens only at the levels (ramps excepted), entries and ramps at plunge feed.
-      std::set<long> zs;
-      for (const auto& m : op->moves)
-        if (m.kind == MoveKind::feed && m.feed_mm_per_min == t.feed_mm_per_min)
-          zs.insert(std::lround(m.end.z * 1e6));
-      for (long z : zs)
-        EXPECT_TRUE(std::any_of(levels.begin(), levels.end(), [&](double l) {
-          return std::lround(l * 1e6) == z;
-        })) << z * 1e-6;
+      // Cutting happens at the levels (ramps excepted); between them only lifted links, which
+      // climb or run level at feed (descents go at plunge feed, below). Entries and ramps at
+      // plunge feed.
+      for (std::size_t i = 1; i < op->moves.size(); ++i) {
+        const Move& m = op->moves[i];
+        if (m.kind != MoveKind::feed || m.feed_mm_per_min != t.feed_mm_per_min) continue;
+        const bool at_level = std::any_of(levels.begin(), levels.end(), [&](double l) {
+          return std::lround(l * 1e6) == std::lround(m.end.z * 1e6);
+        });
+        EXPECT_TRUE(at_level || m.end.z >= op->moves[i - 1].end.z - 1e-9) << m.end.z;
+      }
       for (std::size_t i = 1; i < op->moves.size(); ++i) {
         if (op->moves[i].kind == MoveKind::feed &&
             op->moves[i].end.z < op->moves[i - 1].end.z - 1e-9) {

@@ -75,22 +75,29 @@ void order_sections(std::vector<Section>& sections, const Point3& start) {
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_i = 0, best_k = 0;
     bool best_reverse = false;
+    // Is p nearer than the best so far? The squared distance first: it rules out (with a margin
+    // far above its rounding) points that xy_distance would find no nearer, so the choice, ties
+    // included, is exactly the one xy_distance alone makes, at a fraction of the hypot calls.
+    const auto nearer = [&](const Point3& p, double& d) {
+      const double dx = p.x - at.x, dy = p.y - at.y;
+      if (dx * dx + dy * dy > best * best * (1.0 + 1e-9)) return false;
+      d = xy_distance(at, p);
+      return d < best;
+    };
+    double d = 0.0;
     for (std::size_t i = 0; i < sections.size(); ++i) {
       if (used[i] || sections[i].points.empty()) continue;
       const auto& pts = sections[i].points;
       if (sections[i].closed) {
         for (std::size_t k = 0; k + 1 < pts.size() || k == 0; ++k) {
-          const double d = xy_distance(at, pts[k]);
-          if (d < best) best = d, best_i = i, best_k = k, best_reverse = false;
+          if (nearer(pts[k], d)) best = d, best_i = i, best_k = k, best_reverse = false;
           if (pts.size() < 2) break;
         }
         continue;
       }
-      if (double d = xy_distance(at, pts.front()); d < best)
-        best = d, best_i = i, best_k = 0, best_reverse = false;
-      if (sections[i].reversible)
-        if (double d = xy_distance(at, pts.back()); d < best)
-          best = d, best_i = i, best_k = 0, best_reverse = true;
+      if (nearer(pts.front(), d)) best = d, best_i = i, best_k = 0, best_reverse = false;
+      if (sections[i].reversible && nearer(pts.back(), d))
+        best = d, best_i = i, best_k = 0, best_reverse = true;
     }
     if (best == std::numeric_limits<double>::infinity()) break;
     used[best_i] = true;

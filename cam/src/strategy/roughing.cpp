@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
+#include "basso/cam/cl/gouge_check.h"
 #include "basso/cam/strategy/linking.h"
 #include "basso/cam/strategy/waterline.h"
-#include "cl/cl_grid_check.h"
 #include "strategy/raster_passes.h"
 
 namespace basso::cam {
@@ -24,6 +25,10 @@ std::vector<double> roughing_levels(double deepest, double stepdown) {
 }
 
 namespace {
+
+// Largest gouge (mm) a link may have: the CL map and the field are float (about 2e-7 mm of
+// rounding at a few mm), as waterline_repair.h allows.
+constexpr double kLinkGougeTolMm = 3e-7;
 
 Result<void> check(const RoughingOptions& o) {
   auto bad = [](std::string what) { return fail(ErrorCode::invalid_argument, std::move(what)); };
@@ -136,11 +141,18 @@ Result<Operation> rough_z_level(const Heightfield& field, const Tool& tool,
       .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : 2.0 * step * field.pitch_mm,
       .feed_mm_per_min = tool.feed_mm_per_min,
       .plunge_mm_per_min = tool.plunge_mm_per_min,
-      // over a gap of up to two diameters at the height it needs, not via safe Z
-      .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm)};
+      // over a gap at the height it needs rather than via safe Z (linking.h kLiftedLinkReachMm)
+      .max_lifted_link_mm =
+          std::max({o.max_stay_down_mm, 2.0 * tool.diameter_mm, kLiftedLinkReachMm}),
+      .check_threads = o.threads};  // the exact checker below is const
   const Heightfield& map = *cl;
-  const LinkCheck clear = [&map](const Point3& a, const Point3& b) {
-    return detail::segment_clear_conservative(map, a, b);
+  // Links by the exact swept test against the relief plus the stock to leave (the model the CL
+  // map samples): every link end is a lattice sample at or above its CL, and a link clear of that
+  // surface cuts at most one stepdown of material (the levels above cleared the rest), as a pass.
+  const auto exact = std::make_shared<const GougeChecker>(
+      field, tool, GougeCheckOptions{.border = o.border, .stock_to_leave_mm = o.stock_to_leave_mm});
+  const LinkCheck clear = [exact](const Point3& a, const Point3& b) {
+    return exact->gouge_mm(a, b) <= kLinkGougeTolMm;
   };
   std::vector<Section> all;
   Point3 at{field.origin_x_mm, field.origin_y_mm, o.safe_z_mm};

@@ -197,8 +197,9 @@ Result<Operation> waterline_finish(const Heightfield& field, const Tool& tool,
       .max_stay_down_mm = o.max_stay_down_mm > 0 ? o.max_stay_down_mm : tool.diameter_mm,
       .feed_mm_per_min = tool.feed_mm_per_min,
       .plunge_mm_per_min = tool.plunge_mm_per_min,
-      // over a gap of up to two diameters at the height it needs, not via safe Z
-      .max_lifted_link_mm = std::max(o.max_stay_down_mm, 2.0 * tool.diameter_mm),
+      // over a gap at the height it needs rather than via safe Z (linking.h kLiftedLinkReachMm)
+      .max_lifted_link_mm =
+          std::max({o.max_stay_down_mm, 2.0 * tool.diameter_mm, kLiftedLinkReachMm}),
       .check_threads = o.threads};  // the checkers below are const
   // Links join two loop points (gouge-free positions), so the clear-ends test is exact; they
   // must also keep clear of cliffs (LoopChecks).

@@ -41,6 +41,15 @@ void reverse_section(Section& s);
 // Is the straight move a→b at or above the CL everywhere it passes? (strategy-specific)
 using LinkCheck = std::function<bool(const Point3& a, const Point3& b)>;
 
+// The longest lifted link (XY, mm) waterline and roughing try before a retract to safe Z (or two
+// tool diameters, when longer). A lifted link runs at feed, a retract climbs to safe Z and back
+// at the rapid rate and plunges the last approach_clearance_mm: on a hobby router (5000 mm/min XY
+// and 1500 mm/min Z rapids, config/machines/hobby-router.json) the lifted link at 1200-1500 mm/min
+// is the faster one up to about 20 mm; on GRBL's defaults (500 mm/min on every axis, feeds
+// clamped to it) it always is. Measured on photographs (docs/performance.md, Session 9): 20 mm
+// gave less planned time than 6 mm on both profiles, 40 mm no less on the router.
+inline constexpr double kLiftedLinkReachMm = 20.0;
+
 struct LinkOptions {
   double safe_z_mm = 5.0;              // retract height, mm above the stock top (> 0)
   double approach_clearance_mm = 1.0;  // rapid down to this above clear_z, then plunge (>= 0)
