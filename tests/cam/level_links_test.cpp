@@ -56,8 +56,19 @@ std::vector<double> retract_hops(const Operation& op, double safe_z) {
   return hops;
 }
 
+// Lifted links: feed moves that climb (up from the end of a section to the link's height).
+int lifted_links(const Operation& op) {
+  int n = 0;
+  for (std::size_t i = 1; i < op.moves.size(); ++i)
+    n += op.moves[i].kind == MoveKind::feed && op.moves[i].end.z > op.moves[i - 1].end.z + 1e-9 &&
+         std::abs(op.moves[i].end.x - op.moves[i - 1].end.x) < 1e-12 &&
+         std::abs(op.moves[i].end.y - op.moves[i - 1].end.y) < 1e-12;
+  return n;
+}
+
 TEST(LevelLinks, RoughingRetractsOnlyBeyondTheLiftedLinkReachAndNeverGouges) {
   const Heightfield f = noisy_relief(120, 150, 3);
+  int lifted = 0;
   for (const Tool& t : {make_tool(ToolKind::flat, 3.0), make_tool(ToolKind::ball, 3.0)}) {
     for (BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
       RoughingOptions o{.stepdown_mm = 1.0, .stepover_mm = 0.5, .border = border};
@@ -68,8 +79,10 @@ TEST(LevelLinks, RoughingRetractsOnlyBeyondTheLiftedLinkReachAndNeverGouges) {
                 1e-6);
       const double reach = std::max(2.0 * t.diameter_mm, kLiftedLinkReachMm);
       for (double hop : retract_hops(*op, o.safe_z_mm)) EXPECT_GT(hop, reach - 1e-9);
+      lifted += lifted_links(*op);
     }
   }
+  EXPECT_GT(lifted, 5);  // islands of the noisy levels, linked over the gaps between them
 }
 
 TEST(LevelLinks, WaterlineRetractsOnlyBeyondTheLiftedLinkReach) {
@@ -79,8 +92,9 @@ TEST(LevelLinks, WaterlineRetractsOnlyBeyondTheLiftedLinkReach) {
   auto op = waterline_finish(f, t, o);
   ASSERT_TRUE(op) << op.error().to_string();
   EXPECT_LE(max_gouge_mm(f, t, {}, *op), 1e-6);
-  const auto hops = retract_hops(*op, o.safe_z_mm);
-  for (double hop : hops) EXPECT_GT(hop, std::max(2.0 * t.diameter_mm, kLiftedLinkReachMm) - 1e-9);
+  for (double hop : retract_hops(*op, o.safe_z_mm))
+    EXPECT_GT(hop, std::max(2.0 * t.diameter_mm, kLiftedLinkReachMm) - 1e-9);
+  EXPECT_GT(lifted_links(*op), 10);
 }
 
 TEST(LevelLinks, ThreadCountDoesNotChangeRoughingOrWaterline) {
