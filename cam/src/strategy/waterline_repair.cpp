@@ -19,10 +19,13 @@ PointCl::PointCl(const Heightfield& field, const Tool& tool, const GougeCheckOpt
   tile_rows_ = (field.rows + kTile - 1) / kTile;
   tile_cols_ = (field.cols + kTile - 1) / kTile;
   tile_max_.assign(static_cast<std::size_t>(tile_rows_) * tile_cols_, -1e30f);
+  run_max_.assign(static_cast<std::size_t>(field.rows) * tile_cols_, -1e30f);
   for (int r = 0; r < field.rows; ++r)
     for (int c = 0; c < field.cols; ++c) {
       float& m = tile_max_[static_cast<std::size_t>(r / kTile) * tile_cols_ + c / kTile];
       m = std::max(m, field.at(r, c));
+      float& run = run_max_[static_cast<std::size_t>(r) * tile_cols_ + c / kTile];
+      run = std::max(run, field.at(r, c));
     }
 }
 
@@ -73,9 +76,18 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
           best)
         return;
     }
+    // Each row's run of the tile the same way: its highest sample at the run's least distance
+    // (h is nondecreasing in the distance, so no sample of a skipped run could raise the best).
+    const double run_dx = std::max({0.0, tc0 - cx, cx - tc1}) * p;
     for (int r = tr0; r <= tr1; ++r) {
       const double dy = f.y_mm(r) - y, dy_sq = dy * dy;
       if (dy_sq > reach_sq) continue;
+      const double run_sq = run_dx * run_dx + dy_sq;
+      if (run_sq > reach_sq ||
+          run_max_[static_cast<std::size_t>(r) * tile_cols_ + tc] + stock_to_leave_ -
+                  h_at(run_sq) <=
+              best)
+        continue;
       for (int c = tc0; c <= tc1; ++c) {
         const double fq = f.at(r, c) + stock_to_leave_;
         if (fq <= best) continue;

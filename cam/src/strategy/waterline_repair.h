@@ -40,6 +40,7 @@ class PointCl {
   static constexpr int kTile = 8;
   int tile_rows_ = 0, tile_cols_ = 0;
   std::vector<float> tile_max_;  // the highest sample of each kTile x kTile tile
+  std::vector<float> run_max_;   // the highest sample of each row's kTile-sample run (per tile)
 };
 
 // The tests a repair needs: the exact swept test of moves, and the CL at points for the tool
