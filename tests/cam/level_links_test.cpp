@@ -74,9 +74,9 @@ TEST(LevelLinks, RoughingRetractsOnlyBeyondTheLiftedLinkReachAndNeverGouges) {
       RoughingOptions o{.stepdown_mm = 1.0, .stepover_mm = 0.5, .border = border};
       auto op = rough_z_level(f, t, o);
       ASSERT_TRUE(op) << op.error().to_string();
-      EXPECT_LE(max_gouge_mm(f, t, {.border = border, .stock_to_leave_mm = o.stock_to_leave_mm},
-                             *op),
-                1e-6);
+      EXPECT_LE(
+          max_gouge_mm(f, t, {.border = border, .stock_to_leave_mm = o.stock_to_leave_mm}, *op),
+          1e-6);
       const double reach = std::max(2.0 * t.diameter_mm, kLiftedLinkReachMm);
       for (double hop : retract_hops(*op, o.safe_z_mm)) EXPECT_GT(hop, reach - 1e-9);
       lifted += lifted_links(*op);

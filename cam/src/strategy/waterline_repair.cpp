@@ -83,10 +83,9 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
       const double dy = f.y_mm(r) - y, dy_sq = dy * dy;
       if (dy_sq > reach_sq) continue;
       const double run_sq = run_dx * run_dx + dy_sq;
-      if (run_sq > reach_sq ||
-          run_max_[static_cast<std::size_t>(r) * tile_cols_ + tc] + stock_to_leave_ -
-                  h_at(run_sq) <=
-              best)
+      if (run_sq > reach_sq || run_max_[static_cast<std::size_t>(r) * tile_cols_ + tc] +
+                                       stock_to_leave_ - h_at(run_sq) <=
+                                   best)
         continue;
       for (int c = tc0; c <= tc1; ++c) {
         const double fq = f.at(r, c) + stock_to_leave_;
