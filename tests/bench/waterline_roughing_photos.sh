@@ -52,12 +52,12 @@ retracts() {  # G0 moves up to Z5 (safe Z) after the first
   grep -cE '^(G0 )?Z5(\.0+)?$|^G0 Z5(\.0+)?$' "$1" | awk '{print $1 - 1}'
 }
 job() {  # name png out -> the basso command line
-  local common=(--quiet --depth-mm 5 --pitch-mm 0.1 --dialect "$dialect" --tolerance-mm 0.01)
+  local common=(--quiet --depth-mm 5 --pitch-mm 0.1 --dialect "$dialect")
   case $1 in
-    waterline) echo "$basso" toolpath "$2" -o "$3" "${common[@]}" --strategy waterline --tool ball3 \
-      --stepdown-mm 0.5 --cut climb ;;
-    rough-flat) echo "$basso" toolpath "$2" -o "$3" "${common[@]}" --strategy rough \
-      --tool flat3.175 --stepdown-mm 1 --stock-to-leave-mm 0.3 ;;
+    waterline) echo "$basso" toolpath "$2" -o "$3" "${common[@]}" --tolerance-mm 0.01 \
+      --strategy waterline --tool ball3 --stepdown-mm 0.5 --cut climb ;;
+    rough-flat) echo "$basso" toolpath "$2" -o "$3" "${common[@]}" --tolerance-mm 0.01 \
+      --strategy rough --tool flat3.175 --stepdown-mm 1 --stock-to-leave-mm 0.3 ;;
     rough+finish) echo "$basso" toolpath "$2" -o "$3" "${common[@]}" --spec "$out/rough_finish.json" ;;
   esac
 }

@@ -5,8 +5,10 @@
 // cleared only down to its own height), so the level is a constant-Z raster over exactly that
 // region (one pass per interval of each selected row) or, with offset_loops, its boundary
 // contour and the offset loops inside it. Entries plunge (or ramp) at plunge feed
-// from just above the previous level, which the same pass position cleared; links stay down when
-// short and clear of the CL, else retract.
+// from just above the previous level, which the same pass position cleared. Links (linking.h)
+// stay down when short, else lift over the gap (up to kLiftedLinkReachMm or two diameters), else
+// retract, each decided by the exact swept test (gouge_check.h) against the relief plus the stock
+// to leave: a link clear of it cuts at most one stepdown of material, as a pass does.
 
 #include <functional>
 
