@@ -105,6 +105,34 @@ double PointCl::at(double x, double y, double rim_pad_mm) const {
   return best;
 }
 
+namespace {
+
+// Do samples lo..hi of the n-part division of a→b (points at t = i / n) all pass the dilated
+// point test? A run of them is first tested as one: the tool dilated by half the run's length
+// more (and 1 nm for rounding) at the run's middle, at its lowest height, covers the dilated tool
+// at each sample of it, so a run that passes needs no more tests and the answer is the one the
+// samples give one by one. Runs longer than 8 pitches are split untested (the wider dilation
+// reaches many more samples than it would save).
+bool samples_clear(const LoopChecks& check, const Point3& a, const Point3& b, int n, int lo,
+                   int hi) {
+  const auto sample = [&](int i) {
+    const double t = static_cast<double>(i) / n;
+    return Point3{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
+  };
+  const Point3 p = sample(lo);
+  if (lo == hi) return check.points.at(p.x, p.y, check.margin) <= p.z + kWaterlineGougeTolMm;
+  const Point3 q = sample(hi);
+  const double half = 0.5 * std::hypot(q.x - p.x, q.y - p.y);
+  if (half <= 4 * check.pitch &&
+      check.points.at(0.5 * (p.x + q.x), 0.5 * (p.y + q.y), check.margin + half + 1e-9) <=
+          std::min(p.z, q.z) + kWaterlineGougeTolMm)
+    return true;
+  const int mid = lo + (hi - lo) / 2;
+  return samples_clear(check, a, b, n, lo, mid) && samples_clear(check, a, b, n, mid + 1, hi);
+}
+
+}  // namespace
+
 bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) const {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   if (margin <= 0 || len < 1e-9) return true;
@@ -120,13 +148,9 @@ bool LoopChecks::clear_of_cliffs(const Point3& a, const Point3& b, bool sample) 
       z_low + kWaterlineGougeTolMm)
     return true;
   if (!sample) return false;
+  // The dilated tool at every quarter pitch along the move (samples_clear: runs of them at once).
   const int n = std::max(2, static_cast<int>(std::ceil(len / (0.25 * pitch))));
-  for (int i = 1; i < n; ++i) {
-    const double t = static_cast<double>(i) / n;
-    const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y), z = a.z + t * (b.z - a.z);
-    if (points.at(x, y, margin) > z + kWaterlineGougeTolMm) return false;
-  }
-  return true;
+  return samples_clear(*this, a, b, n, 1, n - 1);
 }
 
 bool robust_clear(const LoopChecks& check, const Point3& a, const Point3& b) {
