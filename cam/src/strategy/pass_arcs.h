@@ -20,6 +20,14 @@
 // GougeChecker::gouge_mm(L_k, L_k+1) == 0 for every segment of L (PassCheck: the lattice proof,
 // then the scan). Straight replacements are checked as they are cut (between clear ends: their
 // ends are pass vertices).
+//
+// Ends on the grid (PassArcOptions::ends_on_grid). When every pass vertex already lies on the 1 um
+// grid (x on it, z rounded up to it, as the writer would round it: make_pass does this on fields
+// whose samples lie on the grid), both dialects write the ends and the grid centre exactly, so
+// only dr and float slack (0.1 um) separate M from the ideal arc: e = allowance + dr + 0.1 um, and
+// the controllers' radius checks (GRBL: |r0 - r1| <= 5 um; LinuxCNC: <= 0.1 % of r) see dr
+// itself. Arcs of small radius then pass LinuxCNC's check, which 1 um of end rounding fails below
+// r = 1.5 mm; on photographs this turns 5-6 x more of a pass into arcs.
 
 #include <span>
 #include <vector>
@@ -37,6 +45,8 @@ struct PassArcOptions {
   // default 0.002). The check covers every execution within it. >= 0.
   double chord_allowance_mm = 0.002;
   int min_segments = 3;  // an arc replaces at least this many polyline segments (>= 2)
+  // Every vertex given to fit_pass_arcs lies on the 1 um grid and is written unrounded (above).
+  bool ends_on_grid = false;
 };
 
 // One vertex of a fitted pass: the end of a straight segment or of an arc from the previous one.
