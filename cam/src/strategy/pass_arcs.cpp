@@ -17,6 +17,9 @@ constexpr double kGrid = 1e-3;         // centres on the 1 um grid (both dialect
 constexpr double kMaxTilt = 1.2217;    // 70 degrees: steepest tangent of an arc
 constexpr double kMaxRadius = 1000.0;  // mm: flatter arcs are lines
 constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's chords
+// On a hill arc the check polyline's chords lie below the arc, so coarser ones only make the check
+// stricter (no allowance needed): 1 um needs sqrt(5) x fewer scans than 0.2 um.
+constexpr double kHillCheckSag = 1e-3;
 constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
 constexpr double kGridSlack = 1e-4;    // mm: the same for ends on the grid (float slack only)
 constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
@@ -193,7 +196,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const Point3 apex{c.mx + b * c.nx, p0.y, c.mz + b * c.nz};
   const Move m = pass_arc_move(p0, p1, center, Plane::xz, apex, 1.0);
   const double sweep = std::abs(sweep_angle(p0, m)), r_max = std::max(r0, r1);
-  const double step = 2.0 * std::acos(std::max(0.0, 1.0 - kCheckSag / r_max));
+  const double check_sag = hill ? kHillCheckSag : kCheckSag;
+  const double step = 2.0 * std::acos(std::max(0.0, 1.0 - check_sag / r_max));
   const int n = std::clamp(static_cast<int>(std::ceil(sweep / std::max(step, 1e-6))), 2, 64);
   const double sag = r_max * (1.0 - std::cos(0.5 * sweep / n));
   // GRBL's mc_arc rounds its segment count down (a short arc may be one chord): its chords'
@@ -209,12 +213,31 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
   const double delta = 1.1 * e / cos_min;
   Point3 prev = p0;
   prev.z -= delta;
+  // A chord at or above the verified polyline pts_[i..j] over its whole x range is gouge-free
+  // without a scan: raising positions only raises the swept envelope, and the polyline's moves
+  // are gouge-free (run() spans only strictly increasing x). Both are linear between the union of
+  // their vertices, so comparing there decides it exactly. v: the polyline segment at the chord.
+  int v = i;
+  const auto polyline_at = [&](double x) {
+    while (v + 1 < j && pts_[v + 1].x <= x) ++v;
+    const Point3 &u = pts_[v], &w = pts_[v + 1];
+    return u.z + (w.z - u.z) * ((x - u.x) / (w.x - u.x));
+  };
+  const auto above_polyline = [&](const Point3& from, const Point3& to) {
+    if (!(from.x >= p0.x && to.x <= p1.x && from.x < to.x)) return false;
+    if (from.z < polyline_at(from.x)) return false;
+    for (int w = v + 1; w < j && pts_[w].x < to.x; ++w)
+      if (from.z + (to.z - from.z) * ((pts_[w].x - from.x) / (to.x - from.x)) < pts_[w].z)
+        return false;
+    return to.z >= polyline_at(to.x);
+  };
   // Each chord after the first starts where a gouge-free one ended: only its start is known clear
   // (up to the check's tolerance, which the comparison covers), so its scan window is one-sided.
   for (int k = 1; k <= n; ++k) {
     Point3 q = arc_point(p0, m, static_cast<double>(k) / n);
     q.z -= delta;
-    if (!(k == 1 ? check_.clear(prev, q) : check_.clear_from_clear_start(prev, q)))
+    if (!above_polyline(prev, q) &&
+        !(k == 1 ? check_.clear(prev, q) : check_.clear_from_clear_start(prev, q)))
       return std::nullopt;
     prev = q;
   }
