@@ -34,7 +34,9 @@ basso_test_binary(basso_server_tests server basso_server basso_cli nlohmann_json
                   SQLite::SQLite3)
 # The server tests also unit-test private parts (the Api without a socket: server/src/http_api.h).
 target_include_directories(basso_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
-basso_test_binary(basso_cli_tests cli basso_cli nlohmann_json::nlohmann_json)
+basso_test_binary(basso_cli_tests cli basso_cli basso_sim nlohmann_json::nlohmann_json)
+# The driver test drives a private part of the CLI (cli/src/stream_driver.h).
+target_include_directories(basso_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli/src)
 basso_test_binary(basso_e2e_tests e2e basso_server basso_cli nlohmann_json::nlohmann_json
                   SQLite::SQLite3)
 

@@ -106,7 +106,9 @@ DriveResult drive_stream(pr::StreamJob& job, ProgressBar& bar, OnError on_error)
   KeyReader keys;
   DriveResult out;
   out.progress = job.progress();
-  pr::StreamState shown = out.progress.state;
+  // Not the job's state: a job already paused on a rejected line when the driver starts (the
+  // controller can reject a line before the first look) gets the policy too.
+  pr::StreamState shown = pr::StreamState::connecting;
   while (!is_terminal(out.progress.state)) {
     out.progress = job.wait(100ms);
     for (const auto& m : job.take_messages()) bar.note(m);
