@@ -131,7 +131,7 @@ TEST_P(RasterArcs, InTheBandAndGougeFreeOnRandomProfiles) {
        ++seed) {  // seed 4, case 3: GRBL's short-arc chords (regression)
     SCOPED_TRACE("seed " + std::to_string(seed));
     Heightfield f = noisy_relief(48, 64, seed, c.noise);
-    // Even seeds on the 1 um grid (vertices there: pass_arcs.h), odd ones at a random origin.
+    // Even seeds with the origin on the 1 um grid, odd ones at a random origin.
     if (seed % 2 == 0) f.origin_x_mm = std::round(f.origin_x_mm), f.origin_y_mm = 0.0;
     const Tool tool = test::make_tool(ToolKind::ball, c.diameter);
     // Arcs over two segments and up: many more arcs to test (the default, 3, saves bytes).
@@ -218,78 +218,6 @@ TEST(RasterArcs, GcodeRoundTripsInBothDialects) {
       EXPECT_EQ(grbl.rejected, 0u) << (grbl.rejections.empty() ? "" : grbl.rejections[0].message);
     }
   }
-}
-
-// On a field whose samples lie on the 1 um grid the pass vertices are put on it (pass_arcs.h,
-// "Ends on the grid"): the program as written and read back has the fitted arcs exactly, and it is
-// gouge-free and in the band as cut (GRBL's chords) in both dialects, with LinuxCNC's radius rule
-// (|r0 - r1| <= 0.1 % of r) and GRBL's (check_grbl) holding on the text.
-TEST(RasterArcs, ArcsOnTheGridAreWrittenExactlyAndStayExact) {
-  Heightfield f = noisy_relief(48, 64, 5, 0.002);
-  f.origin_x_mm = 0.0, f.origin_y_mm = 0.0;  // every sample on the 1 um grid
-  const Tool tool = test::make_tool(ToolKind::ball, 3.0);
-  auto op =
-      raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5, .arc_min_segments = 2});
-  ASSERT_TRUE(op) << op.error().to_string();
-  Toolpath tp;
-  tp.operations.push_back(*op);
-  for (GcodeDialect d : {GcodeDialect::grbl, GcodeDialect::linuxcnc}) {
-    SCOPED_TRACE(std::string(to_string(d)));
-    auto text = write_gcode(tp, {.dialect = d});
-    ASSERT_TRUE(text);
-    auto back = read_gcode(*text, {.dialect = d});
-    ASSERT_TRUE(back) << back.error().to_string();
-    Operation read{.tool = tool};
-    for (const auto& o : back->operations)
-      for (const Move& m : o.moves)
-        if (m.kind != MoveKind::dwell) read.moves.push_back(m);
-    std::vector<const Move*> fitted, written;
-    for (const Move& m : op->moves)
-      if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) fitted.push_back(&m);
-    Point3 at = read.moves.front().end;
-    for (const Move& m : read.moves) {
-      if (m.kind == MoveKind::arc_cw || m.kind == MoveKind::arc_ccw) {
-        written.push_back(&m);
-        const double r0 = std::hypot(at.x - m.center.x, at.y - m.center.y, at.z - m.center.z);
-        const double r1 =
-            std::hypot(m.end.x - m.center.x, m.end.y - m.center.y, m.end.z - m.center.z);
-        EXPECT_LE(std::abs(r0 - r1), 1e-3 * std::max(r0, r1));
-      }
-      at = m.end;
-    }
-    ASSERT_EQ(fitted.size(), written.size());
-    ASSERT_GT(fitted.size(), 20u);
-    for (std::size_t i = 0; i < fitted.size(); ++i) {
-      for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(coordinate(fitted[i]->end, a), coordinate(written[i]->end, a), 1e-9);
-        EXPECT_NEAR(coordinate(fitted[i]->center, a), coordinate(written[i]->center, a), 1e-9);
-      }
-    }
-    const Stats st = check_program(read, f, 0.01);
-    EXPECT_LE(st.worst_gouge, 1e-6);
-    EXPECT_LE(st.worst_below, 1e-6);
-    EXPECT_LE(st.worst_above, 1e-6);
-    if (d == GcodeDialect::grbl) {
-      EXPECT_EQ(check_grbl(*text).rejected, 0u);
-    }
-  }
-}
-
-// Off the grid (origin 0.4 um off it) the vertices keep their heights and arcs keep the rounding
-// allowance of their ends: still in the band and gouge-free.
-TEST(RasterArcs, OffTheGridFieldsKeepTheRoundingAllowance) {
-  Heightfield f = noisy_relief(48, 64, 6, 0.002);
-  f.origin_x_mm = 0.0004;
-  f.origin_y_mm = -0.0004;
-  const Tool tool = test::make_tool(ToolKind::ball, 3.0);
-  auto op =
-      raster_finish(f, tool, {.axis = RasterAxis::xy, .stepover_mm = 0.5, .arc_min_segments = 2});
-  ASSERT_TRUE(op) << op.error().to_string();
-  const Stats st = check_program(*op, f, 0.01);
-  EXPECT_GT(st.arcs, 0);
-  EXPECT_LE(st.worst_gouge, 1e-6);
-  EXPECT_LE(st.worst_below, 1e-6);
-  EXPECT_LE(st.worst_above, 1e-6);
 }
 
 TEST(RasterArcs, RejectsANegativeChordAllowance) {

@@ -21,7 +21,6 @@ constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's ch
 // stricter (no allowance needed): 1 um needs sqrt(5) x fewer scans than 0.2 um.
 constexpr double kHillCheckSag = 1e-3;
 constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
-constexpr double kGridSlack = 1e-4;    // mm: the same for ends on the grid (float slack only)
 constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
 // band_fit's trigonometry of the tilt limits (std::sin etc. are constexpr only from C++26).
 const double kSinTilt = std::sin(kMaxTilt), kCosTilt = std::cos(kMaxTilt);
@@ -107,9 +106,8 @@ std::optional<Fit> Fitter::band_fit(int i, int j, double tangent_in) const {
   const double bmin = c.a * c.a / (2.0 * kMaxRadius);
   const double cos_nominal =
       sin_t >= kTanNominalTop * cos_t ? kCosTilt : kCos03 * cos_t - kSin03 * sin_t;
-  const double rounding = o_.ends_on_grid ? kGridSlack : kRounding;
-  const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + rounding) / cos_nominal;
-  const double d_valley = 1.1 * (kCheckSag + 5e-4 + rounding) / cos_nominal;
+  const double d_hill = 1.1 * (o_.chord_allowance_mm + 5e-4 + kRounding) / cos_nominal;
+  const double d_valley = 1.1 * (kCheckSag + 5e-4 + kRounding) / cos_nominal;
   // First the line's band (top, floor_line): an empty one (top < floor_line) leaves no arc either
   // (every arc floor is the line's raised, so at or above it); a line that continues the incoming
   // direction is taken without the arcs' floors.
@@ -177,11 +175,8 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
     }
   const double r0 = std::hypot(p0.x - center.x, p0.z - center.z);
   const double r1 = std::hypot(p1.x - center.x, p1.z - center.z);
-  // GRBL accepts radii that differ by <= 5 um; LinuxCNC by <= 0.1 % (its start is the 1 um G1 end,
-  // up to 1.4 um off the vertex unless the ends are on the grid).
-  const double end_slack = o_.ends_on_grid ? 1e-5 : 1.4e-3;
-  if (dr + end_slack + 0.9e-3 > 5e-3 || dr + end_slack > 9.5e-4 * std::max(r0, r1))
-    return std::nullopt;
+  // GRBL accepts radii that differ by <= 5 um; LinuxCNC by <= 0.1 % (its start is the 1 um G1 end).
+  if (dr + 2.3e-3 > 5e-3 || dr + 1.4e-3 > 9.5e-4 * std::max(r0, r1)) return std::nullopt;
   const bool hill = b > 0;
   const double h0 = (p0.z - center.z) / r0, h1 = (p1.z - center.z) / r1;  // cos of the tilt
   const double cos_min = hill ? std::min(h0, h1) : std::min(-h0, -h1);
@@ -209,7 +204,7 @@ std::optional<PassVertex> Fitter::verified(int i, int j, const Fit& fit) const {
     machine = std::max(o_.chord_allowance_mm,
                        r_max * (1.0 - std::cos(0.5 * sweep / static_cast<double>(segs))));
   }
-  const double e = (hill ? machine : sag) + dr + (o_.ends_on_grid ? kGridSlack : kRounding);
+  const double e = (hill ? machine : sag) + dr + kRounding;
   const double delta = 1.1 * e / cos_min;
   Point3 prev = p0;
   prev.z -= delta;

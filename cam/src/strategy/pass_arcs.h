@@ -12,22 +12,17 @@
 // (radially; on a valley arc GRBL's chords lie inside the circle, above the arc, so only
 // dr + 1 um there). The arc is a graph z(x) over the pass with tangents at most 70 degrees from
 // level, so M stays above z(x) - e / cos(alpha) at every x. The check polyline L is the arc
-// sampled at angle steps (chord sagitta s <= 0.2 um) and lowered by
+// sampled at angle steps (chord sagitta s <= 0.2 um on valley arcs, <= 1 um on hill arcs) and
+// lowered by
 //     delta = 1.1 (e + s) / cos(alpha_max)
-// (s only on valley arcs, whose chords lie above the arc; the factor covers the radial-to-
-// vertical conversion). L lies below M at every x over the same x range, and raising positions
-// only raises the swept envelope, so swept(M) >= swept(L) >= f wherever
-// GougeChecker::gouge_mm(L_k, L_k+1) == 0 for every segment of L (PassCheck: the lattice proof,
-// then the scan). Straight replacements are checked as they are cut (between clear ends: their
-// ends are pass vertices).
-//
-// Ends on the grid (PassArcOptions::ends_on_grid). When every pass vertex already lies on the 1 um
-// grid (x on it, z rounded up to it, as the writer would round it: make_pass does this on fields
-// whose samples lie on the grid), both dialects write the ends and the grid centre exactly, so
-// only dr and float slack (0.1 um) separate M from the ideal arc: e = allowance + dr + 0.1 um, and
-// the controllers' radius checks (GRBL: |r0 - r1| <= 5 um; LinuxCNC: <= 0.1 % of r) see dr
-// itself. Arcs of small radius then pass LinuxCNC's check, which 1 um of end rounding fails below
-// r = 1.5 mm; on photographs this turns 5-6 x more of a pass into arcs.
+// (s only on valley arcs, whose chords lie above the arc; a hill arc's chords lie below it, so
+// coarser ones only make the check stricter; the factor covers the radial-to-vertical
+// conversion). L lies below M at every x over the same x range, and raising positions only raises
+// the swept envelope, so swept(M) >= swept(L) >= f wherever every segment of L is gouge-free:
+// at or above the pass's verified polyline over its x range (the same monotonicity; compared at
+// the union of both vertex sets), else by GougeChecker::gouge_mm(L_k, L_k+1) == 0 (PassCheck: the
+// lattice proof, then the scan). Straight replacements are checked as they are cut (between clear
+// ends: their ends are pass vertices).
 
 #include <span>
 #include <vector>
@@ -45,8 +40,6 @@ struct PassArcOptions {
   // default 0.002). The check covers every execution within it. >= 0.
   double chord_allowance_mm = 0.002;
   int min_segments = 3;  // an arc replaces at least this many polyline segments (>= 2)
-  // Every vertex given to fit_pass_arcs lies on the 1 um grid and is written unrounded (above).
-  bool ends_on_grid = false;
 };
 
 // One vertex of a fitted pass: the end of a straight segment or of an arc from the previous one.

@@ -190,18 +190,10 @@ Section make_pass(std::span<const float> cl_line, int first, int line, const Hei
   // Corner splitting replaces the arc refit: an arc's end corners cannot be split, and with them
   // sharp the passes plan slower than all-line passes split everywhere (docs/performance.md).
   if (o.arcs && !(o.corner_split_rad > 0)) {
-    // Vertices on the 1 um grid (pass_arcs.h): heights rounded up as the writer rounds them, which
-    // only raises the verified polyline; possible when the samples' x lie on the grid.
-    const bool on_grid = std::all_of(pts.begin(), pts.end(), [](const Point3& p) {
-      return std::abs(p.x * 1e3 - std::round(p.x * 1e3)) < 1e-6;
-    });
-    if (on_grid)
-      for (Point3& p : pts) p.z = std::ceil(p.z * 1e3 - 1e-6) * 1e-3;
     const PassArcOptions arcs{.tolerance_mm = o.tolerance_mm,
                               .lift_mm = lift,
                               .chord_allowance_mm = o.arc_chord_allowance_mm,
-                              .min_segments = o.arc_min_segments,
-                              .ends_on_grid = on_grid};
+                              .min_segments = o.arc_min_segments};
     fitted = fit_pass_arcs(pts, cl_line, first, work, check, arcs);
   } else {
     fitted.reserve(pts.size());
