@@ -24,9 +24,8 @@ namespace mb = protocol::modbus;
 // never ran and the job waited forever for an operator who was not there: StreamCli.
 // ModbusControllerErrorStopsTheJob hung in 2 of 300 runs on a loaded machine.
 TEST(DriveStream, RegressionAJobPausedBeforeTheDriverStartsGetsThePolicy) {
-  sim::ModbusSimulator controller({.tcp_port = 0,
-                                   .speed_factor = 0,
-                                   .faults = {.error_at_line = 3, .error_code = 3}});
+  sim::ModbusSimulator controller(
+      {.tcp_port = 0, .speed_factor = 0, .faults = {.error_at_line = 3, .error_code = 3}});
   ASSERT_TRUE(controller.start());
   std::string text = "G21 G90\n";
   for (int i = 0; i < 40; ++i) text += "G1 X" + std::to_string(i) + " F600\n";
@@ -45,7 +44,8 @@ TEST(DriveStream, RegressionAJobPausedBeforeTheDriverStartsGetsThePolicy) {
   ASSERT_EQ(session.progress().state, protocol::StreamState::paused_error);
 
   ProgressBar bar(false, 0ms);
-  auto driven = std::async(std::launch::async, [&] { return drive_stream(session, bar, OnError::abort); });
+  auto driven =
+      std::async(std::launch::async, [&] { return drive_stream(session, bar, OnError::abort); });
   if (driven.wait_for(10s) == std::future_status::timeout) {
     ADD_FAILURE() << "drive_stream left the paused job waiting";
     (void)session.abort();  // unstick it

@@ -4,9 +4,9 @@
 //
 // A sample c of the block (height f, x = origin_x + c * pitch, along t = (x - x0) * ux) needs the
 // exact kernel only when none of these holds:
-//   floor >= f + s                  (the lowest conceivable swept height over the row, z_low + R -
-//   rho) z_line + slope * t >= f + s     (a lower bound linear along the move:
-//   gouge_scan_ball_x.cpp) t <= lo_a or t >= hi_a          (outside the clear-ends window)
+//  - floor >= f + s: the lowest conceivable swept height over the row, z_low + R - rho;
+//  - z_line + slope * t >= f + s: a lower bound linear along the move (gouge_scan_ball_x.cpp);
+//  - t <= lo_a or t >= hi_a: outside the clear-ends window.
 // The tests are the scan's own expressions, in the same order of operations and without
 // contraction into fused multiply-adds, so a sample passes here exactly when it passes there; the
 // AVX2 version evaluates four samples per instruction (runtime dispatch, portable fallback).

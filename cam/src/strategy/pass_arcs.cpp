@@ -20,8 +20,8 @@ constexpr double kCheckSag = 2e-4;     // mm: sagitta of the check polyline's ch
 // On a hill arc the check polyline's chords lie below the arc, so coarser ones only make the check
 // stricter (no allowance needed): 1 um needs sqrt(5) x fewer scans than 0.2 um.
 constexpr double kHillCheckSag = 1e-3;
-constexpr double kRounding = 1.5e-3;   // mm: written end points (1 um) and centre rounding
-constexpr int kMaxSpan = 40;           // pass vertices one arc may replace
+constexpr double kRounding = 1.5e-3;  // mm: written end points (1 um) and centre rounding
+constexpr int kMaxSpan = 40;          // pass vertices one arc may replace
 // band_fit's trigonometry of the tilt limits (std::sin etc. are constexpr only from C++26).
 const double kSinTilt = std::sin(kMaxTilt), kCosTilt = std::cos(kMaxTilt);
 const double kTanSteepest = std::tan(kMaxTilt - 0.05);   // chords at least this steep: no arc
