@@ -68,6 +68,7 @@ void handle_operator(pr::StreamJob& job, KeyReader& keys, OperatorSignals& signa
 // Applies the policy when the job has just entered paused_error.
 void on_controller_error(pr::StreamJob& job, ProgressBar& bar, OnError policy, bool terminal,
                          DriveResult& out) {
+  if (!out.progress.fault) return;  // the caller checks it; a paused_error always has one
   const pr::StreamFault& fault = *out.progress.fault;
   const bool wait = policy == OnError::pause || (policy == OnError::automatic && terminal);
   if (policy == OnError::skip) {
