@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -32,14 +31,11 @@
 #include "basso/cam/arc_geometry.h"
 #include "basso/cam/cl/cl_map.h"
 #include "basso/cam/cl/gouge_check.h"
-#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/simulate/machine_profile.h"
-#include "basso/cam/simulate/run_time_planner.h"
 #include "basso/cam/strategy/raster.h"
-#include "basso/cam/toolpath_summary.h"
 #include "basso/core/heightmap_io.h"
+#include "bench/photo_figures.h"
 #include "cam/toolpath_checks.h"
 
 using namespace basso;
@@ -49,7 +45,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScript = std::string(BASSO_SOURCE_DIR) + "/tests/bench/image_to_gcode_peer.py";
+using bench::count_lines;
+using bench::kPhotoDepthMm;
+using bench::kPhotos;
+using bench::max_gouge_mm;
+using bench::photo;
+using bench::photo_png;
+using bench::process_cpu_s;
+using bench::program_counters;
+const std::string& kScript = bench::kPeerScript;
 
 std::string relief_png() {
   static const std::string path = [] {
@@ -95,33 +99,6 @@ JobSpec peer_job(GcodeDialect dialect) {
   op.cut = CutDirection::zigzag;
   job.operations.push_back(op);
   return job;
-}
-
-// CPU time of the whole process (all threads), s.
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + t.tv_nsec * 1e-9;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-// Deepest gouge of the program into the sampled relief, by the exact swept-envelope criterion the
-// strategies and the dry run use (cam/gouge_check.h), arcs as GRBL and the ideal arc cut them: 0
-// means no move cuts below any sample.
-double max_gouge_mm(const Toolpath& tp, const Heightfield& field) {
-  double worst = 0.0;
-  for (const auto& op : tp.operations) {
-    const GougeChecker checker(field, op.tool);
-    for (std::size_t i = 1; i < op.moves.size(); ++i)
-      for (const auto& [a, b] : test::move_pieces(op.moves[i - 1].end, op.moves[i]))
-        worst = std::max(worst, checker.gouge_mm(a, b));
-  }
-  return worst;
 }
 
 void BM_PeerJob(benchmark::State& state) {
@@ -201,35 +178,6 @@ BENCHMARK(BM_ImageToGcode)->Iterations(1)->UseManualTime()->Unit(benchmark::kMil
 
 // --- Photographs (issue #13) ---
 
-constexpr const char* kPhotos[] = {"baboon", "building", "fruits"};
-constexpr double kPhotoDepthMm = 5.0;
-
-std::string photo_png(int i) {
-  static std::map<int, std::string> made;
-  if (auto it = made.find(i); it != made.end()) return it->second;
-  const std::string name = kPhotos[i];
-  const fs::path p = fs::temp_directory_path() / ("basso_bench_photo_" + name + ".png");
-  if (!fs::exists(p)) {
-    const std::string src = "/usr/share/doc/opencv-doc/examples/data/" + name + ".jpg";
-    const std::string cmd =
-        "/usr/bin/python3 " + kScript + " make-photo " + src + " " + p.string() + " 1000";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "cannot make %s (opencv-doc?)\n", p.c_str());
-  }
-  return made[i] = p.string();
-}
-
-const Heightfield& photo(int i) {
-  static std::map<int, Heightfield> fields;
-  if (auto it = fields.find(i); it != fields.end()) return it->second;
-  auto f = load_depth_image(photo_png(i), {.depth_mm = kPhotoDepthMm, .pitch_mm = 0.1});
-  if (!f) {
-    std::fprintf(stderr, "%s\n", f.error().to_string().c_str());
-    std::exit(1);
-  }
-  return fields[i] = std::move(*f);
-}
-
 // Mean |program - exact CL| (mm) over the samples that the X passes of `tp` pass: every feed
 // move along a lattice row, interpolated at each column it spans, against that row's exact CL.
 double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Tool& tool) {
@@ -278,29 +226,6 @@ double mean_deviation_mm(const Toolpath& tp, const Heightfield& field, const Too
 std::map<int, std::map<std::string, double>>& basso_photo_figures() {
   static std::map<int, std::map<std::string, double>> figures;
   return figures;
-}
-
-// Planned time (both machine profiles), lengths and retracts of a program, from its text.
-void program_counters(benchmark::State& state, const std::string& text, const std::string& prefix) {
-  auto tp = read_gcode(text);
-  if (!tp) {
-    state.SkipWithError(tp.error().to_string().c_str());
-    return;
-  }
-  const auto sum = summarize(*tp);
-  state.counters[prefix + "cutting_mm"] = sum.cutting_length_mm;
-  state.counters[prefix + "rapid_mm"] = sum.rapid_length_mm;
-  state.counters[prefix + "retracts"] = static_cast<double>(sum.retracts);
-  for (const char* machine : {"grbl-defaults", "hobby-router"}) {
-    auto profile = load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" +
-                                        machine + ".json");
-    if (!profile) {
-      state.SkipWithError(profile.error().to_string().c_str());
-      return;
-    }
-    auto t = estimate_run_time(*tp, *profile);
-    if (t) state.counters[prefix + "planned_s_" + machine] = t->planned_s;
-  }
 }
 
 void BM_PhotoJob(benchmark::State& state) {

@@ -14,54 +14,24 @@
 // retracts. The whole process (start, decode, write) is timed by the script.
 #include <benchmark/benchmark.h>
 
-#include <cstdio>
-#include <cstdlib>
-#include <ctime>
-#include <filesystem>
-#include <map>
 #include <string>
+#include <utility>
 
-#include "basso/cam/cl/gouge_check.h"
-#include "basso/cam/gcode/gcode_interpreter.h"
 #include "basso/cam/gcode/gcode_writer.h"
 #include "basso/cam/job_spec.h"
-#include "basso/cam/simulate/machine_profile.h"
-#include "basso/cam/simulate/run_time_planner.h"
-#include "basso/cam/toolpath_summary.h"
-#include "basso/core/heightmap_io.h"
-#include "cam/toolpath_checks.h"
+#include "bench/photo_figures.h"
 
 using namespace basso;
 using namespace basso::cam;
 
 namespace {
 
-namespace fs = std::filesystem;
-
-constexpr const char* kPhotos[] = {"baboon", "building", "fruits"};
-
-// The photograph as image_to_gcode_peer.py make-photo writes it (once, to $TMPDIR), loaded as a
-// depth map: white = the stock top, black = 5 mm deep.
-const Heightfield& photo(int i) {
-  static std::map<int, Heightfield> fields;
-  if (auto it = fields.find(i); it != fields.end()) return it->second;
-  const std::string name = kPhotos[i];
-  const fs::path p = fs::temp_directory_path() / ("basso_bench_photo_" + name + ".png");
-  if (!fs::exists(p)) {
-    const std::string cmd = "/usr/bin/python3 " + std::string(BASSO_SOURCE_DIR) +
-                            "/tests/bench/image_to_gcode_peer.py make-photo " +
-                            "/usr/share/doc/opencv-doc/examples/data/" + name + ".jpg " +
-                            p.string() + " 1000";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "cannot make %s (opencv-doc?)\n", p.c_str());
-  }
-  auto f = load_depth_image(p.string(), {.depth_mm = 5.0, .pitch_mm = 0.1});
-  if (!f) {
-    std::fprintf(stderr, "%s\n", f.error().to_string().c_str());
-    std::exit(1);
-  }
-  return fields[i] = std::move(*f);
-}
+using bench::count_lines;
+using bench::kPhotos;
+using bench::max_gouge_mm;
+using bench::photo;
+using bench::process_cpu_s;
+using bench::program_counters;
 
 Tool library_tool(const std::string& name, ToolKind kind, double diameter, double feed,
                   double plunge, double stepover) {
@@ -88,42 +58,6 @@ JobSpec photo_job(const OperationSpec& op) {
   return job;
 }
 
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + t.tv_nsec * 1e-9;
-}
-
-// Deepest gouge (mm) of the program by the exact swept-envelope test (gouge_check.h), into the
-// relief enlarged by `stock_to_leave_mm`; arcs as GRBL and the ideal arc cut them.
-double max_gouge_mm(const Toolpath& tp, const Heightfield& field, double stock_to_leave_mm) {
-  double worst = 0.0;
-  for (const auto& op : tp.operations) {
-    const GougeChecker checker(field, op.tool, {.stock_to_leave_mm = stock_to_leave_mm});
-    for (std::size_t i = 1; i < op.moves.size(); ++i)
-      for (const auto& [a, b] : test::move_pieces(op.moves[i - 1].end, op.moves[i]))
-        worst = std::max(worst, checker.gouge_mm(a, b));
-  }
-  return worst;
-}
-
-// Planned time on both machine profiles, lengths and retracts of the program text.
-void program_counters(benchmark::State& state, const std::string& text) {
-  auto tp = read_gcode(text);
-  if (!tp) return state.SkipWithError(tp.error().to_string().c_str());
-  const auto sum = summarize(*tp);
-  state.counters["cutting_mm"] = sum.cutting_length_mm;
-  state.counters["rapid_mm"] = sum.rapid_length_mm;
-  state.counters["retracts"] = static_cast<double>(sum.retracts);
-  for (const char* machine : {"grbl-defaults", "hobby-router"}) {
-    auto profile = load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" +
-                                        machine + ".json");
-    if (!profile) return state.SkipWithError(profile.error().to_string().c_str());
-    if (auto t = estimate_run_time(*tp, *profile))
-      state.counters[std::string("planned_s_") + machine] = t->planned_s;
-  }
-}
-
 void run_job(benchmark::State& state, const Heightfield& field, const JobSpec& job,
              double stock_to_leave_mm) {
   std::string gcode;
@@ -141,9 +75,7 @@ void run_job(benchmark::State& state, const Heightfield& field, const JobSpec& j
   }
   state.counters["process_cpu_ms"] = cpu_s * 1000.0 / static_cast<double>(state.iterations());
   state.counters["bytes"] = static_cast<double>(gcode.size());
-  std::size_t lines = 0;
-  for (char c : gcode) lines += c == '\n';
-  state.counters["lines"] = static_cast<double>(lines);
+  state.counters["lines"] = static_cast<double>(count_lines(gcode));
   // Outside the timing: every move by the exact swept test.
   state.counters["max_gouge_um"] = max_gouge_mm(tp, field, 0.0) * 1000.0;
   if (stock_to_leave_mm > 0)
