@@ -22,10 +22,8 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:?usage: waterline_roughing_photos.sh BUILD_DIR [OUT_DIR]}
 out=${2:-$(mktemp -d)}
 mkdir -p "$out"
-basso="$build/cli/basso"
-peer="$root/tests/bench/image_to_gcode_peer.py"
-export BASSO_TOOLS="$root/config/tools.json"
-data=/usr/share/doc/opencv-doc/examples/data
+# shellcheck source=tests/bench/photo_bench_lib.sh
+source "$root/tests/bench/photo_bench_lib.sh"
 dialect=${DIALECT:-linuxcnc}
 
 cat > "$out/rough_finish.json" << EOF
@@ -35,22 +33,6 @@ cat > "$out/rough_finish.json" << EOF
   {"strategy": "raster-x", "tool": "ball3", "stepover_mm": 0.5, "cut": "zigzag"}]}
 EOF
 
-median() { sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
-# Runs "$@" under /usr/bin/time; appends "wall cpu" (s) to file $1.
-timed() {
-  local log=$1
-  shift
-  /usr/bin/time -f "%e %U %S" -o "$out/time.txt" "$@" > /dev/null
-  awk '{print $1, $2 + $3}' "$out/time.txt" >> "$log"
-}
-planned() {  # program machine tools -> "planned_s cutting_mm rapid_mm"
-  "$basso" simulate "$1" --stock-mm 100x100x10 --tool "$3" --quiet \
-    --machine "$root/config/machines/$2.json" --report "$out/report.json"
-  /usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); print(r["time_s"]["planned"], r["length_mm"]["cutting"], r["length_mm"]["rapid"])' "$out/report.json"
-}
-retracts() {  # G0 moves up to Z5 (safe Z) after the first
-  grep -cE '^(G0 )?Z5(\.0+)?$|^G0 Z5(\.0+)?$' "$1" | awk '{print $1 - 1}'
-}
 job() {  # name png out -> the basso command line
   local common=(--quiet --depth-mm 5 --pitch-mm 0.1 --dialect "$dialect")
   case $1 in
@@ -65,8 +47,7 @@ job() {  # name png out -> the basso command line
 printf '| photo | job | who | wall median (s) | CPU median (s) | bytes | planned grbl-defaults (s) | planned hobby-router (s) | cutting (mm) | rapid (mm) | retracts |\n'
 printf '|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n'
 for photo in ${PHOTOS:-baboon building fruits}; do
-  png="$out/$photo.png"
-  [ -f "$png" ] || /usr/bin/python3 "$peer" make-photo "$data/$photo.jpg" "$png" 1000
+  png=$(photo_png "$photo")
   for name in waterline rough-flat rough+finish; do
     prog="$out/$photo.$name.nc"
     : > "$out/$photo.$name.t"

@@ -23,16 +23,7 @@ namespace basso::cam {
 namespace {
 
 using test::make_tool;
-using test::random_relief;
-
-// random_relief plus uniform noise of `noise` mm at every sample (a photograph's fur and edges).
-Heightfield noisy_relief(int rows, int cols, unsigned seed, double noise) {
-  Heightfield f = random_relief(rows, cols, 0.1, seed);
-  std::mt19937 rng(seed + 100);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (float& h : f.heights) h = static_cast<float>(std::min(0.0, h - noise * u(rng)));
-  return f;
-}
+using test::uniform_noise_relief;
 
 // Every lattice point within reach (outside the field too under stock_top), its swept height
 // from the full kernel without any bound: the samples the move cuts and the deepest cut.
@@ -70,7 +61,7 @@ std::vector<Setup> setups() {
     for (const double d : {1.0, 3.0, 6.0})
       for (const BorderMode border : {BorderMode::open_air, BorderMode::stock_top})
         for (const double allowance : {0.0, 0.2})
-          out.push_back({noisy_relief(48, 90, ++seed, noise),
+          out.push_back({uniform_noise_relief(48, 90, ++seed, noise),
                          make_tool(ToolKind::ball, d),
                          {.border = border, .stock_to_leave_mm = allowance}});
   return out;
@@ -161,7 +152,7 @@ TEST(GougeFreeBound, BallAlongXScanEqualsTheBruteForceScan) {
 TEST(GougeFreeBound, VectorHelpersEqualTheirScalarVersions) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(0, 1);
-  const Heightfield field = noisy_relief(8, 64, 9, 0.4);
+  const Heightfield field = uniform_noise_relief(8, 64, 9, 0.4);
   for (int trial = 0; trial < 2000; ++trial) {
     const int k0 = static_cast<int>(u(rng) * 30), n = 1 + static_cast<int>(u(rng) * 32);
     const float* row = &field.heights[field.index(trial % 8, 0)];

@@ -18,22 +18,14 @@ namespace {
 
 using test::make_tool;
 using test::random_relief;
-
-// random_relief plus uniform noise of `noise` mm at every sample (a photograph's fur and edges).
-Heightfield noisy_relief(int rows, int cols, unsigned seed, double noise) {
-  Heightfield f = random_relief(rows, cols, 0.1, seed);
-  std::mt19937 rng(seed + 100);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (float& h : f.heights) h = static_cast<float>(std::min(0.0, h - noise * u(rng)));
-  return f;
-}
+using test::uniform_noise_relief;
 
 TEST(PassCheck, LineClNeverProvesAMoveTheScanRejects) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(0, 1);
   int proved = 0, rejected = 0, trials = 0;
   for (const double noise : {0.0, 0.05, 0.5}) {
-    const Heightfield field = noisy_relief(40, 90, 21 + static_cast<unsigned>(noise * 100), noise);
+    const Heightfield field = uniform_noise_relief(40, 90, 21 + static_cast<unsigned>(noise * 100), noise);
     for (const ToolKind kind : {ToolKind::ball, ToolKind::flat, ToolKind::bull, ToolKind::vbit}) {
       for (const double d : {1.0, 3.0}) {
         for (const BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
@@ -111,7 +103,7 @@ TEST(GougeChecker, GougingSamplesGiveTheScanOfEveryRaisedMove) {
   std::uniform_real_distribution<double> u(0, 1);
   int gouging = 0;
   for (const double noise : {0.0, 0.5}) {
-    const Heightfield field = noisy_relief(40, 70, 5, noise);
+    const Heightfield field = uniform_noise_relief(40, 70, 5, noise);
     for (const ToolKind kind : {ToolKind::ball, ToolKind::vbit, ToolKind::flat}) {
       for (const BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
         const Tool tool = make_tool(kind, 3.0);

@@ -59,6 +59,16 @@ inline Heightfield random_relief(int rows, int cols, double pitch, unsigned seed
   return f;
 }
 
+// random_relief at 0.1 mm plus uniform noise of `noise` mm at every sample (a photograph's fur
+// and edges), clamped to the stock top.
+inline Heightfield uniform_noise_relief(int rows, int cols, unsigned seed, double noise) {
+  Heightfield f = random_relief(rows, cols, 0.1, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (float& h : f.heights) h = static_cast<float>(std::min(0.0, h - noise * u(rng)));
+  return f;
+}
+
 // Brute-force CL at an arbitrary XY point (double precision, from the profile).
 inline double brute_cl(const Heightfield& f, const Tool& t, double x, double y, BorderMode border) {
   const double R = t.radius_mm(), p = f.pitch_mm;
