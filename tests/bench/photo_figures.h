@@ -97,8 +97,8 @@ inline void program_counters(benchmark::State& state, const std::string& text,
   state.counters[prefix + "rapid_mm"] = sum.rapid_length_mm;
   state.counters[prefix + "retracts"] = static_cast<double>(sum.retracts);
   for (const char* machine : {"grbl-defaults", "hobby-router"}) {
-    auto profile = cam::load_machine_profile(std::string(BASSO_SOURCE_DIR) +
-                                             "/config/machines/" + machine + ".json");
+    auto profile = cam::load_machine_profile(std::string(BASSO_SOURCE_DIR) + "/config/machines/" +
+                                             machine + ".json");
     if (!profile) return state.SkipWithError(profile.error().to_string().c_str());
     if (auto t = cam::estimate_run_time(*tp, *profile))
       state.counters[prefix + "planned_s_" + machine] = t->planned_s;

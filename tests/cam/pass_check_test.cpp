@@ -25,7 +25,8 @@ TEST(PassCheck, LineClNeverProvesAMoveTheScanRejects) {
   std::uniform_real_distribution<double> u(0, 1);
   int proved = 0, rejected = 0, trials = 0;
   for (const double noise : {0.0, 0.05, 0.5}) {
-    const Heightfield field = uniform_noise_relief(40, 90, 21 + static_cast<unsigned>(noise * 100), noise);
+    const Heightfield field =
+        uniform_noise_relief(40, 90, 21 + static_cast<unsigned>(noise * 100), noise);
     for (const ToolKind kind : {ToolKind::ball, ToolKind::flat, ToolKind::bull, ToolKind::vbit}) {
       for (const double d : {1.0, 3.0}) {
         for (const BorderMode border : {BorderMode::open_air, BorderMode::stock_top}) {
